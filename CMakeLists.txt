@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(tumble VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_C_FLAGS_RELEASE "-O3")
+option(TUMBLE_NATIVE "Tune for the build machine (-march=native)" ON)
+
+find_package(OpenMP REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HWLOC REQUIRED IMPORTED_TARGET hwloc)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+
+add_library(tumble_core STATIC
+  src/error.c src/params.c src/contact.c src/grains.c src/cells.c src/neighbor.c
+  src/scene.c src/forces.c src/walls.c src/integrate.c src/sim.c src/measure.c src/report.c)
+target_include_directories(tumble_core PUBLIC include)
+target_compile_options(tumble_core PUBLIC -Wall -Wextra)
+if(TUMBLE_NATIVE)
+  target_compile_options(tumble_core PUBLIC -march=native)
+endif()
+target_compile_definitions(tumble_core PUBLIC TUMBLE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(tumble_core PUBLIC OpenMP::OpenMP_C PkgConfig::INIH PkgConfig::HWLOC m)
+target_include_directories(tumble_core PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(tumble_core PUBLIC ${HDF5_C_LIBRARIES})
+
+add_executable(tumble src/main.c)
+target_link_libraries(tumble PRIVATE tumble_core)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,49 @@
+/* Cell grid over the drum's bounding box and the Morton sort of grains by cell.
+ * Cells are at least the largest interaction range (2 R_max + skin) so that every neighbour lies
+ * in the 27 cells around a grain. Grains are ordered by the Morton rank of their cell with a
+ * stable counting sort (O(n + cells), deterministic), which also yields each cell's slice of the
+ * grain arrays. */
+#ifndef TUMBLE_CELLS_H
+#define TUMBLE_CELLS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tumble/error.h"
+
+typedef struct tb_cells {
+  double origin[3];        /* m, lower corner of the grid */
+  double h;                /* m, cell edge */
+  double inv_h;            /* 1/m */
+  int n[3];                /* cells along x, y, z */
+  size_t ncell;
+  uint32_t *rank_of_cell;  /* linear index (ix + nx (iy + ny iz)) -> Morton rank */
+  uint32_t *start;         /* by rank, ncell + 1 entries: grains [start[r], start[r+1]) */
+  uint32_t *gcell;         /* per grain: linear cell index (valid after tb_cells_sort) */
+  uint32_t *perm;          /* per grain: old index of new position k (last sort) */
+  uint32_t *scratch;       /* per grain */
+  size_t cap;
+} tb_cells;
+
+/* Grid covering [-half_len, half_len] x [-radius, radius]^2 with cells of edge >= range. */
+int tb_cells_init(tb_cells *c, double half_len, double radius, double range, size_t cap,
+                  tb_err *err);
+void tb_cells_free(tb_cells *c);
+/* Linear cell index of a point (clamped into the grid). */
+static inline uint32_t tb_cells_index(const tb_cells *c, double x, double y, double z) {
+  int ix = (int)((x - c->origin[0]) * c->inv_h);
+  int iy = (int)((y - c->origin[1]) * c->inv_h);
+  int iz = (int)((z - c->origin[2]) * c->inv_h);
+  ix = ix < 0 ? 0 : (ix >= c->n[0] ? c->n[0] - 1 : ix);
+  iy = iy < 0 ? 0 : (iy >= c->n[1] ? c->n[1] - 1 : iy);
+  iz = iz < 0 ? 0 : (iz >= c->n[2] ? c->n[2] - 1 : iz);
+  return (uint32_t)(ix + c->n[0] * (iy + c->n[1] * iz));
+}
+/* Compute each grain's cell and the permutation that sorts them by Morton rank (into c->perm);
+ * fills c->start. The caller permutes the grains, then c->gcell is in the new order. */
+void tb_cells_sort(tb_cells *c, size_t n, const double *x, const double *y, const double *z);
+/* 64-bit Morton key of cell coordinates (21 bits each). */
+uint64_t tb_morton_key(uint32_t ix, uint32_t iy, uint32_t iz);
+size_t tb_cells_bytes(const tb_cells *c);
+
+#endif

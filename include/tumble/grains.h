@@ -1,0 +1,43 @@
+/* Grain storage as a structure of arrays. Hot fields (touched by the pair loop every step) are
+ * separate aligned arrays; cold fields (id, species, initial position) sit beside them and are
+ * permuted with them whenever grains are reordered (tb_grains_permute). */
+#ifndef TUMBLE_GRAINS_H
+#define TUMBLE_GRAINS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tumble/error.h"
+
+typedef struct tb_grains {
+  size_t n, cap;
+  /* hot */
+  double *x, *y, *z;    /* m, position */
+  double *vx, *vy, *vz; /* m/s, velocity (at the half step between the two kicks) */
+  double *wx, *wy, *wz; /* rad/s, angular velocity */
+  double *px, *py, *pz; /* m/s, predicted velocity at the force evaluation (second order) */
+  double *qx, *qy, *qz; /* rad/s, predicted angular velocity at the force evaluation */
+  double *fx, *fy, *fz; /* N, force */
+  double *tx, *ty, *tz; /* N m, torque */
+  double *rad;          /* m, radius */
+  double *inv_mass;     /* 1/kg */
+  double *inv_inertia;  /* 1/(kg m^2) */
+  uint8_t *species;     /* tb_species */
+  /* cold */
+  uint32_t *id;          /* permanent id: index at creation */
+  double *x0, *y0, *z0;  /* m, initial position */
+  double *xb, *yb, *zb;  /* m, position at the last neighbour-list build */
+  /* scratch for permutations (one spare array of each element type) */
+  double *spare_d;
+  uint32_t *spare_u32;
+  uint8_t *spare_u8;
+} tb_grains;
+
+int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err);
+void tb_grains_free(tb_grains *g);
+/* Reorder every per-grain array: new index k takes old index perm[k]. */
+void tb_grains_permute(tb_grains *g, const uint32_t *perm);
+/* Bytes held per grain by this storage (for the memory estimate). */
+size_t tb_grains_bytes_per_grain(void);
+
+#endif

@@ -1,0 +1,20 @@
+/* Measurements of the bed from the grain arrays (a live state or a snapshot): energy, grains inside
+ * the drum, and the angle of the free surface. */
+#ifndef TUMBLE_MEASURE_H
+#define TUMBLE_MEASURE_H
+
+#include <stddef.h>
+
+#include "tumble/grains.h"
+
+typedef struct tb_bed_state {
+  double ke_trans, ke_rot; /* J */
+  double com[3];           /* m, centre of mass */
+  double angle_deg;        /* free-surface angle to the horizontal, degrees (see measure.c) */
+  double max_speed;        /* m/s */
+  size_t inside;           /* grains whose centre is inside the drum */
+} tb_bed_state;
+
+void tb_measure_bed(const tb_grains *g, double radius, double half_len, tb_bed_state *out);
+
+#endif

@@ -1,0 +1,42 @@
+/* Verlet neighbour list with a skin: a half list (each pair once, j > i in the sorted order) in
+ * compressed rows, built from the cell grid. It is rebuilt (and the grains re-sorted) before any
+ * grain has moved half the skin since the last build, so no pair can come into contact unseen.
+ * Per-contact state (state_width doubles per pair; none for the laws of SPEC §2) is carried across
+ * a rebuild and reorder by matching the partners' permanent ids, as LAMMPS fix neigh/history does. */
+#ifndef TUMBLE_NEIGHBOR_H
+#define TUMBLE_NEIGHBOR_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tumble/cells.h"
+#include "tumble/error.h"
+#include "tumble/grains.h"
+
+typedef struct tb_nlist {
+  size_t npairs, cap_pairs;
+  uint32_t *start; /* n + 1: pairs of grain i are [start[i], start[i+1]) */
+  uint32_t *j;     /* partner index (j > i) */
+  int state_width; /* doubles of per-contact state per pair */
+  double *state;   /* npairs * state_width */
+  /* previous list, kept while state is transferred */
+  uint32_t *old_start, *old_j;
+  double *old_state;
+  size_t old_cap;
+  double skin;       /* m */
+  int max_per_grain; /* capacity guard */
+  long builds;       /* number of builds so far */
+  size_t n;          /* grains the list was built for */
+} tb_nlist;
+
+int tb_nlist_init(tb_nlist *nl, size_t n, double skin, int max_per_grain, int state_width,
+                  tb_err *err);
+void tb_nlist_free(tb_nlist *nl);
+/* Sort the grains by cell (permuting every grain array), then rebuild the list. On a capacity
+ * problem the error names the grain and what to change. */
+int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *err);
+/* Largest squared displacement since the last build. */
+double tb_nlist_max_disp2(const tb_grains *g);
+size_t tb_nlist_bytes_per_grain(const tb_nlist *nl);
+
+#endif

@@ -1,0 +1,80 @@
+/* Run parameters: one flat struct filled from an INI profile (libinih) and --set overrides.
+ * Every key is declared once in a table (params.c) with its type, unit, range and help text, so
+ * that parsing, validation, `tumble check` and the output files all read the same description. */
+#ifndef TUMBLE_PARAMS_H
+#define TUMBLE_PARAMS_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "tumble/error.h"
+
+typedef enum { TB_SCENE_PULSE = 0, TB_SCENE_MONO = 1, TB_SCENE_MIXED = 2 } tb_scene_kind;
+typedef enum { TB_STIFF_CORRECTED = 0, TB_STIFF_PRINTED = 1 } tb_stiffness_law;
+typedef enum { TB_TANG_IMPLICIT = 0, TB_TANG_EXPLICIT = 1, TB_TANG_LIMITED = 2 } tb_tangential_mode;
+typedef enum { TB_SMALL = 0, TB_LARGE = 1, TB_NSPECIES = 2 } tb_species;
+
+typedef struct tb_params {
+  /* [drum] */
+  double drum_radius;   /* m, inner radius of the cylinder */
+  double drum_length;   /* m, distance between the end plates (at x = +-L/2) */
+  double rotation_rate; /* rev/s, about +x */
+  double gravity;       /* m/s^2, along -z */
+  /* [grains] */
+  double d_small; /* m */
+  double d_large; /* m */
+  double density; /* kg/m^3, both species */
+  /* [scene] */
+  int scene_kind;         /* tb_scene_kind */
+  int mono_species;       /* tb_species, for scene = mono */
+  double fill_height;     /* m, bed height above the lowest point of the drum */
+  double pulse_length;    /* m, slab |x| < pulse_length/2 holds the small grains (pulse) */
+  int pulse_count;        /* number of small grains in the pulse; 0 = fill the slab to fill_height */
+  double small_fraction;  /* number fraction of small grains (scene = mixed) */
+  double jitter;          /* fraction of a diameter, random offset of the initial grid */
+  double track_halfwidth; /* m, tracked set of a mono/mixed scene: |x0| < this */
+  int64_t seed;           /* random seed for jitter and mixing */
+  /* [contact] */
+  int stiffness_law;  /* tb_stiffness_law */
+  double k0;          /* N/m, reference stiffness */
+  double r0;          /* m, reference radius */
+  double restitution; /* normal restitution e (corrected law) */
+  double gamma0;      /* kg/s, reference normal damping (printed law only) */
+  double mu;          /* Coulomb friction coefficient */
+  double gamma_t;     /* kg/s, tangential regularisation viscosity */
+  int tangential;     /* tb_tangential_mode */
+  /* [time] */
+  double steps_per_contact; /* dt = shortest contact time / this */
+  double dt;                /* s; > 0 overrides steps_per_contact */
+  double rotations;         /* default run length in drum rotations */
+  /* [neighbor] */
+  double skin;       /* m, Verlet skin */
+  int max_neighbors; /* per grain (half list), a capacity guard */
+  /* [run] */
+  double sample_interval;   /* rotations between samples of the time series */
+  double progress_interval; /* s (wall clock) between plain progress lines */
+  double max_overlap;       /* fraction of the smaller diameter that stops the run */
+} tb_params;
+
+/* Where each key's value came from, for messages that name the line. */
+typedef struct tb_profile {
+  tb_params p;
+  char path[512];
+  int line[64]; /* per key index: > 0 line in the file, 0 default, -1 from --set */
+} tb_profile;
+
+/* Fill with the defaults of the table. */
+void tb_params_defaults(tb_profile *prof);
+/* Read an INI file over the defaults; collects every problem into err (code TB_EXIT_INPUT). */
+int tb_params_read_file(tb_profile *prof, const char *path, tb_err *err);
+/* Apply one "section.key=value" override. */
+int tb_params_set(tb_profile *prof, const char *assignment, tb_err *err);
+/* Cross-key checks (fill beyond the drum, pulse longer than the drum, ...). */
+int tb_params_validate(const tb_profile *prof, tb_err *err);
+/* Print every key as "section.key = value  # unit" (the fully resolved profile). */
+void tb_params_write(const tb_params *p, FILE *out);
+/* Print where a key was set, for cross-key messages: "FILE:LINE" or "--set" or "default". */
+const char *tb_params_origin(const tb_profile *prof, const char *section, const char *key,
+                             char *buf, size_t len);
+
+#endif

@@ -1,0 +1,65 @@
+/* The simulation object: everything one drum needs, passed explicitly (no global state), so that a
+ * test, a second drum or a later distributed mode can hold several. One step:
+ *   integrate_first_half (kick, drift, predict velocities, guards)
+ *   -> neighbour rebuild + Morton sort when a grain moved more than skin/2
+ *   -> pair forces (colored x-blocks, no atomics) -> wall forces -> integrate_second_half (kick). */
+#ifndef TUMBLE_SIM_H
+#define TUMBLE_SIM_H
+
+#include <stdint.h>
+
+#include "tumble/cells.h"
+#include "tumble/contact.h"
+#include "tumble/error.h"
+#include "tumble/grains.h"
+#include "tumble/neighbor.h"
+#include "tumble/params.h"
+
+enum { TB_TIMER_PAIRS, TB_TIMER_WALLS, TB_TIMER_NEIGHBOR, TB_TIMER_INTEGRATE, TB_NTIMERS };
+
+typedef struct tb_block_diag { /* per x-block results of the pair loop, reduced in block order */
+  double max_ratio;            /* largest overlap / smaller diameter */
+  uint32_t i, j;               /* grain indices of that pair */
+  uint32_t contacts;           /* pairs with overlap > 0 */
+  char pad[44];                /* keep blocks on separate cache lines */
+} tb_block_diag;
+
+typedef struct tb_sim {
+  tb_params p;
+  tb_contact_model model;
+  tb_grains g;
+  tb_cells cells;
+  tb_nlist nl;
+  double dt;        /* s */
+  double omega;     /* rad/s, drum rotation about +x */
+  double half_len;  /* m, end plates at x = +-half_len */
+  double radius;    /* m, drum radius */
+  double gz;        /* m/s^2, gravity along z (negative) */
+  long step;        /* steps done; time = step * dt */
+  int block_width;  /* cell layers along x per color block */
+  int nblocks;
+  tb_block_diag *blocks;
+  /* diagnostics of the last force evaluation */
+  double max_overlap_ratio; /* largest overlap over the smaller diameter (grain pairs and walls) */
+  uint32_t max_overlap_id[2]; /* permanent ids of that pair; UINT32_MAX for a wall */
+  size_t contacts;            /* grain-grain contacts */
+  double timer[TB_NTIMERS];   /* s, accumulated wall time per phase */
+} tb_sim;
+
+/* Build the scene of the profile, the contact table, the cells and the first neighbour list, and
+ * evaluate the forces at t = 0. */
+int tb_sim_init(tb_sim *s, const tb_params *p, tb_err *err);
+void tb_sim_free(tb_sim *s);
+/* Advance nsteps steps; stops at the first guard (NaN, escape, overlap, capacity). */
+int tb_sim_run(tb_sim *s, long nsteps, tb_err *err);
+/* Pair and wall forces at the current positions and predicted velocities (zeroes f and t first). */
+int tb_sim_forces(tb_sim *s, tb_err *err);
+double tb_sim_time(const tb_sim *s);
+
+/* Phases (forces.c, walls.c, integrate.c). */
+void tb_forces_pairs(tb_sim *s);
+void tb_forces_walls(tb_sim *s);
+int tb_integrate_first_half(tb_sim *s, double *max_disp2, tb_err *err);
+void tb_integrate_second_half(tb_sim *s);
+
+#endif

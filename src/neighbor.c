@@ -1,0 +1,187 @@
+/* Half Verlet list from the cell grid, with per-contact state carried across rebuilds. */
+#define _POSIX_C_SOURCE 200809L
+#include "tumble/neighbor.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+int tb_nlist_init(tb_nlist *nl, size_t n, double skin, int max_per_grain, int state_width,
+                  tb_err *err) {
+  memset(nl, 0, sizeof *nl);
+  nl->skin = skin;
+  nl->max_per_grain = max_per_grain;
+  nl->state_width = state_width;
+  nl->n = n;
+  nl->start = calloc(n + 1, sizeof(uint32_t));
+  nl->old_start = calloc(n + 1, sizeof(uint32_t));
+  if (!nl->start || !nl->old_start) {
+    tb_nlist_free(nl);
+    tb_err_add(err, TB_EXIT_INPUT, "out of memory for the neighbour list (%zu grains)", n);
+    return -1;
+  }
+  return 0;
+}
+
+void tb_nlist_free(tb_nlist *nl) {
+  free(nl->start);
+  free(nl->j);
+  free(nl->state);
+  free(nl->old_start);
+  free(nl->old_j);
+  free(nl->old_state);
+  memset(nl, 0, sizeof *nl);
+}
+
+size_t tb_nlist_bytes_per_grain(const tb_nlist *nl) {
+  if (nl->n == 0) return 0;
+  size_t per_pair = sizeof(uint32_t) + (size_t)nl->state_width * sizeof(double);
+  size_t both = 2 * nl->cap_pairs * per_pair + 2 * (nl->n + 1) * sizeof(uint32_t);
+  return both / nl->n;
+}
+
+double tb_nlist_max_disp2(const tb_grains *g) {
+  double m = 0.0;
+#pragma omp parallel for reduction(max : m) schedule(static)
+  for (size_t i = 0; i < g->n; i++) {
+    const double dx = g->x[i] - g->xb[i], dy = g->y[i] - g->yb[i], dz = g->z[i] - g->zb[i];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    m = d2 > m ? d2 : m;
+  }
+  return m;
+}
+
+/* Visit the j > i within range of grain i in the 27 cells around it, in a fixed order. When out is
+ * NULL only count. */
+static uint32_t scan_grain(const tb_cells *c, const tb_grains *g, double skin, uint32_t i,
+                           uint32_t *out) {
+  const uint32_t lin = c->gcell[i];
+  const int nx = c->n[0], ny = c->n[1], nz = c->n[2];
+  const int ix = (int)(lin % (uint32_t)nx), iy = (int)(lin / (uint32_t)nx % (uint32_t)ny),
+            iz = (int)(lin / ((uint32_t)nx * (uint32_t)ny));
+  const double xi = g->x[i], yi = g->y[i], zi = g->z[i], ri = g->rad[i];
+  uint32_t count = 0;
+  for (int dz = -1; dz <= 1; dz++) {
+    const int cz = iz + dz;
+    if (cz < 0 || cz >= nz) continue;
+    for (int dy = -1; dy <= 1; dy++) {
+      const int cy = iy + dy;
+      if (cy < 0 || cy >= ny) continue;
+      for (int dx = -1; dx <= 1; dx++) {
+        const int cx = ix + dx;
+        if (cx < 0 || cx >= nx) continue;
+        const uint32_t r = c->rank_of_cell[cx + nx * (cy + ny * cz)];
+        uint32_t b = c->start[r], e = c->start[r + 1];
+        if (b <= i) b = i + 1;
+        for (uint32_t j = b; j < e; j++) {
+          const double ddx = xi - g->x[j], ddy = yi - g->y[j], ddz = zi - g->z[j];
+          const double cut = ri + g->rad[j] + skin;
+          if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
+            if (out) out[count] = j;
+            count++;
+          }
+        }
+      }
+    }
+  }
+  return count;
+}
+
+/* Find the pair (a, b) of the previous list, in either orientation; returns its index or -1, and
+ * sets *swapped when it was stored as (b, a). */
+static long find_old(const tb_nlist *nl, uint32_t a, uint32_t b, int *swapped) {
+  for (uint32_t k = nl->old_start[a]; k < nl->old_start[a + 1]; k++)
+    if (nl->old_j[k] == b) return (*swapped = 0, (long)k);
+  for (uint32_t k = nl->old_start[b]; k < nl->old_start[b + 1]; k++)
+    if (nl->old_j[k] == a) return (*swapped = 1, (long)k);
+  return -1;
+}
+
+int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *err) {
+  const size_t n = g->n;
+  /* 1. Morton sort and permutation of every grain array */
+  tb_cells_sort(c, n, g->x, g->y, g->z);
+  tb_grains_permute(g, c->perm);
+  const int keep = nl->state_width > 0 && nl->builds > 0;
+  if (keep) { /* the current list becomes the old one */
+    uint32_t *t = nl->old_start;
+    nl->old_start = nl->start;
+    nl->start = t;
+    uint32_t *tj = nl->old_j;
+    nl->old_j = nl->j;
+    nl->j = tj;
+    double *ts = nl->old_state;
+    nl->old_state = nl->state;
+    nl->state = ts;
+    size_t tc = nl->old_cap;
+    nl->old_cap = nl->cap_pairs;
+    nl->cap_pairs = tc;
+  }
+  /* 2. count */
+  uint32_t *cnt = nl->start + 1;
+  long worst = -1;
+  uint32_t worst_count = 0;
+#pragma omp parallel for schedule(dynamic, 256)
+  for (size_t i = 0; i < n; i++) cnt[i] = scan_grain(c, g, nl->skin, (uint32_t)i, NULL);
+  for (size_t i = 0; i < n; i++)
+    if (cnt[i] > (uint32_t)nl->max_per_grain && cnt[i] > worst_count)
+      worst = (long)i, worst_count = cnt[i];
+  if (worst >= 0) {
+    tb_err_add(err, TB_EXIT_GUARD,
+               "step %ld: grain %u at (%.4g, %.4g, %.4g) m has %u neighbours, more than "
+               "neighbor.max_neighbors = %d: grains are piling into each other (raise "
+               "time.steps_per_contact) or the capacity is too small (raise neighbor.max_neighbors)",
+               step, g->id[worst], g->x[worst], g->y[worst], g->z[worst], worst_count,
+               nl->max_per_grain);
+    return -1;
+  }
+  nl->start[0] = 0;
+  for (size_t i = 0; i < n; i++) nl->start[i + 1] += nl->start[i];
+  nl->npairs = nl->start[n];
+  if (nl->npairs > nl->cap_pairs) {
+    size_t cap = nl->npairs + nl->npairs / 4 + 64;
+    uint32_t *nj = realloc(nl->j, cap * sizeof(uint32_t));
+    double *ns = nl->state_width ? realloc(nl->state, cap * nl->state_width * sizeof(double)) : NULL;
+    if (!nj || (nl->state_width && !ns)) {
+      if (nj) nl->j = nj;
+      if (ns) nl->state = ns;
+      tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory for %zu neighbour pairs", step,
+                 nl->npairs);
+      return -1;
+    }
+    nl->j = nj;
+    nl->state = ns;
+    nl->cap_pairs = cap;
+  }
+  /* 3. fill */
+#pragma omp parallel for schedule(dynamic, 256)
+  for (size_t i = 0; i < n; i++) scan_grain(c, g, nl->skin, (uint32_t)i, nl->j + nl->start[i]);
+  /* 4. carry per-contact state: new (i, j) was old (perm[i], perm[j]) */
+  const int w = nl->state_width;
+  if (w > 0) {
+    const uint32_t *perm = c->perm;
+#pragma omp parallel for schedule(dynamic, 256)
+    for (size_t i = 0; i < n; i++) {
+      for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++) {
+        double *s = nl->state + (size_t)k * w;
+        int swapped = 0;
+        long o = keep ? find_old(nl, perm[i], perm[nl->j[k]], &swapped) : -1;
+        if (o < 0) {
+          memset(s, 0, (size_t)w * sizeof(double));
+        } else {
+          const double *os = nl->old_state + (size_t)o * w;
+          const double sign = swapped ? -1.0 : 1.0; /* vector state changes sign with the order */
+          for (int q = 0; q < w; q++) s[q] = sign * os[q];
+        }
+      }
+    }
+  }
+  /* 5. reference positions for the displacement criterion */
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < n; i++) {
+    g->xb[i] = g->x[i];
+    g->yb[i] = g->y[i];
+    g->zb[i] = g->z[i];
+  }
+  nl->builds++;
+  return 0;
+}

@@ -1,0 +1,137 @@
+/* The derived table and the stability warnings of a profile, printed by `tumble check` and at the
+ * start of `tumble run` (SPEC §2: the simulator must say when the tangential dashpot is too stiff
+ * for the explicit step). */
+#include "tumble/report.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#include "tumble/cells.h"
+#include "tumble/grains.h"
+
+#define TB_PI 3.14159265358979323846
+
+static const char *SPECIES[TB_NSPECIES] = {"small", "large"};
+static const char *KIND[] = {"pulse", "mono", "mixed"};
+static const char *TANG[] = {"implicit", "explicit", "limited"};
+
+double tb_report_bytes_per_grain(void) {
+  /* grain storage + half list (about 6 pairs per grain, two copies of the index arrays while
+   * state is carried) + row starts + cell scratch */
+  return (double)tb_grains_bytes_per_grain() + 6 * 4 + 2 * 4 + 3 * 4;
+}
+
+static void row(FILE *out, const char *name, const tb_pair_law *l, double dt) {
+  fprintf(out, "  %-12s %8.4g %10.4g %9.4g %11.4g %7.4f %10.4g %8.1f %9.3g %10.4g\n", name,
+          l->r_eff * 1e3, l->m_eff, l->k, l->gamma_n, l->restitution, l->contact_time,
+          l->contact_time / dt, l->stiff_ratio, l->g_t);
+}
+
+int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t count[TB_NSPECIES],
+                    FILE *out) {
+  const size_t n = count[0] + count[1];
+  const double dt = m->dt;
+  fprintf(out, "scene:   %s, drum radius %g m, length %g m (%.4g d_small), %g rev/s, gravity %g "
+               "m/s^2, fill height %g m\n",
+          KIND[p->scene_kind], p->drum_radius, p->drum_length, p->drum_length / p->d_small,
+          p->rotation_rate, p->gravity, p->fill_height);
+  fprintf(out, "grains:  %zu in all: %zu small (d = %g m, m = %.4g kg), %zu large (d = %g m, m = "
+               "%.4g kg)\n",
+          n, count[0], p->d_small, m->mass[0], count[1], p->d_large, m->mass[1]);
+  fprintf(out, "contact: stiffness %s (%s), restitution %g, mu %g, gamma_t %g kg/s, tangential "
+               "%s\n",
+          p->stiffness_law == TB_STIFF_CORRECTED ? "corrected" : "printed",
+          p->stiffness_law == TB_STIFF_CORRECTED ? "k = k0 Reff/R0, gamma_n from e"
+                                                 : "k = k0 R0/Reff, gamma_n = gamma0 Reff^2/R0^2",
+          p->restitution, p->mu, p->gamma_t, TANG[p->tangential]);
+  fprintf(out, "  %-12s %8s %10s %9s %11s %7s %10s %8s %9s %10s\n", "pair", "Reff(mm)", "m_eff(kg)",
+          "k(N/m)", "gamma_n", "e", "t_c(s)", "steps/tc", "gt*dt/mt", "g_t(kg/s)");
+  int warnings = 0;
+  for (int a = 0; a < TB_NSPECIES; a++)
+    for (int b = a; b < TB_NSPECIES; b++)
+      if (m->pair[a][b].present) {
+        char name[32];
+        snprintf(name, sizeof name, "%s-%s", SPECIES[a], SPECIES[b]);
+        row(out, name, &m->pair[a][b], dt);
+      }
+  for (int a = 0; a < TB_NSPECIES; a++)
+    if (m->wall[a].present) {
+      char name[32];
+      snprintf(name, sizeof name, "%s-wall", SPECIES[a]);
+      row(out, name, &m->wall[a], dt);
+    }
+  const double rot_period = p->rotation_rate > 0 ? 1.0 / p->rotation_rate : 0;
+  fprintf(out, "time:    dt = %.6g s (%s), %.0f steps per rotation\n", dt,
+          p->dt > 0 ? "set by time.dt" : "shortest contact time / time.steps_per_contact",
+          rot_period > 0 ? rot_period / dt : 0.0);
+  const double bpg = tb_report_bytes_per_grain();
+  fprintf(out, "memory:  about %.1f MB (%.0f bytes per grain)\n", bpg * (double)n / 1e6, bpg);
+  /* warnings */
+  const tb_pair_law *all[6];
+  const char *names[6];
+  double dmin[6];
+  int nall = 0;
+  static const char *PAIRN[2][2] = {{"small-small", "small-large"}, {"small-large", "large-large"}};
+  for (int a = 0; a < TB_NSPECIES; a++)
+    for (int b = a; b < TB_NSPECIES; b++)
+      if (m->pair[a][b].present)
+        dmin[nall] = 2 * m->radius[a], all[nall] = &m->pair[a][b], names[nall++] = PAIRN[a][b];
+  for (int a = 0; a < TB_NSPECIES; a++)
+    if (m->wall[a].present)
+      dmin[nall] = 2 * m->radius[a], all[nall] = &m->wall[a],
+      names[nall++] = a ? "large-wall" : "small-wall";
+  double worst = 0;
+  const char *worst_name = "";
+  for (int i = 0; i < nall; i++)
+    if (all[i]->stiff_ratio > worst) worst = all[i]->stiff_ratio, worst_name = names[i];
+  if (worst > 2 && p->gamma_t > 0) {
+    warnings++;
+    if (p->tangential == TB_TANG_EXPLICIT)
+      fprintf(out, "WARNING: the tangential dashpot is too stiff for the explicit step: gamma_t "
+                   "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Near sticking "
+                   "the friction force will flip sign every step, bounded only by mu F_n. Use "
+                   "contact.tangential = implicit (exact update of linear damping) or limited.\n",
+              worst, worst_name);
+    else
+      fprintf(out, "WARNING: the tangential dashpot is too stiff for an explicit step: gamma_t "
+                   "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Using the "
+                   "%s treatment: %s; see g_t above for the viscosity in effect.\n",
+              worst, worst_name, TANG[p->tangential],
+              p->tangential == TB_TANG_IMPLICIT
+                  ? "F_t = min(mu F_n, gamma_t |v_s| / (1 + gamma_t dt/m_t))"
+                  : "F_t = min(mu F_n, gamma_t |v_s|, m_t |v_s| / dt)");
+  }
+  for (int i = 0; i < nall; i++) {
+    if (all[i]->contact_time / dt < 10) {
+      warnings++;
+      fprintf(out, "WARNING: only %.1f steps per %s contact (dt = %.4g s): restitution and "
+                   "contact forces will be inaccurate; raise time.steps_per_contact to 30 or more\n",
+              all[i]->contact_time / dt, names[i], dt);
+    }
+    if (all[i]->zeta >= 1) {
+      warnings++;
+      fprintf(out, "WARNING: %s contacts are overdamped (damping ratio %.3g): no rebound\n",
+              names[i], all[i]->zeta);
+    }
+    /* overlap of a head-on impact at the drum's wall speed, undamped estimate v sqrt(m_eff/k),
+     * against the pair's smaller diameter */
+    const double v = 2 * TB_PI * p->rotation_rate * p->drum_radius;
+    const double ov = v * sqrt(all[i]->m_eff / all[i]->k) / dmin[i];
+    if (ov > 0.5 * p->max_overlap) {
+      warnings++;
+      fprintf(out, "WARNING: %s impacts at the wall speed %.2g m/s would overlap by about %.1f%% of "
+                   "a diameter (run.max_overlap = %.0f%% stops the run): stiffen contact.k0\n",
+              names[i], v, 100 * ov, 100 * p->max_overlap);
+    }
+  }
+  const double froude = pow(2 * TB_PI * p->rotation_rate, 2) * p->drum_radius / p->gravity;
+  if (froude > 1) {
+    warnings++;
+    fprintf(out, "WARNING: Froude number %.3g > 1: the bed will centrifuge\n", froude);
+  }
+  if (p->stiffness_law == TB_STIFF_PRINTED)
+    fprintf(out, "note:    printed law: the restitution differs per pair (column e); the corrected "
+                 "law keeps it at %g\n",
+            p->restitution);
+  return warnings;
+}

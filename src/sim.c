@@ -1,0 +1,125 @@
+/* The simulation object and its step loop (see sim.h for the data flow of one step). */
+#define _POSIX_C_SOURCE 200809L
+#include "tumble/sim.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tumble/scene.h"
+
+#define TB_PI 3.14159265358979323846
+
+double tb_sim_time(const tb_sim *s) { return (double)s->step * s->dt; }
+
+int tb_sim_init(tb_sim *s, const tb_params *p, tb_err *err) {
+  memset(s, 0, sizeof *s);
+  s->p = *p;
+  size_t count[TB_NSPECIES];
+  if (tb_scene_count(p, count, err)) return -1;
+  const int present[TB_NSPECIES] = {count[0] > 0, count[1] > 0};
+  tb_contact_model_init(&s->model, p, present);
+  s->dt = s->model.dt;
+  s->omega = 2.0 * TB_PI * p->rotation_rate;
+  s->half_len = 0.5 * p->drum_length;
+  s->radius = p->drum_radius;
+  s->gz = -p->gravity;
+  const size_t n = count[0] + count[1];
+  if (n == 0) {
+    tb_err_add(err, TB_EXIT_INPUT, "the scene holds no grain (check scene.fill_height)");
+    return -1;
+  }
+  if (n >= UINT32_MAX / 2) {
+    tb_err_add(err, TB_EXIT_INPUT, "%zu grains: more than this build supports (2^31)", n);
+    return -1;
+  }
+  if (tb_grains_alloc(&s->g, n, err)) return -1;
+  if (tb_scene_build(p, &s->model, &s->g, err)) return -1;
+  double rmax = 0;
+  for (int sp = 0; sp < TB_NSPECIES; sp++)
+    if (present[sp] && s->model.radius[sp] > rmax) rmax = s->model.radius[sp];
+  if (tb_cells_init(&s->cells, s->half_len, s->radius, 2 * rmax + p->skin, n, err)) return -1;
+  if (tb_nlist_init(&s->nl, n, p->skin, p->max_neighbors, 0, err)) return -1;
+  s->block_width = 2;
+  s->nblocks = (s->cells.n[0] + s->block_width - 1) / s->block_width;
+  s->blocks = calloc((size_t)s->nblocks, sizeof *s->blocks);
+  if (!s->blocks) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  if (tb_nlist_build(&s->nl, &s->cells, &s->g, 0, err)) return -1;
+  tb_grains *g = &s->g; /* predicted velocities at t = 0 are the velocities */
+  for (size_t i = 0; i < n; i++) {
+    g->px[i] = g->vx[i], g->py[i] = g->vy[i], g->pz[i] = g->vz[i];
+    g->qx[i] = g->wx[i], g->qy[i] = g->wy[i], g->qz[i] = g->wz[i];
+  }
+  return tb_sim_forces(s, err);
+}
+
+void tb_sim_free(tb_sim *s) {
+  tb_grains_free(&s->g);
+  tb_cells_free(&s->cells);
+  tb_nlist_free(&s->nl);
+  free(s->blocks);
+  memset(s, 0, sizeof *s);
+}
+
+int tb_sim_forces(tb_sim *s, tb_err *err) {
+  tb_grains *g = &s->g;
+  double t0 = omp_get_wtime();
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < g->n; i++) {
+    g->fx[i] = g->fy[i] = g->fz[i] = 0.0;
+    g->tx[i] = g->ty[i] = g->tz[i] = 0.0;
+  }
+  tb_forces_pairs(s);
+  /* reduce the per-block diagnostics in block order (deterministic) */
+  s->max_overlap_ratio = 0.0;
+  s->max_overlap_id[0] = s->max_overlap_id[1] = UINT32_MAX;
+  s->contacts = 0;
+  for (int b = 0; b < s->nblocks; b++) {
+    s->contacts += s->blocks[b].contacts;
+    if (s->blocks[b].max_ratio > s->max_overlap_ratio) {
+      s->max_overlap_ratio = s->blocks[b].max_ratio;
+      s->max_overlap_id[0] = g->id[s->blocks[b].i];
+      s->max_overlap_id[1] = g->id[s->blocks[b].j];
+    }
+  }
+  double t1 = omp_get_wtime();
+  tb_forces_walls(s);
+  double t2 = omp_get_wtime();
+  s->timer[TB_TIMER_PAIRS] += t1 - t0;
+  s->timer[TB_TIMER_WALLS] += t2 - t1;
+  if (s->max_overlap_ratio > s->p.max_overlap) {
+    char with[64];
+    if (s->max_overlap_id[1] == UINT32_MAX) snprintf(with, sizeof with, "the drum wall");
+    else snprintf(with, sizeof with, "grain %u", s->max_overlap_id[1]);
+    tb_err_add(err, TB_EXIT_GUARD,
+               "step %ld (t = %.6g s): grain %u overlaps %s by %.1f%% of the smaller diameter, above "
+               "run.max_overlap = %.1f%%: the contacts are too soft for the impact speeds or dt is "
+               "too large; raise contact.k0 or time.steps_per_contact",
+               s->step, tb_sim_time(s), s->max_overlap_id[0], with, 100 * s->max_overlap_ratio,
+               100 * s->p.max_overlap);
+    return -1;
+  }
+  return 0;
+}
+
+int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
+  const double half_skin2 = 0.25 * s->p.skin * s->p.skin;
+  for (long k = 0; k < nsteps; k++) {
+    double t0 = omp_get_wtime(), md2;
+    int rc = tb_integrate_first_half(s, &md2, err);
+    double t1 = omp_get_wtime();
+    s->timer[TB_TIMER_INTEGRATE] += t1 - t0;
+    s->step++;
+    if (rc) return -1;
+    if (md2 > half_skin2) {
+      if (tb_nlist_build(&s->nl, &s->cells, &s->g, s->step, err)) return -1;
+      s->timer[TB_TIMER_NEIGHBOR] += omp_get_wtime() - t1;
+    }
+    if (tb_sim_forces(s, err)) return -1;
+    double t2 = omp_get_wtime();
+    tb_integrate_second_half(s);
+    s->timer[TB_TIMER_INTEGRATE] += omp_get_wtime() - t2;
+  }
+  return 0;
+}

@@ -29,7 +29,7 @@ target_link_libraries(tumble_core PUBLIC OpenMP::OpenMP_C PkgConfig::INIH PkgCon
 target_include_directories(tumble_core PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(tumble_core PUBLIC ${HDF5_C_LIBRARIES})
 
-add_executable(tumble src/main.c)
+add_executable(tumble src/main.c src/cli_common.c src/cli_check.c src/cli_run.c)
 target_link_libraries(tumble PRIVATE tumble_core)
 
 enable_testing()

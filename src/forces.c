@@ -44,7 +44,7 @@ static void block_pairs(tb_sim *s, int b) {
             txi += t[0], tyi += t[1], tzi += t[2];
             g->fx[j] -= f[0], g->fy[j] -= f[1], g->fz[j] -= f[2];
             g->tx[j] += rj * t[0], g->ty[j] += rj * t[1], g->tz[j] += rj * t[2];
-            const double ratio = delta / (2.0 * (ri < rj ? ri : rj));
+            const double ratio = delta / rs; /* overlap over the pair's mean diameter */
             if (ratio > d.max_ratio) d.max_ratio = ratio, d.i = i, d.j = j;
             d.contacts++;
           }

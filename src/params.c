@@ -85,7 +85,7 @@ static const key_def KEYS[] = {
     {"run", "progress_interval", T_DOUBLE, OFF(progress_interval), 10, 0.1, 1e6, E4(0, 0, 0, 0),
      "s", "wall-clock interval of plain progress lines"},
     {"run", "max_overlap", T_DOUBLE, OFF(max_overlap), 0.10, 1e-4, 1, E4(0, 0, 0, 0), "",
-     "overlap (fraction of the smaller diameter) that stops the run"},
+     "overlap / mean diameter of the pair that stops the run"},
 };
 #define NKEYS ((int)(sizeof KEYS / sizeof KEYS[0]))
 _Static_assert(sizeof KEYS / sizeof KEYS[0] <= 64, "tb_profile.line holds 64 keys");

@@ -57,7 +57,7 @@ void tb_forces_walls(tb_sim *s) {
 #pragma omp critical
     if (my_worst > worst || (my_worst == worst && my_i < worst_i)) worst = my_worst, worst_i = my_i;
   }
-  if (worst > s->max_overlap_ratio) {
+  if (worst > s->max_overlap_ratio) { /* checked by tb_sim_forces after this returns */
     s->max_overlap_ratio = worst;
     s->max_overlap_id[0] = g->id[worst_i];
     s->max_overlap_id[1] = UINT32_MAX;

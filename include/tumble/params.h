@@ -53,7 +53,7 @@ typedef struct tb_params {
   /* [run] */
   double sample_interval;   /* rotations between samples of the time series */
   double progress_interval; /* s (wall clock) between plain progress lines */
-  double max_overlap;       /* fraction of the smaller diameter that stops the run */
+  double max_overlap;       /* overlap / mean diameter of the pair that stops the run */
 } tb_params;
 
 /* Where each key's value came from, for messages that name the line. */

@@ -40,7 +40,9 @@ typedef struct tb_sim {
   int nblocks;
   tb_block_diag *blocks;
   /* diagnostics of the last force evaluation */
-  double max_overlap_ratio; /* largest overlap over the smaller diameter (grain pairs and walls) */
+  double max_overlap_ratio; /* largest overlap / mean diameter of the pair (R_i + R_j; a grain's
+                               diameter against a wall), last force evaluation */
+  double run_max_overlap;   /* the same, largest over every step so far */
   uint32_t max_overlap_id[2]; /* permanent ids of that pair; UINT32_MAX for a wall */
   size_t contacts;            /* grain-grain contacts */
   double timer[TB_NTIMERS];   /* s, accumulated wall time per phase */
@@ -50,6 +52,14 @@ typedef struct tb_sim {
  * evaluate the forces at t = 0. */
 int tb_sim_init(tb_sim *s, const tb_params *p, tb_err *err);
 void tb_sim_free(tb_sim *s);
+/* For tests and custom scenes: set up everything but the grains (storage for n of them), place
+ * each with tb_sim_set_grain (species sets radius, mass, inertia; id = i), then tb_sim_start. */
+int tb_sim_init_custom(tb_sim *s, const tb_params *p, size_t n, const int present[TB_NSPECIES],
+                       tb_err *err);
+void tb_sim_set_grain(tb_sim *s, size_t i, int species, double x, double y, double z, double vx,
+                      double vy, double vz);
+/* Build the neighbour list (sorting the grains) and evaluate the forces at the current state. */
+int tb_sim_start(tb_sim *s, tb_err *err);
 /* Advance nsteps steps; stops at the first guard (NaN, escape, overlap, capacity). */
 int tb_sim_run(tb_sim *s, long nsteps, tb_err *err);
 /* Pair and wall forces at the current positions and predicted velocities (zeroes f and t first). */

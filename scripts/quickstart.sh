@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Quick start, step 1: install the dependencies, build, run the demo scene and plot it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$(nproc)"
+mkdir -p out
+./build/tumble run profiles/demo.ini -o out/demo --force
+/usr/bin/python3 scripts/plot_demo.py out/demo

@@ -1,0 +1,26 @@
+/* Shared pieces of the command line (option parsing, profile loading, error printing). */
+#ifndef TUMBLE_CLI_H
+#define TUMBLE_CLI_H
+
+#include "tumble/error.h"
+#include "tumble/params.h"
+
+typedef struct cli {
+  const char *profile;
+  const char *sets[64];
+  int nsets;
+  double rotations; /* < 0: not given */
+  long steps;       /* < 0: not given */
+  int threads;
+  const char *out;
+  int force;
+} cli;
+
+int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err);
+int tb_cli_load_profile(const cli *c, tb_profile *prof, tb_err *err);
+/* Print the collected messages; returns the exit code. */
+int tb_cli_fail(const tb_err *err, const char *cmd);
+int tb_cmd_check(int argc, char **argv);
+int tb_cmd_run(int argc, char **argv);
+
+#endif

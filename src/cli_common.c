@@ -1,0 +1,95 @@
+/* Option parsing and profile loading shared by the commands. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "tumble/measure.h"
+#include "tumble/params.h"
+#include "tumble/report.h"
+#include "tumble/scene.h"
+#include "tumble/sim.h"
+
+int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err) {
+  memset(c, 0, sizeof *c);
+  c->rotations = -1;
+  c->steps = -1;
+  for (int i = 2; i < argc; i++) {
+    const char *a = argv[i];
+    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+#define NEED_VALUE()                                                                               \
+  if (!v) {                                                                                        \
+    tb_err_add(err, TB_EXIT_INPUT, "option %s needs a value", a);                                  \
+    return -1;                                                                                     \
+  }                                                                                                \
+  i++;
+    if (strcmp(a, "--set") == 0) {
+      NEED_VALUE();
+      if (c->nsets == 64) return tb_err_add(err, TB_EXIT_INPUT, "too many --set options"), -1;
+      c->sets[c->nsets++] = v;
+    } else if (strncmp(a, "--set=", 6) == 0) {
+      if (c->nsets == 64) return tb_err_add(err, TB_EXIT_INPUT, "too many --set options"), -1;
+      c->sets[c->nsets++] = a + 6;
+    } else if (allow_run && strcmp(a, "--rotations") == 0) {
+      NEED_VALUE();
+      char *end;
+      c->rotations = strtod(v, &end);
+      if (*end || !(c->rotations > 0) || !isfinite(c->rotations))
+        return tb_err_add(err, TB_EXIT_INPUT, "--rotations '%s': expected a number > 0", v), -1;
+    } else if (allow_run && strcmp(a, "--steps") == 0) {
+      NEED_VALUE();
+      char *end;
+      c->steps = strtol(v, &end, 10);
+      if (*end || c->steps <= 0)
+        return tb_err_add(err, TB_EXIT_INPUT, "--steps '%s': expected an integer > 0", v), -1;
+    } else if (allow_run && strcmp(a, "--threads") == 0) {
+      NEED_VALUE();
+      char *end;
+      long t = strtol(v, &end, 10);
+      if (*end || t < 1 || t > 4096)
+        return tb_err_add(err, TB_EXIT_INPUT, "--threads '%s': expected an integer in [1, 4096]", v), -1;
+      c->threads = (int)t;
+    } else if (allow_run && (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0)) {
+      NEED_VALUE();
+      c->out = v;
+    } else if (allow_run && strcmp(a, "--force") == 0) {
+      c->force = 1;
+    } else if (a[0] == '-') {
+      tb_err_add(err, TB_EXIT_INPUT, "unknown option '%s' (see tumble --help)", a);
+      return -1;
+    } else if (!c->profile) {
+      c->profile = a;
+    } else {
+      tb_err_add(err, TB_EXIT_INPUT, "unexpected argument '%s': one profile only", a);
+      return -1;
+    }
+#undef NEED_VALUE
+  }
+  if (!c->profile) return tb_err_add(err, TB_EXIT_INPUT, "missing PROFILE (an .ini file)"), -1;
+  if (c->rotations > 0 && c->steps > 0)
+    return tb_err_add(err, TB_EXIT_INPUT, "give --rotations or --steps, not both"), -1;
+  return 0;
+}
+
+/* Profile + overrides + cross-key validation; prints every problem. */
+int tb_cli_load_profile(const cli *c, tb_profile *prof, tb_err *err) {
+  tb_params_defaults(prof);
+  tb_params_read_file(prof, c->profile, err);
+  for (int i = 0; i < c->nsets; i++) tb_params_set(prof, c->sets[i], err);
+  if (err->count == 0) tb_params_validate(prof, err);
+  return err->count ? -1 : 0;
+}
+
+int tb_cli_fail(const tb_err *err, const char *cmd) {
+  fprintf(stderr, "tumble %s: %s\n", cmd, err->msg);
+  if (err->count > 1) fprintf(stderr, "tumble %s: %d problems\n", cmd, err->count);
+  return err->code ? err->code : TB_EXIT_INPUT;
+}
+

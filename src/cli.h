@@ -14,6 +14,8 @@ typedef struct cli {
   int threads;
   const char *out;
   int force;
+  int bind;            /* tb_bind_mode (tumble/topology.h): --bind cores|none, default none */
+  const char *restart; /* checkpoint to continue from (tumble run --restart) */
 } cli;
 
 int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err);
@@ -22,5 +24,7 @@ int tb_cli_load_profile(const cli *c, tb_profile *prof, tb_err *err);
 int tb_cli_fail(const tb_err *err, const char *cmd);
 int tb_cmd_check(int argc, char **argv);
 int tb_cmd_run(int argc, char **argv);
+int tb_cmd_info(int argc, char **argv);  /* cli_info.c */
+int tb_cmd_bench(int argc, char **argv); /* cli_bench.c */
 
 #endif

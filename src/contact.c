@@ -14,8 +14,24 @@ void tb_pair_law_derive(tb_pair_law *law, const tb_params *p, double r_eff, doub
   law->mu = p->mu;
   if (p->stiffness_law == TB_STIFF_CORRECTED) {
     law->k = p->k0 * r_eff / p->r0;
-    const double le = log(p->restitution);
-    const double zeta = -le / sqrt(TB_PI * TB_PI + le * le);
+    double zeta;
+    if (p->damping == TB_DAMP_LINEAR) { /* SPEC §2: e = exp(-pi zeta / sqrt(1 - zeta^2)) */
+      const double le = log(p->restitution);
+      zeta = -le / sqrt(TB_PI * TB_PI + le * le);
+    } else {
+      /* With the clamp F_n >= 0 the grains separate when the force reaches zero, at omega t* =
+       * pi - 2 atan(u), u = beta / omega, so e = exp(-u (pi - 2 atan u)) (Schwager & Poschel, PRE
+       * 77, 2008): solve for u by bisection (increasing in u, bounded by 2: e >= exp(-2)). */
+      const double target = -log(p->restitution);
+      double lo = 0.0, hi = target > 0 ? 1e3 : 0.0;
+      for (int it = 0; it < 200 && hi > 0; it++) {
+        const double u = 0.5 * (lo + hi);
+        if (u * (TB_PI - 2.0 * atan(u)) < target) lo = u;
+        else hi = u;
+      }
+      const double u = 0.5 * (lo + hi);
+      zeta = u / sqrt(1.0 + u * u);
+    }
     law->gamma_n = 2.0 * zeta * sqrt(law->k * m_eff);
   } else {
     law->k = p->k0 * p->r0 / r_eff;
@@ -24,7 +40,8 @@ void tb_pair_law_derive(tb_pair_law *law, const tb_params *p, double r_eff, doub
   law->zeta = law->gamma_n / (2.0 * sqrt(law->k * m_eff));
   const double w0 = sqrt(law->k / m_eff);
   if (law->zeta < 1.0) {
-    law->restitution = exp(-TB_PI * law->zeta / sqrt(1.0 - law->zeta * law->zeta));
+    const double u = law->zeta / sqrt(1.0 - law->zeta * law->zeta);
+    law->restitution = exp(-u * (TB_PI - 2.0 * atan(u))); /* the clamped law's e (see above) */
     law->contact_time = TB_PI / (w0 * sqrt(1.0 - law->zeta * law->zeta));
   } else { /* overdamped: no rebound; the time scale is the relaxation time */
     law->restitution = 0.0;
@@ -67,7 +84,8 @@ void tb_contact_model_init(tb_contact_model *m, const tb_params *p,
     tb_pair_law *l = laws[i];
     l->stiff_ratio = p->gamma_t * m->dt / l->m_t;
     if (p->tangential == TB_TANG_EXPLICIT) l->g_t = p->gamma_t;
-    else if (p->tangential == TB_TANG_IMPLICIT) l->g_t = p->gamma_t / (1.0 + l->stiff_ratio);
-    else l->g_t = fmin(p->gamma_t, l->m_t / m->dt);
+    else if (p->tangential == TB_TANG_IMPLICIT)
+      l->g_t = p->gamma_t / (1.0 + p->coordination * l->stiff_ratio);
+    else l->g_t = fmin(p->gamma_t, l->m_t / (p->coordination * m->dt));
   }
 }

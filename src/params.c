@@ -71,6 +71,10 @@ static const key_def KEYS[] = {
     {"contact", "tangential", T_ENUM, OFF(tangential), TB_TANG_IMPLICIT, 0, 2,
      E4("implicit", "explicit", "limited", 0), "",
      "implicit | explicit (as printed) | limited"},
+    {"contact", "coordination", T_DOUBLE, OFF(coordination), 6, 1, 64, E4(0, 0, 0, 0), "",
+     "contacts per grain the implicit/limited tangential treatments are stable for"},
+    {"contact", "damping", T_ENUM, OFF(damping), TB_DAMP_LINEAR, 0, 1, E4("linear", "clamped", 0, 0),
+     "", "gamma_n from e: linear (SPEC formula) | clamped (exact with F_n >= 0)"},
     {"time", "steps_per_contact", T_DOUBLE, OFF(steps_per_contact), 30, 1, 1e6, E4(0, 0, 0, 0), "",
      "dt = shortest contact time / this"},
     {"time", "dt", T_DOUBLE, OFF(dt), 0, 0, 1, E4(0, 0, 0, 0), "s",
@@ -86,6 +90,14 @@ static const key_def KEYS[] = {
      "s", "wall-clock interval of plain progress lines"},
     {"run", "max_overlap", T_DOUBLE, OFF(max_overlap), 0.10, 1e-4, 1, E4(0, 0, 0, 0), "",
      "overlap / mean diameter of the pair that stops the run"},
+    {"output", "analysis", T_ENUM, OFF(analysis), 1, 0, 1, E4("off", "on", 0, 0), "",
+     "in-situ analysis thread (samples and snapshots): on | off"},
+    {"output", "snapshot_interval", T_DOUBLE, OFF(snapshot_interval), 1, 0, 1e6, E4(0, 0, 0, 0),
+     "rotations", "interval of snapshots of all grains; 0 = only the last"},
+    {"output", "checkpoint_interval", T_DOUBLE, OFF(checkpoint_interval), 10, 0, 1e6,
+     E4(0, 0, 0, 0), "rotations", "interval of checkpoints; 0 = only at the end"},
+    {"output", "checkpoint_wall", T_DOUBLE, OFF(checkpoint_wall), 1800, 0, 1e9, E4(0, 0, 0, 0), "s",
+     "wall-clock interval of checkpoints; 0 = off"},
 };
 #define NKEYS ((int)(sizeof KEYS / sizeof KEYS[0]))
 _Static_assert(sizeof KEYS / sizeof KEYS[0] <= 64, "tb_profile.line holds 64 keys");
@@ -133,9 +145,18 @@ static int assign(tb_profile *prof, const char *where, int line, const char *sec
   if (idx < 0) {
     if (!section_known(section))
       tb_err_add(err, TB_EXIT_INPUT, "%s: unknown section [%s] (key '%s'); known sections: drum, "
-                 "grains, scene, contact, time, neighbor, run", where, section, key);
+                 "grains, scene, contact, time, neighbor, run, output", where, section, key);
     else
-      tb_err_add(err, TB_EXIT_INPUT, "%s: unknown key '%s' in section [%s]", where, key, section);
+    {
+      char known[512];
+      size_t o = 0;
+      known[0] = '\0';
+      for (int i = 0; i < NKEYS && o < sizeof known; i++)
+        if (strcmp(KEYS[i].section, section) == 0)
+          o += (size_t)snprintf(known + o, sizeof known - o, "%s%s", o ? ", " : "", KEYS[i].key);
+      tb_err_add(err, TB_EXIT_INPUT, "%s: unknown key '%s' (= '%s') in section [%s]; known keys: %s",
+                 where, key, value, section, known);
+    }
     return -1;
   }
   const key_def *k = &KEYS[idx];
@@ -277,6 +298,13 @@ int tb_params_validate(const tb_profile *prof, tb_err *err) {
                "%s: scene.fill_height = %g m holds no row of grains; allowed: at least one diameter "
                "(%g m)", tb_params_origin(prof, "scene", "fill_height", o1, sizeof o1),
                p->fill_height, dmax);
+  if (p->stiffness_law == TB_STIFF_CORRECTED && p->damping == TB_DAMP_CLAMPED &&
+      p->restitution < exp(-2.0))
+    tb_err_add(err, TB_EXIT_INPUT,
+               "%s: contact.restitution = %g cannot be reached with contact.damping = clamped "
+               "(a spring-dashpot that never attracts rebounds with e >= exp(-2) = 0.1353); allowed: "
+               "[0.1354, 1]", tb_params_origin(prof, "contact", "restitution", o1, sizeof o1),
+               p->restitution);
   if (p->scene_kind == TB_SCENE_PULSE) {
     if (p->pulse_length < p->d_small || p->pulse_length > p->drum_length)
       tb_err_add(err, TB_EXIT_INPUT,

@@ -45,7 +45,13 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
                                                  : "k = k0 R0/Reff, gamma_n = gamma0 Reff^2/R0^2",
           p->restitution, p->mu, p->gamma_t, TANG[p->tangential]);
   fprintf(out, "  %-12s %8s %10s %9s %11s %7s %10s %8s %9s %10s\n", "pair", "Reff(mm)", "m_eff(kg)",
-          "k(N/m)", "gamma_n", "e", "t_c(s)", "steps/tc", "gt*dt/mt", "g_t(kg/s)");
+          "k(N/m)", "gamma_n", "e_eff", "t_c(s)", "steps/tc", "gt*dt/mt", "g_t(kg/s)");
+  fprintf(out, "  (e_eff: the rebound of this law with the clamp F_n >= 0; gamma_n from e by the %s "
+               "rule%s)\n",
+          p->damping == TB_DAMP_LINEAR ? "linear" : "clamped",
+          p->damping == TB_DAMP_LINEAR ? " of SPEC §2, which ignores the clamp; contact.damping = "
+                                         "clamped makes e_eff equal the set e"
+                                       : "");
   int warnings = 0;
   for (int a = 0; a < TB_NSPECIES; a++)
     for (int b = a; b < TB_NSPECIES; b++)
@@ -95,11 +101,13 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
     else
       fprintf(out, "WARNING: the tangential dashpot is too stiff for an explicit step: gamma_t "
                    "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Using the "
-                   "%s treatment: %s; see g_t above for the viscosity in effect.\n",
+                   "%s treatment: %s with Z = contact.coordination = %g contacts per grain; see g_t above "
+                   "for the viscosity in effect.\n",
               worst, worst_name, TANG[p->tangential],
               p->tangential == TB_TANG_IMPLICIT
-                  ? "F_t = min(mu F_n, gamma_t |v_s| / (1 + gamma_t dt/m_t))"
-                  : "F_t = min(mu F_n, gamma_t |v_s|, m_t |v_s| / dt)");
+                  ? "F_t = min(mu F_n, gamma_t |v_s| / (1 + Z gamma_t dt/m_t))"
+                  : "F_t = min(mu F_n, gamma_t |v_s|, m_t |v_s| / (Z dt))",
+              p->coordination);
   }
   for (int i = 0; i < nall; i++) {
     if (all[i]->contact_time / dt < 10) {

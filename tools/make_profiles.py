@@ -31,7 +31,9 @@ r0 = 0.004                  ; m, R_0 (paper)
 restitution = 0.9           ; normal restitution; gamma_n per pair from it (paper varied 0.4-0.9)
 mu = 0.3                    ; Coulomb friction (paper)
 gamma_t = 6                 ; kg/s, tangential regularisation (paper); too stiff for an explicit step
-tangential = implicit       ; exact update of linear damping: stable (see tumble check)
+tangential = implicit       ; implicit update of the linear damping: stable (see tumble check)
+coordination = 6            ; ... for up to ~6 simultaneous sticking contacts per grain
+damping = linear            ; gamma_n by SPEC §2's formula (rebound 0.902 with the F_n >= 0 clamp)
 
 [time]
 steps_per_contact = 30      ; dt = shortest contact time of the pairs present / 30 (paper):
@@ -45,7 +47,10 @@ max_neighbors = 48          ; capacity guard per grain (half list); a dense smal
 [run]
 sample_interval = 0.1       ; rotations between samples of the time series
 progress_interval = 30      ; s of wall clock between progress lines when not on a terminal
-max_overlap = 0.10          ; stop if an overlap exceeds 10 % of the pair's mean diameter
+max_overlap = 0.20          ; stop if an overlap exceeds 20 % of the pair's mean diameter. The
+                            ; paper's soft springs (k0 = 400 N/m) let a large grain that lands on a
+                            ; small one at the wall reach ~10 % (measured 9.7-10 % within 3
+                            ; rotations), so the default 10 % would stop a long run on physics
 """
 
 PULSE = """pulse_length = 0.125       ; m, l = 25 d_S: the pulse occupies |x| < l/2 (25 layers of small grains)

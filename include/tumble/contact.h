@@ -4,9 +4,12 @@
  * where g is the tangential viscosity after the chosen treatment of the stiff dashpot (one kernel for
  * all three: the choice is made once, when the per-pair table is built):
  *   explicit  g = gamma_t                       (as printed; unstable when gamma_t dt/m_t > 2)
- *   implicit  g = gamma_t / (1 + gamma_t dt/m_t) (exact backward-Euler update of linear damping)
- *   limited   g = min(gamma_t, m_t/dt)          (never more than what stops sliding in one step)
- * with m_t = 2/7 m_eff the tangential effective mass of two solid spheres (I = m d^2/10).
+ *   implicit  g = gamma_t / (1 + Z gamma_t dt/m_t) (backward-Euler update of linear damping)
+ *   limited   g = min(gamma_t, m_t/(Z dt))          (never more than stops sliding in Z steps)
+ * with m_t = 2/7 m_eff the tangential effective mass of two solid spheres (I = m d^2/10) and
+ * Z = contact.coordination (6). Z = 1 is exact for one contact, but a grain's spin is shared by all
+ * its contacts: with z sticking contacts the step sees about z times the damping and chatters
+ * (a bed never comes to rest; tests/test_rest.c); Z bounds the sum for z up to ~2.8 Z.
  * Pair stiffness (Taberlet & Richard, PRE, §II.B, with the correction of SPEC §2): corrected
  * k = k0 Reff/R0 with gamma_n from the wanted restitution; printed k = k0 R0/Reff, gamma_n = gamma0
  * Reff^2/R0^2. 1/Reff = 1/Ri + 1/Rj, Reff = Ri against a wall. */
@@ -27,7 +30,8 @@ typedef struct tb_pair_law {
   double m_eff;        /* kg */
   double m_t;          /* kg, 2/7 m_eff */
   double zeta;         /* damping ratio gamma_n / (2 sqrt(k m_eff)) */
-  double restitution;  /* exp(-pi zeta / sqrt(1 - zeta^2)) (linear law without the clamp) */
+  double restitution;  /* e of this law with the clamp F_n >= 0: exp(-u (pi - 2 atan u)),
+                          u = zeta / sqrt(1 - zeta^2) (Schwager & Poschel 2008) */
   double contact_time; /* s, pi / (omega0 sqrt(1 - zeta^2)) */
   double stiff_ratio;  /* gamma_t dt / m_t: explicit damping is unstable above 2 */
   int present;         /* this pair type can occur in the scene */

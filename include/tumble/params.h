@@ -12,6 +12,7 @@
 typedef enum { TB_SCENE_PULSE = 0, TB_SCENE_MONO = 1, TB_SCENE_MIXED = 2 } tb_scene_kind;
 typedef enum { TB_STIFF_CORRECTED = 0, TB_STIFF_PRINTED = 1 } tb_stiffness_law;
 typedef enum { TB_TANG_IMPLICIT = 0, TB_TANG_EXPLICIT = 1, TB_TANG_LIMITED = 2 } tb_tangential_mode;
+typedef enum { TB_DAMP_LINEAR = 0, TB_DAMP_CLAMPED = 1 } tb_damping_rule;
 typedef enum { TB_SMALL = 0, TB_LARGE = 1, TB_NSPECIES = 2 } tb_species;
 
 typedef struct tb_params {
@@ -43,6 +44,8 @@ typedef struct tb_params {
   double mu;          /* Coulomb friction coefficient */
   double gamma_t;     /* kg/s, tangential regularisation viscosity */
   int tangential;     /* tb_tangential_mode */
+  int damping;        /* tb_damping_rule: how gamma_n follows from the restitution */
+  double coordination; /* contacts per grain that the stable tangential treatments allow for */
   /* [time] */
   double steps_per_contact; /* dt = shortest contact time / this */
   double dt;                /* s; > 0 overrides steps_per_contact */
@@ -54,6 +57,11 @@ typedef struct tb_params {
   double sample_interval;   /* rotations between samples of the time series */
   double progress_interval; /* s (wall clock) between plain progress lines */
   double max_overlap;       /* overlap / mean diameter of the pair that stops the run */
+  /* [output] */
+  int analysis;               /* 1: in-situ analysis thread on; 0: off (no samples, no snapshots) */
+  double snapshot_interval;   /* rotations between snapshots of all grains; 0 = only the last */
+  double checkpoint_interval; /* rotations between checkpoints; 0 = only at the end */
+  double checkpoint_wall;     /* s (wall clock) between checkpoints; 0 = off */
 } tb_params;
 
 /* Where each key's value came from, for messages that name the line. */

@@ -1,0 +1,102 @@
+#!/bin/bash
+# Bad input to the command line: every case exits 2 with a message that names the file and line (for
+# a profile), the key, the value given and what is allowed, and writes nothing; an existing output is
+# not overwritten without --force. A good profile passes `tumble check` (11 932 grains for L = 60 d_S).
+# usage: cli_bad_input.sh TUMBLE SOURCE_DIR
+tumble=$(realpath "$1")
+src=$(realpath "$2")
+pass=0
+fail=0
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+prof="$work/profiles"   # bad profiles are written here
+out="$work/out"         # commands run here: it must stay empty
+mkdir -p "$prof" "$out"
+
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+# expect_bad NAME FILE_OR_EMPTY 'PATTERN...' -- ARGS: run check and run with ARGS; each must exit 2,
+# write nothing, and print every fixed-string PATTERN (separated by '|').
+expect_bad() {
+  local name=$1 patterns=$2
+  shift 2
+  local cmd
+  for cmd in check run; do
+    local msg rc
+    msg=$(cd "$out" && "$tumble" "$cmd" "$@" 2>&1 >/dev/null)
+    rc=$?
+    [ "$rc" -eq 2 ] && ok || bad "$name ($cmd): exit $rc, want 2: $msg"
+    [ -z "$(ls -A "$out")" ] && ok || { bad "$name ($cmd): wrote $(ls -A "$out")"; rm -rf "$out"/*; }
+    local p
+    IFS='|' read -ra pats <<< "$patterns"
+    for p in "${pats[@]}"; do
+      grep -qF -- "$p" <<< "$msg" && ok || bad "$name ($cmd): message lacks '$p': $msg"
+    done
+  done
+}
+
+# A profile whose line 4 holds the bad entry (lines 1-3: comment, blank, section).
+mkprof() { # NAME SECTION LINE
+  printf '; bad profile for cli_bad_input.sh\n\n[%s]\n%s\n' "$2" "$3" > "$prof/$1.ini"
+  echo "$prof/$1.ini"
+}
+
+f=$(mkprof unknown_section colour 'hue = 3')
+expect_bad "unknown section" "$f:4|colour|hue|drum" "$f"
+
+f=$(mkprof unknown_key drum 'colour = red')
+expect_bad "unknown key" "$f:4|colour|red|radius" "$f"
+
+f=$(mkprof wrong_type drum 'length = abc')
+expect_bad "wrong type" "$f:4|drum.length|abc|[0.001, 100]" "$f"
+
+f=$(mkprof negative grains 'd_small = -0.005')
+expect_bad "out of range" "$f:4|grains.d_small|-0.005|[1e-05, 1]" "$f"
+
+f=$(mkprof overfill scene 'fill_height = 0.3')
+expect_bad "fill beyond the drum" "$f:4|scene.fill_height|0.3|0.2" "$f"
+
+f=$(mkprof overcount scene 'pulse_count = 10000000')
+expect_bad "more grains than fit" "$f:4|scene.pulse_count|10000000|at most" "$f"
+
+expect_bad "missing profile" "$prof/nonexistent.ini|No such file" "$prof/nonexistent.ini"
+
+good="$src/profiles/pulse-L60.ini"
+expect_bad "--set unknown key" "--set|drum.colour=1|colour|radius" "$good" --set drum.colour=1
+expect_bad "--set without '='" "--set|drum.length|section.key=value" "$good" --set drum.length
+expect_bad "--set wrong type" "--set|drum.length|abc|[0.001, 100]" "$good" --set drum.length=abc
+expect_bad "unknown option" "--bogus" "$good" --bogus
+
+# Two problems in one profile: both reported, with their lines.
+printf '[drum]\nlength = abc\n[grains]\nd_small = -1\n' > "$prof/two.ini"
+expect_bad "two problems" "$prof/two.ini:2|$prof/two.ini:4|2 problems" "$prof/two.ini"
+
+# A good profile passes check and prints its grain count.
+msg=$("$tumble" check "$good" 2>&1)
+rc=$?
+[ "$rc" -eq 0 ] && ok || bad "check $good: exit $rc: $msg"
+grep -q '11932' <<< "$msg" && ok || bad "check $good does not print 11932"
+
+# An existing output is kept without --force (exit 2, the message names it and --force), replaced
+# with --force. -o o writes o.series.csv + o.final.csv (CSV output) or o (HDF5 output): all exist.
+names="o o.h5 o.series.csv o.final.csv"
+for f in $names; do echo keep > "$out/$f"; done
+msg=$(cd "$out" && "$tumble" run "$src/profiles/demo.ini" --steps 5 -o o 2>&1)
+rc=$?
+[ "$rc" -eq 2 ] && ok || bad "existing output: exit $rc, want 2: $msg"
+grep -qE "(^|[ /])o(\.series\.csv|\.final\.csv|\.h5)? exists" <<< "$msg" && grep -qF -- '--force' <<< "$msg" &&
+  ok || bad "existing output: message does not name the file and --force: $msg"
+kept=0
+for f in $names; do cmp -s "$out/$f" <(echo keep) && kept=$((kept + 1)); done
+[ "$kept" -eq 4 ] && [ "$(ls -A "$out" | wc -l)" -eq 4 ] && ok ||
+  bad "existing output touched without --force: $(ls -A "$out")"
+msg=$(cd "$out" && "$tumble" run "$src/profiles/demo.ini" --steps 5 -o o --force 2>&1)
+rc=$?
+[ "$rc" -eq 0 ] && ok || bad "run --force: exit $rc: $msg"
+replaced=0
+for f in $names; do ! cmp -s "$out/$f" <(echo keep) && replaced=$((replaced + 1)); done
+[ "$replaced" -ge 1 ] && ok || bad "run --force replaced no output"
+
+echo "cli_bad_input: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

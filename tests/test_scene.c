@@ -1,0 +1,188 @@
+/* Scene builder against SPEC §1: exact grain counts of the paper's scenes (pulse L = 60, 150, 420 d_S;
+ * self-diffusion drums of small or large grains, L = 60 d_S), and for the built L = 60 d_S pulse: no
+ * initial overlap (all pairs, brute force), every grain inside the drum, a pulse symmetric about x = 0,
+ * ids in creation order, and dt = shortest contact time / 30 = 4.15e-5 s. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "check.h"
+#include "tumble/contact.h"
+#include "tumble/grains.h"
+#include "tumble/params.h"
+#include "tumble/scene.h"
+#include "tumble/sim.h"
+
+/* Count a scene set up in code (no profile file). */
+static void count_scene(const tb_params *p, size_t count[TB_NSPECIES]) {
+  tb_err err;
+  tb_err_clear(&err);
+  count[0] = count[1] = 0;
+  int rc = tb_scene_count(p, count, &err);
+  CHECK(rc == 0, "tb_scene_count failed: %s", err.msg);
+}
+
+static tb_params paper_defaults(void) {
+  tb_profile prof;
+  tb_params_defaults(&prof);
+  return prof.p; /* d_S 5 mm, d_L 10 mm, R 0.1 m, fill 0.08 m, pulse 25 d_S, 10 300 small */
+}
+
+/* |got - spec| <= 1 % of spec, and got == this builder's exact count */
+static void check_count(const char *what, size_t got, size_t exact, double spec) {
+  CHECK(got == exact, "%s: %zu grains, this builder gives %zu", what, got, exact);
+  CHECK(fabs((double)got - spec) <= 0.01 * spec, "%s: %zu grains, SPEC says ~%.0f (+-1 %%)", what,
+        got, spec);
+  printf("%-28s %6zu grains (SPEC ~%.0f)\n", what, got, spec);
+}
+
+static void test_counts(void) {
+  size_t c[TB_NSPECIES];
+  tb_params p = paper_defaults();
+  p.scene_kind = TB_SCENE_PULSE;
+
+  p.drum_length = 0.3; /* 60 d_S */
+  count_scene(&p, c);
+  check_count("pulse L = 60 d_S", c[0] + c[1], 11932, 11900);
+  CHECK(c[TB_SMALL] == 10300, "pulse L = 60 d_S: %zu small grains, want 10300", c[TB_SMALL]);
+  CHECK(c[TB_LARGE] == 1632, "pulse L = 60 d_S: %zu large grains, want 1632 (16 layers of 102)",
+        c[TB_LARGE]);
+
+  p.drum_length = 0.75; /* 150 d_S */
+  count_scene(&p, c);
+  check_count("pulse L = 150 d_S", c[0] + c[1], 16624, 16600);
+  CHECK(c[TB_SMALL] == 10300, "pulse L = 150 d_S: %zu small grains", c[TB_SMALL]);
+
+  p.drum_length = 2.1; /* 420 d_S */
+  count_scene(&p, c);
+  check_count("pulse L = 420 d_S", c[0] + c[1], 30292, 30300);
+  CHECK(c[TB_SMALL] == 10300, "pulse L = 420 d_S: %zu small grains", c[TB_SMALL]);
+
+  p = paper_defaults();
+  p.drum_length = 0.3;
+  p.scene_kind = TB_SCENE_MONO;
+  p.mono_species = TB_SMALL;
+  count_scene(&p, c);
+  check_count("mono small L = 60 d_S", c[0] + c[1], 26400, 26400);
+  CHECK(c[TB_LARGE] == 0, "mono small: %zu large grains", c[TB_LARGE]);
+  p.mono_species = TB_LARGE;
+  count_scene(&p, c);
+  check_count("mono large L = 60 d_S", c[0] + c[1], 3060, 3060);
+  CHECK(c[TB_SMALL] == 0, "mono large: %zu small grains", c[TB_SMALL]);
+}
+
+static void test_built_pulse(void) {
+  tb_params p = paper_defaults();
+  p.drum_length = 0.3;
+  p.scene_kind = TB_SCENE_PULSE;
+  tb_err err;
+  tb_err_clear(&err);
+  size_t c[TB_NSPECIES];
+  count_scene(&p, c);
+  const size_t n = c[0] + c[1];
+  const int present[TB_NSPECIES] = {1, 1};
+  tb_contact_model m;
+  tb_contact_model_init(&m, &p, present);
+  tb_grains g;
+  if (tb_grains_alloc(&g, n, &err) || tb_scene_build(&p, &m, &g, &err)) {
+    CHECK(0, "building the L = 60 d_S pulse failed: %s", err.msg);
+    return;
+  }
+  CHECK(g.n == n, "built %zu grains, counted %zu", g.n, n);
+
+  /* dt = shortest contact time / 30 (small-small and small-wall, 1.246e-3 s) */
+  CHECK_REL(m.dt, 4.15e-5, 0.005, "dt of the pulse scene (s)");
+
+  /* ids in creation order, initial position = position, radius from the species */
+  size_t bad_id = 0, bad_x0 = 0, bad_rad = 0;
+  for (size_t i = 0; i < n; i++) {
+    bad_id += g.id[i] != (uint32_t)i;
+    bad_x0 += g.x0[i] != g.x[i] || g.y0[i] != g.y[i] || g.z0[i] != g.z[i];
+    bad_rad += g.rad[i] != m.radius[g.species[i]];
+  }
+  CHECK(bad_id == 0, "%zu grains with id != creation index", bad_id);
+  CHECK(bad_x0 == 0, "%zu grains with x0 != x", bad_x0);
+  CHECK(bad_rad == 0, "%zu grains with a radius not of their species", bad_rad);
+
+  /* every grain fully inside the drum (touching a wall at most) */
+  const double R = p.drum_radius, hl = 0.5 * p.drum_length, tol = 1e-12;
+  size_t outside = 0;
+  for (size_t i = 0; i < n; i++) {
+    const double r = g.rad[i], rho = sqrt(g.y[i] * g.y[i] + g.z[i] * g.z[i]);
+    if (rho + r > R + tol || fabs(g.x[i]) + r > hl + tol) {
+      if (outside < 5)
+        fprintf(stderr, "grain %zu at (%g, %g, %g) r = %g sticks out of the drum\n", i, g.x[i],
+                g.y[i], g.z[i], r);
+      outside++;
+    }
+  }
+  CHECK(outside == 0, "%zu grains not inside the drum", outside);
+
+  /* no two grains overlap: all n(n-1)/2 pairs (grid neighbours touch: distance = R_i + R_j up to
+   * rounding, so allow 1e-9 of a small diameter) */
+  size_t overlaps = 0;
+  double worst = 0;
+  for (size_t i = 0; i < n; i++)
+    for (size_t j = i + 1; j < n; j++) {
+      const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], dz = g.z[i] - g.z[j];
+      const double rs = g.rad[i] + g.rad[j];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 < rs * rs) {
+        const double ov = rs - sqrt(d2);
+        if (ov > worst) worst = ov;
+        if (ov > 1e-9 * p.d_small) overlaps++;
+      }
+    }
+  CHECK(overlaps == 0, "%zu overlapping pairs initially (largest overlap %g m)", overlaps, worst);
+  printf("L60 pulse: largest initial overlap %.3g m (rounding), %zu grains outside\n", worst,
+         outside);
+
+  /* small grains in the slab |x| < l/2 and large grains outside it; the pulse symmetric about x = 0 */
+  double sx[TB_NSPECIES] = {0, 0}, sy = 0;
+  size_t ns[TB_NSPECIES] = {0, 0}, misplaced = 0;
+  const double hp = 0.5 * p.pulse_length;
+  for (size_t i = 0; i < n; i++) {
+    const int s = g.species[i];
+    sx[s] += g.x[i], ns[s]++;
+    if (s == TB_SMALL) sy += g.y[i];
+    const double ax = fabs(g.x[i]);
+    if (s == TB_SMALL ? ax + g.rad[i] > hp + tol : ax - g.rad[i] < hp - tol) misplaced++;
+  }
+  CHECK(misplaced == 0, "%zu grains on the wrong side of the pulse boundary |x| = %g m", misplaced,
+        hp);
+  CHECK(ns[TB_SMALL] == 10300 && ns[TB_LARGE] == 1632, "species counts %zu small, %zu large",
+        ns[TB_SMALL], ns[TB_LARGE]);
+  const double mx_small = sx[TB_SMALL] / (double)ns[TB_SMALL];
+  const double mx_large = sx[TB_LARGE] / (double)ns[TB_LARGE];
+  const double my_small = sy / (double)ns[TB_SMALL];
+  CHECK(fabs(mx_small) < 1e-9, "mean x of the small grains %g m, want 0 (symmetric pulse)", mx_small);
+  CHECK(fabs(mx_large) < 1e-9, "mean x of the large grains %g m, want 0", mx_large);
+  CHECK(fabs(my_small) < 1e-9, "mean y of the small grains %g m, want 0 (rows filled from the middle)",
+        my_small);
+  printf("L60 pulse: mean x small %.3g m, large %.3g m; mean y small %.3g m; dt = %.6g s\n",
+         mx_small, mx_large, my_small, m.dt);
+  tb_grains_free(&g);
+
+  /* the same scene through tb_sim_init: no contact and no overlap at t = 0 */
+  tb_sim *s = malloc(sizeof *s);
+  tb_err_clear(&err);
+  if (!s || tb_sim_init(s, &p, &err)) {
+    CHECK(0, "tb_sim_init of the L = 60 d_S pulse failed: %s", err.msg);
+    free(s);
+    return;
+  }
+  CHECK(s->g.n == 11932, "tb_sim_init built %zu grains", s->g.n);
+  CHECK_REL(s->dt, 4.15e-5, 0.005, "tb_sim dt (s)");
+  CHECK(s->max_overlap_ratio < 1e-9, "largest overlap at t = 0: %g of a diameter",
+        s->max_overlap_ratio);
+  tb_sim_free(s);
+  free(s);
+}
+
+int main(void) {
+  setvbuf(stdout, NULL, _IOLBF, 0);
+  test_counts();
+  test_built_pulse();
+  TEST_DONE();
+}

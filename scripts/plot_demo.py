@@ -1,9 +1,13 @@
 #!/usr/bin/python3
-"""Picture of a tumble run: the grains seen along the drum axis (small red, large yellow) with the
-free surface at the measured angle, and the time series of the angle and the kinetic energy.
-usage: plot_demo.py PREFIX   (reads PREFIX.final.csv and PREFIX.series.csv, writes PREFIX.png)"""
+"""Picture of a tumble run from its HDF5 output: the grains of the last snapshot seen along the drum
+axis (small red, large yellow) with the free surface measured in-situ, the time series of the angle
+and the kinetic energy, and the concentration profiles of small grains along the axis.
+Reads a finished file or one still being written (SWMR).
+usage: plot_demo.py OUTPUT.h5   (writes OUTPUT.png)"""
+import os
 import sys
 
+import h5py
 import matplotlib
 
 matplotlib.use("Agg")
@@ -12,41 +16,64 @@ import numpy as np
 from matplotlib.collections import PatchCollection
 from matplotlib.patches import Circle
 
-prefix = sys.argv[1] if len(sys.argv) > 1 else "out/demo"
-g = np.genfromtxt(prefix + ".final.csv", delimiter=",", names=True)
-s = np.genfromtxt(prefix + ".series.csv", delimiter=",", names=True)
-R = float(sys.argv[2]) if len(sys.argv) > 2 else 0.1
+path = sys.argv[1] if len(sys.argv) > 1 else "out/demo.h5"
+f = h5py.File(path, "r", libver="latest", swmr=True)
+S = {k: d[()] for k, d in f["series"].items()}
+pos = f["snapshots/position"]
+k = pos.shape[0] - 1
+xyz = pos[k]
+rad = f["snapshots/radius"][()]
+sp = f["snapshots/species"][()]
+t_snap = f["snapshots/time"][k]
+R = float(f["drum"].attrs["radius"])
+i = int(np.argmin(np.abs(S["time"] - t_snap)))  # the sample of that snapshot
 
-fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.8))
-order = np.argsort(g["x"])  # far grains first
-circles = [Circle((g["y"][i], g["z"][i]), g["radius"][i]) for i in order]
-colors = ["#d62728" if g["species"][i] == 0 else "#f2c12e" for i in order]
+fig, (a, b, c) = plt.subplots(1, 3, figsize=(16, 4.8))
+order = np.argsort(xyz[:, 0])  # far grains first
+circles = [Circle((xyz[j, 1], xyz[j, 2]), rad[j]) for j in order]
+colors = ["#d62728" if sp[j] == 0 else "#f2c12e" for j in order]
 a.add_collection(PatchCollection(circles, facecolors=colors, edgecolors="k", linewidths=0.2))
 a.add_patch(Circle((0, 0), R, fill=False, lw=1.5))
-ang = np.radians(s["angle_deg"][-1])
-# the surface is perpendicular to the direction from the axis to the bed's centre of mass; place it
-# at the grains closest to the axis along that direction (2nd percentile, to skip flying grains)
-n = np.array([s["com_y_m"][-1], s["com_z_m"][-1]])
-n /= np.linalg.norm(n)
-p = np.percentile(g["y"] * n[0] + g["z"] * n[1], 2) - g["radius"].max()
+# the free surface: the chord at surface_dist from the axis, perpendicular to the direction of the
+# bed's centre of mass (docs/output.md)
+n = S["com"][i, 1:] / np.linalg.norm(S["com"][i, 1:])
+p = S["surface_dist"][i]
 t = np.array([-n[1], n[0]])
 half = np.sqrt(max(R * R - p * p, 0))
 ends = np.array([p * n + half * t, p * n - half * t])
-a.plot(ends[:, 0], ends[:, 1], "b--", lw=1.2, label=f"free surface, {s['angle_deg'][-1]:.1f}°")
+a.plot(ends[:, 0], ends[:, 1], "b--", lw=1.2, label=f"free surface, {S['angle_deg'][i]:.1f}°")
 a.set_xlim(-1.05 * R, 1.05 * R)
 a.set_ylim(-1.05 * R, 1.05 * R)
 a.set_aspect("equal")
 a.set_xlabel("y (m)")
 a.set_ylabel("z (m)")
-a.set_title(f"{prefix}: {len(g)} grains at t = {s['time_s'][-1]:.2f} s, seen along the axis")
+a.set_title(f"{os.path.basename(path)}: {len(rad)} grains at t = {t_snap:.2f} s")
 a.legend(loc="upper left", fontsize=8)
-b.plot(s["rotations"], s["angle_deg"], "b-", label="free-surface angle (deg)")
+
+b.plot(S["rotations"], S["angle_deg"], "b-", label="free-surface angle (deg)")
 b.set_xlabel("rotations")
 b.set_ylabel("angle (deg)", color="b")
 b2 = b.twinx()
-b2.semilogy(s["rotations"], s["ke_trans_J"] + s["ke_rot_J"] + 1e-12, "r-", lw=0.8)
+ke = S["ke_trans"] + S["ke_rot"]
+b2.semilogy(S["rotations"][ke > 0], ke[ke > 0], "r-", lw=0.8)  # the grid starts at rest
 b2.set_ylabel("kinetic energy (J)", color="r")
 b.set_title("bed angle and kinetic energy")
+
+xc = f["profiles/centers"][()]
+prof = f["profiles/small"][()]
+width = np.diff(f["profiles/edges"][()])
+rows = sorted(set(np.linspace(0, len(prof) - 1, min(5, len(prof))).astype(int)))
+cmap = plt.get_cmap("viridis")
+for m, r in enumerate(rows):
+    nS = max(prof[r].sum(), 1)
+    c.plot(xc / f["profiles/edges"].attrs.get("d_small", 1.0), prof[r] / (nS * width), "-",
+           color=cmap(m / max(len(rows) - 1, 1)), label=f"{S['rotations'][r]:.2f} rot")
+c.set_xlabel("x (m)")
+c.set_ylabel("c(x) of small grains (1/m)")
+c.set_title("concentration profile of the small grains")
+c.legend(fontsize=8)
 fig.tight_layout()
-fig.savefig(prefix + ".png", dpi=110)
-print(f"plot_demo: wrote {prefix}.png (final angle {s['angle_deg'][-1]:.1f} degrees)")
+out = os.path.splitext(path)[0] + ".png"
+fig.savefig(out, dpi=110)
+print(f"plot_demo: wrote {out} (angle {S['angle_deg'][i]:.1f} degrees at {S['rotations'][i]:.2f} "
+      f"rotations, {len(S['step'])} samples)")

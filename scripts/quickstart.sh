@@ -6,5 +6,5 @@ bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)"
 mkdir -p out
-./build/tumble run profiles/demo.ini -o out/demo --force
-/usr/bin/python3 scripts/plot_demo.py out/demo
+./build/tumble run profiles/demo.ini -o out/demo.h5 --force
+/usr/bin/python3 scripts/plot_demo.py out/demo.h5

@@ -1,8 +1,12 @@
-/* tumble run: build the scene, integrate, write the time series and the final state. */
+/* tumble run: build the scene (or continue a checkpoint), integrate, hand snapshots to the analysis
+ * thread that writes OUTPUT.h5 (+ OUTPUT.xmf), write checkpoints, and stop cleanly on SIGINT or
+ * SIGTERM (finish the current chunk of steps, checkpoint, flush and close the output). */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <omp.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,11 +15,20 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "tumble/insitu.h"
 #include "tumble/measure.h"
+#include "tumble/output.h"
 #include "tumble/params.h"
 #include "tumble/report.h"
 #include "tumble/scene.h"
 #include "tumble/sim.h"
+#include "tumble/state.h"
+
+enum { TB_RING_BUFFERS = 3, TB_MAX_CHUNK = 500 };
+
+/* The one piece of state a signal handler can reach; the loop reads it through a pointer. */
+static volatile sig_atomic_t stop_signal = 0;
+static void on_signal(int sig) { stop_signal = sig; }
 
 static double now_s(void) {
   struct timespec t;
@@ -33,34 +46,111 @@ static void fmt_hms(double s, char *buf, size_t len) {
   else snprintf(buf, len, "%ld:%02ld", t / 60, t % 60);
 }
 
-static void write_final_csv(const tb_sim *s, const char *path) {
-  FILE *f = fopen(path, "w");
-  if (!f) {
-    fprintf(stderr, "tumble run: cannot write %s: %s\n", path, strerror(errno));
-    return;
-  }
-  const tb_grains *g = &s->g;
-  fprintf(f, "id,species,x,y,z,vx,vy,vz,wx,wy,wz,radius,x0,y0,z0\n");
-  /* in id order, so that two runs compare line by line */
-  uint32_t *at = malloc(g->n * sizeof(uint32_t));
-  if (!at) {
-    fclose(f);
-    return;
-  }
-  for (size_t i = 0; i < g->n; i++) at[g->id[i]] = (uint32_t)i;
-  for (size_t k = 0; k < g->n; k++) {
-    size_t i = at[k];
-    fprintf(f, "%u,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-            g->id[i], g->species[i], g->x[i], g->y[i], g->z[i], g->vx[i], g->vy[i], g->vz[i],
-            g->wx[i], g->wy[i], g->wz[i], g->rad[i], g->x0[i], g->y0[i], g->z0[i]);
-  }
-  free(at);
-  fclose(f);
-}
-
 static int exists(const char *path) {
   struct stat st;
   return stat(path, &st) == 0;
+}
+
+static long every(double rotations, double period, double dt) {
+  if (!(rotations > 0)) return LONG_MAX;
+  long e = (long)llround(rotations * period / dt);
+  return e < 1 ? 1 : e;
+}
+
+/* Drain the analysis (so the output holds every sample handed over), then write the state with
+ * the rows the output has. */
+static int checkpoint(const tb_sim *s, tb_insitu *ins, tb_state_run *run, long next_sample,
+                      long next_snap, const char *path, tb_err *err) {
+  if (tb_insitu_drain(ins, err)) return -1;
+  run->samples = ins->samples;
+  run->snapshots = ins->snapshots;
+  run->next_sample = next_sample;
+  run->next_snapshot = next_snap;
+  return tb_state_write_run(s, run, path, err);
+}
+
+typedef struct run_loop {
+  long total, sample_every, snap_every, ckpt_every;
+  long next_sample, next_snap, next_ckpt;
+  long last_sample, last_snap; /* steps of the last regular sample and snapshot, -1 none */
+  double ckpt_wall;
+  const char *ckpt_path;
+  int analysis;
+} run_loop;
+
+/* Step to L->total or until *stop is set; samples, snapshots and checkpoints on the way. */
+static int run_steps(tb_sim *s, tb_insitu *ins, tb_state_run *run, run_loop *L,
+                     volatile sig_atomic_t *stop, double period, tb_err *err) {
+  const int tty = isatty(fileno(stderr));
+  const double t_start = now_s();
+  const long step_start = s->step;
+  double t_last = t_start, t_ckpt = t_start;
+  tb_bed_state bed;
+  while (1) {
+    int what = 0;
+    if (s->step >= L->next_sample) {
+      what |= TB_SNAP_SAMPLE;
+      L->last_sample = s->step;
+      L->next_sample += L->sample_every;
+    }
+    if (s->step >= L->next_snap) {
+      what |= TB_SNAP_GRAINS;
+      L->last_snap = s->step;
+      L->next_snap = L->snap_every == LONG_MAX ? LONG_MAX : L->next_snap + L->snap_every;
+    }
+    if (what && L->analysis) tb_insitu_push(ins, s, what);
+    if (s->step >= L->total || *stop) break;
+    const double t = now_s();
+    if (s->step >= L->next_ckpt || (L->ckpt_wall > 0 && t - t_ckpt >= L->ckpt_wall)) {
+      if (checkpoint(s, ins, run, L->next_sample, L->next_snap, L->ckpt_path, err)) return -1;
+      t_ckpt = now_s();
+      while (L->next_ckpt <= s->step) L->next_ckpt += L->ckpt_every;
+    }
+    long stop_at = L->total;
+    if (L->analysis && L->next_sample < stop_at) stop_at = L->next_sample;
+    if (L->analysis && L->next_snap < stop_at) stop_at = L->next_snap;
+    if (L->next_ckpt < stop_at) stop_at = L->next_ckpt;
+    long chunk = stop_at - s->step;
+    if (chunk > TB_MAX_CHUNK) chunk = TB_MAX_CHUNK;
+    if (chunk < 1) chunk = 1;
+    if (tb_sim_run(s, chunk, err)) return -1;
+    const double t2 = now_s();
+    if (t2 - t_last >= (tty ? 0.5 : s->p.progress_interval)) {
+      t_last = t2;
+      const double sps = (double)(s->step - step_start) / (t2 - t_start);
+      char eta[32];
+      fmt_hms((double)(L->total - s->step) / sps, eta, sizeof eta);
+      tb_measure_bed(&s->g, s->radius, s->half_len, &bed);
+      fprintf(stderr, "%srotation %.2f/%.2f  %.0f steps/s  %.3g particle-steps/s  ETA %s  "
+                      "overlap %.2f%%  KE %.3g J%s",
+              tty ? "\r" : "", tb_sim_time(s) / period, L->total * s->dt / period, sps,
+              sps * (double)s->g.n, eta, 100 * s->max_overlap_ratio, bed.ke_trans + bed.ke_rot,
+              tty ? "   " : "\n");
+    }
+  }
+  if (tty) fprintf(stderr, "\n");
+  return 0;
+}
+
+static char *text_of_params(const tb_params *p) {
+  char *t = NULL;
+  size_t n = 0;
+  FILE *m = open_memstream(&t, &n);
+  if (!m) return NULL;
+  tb_params_write(p, m);
+  fclose(m);
+  return t;
+}
+
+static char *text_of_report(const tb_params *p, const tb_contact_model *model,
+                            const size_t count[TB_NSPECIES]) {
+  char *t = NULL;
+  size_t n = 0;
+  FILE *m = open_memstream(&t, &n);
+  if (!m) return NULL;
+  tb_report_print(p, model, count, m);
+  fclose(m);
+  return t;
 }
 
 int tb_cmd_run(int argc, char **argv) {
@@ -68,101 +158,153 @@ int tb_cmd_run(int argc, char **argv) {
   tb_err_clear(&err);
   cli c;
   tb_profile prof;
-  if (tb_cli_parse(argc, argv, 1, &c, &err) || tb_cli_load_profile(&c, &prof, &err)) return tb_cli_fail(&err, "run");
+  tb_state_run run;
+  memset(&run, 0, sizeof run);
+  if (tb_cli_parse(argc, argv, 1, &c, &err)) return tb_cli_fail(&err, "run");
+  if (c.restart) {
+    if (tb_state_read_params(c.restart, &prof, &err) || tb_state_read_run(c.restart, &run, &err))
+      return tb_cli_fail(&err, "run");
+  } else if (tb_cli_load_profile(&c, &prof, &err)) {
+    return tb_cli_fail(&err, "run");
+  }
   const tb_params *p = &prof.p;
-  /* output names: PREFIX.series.csv and PREFIX.final.csv; default PREFIX = profile stem */
-  char prefix[512], series_path[600], final_path[600];
-  if (c.out) snprintf(prefix, sizeof prefix, "%s", c.out);
+  /* output OUTPUT.h5 (default: the profile's stem + .h5 here), OUTPUT.xmf, OUTPUT.ckpt */
+  char out_path[1024], ckpt_path[1100];
+  if (c.out) snprintf(out_path, sizeof out_path, "%s", c.out);
+  else if (c.restart) snprintf(out_path, sizeof out_path, "%s", run.output);
   else {
     const char *b = strrchr(c.profile, '/');
     b = b ? b + 1 : c.profile;
-    snprintf(prefix, sizeof prefix, "%s", b);
-    char *dot = strrchr(prefix, '.');
-    if (dot && dot != prefix) *dot = '\0';
+    snprintf(out_path, sizeof out_path, "%s", b);
+    char *dot = strrchr(out_path, '.');
+    if (dot && dot != out_path) *dot = '\0';
+    strncat(out_path, ".h5", sizeof out_path - strlen(out_path) - 1);
   }
-  snprintf(series_path, sizeof series_path, "%s.series.csv", prefix);
-  snprintf(final_path, sizeof final_path, "%s.final.csv", prefix);
-  if (!c.force && (exists(series_path) || exists(final_path))) {
-    tb_err_add(&err, TB_EXIT_INPUT, "%s exists: refusing to overwrite; give --force or another -o",
-               exists(series_path) ? series_path : final_path);
+  snprintf(ckpt_path, sizeof ckpt_path, "%s", out_path);
+  {
+    char *dot = strrchr(ckpt_path, '.'), *slash = strrchr(ckpt_path, '/');
+    if (dot && (!slash || dot > slash) && strcmp(dot, ".h5") == 0) *dot = '\0';
+    strncat(ckpt_path, ".ckpt", sizeof ckpt_path - strlen(ckpt_path) - 1);
+  }
+  if (!c.restart && !c.force && exists(out_path)) {
+    tb_err_add(&err, TB_EXIT_INPUT, "%s exists: refusing to overwrite it; give --force, another "
+               "-o, or continue it with --restart %s", out_path, ckpt_path);
+    return tb_cli_fail(&err, "run");
+  }
+  if (c.restart && !exists(out_path)) {
+    tb_err_add(&err, TB_EXIT_INPUT, "%s: the output of the checkpoint's run is missing (give -o "
+               "if it moved)", out_path);
     return tb_cli_fail(&err, "run");
   }
   if (c.threads > 0) omp_set_num_threads(c.threads);
   size_t count[TB_NSPECIES];
   if (tb_scene_count(p, count, &err)) return tb_cli_fail(&err, "run");
   tb_sim *s = malloc(sizeof *s);
-  if (!s) return fprintf(stderr, "tumble run: out of memory\n"), TB_EXIT_INPUT;
-  fprintf(stderr, "tumble run: %s\n", c.profile);
-  if (tb_sim_init(s, p, &err)) {
-    int rc = tb_cli_fail(&err, "run");
-    free(s);
+  tb_insitu *ins = malloc(sizeof *ins);
+  tb_output *out = malloc(sizeof *out);
+  if (!s || !ins || !out) return fprintf(stderr, "tumble run: out of memory\n"), TB_EXIT_INPUT;
+  fprintf(stderr, "tumble run: %s%s\n", c.restart ? "continuing " : "", c.restart ? c.restart : c.profile);
+  int rc = 0;
+  if (tb_sim_init(s, p, &err) || (c.restart && tb_state_read(s, c.restart, &err))) {
+    rc = tb_cli_fail(&err, "run");
+    free(s), free(ins), free(out);
     return rc;
   }
   tb_report_print(p, &s->model, count, stderr);
   const double period = p->rotation_rate > 0 ? 1.0 / p->rotation_rate : 1.0; /* s per rotation */
-  const double rotations = c.rotations > 0 ? c.rotations : p->rotations;
-  const long total = c.steps > 0 ? c.steps : (long)llround(rotations * period / s->dt);
-  long sample_every = (long)llround(p->sample_interval * period / s->dt);
-  if (sample_every < 1) sample_every = 1;
-  fprintf(stderr, "run:     %ld steps (%.3g rotations), %d threads, output %s.{series,final}.csv\n",
-          total, total * s->dt / period, omp_get_max_threads(), prefix);
-  FILE *series = fopen(series_path, "w");
-  if (!series) {
-    fprintf(stderr, "tumble run: cannot write %s: %s\n", series_path, strerror(errno));
-    tb_sim_free(s);
-    free(s);
-    return TB_EXIT_INPUT;
+  run_loop L = {0};
+  if (c.steps > 0) L.total = c.steps;
+  else if (c.rotations > 0) L.total = (long)llround(c.rotations * period / s->dt);
+  else if (c.restart) L.total = run.total_steps;
+  else L.total = (long)llround(p->rotations * period / s->dt);
+  L.sample_every = every(p->sample_interval, period, s->dt);
+  L.snap_every = every(p->snapshot_interval, period, s->dt);
+  L.ckpt_every = every(p->checkpoint_interval, period, s->dt);
+  L.ckpt_wall = p->checkpoint_wall;
+  L.ckpt_path = ckpt_path;
+  L.analysis = c.restart ? run.analysis : p->analysis;
+  if (c.restart) {
+    L.next_sample = run.next_sample;
+    L.next_snap = run.next_snapshot;
+  } else {
+    L.next_sample = 0;
+    L.next_snap = L.snap_every == LONG_MAX ? LONG_MAX : 0;
   }
-  fprintf(series, "step,time_s,rotations,ke_trans_J,ke_rot_J,angle_deg,com_y_m,com_z_m,"
-                  "max_overlap_pct,inside,contacts\n");
-  const int tty = isatty(fileno(stderr));
+  L.last_sample = L.next_sample - L.sample_every;
+  L.last_snap = L.snap_every == LONG_MAX ? -1 : L.next_snap - L.snap_every;
+  L.next_ckpt = L.ckpt_every == LONG_MAX ? LONG_MAX : (s->step / L.ckpt_every + 1) * L.ckpt_every;
+  run.total_steps = L.total;
+  run.analysis = L.analysis;
+  snprintf(run.output, sizeof run.output, "%s", out_path);
+  fprintf(stderr, "run:     steps %ld to %ld (%.3g rotations), %d threads, output %s (analysis %s, "
+                  "sample every %ld steps, snapshot every %ld), checkpoints %s\n",
+          s->step, L.total, L.total * s->dt / period, omp_get_max_threads(), out_path,
+          L.analysis ? "on its own thread" : "off", L.sample_every,
+          L.snap_every == LONG_MAX ? 0 : L.snap_every, ckpt_path);
+  /* output and analysis thread */
+  if (tb_insitu_init(ins, s, TB_RING_BUFFERS, &err)) {
+    rc = tb_cli_fail(&err, "run");
+    goto done_sim;
+  }
+  if (c.restart) {
+    ins->samples = run.samples, ins->snapshots = run.snapshots;
+    if (tb_output_open_append(out, out_path, s, &ins->an, run.samples, run.snapshots, &err)) {
+      rc = tb_cli_fail(&err, "run");
+      goto done_ins;
+    }
+  } else {
+    char *ptext = text_of_params(p), *dtext = text_of_report(p, &s->model, count);
+    tb_output_meta meta = {c.profile, ptext, dtext, omp_get_max_threads()};
+    int orc = tb_output_create(out, out_path, s, &ins->an, &meta, &err);
+    free(ptext), free(dtext);
+    if (orc) {
+      rc = tb_cli_fail(&err, "run");
+      goto done_ins;
+    }
+  }
+  if (L.analysis && tb_insitu_start(ins, out, &err)) {
+    rc = tb_cli_fail(&err, "run");
+    tb_output_close(out, &err);
+    goto done_ins;
+  }
+  struct sigaction sa, old_int, old_term;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
   const double t_start = now_s();
-  double t_last = t_start;
-  long next_sample = 0;
-  int rc = 0;
-  tb_bed_state bed;
-  while (1) {
-    if (s->step >= next_sample || s->step >= total) {
-      tb_measure_bed(&s->g, s->radius, s->half_len, &bed);
-      fprintf(series, "%ld,%.9g,%.6g,%.6g,%.6g,%.4f,%.6g,%.6g,%.4f,%zu,%zu\n", s->step,
-              tb_sim_time(s), tb_sim_time(s) / period, bed.ke_trans, bed.ke_rot, bed.angle_deg,
-              bed.com[1], bed.com[2], 100 * s->max_overlap_ratio, bed.inside, s->contacts);
-      fflush(series);
-      next_sample += sample_every;
-    }
-    if (s->step >= total) break;
-    long chunk = next_sample - s->step;
-    if (chunk > total - s->step) chunk = total - s->step;
-    if (chunk > 500) chunk = 500;
-    if (tb_sim_run(s, chunk, &err)) {
-      rc = err.code;
-      break;
-    }
-    const double t = now_s();
-    if (t - t_last >= (tty ? 0.5 : p->progress_interval)) {
-      t_last = t;
-      const double el = t - t_start, sps = s->step / el;
-      char eta[32];
-      fmt_hms((total - s->step) / sps, eta, sizeof eta);
-      tb_measure_bed(&s->g, s->radius, s->half_len, &bed);
-      fprintf(stderr, "%srotation %.2f/%.2f  %.0f steps/s  %.3g particle-steps/s  ETA %s  "
-                      "overlap %.2f%%  KE %.3g J%s",
-              tty ? "\r" : "", tb_sim_time(s) / period, total * s->dt / period, sps,
-              sps * (double)s->g.n, eta, 100 * s->max_overlap_ratio, bed.ke_trans + bed.ke_rot,
-              tty ? "   " : "\n");
-    }
-  }
-  fclose(series);
-  if (tty) fprintf(stderr, "\n");
+  const long step_start = s->step;
+  const int run_rc = run_steps(s, ins, &run, &L, &stop_signal, period, &err);
   const double el = now_s() - t_start;
-  write_final_csv(s, final_path);
-  if (rc) {
-    fprintf(stderr, "tumble run: stopped: %s\n", err.msg);
-    fprintf(stderr, "tumble run: the state at the stop is in %s, the time series in %s\n",
-            final_path, series_path);
+  /* the end: checkpoint (with the rows the output holds), then the last state as an extra sample
+   * and snapshot, which a restart cuts off again */
+  tb_err cerr;
+  tb_err_clear(&cerr);
+  int ckpt_ok = 0;
+  if (run_rc == 0) ckpt_ok = checkpoint(s, ins, &run, L.next_sample, L.next_snap, ckpt_path, &cerr) == 0;
+  if (L.analysis) {
+    int what = (L.last_sample != s->step ? TB_SNAP_SAMPLE : 0) | (L.last_snap != s->step ? TB_SNAP_GRAINS : 0);
+    if (what) tb_insitu_push(ins, s, what);
   }
+  tb_insitu_stop(ins, &cerr);
+  tb_output_close(out, &cerr);
+  sigaction(SIGINT, &old_int, NULL);
+  sigaction(SIGTERM, &old_term, NULL);
+  if (cerr.count) fprintf(stderr, "tumble run: %s\n", cerr.msg);
+  if (run_rc) {
+    rc = err.code ? err.code : TB_EXIT_GUARD;
+    fprintf(stderr, "tumble run: stopped: %s\n", err.msg);
+    fprintf(stderr, "tumble run: the time series and the state at the stop are in %s\n", out_path);
+  } else if (stop_signal) {
+    fprintf(stderr, "tumble run: stopped by signal %d at step %ld; %s; continue with: tumble run "
+                    "--restart %s\n",
+            (int)stop_signal, s->step, ckpt_ok ? "checkpoint written" : "NO CHECKPOINT", ckpt_path);
+  }
+  if (cerr.count && !rc) rc = TB_EXIT_INPUT;
+  tb_bed_state bed;
   tb_measure_bed(&s->g, s->radius, s->half_len, &bed);
-  const double steps_done = (double)s->step;
+  const double steps_done = (double)(s->step - step_start);
   fprintf(stderr,
           "summary: %ld steps, t = %.4g s (%.3g rotations) in %.1f s: %.4g steps/s, %.4g "
           "particle-steps/s (%.4g per thread on %d threads)\n",
@@ -182,8 +324,18 @@ int tb_cmd_run(int argc, char **argv) {
                   "integration %.1f%%\n",
           100 * s->timer[0] / tt, 100 * s->timer[1] / tt, 100 * s->timer[2] / tt,
           100 * s->timer[3] / tt);
+  fprintf(stderr, "summary: output %s: %lld samples, %lld snapshots (analysis %s); the integrator "
+                  "spent %.3g s (%.2f%% of the run) copying snapshots, waited %.3g s for a free "
+                  "buffer (%ld times) and %.3g s for checkpoints; analysis thread CPU %.3g s; "
+                  "checkpoint %s\n",
+          out_path, (long long)out->nsamples, (long long)out->nsnaps,
+          L.analysis ? "thread" : "off", ins->ring.copy_s, 100 * ins->ring.copy_s / el,
+          ins->ring.wait_s, ins->ring.waits, ins->drain_s, ins->cpu_s,
+          ckpt_ok ? ckpt_path : "not written");
+done_ins:
+  tb_insitu_free(ins);
+done_sim:
   tb_sim_free(s);
-  free(s);
+  free(s), free(ins), free(out);
   return rc;
 }
-

@@ -14,4 +14,20 @@ int tb_state_write(const tb_sim *s, const char *path, tb_err *err);
  * Fails with a clear message if the file is not a tumble state or holds another grain count. */
 int tb_state_read(tb_sim *s, const char *path, tb_err *err);
 
+/* Where a run stood at a checkpoint, beside the simulation state (for tumble run --restart). */
+typedef struct tb_state_run {
+  long total_steps;              /* the run's target length, in steps */
+  long samples, snapshots;       /* rows in the output file at the checkpoint */
+  long next_sample, next_snapshot; /* steps of the next sample and grain snapshot */
+  int analysis;                  /* in-situ analysis on (1) or off (0) */
+  char output[1024];             /* the run's output file */
+} tb_state_run;
+
+/* tb_state_write with the run's position (run may be NULL). */
+int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *path, tb_err *err);
+/* The run's position from a checkpoint (fails if it holds none). */
+int tb_state_read_run(const char *path, tb_state_run *run, tb_err *err);
+/* The fully resolved profile stored in a state file, over the defaults (prof->path = path). */
+int tb_state_read_params(const char *path, tb_profile *prof, tb_err *err);
+
 #endif

@@ -1,0 +1,57 @@
+/* The run's output file (HDF5, layout in docs/output.md): time series of the measurements, the
+ * concentration profiles (time x slice), snapshots of all grains in id order, and as attributes the
+ * resolved profile, the derived table, the code version, compiler, threads and topology. Written
+ * in SWMR mode (single writer, multiple readers): every dataset exists before H5Fstart_swmr_write
+ * and grows by appends, each followed by a flush, so h5py (swmr=True) and h5dump read the file
+ * while the run goes on, and a killed run leaves a file readable up to its last flush. An XDMF file
+ * beside it (OUTPUT.xmf) lets ParaView open the snapshots as points with radius and species. */
+#ifndef TUMBLE_OUTPUT_H
+#define TUMBLE_OUTPUT_H
+
+#include <hdf5.h>
+#include <stddef.h>
+
+#include "tumble/analysis.h"
+#include "tumble/error.h"
+#include "tumble/sim.h"
+
+enum { TB_OUT_NSERIES = 21 };
+
+typedef struct tb_output {
+  hid_t file;
+  char path[1024], xmf_path[1040];
+  size_t n;
+  int nslices;
+  hsize_t nsamples, nsnaps; /* rows written */
+  hid_t series[TB_OUT_NSERIES], prof[TB_NSPECIES];
+  hid_t snap_step, snap_time, snap_pos, snap_vel, snap_omega;
+  double *buf;              /* 3 n scratch */
+  double *snap_times;       /* s, per snapshot (for the XDMF file) */
+  size_t snap_cap;
+  double radius, half_len;  /* m, for the drum outline in the XDMF file */
+} tb_output;
+
+typedef struct tb_output_meta {
+  const char *profile_path; /* where the profile came from */
+  const char *profile_text; /* fully resolved profile (tb_params_write) */
+  const char *derived_text; /* derived table and warnings (tb_report_print) */
+  int threads;              /* OpenMP threads */
+} tb_output_meta;
+
+/* Create path (truncating it), write the attributes and the constant datasets, create every
+ * growing dataset, then start SWMR writing. */
+int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a,
+                     const tb_output_meta *meta, tb_err *err);
+/* Reopen an existing output to continue a run: cut every time series back to nsamples rows and the
+ * snapshots to nsnaps (what the checkpoint had), then start SWMR writing. Works on a file left
+ * by a killed writer (its status flags are cleared). */
+int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a,
+                          long nsamples, long nsnaps, tb_err *err);
+int tb_output_append_sample(tb_output *o, const tb_sample *q, tb_err *err);
+/* The analysis' loaded snapshot (id order). Rewrites OUTPUT.xmf (atomically). */
+int tb_output_append_snapshot(tb_output *o, const tb_analysis *a, long step, double time,
+                              tb_err *err);
+int tb_output_flush(tb_output *o, tb_err *err);
+int tb_output_close(tb_output *o, tb_err *err);
+
+#endif

@@ -1,0 +1,309 @@
+/* Checkpoints: the complete dynamic state in one HDF5 file (see state.h). Bit-identical restart
+ * needs the same grain order, the same neighbour list and the forces of the last evaluation (the
+ * first half-kick uses them): every grain array is saved in its current order, with xb, yb, zb
+ * (positions at the last list build), and on reading the list is rebuilt from those positions:
+ * sorting grains that are already sorted by that key is the identity (stable counting sort), so the
+ * list is the one the uninterrupted run holds. Forces are not recomputed. */
+#define _POSIX_C_SOURCE 200809L
+#include "tumble/state.h"
+
+#include <fcntl.h>
+#include <hdf5.h>
+#include <libgen.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#ifndef TUMBLE_VERSION
+#define TUMBLE_VERSION "0.1.0"
+#endif
+
+#define TB_STATE_FORMAT "tumble-state"
+#define TB_STATE_VERSION 1
+
+/* Every double array of tb_grains, by name (all of them: the state must be complete). */
+#define TB_STATE_DOUBLES(X)                                                                        \
+  X(x) X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx)    \
+      X(fy) X(fz) X(tx) X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb)     \
+          X(yb) X(zb)
+
+static void put_str(hid_t obj, const char *name, const char *value) {
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, t, &value);
+  H5Aclose(a), H5Sclose(sp), H5Tclose(t);
+}
+
+static char *get_str(hid_t obj, const char *name) {
+  if (H5Aexists(obj, name) <= 0) return NULL;
+  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  char *v = NULL, *out = NULL;
+  if (H5Aread(a, t, &v) >= 0 && v) {
+    out = strdup(v);
+    H5free_memory(v);
+  }
+  H5Tclose(t), H5Aclose(a);
+  return out;
+}
+
+static void put_num(hid_t obj, const char *name, hid_t type, int len, const void *v) {
+  hsize_t d = (hsize_t)len;
+  hid_t sp = len == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &d, NULL);
+  hid_t a = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, type, v);
+  H5Aclose(a), H5Sclose(sp);
+}
+
+static int get_num(hid_t obj, const char *name, hid_t type, void *v) {
+  if (H5Aexists(obj, name) <= 0) return -1;
+  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  herr_t rc = H5Aread(a, type, v);
+  H5Aclose(a);
+  return rc < 0 ? -1 : 0;
+}
+
+static int put_array(hid_t g, const char *name, hid_t ftype, hid_t mtype, size_t n, const void *d) {
+  hsize_t dims = (hsize_t)n;
+  hid_t sp = H5Screate_simple(1, &dims, NULL);
+  hid_t ds = H5Dcreate2(g, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t rc = ds < 0 ? -1 : H5Dwrite(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, d);
+  if (ds >= 0) H5Dclose(ds);
+  H5Sclose(sp);
+  return rc < 0 ? -1 : 0;
+}
+
+static int get_array(hid_t g, const char *name, hid_t mtype, size_t n, void *d) {
+  hid_t ds = H5Dopen2(g, name, H5P_DEFAULT);
+  if (ds < 0) return -1;
+  hid_t sp = H5Dget_space(ds);
+  hssize_t np = H5Sget_simple_extent_npoints(sp);
+  herr_t rc = np == (hssize_t)n ? H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, d) : -1;
+  H5Sclose(sp), H5Dclose(ds);
+  return rc < 0 ? -1 : 0;
+}
+
+static int fsync_path(const char *path, int dir) {
+  int fd = open(path, dir ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  if (fd < 0) return -1;
+  int rc = fsync(fd);
+  close(fd);
+  return rc;
+}
+
+int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *path, tb_err *err) {
+  char tmp[1100];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) {
+    tb_err_add(err, TB_EXIT_INPUT, "%s: cannot create the checkpoint", tmp);
+    return -1;
+  }
+  const tb_grains *g = &s->g;
+  const long long n = (long long)g->n, step = s->step, builds = s->nl.builds;
+  const long long contacts = (long long)s->contacts;
+  const int version = TB_STATE_VERSION;
+  put_str(f, "format", TB_STATE_FORMAT);
+  put_num(f, "format_version", H5T_NATIVE_INT, 1, &version);
+  put_str(f, "code", "tumble " TUMBLE_VERSION);
+  put_num(f, "grains", H5T_NATIVE_LLONG, 1, &n);
+  put_num(f, "step", H5T_NATIVE_LLONG, 1, &step);
+  put_num(f, "neighbor_builds", H5T_NATIVE_LLONG, 1, &builds);
+  put_num(f, "dt", H5T_NATIVE_DOUBLE, 1, &s->dt);
+  put_num(f, "time", H5T_NATIVE_DOUBLE, 1, &(double){tb_sim_time(s)});
+  put_num(f, "max_overlap_ratio", H5T_NATIVE_DOUBLE, 1, &s->max_overlap_ratio);
+  put_num(f, "run_max_overlap", H5T_NATIVE_DOUBLE, 1, &s->run_max_overlap);
+  put_num(f, "max_overlap_id", H5T_NATIVE_UINT32, 2, s->max_overlap_id);
+  put_num(f, "contacts", H5T_NATIVE_LLONG, 1, &contacts);
+  put_num(f, "timer", H5T_NATIVE_DOUBLE, TB_NTIMERS, s->timer);
+  /* the fully resolved profile: a restart needs only this file */
+  char *text = NULL;
+  size_t len = 0;
+  FILE *mem = open_memstream(&text, &len);
+  if (mem) {
+    tb_params_write(&s->p, mem);
+    fclose(mem);
+  }
+  put_str(f, "profile", text ? text : "");
+  free(text);
+  hid_t gg = H5Gcreate2(f, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  int rc = 0;
+#define PUT(name) rc |= put_array(gg, #name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, g->n, g->name);
+  TB_STATE_DOUBLES(PUT)
+#undef PUT
+  rc |= put_array(gg, "id", H5T_STD_U32LE, H5T_NATIVE_UINT32, g->n, g->id);
+  rc |= put_array(gg, "species", H5T_STD_U8LE, H5T_NATIVE_UINT8, g->n, g->species);
+  H5Gclose(gg);
+  if (run) {
+    hid_t gr = H5Gcreate2(f, "run", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const long long v[5] = {run->total_steps, run->samples, run->snapshots, run->next_sample,
+                            run->next_snapshot};
+    put_num(gr, "total_steps", H5T_NATIVE_LLONG, 1, &v[0]);
+    put_num(gr, "samples", H5T_NATIVE_LLONG, 1, &v[1]);
+    put_num(gr, "snapshots", H5T_NATIVE_LLONG, 1, &v[2]);
+    put_num(gr, "next_sample", H5T_NATIVE_LLONG, 1, &v[3]);
+    put_num(gr, "next_snapshot", H5T_NATIVE_LLONG, 1, &v[4]);
+    put_num(gr, "analysis", H5T_NATIVE_INT, 1, &run->analysis);
+    put_str(gr, "output", run->output);
+    H5Gclose(gr);
+  }
+  if (H5Fclose(f) < 0) rc = -1;
+  /* durable before it takes the final name: a crash leaves the old checkpoint or the new one */
+  if (rc || fsync_path(tmp, 0) || rename(tmp, path)) {
+    tb_err_add(err, TB_EXIT_INPUT, "%s: cannot write the checkpoint", path);
+    unlink(tmp);
+    return -1;
+  }
+  char dir[1100];
+  snprintf(dir, sizeof dir, "%s", path);
+  fsync_path(dirname(dir), 1);
+  return 0;
+}
+
+int tb_state_write(const tb_sim *s, const char *path, tb_err *err) {
+  return tb_state_write_run(s, NULL, path, err);
+}
+
+static hid_t open_state(const char *path, tb_err *err) {
+  hid_t f;
+  H5E_BEGIN_TRY { f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT); }
+  H5E_END_TRY;
+  if (f < 0) {
+    tb_err_add(err, TB_EXIT_INPUT, "%s: cannot open (not an HDF5 file?)", path);
+    return -1;
+  }
+  char *fmt = get_str(f, "format");
+  const int ok = fmt && strcmp(fmt, TB_STATE_FORMAT) == 0;
+  free(fmt);
+  if (!ok) {
+    H5Fclose(f);
+    tb_err_add(err, TB_EXIT_INPUT, "%s: not a tumble state file (no format = \"%s\")", path,
+               TB_STATE_FORMAT);
+    return -1;
+  }
+  return f;
+}
+
+int tb_state_read_params(const char *path, tb_profile *prof, tb_err *err) {
+  hid_t f = open_state(path, err);
+  if (f < 0) return -1;
+  char *text = get_str(f, "profile");
+  H5Fclose(f);
+  tb_params_defaults(prof);
+  snprintf(prof->path, sizeof prof->path, "%s", path);
+  if (!text) return tb_err_add(err, TB_EXIT_INPUT, "%s: holds no profile", path), -1;
+  /* lines of tb_params_write: "[section]" or "key = value   ; unit, help" */
+  char section[64] = "";
+  int before = err->count;
+  for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n")) {
+    if (line[0] == '[') {
+      char *e = strchr(line, ']');
+      if (e) *e = '\0';
+      snprintf(section, sizeof section, "%s", line + 1);
+      continue;
+    }
+    char key[64], value[128], set[300];
+    if (sscanf(line, "%63s = %127s", key, value) != 2) continue;
+    snprintf(set, sizeof set, "%s.%s=%s", section, key, value);
+    tb_params_set(prof, set, err);
+  }
+  free(text);
+  return err->count > before ? -1 : 0;
+}
+
+int tb_state_read_run(const char *path, tb_state_run *run, tb_err *err) {
+  memset(run, 0, sizeof *run);
+  hid_t f = open_state(path, err);
+  if (f < 0) return -1;
+  int rc = -1;
+  if (H5Lexists(f, "run", H5P_DEFAULT) > 0) {
+    hid_t gr = H5Gopen2(f, "run", H5P_DEFAULT);
+    long long v[5];
+    rc = get_num(gr, "total_steps", H5T_NATIVE_LLONG, &v[0]) |
+         get_num(gr, "samples", H5T_NATIVE_LLONG, &v[1]) |
+         get_num(gr, "snapshots", H5T_NATIVE_LLONG, &v[2]) |
+         get_num(gr, "next_sample", H5T_NATIVE_LLONG, &v[3]) |
+         get_num(gr, "next_snapshot", H5T_NATIVE_LLONG, &v[4]) |
+         get_num(gr, "analysis", H5T_NATIVE_INT, &run->analysis);
+    run->total_steps = (long)v[0], run->samples = (long)v[1], run->snapshots = (long)v[2];
+    run->next_sample = (long)v[3], run->next_snapshot = (long)v[4];
+    char *o = get_str(gr, "output");
+    if (o) snprintf(run->output, sizeof run->output, "%s", o);
+    else rc = -1;
+    free(o);
+    H5Gclose(gr);
+  }
+  H5Fclose(f);
+  if (rc) tb_err_add(err, TB_EXIT_INPUT, "%s: holds no run position (written by tb_state_write, "
+                     "not by tumble run)", path);
+  return rc ? -1 : 0;
+}
+
+int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
+  hid_t f = open_state(path, err);
+  if (f < 0) return -1;
+  tb_grains *g = &s->g;
+  long long n = -1, step = 0, builds = 0, contacts = 0;
+  double dt = 0;
+  get_num(f, "grains", H5T_NATIVE_LLONG, &n);
+  get_num(f, "dt", H5T_NATIVE_DOUBLE, &dt);
+  if (n != (long long)g->n || dt != s->dt) {
+    H5Fclose(f);
+    tb_err_add(err, TB_EXIT_INPUT, "%s: holds %lld grains at dt = %.17g s; this simulation has %zu "
+               "at dt = %.17g s (another profile?)", path, n, dt, g->n, s->dt);
+    return -1;
+  }
+  int rc = get_num(f, "step", H5T_NATIVE_LLONG, &step) |
+           get_num(f, "neighbor_builds", H5T_NATIVE_LLONG, &builds) |
+           get_num(f, "max_overlap_ratio", H5T_NATIVE_DOUBLE, &s->max_overlap_ratio) |
+           get_num(f, "run_max_overlap", H5T_NATIVE_DOUBLE, &s->run_max_overlap) |
+           get_num(f, "max_overlap_id", H5T_NATIVE_UINT32, s->max_overlap_id) |
+           get_num(f, "contacts", H5T_NATIVE_LLONG, &contacts) |
+           get_num(f, "timer", H5T_NATIVE_DOUBLE, s->timer);
+  hid_t gg = H5Gopen2(f, "grains", H5P_DEFAULT);
+  if (gg < 0) rc = -1;
+#define GET(name) rc |= gg < 0 ? -1 : get_array(gg, #name, H5T_NATIVE_DOUBLE, g->n, g->name);
+  TB_STATE_DOUBLES(GET)
+#undef GET
+  if (gg >= 0) {
+    rc |= get_array(gg, "id", H5T_NATIVE_UINT32, g->n, g->id);
+    rc |= get_array(gg, "species", H5T_NATIVE_UINT8, g->n, g->species);
+    H5Gclose(gg);
+  }
+  H5Fclose(f);
+  if (rc) return tb_err_add(err, TB_EXIT_INPUT, "%s: incomplete or damaged state", path), -1;
+  s->step = (long)step;
+  s->contacts = (size_t)contacts;
+  /* the list of the last build: from the positions then (xb), in the saved order */
+  const size_t nn = g->n;
+  double *cur = malloc(3 * nn * sizeof(double));
+  if (!cur) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  memcpy(cur, g->x, nn * sizeof(double));
+  memcpy(cur + nn, g->y, nn * sizeof(double));
+  memcpy(cur + 2 * nn, g->z, nn * sizeof(double));
+  memcpy(g->x, g->xb, nn * sizeof(double));
+  memcpy(g->y, g->yb, nn * sizeof(double));
+  memcpy(g->z, g->zb, nn * sizeof(double));
+  s->nl.builds = (long)builds - 1;
+  if (tb_nlist_build(&s->nl, &s->cells, g, s->step, err)) {
+    free(cur);
+    return -1;
+  }
+  size_t moved = 0;
+  for (size_t k = 0; k < nn; k++) {
+    const uint32_t o = s->cells.perm[k];
+    moved += o != k;
+    g->x[k] = cur[o], g->y[k] = cur[nn + o], g->z[k] = cur[2 * nn + o];
+  }
+  free(cur);
+  if (moved) /* cannot happen with a stable sort; the run goes on, but not bit for bit */
+    fprintf(stderr, "tb_state_read: warning: %zu grains reordered on restore: the continued run "
+                    "will not be bit-identical\n", moved);
+  return 0;
+}

@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# A run killed with SIGKILL leaves an output readable up to its last flush (SWMR), and continues
+# from its last checkpoint; SIGTERM stops a run cleanly (checkpoint, closed output, exit 0).
+# usage: cli_kill.sh TUMBLE SOURCE_DIR
+set -u
+T=$1
+SRC=$2
+PY=/usr/bin/python3
+D=$(mktemp -d)
+trap 'rm -rf "$D"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+OPTS=(--threads 2 --set run.sample_interval=0.002 --set output.snapshot_interval=0.01
+      --set output.checkpoint_interval=0.005 --set run.progress_interval=1000)
+
+# wait until FILE holds at least $2 samples, read live by a SWMR reader (the run goes on)
+wait_samples() {
+  for _ in $(seq 1 120); do
+    n=$($PY - "$1" <<'PYEOF' 2>/dev/null
+import h5py, sys
+f = h5py.File(sys.argv[1], "r", libver="latest", swmr=True)
+print(f["series/step"].shape[0])
+PYEOF
+)
+    [ -n "$n" ] && [ "$n" -ge "$2" ] && return 0
+    sleep 0.5
+  done
+  return 1
+}
+
+# 1. SIGKILL during the run
+"$T" run "$SRC/profiles/demo.ini" --steps 100000 -o "$D/k.h5" "${OPTS[@]}" 2>"$D/k.log" &
+pid=$!
+wait_samples "$D/k.h5" 4 || { kill -9 $pid; cat "$D/k.log"; fail "no samples seen while running"; }
+[ -f "$D/k.ckpt" ] || sleep 2
+kill -9 $pid
+wait $pid 2>/dev/null
+[ -f "$D/k.ckpt" ] || fail "no checkpoint written before the kill"
+$PY - "$D/k.h5" <<'PYEOF' || fail "killed output not readable"
+import h5py, sys, numpy as np
+f = h5py.File(sys.argv[1], "r", libver="latest", swmr=True)
+s = f["series/step"][()]
+assert len(s) >= 4, len(s)
+assert np.all(np.diff(s) > 0), s
+for k in ("time", "angle_deg", "ke_trans", "msd"):
+    v = f["series/" + k][()]
+    v = v[:, 0] if v.ndim == 2 else v  # small grains (a pulse tracks no large grain: NaN)
+    assert v.shape[0] == len(s) and np.all(np.isfinite(v)), k
+assert f["profiles/small"].shape == (len(s), f["profiles/centers"].shape[0])
+assert f["profiles/small"][-1].sum() == (f["snapshots/species"][()] == 0).sum()
+p = f["snapshots/position"]
+assert p.shape[0] >= 1 and np.all(np.isfinite(p[p.shape[0] - 1]))
+print("killed file: %d samples, %d snapshots readable" % (len(s), p.shape[0]))
+PYEOF
+cp "$D/k.h5" "$D/copy.h5"
+h5clear -s "$D/copy.h5" && h5dump -H "$D/copy.h5" | grep -q 'DATASET "angle_deg"' ||
+  fail "h5dump cannot read the killed output after h5clear -s"
+
+# 2. continue the killed run from its checkpoint (the file's leftover SWMR flags are cleared)
+ck=$($PY -c 'import h5py, sys; print(h5py.File(sys.argv[1], "r").attrs["step"])' "$D/k.ckpt")
+end=$((ck + 250))
+"$T" run --restart "$D/k.ckpt" --steps $end --threads 2 2>"$D/r.log" || { cat "$D/r.log"; fail "restart after kill"; }
+$PY - "$D/k.h5" $end <<'PYEOF' || fail "continued output inconsistent"
+import h5py, sys, numpy as np
+f = h5py.File(sys.argv[1], "r")
+s = f["series/step"][()]
+assert np.all(np.diff(s) > 0), "duplicate or unordered samples: %s" % s
+end = int(sys.argv[2])
+assert s[-1] == end, (s[-1], end)
+assert np.all(s[:-1] % 96 == 0), s
+assert f["profiles/large"].shape[0] == len(s)
+assert f["snapshots/step"][-1] == end and np.all(np.diff(f["snapshots/step"][()]) > 0)
+assert f.attrs["restarts"] == 1
+print("continued: %d samples up to step %d" % (len(s), s[-1]))
+PYEOF
+
+# 3. SIGTERM: clean stop
+"$T" run "$SRC/profiles/demo.ini" --steps 100000 -o "$D/t.h5" "${OPTS[@]}" --set output.checkpoint_interval=0 2>"$D/t.log" &
+pid=$!
+wait_samples "$D/t.h5" 3 || { kill -9 $pid; fail "no samples seen (SIGTERM run)"; }
+kill -TERM $pid
+wait $pid
+rc=$?
+[ $rc -eq 0 ] || { cat "$D/t.log"; fail "SIGTERM: exit status $rc, expected 0"; }
+grep -q "stopped by signal 15" "$D/t.log" || fail "SIGTERM: no stop message"
+[ -f "$D/t.ckpt" ] || fail "SIGTERM: no checkpoint"
+h5dump -H "$D/t.h5" >/dev/null || fail "SIGTERM: output not closed cleanly (h5dump fails)"
+echo "all checks passed"

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# tumble run --restart: a run of 2N steps against N steps + restart + N steps, compared dataset by
+# dataset in the output (every time series, profile and snapshot bit for bit; wait_s is a timing).
+# Also: an existing output is not overwritten without --force.
+# usage: cli_restart.sh TUMBLE SOURCE_DIR
+set -u
+T=$1
+SRC=$2
+D=$(mktemp -d)
+trap 'rm -rf "$D"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+OPTS=(--threads 2 --set run.sample_interval=0.002 --set output.snapshot_interval=0.005)
+"$T" run "$SRC/profiles/demo.ini" --steps 700 -o "$D/full.h5" "${OPTS[@]}" 2>"$D/a.log" || fail "straight run"
+"$T" run "$SRC/profiles/demo.ini" --steps 350 -o "$D/part.h5" "${OPTS[@]}" 2>"$D/b.log" || fail "first half"
+"$T" run --restart "$D/part.ckpt" --steps 700 --threads 2 2>"$D/c.log" || { cat "$D/c.log"; fail "restart"; }
+/usr/bin/python3 - "$D/full.h5" "$D/part.h5" <<'PYEOF' || fail "restarted output differs"
+import h5py, sys, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+def datasets(f):
+    out = {}
+    f.visititems(lambda n, o: out.__setitem__(n, o) if isinstance(o, h5py.Dataset) else None)
+    return out
+da, db = datasets(a), datasets(b)
+assert sorted(da) == sorted(db)
+bad = [k for k in da if k != "series/wait_s" and not (da[k].shape == db[k].shape and
+       np.array_equal(da[k][()], db[k][()], equal_nan=da[k].dtype.kind == "f"))]
+assert not bad, "differ: %s" % bad
+assert da["snapshots/position"].shape[0] >= 3
+print("restarted output identical: %d datasets, %d samples" % (len(da), da["series/step"].shape[0]))
+PYEOF
+# refuse to overwrite
+"$T" run "$SRC/profiles/demo.ini" --steps 10 -o "$D/full.h5" --threads 2 2>"$D/d.log"
+rc=$?
+[ $rc -eq 2 ] || fail "overwrite without --force: exit $rc, expected 2"
+grep -q "refusing to overwrite" "$D/d.log" || fail "no clear message: $(cat "$D/d.log")"
+"$T" run "$SRC/profiles/demo.ini" --steps 10 -o "$D/full.h5" --threads 2 --force 2>/dev/null || fail "--force"
+echo "all checks passed"

@@ -18,18 +18,27 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 
 add_library(tumble_core STATIC
   src/error.c src/params.c src/contact.c src/grains.c src/cells.c src/neighbor.c
-  src/scene.c src/forces.c src/walls.c src/integrate.c src/sim.c src/measure.c src/report.c)
+  src/scene.c src/forces.c src/walls.c src/integrate.c src/sim.c src/measure.c src/report.c src/topology.c
+  src/snapshot.c src/analysis.c src/output.c src/insitu.c src/state.c)
 target_include_directories(tumble_core PUBLIC include)
 target_compile_options(tumble_core PUBLIC -Wall -Wextra)
 if(TUMBLE_NATIVE)
   target_compile_options(tumble_core PUBLIC -march=native)
 endif()
 target_compile_definitions(tumble_core PUBLIC TUMBLE_VERSION="${PROJECT_VERSION}")
+# sqrt without errno, so that the contact-law loops vectorise (results unchanged: sqrt is exact)
+set_source_files_properties(src/forces.c src/walls.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" TUMBLE_BT)
+set_source_files_properties(src/topology.c PROPERTIES COMPILE_DEFINITIONS
+  "TUMBLE_C_FLAGS=\"${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${TUMBLE_BT}} $<$<BOOL:${TUMBLE_NATIVE}>:-march=native> -fopenmp\"")
 target_link_libraries(tumble_core PUBLIC OpenMP::OpenMP_C PkgConfig::INIH PkgConfig::HWLOC m)
 target_include_directories(tumble_core PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(tumble_core PUBLIC ${HDF5_C_LIBRARIES})
+find_package(Threads REQUIRED)
+target_link_libraries(tumble_core PUBLIC Threads::Threads)
 
-add_executable(tumble src/main.c src/cli_common.c src/cli_check.c src/cli_run.c)
+add_executable(tumble src/main.c src/cli_common.c src/cli_check.c src/cli_run.c
+  src/cli_info.c src/cli_bench.c)
 target_link_libraries(tumble PRIVATE tumble_core)
 
 enable_testing()

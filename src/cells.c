@@ -20,6 +20,20 @@ uint64_t tb_morton_key(uint32_t ix, uint32_t iy, uint32_t iz) {
   return spread3(ix) | spread3(iy) << 1 | spread3(iz) << 2;
 }
 
+static uint64_t spread2(uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 16) & 0x0000ffff0000ffffULL;
+  v = (v | v << 8) & 0x00ff00ff00ff00ffULL;
+  v = (v | v << 4) & 0x0f0f0f0f0f0f0f0fULL;
+  v = (v | v << 2) & 0x3333333333333333ULL;
+  v = (v | v << 1) & 0x5555555555555555ULL;
+  return v;
+}
+
+uint64_t tb_cells_order_key(uint32_t ix, uint32_t iy, uint32_t iz) {
+  return (uint64_t)ix << 42 | spread2(iy) | spread2(iz) << 1;
+}
+
 typedef struct keyed {
   uint64_t key;
   uint32_t cell;
@@ -65,7 +79,7 @@ int tb_cells_init(tb_cells *c, double half_len, double radius, double range, siz
     for (int iy = 0; iy < c->n[1]; iy++)
       for (int ix = 0; ix < c->n[0]; ix++) {
         uint32_t lin = (uint32_t)(ix + c->n[0] * (iy + c->n[1] * iz));
-        k[lin].key = tb_morton_key((uint32_t)ix, (uint32_t)iy, (uint32_t)iz);
+        k[lin].key = tb_cells_order_key((uint32_t)ix, (uint32_t)iy, (uint32_t)iz);
         k[lin].cell = lin;
       }
   qsort(k, c->ncell, sizeof *k, by_key);

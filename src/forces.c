@@ -1,63 +1,135 @@
 /* Pair forces over the half neighbour list, in parallel without atomics.
- * The cell grid is cut along the drum axis into blocks of block_width (>= 2) cell layers. A pair is
- * handled by the block of its first grain and writes only to grains in that block or one layer
- * beside it, so the even blocks never touch each other, nor do the odd ones: two phases (even,
- * odd), each a parallel loop over its blocks. The blocks do not depend on the thread count and a
- * block is done by one thread in a fixed order, so every grain's force is summed in the same order
- * on any number of threads: results are identical bit for bit (docs/architecture.md). */
+ * Grains are sorted by cell layer along the drum axis (x), then in Morton order inside the layer
+ * (cells.h), and the half list keeps a pair once with j > i, so the partner j of a grain in layer b
+ * lies in layer b or b + 1. A pair is handled by the layer (block) of its first grain, which then
+ * writes only to layers b and b + 1: the even blocks never touch each other, nor do the odd ones.
+ * Two phases (even, odd), each a parallel loop over its blocks. The blocks do not depend on the
+ * thread count and a block is done by one thread in a fixed order, so every grain's force is summed
+ * in the same order on any number of threads: results are identical bit for bit.
+ * Inside a block the pairs go through in chunks: a vector pass computes the overlaps of the listed
+ * pairs, a scalar pass packs the pairs in contact, a vector pass evaluates the contact law of SPEC
+ * §2 on them (the same operations as tb_contact_kernel, in the same order: IEEE sqrt and division
+ * are exact in SIMD too, and C11 mode does not contract into FMA), and a scalar pass adds the forces
+ * to both grains in list order. docs/architecture.md gives the measurements behind this. */
 #include <stdint.h>
 
 #include "tumble/contact.h"
 #include "tumble/sim.h"
 
-static void block_pairs(tb_sim *s, int b) {
+#define TB_CHUNK 256 /* pairs per chunk: the scratch (about 30 KiB) stays in L1 */
+
+typedef struct chunk {
+  uint32_t ci[TB_CHUNK], cj[TB_CHUNK]; /* listed pairs */
+  double ov[TB_CHUNK];                 /* (R_i + R_j)^2 - r^2 > 0 in contact */
+  int32_t ki[TB_CHUNK], kj[TB_CHUNK];  /* pairs in contact */
+  int32_t kt[TB_CHUNK];                /* their law: 2 species_i + species_j */
+  double fx[TB_CHUNK], fy[TB_CHUNK], fz[TB_CHUNK];
+  double tix[TB_CHUNK], tiy[TB_CHUNK], tiz[TB_CHUNK];
+  double tjx[TB_CHUNK], tjy[TB_CHUNK], tjz[TB_CHUNK];
+  double ratio[TB_CHUNK];
+} chunk;
+
+typedef struct law_table { /* per species pair, index 2 s_i + s_j */
+  double k[4], gn[4], mu[4], gt[4];
+} law_table;
+
+static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk *restrict c, int n,
+                      tb_block_diag *d) {
+  const double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z, *restrict rad = g->rad;
+  /* 1. overlaps of the listed pairs (vector, gathers) */
+#pragma omp simd
+  for (int q = 0; q < n; q++) {
+    const uint32_t i = c->ci[q], j = c->cj[q];
+    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+    const double rs = rad[i] + rad[j];
+    c->ov[q] = rs * rs - (dx * dx + dy * dy + dz * dz);
+  }
+  /* 2. pack the pairs in contact (branch-free) */
+  const uint8_t *restrict sp = g->species;
+  int m = 0;
+  for (int q = 0; q < n; q++) {
+    const uint32_t i = c->ci[q], j = c->cj[q];
+    c->ki[m] = (int32_t)i, c->kj[m] = (int32_t)j, c->kt[m] = 2 * sp[i] + sp[j];
+    m += c->ov[q] > 0.0;
+  }
+  if (m == 0) return;
+  /* 3. the contact law (vector); see tb_contact_kernel for the equations */
+  const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
+  const double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
+#pragma omp simd
+  for (int q = 0; q < m; q++) {
+    const int32_t i = c->ki[q], j = c->kj[q];
+    const double ri = rad[i], rj = rad[j], rs = ri + rj;
+    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+    const double dist = sqrt(dx * dx + dy * dy + dz * dz), inv = 1.0 / dist, delta = rs - dist;
+    const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+    const double vrx = px[i] - px[j], vry = py[i] - py[j], vrz = pz[i] - pz[j];
+    const double cwx = ri * qx[i] + rj * qx[j], cwy = ri * qy[i] + rj * qy[j],
+                 cwz = ri * qz[i] + rj * qz[j];
+    const int32_t t = c->kt[q];
+    const double sx = vrx - (cwy * nz - cwz * ny);
+    const double sy = vry - (cwz * nx - cwx * nz);
+    const double sz = vrz - (cwx * ny - cwy * nx);
+    const double vn = sx * nx + sy * ny + sz * nz;
+    double fn = L->k[t] * delta - L->gn[t] * vn;
+    fn = fn > 0.0 ? fn : 0.0;
+    const double vsx = sx - vn * nx, vsy = sy - vn * ny, vsz = sz - vn * nz;
+    const double vs = sqrt(vsx * vsx + vsy * vsy + vsz * vsz);
+    const double cap = L->mu[t] * fn, visc = L->gt[t] * vs;
+    const double ft_over_vs = vs > 0.0 ? (visc < cap ? visc : cap) / (vs > 0.0 ? vs : 1.0) : 0.0;
+    c->fx[q] = fn * nx - ft_over_vs * vsx;
+    c->fy[q] = fn * ny - ft_over_vs * vsy;
+    c->fz[q] = fn * nz - ft_over_vs * vsz;
+    const double tx = ft_over_vs * (ny * vsz - nz * vsy);
+    const double ty = ft_over_vs * (nz * vsx - nx * vsz);
+    const double tz = ft_over_vs * (nx * vsy - ny * vsx);
+    c->tix[q] = ri * tx, c->tiy[q] = ri * ty, c->tiz[q] = ri * tz;
+    c->tjx[q] = rj * tx, c->tjy[q] = rj * ty, c->tjz[q] = rj * tz;
+    c->ratio[q] = delta / rs; /* overlap over the pair's mean diameter */
+  }
+  /* 4. accumulate in list order (scalar: i and j repeat inside a chunk) */
+  double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
+  double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
+  for (int q = 0; q < m; q++) {
+    const int32_t i = c->ki[q], j = c->kj[q];
+    fx[i] += c->fx[q], fy[i] += c->fy[q], fz[i] += c->fz[q];
+    tx[i] += c->tix[q], ty[i] += c->tiy[q], tz[i] += c->tiz[q];
+    fx[j] -= c->fx[q], fy[j] -= c->fy[q], fz[j] -= c->fz[q];
+    tx[j] += c->tjx[q], ty[j] += c->tjy[q], tz[j] += c->tjz[q];
+    if (c->ratio[q] > d->max_ratio) d->max_ratio = c->ratio[q], d->i = (uint32_t)i, d->j = (uint32_t)j;
+  }
+  d->contacts += (uint32_t)m;
+}
+
+static void block_pairs(tb_sim *s, const law_table *L, int b) {
   tb_grains *g = &s->g;
-  const tb_cells *c = &s->cells;
   const tb_nlist *nl = &s->nl;
-  const tb_contact_model *m = &s->model;
   tb_block_diag d = {0};
-  const int x0 = b * s->block_width;
-  int x1 = x0 + s->block_width;
-  if (x1 > c->n[0]) x1 = c->n[0];
-  for (int iz = 0; iz < c->n[2]; iz++)
-    for (int iy = 0; iy < c->n[1]; iy++)
-      for (int ix = x0; ix < x1; ix++) {
-        const uint32_t r = c->rank_of_cell[ix + c->n[0] * (iy + c->n[1] * iz)];
-        for (uint32_t i = c->start[r]; i < c->start[r + 1]; i++) {
-          const double xi = g->x[i], yi = g->y[i], zi = g->z[i], ri = g->rad[i];
-          const double vxi = g->px[i], vyi = g->py[i], vzi = g->pz[i];
-          const double wxi = ri * g->qx[i], wyi = ri * g->qy[i], wzi = ri * g->qz[i];
-          const tb_pair_law *row = m->pair[g->species[i]];
-          double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-          for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++) {
-            const uint32_t j = nl->j[k];
-            const double dx = xi - g->x[j], dy = yi - g->y[j], dz = zi - g->z[j];
-            const double rj = g->rad[j], rs = ri + rj;
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            if (r2 >= rs * rs) continue;
-            const double dist = sqrt(r2), inv = 1.0 / dist, delta = rs - dist;
-            double f[3], t[3];
-            tb_contact_kernel(&row[g->species[j]], dx * inv, dy * inv, dz * inv, delta,
-                              vxi - g->px[j], vyi - g->py[j], vzi - g->pz[j],
-                              wxi + rj * g->qx[j], wyi + rj * g->qy[j], wzi + rj * g->qz[j], f, t);
-            fxi += f[0], fyi += f[1], fzi += f[2];
-            txi += t[0], tyi += t[1], tzi += t[2];
-            g->fx[j] -= f[0], g->fy[j] -= f[1], g->fz[j] -= f[2];
-            g->tx[j] += rj * t[0], g->ty[j] += rj * t[1], g->tz[j] += rj * t[2];
-            const double ratio = delta / rs; /* overlap over the pair's mean diameter */
-            if (ratio > d.max_ratio) d.max_ratio = ratio, d.i = i, d.j = j;
-            d.contacts++;
-          }
-          g->fx[i] += fxi, g->fy[i] += fyi, g->fz[i] += fzi;
-          g->tx[i] += ri * txi, g->ty[i] += ri * tyi, g->tz[i] += ri * tzi;
-        }
-      }
+  chunk c;
+  const uint32_t i0 = tb_cells_layer_begin(&s->cells, b), i1 = tb_cells_layer_begin(&s->cells, b + 1);
+  int n = 0;
+  for (uint32_t i = i0; i < i1; i++) {
+    for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++) {
+      c.ci[n] = i, c.cj[n] = nl->j[k];
+      if (++n == TB_CHUNK) chunk_run(g, L, &c, n, &d), n = 0;
+    }
+  }
+  if (n) chunk_run(g, L, &c, n, &d);
   s->blocks[b] = d;
 }
 
 void tb_forces_pairs(tb_sim *s) {
+  law_table L;
+  for (int a = 0; a < 2; a++)
+    for (int b = 0; b < 2; b++) {
+      const tb_pair_law *law = &s->model.pair[a][b];
+      L.k[2 * a + b] = law->k, L.gn[2 * a + b] = law->gamma_n;
+      L.mu[2 * a + b] = law->mu, L.gt[2 * a + b] = law->g_t;
+    }
+  const int nb = s->nblocks;
+#pragma omp parallel
   for (int phase = 0; phase < 2; phase++) {
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int b = phase; b < s->nblocks; b += 2) block_pairs(s, b);
+#pragma omp for schedule(dynamic, 1)
+    for (int b = phase; b < nb; b += 2) block_pairs(s, &L, b);
   }
 }

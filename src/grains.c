@@ -62,6 +62,16 @@ void tb_grains_free(tb_grains *g) {
   memset(g, 0, sizeof *g);
 }
 
+void tb_grains_copy(tb_grains *dst, const tb_grains *src) {
+  const size_t n = src->n;
+  dst->n = n;
+#define COPY(f) memcpy(dst->f, src->f, n * sizeof(double));
+  TB_DOUBLE_FIELDS(COPY)
+#undef COPY
+  memcpy(dst->id, src->id, n * sizeof(uint32_t));
+  memcpy(dst->species, src->species, n);
+}
+
 /* Gather into the spare array, then swap pointers: the old array becomes the next spare. */
 void tb_grains_permute(tb_grains *g, const uint32_t *perm) {
   const size_t n = g->n;

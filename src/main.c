@@ -23,7 +23,11 @@ static void usage(FILE *out) {
           "usage:\n"
           "  tumble check PROFILE [--set section.key=value]...\n"
           "  tumble run PROFILE [--set section.key=value]... [--rotations R | --steps N]\n"
-          "             [--threads N] [-o PREFIX] [--force]\n"
+          "             [--threads N] [-o OUTPUT.h5] [--force]\n"
+          "  tumble run --restart CHECKPOINT [--rotations R | --steps N] [--threads N] [-o OUTPUT.h5]\n"
+          "  tumble info                       (topology, build)\n"
+          "  tumble bench PROFILE [--threads LIST] [--steps N] [--repeat K] [--json FILE]\n"
+          "             [--settle R] [--bind cores|none] [--write-lammps FILE]\n"
           "  tumble version\n"
           "exit codes: 0 ok, 2 bad input (nothing run or written), 3 a run-time guard stopped the "
           "run\n",
@@ -38,6 +42,8 @@ int main(int argc, char **argv) {
   const char *cmd = argv[1];
   if (strcmp(cmd, "check") == 0) return tb_cmd_check(argc, argv);
   if (strcmp(cmd, "run") == 0) return tb_cmd_run(argc, argv);
+  if (strcmp(cmd, "info") == 0) return tb_cmd_info(argc, argv);
+  if (strcmp(cmd, "bench") == 0) return tb_cmd_bench(argc, argv);
   if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
     printf("tumble %s\n", TUMBLE_VERSION);
     return 0;

@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "tumble/neighbor.h"
 
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -13,8 +14,8 @@ int tb_nlist_init(tb_nlist *nl, size_t n, double skin, int max_per_grain, int st
   nl->state_width = state_width;
   nl->n = n;
   nl->start = calloc(n + 1, sizeof(uint32_t));
-  nl->old_start = calloc(n + 1, sizeof(uint32_t));
-  if (!nl->start || !nl->old_start) {
+  nl->old_start = state_width > 0 ? calloc(n + 1, sizeof(uint32_t)) : NULL; /* state transfer only */
+  if (!nl->start || (state_width > 0 && !nl->old_start)) {
     tb_nlist_free(nl);
     tb_err_add(err, TB_EXIT_INPUT, "out of memory for the neighbour list (%zu grains)", n);
     return -1;
@@ -23,6 +24,10 @@ int tb_nlist_init(tb_nlist *nl, size_t n, double skin, int max_per_grain, int st
 }
 
 void tb_nlist_free(tb_nlist *nl) {
+  for (int t = 0; t < nl->nbuf; t++) free(nl->buf[t]);
+  free(nl->buf);
+  free(nl->buf_cap);
+  free(nl->layer_src);
   free(nl->start);
   free(nl->j);
   free(nl->state);
@@ -35,7 +40,9 @@ void tb_nlist_free(tb_nlist *nl) {
 size_t tb_nlist_bytes_per_grain(const tb_nlist *nl) {
   if (nl->n == 0) return 0;
   size_t per_pair = sizeof(uint32_t) + (size_t)nl->state_width * sizeof(double);
-  size_t both = 2 * nl->cap_pairs * per_pair + 2 * (nl->n + 1) * sizeof(uint32_t);
+  const size_t lists = nl->state_width > 0 ? 2 : 1; /* the old list is kept only to carry state */
+  size_t both = lists * (nl->cap_pairs * per_pair + (nl->n + 1) * sizeof(uint32_t));
+  for (int t = 0; t < nl->nbuf; t++) both += nl->buf_cap[t] * sizeof(uint32_t);
   return both / nl->n;
 }
 
@@ -50,10 +57,11 @@ double tb_nlist_max_disp2(const tb_grains *g) {
   return m;
 }
 
-/* Visit the j > i within range of grain i in the 27 cells around it, in a fixed order. When out is
- * NULL only count. */
+/* Visit the j > i within range of grain i in the cells around it (layers ix and ix + 1 only: the
+ * grains of layer ix - 1 all come before i), in a fixed order. Writes at most limit partners to
+ * out and returns how many there are. */
 static uint32_t scan_grain(const tb_cells *c, const tb_grains *g, double skin, uint32_t i,
-                           uint32_t *out) {
+                           uint32_t *out, uint32_t limit) {
   const uint32_t lin = c->gcell[i];
   const int nx = c->n[0], ny = c->n[1], nz = c->n[2];
   const int ix = (int)(lin % (uint32_t)nx), iy = (int)(lin / (uint32_t)nx % (uint32_t)ny),
@@ -66,7 +74,7 @@ static uint32_t scan_grain(const tb_cells *c, const tb_grains *g, double skin, u
     for (int dy = -1; dy <= 1; dy++) {
       const int cy = iy + dy;
       if (cy < 0 || cy >= ny) continue;
-      for (int dx = -1; dx <= 1; dx++) {
+      for (int dx = 0; dx <= 1; dx++) { /* layer ix - 1 holds only grains before i (cells.h) */
         const int cx = ix + dx;
         if (cx < 0 || cx >= nx) continue;
         const uint32_t r = c->rank_of_cell[cx + nx * (cy + ny * cz)];
@@ -76,7 +84,7 @@ static uint32_t scan_grain(const tb_cells *c, const tb_grains *g, double skin, u
           const double ddx = xi - g->x[j], ddy = yi - g->y[j], ddz = zi - g->z[j];
           const double cut = ri + g->rad[j] + skin;
           if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
-            if (out) out[count] = j;
+            if (count < limit) out[count] = j;
             count++;
           }
         }
@@ -99,8 +107,10 @@ static long find_old(const tb_nlist *nl, uint32_t a, uint32_t b, int *swapped) {
 int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *err) {
   const size_t n = g->n;
   /* 1. Morton sort and permutation of every grain array */
+  const double t0 = omp_get_wtime();
   tb_cells_sort(c, n, g->x, g->y, g->z);
   tb_grains_permute(g, c->perm);
+  nl->time_sort += omp_get_wtime() - t0;
   const int keep = nl->state_width > 0 && nl->builds > 0;
   if (keep) { /* the current list becomes the old one */
     uint32_t *t = nl->old_start;
@@ -116,15 +126,52 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
     nl->old_cap = nl->cap_pairs;
     nl->cap_pairs = tc;
   }
-  /* 2. count */
+  /* 2. one pass over the cell layers: thread buffers, then the layers copied into j in order */
+  const int nlay = c->n[0], nth = omp_get_max_threads();
+  if (nth > nl->nbuf || nlay > nl->nlayers) {
+    uint32_t **nb = realloc(nl->buf, (size_t)nth * sizeof *nb);
+    size_t *nc = nb ? realloc(nl->buf_cap, (size_t)nth * sizeof *nc) : NULL;
+    size_t *ls = nc ? realloc(nl->layer_src, 3 * (size_t)nlay * sizeof *ls) : NULL;
+    if (nb) nl->buf = nb;
+    if (nc) nl->buf_cap = nc;
+    if (ls) nl->layer_src = ls, nl->nlayers = nlay;
+    if (!ls) return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
+    for (int t = nl->nbuf; t < nth; t++) nl->buf[t] = NULL, nl->buf_cap[t] = 0;
+    if (nth > nl->nbuf) nl->nbuf = nth;
+  }
   uint32_t *cnt = nl->start + 1;
+  const uint32_t limit = (uint32_t)nl->max_per_grain;
+  int oom = 0;
+#pragma omp parallel reduction(+ : oom)
+  {
+    const int t = omp_get_thread_num();
+    size_t used = 0;
+#pragma omp for schedule(dynamic, 1)
+    for (int b = 0; b < nlay; b++) {
+      const size_t off = used;
+      const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
+      for (uint32_t i = i0; i < i1 && !oom; i++) {
+        if (used + limit > nl->buf_cap[t]) {
+          size_t cap = nl->buf_cap[t] + nl->buf_cap[t] / 4 + 1024 + limit;
+          uint32_t *nb = realloc(nl->buf[t], cap * sizeof *nb);
+          if (!nb) {
+            oom = 1;
+            break;
+          }
+          nl->buf[t] = nb, nl->buf_cap[t] = cap;
+        }
+        cnt[i] = scan_grain(c, g, nl->skin, i, nl->buf[t] + used, limit);
+        used += cnt[i] < limit ? cnt[i] : limit;
+      }
+      nl->layer_src[3 * b] = (size_t)t, nl->layer_src[3 * b + 1] = off;
+      nl->layer_src[3 * b + 2] = used - off;
+    }
+  }
+  if (oom) return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
   long worst = -1;
   uint32_t worst_count = 0;
-#pragma omp parallel for schedule(dynamic, 256)
-  for (size_t i = 0; i < n; i++) cnt[i] = scan_grain(c, g, nl->skin, (uint32_t)i, NULL);
   for (size_t i = 0; i < n; i++)
-    if (cnt[i] > (uint32_t)nl->max_per_grain && cnt[i] > worst_count)
-      worst = (long)i, worst_count = cnt[i];
+    if (cnt[i] > limit && cnt[i] > worst_count) worst = (long)i, worst_count = cnt[i];
   if (worst >= 0) {
     tb_err_add(err, TB_EXIT_GUARD,
                "step %ld: grain %u at (%.4g, %.4g, %.4g) m has %u neighbours, more than "
@@ -152,9 +199,13 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
     nl->state = ns;
     nl->cap_pairs = cap;
   }
-  /* 3. fill */
-#pragma omp parallel for schedule(dynamic, 256)
-  for (size_t i = 0; i < n; i++) scan_grain(c, g, nl->skin, (uint32_t)i, nl->j + nl->start[i]);
+  /* 3. the layers into place */
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nlay; b++) {
+    const size_t *src = nl->layer_src + 3 * b;
+    memcpy(nl->j + nl->start[tb_cells_layer_begin(c, b)], nl->buf[src[0]] + src[1],
+           src[2] * sizeof(uint32_t));
+  }
   /* 4. carry per-contact state: new (i, j) was old (perm[i], perm[j]) */
   const int w = nl->state_width;
   if (w > 0) {

@@ -10,3 +10,9 @@ endforeach()
 # Command-line tests (bad input, demo scene) run the built program through a shell script.
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
+# Output, checkpoint and restart of tumble run (HDF5, SWMR, SIGKILL/SIGTERM).
+add_test(NAME cli_restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.sh $<TARGET_FILE:tumble>
+  ${CMAKE_SOURCE_DIR})
+add_test(NAME cli_kill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill.sh $<TARGET_FILE:tumble>
+  ${CMAKE_SOURCE_DIR})
+add_test(NAME cli_demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_demo.sh $<TARGET_FILE:tumble> ${CMAKE_SOURCE_DIR})

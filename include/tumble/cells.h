@@ -1,8 +1,10 @@
 /* Cell grid over the drum's bounding box and the Morton sort of grains by cell.
  * Cells are at least the largest interaction range (2 R_max + skin) so that every neighbour lies
- * in the 27 cells around a grain. Grains are ordered by the Morton rank of their cell with a
- * stable counting sort (O(n + cells), deterministic), which also yields each cell's slice of the
- * grain arrays. */
+ * in the 27 cells around a grain. Grains are ordered by the rank of their cell with a stable
+ * counting sort (O(n + cells), deterministic), which also yields each cell's slice of the grain
+ * arrays. The rank orders the cells by layer along the drum axis (x) first, then in Morton (Z)
+ * order of (y, z) inside the layer: each layer is one contiguous slice of the grain arrays (the
+ * colored force loop works on layers, forces.c) and neighbours stay close in memory. */
 #ifndef TUMBLE_CELLS_H
 #define TUMBLE_CELLS_H
 
@@ -17,7 +19,7 @@ typedef struct tb_cells {
   double inv_h;            /* 1/m */
   int n[3];                /* cells along x, y, z */
   size_t ncell;
-  uint32_t *rank_of_cell;  /* linear index (ix + nx (iy + ny iz)) -> Morton rank */
+  uint32_t *rank_of_cell;  /* linear index (ix + nx (iy + ny iz)) -> rank (layer, then Morton) */
   uint32_t *start;         /* by rank, ncell + 1 entries: grains [start[r], start[r+1]) */
   uint32_t *gcell;         /* per grain: linear cell index (valid after tb_cells_sort) */
   uint32_t *perm;          /* per grain: old index of new position k (last sort) */
@@ -44,6 +46,12 @@ static inline uint32_t tb_cells_index(const tb_cells *c, double x, double y, dou
 void tb_cells_sort(tb_cells *c, size_t n, const double *x, const double *y, const double *z);
 /* 64-bit Morton key of cell coordinates (21 bits each). */
 uint64_t tb_morton_key(uint32_t ix, uint32_t iy, uint32_t iz);
+/* The key that orders the cells: layer ix in the top bits, then the 2D Morton key of (iy, iz). */
+uint64_t tb_cells_order_key(uint32_t ix, uint32_t iy, uint32_t iz);
+/* First grain of x layer ix (after tb_cells_sort); layer ix holds [begin(ix), begin(ix + 1)). */
+static inline uint32_t tb_cells_layer_begin(const tb_cells *c, int ix) {
+  return c->start[(size_t)ix * (size_t)c->n[1] * (size_t)c->n[2]];
+}
 size_t tb_cells_bytes(const tb_cells *c);
 
 #endif

@@ -37,6 +37,8 @@ int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err);
 void tb_grains_free(tb_grains *g);
 /* Reorder every per-grain array: new index k takes old index perm[k]. */
 void tb_grains_permute(tb_grains *g, const uint32_t *perm);
+/* Copy every per-grain array of src into dst (allocated for at least src->n grains). */
+void tb_grains_copy(tb_grains *dst, const tb_grains *src);
 /* Bytes held per grain by this storage (for the memory estimate). */
 size_t tb_grains_bytes_per_grain(void);
 

@@ -26,6 +26,14 @@ typedef struct tb_nlist {
   double skin;       /* m */
   int max_per_grain; /* capacity guard */
   long builds;       /* number of builds so far */
+  double time_sort;  /* s, accumulated wall time of the Morton sort and permutation */
+  /* one-pass build: each thread scans whole cell layers into its own buffer, then the layers are
+   * copied into j in order (the list does not depend on the thread count) */
+  int nbuf;            /* thread buffers allocated */
+  uint32_t **buf;      /* per thread */
+  size_t *buf_cap;     /* per thread, entries */
+  size_t *layer_src;   /* per layer: thread, offset, count (3 entries) */
+  int nlayers;
   size_t n;          /* grains the list was built for */
 } tb_nlist;
 

@@ -1,0 +1,89 @@
+/* Results independent of the thread count, bit for bit: the demo scene (about 2 500 grains falling
+ * from the grid into a bed, many contacts and neighbour rebuilds) run for 2 000 steps on 1, 2 and 3
+ * threads, unpinned and pinned one thread per core, must give identical positions, velocities and
+ * angular velocities of every grain (compared by id, with memcmp: no tolerance). */
+#include <omp.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "tumble/params.h"
+#include "tumble/sim.h"
+#include "tumble/topology.h"
+
+enum { NF = 9 };
+
+/* Run the scene on nthreads threads and return the state in id order (NF arrays of n). */
+static double *run_once(const tb_params *p, int nthreads, int bind, long steps, size_t *n_out,
+                        long *builds, size_t *contacts) {
+  tb_err err;
+  tb_err_clear(&err);
+  char pin[1024];
+  tb_topology_bind_threads(nthreads, bind, pin, sizeof pin, NULL);
+  omp_set_num_threads(nthreads);
+  tb_sim *s = malloc(sizeof *s);
+  if (tb_sim_init(s, p, &err) || tb_sim_run(s, steps, &err)) {
+    CHECK(0, "%d threads: %s", nthreads, err.msg);
+    free(s);
+    return NULL;
+  }
+  const tb_grains *g = &s->g;
+  const size_t n = g->n;
+  double *out = malloc(NF * n * sizeof *out);
+  const double *f[NF] = {g->x, g->y, g->z, g->vx, g->vy, g->vz, g->wx, g->wy, g->wz};
+  for (size_t i = 0; i < n; i++)
+    for (int q = 0; q < NF; q++) out[q * n + g->id[i]] = f[q][i];
+  *n_out = n, *builds = s->nl.builds, *contacts = s->contacts;
+  printf("%d threads, pinning %s: %zu grains, step %ld, %ld builds, %zu contacts\n", nthreads, pin,
+         n, s->step, s->nl.builds, s->contacts);
+  tb_sim_free(s);
+  free(s);
+  return out;
+}
+
+int main(void) {
+  tb_profile prof;
+  tb_err err;
+  tb_err_clear(&err);
+  tb_params_defaults(&prof);
+  /* the demo scene (profiles/demo.ini) */
+  const char *sets[] = {"drum.length=0.1", "scene.kind=pulse", "scene.pulse_length=0.02",
+                        "scene.pulse_count=1648"};
+  for (size_t k = 0; k < sizeof sets / sizeof *sets; k++) tb_params_set(&prof, sets[k], &err);
+  CHECK(err.count == 0, "profile: %s", err.msg);
+  if (err.count) TEST_DONE();
+  const long steps = 2000;
+  size_t n0 = 0, n = 0, contacts = 0;
+  long builds = 0;
+  double *ref = run_once(&prof.p, 1, TB_BIND_NONE, steps, &n0, &builds, &contacts);
+  CHECK(ref != NULL, "reference run failed");
+  if (!ref) TEST_DONE();
+  /* the comparison means something only if the bed is dense and the list was rebuilt */
+  CHECK(contacts > n0 / 2, "only %zu contacts among %zu grains", contacts, n0);
+  CHECK(builds >= 5, "only %ld neighbour builds", builds);
+  const char *names[NF] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"};
+  const int threads[] = {1, 2, 3};
+  for (int bind = TB_BIND_NONE; bind <= TB_BIND_CORES; bind++)
+    for (int t = 0; t < 3; t++) {
+      if (bind == TB_BIND_NONE && threads[t] == 1) continue; /* the reference */
+      double *got = run_once(&prof.p, threads[t], bind, steps, &n, &builds, &contacts);
+      if (!got) continue;
+      CHECK(n == n0, "%zu grains, want %zu", n, n0);
+      for (int q = 0; q < NF && n == n0; q++) {
+        size_t diff = 0, first = 0;
+        for (size_t i = 0; i < n; i++)
+          if (memcmp(&got[q * n + i], &ref[q * n + i], sizeof(double)) != 0)
+            if (diff++ == 0) first = i;
+        CHECK(diff == 0,
+              "%d threads, %s: %s differs from the 1-thread run for %zu grains (first: id %zu, "
+              "%.17g vs %.17g)",
+              threads[t], bind ? "pinned" : "unpinned", names[q], diff, first,
+              diff ? got[q * n + first] : 0.0, diff ? ref[q * n + first] : 0.0);
+      }
+      free(got);
+    }
+  free(ref);
+  TEST_DONE();
+}

@@ -23,6 +23,7 @@
 #include "tumble/scene.h"
 #include "tumble/sim.h"
 #include "tumble/state.h"
+#include "tumble/topology.h"
 
 enum { TB_RING_BUFFERS = 3, TB_MAX_CHUNK = 500 };
 
@@ -197,6 +198,9 @@ int tb_cmd_run(int argc, char **argv) {
     return tb_cli_fail(&err, "run");
   }
   if (c.threads > 0) omp_set_num_threads(c.threads);
+  char pinning[1024];
+  int analysis_core = -1;
+  tb_topology_bind_threads(omp_get_max_threads(), c.bind, pinning, sizeof pinning, &analysis_core);
   size_t count[TB_NSPECIES];
   if (tb_scene_count(p, count, &err)) return tb_cli_fail(&err, "run");
   tb_sim *s = malloc(sizeof *s);
@@ -241,6 +245,7 @@ int tb_cmd_run(int argc, char **argv) {
           s->step, L.total, L.total * s->dt / period, omp_get_max_threads(), out_path,
           L.analysis ? "on its own thread" : "off", L.sample_every,
           L.snap_every == LONG_MAX ? 0 : L.snap_every, ckpt_path);
+  fprintf(stderr, "pinning: %s\n", pinning);
   /* output and analysis thread */
   if (tb_insitu_init(ins, s, TB_RING_BUFFERS, &err)) {
     rc = tb_cli_fail(&err, "run");
@@ -262,6 +267,7 @@ int tb_cmd_run(int argc, char **argv) {
       goto done_ins;
     }
   }
+  ins->core = analysis_core;
   if (L.analysis && tb_insitu_start(ins, out, &err)) {
     rc = tb_cli_fail(&err, "run");
     tb_output_close(out, &err);

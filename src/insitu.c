@@ -2,6 +2,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "tumble/insitu.h"
 
+#include "tumble/topology.h"
+
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,6 +11,7 @@
 
 int tb_insitu_init(tb_insitu *p, const tb_sim *s, int nbuf, tb_err *err) {
   memset(p, 0, sizeof *p);
+  p->core = -1;
   if (tb_analysis_init(&p->an, s, err)) return -1;
   for (int sp = 0; sp < TB_NSPECIES; sp++) {
     p->sample.count[sp] = calloc((size_t)p->an.nslices, sizeof(int32_t));
@@ -20,6 +23,7 @@ int tb_insitu_init(tb_insitu *p, const tb_sim *s, int nbuf, tb_err *err) {
 static void *analysis_main(void *arg) {
   tb_insitu *p = arg;
   tb_snapshot *q;
+  if (p->core >= 0) tb_topology_bind_self_to_core(p->core);
   while ((q = tb_snap_ring_take(&p->ring)) != NULL) {
     if (p->err.code == 0) {
       tb_analysis_load(&p->an, q);

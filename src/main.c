@@ -23,7 +23,7 @@ static void usage(FILE *out) {
           "usage:\n"
           "  tumble check PROFILE [--set section.key=value]...\n"
           "  tumble run PROFILE [--set section.key=value]... [--rotations R | --steps N]\n"
-          "             [--threads N] [-o OUTPUT.h5] [--force]\n"
+          "             [--threads N] [--bind cores|none] [-o OUTPUT.h5] [--force]\n"
           "  tumble run --restart CHECKPOINT [--rotations R | --steps N] [--threads N] [-o OUTPUT.h5]\n"
           "  tumble info                       (topology, build)\n"
           "  tumble bench PROFILE [--threads LIST] [--steps N] [--repeat K] [--json FILE]\n"

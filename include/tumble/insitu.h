@@ -17,6 +17,7 @@ typedef struct tb_insitu {
   tb_sample sample;
   pthread_t thread;
   int running;
+  int core;          /* core the analysis thread pins itself to, or -1 (set before start) */
   tb_err err;        /* the analysis thread's first error (read after drain or stop) */
   long samples, snapshots; /* pushed by the integrator */
   double drain_s;    /* s, integrator time spent draining the ring (checkpoints, end) */

@@ -258,6 +258,7 @@ int tb_cmd_bench(int argc, char **argv) {
       memset(s->timer, 0, sizeof s->timer);
       s->nl.time_sort = 0;
       double npair = 0, ncont = 0;
+      const long builds0 = s->nl.builds;
       const double a = omp_get_wtime();
       for (long done = 0; done < steps;) { /* sample the list and contacts every 100 steps */
         const long chunk = steps - done < 100 ? steps - done : 100;
@@ -275,8 +276,8 @@ int tb_cmd_bench(int argc, char **argv) {
       st->phase[4] = s->timer[TB_TIMER_INTEGRATE] / steps;
       st->npair = npair / steps / (double)s->g.n;
       st->ncontact = ncont / steps / (double)s->g.n;
-      fprintf(stderr, "bench: %d threads, run %d/%d: %.4g particle-steps/s\n", threads[k], r + 1,
-                      repeat, st->pss);
+      fprintf(stderr, "bench: %d threads, run %d/%d: %.4g particle-steps/s, %.1f steps per list build\n",
+              threads[k], r + 1, repeat, st->pss, (double)steps / (double)(s->nl.builds - builds0));
     }
     bpg = bytes_per_grain(s);
   }
@@ -335,8 +336,9 @@ int tb_cmd_bench(int argc, char **argv) {
               k + 1 < nthr ? "," : "");
   }
   printf("# Mps/s: million particle-steps/s; per core: median / min(threads, cores); eff: median / "
-         "(threads x 1-thread median); phases: wall time per step (forces = pair forces incl. "
-         "zeroing); nb/g: half-list pairs per grain; ct/g: grain-grain contacts per grain\n");
+         "(threads x 1-thread median); phases: wall time per step (forces = pair forces; integ = "
+         "the kick-drift sweep incl. zeroing and wall forces, walls = only evaluations outside a "
+         "step); nb/g: half-list pairs per grain; ct/g: grain-grain contacts per grain\n");
   if (js) {
     fprintf(js, "  ]\n}\n");
     fclose(js);

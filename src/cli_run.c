@@ -325,11 +325,12 @@ int tb_cmd_run(int argc, char **argv) {
   fprintf(stderr, "summary: kinetic energy %.4g J (rotation %.4g J), largest overlap %.2f%% of a "
                   "mean pair diameter (over the run), %zu contacts, %ld neighbour builds\n",
           bed.ke_trans + bed.ke_rot, bed.ke_rot, 100 * s->run_max_overlap, s->contacts, s->nl.builds);
-  const double tt = s->timer[0] + s->timer[1] + s->timer[2] + s->timer[3];
-  fprintf(stderr, "summary: time per phase: pairs %.1f%%, walls %.1f%%, neighbours+sort %.1f%%, "
-                  "integration %.1f%%\n",
-          100 * s->timer[0] / tt, 100 * s->timer[1] / tt, 100 * s->timer[2] / tt,
-          100 * s->timer[3] / tt);
+  const double tt = s->timer[TB_TIMER_PAIRS] + s->timer[TB_TIMER_WALLS] +
+                    s->timer[TB_TIMER_NEIGHBOR] + s->timer[TB_TIMER_INTEGRATE];
+  fprintf(stderr, "summary: time per phase: pairs %.1f%%, neighbours+sort %.1f%%, integration "
+                  "with walls and zeroing (one sweep) %.1f%%\n",
+          100 * s->timer[TB_TIMER_PAIRS] / tt, 100 * s->timer[TB_TIMER_NEIGHBOR] / tt,
+          100 * (s->timer[TB_TIMER_INTEGRATE] + s->timer[TB_TIMER_WALLS]) / tt);
   fprintf(stderr, "summary: output %s: %lld samples, %lld snapshots (analysis %s); the integrator "
                   "spent %.3g s (%.2f%% of the run) copying snapshots, waited %.3g s for a free "
                   "buffer (%ld times) and %.3g s for checkpoints; analysis thread CPU %.3g s; "

@@ -3,26 +3,35 @@
  * (cells.h), and the half list keeps a pair once with j > i, so the partner j of a grain in layer b
  * lies in layer b or b + 1. A pair is handled by the layer (block) of its first grain, which then
  * writes only to layers b and b + 1: the even blocks never touch each other, nor do the odd ones.
- * Two phases (even, odd), each a parallel loop over its blocks. The blocks do not depend on the
- * thread count and a block is done by one thread in a fixed order, so every grain's force is summed
- * in the same order on any number of threads: results are identical bit for bit.
+ * Two phases (even, odd), one barrier between them, called by every thread of the step's team
+ * (sim.c); each thread does the blocks of each color in its contiguous range (tb_sim_thread_blocks).
+ * The blocks do not depend on the thread count and a block is done by one thread in a fixed order,
+ * so every grain's force is summed in the same order on any number of threads: results are
+ * identical bit for bit.
  * Inside a block the pairs go through in chunks: a vector pass computes the overlaps of the listed
- * pairs, a scalar pass packs the pairs in contact, a vector pass evaluates the contact law of SPEC
+ * pairs and packs those in contact with what the law needs again (separation, distance^2, radii;
+ * AVX-512: compress in a register), a vector pass evaluates the contact law of SPEC
  * §2 on them (the same operations as tb_contact_kernel, in the same order: IEEE sqrt and division
  * are exact in SIMD too, and C11 mode does not contract into FMA), and a scalar pass adds the forces
  * to both grains in list order. docs/architecture.md gives the measurements behind this. */
+#include <omp.h>
 #include <stdint.h>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "tumble/contact.h"
 #include "tumble/sim.h"
 
-#define TB_CHUNK 256 /* pairs per chunk: the scratch (about 30 KiB) stays in L1 */
+#define TB_CHUNK 512 /* pairs per chunk: the scratch (80 KiB) stays in L2; 256: 4 % slower */
 
 typedef struct chunk {
   uint32_t ci[TB_CHUNK], cj[TB_CHUNK]; /* listed pairs */
   double ov[TB_CHUNK];                 /* (R_i + R_j)^2 - r^2 > 0 in contact */
-  int32_t ki[TB_CHUNK], kj[TB_CHUNK];  /* pairs in contact */
-  int32_t kt[TB_CHUNK];                /* their law: 2 species_i + species_j */
+  int32_t ki[TB_CHUNK + 8], kj[TB_CHUNK + 8]; /* pairs in contact (+8: vector stores) */
+  int32_t kt[TB_CHUNK + 8];                   /* their law: 2 species_i + species_j */
+  double kdx[TB_CHUNK + 8], kdy[TB_CHUNK + 8], kdz[TB_CHUNK + 8]; /* their x_i - x_j */
+  double kr2[TB_CHUNK + 8], kri[TB_CHUNK + 8], krj[TB_CHUNK + 8]; /* |x_i - x_j|^2, R_i, R_j */
   double fx[TB_CHUNK], fy[TB_CHUNK], fz[TB_CHUNK];
   double tix[TB_CHUNK], tiy[TB_CHUNK], tiz[TB_CHUNK];
   double tjx[TB_CHUNK], tjy[TB_CHUNK], tjz[TB_CHUNK];
@@ -36,6 +45,52 @@ typedef struct law_table { /* per species pair, index 2 s_i + s_j */
 static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk *restrict c, int n,
                       tb_block_diag *d) {
   const double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z, *restrict rad = g->rad;
+  const uint8_t *restrict sp = g->species;
+  int m = 0;
+#if defined(__AVX512F__)
+  /* 1+2. overlaps of the listed pairs and packing of those in contact, 8 pairs per vector:
+   * gathers, a compare, and a compress in a register (a compressing store to memory is slow on
+   * some cores); the stores may write up to 8 lanes past m, which the chunk leaves room for */
+  const __m512d zero = _mm512_setzero_pd();
+  for (int q = 0; q < n; q += 8) {
+    const __mmask8 live = n - q >= 8 ? 0xff : (__mmask8)((1u << (n - q)) - 1);
+    const __m256i vi = _mm256_maskz_loadu_epi32(live, c->ci + q);
+    const __m256i vj = _mm256_maskz_loadu_epi32(live, c->cj + q);
+    const __m512d dx = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vi, x, 8),
+                                     _mm512_mask_i32gather_pd(zero, live, vj, x, 8));
+    const __m512d dy = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vi, y, 8),
+                                     _mm512_mask_i32gather_pd(zero, live, vj, y, 8));
+    const __m512d dz = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vi, z, 8),
+                                     _mm512_mask_i32gather_pd(zero, live, vj, z, 8));
+    const __m512d ri = _mm512_mask_i32gather_pd(zero, live, vi, rad, 8);
+    const __m512d rj = _mm512_mask_i32gather_pd(zero, live, vj, rad, 8);
+    const __m512d rs = _mm512_add_pd(ri, rj);
+    const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                     _mm512_mul_pd(dz, dz));
+    const __m512d ov = _mm512_sub_pd(_mm512_mul_pd(rs, rs), r2);
+    const __mmask8 hit = _mm512_mask_cmp_pd_mask(live, ov, zero, _CMP_GT_OQ);
+    if (!hit) continue;
+    /* species are bytes: gather 32-bit words at byte offsets and keep the low byte (grains.c
+     * pads the species array so the last word stays inside it) */
+    const __m256i sel = _mm256_set1_epi32(0xff);
+    const __m256i si = _mm256_and_si256(_mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), hit,
+                                                                     vi, sp, 1), sel);
+    const __m256i sj = _mm256_and_si256(_mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), hit,
+                                                                     vj, sp, 1), sel);
+    const __m256i kt = _mm256_add_epi32(_mm256_add_epi32(si, si), sj);
+    _mm256_storeu_si256((__m256i *)(c->ki + m), _mm256_maskz_compress_epi32(hit, vi));
+    _mm256_storeu_si256((__m256i *)(c->kj + m), _mm256_maskz_compress_epi32(hit, vj));
+    _mm256_storeu_si256((__m256i *)(c->kt + m), _mm256_maskz_compress_epi32(hit, kt));
+    /* what the contact law needs again, so that it gathers only the velocities */
+    _mm512_storeu_pd(c->kdx + m, _mm512_maskz_compress_pd(hit, dx));
+    _mm512_storeu_pd(c->kdy + m, _mm512_maskz_compress_pd(hit, dy));
+    _mm512_storeu_pd(c->kdz + m, _mm512_maskz_compress_pd(hit, dz));
+    _mm512_storeu_pd(c->kr2 + m, _mm512_maskz_compress_pd(hit, r2));
+    _mm512_storeu_pd(c->kri + m, _mm512_maskz_compress_pd(hit, ri));
+    _mm512_storeu_pd(c->krj + m, _mm512_maskz_compress_pd(hit, rj));
+    m += __builtin_popcount(hit);
+  }
+#else
   /* 1. overlaps of the listed pairs (vector, gathers) */
 #pragma omp simd
   for (int q = 0; q < n; q++) {
@@ -45,13 +100,15 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
     c->ov[q] = rs * rs - (dx * dx + dy * dy + dz * dz);
   }
   /* 2. pack the pairs in contact (branch-free) */
-  const uint8_t *restrict sp = g->species;
-  int m = 0;
   for (int q = 0; q < n; q++) {
     const uint32_t i = c->ci[q], j = c->cj[q];
+    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
     c->ki[m] = (int32_t)i, c->kj[m] = (int32_t)j, c->kt[m] = 2 * sp[i] + sp[j];
+    c->kdx[m] = dx, c->kdy[m] = dy, c->kdz[m] = dz, c->kr2[m] = dx * dx + dy * dy + dz * dz;
+    c->kri[m] = rad[i], c->krj[m] = rad[j];
     m += c->ov[q] > 0.0;
   }
+#endif
   if (m == 0) return;
   /* 3. the contact law (vector); see tb_contact_kernel for the equations */
   const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
@@ -59,9 +116,9 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
 #pragma omp simd
   for (int q = 0; q < m; q++) {
     const int32_t i = c->ki[q], j = c->kj[q];
-    const double ri = rad[i], rj = rad[j], rs = ri + rj;
-    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-    const double dist = sqrt(dx * dx + dy * dy + dz * dz), inv = 1.0 / dist, delta = rs - dist;
+    const double ri = c->kri[q], rj = c->krj[q], rs = ri + rj;
+    const double dx = c->kdx[q], dy = c->kdy[q], dz = c->kdz[q];
+    const double dist = sqrt(c->kr2[q]), inv = 1.0 / dist, delta = rs - dist;
     const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
     const double vrx = px[i] - px[j], vry = py[i] - py[j], vrz = pz[i] - pz[j];
     const double cwx = ri * qx[i] + rj * qx[j], cwy = ri * qy[i] + rj * qy[j],
@@ -118,7 +175,7 @@ static void block_pairs(tb_sim *s, const law_table *L, int b) {
   s->blocks[b] = d;
 }
 
-void tb_forces_pairs(tb_sim *s) {
+void tb_forces_pairs_team(tb_sim *s) {
   law_table L;
   for (int a = 0; a < 2; a++)
     for (int b = 0; b < 2; b++) {
@@ -126,10 +183,12 @@ void tb_forces_pairs(tb_sim *s) {
       L.k[2 * a + b] = law->k, L.gn[2 * a + b] = law->gamma_n;
       L.mu[2 * a + b] = law->mu, L.gt[2 * a + b] = law->g_t;
     }
-  const int nb = s->nblocks;
-#pragma omp parallel
+  int b0, b1;
+  tb_sim_thread_blocks(s, omp_get_thread_num(), omp_get_num_threads(), &b0, &b1);
   for (int phase = 0; phase < 2; phase++) {
-#pragma omp for schedule(dynamic, 1)
-    for (int b = phase; b < nb; b += 2) block_pairs(s, &L, b);
+    for (int b = b0 + ((b0 & 1) != phase); b < b1; b += 2) block_pairs(s, &L, b);
+    if (phase == 0) { /* the end of the caller's parallel region is the barrier after phase 1 */
+#pragma omp barrier
+    }
   }
 }

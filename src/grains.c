@@ -36,11 +36,11 @@ int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err) {
 #define ALLOC(f) ok &= (g->f = aligned(cap * sizeof(double))) != NULL;
   TB_DOUBLE_FIELDS(ALLOC)
 #undef ALLOC
-  ok &= (g->species = aligned(cap)) != NULL;
+  ok &= (g->species = aligned(cap + 8)) != NULL; /* +8: forces.c reads bytes as 32-bit words */
   ok &= (g->id = aligned(cap * sizeof(uint32_t))) != NULL;
   ok &= (g->spare_d = aligned(cap * sizeof(double))) != NULL;
   ok &= (g->spare_u32 = aligned(cap * sizeof(uint32_t))) != NULL;
-  ok &= (g->spare_u8 = aligned(cap)) != NULL;
+  ok &= (g->spare_u8 = aligned(cap + 8)) != NULL;
   if (!ok) {
     tb_err_add(err, TB_EXIT_INPUT, "out of memory allocating %zu grains (%zu bytes each)", cap,
                tb_grains_bytes_per_grain());

@@ -4,59 +4,90 @@
  * prediction v(t) + dt a(t) is second order, so the scheme stays second order (tests/test_impact).
  *   v <- v + dt/2 a(t);  x <- x + dt v;  v_pred = v + dt/2 a(t);  a(t+dt) = F(x, v_pred)/m;
  *   v <- v + dt/2 a(t+dt)
- * The first half also checks every grain in release builds: a NaN or a centre outside the drum
- * stops the run with the grain, the step and what to change. */
+ * Inside tb_sim_run the second kick of a step and the first kick and drift of the next are one
+ * sweep over the grains (tb_integrate_kick_drift, fused = 1), with the same operations in the same
+ * order as the two separate kicks, so the result is the same bit for bit; the same sweep zeroes the
+ * forces and adds the wall forces (walls need only the grain's own new position and predicted
+ * velocities), so one step reads and writes the grain arrays once before the pair loop.
+ * The sweep also checks every grain in release builds: a NaN or a centre outside the drum stops
+ * the run with the grain, the step and what to change. */
 #include <math.h>
+#include <omp.h>
 #include <stdint.h>
 
 #include "tumble/sim.h"
 
-int tb_integrate_first_half(tb_sim *s, double *max_disp2, tb_err *err) {
+void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot) {
   tb_grains *g = &s->g;
   const double dt = s->dt, h = 0.5 * dt, gz = s->gz;
-  const double R2 = s->radius * s->radius, hl = s->half_len;
-  double md2 = 0.0;
-  size_t bad = SIZE_MAX;
-#pragma omp parallel for schedule(static) reduction(max : md2) reduction(min : bad)
-  for (size_t i = 0; i < g->n; i++) {
-    const double im = g->inv_mass[i], ii = g->inv_inertia[i];
-    const double ax = g->fx[i] * im, ay = g->fy[i] * im, az = g->fz[i] * im + gz;
-    const double vx = g->vx[i] + h * ax, vy = g->vy[i] + h * ay, vz = g->vz[i] + h * az;
-    g->vx[i] = vx, g->vy[i] = vy, g->vz[i] = vz;
-    g->px[i] = vx + h * ax, g->py[i] = vy + h * ay, g->pz[i] = vz + h * az;
-    const double x = g->x[i] + dt * vx, y = g->y[i] + dt * vy, z = g->z[i] + dt * vz;
-    g->x[i] = x, g->y[i] = y, g->z[i] = z;
-    const double bx = g->tx[i] * ii, by = g->ty[i] * ii, bz = g->tz[i] * ii;
-    const double wx = g->wx[i] + h * bx, wy = g->wy[i] + h * by, wz = g->wz[i] + h * bz;
-    g->wx[i] = wx, g->wy[i] = wy, g->wz[i] = wz;
-    g->qx[i] = wx + h * bx, g->qy[i] = wy + h * by, g->qz[i] = wz + h * bz;
-    const double dx = x - g->xb[i], dy = y - g->yb[i], dz = z - g->zb[i];
+  const double R = s->radius, R2 = R * R, hl = s->half_len;
+  double md2 = 0.0, wall_worst = 0.0;
+  size_t bad = SIZE_MAX, wall_i = SIZE_MAX;
+  double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z;
+  double *restrict vx = g->vx, *restrict vy = g->vy, *restrict vz = g->vz;
+  double *restrict wx = g->wx, *restrict wy = g->wy, *restrict wz = g->wz;
+  double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
+  double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
+  double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
+  double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
+  const double *restrict rad = g->rad, *restrict inv_mass = g->inv_mass,
+               *restrict inv_inertia = g->inv_inertia;
+  const double *restrict xb = g->xb, *restrict yb = g->yb, *restrict zb = g->zb;
+  int b0, b1; /* the grains of this thread's pair blocks (sim.h) */
+  tb_sim_thread_blocks(s, omp_get_thread_num(), omp_get_num_threads(), &b0, &b1);
+  const size_t i0 = tb_cells_layer_begin(&s->cells, b0), i1 = tb_cells_layer_begin(&s->cells, b1);
+  for (size_t i = i0; i < i1; i++) {
+    const double im = inv_mass[i], ii = inv_inertia[i];
+    double ux = vx[i], uy = vy[i], uz = vz[i], ox = wx[i], oy = wy[i], oz = wz[i];
+    if (fused) { /* second kick of the previous step (tb_integrate_second_half) */
+      ux += h * fx[i] * im, uy += h * fy[i] * im, uz += h * (fz[i] * im + gz);
+      ox += h * tx[i] * ii, oy += h * ty[i] * ii, oz += h * tz[i] * ii;
+    }
+    const double ax = fx[i] * im, ay = fy[i] * im, az = fz[i] * im + gz;
+    const double ux1 = ux + h * ax, uy1 = uy + h * ay, uz1 = uz + h * az;
+    vx[i] = ux1, vy[i] = uy1, vz[i] = uz1;
+    px[i] = ux1 + h * ax, py[i] = uy1 + h * ay, pz[i] = uz1 + h * az;
+    const double xi = x[i] + dt * ux1, yi = y[i] + dt * uy1, zi = z[i] + dt * uz1;
+    x[i] = xi, y[i] = yi, z[i] = zi;
+    const double bx = tx[i] * ii, by = ty[i] * ii, bz = tz[i] * ii;
+    const double ox1 = ox + h * bx, oy1 = oy + h * by, oz1 = oz + h * bz;
+    wx[i] = ox1, wy[i] = oy1, wz[i] = oz1;
+    qx[i] = ox1 + h * bx, qy[i] = oy1 + h * by, qz[i] = oz1 + h * bz;
+    fx[i] = fy[i] = fz[i] = 0.0;
+    tx[i] = ty[i] = tz[i] = 0.0;
+    const double dx = xi - xb[i], dy = yi - yb[i], dz = zi - zb[i];
     const double d2 = dx * dx + dy * dy + dz * dz;
     md2 = d2 > md2 ? d2 : md2;
     /* NaN fails every comparison, so test for "inside" rather than "outside" */
-    const int inside = y * y + z * z <= R2 && x <= hl && x >= -hl && wx == wx && wy == wy &&
-                       wz == wz && vx == vx && vy == vy && vz == vz;
+    const double rho2 = yi * yi + zi * zi;
+    const int inside = rho2 <= R2 && xi <= hl && xi >= -hl && ox1 == ox1 && oy1 == oy1 &&
+                       oz1 == oz1 && ux1 == ux1 && uy1 == uy1 && uz1 == uz1;
     if (!inside && i < bad) bad = i;
+    const double ri = rad[i];
+    if (rho2 > (R - ri) * (R - ri) || xi + ri > hl || xi - ri < -hl) {
+      const double ratio = tb_walls_grain(s, i);
+      if (ratio > wall_worst) wall_worst = ratio, wall_i = i;
+    }
   }
-  *max_disp2 = md2;
-  if (bad != SIZE_MAX) {
-    const size_t i = bad;
-    const int nan = !(isfinite(g->x[i]) && isfinite(g->y[i]) && isfinite(g->z[i]) &&
-                      isfinite(g->vx[i]) && isfinite(g->wx[i]));
-    tb_err_add(err, TB_EXIT_GUARD,
-               "step %ld (t = %.6g s): grain %u (species %s) %s at (%.6g, %.6g, %.6g) m, velocity "
-               "(%.4g, %.4g, %.4g) m/s. The explicit step is unstable here: raise "
-               "time.steps_per_contact (dt = %.4g s now)%s",
-               s->step, s->step * s->dt, g->id[i], g->species[i] ? "large" : "small",
-               nan ? "has a non-finite position or velocity" : "has left the drum", g->x[i],
-               g->y[i], g->z[i], g->vx[i], g->vy[i], g->vz[i], s->dt,
-               s->p.tangential == TB_TANG_EXPLICIT
-                   ? ", or use contact.tangential = implicit (the explicit tangential dashpot is "
-                     "unstable at this dt)"
-                   : "");
-    return -1;
-  }
-  return 0;
+  slot->md2 = md2, slot->bad = bad, slot->wall_ratio = wall_worst, slot->wall_i = wall_i;
+}
+
+int tb_integrate_report(tb_sim *s, size_t i, tb_err *err) {
+  const tb_grains *g = &s->g;
+  const int nan = !(isfinite(g->x[i]) && isfinite(g->y[i]) && isfinite(g->z[i]) &&
+                    isfinite(g->vx[i]) && isfinite(g->wx[i]));
+  tb_err_add(err, TB_EXIT_GUARD,
+             "step %ld (t = %.6g s): grain %u (species %s) %s at (%.6g, %.6g, %.6g) m, velocity "
+             "(%.4g, %.4g, %.4g) m/s. The explicit step is unstable here: raise "
+             "time.steps_per_contact (dt = %.4g s now)%s",
+             s->step, s->step * s->dt, g->id[i], g->species[i] ? "large" : "small",
+             nan ? "has a non-finite position or velocity" : "has left the drum", g->x[i], g->y[i],
+             g->z[i], g->vx[i], g->vy[i], g->vz[i], s->dt,
+             s->p.tangential == TB_TANG_EXPLICIT
+                 ? ", or use contact.tangential = implicit (the explicit tangential dashpot is "
+                   "unstable at this dt)"
+                 : "");
+  return -1;
 }
 
 void tb_integrate_second_half(tb_sim *s) {

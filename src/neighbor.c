@@ -3,6 +3,9 @@
 #include "tumble/neighbor.h"
 
 #include <omp.h>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 #include <stdlib.h>
 #include <string.h>
 
@@ -68,6 +71,11 @@ static uint32_t scan_grain(const tb_cells *c, const tb_grains *g, double skin, u
             iz = (int)(lin / ((uint32_t)nx * (uint32_t)ny));
   const double xi = g->x[i], yi = g->y[i], zi = g->z[i], ri = g->rad[i];
   uint32_t count = 0;
+#if defined(__AVX512F__)
+  const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vzi = _mm512_set1_pd(zi),
+                vri = _mm512_set1_pd(ri), vskin = _mm512_set1_pd(skin);
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+#endif
   for (int dz = -1; dz <= 1; dz++) {
     const int cz = iz + dz;
     if (cz < 0 || cz >= nz) continue;
@@ -80,6 +88,30 @@ static uint32_t scan_grain(const tb_cells *c, const tb_grains *g, double skin, u
         const uint32_t r = c->rank_of_cell[cx + nx * (cy + ny * cz)];
         uint32_t b = c->start[r], e = c->start[r + 1];
         if (b <= i) b = i + 1;
+#if defined(__AVX512F__)
+        /* 8 candidates per vector: contiguous loads (a cell is a slice of the sorted arrays), a
+         * compare, and the hits compressed in a register and stored in order (the buffer has 8
+         * entries of room past the limit) */
+        for (uint32_t j = b; j < e; j += 8) {
+          const __mmask8 live = e - j >= 8 ? 0xff : (__mmask8)((1u << (e - j)) - 1);
+          const __m512d ddx = _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(live, g->x + j));
+          const __m512d ddy = _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(live, g->y + j));
+          const __m512d ddz = _mm512_sub_pd(vzi, _mm512_maskz_loadu_pd(live, g->z + j));
+          const __m512d cut =
+              _mm512_add_pd(_mm512_add_pd(vri, _mm512_maskz_loadu_pd(live, g->rad + j)), vskin);
+          const __m512d d2 =
+              _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ddx, ddx), _mm512_mul_pd(ddy, ddy)),
+                            _mm512_mul_pd(ddz, ddz));
+          const __mmask8 hit =
+              _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ);
+          if (!hit) continue;
+          if (count < limit) {
+            const __m256i idx = _mm256_add_epi32(_mm256_set1_epi32((int)j), lane);
+            _mm256_storeu_si256((__m256i *)(out + count), _mm256_maskz_compress_epi32(hit, idx));
+          }
+          count += (uint32_t)__builtin_popcount(hit);
+        }
+#else
         for (uint32_t j = b; j < e; j++) {
           const double ddx = xi - g->x[j], ddy = yi - g->y[j], ddz = zi - g->z[j];
           const double cut = ri + g->rad[j] + skin;
@@ -88,6 +120,7 @@ static uint32_t scan_grain(const tb_cells *c, const tb_grains *g, double skin, u
             count++;
           }
         }
+#endif
       }
     }
   }
@@ -151,7 +184,7 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
       const size_t off = used;
       const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
       for (uint32_t i = i0; i < i1 && !oom; i++) {
-        if (used + limit > nl->buf_cap[t]) {
+        if (used + limit + 8 > nl->buf_cap[t]) { /* + 8: room for a vector store (scan_grain) */
           size_t cap = nl->buf_cap[t] + nl->buf_cap[t] / 4 + 1024 + limit;
           uint32_t *nb = realloc(nl->buf[t], cap * sizeof *nb);
           if (!nb) {

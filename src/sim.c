@@ -85,19 +85,67 @@ void tb_sim_free(tb_sim *s) {
   tb_cells_free(&s->cells);
   tb_nlist_free(&s->nl);
   free(s->blocks);
+  free(s->thread_diag);
   memset(s, 0, sizeof *s);
 }
 
-int tb_sim_forces(tb_sim *s, tb_err *err) {
-  tb_grains *g = &s->g;
-  double t0 = omp_get_wtime();
-#pragma omp parallel for schedule(static)
-  for (size_t i = 0; i < g->n; i++) {
-    g->fx[i] = g->fy[i] = g->fz[i] = 0.0;
-    g->tx[i] = g->ty[i] = g->tz[i] = 0.0;
+/* Work of block b for the thread partition: its listed pairs plus its grains (fixed between list
+ * builds, so each thread keeps its part of the drum from step to step). */
+static uint64_t block_work(const tb_sim *s, int b) {
+  const uint32_t i0 = tb_cells_layer_begin(&s->cells, b);
+  const uint32_t i1 = tb_cells_layer_begin(&s->cells, b + 1);
+  return (uint64_t)(s->nl.start[i1] - s->nl.start[i0]) + (i1 - i0);
+}
+
+/* Boundary k of nt: the block start whose work before it is nearest to k/nt of the total. */
+static int thread_boundary(const tb_sim *s, int k, int nt, uint64_t total) {
+  const int nb = s->nblocks;
+  if (k <= 0) return 0;
+  if (k >= nt) return nb;
+  const uint64_t target = total * (uint64_t)k; /* in units of work / nt */
+  uint64_t before = 0, cum = 0;                /* work before blocks b - 1 and b, times nt */
+  for (int b = 0; b <= nb; b++) {
+    if (cum >= target) return b > 0 && target - before <= cum - target ? b - 1 : b;
+    before = cum;
+    if (b < nb) cum += block_work(s, b) * (uint64_t)nt;
   }
-  tb_forces_pairs(s);
-  /* reduce the per-block diagnostics in block order (deterministic) */
+  return nb;
+}
+
+void tb_sim_thread_blocks(const tb_sim *s, int t, int nt, int *b0, int *b1) {
+  uint64_t total = 0;
+  for (int b = 0; b < s->nblocks; b++) total += block_work(s, b);
+  *b0 = thread_boundary(s, t, nt, total);
+  *b1 = thread_boundary(s, t + 1, nt, total);
+}
+
+static int ensure_thread_diag(tb_sim *s, tb_err *err) {
+  const int nt = omp_get_max_threads();
+  if (nt <= s->nthread_diag) return 0;
+  tb_thread_diag *d = realloc(s->thread_diag, (size_t)nt * sizeof *d);
+  if (!d) return tb_err_add(err, TB_EXIT_GUARD, "out of memory"), -1;
+  s->thread_diag = d, s->nthread_diag = nt;
+  return 0;
+}
+
+/* The per-thread results of a sweep combined in a way that does not depend on the thread count:
+ * max, min index, and for the wall the largest ratio with the smallest grain index on a tie. */
+static tb_thread_diag reduce_threads(const tb_thread_diag *d, int nt) {
+  tb_thread_diag r = d[0];
+  for (int t = 1; t < nt; t++) {
+    if (d[t].md2 > r.md2) r.md2 = d[t].md2;
+    if (d[t].bad < r.bad) r.bad = d[t].bad;
+    if (d[t].wall_ratio > r.wall_ratio ||
+        (d[t].wall_ratio == r.wall_ratio && d[t].wall_i < r.wall_i))
+      r.wall_ratio = d[t].wall_ratio, r.wall_i = d[t].wall_i;
+  }
+  return r;
+}
+
+/* Reduce the per-block diagnostics in block order (deterministic), take the wall's worst (grain
+ * with permanent id wall_id), and apply the overlap guard. */
+static int overlap_guard(tb_sim *s, double wall_ratio, uint32_t wall_id, tb_err *err) {
+  const tb_grains *g = &s->g;
   s->max_overlap_ratio = 0.0;
   s->max_overlap_id[0] = s->max_overlap_id[1] = UINT32_MAX;
   s->contacts = 0;
@@ -109,12 +157,12 @@ int tb_sim_forces(tb_sim *s, tb_err *err) {
       s->max_overlap_id[1] = g->id[s->blocks[b].j];
     }
   }
-  double t1 = omp_get_wtime();
-  tb_forces_walls(s);
-  double t2 = omp_get_wtime();
+  if (wall_ratio > s->max_overlap_ratio) {
+    s->max_overlap_ratio = wall_ratio;
+    s->max_overlap_id[0] = wall_id;
+    s->max_overlap_id[1] = UINT32_MAX;
+  }
   if (s->max_overlap_ratio > s->run_max_overlap) s->run_max_overlap = s->max_overlap_ratio;
-  s->timer[TB_TIMER_PAIRS] += t1 - t0;
-  s->timer[TB_TIMER_WALLS] += t2 - t1;
   if (s->max_overlap_ratio > s->p.max_overlap) {
     char with[64];
     if (s->max_overlap_id[1] == UINT32_MAX) snprintf(with, sizeof with, "the drum wall");
@@ -130,23 +178,66 @@ int tb_sim_forces(tb_sim *s, tb_err *err) {
   return 0;
 }
 
+/* Forces at the current state in the order of a step: zero, walls, then pairs. */
+int tb_sim_forces(tb_sim *s, tb_err *err) {
+  if (ensure_thread_diag(s, err)) return -1;
+  const double t0 = omp_get_wtime();
+  int nt = 1;
+#pragma omp parallel
+  {
+    tb_walls_zero_add(s, &s->thread_diag[omp_get_thread_num()]);
+#pragma omp barrier
+    tb_forces_pairs_team(s);
+#pragma omp master
+    nt = omp_get_num_threads();
+  }
+  const tb_thread_diag r = reduce_threads(s->thread_diag, nt);
+  s->timer[TB_TIMER_PAIRS] += omp_get_wtime() - t0;
+  return overlap_guard(s, r.wall_ratio, r.wall_i == SIZE_MAX ? 0 : s->g.id[r.wall_i], err);
+}
+
 int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
   const double half_skin2 = 0.25 * s->p.skin * s->p.skin;
+  if (ensure_thread_diag(s, err)) return -1;
   for (long k = 0; k < nsteps; k++) {
-    double t0 = omp_get_wtime(), md2;
-    int rc = tb_integrate_first_half(s, &md2, err);
-    double t1 = omp_get_wtime();
-    s->timer[TB_TIMER_INTEGRATE] += t1 - t0;
-    s->step++;
-    if (rc) return -1;
-    if (md2 > half_skin2) {
-      if (tb_nlist_build(&s->nl, &s->cells, &s->g, s->step, err)) return -1;
-      s->timer[TB_TIMER_NEIGHBOR] += omp_get_wtime() - t1;
+    const double t0 = omp_get_wtime();
+    double t1 = t0;
+    tb_thread_diag r = {0};
+#pragma omp parallel
+    {
+      tb_integrate_kick_drift(s, k > 0, &s->thread_diag[omp_get_thread_num()]);
+#pragma omp barrier
+      const tb_thread_diag mine = reduce_threads(s->thread_diag, omp_get_num_threads());
+#pragma omp master
+      r = mine, t1 = omp_get_wtime();
+      /* every thread holds the same reduction, so all take the same branch */
+      if (mine.md2 <= half_skin2 && mine.bad == SIZE_MAX) tb_forces_pairs_team(s);
     }
-    if (tb_sim_forces(s, err)) return -1;
-    double t2 = omp_get_wtime();
+    const double t2 = omp_get_wtime();
+    s->timer[TB_TIMER_INTEGRATE] += t1 - t0;
+    if (r.bad != SIZE_MAX) {
+      tb_integrate_report(s, r.bad, err);
+      s->step++;
+      return -1;
+    }
+    s->step++;
+    const uint32_t wall_id = r.wall_i == SIZE_MAX ? 0 : s->g.id[r.wall_i];
+    if (r.md2 > half_skin2) {
+      if (tb_nlist_build(&s->nl, &s->cells, &s->g, s->step, err)) return -1;
+      const double t3 = omp_get_wtime();
+      s->timer[TB_TIMER_NEIGHBOR] += t3 - t1;
+#pragma omp parallel
+      tb_forces_pairs_team(s);
+      s->timer[TB_TIMER_PAIRS] += omp_get_wtime() - t3;
+    } else {
+      s->timer[TB_TIMER_PAIRS] += t2 - t1;
+    }
+    if (overlap_guard(s, r.wall_ratio, wall_id, err)) return -1;
+  }
+  if (nsteps > 0) {
+    const double t0 = omp_get_wtime();
     tb_integrate_second_half(s);
-    s->timer[TB_TIMER_INTEGRATE] += omp_get_wtime() - t2;
+    s->timer[TB_TIMER_INTEGRATE] += omp_get_wtime() - t0;
   }
   return 0;
 }

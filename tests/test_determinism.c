@@ -1,7 +1,9 @@
 /* Results independent of the thread count, bit for bit: the demo scene (about 2 500 grains falling
  * from the grid into a bed, many contacts and neighbour rebuilds) run for 2 000 steps on 1, 2 and 3
  * threads, unpinned and pinned one thread per core, must give identical positions, velocities and
- * angular velocities of every grain (compared by id, with memcmp: no tolerance). */
+ * angular velocities of every grain (compared by id, with memcmp: no tolerance). Also the same run
+ * in calls of 7 steps: inside one tb_sim_run call a step's second half kick is fused with the next
+ * step's first (sim.c), and a call ends with the second kick alone; both must give the same bits. */
 #include <omp.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -16,15 +18,18 @@
 enum { NF = 9 };
 
 /* Run the scene on nthreads threads and return the state in id order (NF arrays of n). */
-static double *run_once(const tb_params *p, int nthreads, int bind, long steps, size_t *n_out,
-                        long *builds, size_t *contacts) {
+static double *run_once(const tb_params *p, int nthreads, int bind, long steps, long chunk,
+                        size_t *n_out, long *builds, size_t *contacts) {
   tb_err err;
   tb_err_clear(&err);
   char pin[1024];
   tb_topology_bind_threads(nthreads, bind, pin, sizeof pin, NULL);
   omp_set_num_threads(nthreads);
   tb_sim *s = malloc(sizeof *s);
-  if (tb_sim_init(s, p, &err) || tb_sim_run(s, steps, &err)) {
+  int rc = tb_sim_init(s, p, &err);
+  for (long done = 0; rc == 0 && done < steps; done += chunk)
+    rc = tb_sim_run(s, steps - done < chunk ? steps - done : chunk, &err);
+  if (rc) {
     CHECK(0, "%d threads: %s", nthreads, err.msg);
     free(s);
     return NULL;
@@ -57,7 +62,7 @@ int main(void) {
   const long steps = 2000;
   size_t n0 = 0, n = 0, contacts = 0;
   long builds = 0;
-  double *ref = run_once(&prof.p, 1, TB_BIND_NONE, steps, &n0, &builds, &contacts);
+  double *ref = run_once(&prof.p, 1, TB_BIND_NONE, steps, steps, &n0, &builds, &contacts);
   CHECK(ref != NULL, "reference run failed");
   if (!ref) TEST_DONE();
   /* the comparison means something only if the bed is dense and the list was rebuilt */
@@ -65,10 +70,13 @@ int main(void) {
   CHECK(builds >= 5, "only %ld neighbour builds", builds);
   const char *names[NF] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"};
   const int threads[] = {1, 2, 3};
-  for (int bind = TB_BIND_NONE; bind <= TB_BIND_CORES; bind++)
+  for (int bind = TB_BIND_NONE; bind <= TB_BIND_CORES + 1; bind++) /* last: 2 threads, chunks */
     for (int t = 0; t < 3; t++) {
       if (bind == TB_BIND_NONE && threads[t] == 1) continue; /* the reference */
-      double *got = run_once(&prof.p, threads[t], bind, steps, &n, &builds, &contacts);
+      if (bind == TB_BIND_CORES + 1 && threads[t] != 2) continue;
+      const int chunked = bind == TB_BIND_CORES + 1;
+      double *got = run_once(&prof.p, threads[t], chunked ? TB_BIND_NONE : bind, steps,
+                             chunked ? 7 : steps, &n, &builds, &contacts);
       if (!got) continue;
       CHECK(n == n0, "%zu grains, want %zu", n, n0);
       for (int q = 0; q < NF && n == n0; q++) {
@@ -79,7 +87,8 @@ int main(void) {
         CHECK(diff == 0,
               "%d threads, %s: %s differs from the 1-thread run for %zu grains (first: id %zu, "
               "%.17g vs %.17g)",
-              threads[t], bind ? "pinned" : "unpinned", names[q], diff, first,
+              threads[t], chunked ? "in calls of 7 steps" : bind ? "pinned" : "unpinned", names[q],
+              diff, first,
               diff ? got[q * n + first] : 0.0, diff ? ref[q * n + first] : 0.0);
       }
       free(got);

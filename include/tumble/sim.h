@@ -1,8 +1,10 @@
 /* The simulation object: everything one drum needs, passed explicitly (no global state), so that a
- * test, a second drum or a later distributed mode can hold several. One step:
- *   integrate_first_half (kick, drift, predict velocities, guards)
- *   -> neighbour rebuild + Morton sort when a grain moved more than skin/2
- *   -> pair forces (colored x-blocks, no atomics) -> wall forces -> integrate_second_half (kick). */
+ * test, a second drum or a later distributed mode can hold several. One step, one parallel region:
+ *   kick_drift (the previous step's second kick fused with this step's first kick and drift,
+ *   predicted velocities, guards, zeroed forces, wall forces) -> barrier
+ *   -> [neighbour rebuild + Morton sort when a grain moved more than skin/2, outside the region]
+ *   -> pair forces (colored x-blocks, no atomics: two phases, one barrier between them).
+ * tb_sim_run ends with the second kick alone, so callers always see full-step velocities. */
 #ifndef TUMBLE_SIM_H
 #define TUMBLE_SIM_H
 
@@ -24,6 +26,14 @@ typedef struct tb_block_diag { /* per x-block results of the pair loop, reduced 
   char pad[44];                /* keep blocks on separate cache lines */
 } tb_block_diag;
 
+typedef struct tb_thread_diag { /* per thread results of the grain sweep, reduced after it */
+  double md2;                    /* m^2, largest squared displacement since the last list build */
+  size_t bad;                    /* first grain failing the NaN/escape guard, SIZE_MAX if none */
+  double wall_ratio;             /* largest wall overlap / grain diameter */
+  size_t wall_i;                 /* its grain, SIZE_MAX if none */
+  char pad[32];                  /* keep threads on separate cache lines */
+} tb_thread_diag;
+
 typedef struct tb_sim {
   tb_params p;
   tb_contact_model model;
@@ -39,6 +49,8 @@ typedef struct tb_sim {
   int block_width;  /* cell layers along x per color block */
   int nblocks;
   tb_block_diag *blocks;
+  int nthread_diag;
+  tb_thread_diag *thread_diag; /* one per thread of the team */
   /* diagnostics of the last force evaluation */
   double max_overlap_ratio; /* largest overlap / mean diameter of the pair (R_i + R_j; a grain's
                                diameter against a wall), last force evaluation */
@@ -66,10 +78,26 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err);
 int tb_sim_forces(tb_sim *s, tb_err *err);
 double tb_sim_time(const tb_sim *s);
 
-/* Phases (forces.c, walls.c, integrate.c). */
-void tb_forces_pairs(tb_sim *s);
-void tb_forces_walls(tb_sim *s);
-int tb_integrate_first_half(tb_sim *s, double *max_disp2, tb_err *err);
+/* Phases (forces.c, walls.c, integrate.c). The _team and sweep functions are called by every
+ * thread of a parallel region (work-shared loops inside); each writes its thread's slot. */
+void tb_forces_pairs_team(tb_sim *s);
+/* Thread t of nt owns the contiguous x-blocks [*b0, *b1), cut so that each thread gets about the
+ * same work (listed pairs + grains; fixed between list builds). Its pair blocks of both colors and
+ * its grain sweep use the same range, so each thread works on the same part of the drum in every
+ * phase and every step and its grains stay in its cache (measured: the 2-thread integration sweep
+ * 175 -> 100 us/step). Any partition gives the same result: a block is done by one thread, in a
+ * fixed order. */
+void tb_sim_thread_blocks(const tb_sim *s, int t, int nt, int *b0, int *b1);
+/* Wall forces on grain i, added to its force and torque; returns its largest wall overlap over
+ * its diameter (0 when it touches no wall). */
+double tb_walls_grain(tb_sim *s, size_t i);
+/* Zero every force and torque and add the wall forces (no barrier at the end). */
+void tb_walls_zero_add(tb_sim *s, tb_thread_diag *slot);
+/* Kick (two half kicks when fused), drift, predicted velocities, guards, zeroed forces and wall
+ * forces, in one sweep (no barrier at the end). */
+void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot);
+/* The error for grain i failing the guard; returns -1. */
+int tb_integrate_report(tb_sim *s, size_t i, tb_err *err);
 void tb_integrate_second_half(tb_sim *s);
 
 #endif

@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "tumble/grains.h"
 
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -57,6 +58,8 @@ void tb_grains_free(tb_grains *g) {
   free(g->species);
   free(g->id);
   free(g->spare_d);
+  for (int t = 0; t < g->nspare_t; t++) free(g->spare_t[t]);
+  free(g->spare_t);
   free(g->spare_u32);
   free(g->spare_u8);
   memset(g, 0, sizeof *g);
@@ -72,31 +75,49 @@ void tb_grains_copy(tb_grains *dst, const tb_grains *src) {
   memcpy(dst->species, src->species, n);
 }
 
-/* Gather into the spare array, then swap pointers: the old array becomes the next spare. */
+/* Gather into the spare array, then swap pointers: the old array becomes the next spare. The
+ * arrays are shared out between the threads of one parallel region (no barrier between arrays),
+ * each thread with its own spare; a permutation is exact, so the result is the same on any number
+ * of threads. */
 void tb_grains_permute(tb_grains *g, const uint32_t *perm) {
   const size_t n = g->n;
-#define PERM(f)                                                                                    \
-  {                                                                                                \
-    double *src = g->f, *dst = g->spare_d;                                                         \
-    _Pragma("omp parallel for schedule(static)") for (size_t k = 0; k < n; k++) dst[k] =           \
-        src[perm[k]];                                                                              \
-    g->f = dst;                                                                                    \
-    g->spare_d = src;                                                                              \
+  const int nt = omp_get_max_threads();
+  if (nt - 1 > g->nspare_t) {
+    double **sp = realloc(g->spare_t, (size_t)(nt - 1) * sizeof *sp);
+    if (sp) {
+      g->spare_t = sp;
+      for (; g->nspare_t < nt - 1; g->nspare_t++)
+        if (!(sp[g->nspare_t] = aligned(g->cap * sizeof(double)))) break;
+    }
   }
-  TB_DOUBLE_FIELDS(PERM)
-#undef PERM
+  double **fields[] = {
+#define REF(f) &g->f,
+      TB_DOUBLE_FIELDS(REF)
+#undef REF
+  };
+  const int nf = (int)(sizeof fields / sizeof fields[0]);
+#pragma omp parallel if (nt - 1 <= g->nspare_t)
   {
-    uint32_t *src = g->id, *dst = g->spare_u32;
-#pragma omp parallel for schedule(static)
-    for (size_t k = 0; k < n; k++) dst[k] = src[perm[k]];
-    g->id = dst;
-    g->spare_u32 = src;
-  }
-  {
-    uint8_t *src = g->species, *dst = g->spare_u8;
-#pragma omp parallel for schedule(static)
-    for (size_t k = 0; k < n; k++) dst[k] = src[perm[k]];
-    g->species = dst;
-    g->spare_u8 = src;
+    const int t = omp_get_thread_num();
+    double **mine = t == 0 ? &g->spare_d : &g->spare_t[t - 1];
+#pragma omp for schedule(dynamic, 1)
+    for (int f = 0; f < nf + 2; f++) {
+      if (f < nf) {
+        double *src = *fields[f], *dst = *mine;
+        for (size_t k = 0; k < n; k++) dst[k] = src[perm[k]];
+        *fields[f] = dst;
+        *mine = src;
+      } else if (f == nf) {
+        uint32_t *src = g->id, *dst = g->spare_u32;
+        for (size_t k = 0; k < n; k++) dst[k] = src[perm[k]];
+        g->id = dst;
+        g->spare_u32 = src;
+      } else {
+        uint8_t *src = g->species, *dst = g->spare_u8;
+        for (size_t k = 0; k < n; k++) dst[k] = src[perm[k]];
+        g->species = dst;
+        g->spare_u8 = src;
+      }
+    }
   }
 }

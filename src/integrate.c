@@ -21,7 +21,7 @@ void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot) {
   tb_grains *g = &s->g;
   const double dt = s->dt, h = 0.5 * dt, gz = s->gz;
   const double R = s->radius, R2 = R * R, hl = s->half_len;
-  double md2 = 0.0, wall_worst = 0.0;
+  double md2 = 0.0, md2b = 0.0, wall_worst = 0.0;
   size_t bad = SIZE_MAX, wall_i = SIZE_MAX;
   double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z;
   double *restrict vx = g->vx, *restrict vy = g->vy, *restrict vz = g->vz;
@@ -57,6 +57,8 @@ void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot) {
     tx[i] = ty[i] = tz[i] = 0.0;
     const double dx = xi - xb[i], dy = yi - yb[i], dz = zi - zb[i];
     const double d2 = dx * dx + dy * dy + dz * dz;
+    const double lo = d2 < md2 ? d2 : md2; /* keep the two largest, branch-free */
+    md2b = lo > md2b ? lo : md2b;
     md2 = d2 > md2 ? d2 : md2;
     /* NaN fails every comparison, so test for "inside" rather than "outside" */
     const double rho2 = yi * yi + zi * zi;
@@ -69,7 +71,7 @@ void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot) {
       if (ratio > wall_worst) wall_worst = ratio, wall_i = i;
     }
   }
-  slot->md2 = md2, slot->bad = bad, slot->wall_ratio = wall_worst, slot->wall_i = wall_i;
+  slot->md2 = md2, slot->md2b = md2b, slot->bad = bad, slot->wall_ratio = wall_worst, slot->wall_i = wall_i;
 }
 
 int tb_integrate_report(tb_sim *s, size_t i, tb_err *err) {

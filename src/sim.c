@@ -124,6 +124,7 @@ static int ensure_thread_diag(tb_sim *s, tb_err *err) {
   if (nt <= s->nthread_diag) return 0;
   tb_thread_diag *d = realloc(s->thread_diag, (size_t)nt * sizeof *d);
   if (!d) return tb_err_add(err, TB_EXIT_GUARD, "out of memory"), -1;
+  memset(d + s->nthread_diag, 0, (size_t)(nt - s->nthread_diag) * sizeof *d); /* walls.c leaves md2b */
   s->thread_diag = d, s->nthread_diag = nt;
   return 0;
 }
@@ -133,7 +134,11 @@ static int ensure_thread_diag(tb_sim *s, tb_err *err) {
 static tb_thread_diag reduce_threads(const tb_thread_diag *d, int nt) {
   tb_thread_diag r = d[0];
   for (int t = 1; t < nt; t++) {
+    /* the two largest of the union of both pairs (the same on any partition) */
+    const double lo = d[t].md2 < r.md2 ? d[t].md2 : r.md2;
+    const double b2 = d[t].md2b > r.md2b ? d[t].md2b : r.md2b;
     if (d[t].md2 > r.md2) r.md2 = d[t].md2;
+    r.md2b = lo > b2 ? lo : b2;
     if (d[t].bad < r.bad) r.bad = d[t].bad;
     if (d[t].wall_ratio > r.wall_ratio ||
         (d[t].wall_ratio == r.wall_ratio && d[t].wall_i < r.wall_i))
@@ -197,7 +202,7 @@ int tb_sim_forces(tb_sim *s, tb_err *err) {
 }
 
 int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
-  const double half_skin2 = 0.25 * s->p.skin * s->p.skin;
+  const double skin = s->p.skin;
   if (ensure_thread_diag(s, err)) return -1;
   for (long k = 0; k < nsteps; k++) {
     const double t0 = omp_get_wtime();
@@ -211,7 +216,8 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
 #pragma omp master
       r = mine, t1 = omp_get_wtime();
       /* every thread holds the same reduction, so all take the same branch */
-      if (mine.md2 <= half_skin2 && mine.bad == SIZE_MAX) tb_forces_pairs_team(s);
+      if (!tb_nlist_needs_rebuild(mine.md2, mine.md2b, skin) && mine.bad == SIZE_MAX)
+        tb_forces_pairs_team(s);
     }
     const double t2 = omp_get_wtime();
     s->timer[TB_TIMER_INTEGRATE] += t1 - t0;
@@ -222,7 +228,7 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
     }
     s->step++;
     const uint32_t wall_id = r.wall_i == SIZE_MAX ? 0 : s->g.id[r.wall_i];
-    if (r.md2 > half_skin2) {
+    if (tb_nlist_needs_rebuild(r.md2, r.md2b, skin)) {
       if (tb_nlist_build(&s->nl, &s->cells, &s->g, s->step, err)) return -1;
       const double t3 = omp_get_wtime();
       s->timer[TB_TIMER_NEIGHBOR] += t3 - t1;

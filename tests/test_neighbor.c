@@ -144,18 +144,20 @@ int main(void) {
       CHECK(0, "tb_sim_run stopped at step %ld: %s", s->step, err.msg);
       break;
     }
-    /* states close to a rebuild (a grain moved more than 0.45 skin, the build comes at 0.5) are the
-     * ones where a missed pair would show */
-    const double md = sqrt(tb_nlist_max_disp2(&s->g));
-    const int near = md > 0.45 * skin;
+    /* states close to a rebuild (the two largest displacements since the build sum to more than
+     * 0.9 skin, the build comes at 1) are the ones where a missed pair would show */
+    double m1, m2;
+    tb_nlist_top2_disp2(&s->g, &m1, &m2);
+    const double md = sqrt(m1) + sqrt(m2);
+    const int near = md > 0.9 * skin;
     if (near || k % 100 == 0) {
       st.near_rebuild += near;
       check_list(s, keys, &st);
     }
-    CHECK(md <= 0.5 * skin, "step %ld: a grain moved %g m since the last build, beyond skin/2",
-          s->step, md);
+    CHECK(md <= skin, "step %ld: the two largest displacements since the last build sum to %g m, "
+          "beyond the skin", s->step, md);
   }
-  printf("%zu grains, %ld steps, %ld builds, %d checkpoints (%d within 0.05 skin of a rebuild), "
+  printf("%zu grains, %ld steps, %ld builds, %d checkpoints (%d within 0.1 skin of a rebuild), "
          "up to %zu listed pairs and %zu contacts\n",
          n, s->step, s->nl.builds, st.checks, st.near_rebuild, st.max_pairs, st.max_contacts);
   /* the test means something only if the bed moved and was checked near rebuilds */

@@ -31,6 +31,8 @@ typedef struct tb_grains {
   double *spare_d;
   uint32_t *spare_u32;
   uint8_t *spare_u8;
+  double **spare_t; /* one more spare double array per thread beyond the first (permute) */
+  int nspare_t;
 } tb_grains;
 
 int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err);

@@ -1,6 +1,8 @@
 /* Verlet neighbour list with a skin: a half list (each pair once, j > i in the sorted order) in
- * compressed rows, built from the cell grid. It is rebuilt (and the grains re-sorted) before any
- * grain has moved half the skin since the last build, so no pair can come into contact unseen.
+ * compressed rows, built from the cell grid. It is rebuilt (and the grains re-sorted) as soon as the
+ * two largest displacements since the last build sum to more than the skin: two grains approach by
+ * at most the sum of their displacements, so no pair can come within R_i + R_j unseen (a grain moving
+ * skin/2 at most, the older criterion, is the special case of equal displacements).
  * Per-contact state (state_width doubles per pair; none for the laws of SPEC §2) is carried across
  * a rebuild and reorder by matching the partners' permanent ids, as LAMMPS fix neigh/history does. */
 #ifndef TUMBLE_NEIGHBOR_H
@@ -45,6 +47,14 @@ void tb_nlist_free(tb_nlist *nl);
 int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *err);
 /* Largest squared displacement since the last build. */
 double tb_nlist_max_disp2(const tb_grains *g);
+/* The largest and the second largest squared displacement (of two different grains; 0 if n < 2)
+ * since the last build. */
+void tb_nlist_top2_disp2(const tb_grains *g, double *m1, double *m2);
+/* Whether the list must be rebuilt, from the two largest squared displacements since the last
+ * build: |d_1| + |d_2| > skin. */
+static inline int tb_nlist_needs_rebuild(double m1, double m2, double skin) {
+  return __builtin_sqrt(m1) + __builtin_sqrt(m2) > skin;
+}
 size_t tb_nlist_bytes_per_grain(const tb_nlist *nl);
 
 #endif

@@ -2,7 +2,8 @@
  * test, a second drum or a later distributed mode can hold several. One step, one parallel region:
  *   kick_drift (the previous step's second kick fused with this step's first kick and drift,
  *   predicted velocities, guards, zeroed forces, wall forces) -> barrier
- *   -> [neighbour rebuild + Morton sort when a grain moved more than skin/2, outside the region]
+ *   -> [neighbour rebuild + Morton sort when the two largest displacements since the last build
+ *      sum to more than the skin (tb_nlist_needs_rebuild), outside the region]
  *   -> pair forces (colored x-blocks, no atomics: two phases, one barrier between them).
  * tb_sim_run ends with the second kick alone, so callers always see full-step velocities. */
 #ifndef TUMBLE_SIM_H
@@ -28,10 +29,11 @@ typedef struct tb_block_diag { /* per x-block results of the pair loop, reduced 
 
 typedef struct tb_thread_diag { /* per thread results of the grain sweep, reduced after it */
   double md2;                    /* m^2, largest squared displacement since the last list build */
+  double md2b;                   /* m^2, second largest (of another grain; 0 if none) */
   size_t bad;                    /* first grain failing the NaN/escape guard, SIZE_MAX if none */
   double wall_ratio;             /* largest wall overlap / grain diameter */
   size_t wall_i;                 /* its grain, SIZE_MAX if none */
-  char pad[32];                  /* keep threads on separate cache lines */
+  char pad[24];                  /* keep threads on separate cache lines */
 } tb_thread_diag;
 
 typedef struct tb_sim {

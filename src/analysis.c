@@ -29,7 +29,7 @@ int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err) {
   int ok = (a->edges = malloc((size_t)(a->nslices + 1) * sizeof(double))) != NULL;
   ok &= (a->species = malloc(n)) != NULL && (a->tracked = malloc(n)) != NULL;
   double **f[] = {&a->rad, &a->inv_mass, &a->inv_inertia, &a->x0, &a->y0, &a->z0, &a->x, &a->y,
-                  &a->z, &a->vx, &a->vy, &a->vz, &a->wx, &a->wy, &a->wz};
+                  &a->z,   &a->vx,       &a->vy,          &a->vz, &a->wx, &a->wy, &a->wz};
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
     ok &= (*f[k] = malloc((n ? n : 1) * sizeof(double))) != NULL;
   if (!ok) {
@@ -88,8 +88,10 @@ static double segment_angle(double d, double R) {
   for (int it = 0; it < 100; it++) {
     const double th = 0.5 * (lo + hi), s = sin(0.5 * th);
     const double dc = 4 * R * s * s * s / (3 * (th - sin(th)));
-    if (dc > d) lo = th;
-    else hi = th;
+    if (dc > d)
+      lo = th;
+    else
+      hi = th;
   }
   return 0.5 * (lo + hi);
 }
@@ -121,7 +123,8 @@ void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *
   const double ny = dc > 0 ? bed.com[1] / dc : 0, nz = dc > 0 ? bed.com[2] / dc : -1;
   double depth[TB_NSPECIES] = {0, 0}, sdx[TB_NSPECIES] = {0, 0}, sdx2[TB_NSPECIES] = {0, 0};
   size_t cnt[TB_NSPECIES] = {0, 0};
-  for (int sp = 0; sp < TB_NSPECIES; sp++) memset(out->count[sp], 0, (size_t)a->nslices * sizeof(int32_t));
+  for (int sp = 0; sp < TB_NSPECIES; sp++)
+    memset(out->count[sp], 0, (size_t)a->nslices * sizeof(int32_t));
   const double w = a->nslices > 1 ? a->edges[1] - a->edges[0] : L;
   for (size_t id = 0; id < a->n; id++) {
     const int sp = a->species[id];
@@ -144,5 +147,6 @@ void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *
     out->mean_dx[sp] = a->ntracked[sp] ? sdx[sp] / (double)a->ntracked[sp] : NAN;
     out->msd[sp] = a->ntracked[sp] ? sdx2[sp] / (double)a->ntracked[sp] : NAN;
   }
-  out->segregation = cnt[TB_SMALL] && nall && all != 0 ? out->depth[TB_SMALL] / (all / (double)nall) : NAN;
+  out->segregation =
+      cnt[TB_SMALL] && nall && all != 0 ? out->depth[TB_SMALL] / (all / (double)nall) : NAN;
 }

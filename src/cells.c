@@ -83,7 +83,8 @@ int tb_cells_init(tb_cells *c, double half_len, double radius, double range, siz
         k[lin].cell = lin;
       }
   qsort(k, c->ncell, sizeof *k, by_key);
-  for (size_t r = 0; r < c->ncell; r++) c->rank_of_cell[k[r].cell] = (uint32_t)r;
+  for (size_t r = 0; r < c->ncell; r++)
+    c->rank_of_cell[k[r].cell] = (uint32_t)r;
   free(k);
   return 0;
 }
@@ -111,15 +112,20 @@ void tb_cells_sort(tb_cells *c, size_t n, const double *x, const double *y, cons
   /* stable counting sort by rank: the order inside a cell is kept, so the result does not depend
    * on the thread count */
   memset(c->start, 0, (c->ncell + 1) * sizeof(uint32_t));
-  for (size_t i = 0; i < n; i++) c->start[rank[i] + 1]++;
-  for (size_t r = 0; r < c->ncell; r++) c->start[r + 1] += c->start[r];
+  for (size_t i = 0; i < n; i++)
+    c->start[rank[i] + 1]++;
+  for (size_t r = 0; r < c->ncell; r++)
+    c->start[r + 1] += c->start[r];
   /* place; use start[r] as a running cursor, then shift back */
-  for (size_t i = 0; i < n; i++) c->perm[c->start[rank[i]]++] = (uint32_t)i;
-  for (size_t r = c->ncell; r > 0; r--) c->start[r] = c->start[r - 1];
+  for (size_t i = 0; i < n; i++)
+    c->perm[c->start[rank[i]]++] = (uint32_t)i;
+  for (size_t r = c->ncell; r > 0; r--)
+    c->start[r] = c->start[r - 1];
   c->start[0] = 0;
   /* gcell in the new order */
 #pragma omp parallel for schedule(static)
-  for (size_t k = 0; k < n; k++) rank[k] = c->gcell[c->perm[k]];
+  for (size_t k = 0; k < n; k++)
+    rank[k] = c->gcell[c->perm[k]];
   uint32_t *t = c->gcell;
   c->gcell = rank;
   c->scratch = t;

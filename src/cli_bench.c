@@ -17,9 +17,9 @@
 #include "tumble/topology.h"
 
 typedef struct run_stat {
-  double pss;                  /* particle-steps/s */
-  double phase[5];             /* s per step: forces, walls, neighbours, sort, integration */
-  double npair, ncontact;      /* per grain */
+  double pss;             /* particle-steps/s */
+  double phase[5];        /* s per step: forces, walls, neighbours, sort, integration */
+  double npair, ncontact; /* per grain */
 } run_stat;
 
 static int cmp_d(const void *a, const void *b) {
@@ -59,22 +59,25 @@ static int write_lammps(const tb_sim *s, const char *path) {
   f = fopen(vpath, "w");
   if (!f) return -1;
   const tb_contact_model *m = &s->model;
-  const double gt = s->p.gamma_t; /* LAMMPS: eta_t = x_gammat eta_n, so x_gammat = gamma_t / eta_n */
+  const double gt =
+      s->p.gamma_t; /* LAMMPS: eta_t = x_gammat eta_n, so x_gammat = gamma_t / eta_n */
   fprintf(f, "# tumble's contact model for LAMMPS pair_style granular (hooke, damping velocity)\n");
   for (int a = 0; a < 2; a++)
     for (int b = a; b < 2; b++) {
       const tb_pair_law *l = &m->pair[a][b];
-      fprintf(f, "variable k%d%d equal %.17g\nvariable g%d%d equal %.17g\nvariable x%d%d equal %.17g\n",
-              a + 1, b + 1, l->k, a + 1, b + 1, l->gamma_n, a + 1, b + 1,
-              l->gamma_n > 0 ? gt / l->gamma_n : 0.0);
+      fprintf(
+          f, "variable k%d%d equal %.17g\nvariable g%d%d equal %.17g\nvariable x%d%d equal %.17g\n",
+          a + 1, b + 1, l->k, a + 1, b + 1, l->gamma_n, a + 1, b + 1,
+          l->gamma_n > 0 ? gt / l->gamma_n : 0.0);
     }
   for (int a = 0; a < 2; a++) {
     const tb_pair_law *l = &m->wall[a];
     fprintf(f, "variable kw%d equal %.17g\nvariable gw%d equal %.17g\nvariable xw%d equal %.17g\n",
             a + 1, l->k, a + 1, l->gamma_n, a + 1, l->gamma_n > 0 ? gt / l->gamma_n : 0.0);
   }
-  fprintf(f, "variable mu equal %.17g\nvariable dt equal %.17g\nvariable skin equal %.17g\n"
-             "variable omega equal %.17g\nvariable radius equal %.17g\nvariable halflen equal %.17g\n",
+  fprintf(f,
+          "variable mu equal %.17g\nvariable dt equal %.17g\nvariable skin equal %.17g\n"
+          "variable omega equal %.17g\nvariable radius equal %.17g\nvariable halflen equal %.17g\n",
           s->p.mu, s->dt, s->p.skin, s->omega, s->radius, s->half_len);
   fclose(f);
   return 0;
@@ -84,7 +87,8 @@ static int write_lammps(const tb_sim *s, const char *path) {
  * with tb_sim_start needs, keyed by a hash of the resolved profile and the settle length. */
 #define BED_MAGIC 0x54424245443031ULL /* "TBBED01" */
 static uint64_t fnv1a(const char *s, size_t n, uint64_t h) {
-  for (size_t i = 0; i < n; i++) h = (h ^ (unsigned char)s[i]) * 1099511628211ULL;
+  for (size_t i = 0; i < n; i++)
+    h = (h ^ (unsigned char)s[i]) * 1099511628211ULL;
   return h;
 }
 static uint64_t bed_key(const tb_params *p, long settle_steps, size_t n) {
@@ -99,8 +103,10 @@ static uint64_t bed_key(const tb_params *p, long settle_steps, size_t n) {
   free(buf);
   return h;
 }
-#define BED_FIELDS(X) X(x) X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(x0) X(y0) X(z0) \
-  X(rad) X(inv_mass) X(inv_inertia)
+#define BED_FIELDS(X)                                                                              \
+  X(x)                                                                                             \
+  X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(x0) X(y0) X(z0) X(rad) X(inv_mass)               \
+      X(inv_inertia)
 static int bed_save(const tb_sim *s, const char *path, uint64_t key) {
   char tmp[700];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -122,7 +128,8 @@ static int bed_load(tb_sim *s, const char *path, uint64_t key) {
   if (!f) return -1;
   tb_grains *g = &s->g;
   uint64_t hdr[4];
-  int ok = fread(hdr, sizeof hdr, 1, f) == 1 && hdr[0] == BED_MAGIC && hdr[1] == key && hdr[2] == g->n;
+  int ok =
+      fread(hdr, sizeof hdr, 1, f) == 1 && hdr[0] == BED_MAGIC && hdr[1] == key && hdr[2] == g->n;
 #define R(fl) ok = ok && fread(g->fl, sizeof(double), g->n, f) == g->n;
   BED_FIELDS(R)
 #undef R
@@ -172,7 +179,8 @@ int tb_cmd_bench(int argc, char **argv) {
         return fprintf(stderr, "tumble bench: --repeat must be in [1, 1000]\n"), TB_EXIT_INPUT;
     } else if (strcmp(a, "--settle") == 0) {
       settle = strtod(v, NULL), i++;
-      if (!(settle >= 0)) return fprintf(stderr, "tumble bench: --settle must be >= 0\n"), TB_EXIT_INPUT;
+      if (!(settle >= 0))
+        return fprintf(stderr, "tumble bench: --settle must be >= 0\n"), TB_EXIT_INPUT;
     } else if (strcmp(a, "--json") == 0) {
       json = v, i++;
     } else if (strcmp(a, "--write-lammps") == 0) {
@@ -202,7 +210,8 @@ int tb_cmd_bench(int argc, char **argv) {
   memset(&c, 0, sizeof c);
   c.profile = profile;
   c.nsets = nsets;
-  for (int k = 0; k < nsets; k++) c.sets[k] = sets[k];
+  for (int k = 0; k < nsets; k++)
+    c.sets[k] = sets[k];
   tb_profile prof;
   if (tb_cli_load_profile(&c, &prof, &err)) return tb_cli_fail(&err, "bench");
   tb_topology_summary topo;
@@ -212,13 +221,15 @@ int tb_cmd_bench(int argc, char **argv) {
   if (!s || tb_sim_init(s, &prof.p, &err)) return tb_cli_fail(&err, "bench");
   /* settle: on the largest thread count (the bed is the same on any count) */
   int tmax = 1;
-  for (int k = 0; k < nthr; k++) tmax = threads[k] > tmax ? threads[k] : tmax;
+  for (int k = 0; k < nthr; k++)
+    tmax = threads[k] > tmax ? threads[k] : tmax;
   char pin[2048];
   tb_topology_bind_threads(tmax, bind, pin, sizeof pin, NULL);
   omp_set_num_threads(tmax);
   const long settle_steps = (long)llround(settle / prof.p.rotation_rate / s->dt);
-  fprintf(stderr, "bench: %s, %zu grains, dt %.4g s; settled bed: %.3g rotations (%ld steps, "
-                  "deterministic on any thread count) on %d threads\n",
+  fprintf(stderr,
+          "bench: %s, %zu grains, dt %.4g s; settled bed: %.3g rotations (%ld steps, "
+          "deterministic on any thread count) on %d threads\n",
           profile, s->g.n, s->dt, settle, settle_steps, tmax);
   const uint64_t key = bed_key(&prof.p, settle_steps, s->g.n);
   char cache[600] = "";
@@ -276,7 +287,8 @@ int tb_cmd_bench(int argc, char **argv) {
       st->phase[4] = s->timer[TB_TIMER_INTEGRATE] / steps;
       st->npair = npair / steps / (double)s->g.n;
       st->ncontact = ncont / steps / (double)s->g.n;
-      fprintf(stderr, "bench: %d threads, run %d/%d: %.4g particle-steps/s, %.1f steps per list build\n",
+      fprintf(stderr,
+              "bench: %d threads, run %d/%d: %.4g particle-steps/s, %.1f steps per list build\n",
               threads[k], r + 1, repeat, st->pss, (double)steps / (double)(s->nl.builds - builds0));
     }
     bpg = bytes_per_grain(s);
@@ -292,24 +304,27 @@ int tb_cmd_bench(int argc, char **argv) {
   printf("# tumble bench %s: %zu grains, %ld steps x %d repeats per thread count, dt %.4g s, skin "
          "%.3g m, bed settled %.3g rotations (step %ld)\n",
          profile, s->g.n, steps, repeat, s->dt, prof.p.skin, settle, bed_step);
-  printf("# machine: %s, %d package(s), %d cores, %d hardware threads, %d NUMA node(s), L2 %ld KiB, "
-         "L3 %ld KiB\n",
-         topo.cpu_model, topo.packages, topo.cores, topo.pus, topo.numa_nodes, topo.l2_kib,
-         topo.l3_kib);
+  printf(
+      "# machine: %s, %d package(s), %d cores, %d hardware threads, %d NUMA node(s), L2 %ld KiB, "
+      "L3 %ld KiB\n",
+      topo.cpu_model, topo.packages, topo.cores, topo.pus, topo.numa_nodes, topo.l2_kib,
+      topo.l3_kib);
   printf("%7s %12s %12s %12s %12s %6s %8s %8s %8s %8s %8s %6s %6s %6s\n", "threads", "Mps/s med",
          "min", "max", "per core", "eff%", "forces", "walls", "neigh", "sort", "integ", "nb/g",
          "ct/g", "B/g");
   if (js)
-    fprintf(js, "{\n  \"profile\": \"%s\", \"grains\": %zu, \"steps\": %ld, \"repeat\": %d, "
-                "\"dt\": %.6g, \"skin\": %.6g, \"settle_rotations\": %.3g, \"date\": \"%s\",\n"
-                "  \"machine\": {\"cpu\": \"%s\", \"packages\": %d, \"cores\": %d, \"pus\": %d, "
-                "\"numa\": %d, \"l2_kib\": %ld, \"l3_kib\": %ld},\n  \"bytes_per_grain\": %.1f,\n"
-                "  \"runs\": [\n",
+    fprintf(js,
+            "{\n  \"profile\": \"%s\", \"grains\": %zu, \"steps\": %ld, \"repeat\": %d, "
+            "\"dt\": %.6g, \"skin\": %.6g, \"settle_rotations\": %.3g, \"date\": \"%s\",\n"
+            "  \"machine\": {\"cpu\": \"%s\", \"packages\": %d, \"cores\": %d, \"pus\": %d, "
+            "\"numa\": %d, \"l2_kib\": %ld, \"l3_kib\": %ld},\n  \"bytes_per_grain\": %.1f,\n"
+            "  \"runs\": [\n",
             profile, s->g.n, steps, repeat, s->dt, prof.p.skin, settle, when, topo.cpu_model,
             topo.packages, topo.cores, topo.pus, topo.numa_nodes, topo.l2_kib, topo.l3_kib, bpg);
   for (int k = 0; k < nthr; k++) {
     run_stat *st = &rs[k * repeat];
-    for (int r = 0; r < repeat; r++) v[r] = st[r].pss;
+    for (int r = 0; r < repeat; r++)
+      v[r] = st[r].pss;
     qsort(v, (size_t)repeat, sizeof *v, cmp_d);
     const double med = repeat % 2 ? v[repeat / 2] : 0.5 * (v[repeat / 2 - 1] + v[repeat / 2]);
     int mi = 0; /* the run closest to the median gives the phase times */
@@ -326,11 +341,12 @@ int tb_cmd_bench(int argc, char **argv) {
            st[mi].ncontact, bpg);
     printf("#   pinning (%d threads): %s\n", threads[k], pins[k]);
     if (js)
-      fprintf(js, "    {\"threads\": %d, \"pss_median\": %.6g, \"pss_min\": %.6g, \"pss_max\": %.6g, "
-                  "\"pss_per_core_median\": %.6g, \"efficiency\": %.4f, \"phase_s_per_step\": "
-                  "{\"forces\": %.6g, \"walls\": %.6g, \"neighbours\": %.6g, \"sort\": %.6g, "
-                  "\"integration\": %.6g}, \"neighbours_per_grain\": %.4g, "
-                  "\"contacts_per_grain\": %.4g, \"pinning\": \"%s\"}%s\n",
+      fprintf(js,
+              "    {\"threads\": %d, \"pss_median\": %.6g, \"pss_min\": %.6g, \"pss_max\": %.6g, "
+              "\"pss_per_core_median\": %.6g, \"efficiency\": %.4f, \"phase_s_per_step\": "
+              "{\"forces\": %.6g, \"walls\": %.6g, \"neighbours\": %.6g, \"sort\": %.6g, "
+              "\"integration\": %.6g}, \"neighbours_per_grain\": %.4g, "
+              "\"contacts_per_grain\": %.4g, \"pinning\": \"%s\"}%s\n",
               threads[k], med, v[0], v[repeat - 1], med / cores, isnan(eff) ? -1.0 : eff, ph[0],
               ph[1], ph[2], ph[3], ph[4], st[mi].npair, st[mi].ncontact, pins[k],
               k + 1 < nthr ? "," : "");

@@ -22,7 +22,8 @@ int tb_cmd_check(int argc, char **argv) {
   tb_err_clear(&err);
   cli c;
   tb_profile prof;
-  if (tb_cli_parse(argc, argv, 0, &c, &err) || tb_cli_load_profile(&c, &prof, &err)) return tb_cli_fail(&err, "check");
+  if (tb_cli_parse(argc, argv, 0, &c, &err) || tb_cli_load_profile(&c, &prof, &err))
+    return tb_cli_fail(&err, "check");
   size_t count[TB_NSPECIES];
   if (tb_scene_count(&prof.p, count, &err)) return tb_cli_fail(&err, "check");
   if (count[0] + count[1] == 0) {
@@ -37,4 +38,3 @@ int tb_cmd_check(int argc, char **argv) {
   printf("check:   can run (%d warning%s)\n", w, w == 1 ? "" : "s");
   return 0;
 }
-

@@ -54,16 +54,21 @@ int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err) {
       char *end;
       long t = strtol(v, &end, 10);
       if (*end || t < 1 || t > 4096)
-        return tb_err_add(err, TB_EXIT_INPUT, "--threads '%s': expected an integer in [1, 4096]", v), -1;
+        return tb_err_add(err, TB_EXIT_INPUT, "--threads '%s': expected an integer in [1, 4096]",
+                          v),
+               -1;
       c->threads = (int)t;
     } else if (allow_run && (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0)) {
       NEED_VALUE();
       c->out = v;
     } else if (allow_run && strcmp(a, "--bind") == 0) {
       NEED_VALUE();
-      if (strcmp(v, "cores") == 0) c->bind = 1;
-      else if (strcmp(v, "none") == 0) c->bind = 0;
-      else return tb_err_add(err, TB_EXIT_INPUT, "--bind '%s': expected cores or none", v), -1;
+      if (strcmp(v, "cores") == 0)
+        c->bind = 1;
+      else if (strcmp(v, "none") == 0)
+        c->bind = 0;
+      else
+        return tb_err_add(err, TB_EXIT_INPUT, "--bind '%s': expected cores or none", v), -1;
     } else if (allow_run && strcmp(a, "--force") == 0) {
       c->force = 1;
     } else if (allow_run && strcmp(a, "--restart") == 0) {
@@ -81,11 +86,15 @@ int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err) {
 #undef NEED_VALUE
   }
   if (c->restart && c->profile)
-    return tb_err_add(err, TB_EXIT_INPUT, "--restart takes the profile from the checkpoint: give "
-                      "--restart CHECKPOINT or PROFILE, not both"), -1;
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "--restart takes the profile from the checkpoint: give "
+                      "--restart CHECKPOINT or PROFILE, not both"),
+           -1;
   if (c->restart && c->nsets)
-    return tb_err_add(err, TB_EXIT_INPUT, "--set cannot change a restarted run (it would no longer "
-                      "continue the same run)"), -1;
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "--set cannot change a restarted run (it would no longer "
+                      "continue the same run)"),
+           -1;
   if (!c->profile && !c->restart)
     return tb_err_add(err, TB_EXIT_INPUT, "missing PROFILE (an .ini file)"), -1;
   if (c->rotations > 0 && c->steps > 0)
@@ -97,7 +106,8 @@ int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err) {
 int tb_cli_load_profile(const cli *c, tb_profile *prof, tb_err *err) {
   tb_params_defaults(prof);
   tb_params_read_file(prof, c->profile, err);
-  for (int i = 0; i < c->nsets; i++) tb_params_set(prof, c->sets[i], err);
+  for (int i = 0; i < c->nsets; i++)
+    tb_params_set(prof, c->sets[i], err);
   if (err->count == 0) tb_params_validate(prof, err);
   if (err->count == 0) { /* what only the scene builder can tell (a pulse that does not fit) */
     size_t count[TB_NSPECIES];
@@ -117,4 +127,3 @@ int tb_cli_fail(const tb_err *err, const char *cmd) {
   if (err->count > 1) fprintf(stderr, "tumble %s: %d problems\n", cmd, err->count);
   return err->code ? err->code : TB_EXIT_INPUT;
 }
-

@@ -29,7 +29,9 @@ enum { TB_RING_BUFFERS = 3, TB_MAX_CHUNK = 500 };
 
 /* The one piece of state a signal handler can reach; the loop reads it through a pointer. */
 static volatile sig_atomic_t stop_signal = 0;
-static void on_signal(int sig) { stop_signal = sig; }
+static void on_signal(int sig) {
+  stop_signal = sig;
+}
 
 static double now_s(void) {
   struct timespec t;
@@ -43,8 +45,10 @@ static void fmt_hms(double s, char *buf, size_t len) {
     return;
   }
   long t = (long)(s + 0.5);
-  if (t >= 3600) snprintf(buf, len, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-  else snprintf(buf, len, "%ld:%02ld", t / 60, t % 60);
+  if (t >= 3600)
+    snprintf(buf, len, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  else
+    snprintf(buf, len, "%ld:%02ld", t / 60, t % 60);
 }
 
 static int exists(const char *path) {
@@ -105,7 +109,8 @@ static int run_steps(tb_sim *s, tb_insitu *ins, tb_state_run *run, run_loop *L,
     if (s->step >= L->next_ckpt || (L->ckpt_wall > 0 && t - t_ckpt >= L->ckpt_wall)) {
       if (checkpoint(s, ins, run, L->next_sample, L->next_snap, L->ckpt_path, err)) return -1;
       t_ckpt = now_s();
-      while (L->next_ckpt <= s->step) L->next_ckpt += L->ckpt_every;
+      while (L->next_ckpt <= s->step)
+        L->next_ckpt += L->ckpt_every;
     }
     long stop_at = L->total;
     if (L->analysis && L->next_sample < stop_at) stop_at = L->next_sample;
@@ -122,8 +127,9 @@ static int run_steps(tb_sim *s, tb_insitu *ins, tb_state_run *run, run_loop *L,
       char eta[32];
       fmt_hms((double)(L->total - s->step) / sps, eta, sizeof eta);
       tb_measure_bed(&s->g, s->radius, s->half_len, &bed);
-      fprintf(stderr, "%srotation %.2f/%.2f  %.0f steps/s  %.3g particle-steps/s  ETA %s  "
-                      "overlap %.2f%%  KE %.3g J%s",
+      fprintf(stderr,
+              "%srotation %.2f/%.2f  %.0f steps/s  %.3g particle-steps/s  ETA %s  "
+              "overlap %.2f%%  KE %.3g J%s",
               tty ? "\r" : "", tb_sim_time(s) / period, L->total * s->dt / period, sps,
               sps * (double)s->g.n, eta, 100 * s->max_overlap_ratio, bed.ke_trans + bed.ke_rot,
               tty ? "   " : "\n");
@@ -171,8 +177,10 @@ int tb_cmd_run(int argc, char **argv) {
   const tb_params *p = &prof.p;
   /* output OUTPUT.h5 (default: the profile's stem + .h5 here), OUTPUT.xmf, OUTPUT.ckpt */
   char out_path[1024], ckpt_path[1100];
-  if (c.out) snprintf(out_path, sizeof out_path, "%s", c.out);
-  else if (c.restart) snprintf(out_path, sizeof out_path, "%s", run.output);
+  if (c.out)
+    snprintf(out_path, sizeof out_path, "%s", c.out);
+  else if (c.restart)
+    snprintf(out_path, sizeof out_path, "%s", run.output);
   else {
     const char *b = strrchr(c.profile, '/');
     b = b ? b + 1 : c.profile;
@@ -188,13 +196,17 @@ int tb_cmd_run(int argc, char **argv) {
     strncat(ckpt_path, ".ckpt", sizeof ckpt_path - strlen(ckpt_path) - 1);
   }
   if (!c.restart && !c.force && exists(out_path)) {
-    tb_err_add(&err, TB_EXIT_INPUT, "%s exists: refusing to overwrite it; give --force, another "
-               "-o, or continue it with --restart %s", out_path, ckpt_path);
+    tb_err_add(&err, TB_EXIT_INPUT,
+               "%s exists: refusing to overwrite it; give --force, another "
+               "-o, or continue it with --restart %s",
+               out_path, ckpt_path);
     return tb_cli_fail(&err, "run");
   }
   if (c.restart && !exists(out_path)) {
-    tb_err_add(&err, TB_EXIT_INPUT, "%s: the output of the checkpoint's run is missing (give -o "
-               "if it moved)", out_path);
+    tb_err_add(&err, TB_EXIT_INPUT,
+               "%s: the output of the checkpoint's run is missing (give -o "
+               "if it moved)",
+               out_path);
     return tb_cli_fail(&err, "run");
   }
   if (c.threads > 0) omp_set_num_threads(c.threads);
@@ -207,7 +219,8 @@ int tb_cmd_run(int argc, char **argv) {
   tb_insitu *ins = malloc(sizeof *ins);
   tb_output *out = malloc(sizeof *out);
   if (!s || !ins || !out) return fprintf(stderr, "tumble run: out of memory\n"), TB_EXIT_INPUT;
-  fprintf(stderr, "tumble run: %s%s\n", c.restart ? "continuing " : "", c.restart ? c.restart : c.profile);
+  fprintf(stderr, "tumble run: %s%s\n", c.restart ? "continuing " : "",
+          c.restart ? c.restart : c.profile);
   int rc = 0;
   if (tb_sim_init(s, p, &err) || (c.restart && tb_state_read(s, c.restart, &err))) {
     rc = tb_cli_fail(&err, "run");
@@ -217,10 +230,14 @@ int tb_cmd_run(int argc, char **argv) {
   tb_report_print(p, &s->model, count, stderr);
   const double period = p->rotation_rate > 0 ? 1.0 / p->rotation_rate : 1.0; /* s per rotation */
   run_loop L = {0};
-  if (c.steps > 0) L.total = c.steps;
-  else if (c.rotations > 0) L.total = (long)llround(c.rotations * period / s->dt);
-  else if (c.restart) L.total = run.total_steps;
-  else L.total = (long)llround(p->rotations * period / s->dt);
+  if (c.steps > 0)
+    L.total = c.steps;
+  else if (c.rotations > 0)
+    L.total = (long)llround(c.rotations * period / s->dt);
+  else if (c.restart)
+    L.total = run.total_steps;
+  else
+    L.total = (long)llround(p->rotations * period / s->dt);
   L.sample_every = every(p->sample_interval, period, s->dt);
   L.snap_every = every(p->snapshot_interval, period, s->dt);
   L.ckpt_every = every(p->checkpoint_interval, period, s->dt);
@@ -240,8 +257,9 @@ int tb_cmd_run(int argc, char **argv) {
   run.total_steps = L.total;
   run.analysis = L.analysis;
   snprintf(run.output, sizeof run.output, "%s", out_path);
-  fprintf(stderr, "run:     steps %ld to %ld (%.3g rotations), %d threads, output %s (analysis %s, "
-                  "sample every %ld steps, snapshot every %ld), checkpoints %s\n",
+  fprintf(stderr,
+          "run:     steps %ld to %ld (%.3g rotations), %d threads, output %s (analysis %s, "
+          "sample every %ld steps, snapshot every %ld), checkpoints %s\n",
           s->step, L.total, L.total * s->dt / period, omp_get_max_threads(), out_path,
           L.analysis ? "on its own thread" : "off", L.sample_every,
           L.snap_every == LONG_MAX ? 0 : L.snap_every, ckpt_path);
@@ -288,9 +306,11 @@ int tb_cmd_run(int argc, char **argv) {
   tb_err cerr;
   tb_err_clear(&cerr);
   int ckpt_ok = 0;
-  if (run_rc == 0) ckpt_ok = checkpoint(s, ins, &run, L.next_sample, L.next_snap, ckpt_path, &cerr) == 0;
+  if (run_rc == 0)
+    ckpt_ok = checkpoint(s, ins, &run, L.next_sample, L.next_snap, ckpt_path, &cerr) == 0;
   if (L.analysis) {
-    int what = (L.last_sample != s->step ? TB_SNAP_SAMPLE : 0) | (L.last_snap != s->step ? TB_SNAP_GRAINS : 0);
+    int what = (L.last_sample != s->step ? TB_SNAP_SAMPLE : 0) |
+               (L.last_snap != s->step ? TB_SNAP_GRAINS : 0);
     if (what) tb_insitu_push(ins, s, what);
   }
   tb_insitu_stop(ins, &cerr);
@@ -303,8 +323,9 @@ int tb_cmd_run(int argc, char **argv) {
     fprintf(stderr, "tumble run: stopped: %s\n", err.msg);
     fprintf(stderr, "tumble run: the time series and the state at the stop are in %s\n", out_path);
   } else if (stop_signal) {
-    fprintf(stderr, "tumble run: stopped by signal %d at step %ld; %s; continue with: tumble run "
-                    "--restart %s\n",
+    fprintf(stderr,
+            "tumble run: stopped by signal %d at step %ld; %s; continue with: tumble run "
+            "--restart %s\n",
             (int)stop_signal, s->step, ckpt_ok ? "checkpoint written" : "NO CHECKPOINT", ckpt_path);
   }
   if (cerr.count && !rc) rc = TB_EXIT_INPUT;
@@ -315,30 +336,34 @@ int tb_cmd_run(int argc, char **argv) {
           "summary: %ld steps, t = %.4g s (%.3g rotations) in %.1f s: %.4g steps/s, %.4g "
           "particle-steps/s (%.4g per thread on %d threads)\n",
           s->step, tb_sim_time(s), tb_sim_time(s) / period, el, steps_done / el,
-          steps_done * (double)s->g.n / el, steps_done * (double)s->g.n / el / omp_get_max_threads(),
-          omp_get_max_threads());
+          steps_done * (double)s->g.n / el,
+          steps_done * (double)s->g.n / el / omp_get_max_threads(), omp_get_max_threads());
   fprintf(stderr, "summary: grains inside the drum: %zu of %zu%s\n", bed.inside, s->g.n,
           bed.inside == s->g.n ? " (none lost)" : " (LOST GRAINS)");
-  fprintf(stderr, "summary: free-surface angle %.1f degrees (bed centre of mass at y = %.4g m, "
-                  "z = %.4g m)\n",
+  fprintf(stderr,
+          "summary: free-surface angle %.1f degrees (bed centre of mass at y = %.4g m, "
+          "z = %.4g m)\n",
           bed.angle_deg, bed.com[1], bed.com[2]);
-  fprintf(stderr, "summary: kinetic energy %.4g J (rotation %.4g J), largest overlap %.2f%% of a "
-                  "mean pair diameter (over the run), %zu contacts, %ld neighbour builds\n",
-          bed.ke_trans + bed.ke_rot, bed.ke_rot, 100 * s->run_max_overlap, s->contacts, s->nl.builds);
+  fprintf(stderr,
+          "summary: kinetic energy %.4g J (rotation %.4g J), largest overlap %.2f%% of a "
+          "mean pair diameter (over the run), %zu contacts, %ld neighbour builds\n",
+          bed.ke_trans + bed.ke_rot, bed.ke_rot, 100 * s->run_max_overlap, s->contacts,
+          s->nl.builds);
   const double tt = s->timer[TB_TIMER_PAIRS] + s->timer[TB_TIMER_WALLS] +
                     s->timer[TB_TIMER_NEIGHBOR] + s->timer[TB_TIMER_INTEGRATE];
-  fprintf(stderr, "summary: time per phase: pairs %.1f%%, neighbours+sort %.1f%%, integration "
-                  "with walls and zeroing (one sweep) %.1f%%\n",
+  fprintf(stderr,
+          "summary: time per phase: pairs %.1f%%, neighbours+sort %.1f%%, integration "
+          "with walls and zeroing (one sweep) %.1f%%\n",
           100 * s->timer[TB_TIMER_PAIRS] / tt, 100 * s->timer[TB_TIMER_NEIGHBOR] / tt,
           100 * (s->timer[TB_TIMER_INTEGRATE] + s->timer[TB_TIMER_WALLS]) / tt);
-  fprintf(stderr, "summary: output %s: %lld samples, %lld snapshots (analysis %s); the integrator "
-                  "spent %.3g s (%.2f%% of the run) copying snapshots, waited %.3g s for a free "
-                  "buffer (%ld times) and %.3g s for checkpoints; analysis thread CPU %.3g s; "
-                  "checkpoint %s\n",
-          out_path, (long long)out->nsamples, (long long)out->nsnaps,
-          L.analysis ? "thread" : "off", ins->ring.copy_s, 100 * ins->ring.copy_s / el,
-          ins->ring.wait_s, ins->ring.waits, ins->drain_s, ins->cpu_s,
-          ckpt_ok ? ckpt_path : "not written");
+  fprintf(stderr,
+          "summary: output %s: %lld samples, %lld snapshots (analysis %s); the integrator "
+          "spent %.3g s (%.2f%% of the run) copying snapshots, waited %.3g s for a free "
+          "buffer (%ld times) and %.3g s for checkpoints; analysis thread CPU %.3g s; "
+          "checkpoint %s\n",
+          out_path, (long long)out->nsamples, (long long)out->nsnaps, L.analysis ? "thread" : "off",
+          ins->ring.copy_s, 100 * ins->ring.copy_s / el, ins->ring.wait_s, ins->ring.waits,
+          ins->drain_s, ins->cpu_s, ckpt_ok ? ckpt_path : "not written");
 done_ins:
   tb_insitu_free(ins);
 done_sim:

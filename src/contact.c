@@ -26,8 +26,10 @@ void tb_pair_law_derive(tb_pair_law *law, const tb_params *p, double r_eff, doub
       double lo = 0.0, hi = target > 0 ? 1e3 : 0.0;
       for (int it = 0; it < 200 && hi > 0; it++) {
         const double u = 0.5 * (lo + hi);
-        if (u * (TB_PI - 2.0 * atan(u)) < target) lo = u;
-        else hi = u;
+        if (u * (TB_PI - 2.0 * atan(u)) < target)
+          lo = u;
+        else
+          hi = u;
       }
       const double u = 0.5 * (lo + hi);
       zeta = u / sqrt(1.0 + u * u);
@@ -77,15 +79,18 @@ void tb_contact_model_init(tb_contact_model *m, const tb_params *p,
   tb_pair_law *laws[TB_NSPECIES * TB_NSPECIES + TB_NSPECIES];
   int nl = 0;
   for (int a = 0; a < TB_NSPECIES; a++) {
-    for (int b = 0; b < TB_NSPECIES; b++) laws[nl++] = &m->pair[a][b];
+    for (int b = 0; b < TB_NSPECIES; b++)
+      laws[nl++] = &m->pair[a][b];
     laws[nl++] = &m->wall[a];
   }
   for (int i = 0; i < nl; i++) {
     tb_pair_law *l = laws[i];
     l->stiff_ratio = p->gamma_t * m->dt / l->m_t;
-    if (p->tangential == TB_TANG_EXPLICIT) l->g_t = p->gamma_t;
+    if (p->tangential == TB_TANG_EXPLICIT)
+      l->g_t = p->gamma_t;
     else if (p->tangential == TB_TANG_IMPLICIT)
       l->g_t = p->gamma_t / (1.0 + p->coordination * l->stiff_ratio);
-    else l->g_t = fmin(p->gamma_t, l->m_t / (p->coordination * m->dt));
+    else
+      l->g_t = fmin(p->gamma_t, l->m_t / (p->coordination * m->dt));
   }
 }

@@ -4,16 +4,16 @@
  * lies in layer b or b + 1. A pair is handled by the layer (block) of its first grain, which then
  * writes only to layers b and b + 1: the even blocks never touch each other, nor do the odd ones.
  * Two phases (even, odd), one barrier between them, called by every thread of the step's team
- * (sim.c); each thread does the blocks of each color in its contiguous range (tb_sim_thread_blocks).
- * The blocks do not depend on the thread count and a block is done by one thread in a fixed order,
- * so every grain's force is summed in the same order on any number of threads: results are
- * identical bit for bit.
- * Inside a block the pairs go through in chunks: a vector pass computes the overlaps of the listed
- * pairs and packs those in contact with what the law needs again (separation, distance^2, radii;
- * AVX-512: compress in a register), a vector pass evaluates the contact law of SPEC
- * §2 on them (the same operations as tb_contact_kernel, in the same order: IEEE sqrt and division
- * are exact in SIMD too, and C11 mode does not contract into FMA), and a scalar pass adds the forces
- * to both grains in list order. docs/architecture.md gives the measurements behind this. */
+ * (sim.c); each thread does the blocks of each color in its contiguous range
+ * (tb_sim_thread_blocks). The blocks do not depend on the thread count and a block is done by one
+ * thread in a fixed order, so every grain's force is summed in the same order on any number of
+ * threads: results are identical bit for bit. Inside a block the pairs go through in chunks: a
+ * vector pass computes the overlaps of the listed pairs and packs those in contact with what the
+ * law needs again (separation, distance^2, radii; AVX-512: compress in a register), a vector pass
+ * evaluates the contact law of SPEC §2 on them (the same operations as tb_contact_kernel, in the
+ * same order: IEEE sqrt and division are exact in SIMD too, and C11 mode does not contract into
+ * FMA), and a scalar pass adds the forces to both grains in list order. docs/architecture.md gives
+ * the measurements behind this. */
 #include <omp.h>
 #include <stdint.h>
 #if defined(__AVX512F__)
@@ -26,8 +26,8 @@
 #define TB_CHUNK 512 /* pairs per chunk: the scratch (80 KiB) stays in L2; 256: 4 % slower */
 
 typedef struct chunk {
-  uint32_t ci[TB_CHUNK], cj[TB_CHUNK]; /* listed pairs */
-  double ov[TB_CHUNK];                 /* (R_i + R_j)^2 - r^2 > 0 in contact */
+  uint32_t ci[TB_CHUNK], cj[TB_CHUNK];        /* listed pairs */
+  double ov[TB_CHUNK];                        /* (R_i + R_j)^2 - r^2 > 0 in contact */
   int32_t ki[TB_CHUNK + 8], kj[TB_CHUNK + 8]; /* pairs in contact (+8: vector stores) */
   int32_t kt[TB_CHUNK + 8];                   /* their law: 2 species_i + species_j */
   double kdx[TB_CHUNK + 8], kdy[TB_CHUNK + 8], kdz[TB_CHUNK + 8]; /* their x_i - x_j */
@@ -73,10 +73,10 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
     /* species are bytes: gather 32-bit words at byte offsets and keep the low byte (grains.c
      * pads the species array so the last word stays inside it) */
     const __m256i sel = _mm256_set1_epi32(0xff);
-    const __m256i si = _mm256_and_si256(_mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), hit,
-                                                                     vi, sp, 1), sel);
-    const __m256i sj = _mm256_and_si256(_mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), hit,
-                                                                     vj, sp, 1), sel);
+    const __m256i si =
+        _mm256_and_si256(_mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), hit, vi, sp, 1), sel);
+    const __m256i sj =
+        _mm256_and_si256(_mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), hit, vj, sp, 1), sel);
     const __m256i kt = _mm256_add_epi32(_mm256_add_epi32(si, si), sj);
     _mm256_storeu_si256((__m256i *)(c->ki + m), _mm256_maskz_compress_epi32(hit, vi));
     _mm256_storeu_si256((__m256i *)(c->kj + m), _mm256_maskz_compress_epi32(hit, vj));
@@ -153,7 +153,8 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
     tx[i] += c->tix[q], ty[i] += c->tiy[q], tz[i] += c->tiz[q];
     fx[j] -= c->fx[q], fy[j] -= c->fy[q], fz[j] -= c->fz[q];
     tx[j] += c->tjx[q], ty[j] += c->tjy[q], tz[j] += c->tjz[q];
-    if (c->ratio[q] > d->max_ratio) d->max_ratio = c->ratio[q], d->i = (uint32_t)i, d->j = (uint32_t)j;
+    if (c->ratio[q] > d->max_ratio)
+      d->max_ratio = c->ratio[q], d->i = (uint32_t)i, d->j = (uint32_t)j;
   }
   d->contacts += (uint32_t)m;
 }
@@ -163,7 +164,8 @@ static void block_pairs(tb_sim *s, const law_table *L, int b) {
   const tb_nlist *nl = &s->nl;
   tb_block_diag d = {0};
   chunk c;
-  const uint32_t i0 = tb_cells_layer_begin(&s->cells, b), i1 = tb_cells_layer_begin(&s->cells, b + 1);
+  const uint32_t i0 = tb_cells_layer_begin(&s->cells, b),
+                 i1 = tb_cells_layer_begin(&s->cells, b + 1);
   int n = 0;
   for (uint32_t i = i0; i < i1; i++) {
     for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++) {
@@ -186,7 +188,8 @@ void tb_forces_pairs_team(tb_sim *s) {
   int b0, b1;
   tb_sim_thread_blocks(s, omp_get_thread_num(), omp_get_num_threads(), &b0, &b1);
   for (int phase = 0; phase < 2; phase++) {
-    for (int b = b0 + ((b0 & 1) != phase); b < b1; b += 2) block_pairs(s, &L, b);
+    for (int b = b0 + ((b0 & 1) != phase); b < b1; b += 2)
+      block_pairs(s, &L, b);
     if (phase == 0) { /* the end of the caller's parallel region is the barrier after phase 1 */
 #pragma omp barrier
     }

@@ -18,9 +18,10 @@ static void *aligned(size_t bytes) {
 
 /* The double arrays, in one list so that alloc, free and permute cannot miss one. */
 #define TB_DOUBLE_FIELDS(X)                                                                        \
-  X(x) X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx)    \
-      X(fy) X(fz) X(tx) X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb)     \
-          X(yb) X(zb)
+  X(x)                                                                                             \
+  X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx) X(fy)    \
+      X(fz) X(tx) X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb) X(yb)      \
+          X(zb)
 
 size_t tb_grains_bytes_per_grain(void) {
   size_t nd = 0;
@@ -58,7 +59,8 @@ void tb_grains_free(tb_grains *g) {
   free(g->species);
   free(g->id);
   free(g->spare_d);
-  for (int t = 0; t < g->nspare_t; t++) free(g->spare_t[t]);
+  for (int t = 0; t < g->nspare_t; t++)
+    free(g->spare_t[t]);
   free(g->spare_t);
   free(g->spare_u32);
   free(g->spare_u8);
@@ -104,17 +106,20 @@ void tb_grains_permute(tb_grains *g, const uint32_t *perm) {
     for (int f = 0; f < nf + 2; f++) {
       if (f < nf) {
         double *src = *fields[f], *dst = *mine;
-        for (size_t k = 0; k < n; k++) dst[k] = src[perm[k]];
+        for (size_t k = 0; k < n; k++)
+          dst[k] = src[perm[k]];
         *fields[f] = dst;
         *mine = src;
       } else if (f == nf) {
         uint32_t *src = g->id, *dst = g->spare_u32;
-        for (size_t k = 0; k < n; k++) dst[k] = src[perm[k]];
+        for (size_t k = 0; k < n; k++)
+          dst[k] = src[perm[k]];
         g->id = dst;
         g->spare_u32 = src;
       } else {
         uint8_t *src = g->species, *dst = g->spare_u8;
-        for (size_t k = 0; k < n; k++) dst[k] = src[perm[k]];
+        for (size_t k = 0; k < n; k++)
+          dst[k] = src[perm[k]];
         g->species = dst;
         g->spare_u8 = src;
       }

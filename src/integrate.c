@@ -31,7 +31,7 @@ void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot) {
   double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
   double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
   const double *restrict rad = g->rad, *restrict inv_mass = g->inv_mass,
-               *restrict inv_inertia = g->inv_inertia;
+                         *restrict inv_inertia = g->inv_inertia;
   const double *restrict xb = g->xb, *restrict yb = g->yb, *restrict zb = g->zb;
   int b0, b1; /* the grains of this thread's pair blocks (sim.h) */
   tb_sim_thread_blocks(s, omp_get_thread_num(), omp_get_num_threads(), &b0, &b1);
@@ -71,7 +71,8 @@ void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot) {
       if (ratio > wall_worst) wall_worst = ratio, wall_i = i;
     }
   }
-  slot->md2 = md2, slot->md2b = md2b, slot->bad = bad, slot->wall_ratio = wall_worst, slot->wall_i = wall_i;
+  slot->md2 = md2, slot->md2b = md2b, slot->bad = bad, slot->wall_ratio = wall_worst,
+  slot->wall_i = wall_i;
 }
 
 int tb_integrate_report(tb_sim *s, size_t i, tb_err *err) {

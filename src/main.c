@@ -18,20 +18,21 @@
 #endif
 
 static void usage(FILE *out) {
-  fprintf(out,
-          "tumble %s - DEM of grains in a horizontal rotating drum\n"
-          "usage:\n"
-          "  tumble check PROFILE [--set section.key=value]...\n"
-          "  tumble run PROFILE [--set section.key=value]... [--rotations R | --steps N]\n"
-          "             [--threads N] [--bind cores|none] [-o OUTPUT.h5] [--force]\n"
-          "  tumble run --restart CHECKPOINT [--rotations R | --steps N] [--threads N] [-o OUTPUT.h5]\n"
-          "  tumble info                       (topology, build)\n"
-          "  tumble bench PROFILE [--threads LIST] [--steps N] [--repeat K] [--json FILE]\n"
-          "             [--settle R] [--bind cores|none] [--write-lammps FILE]\n"
-          "  tumble version\n"
-          "exit codes: 0 ok, 2 bad input (nothing run or written), 3 a run-time guard stopped the "
-          "run\n",
-          TUMBLE_VERSION);
+  fprintf(
+      out,
+      "tumble %s - DEM of grains in a horizontal rotating drum\n"
+      "usage:\n"
+      "  tumble check PROFILE [--set section.key=value]...\n"
+      "  tumble run PROFILE [--set section.key=value]... [--rotations R | --steps N]\n"
+      "             [--threads N] [--bind cores|none] [-o OUTPUT.h5] [--force]\n"
+      "  tumble run --restart CHECKPOINT [--rotations R | --steps N] [--threads N] [-o OUTPUT.h5]\n"
+      "  tumble info                       (topology, build)\n"
+      "  tumble bench PROFILE [--threads LIST] [--steps N] [--repeat K] [--json FILE]\n"
+      "             [--settle R] [--bind cores|none] [--write-lammps FILE]\n"
+      "  tumble version\n"
+      "exit codes: 0 ok, 2 bad input (nothing run or written), 3 a run-time guard stopped the "
+      "run\n",
+      TUMBLE_VERSION);
 }
 
 int main(int argc, char **argv) {

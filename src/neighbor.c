@@ -17,7 +17,8 @@ int tb_nlist_init(tb_nlist *nl, size_t n, double skin, int max_per_grain, int st
   nl->state_width = state_width;
   nl->n = n;
   nl->start = calloc(n + 1, sizeof(uint32_t));
-  nl->old_start = state_width > 0 ? calloc(n + 1, sizeof(uint32_t)) : NULL; /* state transfer only */
+  nl->old_start =
+      state_width > 0 ? calloc(n + 1, sizeof(uint32_t)) : NULL; /* state transfer only */
   if (!nl->start || (state_width > 0 && !nl->old_start)) {
     tb_nlist_free(nl);
     tb_err_add(err, TB_EXIT_INPUT, "out of memory for the neighbour list (%zu grains)", n);
@@ -27,7 +28,8 @@ int tb_nlist_init(tb_nlist *nl, size_t n, double skin, int max_per_grain, int st
 }
 
 void tb_nlist_free(tb_nlist *nl) {
-  for (int t = 0; t < nl->nbuf; t++) free(nl->buf[t]);
+  for (int t = 0; t < nl->nbuf; t++)
+    free(nl->buf[t]);
   free(nl->buf);
   free(nl->buf_cap);
   free(nl->layer_src);
@@ -45,7 +47,8 @@ size_t tb_nlist_bytes_per_grain(const tb_nlist *nl) {
   size_t per_pair = sizeof(uint32_t) + (size_t)nl->state_width * sizeof(double);
   const size_t lists = nl->state_width > 0 ? 2 : 1; /* the old list is kept only to carry state */
   size_t both = lists * (nl->cap_pairs * per_pair + (nl->n + 1) * sizeof(uint32_t));
-  for (int t = 0; t < nl->nbuf; t++) both += nl->buf_cap[t] * sizeof(uint32_t);
+  for (int t = 0; t < nl->nbuf; t++)
+    both += nl->buf_cap[t] * sizeof(uint32_t);
   return both / nl->n;
 }
 
@@ -180,8 +183,10 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
     if (nb) nl->buf = nb;
     if (nc) nl->buf_cap = nc;
     if (ls) nl->layer_src = ls, nl->nlayers = nlay;
-    if (!ls) return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
-    for (int t = nl->nbuf; t < nth; t++) nl->buf[t] = NULL, nl->buf_cap[t] = 0;
+    if (!ls)
+      return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
+    for (int t = nl->nbuf; t < nth; t++)
+      nl->buf[t] = NULL, nl->buf_cap[t] = 0;
     if (nth > nl->nbuf) nl->nbuf = nth;
   }
   uint32_t *cnt = nl->start + 1;
@@ -212,27 +217,30 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
       nl->layer_src[3 * b + 2] = used - off;
     }
   }
-  if (oom) return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
+  if (oom)
+    return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
   long worst = -1;
   uint32_t worst_count = 0;
   for (size_t i = 0; i < n; i++)
     if (cnt[i] > limit && cnt[i] > worst_count) worst = (long)i, worst_count = cnt[i];
   if (worst >= 0) {
-    tb_err_add(err, TB_EXIT_GUARD,
-               "step %ld: grain %u at (%.4g, %.4g, %.4g) m has %u neighbours, more than "
-               "neighbor.max_neighbors = %d: grains are piling into each other (raise "
-               "time.steps_per_contact) or the capacity is too small (raise neighbor.max_neighbors)",
-               step, g->id[worst], g->x[worst], g->y[worst], g->z[worst], worst_count,
-               nl->max_per_grain);
+    tb_err_add(
+        err, TB_EXIT_GUARD,
+        "step %ld: grain %u at (%.4g, %.4g, %.4g) m has %u neighbours, more than "
+        "neighbor.max_neighbors = %d: grains are piling into each other (raise "
+        "time.steps_per_contact) or the capacity is too small (raise neighbor.max_neighbors)",
+        step, g->id[worst], g->x[worst], g->y[worst], g->z[worst], worst_count, nl->max_per_grain);
     return -1;
   }
   nl->start[0] = 0;
-  for (size_t i = 0; i < n; i++) nl->start[i + 1] += nl->start[i];
+  for (size_t i = 0; i < n; i++)
+    nl->start[i + 1] += nl->start[i];
   nl->npairs = nl->start[n];
   if (nl->npairs > nl->cap_pairs) {
     size_t cap = nl->npairs + nl->npairs / 4 + 64;
     uint32_t *nj = realloc(nl->j, cap * sizeof(uint32_t));
-    double *ns = nl->state_width ? realloc(nl->state, cap * nl->state_width * sizeof(double)) : NULL;
+    double *ns =
+        nl->state_width ? realloc(nl->state, cap * nl->state_width * sizeof(double)) : NULL;
     if (!nj || (nl->state_width && !ns)) {
       if (nj) nl->j = nj;
       if (ns) nl->state = ns;
@@ -266,7 +274,8 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
         } else {
           const double *os = nl->old_state + (size_t)o * w;
           const double sign = swapped ? -1.0 : 1.0; /* vector state changes sign with the order */
-          for (int q = 0; q < w; q++) s[q] = sign * os[q];
+          for (int q = 0; q < w; q++)
+            s[q] = sign * os[q];
         }
       }
     }

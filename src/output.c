@@ -72,7 +72,8 @@ static void attr_num(hid_t obj, const char *name, hid_t type, const void *v) {
 static hid_t make_growing(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *inner,
                           hsize_t chunk_rows, int level) {
   hsize_t dims[3] = {0}, maxd[3] = {H5S_UNLIMITED}, chunk[3] = {chunk_rows};
-  for (int r = 1; r < rank; r++) dims[r] = maxd[r] = chunk[r] = inner[r - 1];
+  for (int r = 1; r < rank; r++)
+    dims[r] = maxd[r] = chunk[r] = inner[r - 1];
   hid_t sp = H5Screate_simple(rank, dims, maxd);
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, rank, chunk);
@@ -104,7 +105,8 @@ static int append_row(hid_t d, hsize_t row, hid_t memtype, const void *data) {
   fs = H5Dget_space(d);
   start[0] = row;
   count[0] = 1;
-  for (int r = 1; r < rank; r++) count[r] = dims[r];
+  for (int r = 1; r < rank; r++)
+    count[r] = dims[r];
   H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
   hid_t ms = H5Screate_simple(rank, count, NULL);
   herr_t rc = H5Dwrite(d, memtype, ms, fs, H5P_DEFAULT, data);
@@ -129,8 +131,9 @@ static void topology_text(char *buf, size_t len) {
     snprintf(buf, len, "unknown (hwloc failed)");
     return;
   }
-  snprintf(buf, len, "%d package(s), %d NUMA node(s), %d core(s), %d PU(s); L3 %ld KiB x %d; CPU %s; "
-                     "OMP_PROC_BIND=%s OMP_PLACES=%s",
+  snprintf(buf, len,
+           "%d package(s), %d NUMA node(s), %d core(s), %d PU(s); L3 %ld KiB x %d; CPU %s; "
+           "OMP_PROC_BIND=%s OMP_PLACES=%s",
            t.packages, t.numa_nodes, t.cores, t.pus, t.l3_kib, t.l3_count, t.cpu_model,
            bind ? bind : "(unset)", places ? places : "(unset)");
 }
@@ -202,8 +205,9 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   hid_t gs = H5Gcreate2(f, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   for (int k = 0; k < TB_OUT_NSERIES; k++) {
     hsize_t inner[1] = {(hsize_t)SERIES[k].width};
-    o->series[k] = make_growing(gs, SERIES[k].name, SERIES[k].is_int ? H5T_STD_I64LE : H5T_IEEE_F64LE,
-                                SERIES[k].width > 1 ? 2 : 1, inner, 256, 4);
+    o->series[k] =
+        make_growing(gs, SERIES[k].name, SERIES[k].is_int ? H5T_STD_I64LE : H5T_IEEE_F64LE,
+                     SERIES[k].width > 1 ? 2 : 1, inner, 256, 4);
     attr_str(o->series[k], "unit", SERIES[k].unit);
     attr_str(o->series[k], "description", SERIES[k].help);
   }
@@ -214,7 +218,8 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   hid_t d = make_fixed(gp, "edges", H5T_IEEE_F64LE, 1, &ne, a->edges);
   attr_str(d, "unit", "m");
   H5Dclose(d);
-  for (int k = 0; k < a->nslices; k++) o->buf[k] = 0.5 * (a->edges[k] + a->edges[k + 1]);
+  for (int k = 0; k < a->nslices; k++)
+    o->buf[k] = 0.5 * (a->edges[k] + a->edges[k + 1]);
   d = make_fixed(gp, "centers", H5T_IEEE_F64LE, 1, &nsl, o->buf);
   attr_str(d, "unit", "m");
   H5Dclose(d);
@@ -229,7 +234,8 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   hsize_t nn = (hsize_t)s->g.n, n3[2] = {nn, 3};
   uint32_t *ids = malloc(nn * sizeof *ids);
   if (!ids) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
-  for (hsize_t i = 0; i < nn; i++) ids[i] = (uint32_t)i;
+  for (hsize_t i = 0; i < nn; i++)
+    ids[i] = (uint32_t)i;
   H5Dclose(make_fixed(gn, "id", H5T_STD_U32LE, 1, &nn, ids));
   free(ids);
   H5Dclose(make_fixed(gn, "species", H5T_STD_U8LE, 1, &nn, a->species));
@@ -274,7 +280,9 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
   set_paths(o, path, s, a);
   if (alloc_scratch(o, err)) return -1;
   hid_t fapl = fapl_latest(0);
-  H5E_BEGIN_TRY { o->file = H5Fopen(path, H5F_ACC_RDWR, fapl); }
+  H5E_BEGIN_TRY {
+    o->file = H5Fopen(path, H5F_ACC_RDWR, fapl);
+  }
   H5E_END_TRY;
   H5Pclose(fapl);
   if (o->file < 0) { /* left by a killed writer: clear its status flags, as h5clear -s does */
@@ -297,11 +305,13 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
   o->snap_vel = H5Dopen2(f, "snapshots/velocity", H5P_DEFAULT);
   o->snap_omega = H5Dopen2(f, "snapshots/angular_velocity", H5P_DEFAULT);
   int bad = o->snap_omega < 0 || o->prof[1] < 0;
-  for (int k = 0; k < TB_OUT_NSERIES; k++) bad |= o->series[k] < 0;
+  for (int k = 0; k < TB_OUT_NSERIES; k++)
+    bad |= o->series[k] < 0;
   if (bad) return h5fail(err, "opening its datasets (is it a tumble output?)", path);
   /* the rows past the checkpoint were written by the run that stopped; they are recomputed */
   int cut = 0;
-  for (int k = 0; k < TB_OUT_NSERIES; k++) cut |= cut_rows(o->series[k], (hsize_t)nsamples);
+  for (int k = 0; k < TB_OUT_NSERIES; k++)
+    cut |= cut_rows(o->series[k], (hsize_t)nsamples);
   cut |= cut_rows(o->prof[0], (hsize_t)nsamples) | cut_rows(o->prof[1], (hsize_t)nsamples);
   cut |= cut_rows(o->snap_step, (hsize_t)nsnaps) | cut_rows(o->snap_time, (hsize_t)nsnaps);
   cut |= cut_rows(o->snap_pos, (hsize_t)nsnaps) | cut_rows(o->snap_vel, (hsize_t)nsnaps);
@@ -309,7 +319,8 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
   if (cut) {
     tb_err_add(err, TB_EXIT_INPUT,
                "%s holds fewer samples or snapshots than the checkpoint (%ld, %ld): not the "
-               "output of this checkpoint's run", path, nsamples, nsnaps);
+               "output of this checkpoint's run",
+               path, nsamples, nsnaps);
     return -1;
   }
   o->nsamples = (hsize_t)nsamples;
@@ -374,46 +385,62 @@ static void write_xdmf(const tb_output *o) {
              "<Xdmf Version=\"3.0\">\n <Domain>\n"
              "  <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
   for (hsize_t k = 0; k < o->nsnaps; k++) {
-    fprintf(f, "   <Grid Name=\"snapshot %llu\" GridType=\"Uniform\">\n"
-               "    <Time Value=\"%.9g\"/>\n"
-               "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" NodesPerElement=\"1\"/>\n",
+    fprintf(f,
+            "   <Grid Name=\"snapshot %llu\" GridType=\"Uniform\">\n"
+            "    <Time Value=\"%.9g\"/>\n"
+            "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
+            "NodesPerElement=\"1\"/>\n",
             (unsigned long long)k, o->snap_times[k], n);
-    static const char *VEC[3][2] = {{"position", NULL}, {"velocity", "velocity"},
-                                    {"angular_velocity", "angular_velocity"}};
+    static const char *VEC[3][2] = {
+        {"position", NULL}, {"velocity", "velocity"}, {"angular_velocity", "angular_velocity"}};
     for (int v = 0; v < 3; v++) {
-      if (v == 0) fprintf(f, "    <Geometry GeometryType=\"XYZ\">\n");
-      else fprintf(f, "    <Attribute Name=\"%s\" AttributeType=\"Vector\" Center=\"Node\">\n", VEC[v][1]);
-      fprintf(f, "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"%zu 3\" Type=\"HyperSlab\">\n"
-                 "      <DataItem Dimensions=\"3 3\" Format=\"XML\">%llu 0 0 1 1 1 1 %zu 3</DataItem>\n"
-                 "      <DataItem Dimensions=\"%llu %zu 3\" NumberType=\"Float\" Precision=\"8\" "
-                 "Format=\"HDF\">%s:/snapshots/%s</DataItem>\n     </DataItem>\n",
-              n, (unsigned long long)k, n, (unsigned long long)o->nsnaps, n, h5, VEC[v][0]);
+      if (v == 0)
+        fprintf(f, "    <Geometry GeometryType=\"XYZ\">\n");
+      else
+        fprintf(f, "    <Attribute Name=\"%s\" AttributeType=\"Vector\" Center=\"Node\">\n",
+                VEC[v][1]);
+      fprintf(
+          f,
+          "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"%zu 3\" Type=\"HyperSlab\">\n"
+          "      <DataItem Dimensions=\"3 3\" Format=\"XML\">%llu 0 0 1 1 1 1 %zu 3</DataItem>\n"
+          "      <DataItem Dimensions=\"%llu %zu 3\" NumberType=\"Float\" Precision=\"8\" "
+          "Format=\"HDF\">%s:/snapshots/%s</DataItem>\n     </DataItem>\n",
+          n, (unsigned long long)k, n, (unsigned long long)o->nsnaps, n, h5, VEC[v][0]);
       fprintf(f, v == 0 ? "    </Geometry>\n" : "    </Attribute>\n");
     }
-    fprintf(f, "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-               "     <DataItem Dimensions=\"%zu\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/snapshots/radius</DataItem>\n"
-               "    </Attribute>\n"
-               "    <Attribute Name=\"species\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-               "     <DataItem Dimensions=\"%zu\" NumberType=\"UChar\" Precision=\"1\" Format=\"HDF\">%s:/snapshots/species</DataItem>\n"
-               "    </Attribute>\n"
-               "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-               "     <DataItem Dimensions=\"%zu\" NumberType=\"UInt\" Precision=\"4\" Format=\"HDF\">%s:/snapshots/id</DataItem>\n"
-               "    </Attribute>\n   </Grid>\n",
+    fprintf(f,
+            "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+            "     <DataItem Dimensions=\"%zu\" NumberType=\"Float\" Precision=\"8\" "
+            "Format=\"HDF\">%s:/snapshots/radius</DataItem>\n"
+            "    </Attribute>\n"
+            "    <Attribute Name=\"species\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+            "     <DataItem Dimensions=\"%zu\" NumberType=\"UChar\" Precision=\"1\" "
+            "Format=\"HDF\">%s:/snapshots/species</DataItem>\n"
+            "    </Attribute>\n"
+            "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+            "     <DataItem Dimensions=\"%zu\" NumberType=\"UInt\" Precision=\"4\" "
+            "Format=\"HDF\">%s:/snapshots/id</DataItem>\n"
+            "    </Attribute>\n   </Grid>\n",
             n, h5, n, h5, n, h5);
   }
   fprintf(f, "  </Grid>\n");
   /* the drum outline: the two end circles and four generators, inline */
   enum { NC = 64 };
-  fprintf(f, "  <Grid Name=\"drum\" GridType=\"Uniform\">\n"
-             "   <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"%d\">\n"
-             "    <DataItem Dimensions=\"%d 2\" NumberType=\"Int\" Format=\"XML\">\n",
+  fprintf(f,
+          "  <Grid Name=\"drum\" GridType=\"Uniform\">\n"
+          "   <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"%d\">\n"
+          "    <DataItem Dimensions=\"%d 2\" NumberType=\"Int\" Format=\"XML\">\n",
           2 * NC + 4, 2 * NC + 4);
   for (int e = 0; e < 2; e++)
-    for (int k = 0; k < NC; k++) fprintf(f, "%d %d\n", e * NC + k, e * NC + (k + 1) % NC);
-  for (int k = 0; k < 4; k++) fprintf(f, "%d %d\n", k * NC / 4, NC + k * NC / 4);
-  fprintf(f, "    </DataItem>\n   </Topology>\n   <Geometry GeometryType=\"XYZ\">\n"
-             "    <DataItem Dimensions=\"%d 3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">\n",
-          2 * NC);
+    for (int k = 0; k < NC; k++)
+      fprintf(f, "%d %d\n", e * NC + k, e * NC + (k + 1) % NC);
+  for (int k = 0; k < 4; k++)
+    fprintf(f, "%d %d\n", k * NC / 4, NC + k * NC / 4);
+  fprintf(
+      f,
+      "    </DataItem>\n   </Topology>\n   <Geometry GeometryType=\"XYZ\">\n"
+      "    <DataItem Dimensions=\"%d 3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">\n",
+      2 * NC);
   for (int e = 0; e < 2; e++)
     for (int k = 0; k < NC; k++) {
       const double a = 2 * 3.14159265358979323846 * k / NC;
@@ -431,8 +458,7 @@ int tb_output_append_snapshot(tb_output *o, const tb_analysis *a, long step, dou
   const long long st = step;
   rc |= append_row(o->snap_step, o->nsnaps, H5T_NATIVE_LLONG, &st);
   rc |= append_row(o->snap_time, o->nsnaps, H5T_NATIVE_DOUBLE, &time);
-  const double *const F[3][3] = {
-      {a->x, a->y, a->z}, {a->vx, a->vy, a->vz}, {a->wx, a->wy, a->wz}};
+  const double *const F[3][3] = {{a->x, a->y, a->z}, {a->vx, a->vy, a->vz}, {a->wx, a->wy, a->wz}};
   const hid_t D[3] = {o->snap_pos, o->snap_vel, o->snap_omega};
   for (int v = 0; v < 3; v++) {
     for (size_t i = 0; i < n; i++)
@@ -458,7 +484,8 @@ int tb_output_flush(tb_output *o, tb_err *err) {
 
 int tb_output_close(tb_output *o, tb_err *err) {
   if (o->file < 0) return 0;
-  for (int k = 0; k < TB_OUT_NSERIES; k++) H5Dclose(o->series[k]);
+  for (int k = 0; k < TB_OUT_NSERIES; k++)
+    H5Dclose(o->series[k]);
   H5Dclose(o->prof[0]), H5Dclose(o->prof[1]), H5Dclose(o->snap_step), H5Dclose(o->snap_time);
   H5Dclose(o->snap_pos), H5Dclose(o->snap_vel), H5Dclose(o->snap_omega);
   write_xdmf(o);

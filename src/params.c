@@ -17,13 +17,14 @@ typedef struct key_def {
   const char *section, *key;
   key_type type;
   size_t offset;
-  double def, lo, hi;     /* default and allowed closed range (numbers) */
-  const char *names[4];   /* enum spellings, index = value */
+  double def, lo, hi;   /* default and allowed closed range (numbers) */
+  const char *names[4]; /* enum spellings, index = value */
   const char *unit, *help;
 } key_def;
 
 #define OFF(f) offsetof(tb_params, f)
-#define E4(a, b, c, d) {a, b, c, d}
+#define E4(a, b, c, d)                                                                             \
+  { a, b, c, d }
 static const key_def KEYS[] = {
     {"drum", "radius", T_DOUBLE, OFF(drum_radius), 0.1, 1e-3, 10, E4(0, 0, 0, 0), "m",
      "inner radius of the cylinder"},
@@ -31,16 +32,15 @@ static const key_def KEYS[] = {
      "distance between the end plates"},
     {"drum", "rotation_rate", T_DOUBLE, OFF(rotation_rate), 0.5, 0, 100, E4(0, 0, 0, 0), "rev/s",
      "rotation about +x"},
-    {"drum", "gravity", T_DOUBLE, OFF(gravity), 9.81, 0, 1000, E4(0, 0, 0, 0), "m/s^2",
-     "along -z"},
+    {"drum", "gravity", T_DOUBLE, OFF(gravity), 9.81, 0, 1000, E4(0, 0, 0, 0), "m/s^2", "along -z"},
     {"grains", "d_small", T_DOUBLE, OFF(d_small), 0.005, 1e-5, 1, E4(0, 0, 0, 0), "m",
      "diameter of the small species"},
     {"grains", "d_large", T_DOUBLE, OFF(d_large), 0.010, 1e-5, 1, E4(0, 0, 0, 0), "m",
      "diameter of the large species"},
     {"grains", "density", T_DOUBLE, OFF(density), 600, 1, 1e5, E4(0, 0, 0, 0), "kg/m^3",
      "density of both species"},
-    {"scene", "kind", T_ENUM, OFF(scene_kind), TB_SCENE_PULSE, 0, 2, E4("pulse", "mono", "mixed", 0),
-     "", "pulse | mono | mixed"},
+    {"scene", "kind", T_ENUM, OFF(scene_kind), TB_SCENE_PULSE, 0, 2,
+     E4("pulse", "mono", "mixed", 0), "", "pulse | mono | mixed"},
     {"scene", "species", T_ENUM, OFF(mono_species), TB_SMALL, 0, 1, E4("small", "large", 0, 0), "",
      "species of a mono scene"},
     {"scene", "fill_height", T_DOUBLE, OFF(fill_height), 0.08, 0, 100, E4(0, 0, 0, 0), "m",
@@ -69,12 +69,12 @@ static const key_def KEYS[] = {
     {"contact", "gamma_t", T_DOUBLE, OFF(gamma_t), 6, 0, 1e6, E4(0, 0, 0, 0), "kg/s",
      "tangential regularisation viscosity"},
     {"contact", "tangential", T_ENUM, OFF(tangential), TB_TANG_IMPLICIT, 0, 2,
-     E4("implicit", "explicit", "limited", 0), "",
-     "implicit | explicit (as printed) | limited"},
+     E4("implicit", "explicit", "limited", 0), "", "implicit | explicit (as printed) | limited"},
     {"contact", "coordination", T_DOUBLE, OFF(coordination), 6, 1, 64, E4(0, 0, 0, 0), "",
      "contacts per grain the implicit/limited tangential treatments are stable for"},
-    {"contact", "damping", T_ENUM, OFF(damping), TB_DAMP_LINEAR, 0, 1, E4("linear", "clamped", 0, 0),
-     "", "gamma_n from e: linear (SPEC formula) | clamped (exact with F_n >= 0)"},
+    {"contact", "damping", T_ENUM, OFF(damping), TB_DAMP_LINEAR, 0, 1,
+     E4("linear", "clamped", 0, 0), "",
+     "gamma_n from e: linear (SPEC formula) | clamped (exact with F_n >= 0)"},
     {"time", "steps_per_contact", T_DOUBLE, OFF(steps_per_contact), 30, 1, 1e6, E4(0, 0, 0, 0), "",
      "dt = shortest contact time / this"},
     {"time", "dt", T_DOUBLE, OFF(dt), 0, 0, 1, E4(0, 0, 0, 0), "s",
@@ -132,9 +132,12 @@ void tb_params_defaults(tb_profile *prof) {
   char *base = (char *)&prof->p;
   for (int i = 0; i < NKEYS; i++) {
     const key_def *k = &KEYS[i];
-    if (k->type == T_DOUBLE) *(double *)(base + k->offset) = k->def;
-    else if (k->type == T_I64) *(int64_t *)(base + k->offset) = (int64_t)k->def;
-    else *(int *)(base + k->offset) = (int)k->def;
+    if (k->type == T_DOUBLE)
+      *(double *)(base + k->offset) = k->def;
+    else if (k->type == T_I64)
+      *(int64_t *)(base + k->offset) = (int64_t)k->def;
+    else
+      *(int *)(base + k->offset) = (int)k->def;
   }
 }
 
@@ -144,18 +147,20 @@ static int assign(tb_profile *prof, const char *where, int line, const char *sec
   int idx = find_key(section, key);
   if (idx < 0) {
     if (!section_known(section))
-      tb_err_add(err, TB_EXIT_INPUT, "%s: unknown section [%s] (key '%s'); known sections: drum, "
-                 "grains, scene, contact, time, neighbor, run, output", where, section, key);
-    else
-    {
+      tb_err_add(err, TB_EXIT_INPUT,
+                 "%s: unknown section [%s] (key '%s'); known sections: drum, "
+                 "grains, scene, contact, time, neighbor, run, output",
+                 where, section, key);
+    else {
       char known[512];
       size_t o = 0;
       known[0] = '\0';
       for (int i = 0; i < NKEYS && o < sizeof known; i++)
         if (strcmp(KEYS[i].section, section) == 0)
           o += (size_t)snprintf(known + o, sizeof known - o, "%s%s", o ? ", " : "", KEYS[i].key);
-      tb_err_add(err, TB_EXIT_INPUT, "%s: unknown key '%s' (= '%s') in section [%s]; known keys: %s",
-                 where, key, value, section, known);
+      tb_err_add(err, TB_EXIT_INPUT,
+                 "%s: unknown key '%s' (= '%s') in section [%s]; known keys: %s", where, key, value,
+                 section, known);
     }
     return -1;
   }
@@ -170,8 +175,8 @@ static int assign(tb_profile *prof, const char *where, int line, const char *sec
         prof->line[idx] = line;
         return 0;
       }
-    tb_err_add(err, TB_EXIT_INPUT, "%s: %s.%s = '%s': not allowed; expected %s", where, section, key,
-               value, allowed);
+    tb_err_add(err, TB_EXIT_INPUT, "%s: %s.%s = '%s': not allowed; expected %s", where, section,
+               key, value, allowed);
     return -1;
   }
   char *end = NULL;
@@ -192,9 +197,12 @@ static int assign(tb_profile *prof, const char *where, int line, const char *sec
                value, allowed);
     return -1;
   }
-  if (k->type == T_DOUBLE) *(double *)(base + k->offset) = v;
-  else if (k->type == T_I64) *(int64_t *)(base + k->offset) = (int64_t)v;
-  else *(int *)(base + k->offset) = (int)v;
+  if (k->type == T_DOUBLE)
+    *(double *)(base + k->offset) = v;
+  else if (k->type == T_I64)
+    *(int64_t *)(base + k->offset) = (int64_t)v;
+  else
+    *(int *)(base + k->offset) = (int)v;
   prof->line[idx] = line;
   return 0;
 }
@@ -264,9 +272,12 @@ const char *tb_params_origin(const tb_profile *prof, const char *section, const 
                              char *buf, size_t len) {
   int idx = find_key(section, key);
   int line = idx >= 0 ? prof->line[idx] : 0;
-  if (line > 0) snprintf(buf, len, "%s:%d", prof->path, line);
-  else if (line < 0) snprintf(buf, len, "--set");
-  else snprintf(buf, len, "%s (default)", prof->path[0] ? prof->path : "profile");
+  if (line > 0)
+    snprintf(buf, len, "%s:%d", prof->path, line);
+  else if (line < 0)
+    snprintf(buf, len, "--set");
+  else
+    snprintf(buf, len, "%s (default)", prof->path[0] ? prof->path : "profile");
   return buf;
 }
 
@@ -277,13 +288,14 @@ int tb_params_validate(const tb_profile *prof, tb_err *err) {
   if (p->d_large < p->d_small)
     tb_err_add(err, TB_EXIT_INPUT,
                "%s: grains.d_large = %g is smaller than grains.d_small = %g; allowed: d_large >= "
-               "d_small", tb_params_origin(prof, "grains", "d_large", o1, sizeof o1), p->d_large,
-               p->d_small);
+               "d_small",
+               tb_params_origin(prof, "grains", "d_large", o1, sizeof o1), p->d_large, p->d_small);
   double dmax = p->scene_kind == TB_SCENE_MONO
                     ? (p->mono_species == TB_SMALL ? p->d_small : p->d_large)
                     : p->d_large;
   if (dmax > p->drum_radius)
-    tb_err_add(err, TB_EXIT_INPUT, "%s: a grain of diameter %g m does not fit a drum of radius %g m",
+    tb_err_add(err, TB_EXIT_INPUT,
+               "%s: a grain of diameter %g m does not fit a drum of radius %g m",
                tb_params_origin(prof, "drum", "radius", o1, sizeof o1), dmax, p->drum_radius);
   if (dmax > p->drum_length)
     tb_err_add(err, TB_EXIT_INPUT, "%s: drum.length = %g m is shorter than a grain (%g m)",
@@ -294,23 +306,26 @@ int tb_params_validate(const tb_profile *prof, tb_err *err) {
                tb_params_origin(prof, "scene", "fill_height", o1, sizeof o1), p->fill_height,
                2 * p->drum_radius);
   if (p->fill_height < dmax)
-    tb_err_add(err, TB_EXIT_INPUT,
-               "%s: scene.fill_height = %g m holds no row of grains; allowed: at least one diameter "
-               "(%g m)", tb_params_origin(prof, "scene", "fill_height", o1, sizeof o1),
-               p->fill_height, dmax);
+    tb_err_add(
+        err, TB_EXIT_INPUT,
+        "%s: scene.fill_height = %g m holds no row of grains; allowed: at least one diameter "
+        "(%g m)",
+        tb_params_origin(prof, "scene", "fill_height", o1, sizeof o1), p->fill_height, dmax);
   if (p->stiffness_law == TB_STIFF_CORRECTED && p->damping == TB_DAMP_CLAMPED &&
       p->restitution < exp(-2.0))
-    tb_err_add(err, TB_EXIT_INPUT,
-               "%s: contact.restitution = %g cannot be reached with contact.damping = clamped "
-               "(a spring-dashpot that never attracts rebounds with e >= exp(-2) = 0.1353); allowed: "
-               "[0.1354, 1]", tb_params_origin(prof, "contact", "restitution", o1, sizeof o1),
-               p->restitution);
+    tb_err_add(
+        err, TB_EXIT_INPUT,
+        "%s: contact.restitution = %g cannot be reached with contact.damping = clamped "
+        "(a spring-dashpot that never attracts rebounds with e >= exp(-2) = 0.1353); allowed: "
+        "[0.1354, 1]",
+        tb_params_origin(prof, "contact", "restitution", o1, sizeof o1), p->restitution);
   if (p->scene_kind == TB_SCENE_PULSE) {
     if (p->pulse_length < p->d_small || p->pulse_length > p->drum_length)
       tb_err_add(err, TB_EXIT_INPUT,
                  "%s: scene.pulse_length = %g m; allowed: [%g, %g] m (one small diameter to the "
-                 "drum length, %s)", tb_params_origin(prof, "scene", "pulse_length", o1, sizeof o1),
-                 p->pulse_length, p->d_small, p->drum_length,
+                 "drum length, %s)",
+                 tb_params_origin(prof, "scene", "pulse_length", o1, sizeof o1), p->pulse_length,
+                 p->d_small, p->drum_length,
                  tb_params_origin(prof, "drum", "length", o2, sizeof o2));
   }
   return err->count > before ? -1 : 0;
@@ -323,11 +338,14 @@ void tb_params_write(const tb_params *p, FILE *out) {
     const key_def *k = &KEYS[i];
     if (strcmp(sect, k->section) != 0) fprintf(out, "[%s]\n", sect = k->section);
     char val[64];
-    if (k->type == T_DOUBLE) snprintf(val, sizeof val, "%.17g", *(const double *)(base + k->offset));
+    if (k->type == T_DOUBLE)
+      snprintf(val, sizeof val, "%.17g", *(const double *)(base + k->offset));
     else if (k->type == T_I64)
       snprintf(val, sizeof val, "%lld", (long long)*(const int64_t *)(base + k->offset));
-    else if (k->type == T_INT) snprintf(val, sizeof val, "%d", *(const int *)(base + k->offset));
-    else snprintf(val, sizeof val, "%s", k->names[*(const int *)(base + k->offset)]);
+    else if (k->type == T_INT)
+      snprintf(val, sizeof val, "%d", *(const int *)(base + k->offset));
+    else
+      snprintf(val, sizeof val, "%s", k->names[*(const int *)(base + k->offset)]);
     int pad = 24 - (int)strlen(k->key) - (int)strlen(val);
     fprintf(out, "%s = %s%*s; %s%s%s\n", k->key, val, pad < 1 ? 1 : pad, "", k->unit,
             *k->unit ? ", " : "", k->help);

@@ -31,23 +31,27 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
                     FILE *out) {
   const size_t n = count[0] + count[1];
   const double dt = m->dt;
-  fprintf(out, "scene:   %s, drum radius %g m, length %g m (%.4g d_small), %g rev/s, gravity %g "
-               "m/s^2, fill height %g m\n",
+  fprintf(out,
+          "scene:   %s, drum radius %g m, length %g m (%.4g d_small), %g rev/s, gravity %g "
+          "m/s^2, fill height %g m\n",
           KIND[p->scene_kind], p->drum_radius, p->drum_length, p->drum_length / p->d_small,
           p->rotation_rate, p->gravity, p->fill_height);
-  fprintf(out, "grains:  %zu in all: %zu small (d = %g m, m = %.4g kg), %zu large (d = %g m, m = "
-               "%.4g kg)\n",
+  fprintf(out,
+          "grains:  %zu in all: %zu small (d = %g m, m = %.4g kg), %zu large (d = %g m, m = "
+          "%.4g kg)\n",
           n, count[0], p->d_small, m->mass[0], count[1], p->d_large, m->mass[1]);
-  fprintf(out, "contact: stiffness %s (%s), restitution %g, mu %g, gamma_t %g kg/s, tangential "
-               "%s\n",
+  fprintf(out,
+          "contact: stiffness %s (%s), restitution %g, mu %g, gamma_t %g kg/s, tangential "
+          "%s\n",
           p->stiffness_law == TB_STIFF_CORRECTED ? "corrected" : "printed",
           p->stiffness_law == TB_STIFF_CORRECTED ? "k = k0 Reff/R0, gamma_n from e"
                                                  : "k = k0 R0/Reff, gamma_n = gamma0 Reff^2/R0^2",
           p->restitution, p->mu, p->gamma_t, TANG[p->tangential]);
   fprintf(out, "  %-12s %8s %10s %9s %11s %7s %10s %8s %9s %10s\n", "pair", "Reff(mm)", "m_eff(kg)",
           "k(N/m)", "gamma_n", "e_eff", "t_c(s)", "steps/tc", "gt*dt/mt", "g_t(kg/s)");
-  fprintf(out, "  (e_eff: the rebound of this law with the clamp F_n >= 0; gamma_n from e by the %s "
-               "rule%s)\n",
+  fprintf(out,
+          "  (e_eff: the rebound of this law with the clamp F_n >= 0; gamma_n from e by the %s "
+          "rule%s)\n",
           p->damping == TB_DAMP_LINEAR ? "linear" : "clamped",
           p->damping == TB_DAMP_LINEAR ? " of SPEC §2, which ignores the clamp; contact.damping = "
                                          "clamped makes e_eff equal the set e"
@@ -93,27 +97,31 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
   if (worst > 2 && p->gamma_t > 0) {
     warnings++;
     if (p->tangential == TB_TANG_EXPLICIT)
-      fprintf(out, "WARNING: the tangential dashpot is too stiff for the explicit step: gamma_t "
-                   "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Near sticking "
-                   "the friction force will flip sign every step, bounded only by mu F_n. Use "
-                   "contact.tangential = implicit (exact update of linear damping) or limited.\n",
+      fprintf(out,
+              "WARNING: the tangential dashpot is too stiff for the explicit step: gamma_t "
+              "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Near sticking "
+              "the friction force will flip sign every step, bounded only by mu F_n. Use "
+              "contact.tangential = implicit (exact update of linear damping) or limited.\n",
               worst, worst_name);
     else
-      fprintf(out, "WARNING: the tangential dashpot is too stiff for an explicit step: gamma_t "
-                   "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Using the "
-                   "%s treatment: %s with Z = contact.coordination = %g contacts per grain; see g_t above "
-                   "for the viscosity in effect.\n",
-              worst, worst_name, TANG[p->tangential],
-              p->tangential == TB_TANG_IMPLICIT
-                  ? "F_t = min(mu F_n, gamma_t |v_s| / (1 + Z gamma_t dt/m_t))"
-                  : "F_t = min(mu F_n, gamma_t |v_s|, m_t |v_s| / (Z dt))",
-              p->coordination);
+      fprintf(
+          out,
+          "WARNING: the tangential dashpot is too stiff for an explicit step: gamma_t "
+          "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Using the "
+          "%s treatment: %s with Z = contact.coordination = %g contacts per grain; see g_t above "
+          "for the viscosity in effect.\n",
+          worst, worst_name, TANG[p->tangential],
+          p->tangential == TB_TANG_IMPLICIT
+              ? "F_t = min(mu F_n, gamma_t |v_s| / (1 + Z gamma_t dt/m_t))"
+              : "F_t = min(mu F_n, gamma_t |v_s|, m_t |v_s| / (Z dt))",
+          p->coordination);
   }
   for (int i = 0; i < nall; i++) {
     if (all[i]->contact_time / dt < 10) {
       warnings++;
-      fprintf(out, "WARNING: only %.1f steps per %s contact (dt = %.4g s): restitution and "
-                   "contact forces will be inaccurate; raise time.steps_per_contact to 30 or more\n",
+      fprintf(out,
+              "WARNING: only %.1f steps per %s contact (dt = %.4g s): restitution and "
+              "contact forces will be inaccurate; raise time.steps_per_contact to 30 or more\n",
               all[i]->contact_time / dt, names[i], dt);
     }
     if (all[i]->zeta >= 1) {
@@ -127,8 +135,9 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
     const double ov = v * sqrt(all[i]->m_eff / all[i]->k) / dmin[i];
     if (ov > 0.5 * p->max_overlap) {
       warnings++;
-      fprintf(out, "WARNING: %s impacts at the wall speed %.2g m/s would overlap by about %.1f%% of "
-                   "a diameter (run.max_overlap = %.0f%% stops the run): stiffen contact.k0\n",
+      fprintf(out,
+              "WARNING: %s impacts at the wall speed %.2g m/s would overlap by about %.1f%% of "
+              "a diameter (run.max_overlap = %.0f%% stops the run): stiffen contact.k0\n",
               names[i], v, 100 * ov, 100 * p->max_overlap);
     }
   }
@@ -138,8 +147,9 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
     fprintf(out, "WARNING: Froude number %.3g > 1: the bed will centrifuge\n", froude);
   }
   if (p->stiffness_law == TB_STIFF_PRINTED)
-    fprintf(out, "note:    printed law: the restitution differs per pair (column e); the corrected "
-                 "law keeps it at %g\n",
+    fprintf(out,
+            "note:    printed law: the restitution differs per pair (column e); the corrected "
+            "law keeps it at %g\n",
             p->restitution);
   return warnings;
 }

@@ -97,11 +97,13 @@ static int fill_region(placer *pl, int s, double a, double b, int from_b, const 
       tb_err_add(err, TB_EXIT_INPUT,
                  "scene.pulse_count = %d does not fit: the pulse slab has %d layers of at most %zu "
                  "small grains (%zu in all); lower scene.pulse_count or lengthen "
-                 "scene.pulse_length", p->pulse_count, nl, nsite, (size_t)nl * nsite);
+                 "scene.pulse_length",
+                 p->pulse_count, nl, nsite, (size_t)nl * nsite);
       free(yz);
       return -1;
     }
-    for (size_t k = 0; k < want; k++) put(pl, s, x, yz[2 * k], yz[2 * k + 1]);
+    for (size_t k = 0; k < want; k++)
+      put(pl, s, x, yz[2 * k], yz[2 * k + 1]);
   }
   free(yz);
   return 0;
@@ -110,7 +112,8 @@ static int fill_region(placer *pl, int s, double a, double b, int from_b, const 
 static int build(placer *pl, tb_err *err) {
   const tb_params *p = pl->p;
   const double hl = 0.5 * p->drum_length;
-  if (p->scene_kind == TB_SCENE_MONO) return fill_region(pl, p->mono_species, -hl, hl, 0, NULL, err);
+  if (p->scene_kind == TB_SCENE_MONO)
+    return fill_region(pl, p->mono_species, -hl, hl, 0, NULL, err);
   if (p->scene_kind == TB_SCENE_MIXED) {
     /* sites of the large grid; each is small with probability small_fraction */
     placer probe = {p, pl->m, NULL, {0, 0}};
@@ -143,10 +146,12 @@ static int build(placer *pl, tb_err *err) {
   long *per = malloc((size_t)nl * sizeof(long));
   if (!per) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
   if (p->pulse_count > 0) {
-    for (int l = 0; l < nl; l++) per[l] = p->pulse_count / nl + (l < p->pulse_count % nl);
+    for (int l = 0; l < nl; l++)
+      per[l] = p->pulse_count / nl + (l < p->pulse_count % nl);
   } else {
     const long full = (long)layer_sites(p->drum_radius, p->d_small, spacing, p->fill_height, NULL);
-    for (int l = 0; l < nl; l++) per[l] = full;
+    for (int l = 0; l < nl; l++)
+      per[l] = full;
   }
   int rc = fill_region(pl, TB_SMALL, -hp, hp, 0, per, err);
   free(per);

@@ -11,7 +11,9 @@
 
 #define TB_PI 3.14159265358979323846
 
-double tb_sim_time(const tb_sim *s) { return (double)s->step * s->dt; }
+double tb_sim_time(const tb_sim *s) {
+  return (double)s->step * s->dt;
+}
 
 /* Everything but the grains: contact table, dt, drum, storage for n grains, cells, list. */
 int tb_sim_init_custom(tb_sim *s, const tb_params *p, size_t n, const int present[TB_NSPECIES],
@@ -114,7 +116,8 @@ static int thread_boundary(const tb_sim *s, int k, int nt, uint64_t total) {
 
 void tb_sim_thread_blocks(const tb_sim *s, int t, int nt, int *b0, int *b1) {
   uint64_t total = 0;
-  for (int b = 0; b < s->nblocks; b++) total += block_work(s, b);
+  for (int b = 0; b < s->nblocks; b++)
+    total += block_work(s, b);
   *b0 = thread_boundary(s, t, nt, total);
   *b1 = thread_boundary(s, t + 1, nt, total);
 }
@@ -124,7 +127,8 @@ static int ensure_thread_diag(tb_sim *s, tb_err *err) {
   if (nt <= s->nthread_diag) return 0;
   tb_thread_diag *d = realloc(s->thread_diag, (size_t)nt * sizeof *d);
   if (!d) return tb_err_add(err, TB_EXIT_GUARD, "out of memory"), -1;
-  memset(d + s->nthread_diag, 0, (size_t)(nt - s->nthread_diag) * sizeof *d); /* walls.c leaves md2b */
+  memset(d + s->nthread_diag, 0,
+         (size_t)(nt - s->nthread_diag) * sizeof *d); /* walls.c leaves md2b */
   s->thread_diag = d, s->nthread_diag = nt;
   return 0;
 }
@@ -170,14 +174,17 @@ static int overlap_guard(tb_sim *s, double wall_ratio, uint32_t wall_id, tb_err 
   if (s->max_overlap_ratio > s->run_max_overlap) s->run_max_overlap = s->max_overlap_ratio;
   if (s->max_overlap_ratio > s->p.max_overlap) {
     char with[64];
-    if (s->max_overlap_id[1] == UINT32_MAX) snprintf(with, sizeof with, "the drum wall");
-    else snprintf(with, sizeof with, "grain %u", s->max_overlap_id[1]);
-    tb_err_add(err, TB_EXIT_GUARD,
-               "step %ld (t = %.6g s): grain %u overlaps %s by %.1f%% of their mean diameter, above "
-               "run.max_overlap = %.1f%%: the contacts are too soft for the impact speeds or dt is "
-               "too large; raise contact.k0 or time.steps_per_contact",
-               s->step, tb_sim_time(s), s->max_overlap_id[0], with, 100 * s->max_overlap_ratio,
-               100 * s->p.max_overlap);
+    if (s->max_overlap_id[1] == UINT32_MAX)
+      snprintf(with, sizeof with, "the drum wall");
+    else
+      snprintf(with, sizeof with, "grain %u", s->max_overlap_id[1]);
+    tb_err_add(
+        err, TB_EXIT_GUARD,
+        "step %ld (t = %.6g s): grain %u overlaps %s by %.1f%% of their mean diameter, above "
+        "run.max_overlap = %.1f%%: the contacts are too soft for the impact speeds or dt is "
+        "too large; raise contact.k0 or time.steps_per_contact",
+        s->step, tb_sim_time(s), s->max_overlap_id[0], with, 100 * s->max_overlap_ratio,
+        100 * s->p.max_overlap);
     return -1;
   }
   return 0;

@@ -22,7 +22,8 @@ int tb_snap_ring_init(tb_snap_ring *r, int nbuf, size_t n, tb_err *err) {
     q->n = n;
     ok &= (q->id = malloc(n * sizeof *q->id)) != NULL;
     double **f[] = {&q->x, &q->y, &q->z, &q->vx, &q->vy, &q->vz, &q->wx, &q->wy, &q->wz};
-    for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) ok &= (*f[k] = malloc(n * sizeof(double))) != NULL;
+    for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
+      ok &= (*f[k] = malloc(n * sizeof(double))) != NULL;
   }
   if (!ok) {
     tb_snap_ring_free(r);
@@ -54,7 +55,8 @@ void tb_snap_ring_push(tb_snap_ring *r, const tb_sim *s, int what) {
   pthread_mutex_lock(&r->mu);
   if (r->published - r->released == r->nbuf) { /* every buffer busy: wait, and say so */
     const double t0 = mono_s();
-    while (r->published - r->released == r->nbuf) pthread_cond_wait(&r->cv_free, &r->mu);
+    while (r->published - r->released == r->nbuf)
+      pthread_cond_wait(&r->cv_free, &r->mu);
     r->wait_s += mono_s() - t0;
     r->waits++;
   }
@@ -91,7 +93,8 @@ void tb_snap_ring_push(tb_snap_ring *r, const tb_sim *s, int what) {
 double tb_snap_ring_drain(tb_snap_ring *r) {
   const double t0 = mono_s();
   pthread_mutex_lock(&r->mu);
-  while (r->released < r->published) pthread_cond_wait(&r->cv_free, &r->mu);
+  while (r->released < r->published)
+    pthread_cond_wait(&r->cv_free, &r->mu);
   pthread_mutex_unlock(&r->mu);
   return mono_s() - t0;
 }
@@ -105,7 +108,8 @@ void tb_snap_ring_close(tb_snap_ring *r) {
 
 tb_snapshot *tb_snap_ring_take(tb_snap_ring *r) {
   pthread_mutex_lock(&r->mu);
-  while (r->taken == r->published && !r->closed) pthread_cond_wait(&r->cv_filled, &r->mu);
+  while (r->taken == r->published && !r->closed)
+    pthread_cond_wait(&r->cv_filled, &r->mu);
   tb_snapshot *q = NULL;
   if (r->taken < r->published) {
     q = &r->buf[r->tail];

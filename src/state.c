@@ -19,14 +19,15 @@
 #define TUMBLE_VERSION "0.1.0"
 #endif
 
-#define TB_STATE_FORMAT "tumble-state"
+#define TB_STATE_FORMAT  "tumble-state"
 #define TB_STATE_VERSION 1
 
 /* Every double array of tb_grains, by name (all of them: the state must be complete). */
 #define TB_STATE_DOUBLES(X)                                                                        \
-  X(x) X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx)    \
-      X(fy) X(fz) X(tx) X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb)     \
-          X(yb) X(zb)
+  X(x)                                                                                             \
+  X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx) X(fy)    \
+      X(fz) X(tx) X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb) X(yb)      \
+          X(zb)
 
 static void put_str(hid_t obj, const char *name, const char *value) {
   hid_t t = H5Tcopy(H5T_C_S1);
@@ -172,7 +173,9 @@ int tb_state_write(const tb_sim *s, const char *path, tb_err *err) {
 
 static hid_t open_state(const char *path, tb_err *err) {
   hid_t f;
-  H5E_BEGIN_TRY { f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT); }
+  H5E_BEGIN_TRY {
+    f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  }
   H5E_END_TRY;
   if (f < 0) {
     tb_err_add(err, TB_EXIT_INPUT, "%s: cannot open (not an HDF5 file?)", path);
@@ -234,14 +237,19 @@ int tb_state_read_run(const char *path, tb_state_run *run, tb_err *err) {
     run->total_steps = (long)v[0], run->samples = (long)v[1], run->snapshots = (long)v[2];
     run->next_sample = (long)v[3], run->next_snapshot = (long)v[4];
     char *o = get_str(gr, "output");
-    if (o) snprintf(run->output, sizeof run->output, "%s", o);
-    else rc = -1;
+    if (o)
+      snprintf(run->output, sizeof run->output, "%s", o);
+    else
+      rc = -1;
     free(o);
     H5Gclose(gr);
   }
   H5Fclose(f);
-  if (rc) tb_err_add(err, TB_EXIT_INPUT, "%s: holds no run position (written by tb_state_write, "
-                     "not by tumble run)", path);
+  if (rc)
+    tb_err_add(err, TB_EXIT_INPUT,
+               "%s: holds no run position (written by tb_state_write, "
+               "not by tumble run)",
+               path);
   return rc ? -1 : 0;
 }
 
@@ -255,8 +263,10 @@ int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
   get_num(f, "dt", H5T_NATIVE_DOUBLE, &dt);
   if (n != (long long)g->n || dt != s->dt) {
     H5Fclose(f);
-    tb_err_add(err, TB_EXIT_INPUT, "%s: holds %lld grains at dt = %.17g s; this simulation has %zu "
-               "at dt = %.17g s (another profile?)", path, n, dt, g->n, s->dt);
+    tb_err_add(err, TB_EXIT_INPUT,
+               "%s: holds %lld grains at dt = %.17g s; this simulation has %zu "
+               "at dt = %.17g s (another profile?)",
+               path, n, dt, g->n, s->dt);
     return -1;
   }
   int rc = get_num(f, "step", H5T_NATIVE_LLONG, &step) |
@@ -303,7 +313,9 @@ int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
   }
   free(cur);
   if (moved) /* cannot happen with a stable sort; the run goes on, but not bit for bit */
-    fprintf(stderr, "tb_state_read: warning: %zu grains reordered on restore: the continued run "
-                    "will not be bit-identical\n", moved);
+    fprintf(stderr,
+            "tb_state_read: warning: %zu grains reordered on restore: the continued run "
+            "will not be bit-identical\n",
+            moved);
   return 0;
 }

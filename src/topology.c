@@ -49,11 +49,14 @@ static void print_tree(hwloc_topology_t t, hwloc_obj_t o, int depth, FILE *out) 
   hwloc_obj_type_snprintf(type, sizeof type, o, 0);
   hwloc_obj_attr_snprintf(attr, sizeof attr, o, " ", 0);
   fprintf(out, "  %*s%s", 2 * depth, "", type);
-  if (o->os_index != (unsigned)-1 && o->type != HWLOC_OBJ_MACHINE) fprintf(out, " #%u", o->os_index);
+  if (o->os_index != (unsigned)-1 && o->type != HWLOC_OBJ_MACHINE)
+    fprintf(out, " #%u", o->os_index);
   if (attr[0]) fprintf(out, " (%s)", attr);
   fprintf(out, "\n");
-  for (hwloc_obj_t c = o->memory_first_child; c; c = c->next_sibling) print_tree(t, c, depth + 1, out);
-  for (unsigned k = 0; k < o->arity; k++) print_tree(t, o->children[k], depth + 1, out);
+  for (hwloc_obj_t c = o->memory_first_child; c; c = c->next_sibling)
+    print_tree(t, c, depth + 1, out);
+  for (unsigned k = 0; k < o->arity; k++)
+    print_tree(t, o->children[k], depth + 1, out);
 }
 
 void tb_topology_print(FILE *out) {

@@ -3,7 +3,8 @@
  * threads, unpinned and pinned one thread per core, must give identical positions, velocities and
  * angular velocities of every grain (compared by id, with memcmp: no tolerance). Also the same run
  * in calls of 7 steps: inside one tb_sim_run call a step's second half kick is fused with the next
- * step's first (sim.c), and a call ends with the second kick alone; both must give the same bits. */
+ * step's first (sim.c), and a call ends with the second kick alone; both must give the same bits.
+ */
 #include <omp.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -39,7 +40,8 @@ static double *run_once(const tb_params *p, int nthreads, int bind, long steps, 
   double *out = malloc(NF * n * sizeof *out);
   const double *f[NF] = {g->x, g->y, g->z, g->vx, g->vy, g->vz, g->wx, g->wy, g->wz};
   for (size_t i = 0; i < n; i++)
-    for (int q = 0; q < NF; q++) out[q * n + g->id[i]] = f[q][i];
+    for (int q = 0; q < NF; q++)
+      out[q * n + g->id[i]] = f[q][i];
   *n_out = n, *builds = s->nl.builds, *contacts = s->contacts;
   printf("%d threads, pinning %s: %zu grains, step %ld, %ld builds, %zu contacts\n", nthreads, pin,
          n, s->step, s->nl.builds, s->contacts);
@@ -56,7 +58,8 @@ int main(void) {
   /* the demo scene (profiles/demo.ini) */
   const char *sets[] = {"drum.length=0.1", "scene.kind=pulse", "scene.pulse_length=0.02",
                         "scene.pulse_count=1648"};
-  for (size_t k = 0; k < sizeof sets / sizeof *sets; k++) tb_params_set(&prof, sets[k], &err);
+  for (size_t k = 0; k < sizeof sets / sizeof *sets; k++)
+    tb_params_set(&prof, sets[k], &err);
   CHECK(err.count == 0, "profile: %s", err.msg);
   if (err.count) TEST_DONE();
   const long steps = 2000;
@@ -87,9 +90,12 @@ int main(void) {
         CHECK(diff == 0,
               "%d threads, %s: %s differs from the 1-thread run for %zu grains (first: id %zu, "
               "%.17g vs %.17g)",
-              threads[t], chunked ? "in calls of 7 steps" : bind ? "pinned" : "unpinned", names[q],
-              diff, first,
-              diff ? got[q * n + first] : 0.0, diff ? ref[q * n + first] : 0.0);
+              threads[t],
+              chunked ? "in calls of 7 steps"
+              : bind  ? "pinned"
+                      : "unpinned",
+              names[q], diff, first, diff ? got[q * n + first] : 0.0,
+              diff ? ref[q * n + first] : 0.0);
       }
       free(got);
     }

@@ -22,16 +22,16 @@
  * order over all chains, are what one system with all these collisions in series would accumulate:
  * that sum is the drift tested (and the whole drum's energy too, which is a weaker test).
  *
- * Why steps per contact matters so much. The force k delta H(delta) has a kink at first touch and at
- * separation; velocity Verlet's error from each kink is O(dt^2) and signed by where the kink falls
- * between two steps. When the contact lasts a whole number of steps both kinks fall at the same
- * place and cancel to O(dt^3): that holds here (small-small and small-wall contacts last exactly
- * t_c = 1.2458 ms, large ones exactly 2 t_c, dt = t_c / steps_per_contact). For a generic ratio it
- * does not: a small-large contact at the default dt lasts 34.64 steps, and there a single impact's
- * energy error is O(dt^2) (checked below with steps_per_contact = 60.5, 120.5). */
-#define PITCH 0.0115  /* m, grid of the chains in (y, z) */
-#define RADIUS 0.12   /* m, drum radius */
-#define LENGTH 0.023  /* m, between the plates */
+ * Why steps per contact matters so much. The force k delta H(delta) has a kink at first touch and
+ * at separation; velocity Verlet's error from each kink is O(dt^2) and signed by where the kink
+ * falls between two steps. When the contact lasts a whole number of steps both kinks fall at the
+ * same place and cancel to O(dt^3): that holds here (small-small and small-wall contacts last
+ * exactly t_c = 1.2458 ms, large ones exactly 2 t_c, dt = t_c / steps_per_contact). For a generic
+ * ratio it does not: a small-large contact at the default dt lasts 34.64 steps, and there a single
+ * impact's energy error is O(dt^2) (checked below with steps_per_contact = 60.5, 120.5). */
+#define PITCH    0.0115 /* m, grid of the chains in (y, z) */
+#define RADIUS   0.12   /* m, drum radius */
+#define LENGTH   0.023  /* m, between the plates */
 #define MAXCHAIN 512
 
 typedef struct chain {
@@ -39,8 +39,8 @@ typedef struct chain {
   int species;
   double e0, e_last; /* J, energy at the start and in the last free flight */
   int was_free;
-  int touching[3];  /* a-plate(-L/2), a-b, b-plate(+L/2) */
-  int in_event;     /* contact starts since the last free flight */
+  int touching[3]; /* a-plate(-L/2), a-b, b-plate(+L/2) */
+  int in_event;    /* contact starts since the last free flight */
 } chain;
 
 typedef struct energy_result {
@@ -123,7 +123,8 @@ static int run_energy(double steps_per_contact, long want_collisions, energy_res
   for (step = 0; step < max_steps && res->collisions < want_collisions; step++) {
     if (tb_sim_run(&s, 1, &err)) goto done;
     const tb_grains *g = &s.g;
-    for (size_t i = 0; i < g->n; i++) where[g->id[i]] = i;
+    for (size_t i = 0; i < g->n; i++)
+      where[g->id[i]] = i;
     for (int c = 0; c < nchain; c++) {
       const size_t a = where[ch[c].a], b = where[ch[c].b];
       const double r = s.model.radius[ch[c].species], m = s.model.mass[ch[c].species];
@@ -157,7 +158,8 @@ static int run_energy(double steps_per_contact, long want_collisions, energy_res
     goto done;
   }
   double e0 = 0, e1 = 0;
-  for (int c = 0; c < nchain; c++) e0 += ch[c].e0, e1 += ch[c].e_last;
+  for (int c = 0; c < nchain; c++)
+    e0 += ch[c].e0, e1 += ch[c].e_last;
   res->total_rel = fabs(e1 - e0) / e0;
   for (int k = 0; k < TB_NSPECIES; k++)
     res->rms[k] = events[k] ? sqrt(sum_sq[k] / (double)events[k]) : 0;
@@ -200,8 +202,10 @@ int main(void) {
   CHECK(rc == 0, "the 30-step run did not finish");
   if (rc == 0) {
     report(&r);
-    CHECK(fabs(r.sum_rel) < 1e-2, "drift summed over %ld collisions at 30 steps per contact %.3e, "
-          "want < 1e-2", r.collisions, r.sum_rel);
+    CHECK(fabs(r.sum_rel) < 1e-2,
+          "drift summed over %ld collisions at 30 steps per contact %.3e, "
+          "want < 1e-2",
+          r.collisions, r.sum_rel);
     CHECK(r.max_rel_event < 1e-3, "largest single-event error at 30 steps %.3e, want < 1e-3",
           r.max_rel_event);
   }
@@ -211,10 +215,12 @@ int main(void) {
   energy_result q[4];
   const double spc[4] = {60, 120, 60.5, 120.5};
   int ok = 1;
-  for (int i = 0; i < 4; i++) ok &= run_energy(spc[i], 1000, &q[i]) == 0;
+  for (int i = 0; i < 4; i++)
+    ok &= run_energy(spc[i], 1000, &q[i]) == 0;
   CHECK(ok, "the order runs did not finish");
   if (ok) {
-    for (int i = 0; i < 4; i++) report(&q[i]);
+    for (int i = 0; i < 4; i++)
+      report(&q[i]);
     const double whole = q[0].rms[TB_SMALL] / q[1].rms[TB_SMALL];
     const double frac = q[2].rms[TB_SMALL] / q[3].rms[TB_SMALL];
     const double frac_want = pow(120.5 / 60.5, 2);

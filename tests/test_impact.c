@@ -1,8 +1,8 @@
 /* Binary normal impact (SPEC §2) for every pair type and, per species, for the cylinder and both
- * end plates. Linear spring-dashpot: e = exp(-pi zeta / sqrt(1 - zeta^2)), t_c = pi / omega, omega =
- * omega0 sqrt(1 - zeta^2), omega0 = sqrt(k / m_eff); with the F_n >= 0 clamp exactly (Schwager &
- * Poschel, PRE 2008): e* = exp(-beta t*), t* = (pi - a) / omega, a = 2 atan(beta / omega), overlap time
- * (pi - a + sin a) / omega, beta = zeta omega0; the error against these must fall as dt^2. */
+ * end plates. Linear spring-dashpot: e = exp(-pi zeta / sqrt(1 - zeta^2)), t_c = pi / omega, omega
+ * = omega0 sqrt(1 - zeta^2), omega0 = sqrt(k / m_eff); with the F_n >= 0 clamp exactly (Schwager &
+ * Poschel, PRE 2008): e* = exp(-beta t*), t* = (pi - a) / omega, a = 2 atan(beta / omega), overlap
+ * time (pi - a + sin a) / omega, beta = zeta omega0; the error against these must fall as dt^2. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -17,8 +17,9 @@ static const char *kind_name[] = {"pair", "cylinder", "plate +L/2", "plate -L/2"
 static const char *sp_name[] = {"small", "large"};
 
 typedef struct impact {
-  double e, tc;             /* measured: -v_out / v_in and the time with geometric overlap > 0 */
-  double e_exact, tc_exact; /* exact values of the clamped linear law with this pair's k, gamma, m */
+  double e, tc; /* measured: -v_out / v_in and the time with geometric overlap > 0 */
+  double e_exact,
+      tc_exact; /* exact values of the clamped linear law with this pair's k, gamma, m */
   double e_linear, tc_linear; /* the classical values without the clamp (what the table reports) */
   double dt;
 } impact;
@@ -50,8 +51,8 @@ static void measure(const tb_sim *s, int kind, double *gap, double *approach) {
 }
 
 /* Exact restitution and overlap time of F = k delta + gamma ddelta/dt clamped at F >= 0: the force
- * reaches zero at omega t* = pi - 2 atan(beta/omega) (where ddelta/dt = -v e^{-beta t*}); the grains
- * then fly apart freely while still overlapping for sin(a)/omega more. */
+ * reaches zero at omega t* = pi - 2 atan(beta/omega) (where ddelta/dt = -v e^{-beta t*}); the
+ * grains then fly apart freely while still overlapping for sin(a)/omega more. */
 static void exact_clamped(const tb_pair_law *l, double *e, double *tc) {
   const double beta = l->gamma_n / (2 * l->m_eff), w0 = sqrt(l->k / l->m_eff);
   const double w = sqrt(w0 * w0 - beta * beta), a = 2 * atan(beta / w);
@@ -116,8 +117,10 @@ static int run_impact(int kind, int a, int b, double e, double dt, double phase,
     measure(&s, kind, &gap, &approach);
     /* free flight before and after the contact is exact in velocity Verlet, so the touching
      * instants follow from the last gap before and the first gap after the overlap */
-    if (state == 0 && gap <= 0) t_start = t_prev + gap_prev / approach_prev, state = 1;
-    else if (state == 1 && gap > 0) t_end = tb_sim_time(&s) + gap / approach, state = 2;
+    if (state == 0 && gap <= 0)
+      t_start = t_prev + gap_prev / approach_prev, state = 1;
+    else if (state == 1 && gap > 0)
+      t_end = tb_sim_time(&s) + gap / approach, state = 2;
   }
   if (state < 2) {
     fprintf(stderr, "%s %s-%s: no separation after %ld steps\n", kind_name[kind], sp_name[a],
@@ -145,17 +148,19 @@ typedef struct scase {
 } scase;
 
 static const scase cases[] = {
-    {PAIR, TB_SMALL, TB_SMALL},         {PAIR, TB_SMALL, TB_LARGE},
-    {PAIR, TB_LARGE, TB_LARGE},         {CYLINDER, TB_SMALL, TB_SMALL},
-    {PLATE_PLUS, TB_SMALL, TB_SMALL},   {PLATE_MINUS, TB_SMALL, TB_SMALL},
-    {CYLINDER, TB_LARGE, TB_LARGE},     {PLATE_PLUS, TB_LARGE, TB_LARGE},
+    {PAIR, TB_SMALL, TB_SMALL},        {PAIR, TB_SMALL, TB_LARGE},
+    {PAIR, TB_LARGE, TB_LARGE},        {CYLINDER, TB_SMALL, TB_SMALL},
+    {PLATE_PLUS, TB_SMALL, TB_SMALL},  {PLATE_MINUS, TB_SMALL, TB_SMALL},
+    {CYLINDER, TB_LARGE, TB_LARGE},    {PLATE_PLUS, TB_LARGE, TB_LARGE},
     {PLATE_MINUS, TB_LARGE, TB_LARGE},
 };
 #define NCASES (int)(sizeof cases / sizeof cases[0])
 
 static void case_label(const scase *c, char *buf, size_t len) {
-  if (c->kind == PAIR) snprintf(buf, len, "%s-%s", sp_name[c->a], sp_name[c->b]);
-  else snprintf(buf, len, "%s-%s", sp_name[c->a], kind_name[c->kind]);
+  if (c->kind == PAIR)
+    snprintf(buf, len, "%s-%s", sp_name[c->a], sp_name[c->b]);
+  else
+    snprintf(buf, len, "%s-%s", sp_name[c->a], kind_name[c->kind]);
 }
 
 /* The per-pair table against the numbers printed in SPEC §2 (e = 0.9, corrected stiffness law). */
@@ -248,11 +253,11 @@ static void check_accuracy(double e, double tol_exact, int against_set) {
       emin = fmin(emin, r.e / e - 1), emax = fmax(emax, r.e / e - 1);
       tmax = fmax(tmax, fabs(r.tc / r.tc_linear - 1));
       if (ph == 0)
-        printf("%-20s e=%.1f  exact clamped e* = %.6f (%+.3f %% of set)  t_c* = %.6e s\n", label,
-               e, r.e_exact, 100 * (r.e_exact / e - 1), r.tc_exact);
+        printf("%-20s e=%.1f  exact clamped e* = %.6f (%+.3f %% of set)  t_c* = %.6e s\n", label, e,
+               r.e_exact, 100 * (r.e_exact / e - 1), r.tc_exact);
     }
-    printf("%-20s e=%.1f  30 steps: e/e_set - 1 in [%+.3e, %+.3e], |t_c/t_c0 - 1| <= %.3e\n",
-           label, e, emin, emax, tmax);
+    printf("%-20s e=%.1f  30 steps: e/e_set - 1 in [%+.3e, %+.3e], |t_c/t_c0 - 1| <= %.3e\n", label,
+           e, emin, emax, tmax);
   }
 }
 
@@ -261,9 +266,9 @@ static void check_accuracy(double e, double tol_exact, int against_set) {
  * clamp, where the force has a kink. A jump at a generic place between two steps gives a first
  * order, phase-signed error in e (measured: at 30/60/120 steps, onset 1/4 step after a step,
  * +1.4e-3, +4.9e-4, +3.8e-4, ratios 2.8, 1.3). Both are put half way between two steps, where the
- * kick of the next step starts exactly (onset at (10 + 1/2) dt, and dt = t* / N, N = 29, 58, 116, so
- * the clamp at t* falls half way too); then the scheme shows its order: ratios of successive errors
- * in e and t_c must be 4 (3 ... 5.5) and the fitted order 2 +- 0.4. */
+ * kick of the next step starts exactly (onset at (10 + 1/2) dt, and dt = t* / N, N = 29, 58, 116,
+ * so the clamp at t* falls half way too); then the scheme shows its order: ratios of successive
+ * errors in e and t_c must be 4 (3 ... 5.5) and the fitted order 2 +- 0.4. */
 static void check_convergence(double e, int with_tc) {
   for (int c = 0; c < NCASES; c++) {
     char label[64], what[256];
@@ -306,12 +311,12 @@ static void check_convergence(double e, int with_tc) {
     if (with_tc) {
       const double rt1 = err_t[0] / err_t[1], rt2 = err_t[1] / err_t[2];
       const double order_t = log(err_t[0] / err_t[2]) / log(4.0);
-      printf("  |t/t*-1| %.3e %.3e %.3e ratios %.2f %.2f order %.2f", err_t[0], err_t[1],
-             err_t[2], rt1, rt2, order_t);
+      printf("  |t/t*-1| %.3e %.3e %.3e ratios %.2f %.2f order %.2f", err_t[0], err_t[1], err_t[2],
+             rt1, rt2, order_t);
       CHECK(rt1 > 3 && rt1 < 5.5, "%s e=%g: contact time error ratio 30->60: %.3f, want 3 ... 5.5",
             label, e, rt1);
-      CHECK(rt2 > 3 && rt2 < 5.5,
-            "%s e=%g: contact time error ratio 60->120: %.3f, want 3 ... 5.5", label, e, rt2);
+      CHECK(rt2 > 3 && rt2 < 5.5, "%s e=%g: contact time error ratio 60->120: %.3f, want 3 ... 5.5",
+            label, e, rt2);
       CHECK(fabs(order_t - 2) < 0.4, "%s e=%g: contact time order %.3f, want 2 +- 0.4", label, e,
             order_t);
     }

@@ -1,7 +1,7 @@
 /* The half Verlet list of a dense moving bed against an all-pairs brute force, at many checkpoints
  * (every 100 steps and every step close to a rebuild): the list is exactly the set of pairs within
- * R_i + R_j + skin at the last build (no missed, extra or repeated pair), every pair in contact now is
- * in the list, and the contact count of the force loop equals the brute-force count. */
+ * R_i + R_j + skin at the last build (no missed, extra or repeated pair), every pair in contact now
+ * is in the list, and the contact count of the force loop equals the brute-force count. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -35,10 +35,13 @@ static void check_list(const tb_sim *s, uint64_t *keys, stats *st) {
   st->checks++;
   /* structure: monotone rows, partner index in (i, n) */
   size_t bad_row = 0, bad_j = 0;
-  CHECK(nl->start[0] == 0 && nl->start[n] == nl->npairs, "step %ld: start[0] = %u, start[n] = %u, "
-        "npairs = %zu", s->step, nl->start[0], nl->start[n], nl->npairs);
+  CHECK(nl->start[0] == 0 && nl->start[n] == nl->npairs,
+        "step %ld: start[0] = %u, start[n] = %u, "
+        "npairs = %zu",
+        s->step, nl->start[0], nl->start[n], nl->npairs);
   for (size_t i = 0; i < n; i++) {
-    if (nl->start[i + 1] < nl->start[i]) bad_row++;
+    if (nl->start[i + 1] < nl->start[i])
+      bad_row++;
     else
       for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++)
         if (nl->j[k] <= i || nl->j[k] >= n) bad_j++;
@@ -53,11 +56,12 @@ static void check_list(const tb_sim *s, uint64_t *keys, stats *st) {
       keys[np++] = key_of((uint32_t)i, nl->j[k]);
   qsort(keys, np, sizeof *keys, cmp_u64);
   size_t dup = 0;
-  for (size_t k = 1; k < np; k++) dup += keys[k] == keys[k - 1];
+  for (size_t k = 1; k < np; k++)
+    dup += keys[k] == keys[k - 1];
   CHECK(dup == 0, "step %ld: %zu pairs appear twice in the list", s->step, dup);
   /* brute force over all pairs: at the build positions (xb) and now (x). A pair whose squared
-   * distance is within 1e-12 (relative) of the cut-off is left to either side: the list and the force
-   * loop may round it differently from this loop if the compiler contracts to FMA. */
+   * distance is within 1e-12 (relative) of the cut-off is left to either side: the list and the
+   * force loop may round it differently from this loop if the compiler contracts to FMA. */
   const double amb = 1e-12;
   size_t in_range_b = 0, missed_b = 0, extra_b = 0, contacts = 0, missed_contact = 0, edge = 0;
   for (size_t i = 0; i < n; i++) {
@@ -154,8 +158,10 @@ int main(void) {
       st.near_rebuild += near;
       check_list(s, keys, &st);
     }
-    CHECK(md <= skin, "step %ld: the two largest displacements since the last build sum to %g m, "
-          "beyond the skin", s->step, md);
+    CHECK(md <= skin,
+          "step %ld: the two largest displacements since the last build sum to %g m, "
+          "beyond the skin",
+          s->step, md);
   }
   printf("%zu grains, %ld steps, %ld builds, %d checkpoints (%d within 0.1 skin of a rebuild), "
          "up to %zu listed pairs and %zu contacts\n",

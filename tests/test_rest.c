@@ -1,6 +1,7 @@
 /* A bed in a drum at rest comes to rest: 8 rows of large grains (306) in a 3 cm drum that does not
- * turn. Checked: the kinetic energy falls below a tiny fraction of m g d per grain and keeps falling,
- * no grain leaves the drum, and the largest overlap is the static one (column weight / stiffness). */
+ * turn. Checked: the kinetic energy falls below a tiny fraction of m g d per grain and keeps
+ * falling, no grain leaves the drum, and the largest overlap is the static one (column weight /
+ * stiffness). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,8 +11,8 @@
 #include "tumble/params.h"
 #include "tumble/sim.h"
 
-/* Run the bed for t_end seconds; check the kinetic energy per grain (units of m g d) at t_end against
- * ke_max and against its value at 0.75 t_end, containment, and the static overlap. */
+/* Run the bed for t_end seconds; check the kinetic energy per grain (units of m g d) at t_end
+ * against ke_max and against its value at 0.75 t_end, containment, and the static overlap. */
 static void settle(const char *name, const tb_params *p, double t_end, double ke_max) {
   tb_err err;
   tb_err_clear(&err);
@@ -36,8 +37,9 @@ static void settle(const char *name, const tb_params *p, double t_end, double ke
   ke[1] = (b.ke_trans + b.ke_rot) / (double)n / unit;
   const double ke_rot = b.ke_rot / (double)n / unit;
   /* static estimate: in the settled bed, of height H, the lowest contacts carry the weight of about
-   * H/d - 1 grains above them (one column of a cubic-like packing); overlap / d as the engine reports
-   * it. Force chains load some contacts more than the mean, hence the band 0.7 .. 1.6 below. */
+   * H/d - 1 grains above them (one column of a cubic-like packing); overlap / d as the engine
+   * reports it. Force chains load some contacts more than the mean, hence the band 0.7 .. 1.6
+   * below. */
   double zlo = 1e9, zhi = -1e9;
   for (size_t i = 0; i < n; i++) {
     if (s->g.z[i] < zlo) zlo = s->g.z[i];
@@ -117,7 +119,8 @@ int main(void) {
   p->tangential = TB_TANG_IMPLICIT;
   p->coordination = 1;
   const double ke_chatter = settle_ke(p, 1.0);
-  CHECK(ke_chatter > 1e-7, "coordination = 1: expected the spin chatter (KE per grain > 1e-7 m g "
+  CHECK(ke_chatter > 1e-7,
+        "coordination = 1: expected the spin chatter (KE per grain > 1e-7 m g "
         "d), got %.3g: if this bed now settles, the treatment changed; update this test",
         ke_chatter);
   TEST_DONE();

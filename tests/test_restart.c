@@ -26,7 +26,8 @@ static void demo_params(tb_profile *prof) { /* profiles/demo.ini: 2464 grains */
 static int same_array(const double *a, const double *b, size_t n, const char *name) {
   if (memcmp(a, b, n * sizeof(double)) == 0) return 1;
   size_t k = 0;
-  while (k < n && memcmp(a + k, b + k, sizeof(double)) == 0) k++;
+  while (k < n && memcmp(a + k, b + k, sizeof(double)) == 0)
+    k++;
   fprintf(stderr, "%s differs first at index %zu: %.17g vs %.17g\n", name, k, a[k], b[k]);
   return 0;
 }
@@ -77,11 +78,11 @@ int main(void) {
   CHECK(memcmp(a->g.id, b->g.id, n * sizeof(uint32_t)) == 0, "same grain order (ids)");
   CHECK(memcmp(a->g.species, b->g.species, n) == 0, "same species");
 #define SAME(f) CHECK(same_array(a->g.f, b->g.f, n, #f), "grain array %s bit-identical", #f);
-  SAME(x) SAME(y) SAME(z) SAME(vx) SAME(vy) SAME(vz) SAME(wx) SAME(wy) SAME(wz)
-  SAME(fx) SAME(fy) SAME(fz) SAME(tx) SAME(ty) SAME(tz) SAME(xb) SAME(yb) SAME(zb)
-  SAME(x0) SAME(y0) SAME(z0)
+  SAME(x)
+  SAME(y) SAME(z) SAME(vx) SAME(vy) SAME(vz) SAME(wx) SAME(wy) SAME(wz) SAME(fx) SAME(fy) SAME(fz)
+      SAME(tx) SAME(ty) SAME(tz) SAME(xb) SAME(yb) SAME(zb) SAME(x0) SAME(y0) SAME(z0)
 #undef SAME
-  CHECK(a->run_max_overlap == b->run_max_overlap, "largest overlap of the run");
+          CHECK(a->run_max_overlap == b->run_max_overlap, "largest overlap of the run");
   CHECK(a->contacts == b->contacts, "contacts %zu vs %zu", a->contacts, b->contacts);
 
   /* a state of another scene is refused with a message */
@@ -92,8 +93,10 @@ int main(void) {
   CHECK(tb_sim_init(c, &other.p, &err) == 0, "init: %s", err.msg);
   tb_err e2;
   tb_err_clear(&e2);
-  CHECK(tb_state_read(c, path, &e2) != 0 && strstr(e2.msg, "grains"), "other grain count refused: "
-        "'%s'", e2.msg);
+  CHECK(tb_state_read(c, path, &e2) != 0 && strstr(e2.msg, "grains"),
+        "other grain count refused: "
+        "'%s'",
+        e2.msg);
   tb_err_clear(&e2);
   CHECK(tb_state_read(c, "/nonexistent/x.ckpt", &e2) != 0 && e2.count == 1, "missing file refused");
   tb_sim_free(c);

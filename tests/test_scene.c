@@ -1,7 +1,7 @@
-/* Scene builder against SPEC §1: exact grain counts of the paper's scenes (pulse L = 60, 150, 420 d_S;
- * self-diffusion drums of small or large grains, L = 60 d_S), and for the built L = 60 d_S pulse: no
- * initial overlap (all pairs, brute force), every grain inside the drum, a pulse symmetric about x = 0,
- * ids in creation order, and dt = shortest contact time / 30 = 4.15e-5 s. */
+/* Scene builder against SPEC §1: exact grain counts of the paper's scenes (pulse L = 60, 150, 420
+ * d_S; self-diffusion drums of small or large grains, L = 60 d_S), and for the built L = 60 d_S
+ * pulse: no initial overlap (all pairs, brute force), every grain inside the drum, a pulse
+ * symmetric about x = 0, ids in creation order, and dt = shortest contact time / 30 = 4.15e-5 s. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -138,7 +138,8 @@ static void test_built_pulse(void) {
   printf("L60 pulse: largest initial overlap %.3g m (rounding), %zu grains outside\n", worst,
          outside);
 
-  /* small grains in the slab |x| < l/2 and large grains outside it; the pulse symmetric about x = 0 */
+  /* small grains in the slab |x| < l/2 and large grains outside it; the pulse symmetric about x = 0
+   */
   double sx[TB_NSPECIES] = {0, 0}, sy = 0;
   size_t ns[TB_NSPECIES] = {0, 0}, misplaced = 0;
   const double hp = 0.5 * p.pulse_length;
@@ -156,10 +157,11 @@ static void test_built_pulse(void) {
   const double mx_small = sx[TB_SMALL] / (double)ns[TB_SMALL];
   const double mx_large = sx[TB_LARGE] / (double)ns[TB_LARGE];
   const double my_small = sy / (double)ns[TB_SMALL];
-  CHECK(fabs(mx_small) < 1e-9, "mean x of the small grains %g m, want 0 (symmetric pulse)", mx_small);
+  CHECK(fabs(mx_small) < 1e-9, "mean x of the small grains %g m, want 0 (symmetric pulse)",
+        mx_small);
   CHECK(fabs(mx_large) < 1e-9, "mean x of the large grains %g m, want 0", mx_large);
-  CHECK(fabs(my_small) < 1e-9, "mean y of the small grains %g m, want 0 (rows filled from the middle)",
-        my_small);
+  CHECK(fabs(my_small) < 1e-9,
+        "mean y of the small grains %g m, want 0 (rows filled from the middle)", my_small);
   printf("L60 pulse: mean x small %.3g m, large %.3g m; mean y small %.3g m; dt = %.6g s\n",
          mx_small, mx_large, my_small, m.dt);
   tb_grains_free(&g);

@@ -12,18 +12,19 @@
 static const char *mode_name[] = {"implicit", "explicit", "limited"};
 
 typedef struct slide {
-  double t_thr;       /* s, first time the slip is below 1e-3 v0 */
-  double t_fit;       /* s, zero of the straight line fitted to the slip at 0.1 ... 0.9 t_r */
-  double decel;       /* m/s^2, fitted -dv/dt over the same window */
+  double t_thr;        /* s, first time the slip is below 1e-3 v0 */
+  double t_fit;        /* s, zero of the straight line fitted to the slip at 0.1 ... 0.9 t_r */
+  double decel;        /* m/s^2, fitted -dv/dt over the same window */
   double v_end, w_end; /* m/s, rad/s at 1.5 t_r */
-  double slip_after;  /* m/s, largest slip over 1.1 ... 1.5 t_r */
-  double z_drift;     /* m, largest |z - z0| */
+  double slip_after;   /* m/s, largest slip over 1.1 ... 1.5 t_r */
+  double z_drift;      /* m, largest |z - z0| */
   double stiff_ratio;
 } slide;
 
 static double fit_slope(const double *t, const double *y, int n, double *intercept) {
   double st = 0, sy = 0, stt = 0, sty = 0;
-  for (int i = 0; i < n; i++) st += t[i], sy += y[i], stt += t[i] * t[i], sty += t[i] * y[i];
+  for (int i = 0; i < n; i++)
+    st += t[i], sy += y[i], stt += t[i] * t[i], sty += t[i] * y[i];
   const double a = (n * sty - st * sy) / (n * stt - st * st);
   *intercept = (sy - a * st) / n;
   return a;
@@ -108,7 +109,8 @@ int main(void) {
            res.t_fit / t_r - 1, res.v_end, res.v_end / (5.0 / 7.0 * v0) - 1,
            res.w_end * r / res.v_end - 1, res.decel, res.decel / (mu * g) - 1, res.slip_after,
            res.z_drift);
-    /* the threshold is crossed 1e-3 / (7/2 mu g) = 1e-4 s (0.1 %) before t_r in the exact solution */
+    /* the threshold is crossed 1e-3 / (7/2 mu g) = 1e-4 s (0.1 %) before t_r in the exact solution
+     */
     snprintf(what, sizeof what, "%s: time the slip falls below 1e-3 v0 (s)", mode_name[mode]);
     CHECK_REL(res.t_thr, t_r, 0.01, what);
     snprintf(what, sizeof what, "%s: zero of the fitted slip line (s)", mode_name[mode]);

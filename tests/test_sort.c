@@ -1,8 +1,8 @@
 /* The Morton sort at every neighbour rebuild permutes all grain arrays together: every field keeps
  * its grain (checked by id through one build, and the cold fields through many builds of a moving
- * bed), ids stay a permutation of 0..n-1, and grains are in non-decreasing Morton rank of their cell
- * after each build. Also the per-contact state carry of the list: surviving pairs keep their state
- * (sign flipped when the pair's order swapped), new pairs start at 0. */
+ * bed), ids stay a permutation of 0..n-1, and grains are in non-decreasing Morton rank of their
+ * cell after each build. Also the per-contact state carry of the list: surviving pairs keep their
+ * state (sign flipped when the pair's order swapped), new pairs start at 0. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -23,11 +23,19 @@ static double rnd(void) { /* uniform in [0, 1) */
 }
 
 /* Cold data as exact functions of the id (exact in double). */
-static double fx0(uint32_t id) { return 1000.0 + id; }
-static double fy0(uint32_t id) { return -0.5 - 2.0 * id; }
-static double fz0(uint32_t id) { return 0.25 * id; }
+static double fx0(uint32_t id) {
+  return 1000.0 + id;
+}
+static double fy0(uint32_t id) {
+  return -0.5 - 2.0 * id;
+}
+static double fz0(uint32_t id) {
+  return 0.25 * id;
+}
 static uint8_t *species_of_id; /* species by id: the scene's, in the shuffled order of make_sim */
-static int fspecies(uint32_t id) { return species_of_id[id]; }
+static int fspecies(uint32_t id) {
+  return species_of_id[id];
+}
 /* Antisymmetric per-contact state: g(a, b) = -g(b, a), never 0 for a != b; integers below 2^53, so
  * exact however the compiler contracts the arithmetic. */
 static double gstate(uint32_t a, uint32_t b, int q) {
@@ -50,13 +58,13 @@ static tb_sim *make_sim(const tb_params *p) {
   tb_contact_model m;
   tb_contact_model_init(&m, p, present);
   tb_grains sites;
-  if (tb_grains_alloc(&sites, n, &err) || tb_scene_build(p, &m, &sites, &err))
-  {
+  if (tb_grains_alloc(&sites, n, &err) || tb_scene_build(p, &m, &sites, &err)) {
     CHECK(0, "build: %s", err.msg);
     return NULL;
   }
   uint32_t *order = malloc(n * sizeof *order);
-  for (size_t i = 0; i < n; i++) order[i] = (uint32_t)i;
+  for (size_t i = 0; i < n; i++)
+    order[i] = (uint32_t)i;
   for (size_t i = n - 1; i > 0; i--) {
     size_t k = (size_t)(rnd() * (double)(i + 1));
     uint32_t t = order[i];
@@ -64,7 +72,8 @@ static tb_sim *make_sim(const tb_params *p) {
   }
   free(species_of_id);
   species_of_id = malloc(n);
-  for (size_t i = 0; i < n; i++) species_of_id[i] = sites.species[order[i]];
+  for (size_t i = 0; i < n; i++)
+    species_of_id[i] = sites.species[order[i]];
   tb_sim *s = malloc(sizeof *s);
   if (tb_sim_init_custom(s, p, n, present, &err)) {
     CHECK(0, "init: %s", err.msg);
@@ -101,8 +110,9 @@ static size_t check_cold(const tb_sim *s, const char *when) {
                    g->inv_mass[i] == 1.0 / s->model.mass[sp] &&
                    g->inv_inertia[i] == 1.0 / s->model.inertia[sp];
     if (!ok && bad++ < 3)
-      fprintf(stderr, "%s: grain at %zu (id %u): x0 %g, species %d, radius %g do not match the id\n",
-              when, i, id, g->x0[i], g->species[i], g->rad[i]);
+      fprintf(stderr,
+              "%s: grain at %zu (id %u): x0 %g, species %d, radius %g do not match the id\n", when,
+              i, id, g->x0[i], g->species[i], g->rad[i]);
   }
   free(seen);
   CHECK(bad_perm == 0, "%s: ids are not a permutation of 0..n-1 (%zu repeats or out of range)",
@@ -139,10 +149,14 @@ static void test_one_build(const tb_params *p) {
   tb_grains *g = &s->g;
   const size_t n = g->n;
   /* hot fields as functions of the id (positions stay those of the scene) */
-#define HOT(X) X(vx, 1) X(vy, 2) X(vz, 3) X(wx, 4) X(wy, 5) X(wz, 6) X(px, 7) X(py, 8) X(pz, 9) \
-    X(qx, 10) X(qy, 11) X(qz, 12) X(fx, 13) X(fy, 14) X(fz, 15) X(tx, 16) X(ty, 17) X(tz, 18)
-#define SET(f, k) g->f[i] = (k) * 1e3 + (double)g->id[i];
-  for (size_t i = 0; i < n; i++) { HOT(SET) }
+#define HOT(X)                                                                                     \
+  X(vx, 1)                                                                                         \
+  X(vy, 2) X(vz, 3) X(wx, 4) X(wy, 5) X(wz, 6) X(px, 7) X(py, 8) X(pz, 9) X(qx, 10) X(qy, 11)      \
+      X(qz, 12) X(fx, 13) X(fy, 14) X(fz, 15) X(tx, 16) X(ty, 17) X(tz, 18)
+#define SET(f, k) g->f[i] = (k)*1e3 + (double)g->id[i];
+  for (size_t i = 0; i < n; i++) {
+    HOT(SET)
+  }
   double *px = malloc(3 * n * sizeof(double));
   for (size_t i = 0; i < n; i++)
     px[3 * g->id[i]] = g->x[i], px[3 * g->id[i] + 1] = g->y[i], px[3 * g->id[i] + 2] = g->z[i];
@@ -155,7 +169,8 @@ static void test_one_build(const tb_params *p) {
     moved += s->cells.perm[i] != i;
     if (id >= n) continue;
     if (g->x[i] != px[3 * id] || g->y[i] != px[3 * id + 1] || g->z[i] != px[3 * id + 2]) bad_hot++;
-#define CMP(f, k) if (g->f[i] != (k) * 1e3 + (double)id) bad_hot++;
+#define CMP(f, k)                                                                                  \
+  if (g->f[i] != (k)*1e3 + (double)id) bad_hot++;
     HOT(CMP)
     if (g->xb[i] != g->x[i] || g->yb[i] != g->y[i] || g->zb[i] != g->z[i]) bad_xb++;
   }
@@ -178,7 +193,9 @@ static int cmp_u64(const void *a, const void *b) {
   const uint64_t p = *(const uint64_t *)a, q = *(const uint64_t *)b;
   return p < q ? -1 : p > q;
 }
-static uint64_t okey(uint32_t a, uint32_t b) { return (uint64_t)a << 32 | b; }
+static uint64_t okey(uint32_t a, uint32_t b) {
+  return (uint64_t)a << 32 | b;
+}
 static int has(const pairset *ps, uint64_t key) {
   return bsearch(&key, ps->key, ps->n, sizeof key, cmp_u64) != NULL;
 }
@@ -214,7 +231,8 @@ static void test_many_builds(const tb_params *p) {
   check_cold(s, "after the first build");
   check_order(s, "after the first build");
   size_t zero_first = 0;
-  for (size_t k = 0; k < s->nl.npairs * W; k++) zero_first += s->nl.state[k] == 0.0;
+  for (size_t k = 0; k < s->nl.npairs * W; k++)
+    zero_first += s->nl.state[k] == 0.0;
   CHECK(zero_first == s->nl.npairs * W, "first build: %zu of %zu state values not 0",
         s->nl.npairs * W - zero_first, s->nl.npairs * W);
   pairset prev = {malloc((size_t)s->p.max_neighbors * n * sizeof(uint64_t)), 0};
@@ -245,13 +263,15 @@ static void test_many_builds(const tb_params *p) {
           /* stored before as (a, b) with g(a, b), or as (b, a) with g(b, a) = -g(a, b) and
            * flipped by the carry: either way the state of (a, b) is g(a, b) */
           kept++, swapped += swap;
-          for (int q = 0; q < W; q++) good &= st[q] == gstate(a, b, q);
+          for (int q = 0; q < W; q++)
+            good &= st[q] == gstate(a, b, q);
           if (!good && bad_kept++ < 3)
             fprintf(stderr, "%s: pair (%u, %u)%s carried state %g, want %g\n", when, a, b,
                     swap ? " (order swapped)" : "", st[0], gstate(a, b, 0));
         } else {
           fresh++;
-          for (int q = 0; q < W; q++) good &= st[q] == 0.0;
+          for (int q = 0; q < W; q++)
+            good &= st[q] == 0.0;
           if (!good && bad_fresh++ < 3)
             fprintf(stderr, "%s: new pair (%u, %u) starts with state %g, want 0\n", when, a, b,
                     st[0]);
@@ -261,7 +281,8 @@ static void test_many_builds(const tb_params *p) {
     set_states(s);
   }
   printf("%zu grains, %ld steps, %ld builds checked: %zu surviving pairs (%zu swapped order), "
-         "%zu new pairs\n", n, s->step, checked_builds, kept, swapped, fresh);
+         "%zu new pairs\n",
+         n, s->step, checked_builds, kept, swapped, fresh);
   CHECK(checked_builds >= 20, "only %ld builds in %ld steps: the bed hardly moved", checked_builds,
         s->step);
   CHECK(kept > 1000 && swapped > 50 && fresh > 100,

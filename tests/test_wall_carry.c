@@ -1,7 +1,8 @@
 /* A sphere at rest at the bottom of the turning drum (SPEC §2 wall: velocity Omega x r_c) is
  * dragged by friction: the slip Omega R - (R-r) phi' - r w_x falls at 7/2 mu g until it rolls, then
- * 7/5 (R-r) phi'' = -g sin(phi) (period 2 pi sqrt(7 (R-r) / 5 g)) with w_x = Omega R / r on average.
- * With mu = 0.01 it cannot be carried: it slides about phi* = atan(mu) while r w_x grows at 5/2 mu g. */
+ * 7/5 (R-r) phi'' = -g sin(phi) (period 2 pi sqrt(7 (R-r) / 5 g)) with w_x = Omega R / r on
+ * average. With mu = 0.01 it cannot be carried: it slides about phi* = atan(mu) while r w_x grows
+ * at 5/2 mu g. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -48,7 +49,7 @@ static void carry_state(const carry_sim *c, double *phi, double *slip) {
   const double y = g->y[0], z = g->z[0], rho = sqrt(y * y + z * z);
   *phi = atan2(y, -z);
   /* contact point: on the ray from the axis through the centre, at the wall */
-  const double ux = 0, uy = y / rho, uz = z / rho; /* outward unit vector */
+  const double ux = 0, uy = y / rho, uz = z / rho;     /* outward unit vector */
   const double ax = 0, ay = c->r * uy, az = c->r * uz; /* centre -> contact point */
   const double vcx = g->vx[0] + (g->wy[0] * az - g->wz[0] * ay);
   const double vcy = g->vy[0] + (g->wz[0] * ax - g->wx[0] * az);
@@ -69,8 +70,8 @@ static void check_carried(void) {
   const double g = 9.81, mu = 0.3, Rc = c.R - c.r, vw = c.omega * c.R;
   /* Coulomb phase: the slip speed falls at 7/2 mu g until the viscous branch g_t v_s of the
    * regularised law takes over at v_c = mu m g / g_t; it then decays as exp(-g_t t / m_t) to the
-   * threshold 1e-3 Omega R used below. g_t is the viscosity of the stable treatment (it lengthens the
-   * tail from m_t/gamma_t = 2 us to ~0.2 ms; the Coulomb phase is unchanged). */
+   * threshold 1e-3 Omega R used below. g_t is the viscosity of the stable treatment (it lengthens
+   * the tail from m_t/gamma_t = 2 us to ~0.2 ms; the Coulomb phase is unchanged). */
   const tb_pair_law *wl = &c.s.model.wall[TB_SMALL];
   const double v_c = mu * c.s.model.mass[TB_SMALL] * g / wl->g_t;
   const double t_slip = (vw - v_c) / (3.5 * mu * g) + wl->m_t / wl->g_t * log(v_c / (1e-3 * vw));

@@ -19,13 +19,13 @@ typedef struct tb_analysis {
   size_t n;
   double radius, half_len, period; /* m, m, s per rotation */
   int nslices;
-  double *edges;                   /* nslices + 1, m: slice k is [edges[k], edges[k+1]) */
+  double *edges; /* nslices + 1, m: slice k is [edges[k], edges[k+1]) */
   /* constant per id */
   uint8_t *species;
   double *rad, *inv_mass, *inv_inertia, *x0, *y0, *z0;
-  uint8_t *tracked;                /* counted in <x>, <x^2> */
+  uint8_t *tracked; /* counted in <x>, <x^2> */
   size_t ntracked[TB_NSPECIES];
-  double grain_volume;             /* m^3, all grains */
+  double grain_volume; /* m^3, all grains */
   /* the last snapshot in id order */
   double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
   tb_grains view; /* points into the arrays above, for tb_measure_bed */
@@ -33,24 +33,24 @@ typedef struct tb_analysis {
 
 typedef struct tb_sample {
   long step;
-  double time, rotations;        /* s, drum rotations */
-  double ke_trans, ke_rot;       /* J */
-  double angle_deg;              /* free-surface angle (measure.c) */
-  double com[3];                 /* m, bed centre of mass */
-  double surface_dist;           /* m, distance from the axis to the free surface line */
-  double fill_area;              /* bed segment area / drum cross-section */
-  double volume_fraction;        /* grain volume / drum volume */
-  double packing_fraction;       /* grain volume / bed segment volume */
-  double depth[TB_NSPECIES];     /* m, mean depth below the free surface per species */
-  double segregation;            /* depth of small grains / depth of all grains (1 = mixed) */
-  double mean_dx[TB_NSPECIES];   /* m, <x - x0> over the tracked grains */
-  double msd[TB_NSPECIES];       /* m^2, <(x - x0)^2> over the tracked grains */
-  long inside;                   /* grains whose centre is inside the drum */
-  double max_overlap;            /* overlap / mean pair diameter */
+  double time, rotations;      /* s, drum rotations */
+  double ke_trans, ke_rot;     /* J */
+  double angle_deg;            /* free-surface angle (measure.c) */
+  double com[3];               /* m, bed centre of mass */
+  double surface_dist;         /* m, distance from the axis to the free surface line */
+  double fill_area;            /* bed segment area / drum cross-section */
+  double volume_fraction;      /* grain volume / drum volume */
+  double packing_fraction;     /* grain volume / bed segment volume */
+  double depth[TB_NSPECIES];   /* m, mean depth below the free surface per species */
+  double segregation;          /* depth of small grains / depth of all grains (1 = mixed) */
+  double mean_dx[TB_NSPECIES]; /* m, <x - x0> over the tracked grains */
+  double msd[TB_NSPECIES];     /* m^2, <(x - x0)^2> over the tracked grains */
+  long inside;                 /* grains whose centre is inside the drum */
+  double max_overlap;          /* overlap / mean pair diameter */
   long contacts, builds;
-  double wait_s;                 /* s, integrator waits for a free buffer so far */
-  long tracked[TB_NSPECIES];     /* tracked grains per species */
-  int32_t *count[TB_NSPECIES];   /* nslices each, grains per slice (owned by tb_analysis_sample) */
+  double wait_s;               /* s, integrator waits for a free buffer so far */
+  long tracked[TB_NSPECIES];   /* tracked grains per species */
+  int32_t *count[TB_NSPECIES]; /* nslices each, grains per slice (owned by tb_analysis_sample) */
 } tb_sample;
 
 /* Keep x0, species, radius, mass by id from the simulation's current state (x0 is part of the

@@ -14,16 +14,16 @@
 #include "tumble/error.h"
 
 typedef struct tb_cells {
-  double origin[3];        /* m, lower corner of the grid */
-  double h;                /* m, cell edge */
-  double inv_h;            /* 1/m */
-  int n[3];                /* cells along x, y, z */
+  double origin[3]; /* m, lower corner of the grid */
+  double h;         /* m, cell edge */
+  double inv_h;     /* 1/m */
+  int n[3];         /* cells along x, y, z */
   size_t ncell;
-  uint32_t *rank_of_cell;  /* linear index (ix + nx (iy + ny iz)) -> rank (layer, then Morton) */
-  uint32_t *start;         /* by rank, ncell + 1 entries: grains [start[r], start[r+1]) */
-  uint32_t *gcell;         /* per grain: linear cell index (valid after tb_cells_sort) */
-  uint32_t *perm;          /* per grain: old index of new position k (last sort) */
-  uint32_t *scratch;       /* per grain */
+  uint32_t *rank_of_cell; /* linear index (ix + nx (iy + ny iz)) -> rank (layer, then Morton) */
+  uint32_t *start;        /* by rank, ncell + 1 entries: grains [start[r], start[r+1]) */
+  uint32_t *gcell;        /* per grain: linear cell index (valid after tb_cells_sort) */
+  uint32_t *perm;         /* per grain: old index of new position k (last sort) */
+  uint32_t *scratch;      /* per grain */
   size_t cap;
 } tb_cells;
 

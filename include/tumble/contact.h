@@ -1,18 +1,18 @@
 /* Contact laws of SPEC §2 as static inline kernels of plain values and a const parameter struct.
- *   normal:     F_n = k delta + gamma_n ddelta/dt, clamped F_n >= 0   (spring-dashpot, no attraction)
- *   tangential: F_t = min(mu F_n, g |v_s|) opposite to the sliding velocity v_s of the contact point
- * where g is the tangential viscosity after the chosen treatment of the stiff dashpot (one kernel for
- * all three: the choice is made once, when the per-pair table is built):
- *   explicit  g = gamma_t                       (as printed; unstable when gamma_t dt/m_t > 2)
- *   implicit  g = gamma_t / (1 + Z gamma_t dt/m_t) (backward-Euler update of linear damping)
- *   limited   g = min(gamma_t, m_t/(Z dt))          (never more than stops sliding in Z steps)
- * with m_t = 2/7 m_eff the tangential effective mass of two solid spheres (I = m d^2/10) and
- * Z = contact.coordination (6). Z = 1 is exact for one contact, but a grain's spin is shared by all
- * its contacts: with z sticking contacts the step sees about z times the damping and chatters
- * (a bed never comes to rest; tests/test_rest.c); Z bounds the sum for z up to ~2.8 Z.
- * Pair stiffness (Taberlet & Richard, PRE, §II.B, with the correction of SPEC §2): corrected
- * k = k0 Reff/R0 with gamma_n from the wanted restitution; printed k = k0 R0/Reff, gamma_n = gamma0
- * Reff^2/R0^2. 1/Reff = 1/Ri + 1/Rj, Reff = Ri against a wall. */
+ *   normal:     F_n = k delta + gamma_n ddelta/dt, clamped F_n >= 0   (spring-dashpot, no
+ * attraction) tangential: F_t = min(mu F_n, g |v_s|) opposite to the sliding velocity v_s of the
+ * contact point where g is the tangential viscosity after the chosen treatment of the stiff dashpot
+ * (one kernel for all three: the choice is made once, when the per-pair table is built): explicit
+ * g = gamma_t                       (as printed; unstable when gamma_t dt/m_t > 2) implicit  g =
+ * gamma_t / (1 + Z gamma_t dt/m_t) (backward-Euler update of linear damping) limited   g =
+ * min(gamma_t, m_t/(Z dt))          (never more than stops sliding in Z steps) with m_t = 2/7 m_eff
+ * the tangential effective mass of two solid spheres (I = m d^2/10) and Z = contact.coordination
+ * (6). Z = 1 is exact for one contact, but a grain's spin is shared by all its contacts: with z
+ * sticking contacts the step sees about z times the damping and chatters (a bed never comes to
+ * rest; tests/test_rest.c); Z bounds the sum for z up to ~2.8 Z. Pair stiffness (Taberlet &
+ * Richard, PRE, §II.B, with the correction of SPEC §2): corrected k = k0 Reff/R0 with gamma_n from
+ * the wanted restitution; printed k = k0 R0/Reff, gamma_n = gamma0 Reff^2/R0^2. 1/Reff = 1/Ri +
+ * 1/Rj, Reff = Ri against a wall. */
 #ifndef TUMBLE_CONTACT_H
 #define TUMBLE_CONTACT_H
 
@@ -38,10 +38,10 @@ typedef struct tb_pair_law {
 } tb_pair_law;
 
 typedef struct tb_contact_model {
-  int tangential;                          /* tb_tangential_mode */
-  double radius[TB_NSPECIES];              /* m */
-  double mass[TB_NSPECIES];                /* kg */
-  double inertia[TB_NSPECIES];             /* kg m^2, m d^2 / 10 */
+  int tangential;              /* tb_tangential_mode */
+  double radius[TB_NSPECIES];  /* m */
+  double mass[TB_NSPECIES];    /* kg */
+  double inertia[TB_NSPECIES]; /* kg m^2, m d^2 / 10 */
   tb_pair_law pair[TB_NSPECIES][TB_NSPECIES];
   tb_pair_law wall[TB_NSPECIES];
   double dt; /* s */

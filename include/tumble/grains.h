@@ -24,9 +24,9 @@ typedef struct tb_grains {
   double *inv_inertia;  /* 1/(kg m^2) */
   uint8_t *species;     /* tb_species */
   /* cold */
-  uint32_t *id;          /* permanent id: index at creation */
-  double *x0, *y0, *z0;  /* m, initial position */
-  double *xb, *yb, *zb;  /* m, position at the last neighbour-list build */
+  uint32_t *id;         /* permanent id: index at creation */
+  double *x0, *y0, *z0; /* m, initial position */
+  double *xb, *yb, *zb; /* m, position at the last neighbour-list build */
   /* scratch for permutations (one spare array of each element type) */
   double *spare_d;
   uint32_t *spare_u32;

@@ -17,11 +17,11 @@ typedef struct tb_insitu {
   tb_sample sample;
   pthread_t thread;
   int running;
-  int core;          /* core the analysis thread pins itself to, or -1 (set before start) */
-  tb_err err;        /* the analysis thread's first error (read after drain or stop) */
+  int core;                /* core the analysis thread pins itself to, or -1 (set before start) */
+  tb_err err;              /* the analysis thread's first error (read after drain or stop) */
   long samples, snapshots; /* pushed by the integrator */
-  double drain_s;    /* s, integrator time spent draining the ring (checkpoints, end) */
-  double cpu_s;      /* s, CPU time of the analysis thread (after stop) */
+  double drain_s;          /* s, integrator time spent draining the ring (checkpoints, end) */
+  double cpu_s;            /* s, CPU time of the analysis thread (after stop) */
 } tb_insitu;
 
 /* The analysis by id from s, and a ring of nbuf snapshots. */

@@ -1,10 +1,11 @@
 /* Verlet neighbour list with a skin: a half list (each pair once, j > i in the sorted order) in
- * compressed rows, built from the cell grid. It is rebuilt (and the grains re-sorted) as soon as the
- * two largest displacements since the last build sum to more than the skin: two grains approach by
- * at most the sum of their displacements, so no pair can come within R_i + R_j unseen (a grain moving
- * skin/2 at most, the older criterion, is the special case of equal displacements).
+ * compressed rows, built from the cell grid. It is rebuilt (and the grains re-sorted) as soon as
+ * the two largest displacements since the last build sum to more than the skin: two grains approach
+ * by at most the sum of their displacements, so no pair can come within R_i + R_j unseen (a grain
+ * moving skin/2 at most, the older criterion, is the special case of equal displacements).
  * Per-contact state (state_width doubles per pair; none for the laws of SPEC §2) is carried across
- * a rebuild and reorder by matching the partners' permanent ids, as LAMMPS fix neigh/history does. */
+ * a rebuild and reorder by matching the partners' permanent ids, as LAMMPS fix neigh/history does.
+ */
 #ifndef TUMBLE_NEIGHBOR_H
 #define TUMBLE_NEIGHBOR_H
 
@@ -31,12 +32,12 @@ typedef struct tb_nlist {
   double time_sort;  /* s, accumulated wall time of the Morton sort and permutation */
   /* one-pass build: each thread scans whole cell layers into its own buffer, then the layers are
    * copied into j in order (the list does not depend on the thread count) */
-  int nbuf;            /* thread buffers allocated */
-  uint32_t **buf;      /* per thread */
-  size_t *buf_cap;     /* per thread, entries */
-  size_t *layer_src;   /* per layer: thread, offset, count (3 entries) */
+  int nbuf;          /* thread buffers allocated */
+  uint32_t **buf;    /* per thread */
+  size_t *buf_cap;   /* per thread, entries */
+  size_t *layer_src; /* per layer: thread, offset, count (3 entries) */
   int nlayers;
-  size_t n;          /* grains the list was built for */
+  size_t n; /* grains the list was built for */
 } tb_nlist;
 
 int tb_nlist_init(tb_nlist *nl, size_t n, double skin, int max_per_grain, int state_width,

@@ -25,10 +25,10 @@ typedef struct tb_output {
   hsize_t nsamples, nsnaps; /* rows written */
   hid_t series[TB_OUT_NSERIES], prof[TB_NSPECIES];
   hid_t snap_step, snap_time, snap_pos, snap_vel, snap_omega;
-  double *buf;              /* 3 n scratch */
-  double *snap_times;       /* s, per snapshot (for the XDMF file) */
+  double *buf;        /* 3 n scratch */
+  double *snap_times; /* s, per snapshot (for the XDMF file) */
   size_t snap_cap;
-  double radius, half_len;  /* m, for the drum outline in the XDMF file */
+  double radius, half_len; /* m, for the drum outline in the XDMF file */
 } tb_output;
 
 typedef struct tb_output_meta {

@@ -26,25 +26,25 @@ typedef struct tb_params {
   double d_large; /* m */
   double density; /* kg/m^3, both species */
   /* [scene] */
-  int scene_kind;         /* tb_scene_kind */
-  int mono_species;       /* tb_species, for scene = mono */
-  double fill_height;     /* m, bed height above the lowest point of the drum */
-  double pulse_length;    /* m, slab |x| < pulse_length/2 holds the small grains (pulse) */
-  int pulse_count;        /* number of small grains in the pulse; 0 = fill the slab to fill_height */
-  double small_fraction;  /* number fraction of small grains (scene = mixed) */
-  double jitter;          /* fraction of a diameter, random offset of the initial grid */
+  int scene_kind;        /* tb_scene_kind */
+  int mono_species;      /* tb_species, for scene = mono */
+  double fill_height;    /* m, bed height above the lowest point of the drum */
+  double pulse_length;   /* m, slab |x| < pulse_length/2 holds the small grains (pulse) */
+  int pulse_count;       /* number of small grains in the pulse; 0 = fill the slab to fill_height */
+  double small_fraction; /* number fraction of small grains (scene = mixed) */
+  double jitter;         /* fraction of a diameter, random offset of the initial grid */
   double track_halfwidth; /* m, tracked set of a mono/mixed scene: |x0| < this */
   int64_t seed;           /* random seed for jitter and mixing */
   /* [contact] */
-  int stiffness_law;  /* tb_stiffness_law */
-  double k0;          /* N/m, reference stiffness */
-  double r0;          /* m, reference radius */
-  double restitution; /* normal restitution e (corrected law) */
-  double gamma0;      /* kg/s, reference normal damping (printed law only) */
-  double mu;          /* Coulomb friction coefficient */
-  double gamma_t;     /* kg/s, tangential regularisation viscosity */
-  int tangential;     /* tb_tangential_mode */
-  int damping;        /* tb_damping_rule: how gamma_n follows from the restitution */
+  int stiffness_law;   /* tb_stiffness_law */
+  double k0;           /* N/m, reference stiffness */
+  double r0;           /* m, reference radius */
+  double restitution;  /* normal restitution e (corrected law) */
+  double gamma0;       /* kg/s, reference normal damping (printed law only) */
+  double mu;           /* Coulomb friction coefficient */
+  double gamma_t;      /* kg/s, tangential regularisation viscosity */
+  int tangential;      /* tb_tangential_mode */
+  int damping;         /* tb_damping_rule: how gamma_n follows from the restitution */
   double coordination; /* contacts per grain that the stable tangential treatments allow for */
   /* [time] */
   double steps_per_contact; /* dt = shortest contact time / this */

@@ -4,10 +4,10 @@
  *          own grid between the pulse and the end plates, filled to fill_height;
  *   mono:  one species everywhere, filled to fill_height;
  *   mixed: sites of the large grid, each small with probability small_fraction.
- * A grid site (y, z) = ((j + 1/2) d, -R + d/2 + k d) is used when the grain lies inside the cylinder
- * and its top is at most fill_height above the bottom. With the paper's values this gives 440 small
- * or 102 large grains per layer at fill_height = 0.08 m (16 rows of small grains), and 412 small
- * grains per layer for the pulse of 10 300 in 25 layers. */
+ * A grid site (y, z) = ((j + 1/2) d, -R + d/2 + k d) is used when the grain lies inside the
+ * cylinder and its top is at most fill_height above the bottom. With the paper's values this gives
+ * 440 small or 102 large grains per layer at fill_height = 0.08 m (16 rows of small grains), and
+ * 412 small grains per layer for the pulse of 10 300 in 25 layers. */
 #ifndef TUMBLE_SCENE_H
 #define TUMBLE_SCENE_H
 

@@ -28,12 +28,12 @@ typedef struct tb_block_diag { /* per x-block results of the pair loop, reduced 
 } tb_block_diag;
 
 typedef struct tb_thread_diag { /* per thread results of the grain sweep, reduced after it */
-  double md2;                    /* m^2, largest squared displacement since the last list build */
-  double md2b;                   /* m^2, second largest (of another grain; 0 if none) */
-  size_t bad;                    /* first grain failing the NaN/escape guard, SIZE_MAX if none */
-  double wall_ratio;             /* largest wall overlap / grain diameter */
-  size_t wall_i;                 /* its grain, SIZE_MAX if none */
-  char pad[24];                  /* keep threads on separate cache lines */
+  double md2;                   /* m^2, largest squared displacement since the last list build */
+  double md2b;                  /* m^2, second largest (of another grain; 0 if none) */
+  size_t bad;                   /* first grain failing the NaN/escape guard, SIZE_MAX if none */
+  double wall_ratio;            /* largest wall overlap / grain diameter */
+  size_t wall_i;                /* its grain, SIZE_MAX if none */
+  char pad[24];                 /* keep threads on separate cache lines */
 } tb_thread_diag;
 
 typedef struct tb_sim {
@@ -42,21 +42,21 @@ typedef struct tb_sim {
   tb_grains g;
   tb_cells cells;
   tb_nlist nl;
-  double dt;        /* s */
-  double omega;     /* rad/s, drum rotation about +x */
-  double half_len;  /* m, end plates at x = +-half_len */
-  double radius;    /* m, drum radius */
-  double gz;        /* m/s^2, gravity along z (negative) */
-  long step;        /* steps done; time = step * dt */
-  int block_width;  /* cell layers along x per color block */
+  double dt;       /* s */
+  double omega;    /* rad/s, drum rotation about +x */
+  double half_len; /* m, end plates at x = +-half_len */
+  double radius;   /* m, drum radius */
+  double gz;       /* m/s^2, gravity along z (negative) */
+  long step;       /* steps done; time = step * dt */
+  int block_width; /* cell layers along x per color block */
   int nblocks;
   tb_block_diag *blocks;
   int nthread_diag;
   tb_thread_diag *thread_diag; /* one per thread of the team */
   /* diagnostics of the last force evaluation */
-  double max_overlap_ratio; /* largest overlap / mean diameter of the pair (R_i + R_j; a grain's
-                               diameter against a wall), last force evaluation */
-  double run_max_overlap;   /* the same, largest over every step so far */
+  double max_overlap_ratio;   /* largest overlap / mean diameter of the pair (R_i + R_j; a grain's
+                                 diameter against a wall), last force evaluation */
+  double run_max_overlap;     /* the same, largest over every step so far */
   uint32_t max_overlap_id[2]; /* permanent ids of that pair; UINT32_MAX for a wall */
   size_t contacts;            /* grain-grain contacts */
   double timer[TB_NTIMERS];   /* s, accumulated wall time per phase */

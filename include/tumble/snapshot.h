@@ -17,13 +17,13 @@ enum { TB_SNAP_SAMPLE = 1, TB_SNAP_GRAINS = 2 }; /* what the analysis does with 
 
 typedef struct tb_snapshot {
   size_t n;
-  int what;            /* TB_SNAP_SAMPLE and/or TB_SNAP_GRAINS */
-  long step;           /* steps done */
-  double time;         /* s */
-  double max_overlap;  /* overlap / mean pair diameter, last force evaluation */
-  size_t contacts;     /* grain-grain contacts, last force evaluation */
-  long builds;         /* neighbour-list builds so far */
-  double wait_s;       /* s, integrator time spent waiting for a free buffer so far */
+  int what;           /* TB_SNAP_SAMPLE and/or TB_SNAP_GRAINS */
+  long step;          /* steps done */
+  double time;        /* s */
+  double max_overlap; /* overlap / mean pair diameter, last force evaluation */
+  size_t contacts;    /* grain-grain contacts, last force evaluation */
+  long builds;        /* neighbour-list builds so far */
+  double wait_s;      /* s, integrator time spent waiting for a free buffer so far */
   /* in the integrator's current (sorted) order; id says which grain */
   uint32_t *id;
   double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
@@ -32,12 +32,12 @@ typedef struct tb_snapshot {
 typedef struct tb_snap_ring {
   int nbuf;
   tb_snapshot *buf;
-  int head, tail;           /* next buffer to fill; oldest published */
+  int head, tail; /* next buffer to fill; oldest published */
   long published, taken, released;
   int closed;
-  double wait_s;            /* s, producer time waiting for a free buffer */
-  long waits;               /* times the producer had to wait */
-  double copy_s;            /* s, producer time copying grains into buffers */
+  double wait_s; /* s, producer time waiting for a free buffer */
+  long waits;    /* times the producer had to wait */
+  double copy_s; /* s, producer time copying grains into buffers */
   pthread_mutex_t mu;
   pthread_cond_t cv_filled; /* a buffer was published or the ring closed */
   pthread_cond_t cv_free;   /* a buffer was released */

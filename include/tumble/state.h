@@ -16,11 +16,11 @@ int tb_state_read(tb_sim *s, const char *path, tb_err *err);
 
 /* Where a run stood at a checkpoint, beside the simulation state (for tumble run --restart). */
 typedef struct tb_state_run {
-  long total_steps;              /* the run's target length, in steps */
-  long samples, snapshots;       /* rows in the output file at the checkpoint */
+  long total_steps;                /* the run's target length, in steps */
+  long samples, snapshots;         /* rows in the output file at the checkpoint */
   long next_sample, next_snapshot; /* steps of the next sample and grain snapshot */
-  int analysis;                  /* in-situ analysis on (1) or off (0) */
-  char output[1024];             /* the run's output file */
+  int analysis;                    /* in-situ analysis on (1) or off (0) */
+  char output[1024];               /* the run's output file */
 } tb_state_run;
 
 /* tb_state_write with the run's position (run may be NULL). */

@@ -6,20 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static uint64_t spread3(uint64_t v) {
-  v &= 0x1fffff;
-  v = (v | v << 32) & 0x1f00000000ffffULL;
-  v = (v | v << 16) & 0x1f0000ff0000ffULL;
-  v = (v | v << 8) & 0x100f00f00f00f00fULL;
-  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-  v = (v | v << 2) & 0x1249249249249249ULL;
-  return v;
-}
-
-uint64_t tb_morton_key(uint32_t ix, uint32_t iy, uint32_t iz) {
-  return spread3(ix) | spread3(iy) << 1 | spread3(iz) << 2;
-}
-
 static uint64_t spread2(uint64_t v) {
   v &= 0x1fffff;
   v = (v | v << 16) & 0x0000ffff0000ffffULL;

@@ -16,17 +16,10 @@ static void *aligned(size_t bytes) {
   return p;
 }
 
-/* The double arrays, in one list so that alloc, free and permute cannot miss one. */
-#define TB_DOUBLE_FIELDS(X)                                                                        \
-  X(x)                                                                                             \
-  X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx) X(fy)    \
-      X(fz) X(tx) X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb) X(yb)      \
-          X(zb)
-
 size_t tb_grains_bytes_per_grain(void) {
   size_t nd = 0;
 #define COUNT(f) nd++;
-  TB_DOUBLE_FIELDS(COUNT)
+  TB_GRAINS_DOUBLE_FIELDS(COUNT)
 #undef COUNT
   return nd * sizeof(double) + sizeof(uint32_t) + sizeof(uint8_t);
 }
@@ -36,7 +29,7 @@ int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err) {
   g->cap = cap;
   int ok = 1;
 #define ALLOC(f) ok &= (g->f = aligned(cap * sizeof(double))) != NULL;
-  TB_DOUBLE_FIELDS(ALLOC)
+  TB_GRAINS_DOUBLE_FIELDS(ALLOC)
 #undef ALLOC
   ok &= (g->species = aligned(cap + 8)) != NULL; /* +8: forces.c reads bytes as 32-bit words */
   ok &= (g->id = aligned(cap * sizeof(uint32_t))) != NULL;
@@ -54,7 +47,7 @@ int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err) {
 
 void tb_grains_free(tb_grains *g) {
 #define FREE(f) free(g->f);
-  TB_DOUBLE_FIELDS(FREE)
+  TB_GRAINS_DOUBLE_FIELDS(FREE)
 #undef FREE
   free(g->species);
   free(g->id);
@@ -71,7 +64,7 @@ void tb_grains_copy(tb_grains *dst, const tb_grains *src) {
   const size_t n = src->n;
   dst->n = n;
 #define COPY(f) memcpy(dst->f, src->f, n * sizeof(double));
-  TB_DOUBLE_FIELDS(COPY)
+  TB_GRAINS_DOUBLE_FIELDS(COPY)
 #undef COPY
   memcpy(dst->id, src->id, n * sizeof(uint32_t));
   memcpy(dst->species, src->species, n);
@@ -94,7 +87,7 @@ void tb_grains_permute(tb_grains *g, const uint32_t *perm) {
   }
   double **fields[] = {
 #define REF(f) &g->f,
-      TB_DOUBLE_FIELDS(REF)
+      TB_GRAINS_DOUBLE_FIELDS(REF)
 #undef REF
   };
   const int nf = (int)(sizeof fields / sizeof fields[0]);

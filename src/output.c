@@ -50,7 +50,7 @@ static int h5fail(tb_err *err, const char *what, const char *path) {
   return -1;
 }
 
-static void attr_str(hid_t obj, const char *name, const char *value) {
+void tb_output_attr_str(hid_t obj, const char *name, const char *value) {
   hid_t t = H5Tcopy(H5T_C_S1);
   H5Tset_size(t, H5T_VARIABLE);
   H5Tset_cset(t, H5T_CSET_UTF8);
@@ -178,29 +178,30 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   if (o->file < 0) return h5fail(err, "creating the output file (does the folder exist?)", path);
   hid_t f = o->file;
   /* attributes of the run */
-  attr_str(f, "code", "tumble " TUMBLE_VERSION);
-  attr_str(f, "compiler",
+  tb_output_attr_str(f, "code", "tumble " TUMBLE_VERSION);
+  tb_output_attr_str(f, "compiler",
 #ifdef __VERSION__
-           "cc " __VERSION__
+                     "cc " __VERSION__
 #else
-           "unknown"
+                     "unknown"
 #endif
   );
   attr_num(f, "threads", H5T_NATIVE_INT, &meta->threads);
   char topo[512];
   topology_text(topo, sizeof topo);
-  attr_str(f, "topology", topo);
-  attr_str(f, "profile_path", meta->profile_path);
-  attr_str(f, "profile", meta->profile_text);
-  attr_str(f, "derived", meta->derived_text);
+  tb_output_attr_str(f, "topology", topo);
+  tb_output_attr_str(f, "profile_path", meta->profile_path);
+  tb_output_attr_str(f, "profile", meta->profile_text);
+  tb_output_attr_str(f, "derived", meta->derived_text);
   char when[64];
   time_t now = time(NULL);
   strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S%z", localtime(&now));
-  attr_str(f, "created", when);
+  tb_output_attr_str(f, "created", when);
   attr_num(f, "dt", H5T_NATIVE_DOUBLE, &s->dt);
   const long long n = (long long)s->g.n;
   attr_num(f, "grains", H5T_NATIVE_LLONG, &n);
-  attr_str(f, "layout", "see docs/output.md; grains of /snapshots are in id order (row k = id k)");
+  tb_output_attr_str(f, "layout",
+                     "see docs/output.md; grains of /snapshots are in id order (row k = id k)");
   /* time series */
   hid_t gs = H5Gcreate2(f, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   for (int k = 0; k < TB_OUT_NSERIES; k++) {
@@ -208,25 +209,25 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
     o->series[k] =
         make_growing(gs, SERIES[k].name, SERIES[k].is_int ? H5T_STD_I64LE : H5T_IEEE_F64LE,
                      SERIES[k].width > 1 ? 2 : 1, inner, 256, 4);
-    attr_str(o->series[k], "unit", SERIES[k].unit);
-    attr_str(o->series[k], "description", SERIES[k].help);
+    tb_output_attr_str(o->series[k], "unit", SERIES[k].unit);
+    tb_output_attr_str(o->series[k], "description", SERIES[k].help);
   }
   H5Gclose(gs);
   /* profiles */
   hid_t gp = H5Gcreate2(f, "profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   hsize_t ne = (hsize_t)a->nslices + 1, nsl = (hsize_t)a->nslices;
   hid_t d = make_fixed(gp, "edges", H5T_IEEE_F64LE, 1, &ne, a->edges);
-  attr_str(d, "unit", "m");
+  tb_output_attr_str(d, "unit", "m");
   H5Dclose(d);
   for (int k = 0; k < a->nslices; k++)
     o->buf[k] = 0.5 * (a->edges[k] + a->edges[k + 1]);
   d = make_fixed(gp, "centers", H5T_IEEE_F64LE, 1, &nsl, o->buf);
-  attr_str(d, "unit", "m");
+  tb_output_attr_str(d, "unit", "m");
   H5Dclose(d);
   static const char *PN[TB_NSPECIES] = {"small", "large"};
   for (int sp = 0; sp < TB_NSPECIES; sp++) {
     o->prof[sp] = make_growing(gp, PN[sp], H5T_STD_I32LE, 2, &nsl, 64, 4);
-    attr_str(o->prof[sp], "description", "grains per slice, one row per /series sample");
+    tb_output_attr_str(o->prof[sp], "description", "grains per slice, one row per /series sample");
   }
   H5Gclose(gp);
   /* snapshots */
@@ -240,25 +241,25 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   free(ids);
   H5Dclose(make_fixed(gn, "species", H5T_STD_U8LE, 1, &nn, a->species));
   d = make_fixed(gn, "radius", H5T_IEEE_F64LE, 1, &nn, a->rad);
-  attr_str(d, "unit", "m");
+  tb_output_attr_str(d, "unit", "m");
   H5Dclose(d);
   for (size_t i = 0; i < o->n; i++)
     o->buf[3 * i] = a->x0[i], o->buf[3 * i + 1] = a->y0[i], o->buf[3 * i + 2] = a->z0[i];
   d = make_fixed(gn, "initial_position", H5T_IEEE_F64LE, 2, n3, o->buf);
-  attr_str(d, "unit", "m");
+  tb_output_attr_str(d, "unit", "m");
   H5Dclose(d);
   hsize_t one[1] = {1};
   o->snap_step = make_growing(gn, "step", H5T_STD_I64LE, 1, one, 256, 4);
   o->snap_time = make_growing(gn, "time", H5T_IEEE_F64LE, 1, one, 256, 4);
-  attr_str(o->snap_time, "unit", "s");
+  tb_output_attr_str(o->snap_time, "unit", "s");
   /* one chunk per snapshot (up to 65536 grains per chunk) */
   hsize_t inner[2] = {nn, 3};
   o->snap_pos = make_growing(gn, "position", H5T_IEEE_F64LE, 3, inner, 1, 3);
   o->snap_vel = make_growing(gn, "velocity", H5T_IEEE_F64LE, 3, inner, 1, 3);
   o->snap_omega = make_growing(gn, "angular_velocity", H5T_IEEE_F64LE, 3, inner, 1, 3);
-  attr_str(o->snap_pos, "unit", "m");
-  attr_str(o->snap_vel, "unit", "m/s");
-  attr_str(o->snap_omega, "unit", "rad/s");
+  tb_output_attr_str(o->snap_pos, "unit", "m");
+  tb_output_attr_str(o->snap_vel, "unit", "m/s");
+  tb_output_attr_str(o->snap_omega, "unit", "rad/s");
   H5Gclose(gn);
   hid_t gd = H5Gcreate2(f, "drum", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   attr_num(gd, "radius", H5T_NATIVE_DOUBLE, &s->radius);

@@ -7,6 +7,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "tumble/state.h"
 
+#include "tumble/output.h"
+
 #include <fcntl.h>
 #include <hdf5.h>
 #include <libgen.h>
@@ -21,23 +23,6 @@
 
 #define TB_STATE_FORMAT  "tumble-state"
 #define TB_STATE_VERSION 1
-
-/* Every double array of tb_grains, by name (all of them: the state must be complete). */
-#define TB_STATE_DOUBLES(X)                                                                        \
-  X(x)                                                                                             \
-  X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx) X(fy)    \
-      X(fz) X(tx) X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb) X(yb)      \
-          X(zb)
-
-static void put_str(hid_t obj, const char *name, const char *value) {
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  hid_t sp = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(a, t, &value);
-  H5Aclose(a), H5Sclose(sp), H5Tclose(t);
-}
 
 static char *get_str(hid_t obj, const char *name) {
   if (H5Aexists(obj, name) <= 0) return NULL;
@@ -110,9 +95,9 @@ int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *pat
   const long long n = (long long)g->n, step = s->step, builds = s->nl.builds;
   const long long contacts = (long long)s->contacts;
   const int version = TB_STATE_VERSION;
-  put_str(f, "format", TB_STATE_FORMAT);
+  tb_output_attr_str(f, "format", TB_STATE_FORMAT);
   put_num(f, "format_version", H5T_NATIVE_INT, 1, &version);
-  put_str(f, "code", "tumble " TUMBLE_VERSION);
+  tb_output_attr_str(f, "code", "tumble " TUMBLE_VERSION);
   put_num(f, "grains", H5T_NATIVE_LLONG, 1, &n);
   put_num(f, "step", H5T_NATIVE_LLONG, 1, &step);
   put_num(f, "neighbor_builds", H5T_NATIVE_LLONG, 1, &builds);
@@ -131,12 +116,12 @@ int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *pat
     tb_params_write(&s->p, mem);
     fclose(mem);
   }
-  put_str(f, "profile", text ? text : "");
+  tb_output_attr_str(f, "profile", text ? text : "");
   free(text);
   hid_t gg = H5Gcreate2(f, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   int rc = 0;
 #define PUT(name) rc |= put_array(gg, #name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, g->n, g->name);
-  TB_STATE_DOUBLES(PUT)
+  TB_GRAINS_DOUBLE_FIELDS(PUT)
 #undef PUT
   rc |= put_array(gg, "id", H5T_STD_U32LE, H5T_NATIVE_UINT32, g->n, g->id);
   rc |= put_array(gg, "species", H5T_STD_U8LE, H5T_NATIVE_UINT8, g->n, g->species);
@@ -151,7 +136,7 @@ int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *pat
     put_num(gr, "next_sample", H5T_NATIVE_LLONG, 1, &v[3]);
     put_num(gr, "next_snapshot", H5T_NATIVE_LLONG, 1, &v[4]);
     put_num(gr, "analysis", H5T_NATIVE_INT, 1, &run->analysis);
-    put_str(gr, "output", run->output);
+    tb_output_attr_str(gr, "output", run->output);
     H5Gclose(gr);
   }
   if (H5Fclose(f) < 0) rc = -1;
@@ -279,7 +264,7 @@ int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
   hid_t gg = H5Gopen2(f, "grains", H5P_DEFAULT);
   if (gg < 0) rc = -1;
 #define GET(name) rc |= gg < 0 ? -1 : get_array(gg, #name, H5T_NATIVE_DOUBLE, g->n, g->name);
-  TB_STATE_DOUBLES(GET)
+  TB_GRAINS_DOUBLE_FIELDS(GET)
 #undef GET
   if (gg >= 0) {
     rc |= get_array(gg, "id", H5T_NATIVE_UINT32, g->n, g->id);

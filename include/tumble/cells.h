@@ -44,8 +44,6 @@ static inline uint32_t tb_cells_index(const tb_cells *c, double x, double y, dou
 /* Compute each grain's cell and the permutation that sorts them by Morton rank (into c->perm);
  * fills c->start. The caller permutes the grains, then c->gcell is in the new order. */
 void tb_cells_sort(tb_cells *c, size_t n, const double *x, const double *y, const double *z);
-/* 64-bit Morton key of cell coordinates (21 bits each). */
-uint64_t tb_morton_key(uint32_t ix, uint32_t iy, uint32_t iz);
 /* The key that orders the cells: layer ix in the top bits, then the 2D Morton key of (iy, iz). */
 uint64_t tb_cells_order_key(uint32_t ix, uint32_t iy, uint32_t iz);
 /* First grain of x layer ix (after tb_cells_sort); layer ix holds [begin(ix), begin(ix + 1)). */

@@ -35,6 +35,14 @@ typedef struct tb_grains {
   int nspare_t;
 } tb_grains;
 
+/* Every double array of tb_grains, in one list so that alloc, free, permute and the checkpoint
+ * (state.c) cannot miss one. */
+#define TB_GRAINS_DOUBLE_FIELDS(X)                                                                 \
+  X(x)                                                                                             \
+  X(y)                                                                                             \
+  X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx) X(fy) X(fz)   \
+      X(tx) X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb) X(yb) X(zb)
+
 int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err);
 void tb_grains_free(tb_grains *g);
 /* Reorder every per-grain array: new index k takes old index perm[k]. */

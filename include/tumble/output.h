@@ -54,4 +54,7 @@ int tb_output_append_snapshot(tb_output *o, const tb_analysis *a, long step, dou
 int tb_output_flush(tb_output *o, tb_err *err);
 int tb_output_close(tb_output *o, tb_err *err);
 
+/* Write a UTF-8 string attribute (NULL writes ""); shared with the checkpoint writer. */
+void tb_output_attr_str(hid_t obj, const char *name, const char *value);
+
 #endif

@@ -3,17 +3,18 @@
  * (cells.h), and the half list keeps a pair once with j > i, so the partner j of a grain in layer b
  * lies in layer b or b + 1. A pair is handled by the layer (block) of its first grain, which then
  * writes only to layers b and b + 1: the even blocks never touch each other, nor do the odd ones.
- * Two phases (even, odd), one barrier between them, called by every thread of the step's team
- * (sim.c); each thread does the blocks of each color in its contiguous range
- * (tb_sim_thread_blocks). The blocks do not depend on the thread count and a block is done by one
- * thread in a fixed order, so every grain's force is summed in the same order on any number of
- * threads: results are identical bit for bit. Inside a block the pairs go through in chunks: a
- * vector pass computes the overlaps of the listed pairs and packs those in contact with what the
- * law needs again (separation, distance^2, radii; AVX-512: compress in a register), a vector pass
- * evaluates the contact law of SPEC §2 on them (the same operations as tb_contact_kernel, in the
- * same order: IEEE sqrt and division are exact in SIMD too, and C11 mode does not contract into
- * FMA), and a scalar pass adds the forces to both grains in list order. docs/architecture.md gives
- * the measurements behind this. */
+ * Two colors (even, odd), called by every thread of the step's team (sim.c); each thread does
+ * the blocks of both colors in its contiguous range (tb_sim_thread_blocks), even before odd, and
+ * only the two blocks at a range boundary are ordered across threads (a lock, not a barrier). The
+ * blocks do not depend on the thread count and a block is done by one thread in a fixed order, so
+ * every grain's force is summed in the same order on any number of threads: results are identical
+ * bit for bit. Inside a block the pairs go through in chunks: a vector pass computes the overlaps
+ * of the listed pairs and packs those in contact with what the law needs again (separation,
+ * distance^2, radii; AVX-512: compress in a register), a vector pass evaluates the contact law of
+ * SPEC §2 on them (the same operations as tb_contact_kernel, in the same order: IEEE sqrt and
+ * division are exact in SIMD too, and C11 mode does not contract into FMA), and a scalar pass adds
+ * the forces to both grains in list order. docs/architecture.md gives the measurements behind this.
+ */
 #include <omp.h>
 #include <stdint.h>
 #if defined(__AVX512F__)
@@ -185,13 +186,50 @@ void tb_forces_pairs_team(tb_sim *s) {
       L.k[2 * a + b] = law->k, L.gn[2 * a + b] = law->gamma_n;
       L.mu[2 * a + b] = law->mu, L.gt[2 * a + b] = law->g_t;
     }
+  const int t = omp_get_thread_num(), nt = omp_get_num_threads(), nb = s->nblocks;
   int b0, b1;
-  tb_sim_thread_blocks(s, omp_get_thread_num(), omp_get_num_threads(), &b0, &b1);
-  for (int phase = 0; phase < 2; phase++) {
-    for (int b = b0 + ((b0 & 1) != phase); b < b1; b += 2)
-      block_pairs(s, &L, b);
-    if (phase == 0) { /* the end of the caller's parallel region is the barrier after phase 1 */
-#pragma omp barrier
+  tb_sim_thread_blocks(s, t, nt, &b0, &b1);
+  /* Blocks b and b + 1 (different colors) both write layer b + 1; blocks further apart never
+   * share a grain. Inside one thread the even blocks come before the odd ones; across a range
+   * boundary B only blocks B - 1 and B conflict, and the even one of them must go first (the
+   * order of HEAD's two phases, so every grain's force is summed in the same order). Instead of
+   * a barrier between the colors: each thread does its even blocks at the ends of its range
+   * first and then releases its lock (set before the preceding barrier, tb_forces_pairs_arm);
+   * an odd block at an end of a range waits on the lock of the neighbour that owns the even block
+   * next to it. A thread's even and odd work are then balanced together, not each on its own. */
+  const int lo_even = b0 < b1 && (b0 & 1) == 0, hi_even = b1 - 1 > b0 && ((b1 - 1) & 1) == 0;
+  if (lo_even) block_pairs(s, &L, b0);
+  if (hi_even) block_pairs(s, &L, b1 - 1);
+  if (nt > 1) omp_unset_lock(&s->pair_lock[t]);
+  for (int b = b0 + (b0 & 1) + 2 * lo_even; b < b1 - hi_even; b += 2)
+    block_pairs(s, &L, b);
+  const int lo_odd = b0 < b1 && (b0 & 1) == 1, hi_odd = b1 - 1 > b0 && ((b1 - 1) & 1) == 1;
+  for (int b = b0 + ((b0 & 1) == 0) + 2 * lo_odd; b < b1 - hi_odd; b += 2)
+    block_pairs(s, &L, b);
+  for (int e = 0; e < 2; e++) {
+    const int b = e == 0 ? (lo_odd ? b0 : -1) : (hi_odd ? b1 - 1 : -1);
+    if (b < 0) continue;
+    for (int d = -1; d <= 1; d += 2) { /* wait for the owners of the even blocks b - 1, b + 1 */
+      const int c = b + d;
+      if (c < 0 || c >= nb || (c >= b0 && c < b1)) continue;
+      for (int u = 0; u < nt; u++) {
+        int u0, u1;
+        tb_sim_thread_blocks(s, u, nt, &u0, &u1);
+        if (c >= u0 && c < u1) {
+          omp_set_lock(&s->pair_lock[u]);
+          omp_unset_lock(&s->pair_lock[u]);
+          break;
+        }
+      }
     }
+    block_pairs(s, &L, b);
   }
+}
+
+void tb_forces_pairs_arm(tb_sim *s) {
+  if (omp_get_num_threads() > 1) omp_set_lock(&s->pair_lock[omp_get_thread_num()]);
+}
+
+void tb_forces_pairs_disarm(tb_sim *s) {
+  if (omp_get_num_threads() > 1) omp_unset_lock(&s->pair_lock[omp_get_thread_num()]);
 }

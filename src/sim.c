@@ -88,6 +88,9 @@ void tb_sim_free(tb_sim *s) {
   tb_nlist_free(&s->nl);
   free(s->blocks);
   free(s->thread_diag);
+  for (int t = 0; t < s->nthread_diag && s->pair_lock; t++)
+    omp_destroy_lock(&s->pair_lock[t]);
+  free(s->pair_lock);
   memset(s, 0, sizeof *s);
 }
 
@@ -127,6 +130,15 @@ static int ensure_thread_diag(tb_sim *s, tb_err *err) {
   if (nt <= s->nthread_diag) return 0;
   tb_thread_diag *d = realloc(s->thread_diag, (size_t)nt * sizeof *d);
   if (!d) return tb_err_add(err, TB_EXIT_GUARD, "out of memory"), -1;
+  s->thread_diag = d;
+  omp_lock_t *lk = malloc((size_t)nt * sizeof *lk); /* locks are not moved: new ones */
+  if (!lk) return tb_err_add(err, TB_EXIT_GUARD, "out of memory"), -1;
+  for (int t = 0; t < s->nthread_diag; t++)
+    omp_destroy_lock(&s->pair_lock[t]);
+  free(s->pair_lock);
+  for (int t = 0; t < nt; t++)
+    omp_init_lock(&lk[t]);
+  s->pair_lock = lk;
   memset(d + s->nthread_diag, 0,
          (size_t)(nt - s->nthread_diag) * sizeof *d); /* walls.c leaves md2b */
   s->thread_diag = d, s->nthread_diag = nt;
@@ -197,6 +209,7 @@ int tb_sim_forces(tb_sim *s, tb_err *err) {
   int nt = 1;
 #pragma omp parallel
   {
+    tb_forces_pairs_arm(s);
     tb_walls_zero_add(s, &s->thread_diag[omp_get_thread_num()]);
 #pragma omp barrier
     tb_forces_pairs_team(s);
@@ -217,6 +230,7 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
     tb_thread_diag r = {0};
 #pragma omp parallel
     {
+      tb_forces_pairs_arm(s);
       tb_integrate_kick_drift(s, k > 0, &s->thread_diag[omp_get_thread_num()]);
 #pragma omp barrier
       const tb_thread_diag mine = reduce_threads(s->thread_diag, omp_get_num_threads());
@@ -225,6 +239,8 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
       /* every thread holds the same reduction, so all take the same branch */
       if (!tb_nlist_needs_rebuild(mine.md2, mine.md2b, skin) && mine.bad == SIZE_MAX)
         tb_forces_pairs_team(s);
+      else
+        tb_forces_pairs_disarm(s);
     }
     const double t2 = omp_get_wtime();
     s->timer[TB_TIMER_INTEGRATE] += t1 - t0;
@@ -240,7 +256,11 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
       const double t3 = omp_get_wtime();
       s->timer[TB_TIMER_NEIGHBOR] += t3 - t1;
 #pragma omp parallel
-      tb_forces_pairs_team(s);
+      {
+        tb_forces_pairs_arm(s);
+#pragma omp barrier
+        tb_forces_pairs_team(s);
+      }
       s->timer[TB_TIMER_PAIRS] += omp_get_wtime() - t3;
     } else {
       s->timer[TB_TIMER_PAIRS] += t2 - t1;

@@ -1,9 +1,10 @@
 /* Results independent of the thread count, bit for bit: the demo scene (about 2 500 grains falling
  * from the grid into a bed, many contacts and neighbour rebuilds) run for 2 000 steps on 1, 2 and 3
- * threads, unpinned and pinned one thread per core, must give identical positions, velocities and
- * angular velocities of every grain (compared by id, with memcmp: no tolerance). Also the same run
- * in calls of 7 steps: inside one tb_sim_run call a step's second half kick is fused with the next
- * step's first (sim.c), and a call ends with the second kick alone; both must give the same bits.
+ * threads, unpinned and pinned one thread per core, and on 7 threads unpinned, must give identical
+ * positions, velocities and angular velocities of every grain (compared by id, with memcmp: no
+ * tolerance). Also the same run in calls of 7 steps: inside one tb_sim_run call a step's second
+ * half kick is fused with the next step's first (sim.c), and a call ends with the second kick
+ * alone; both must give the same bits.
  */
 #include <omp.h>
 #include <stdint.h>
@@ -72,10 +73,13 @@ int main(void) {
   CHECK(contacts > n0 / 2, "only %zu contacts among %zu grains", contacts, n0);
   CHECK(builds >= 5, "only %ld neighbour builds", builds);
   const char *names[NF] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"};
-  const int threads[] = {1, 2, 3};
+  /* 7 threads (unpinned only): ranges of one or two layers, so the ordering of the boundary blocks
+   * (forces.c) is exercised between every pair of neighbouring threads */
+  const int threads[] = {1, 2, 3, 7};
   for (int bind = TB_BIND_NONE; bind <= TB_BIND_CORES + 1; bind++) /* last: 2 threads, chunks */
-    for (int t = 0; t < 3; t++) {
+    for (int t = 0; t < 4; t++) {
       if (bind == TB_BIND_NONE && threads[t] == 1) continue; /* the reference */
+      if (bind != TB_BIND_NONE && threads[t] == 7) continue;
       if (bind == TB_BIND_CORES + 1 && threads[t] != 2) continue;
       const int chunked = bind == TB_BIND_CORES + 1;
       double *got = run_once(&prof.p, threads[t], chunked ? TB_BIND_NONE : bind, steps,

@@ -4,11 +4,13 @@
  *   predicted velocities, guards, zeroed forces, wall forces) -> barrier
  *   -> [neighbour rebuild + Morton sort when the two largest displacements since the last build
  *      sum to more than the skin (tb_nlist_needs_rebuild), outside the region]
- *   -> pair forces (colored x-blocks, no atomics: two phases, one barrier between them).
+ *   -> pair forces (colored x-blocks, no atomics: even blocks before odd ones, ordered across a
+ *      thread boundary by a lock per thread instead of a barrier between the colors).
  * tb_sim_run ends with the second kick alone, so callers always see full-step velocities. */
 #ifndef TUMBLE_SIM_H
 #define TUMBLE_SIM_H
 
+#include <omp.h>
 #include <stdint.h>
 
 #include "tumble/cells.h"
@@ -53,6 +55,7 @@ typedef struct tb_sim {
   tb_block_diag *blocks;
   int nthread_diag;
   tb_thread_diag *thread_diag; /* one per thread of the team */
+  omp_lock_t *pair_lock;       /* one per thread: held until its even range-end blocks are done */
   /* diagnostics of the last force evaluation */
   double max_overlap_ratio;   /* largest overlap / mean diameter of the pair (R_i + R_j; a grain's
                                  diameter against a wall), last force evaluation */
@@ -83,6 +86,10 @@ double tb_sim_time(const tb_sim *s);
 /* Phases (forces.c, walls.c, integrate.c). The _team and sweep functions are called by every
  * thread of a parallel region (work-shared loops inside); each writes its thread's slot. */
 void tb_forces_pairs_team(tb_sim *s);
+/* Every thread of the team takes its pair lock before the barrier that precedes
+ * tb_forces_pairs_team (which releases it); disarm releases it when the pairs are not done. */
+void tb_forces_pairs_arm(tb_sim *s);
+void tb_forces_pairs_disarm(tb_sim *s);
 /* Thread t of nt owns the contiguous x-blocks [*b0, *b1), cut so that each thread gets about the
  * same work (listed pairs + grains; fixed between list builds). Its pair blocks of both colors and
  * its grain sweep use the same range, so each thread works on the same part of the drum in every

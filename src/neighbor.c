@@ -52,17 +52,6 @@ size_t tb_nlist_bytes_per_grain(const tb_nlist *nl) {
   return both / nl->n;
 }
 
-double tb_nlist_max_disp2(const tb_grains *g) {
-  double m = 0.0;
-#pragma omp parallel for reduction(max : m) schedule(static)
-  for (size_t i = 0; i < g->n; i++) {
-    const double dx = g->x[i] - g->xb[i], dy = g->y[i] - g->yb[i], dz = g->z[i] - g->zb[i];
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    m = d2 > m ? d2 : m;
-  }
-  return m;
-}
-
 void tb_nlist_top2_disp2(const tb_grains *g, double *m1, double *m2) {
   double a = 0.0, b = 0.0;
   for (size_t i = 0; i < g->n; i++) {

@@ -1,7 +1,8 @@
 #!/bin/bash
 # The demo scene end to end: `tumble run profiles/demo.ini --rotations 2` exits 0, no grain leaves the
-# drum (summary, every sample of the series, and the final CSV), and the bed is carried up: the
-# free-surface angle, printed and recomputed from the final CSV (atan2(y_com, -z_com)), is 15..45 deg.
+# drum (summary, every sample of /series, and the last snapshot in the HDF5 output), and the bed is
+# carried up: the free-surface angle, printed and recomputed from the last snapshot
+# (atan2(y_com, -z_com)), is 15..45 deg.
 # usage: cli_demo.sh TUMBLE SOURCE_DIR
 tumble=$(realpath "$1")
 src=$(realpath "$2")
@@ -27,26 +28,28 @@ grep -q "grains inside the drum: $n of $n (none lost)" <<< "$log" && ok || bad "
 printed=$(sed -n 's/^summary: free-surface angle \([-0-9.]*\) degrees.*/\1/p' <<< "$log")
 awk -v a="$printed" 'BEGIN { exit !(a != "" && a >= 15 && a <= 45) }' && ok ||
   bad "printed angle '$printed' deg not in [15, 45]"
-# With CSV output (PREFIX.series.csv, PREFIX.final.csv) the same from the files.
-if [ -f "$work/demo.final.csv" ]; then
-  m=$(awk -F, 'NR > 1' "$work/demo.final.csv" | wc -l)
-  [ "$m" -eq 2464 ] && ok || bad "final CSV has $m grains, want 2464"
-  # every sample of the series: column 10 (inside) = n
-  lost=$(awk -F, -v n="$m" 'NR > 1 && $10 != n' "$work/demo.series.csv" | wc -l)
-  samples=$(awk 'NR > 1' "$work/demo.series.csv" | wc -l)
-  [ "$lost" -eq 0 ] && [ "$samples" -ge 20 ] && ok || bad "$lost of $samples samples with lost grains"
-  # final CSV: id,species,x,y,z,...,radius(12): centre inside the drum (R = 0.1 m, L = 0.1 m)
-  out=$(awk -F, 'NR > 1 && ($4 * $4 + $5 * $5 > 0.01 || $3 > 0.05 || $3 < -0.05)' "$work/demo.final.csv" | wc -l)
-  [ "$out" -eq 0 ] && ok || bad "$out grains outside the drum in the final CSV"
-  # angle from the CSV (mass ~ radius^3, one density) against the printed one
-  csv_angle=$(awk -F, 'NR > 1 { m = $12 * $12 * $12; my += m * $4; mz += m * $5; mt += m }
-    END { printf "%.3f", atan2(my / mt, -mz / mt) * 45 / atan2(1, 1) }' "$work/demo.final.csv")
-  echo "demo: free-surface angle from the final CSV $csv_angle deg"
-  awk -v a="$csv_angle" -v b="$printed" 'BEGIN { d = a - b; exit !(b != "" && d < 0.06 && d > -0.06) }' &&
-    ok || bad "printed angle '$printed' differs from the CSV's $csv_angle"
-else
-  echo "demo: no CSV output (HDF5 run): checked the summary only"
-fi
+# The same from the HDF5 output: every sample of /series, and the last snapshot of all grains.
+check=$(/usr/bin/python3 - "$work/demo" "$printed" <<'PY'
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+inside, n = f["series/inside"][:], f["snapshots/radius"].shape[0]
+pos, r = f["snapshots/position"][-1], f["snapshots/radius"][:]
+print("grains", n)
+print("samples", len(inside), "lost", int(np.sum(inside != n)))
+print("outside", int(np.sum((pos[:, 1]**2 + pos[:, 2]**2 > 0.01) | (np.abs(pos[:, 0]) > 0.05))))
+m = r**3  # one density: mass ~ r^3
+ang = np.degrees(np.arctan2(np.sum(m * pos[:, 1]), -np.sum(m * pos[:, 2])))
+print("angle %.3f" % ang)
+PY
+)
+echo "$check" | sed 's/^/demo: output: /'
+[ "$(awk '$1 == "grains" {print $2}' <<< "$check")" = 2464 ] && ok || bad "snapshot grain count: $check"
+awk '$1 == "samples" { exit !($2 >= 20 && $4 == 0) }' <<< "$check" && ok ||
+  bad "samples with lost grains, or too few samples: $check"
+[ "$(awk '$1 == "outside" {print $2}' <<< "$check")" = 0 ] && ok || bad "grains outside the drum in the last snapshot"
+h5_angle=$(awk '$1 == "angle" {print $2}' <<< "$check")
+awk -v a="$h5_angle" -v b="$printed" 'BEGIN { d = a - b; exit !(a != "" && b != "" && d < 0.06 && d > -0.06) }' &&
+  ok || bad "printed angle '$printed' differs from the last snapshot's '$h5_angle'"
 echo "demo: free-surface angle $printed deg (printed)"
 
 echo "cli_demo: $pass passed, $fail failed"

@@ -46,8 +46,6 @@ void tb_nlist_free(tb_nlist *nl);
 /* Sort the grains by cell (permuting every grain array), then rebuild the list. On a capacity
  * problem the error names the grain and what to change. */
 int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *err);
-/* Largest squared displacement since the last build. */
-double tb_nlist_max_disp2(const tb_grains *g);
 /* The largest and the second largest squared displacement (of two different grains; 0 if n < 2)
  * since the last build. */
 void tb_nlist_top2_disp2(const tb_grains *g, double *m1, double *m2);

@@ -8,12 +8,16 @@
  * only the two blocks at a range boundary are ordered across threads (a lock, not a barrier). The
  * blocks do not depend on the thread count and a block is done by one thread in a fixed order, so
  * every grain's force is summed in the same order on any number of threads: results are identical
- * bit for bit. Inside a block the pairs go through in chunks: a vector pass computes the overlaps
- * of the listed pairs and packs those in contact with what the law needs again (separation,
- * distance^2, radii; AVX-512: compress in a register), a vector pass evaluates the contact law of
- * SPEC §2 on them (the same operations as tb_contact_kernel, in the same order: IEEE sqrt and
- * division are exact in SIMD too, and C11 mode does not contract into FMA), and a scalar pass adds
- * the forces to both grains in list order. docs/architecture.md gives the measurements behind this.
+ * bit for bit. Inside a block the pairs go through in chunks, read in place from the list (its
+ * per-pair first-grain array nl->i beside nl->j): a vector pass computes the overlaps of the
+ * listed pairs and packs those in contact with what the law needs again (separation, distance^2,
+ * radii; AVX-512: compress in a register), a vector pass evaluates the contact law of SPEC §2 on
+ * them (the same operations as tb_contact_kernel, in the same order: IEEE sqrt and division are
+ * exact in SIMD too, and C11 mode does not contract into FMA), and a scalar pass adds the forces
+ * to both grains in list order. The first grains of 8 consecutive pairs nearly always lie within
+ * 8 consecutive indices (the list is in i order), so their data are one load and a permute, not a
+ * gather (take_first); only the partners j are gathered. docs/architecture.md gives the
+ * measurements behind this.
  */
 #include <omp.h>
 #include <stdint.h>
@@ -27,7 +31,6 @@
 #define TB_CHUNK 512 /* pairs per chunk: the scratch (80 KiB) stays in L2; 256: 4 % slower */
 
 typedef struct chunk {
-  uint32_t ci[TB_CHUNK], cj[TB_CHUNK];        /* listed pairs */
   double ov[TB_CHUNK];                        /* (R_i + R_j)^2 - r^2 > 0 in contact */
   int32_t ki[TB_CHUNK + 8], kj[TB_CHUNK + 8]; /* pairs in contact (+8: vector stores) */
   int32_t kt[TB_CHUNK + 8];                   /* their law: 2 species_i + species_j */
@@ -43,7 +46,20 @@ typedef struct law_table { /* per species pair, index 2 s_i + s_j */
   double k[4], gn[4], mu[4], gt[4];
 } law_table;
 
-static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk *restrict c, int n,
+#if defined(__AVX512F__)
+/* The first grains of a chunk's pairs are non-decreasing (list order): when 8 consecutive ones
+ * span fewer than 8 indices, a[i] for the 8 lanes is one load and a permute instead of a gather.
+ * win: 1 when the span allows it; off: the lanes' offsets from base (64-bit lanes). */
+static inline __m512d take_first(const double *restrict a, uint32_t base, int win, __m512i off,
+                                 __m256i vi, __mmask8 live) {
+  return win ? _mm512_permutexvar_pd(off, _mm512_loadu_pd(a + base))
+             : _mm512_mask_i32gather_pd(_mm512_setzero_pd(), live, vi, a, 8);
+}
+#endif
+
+/* The pairs ci[0..n), cj[0..n) (slices of the list: ci non-decreasing). */
+static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk *restrict c,
+                      const uint32_t *restrict ci, const uint32_t *restrict cj, int n,
                       tb_block_diag *d) {
   const double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z, *restrict rad = g->rad;
   const uint8_t *restrict sp = g->species;
@@ -55,15 +71,18 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
   const __m512d zero = _mm512_setzero_pd();
   for (int q = 0; q < n; q += 8) {
     const __mmask8 live = n - q >= 8 ? 0xff : (__mmask8)((1u << (n - q)) - 1);
-    const __m256i vi = _mm256_maskz_loadu_epi32(live, c->ci + q);
-    const __m256i vj = _mm256_maskz_loadu_epi32(live, c->cj + q);
-    const __m512d dx = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vi, x, 8),
+    const __m256i vi = _mm256_maskz_loadu_epi32(live, ci + q);
+    const __m256i vj = _mm256_maskz_loadu_epi32(live, cj + q);
+    const uint32_t base = ci[q], last = ci[q + (n - q >= 8 ? 7 : n - q - 1)];
+    const int win = last - base < 8;
+    const __m512i off = _mm512_cvtepu32_epi64(_mm256_sub_epi32(vi, _mm256_set1_epi32((int)base)));
+    const __m512d dx = _mm512_sub_pd(take_first(x, base, win, off, vi, live),
                                      _mm512_mask_i32gather_pd(zero, live, vj, x, 8));
-    const __m512d dy = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vi, y, 8),
+    const __m512d dy = _mm512_sub_pd(take_first(y, base, win, off, vi, live),
                                      _mm512_mask_i32gather_pd(zero, live, vj, y, 8));
-    const __m512d dz = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vi, z, 8),
+    const __m512d dz = _mm512_sub_pd(take_first(z, base, win, off, vi, live),
                                      _mm512_mask_i32gather_pd(zero, live, vj, z, 8));
-    const __m512d ri = _mm512_mask_i32gather_pd(zero, live, vi, rad, 8);
+    const __m512d ri = take_first(rad, base, win, off, vi, live);
     const __m512d rj = _mm512_mask_i32gather_pd(zero, live, vj, rad, 8);
     const __m512d rs = _mm512_add_pd(ri, rj);
     const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
@@ -95,14 +114,14 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
   /* 1. overlaps of the listed pairs (vector, gathers) */
 #pragma omp simd
   for (int q = 0; q < n; q++) {
-    const uint32_t i = c->ci[q], j = c->cj[q];
+    const uint32_t i = ci[q], j = cj[q];
     const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
     const double rs = rad[i] + rad[j];
     c->ov[q] = rs * rs - (dx * dx + dy * dy + dz * dz);
   }
   /* 2. pack the pairs in contact (branch-free) */
   for (int q = 0; q < n; q++) {
-    const uint32_t i = c->ci[q], j = c->cj[q];
+    const uint32_t i = ci[q], j = cj[q];
     const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
     c->ki[m] = (int32_t)i, c->kj[m] = (int32_t)j, c->kt[m] = 2 * sp[i] + sp[j];
     c->kdx[m] = dx, c->kdy[m] = dy, c->kdz[m] = dz, c->kr2[m] = dx * dx + dy * dy + dz * dz;
@@ -114,6 +133,77 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
   /* 3. the contact law (vector); see tb_contact_kernel for the equations */
   const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
   const double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
+#if defined(__AVX512F__)
+  /* 8 contacts per vector, the operations of the portable loop below in the same order; the law
+   * of each lane picked from the 4-entry tables by a permute; the first grain's velocities by
+   * take_first (the contacts keep the list order) */
+  const __m512d Lk = _mm512_castpd256_pd512(_mm256_loadu_pd(L->k)),
+                Lgn = _mm512_castpd256_pd512(_mm256_loadu_pd(L->gn)),
+                Lmu = _mm512_castpd256_pd512(_mm256_loadu_pd(L->mu)),
+                Lgt = _mm512_castpd256_pd512(_mm256_loadu_pd(L->gt));
+  const __m512d one = _mm512_set1_pd(1.0);
+  for (int q = 0; q < m; q += 8) {
+    const int nl = m - q >= 8 ? 8 : m - q;
+    const __mmask8 live = (__mmask8)((1u << nl) - 1);
+    const __m256i vi = _mm256_maskz_loadu_epi32(live, c->ki + q);
+    const __m256i vj = _mm256_maskz_loadu_epi32(live, c->kj + q);
+    const uint32_t base = (uint32_t)c->ki[q], last = (uint32_t)c->ki[q + nl - 1];
+    const int win = last - base < 8;
+    const __m512i off = _mm512_cvtepu32_epi64(_mm256_sub_epi32(vi, _mm256_set1_epi32((int)base)));
+    const __m512i t = _mm512_cvtepi32_epi64(_mm256_maskz_loadu_epi32(live, c->kt + q));
+#define LD(a) _mm512_maskz_loadu_pd(live, (a) + q)
+#define GJ(a) _mm512_mask_i32gather_pd(zero, live, vj, (a), 8)
+#define GI(a) take_first((a), base, win, off, vi, live)
+#define MUL   _mm512_mul_pd
+#define ADD   _mm512_add_pd
+#define SUB   _mm512_sub_pd
+    const __m512d ri = LD(c->kri), rj = LD(c->krj), rs = ADD(ri, rj);
+    const __m512d dx = LD(c->kdx), dy = LD(c->kdy), dz = LD(c->kdz);
+    const __m512d dist = _mm512_sqrt_pd(LD(c->kr2)), inv = _mm512_div_pd(one, dist),
+                  delta = SUB(rs, dist);
+    const __m512d nx = MUL(dx, inv), ny = MUL(dy, inv), nz = MUL(dz, inv);
+    const __m512d vrx = SUB(GI(px), GJ(px)), vry = SUB(GI(py), GJ(py)), vrz = SUB(GI(pz), GJ(pz));
+    const __m512d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, GJ(qx))),
+                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, GJ(qy))),
+                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, GJ(qz)));
+    const __m512d sx = SUB(vrx, SUB(MUL(cwy, nz), MUL(cwz, ny)));
+    const __m512d sy = SUB(vry, SUB(MUL(cwz, nx), MUL(cwx, nz)));
+    const __m512d sz = SUB(vrz, SUB(MUL(cwx, ny), MUL(cwy, nx)));
+    const __m512d vn = ADD(ADD(MUL(sx, nx), MUL(sy, ny)), MUL(sz, nz));
+    /* max(a, 0) returns 0 for a NaN or -0 like fn > 0 ? fn : 0 */
+    const __m512d fn = _mm512_max_pd(
+        SUB(MUL(_mm512_permutexvar_pd(t, Lk), delta), MUL(_mm512_permutexvar_pd(t, Lgn), vn)),
+        zero);
+    const __m512d vsx = SUB(sx, MUL(vn, nx)), vsy = SUB(sy, MUL(vn, ny)),
+                  vsz = SUB(sz, MUL(vn, nz));
+    const __m512d vs = _mm512_sqrt_pd(ADD(ADD(MUL(vsx, vsx), MUL(vsy, vsy)), MUL(vsz, vsz)));
+    const __m512d cap = MUL(_mm512_permutexvar_pd(t, Lmu), fn),
+                  visc = MUL(_mm512_permutexvar_pd(t, Lgt), vs);
+    const __mmask8 moving = _mm512_cmp_pd_mask(vs, zero, _CMP_GT_OQ);
+    /* min(a, b) is a < b ? a : b */
+    const __m512d fovs = _mm512_maskz_div_pd(moving, _mm512_min_pd(visc, cap),
+                                             _mm512_mask_blend_pd(moving, one, vs));
+    _mm512_storeu_pd(c->fx + q, SUB(MUL(fn, nx), MUL(fovs, vsx)));
+    _mm512_storeu_pd(c->fy + q, SUB(MUL(fn, ny), MUL(fovs, vsy)));
+    _mm512_storeu_pd(c->fz + q, SUB(MUL(fn, nz), MUL(fovs, vsz)));
+    const __m512d tx = MUL(fovs, SUB(MUL(ny, vsz), MUL(nz, vsy)));
+    const __m512d ty = MUL(fovs, SUB(MUL(nz, vsx), MUL(nx, vsz)));
+    const __m512d tz = MUL(fovs, SUB(MUL(nx, vsy), MUL(ny, vsx)));
+    _mm512_storeu_pd(c->tix + q, MUL(ri, tx));
+    _mm512_storeu_pd(c->tiy + q, MUL(ri, ty));
+    _mm512_storeu_pd(c->tiz + q, MUL(ri, tz));
+    _mm512_storeu_pd(c->tjx + q, MUL(rj, tx));
+    _mm512_storeu_pd(c->tjy + q, MUL(rj, ty));
+    _mm512_storeu_pd(c->tjz + q, MUL(rj, tz));
+    _mm512_storeu_pd(c->ratio + q, _mm512_div_pd(delta, rs));
+#undef LD
+#undef GJ
+#undef GI
+#undef MUL
+#undef ADD
+#undef SUB
+  }
+#else
 #pragma omp simd
   for (int q = 0; q < m; q++) {
     const int32_t i = c->ki[q], j = c->kj[q];
@@ -145,6 +235,7 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
     c->tjx[q] = rj * tx, c->tjy[q] = rj * ty, c->tjz[q] = rj * tz;
     c->ratio[q] = delta / rs; /* overlap over the pair's mean diameter */
   }
+#endif
   /* 4. accumulate in list order (scalar: i and j repeat inside a chunk) */
   double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
   double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
@@ -167,14 +258,11 @@ static void block_pairs(tb_sim *s, const law_table *L, int b) {
   chunk c;
   const uint32_t i0 = tb_cells_layer_begin(&s->cells, b),
                  i1 = tb_cells_layer_begin(&s->cells, b + 1);
-  int n = 0;
-  for (uint32_t i = i0; i < i1; i++) {
-    for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++) {
-      c.ci[n] = i, c.cj[n] = nl->j[k];
-      if (++n == TB_CHUNK) chunk_run(g, L, &c, n, &d), n = 0;
-    }
+  const uint32_t k1 = nl->start[i1];
+  for (uint32_t k = nl->start[i0]; k < k1; k += TB_CHUNK) {
+    const int n = k1 - k < TB_CHUNK ? (int)(k1 - k) : TB_CHUNK;
+    chunk_run(g, L, &c, nl->i + k, nl->j + k, n, &d);
   }
-  if (n) chunk_run(g, L, &c, n, &d);
   s->blocks[b] = d;
 }
 

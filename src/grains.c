@@ -28,12 +28,13 @@ int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err) {
   memset(g, 0, sizeof *g);
   g->cap = cap;
   int ok = 1;
-#define ALLOC(f) ok &= (g->f = aligned(cap * sizeof(double))) != NULL;
+  /* + 8: the pair loop (forces.c) loads 8 consecutive entries from any grain's index */
+#define ALLOC(f) ok &= (g->f = aligned((cap + 8) * sizeof(double))) != NULL;
   TB_GRAINS_DOUBLE_FIELDS(ALLOC)
 #undef ALLOC
   ok &= (g->species = aligned(cap + 8)) != NULL; /* +8: forces.c reads bytes as 32-bit words */
   ok &= (g->id = aligned(cap * sizeof(uint32_t))) != NULL;
-  ok &= (g->spare_d = aligned(cap * sizeof(double))) != NULL;
+  ok &= (g->spare_d = aligned((cap + 8) * sizeof(double))) != NULL; /* swapped with fields */
   ok &= (g->spare_u32 = aligned(cap * sizeof(uint32_t))) != NULL;
   ok &= (g->spare_u8 = aligned(cap + 8)) != NULL;
   if (!ok) {
@@ -82,7 +83,7 @@ void tb_grains_permute(tb_grains *g, const uint32_t *perm) {
     if (sp) {
       g->spare_t = sp;
       for (; g->nspare_t < nt - 1; g->nspare_t++)
-        if (!(sp[g->nspare_t] = aligned(g->cap * sizeof(double)))) break;
+        if (!(sp[g->nspare_t] = aligned((g->cap + 8) * sizeof(double)))) break;
     }
   }
   double **fields[] = {

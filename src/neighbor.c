@@ -35,6 +35,7 @@ void tb_nlist_free(tb_nlist *nl) {
   free(nl->layer_src);
   free(nl->start);
   free(nl->j);
+  free(nl->i);
   free(nl->state);
   free(nl->old_start);
   free(nl->old_j);
@@ -47,6 +48,7 @@ size_t tb_nlist_bytes_per_grain(const tb_nlist *nl) {
   size_t per_pair = sizeof(uint32_t) + (size_t)nl->state_width * sizeof(double);
   const size_t lists = nl->state_width > 0 ? 2 : 1; /* the old list is kept only to carry state */
   size_t both = lists * (nl->cap_pairs * per_pair + (nl->n + 1) * sizeof(uint32_t));
+  both += nl->cap_i * sizeof(uint32_t);
   for (int t = 0; t < nl->nbuf; t++)
     both += nl->buf_cap[t] * sizeof(uint32_t);
   return both / nl->n;
@@ -64,70 +66,112 @@ void tb_nlist_top2_disp2(const tb_grains *g, double *m1, double *m2) {
   *m1 = a, *m2 = b;
 }
 
-/* Visit the j > i within range of grain i in the cells around it (layers ix and ix + 1 only: the
- * grains of layer ix - 1 all come before i), in a fixed order. Writes at most limit partners to
- * out and returns how many there are. */
-static uint32_t scan_grain(const tb_cells *c, const tb_grains *g, double skin, uint32_t i,
-                           uint32_t *out, uint32_t limit) {
-  const uint32_t lin = c->gcell[i];
+/* Candidates shared by the grains of one cell: the grains of the cells (dx = 0, 1) x 3 x 3 around
+ * it that can come after them (layer ix - 1 and the cells of layer ix with a lower rank hold only
+ * earlier grains), copied contiguously in the order the stencil visits them, padded to a multiple
+ * of 8 with grains far away. Each grain of the cell then scans one contiguous buffer: no per-cell
+ * loop, short slices or masks per grain. */
+typedef struct cand_buf {
+  double *x, *y, *z, *r;
+  uint32_t *idx;
+  size_t n, cap;
+} cand_buf;
+
+static void cand_free(cand_buf *cb) {
+  free(cb->x), free(cb->y), free(cb->z), free(cb->r), free(cb->idx);
+  memset(cb, 0, sizeof *cb);
+}
+
+/* Fill cb for the cell lin whose grains start at index first; returns -1 when out of memory. */
+static int cand_fill(const tb_cells *c, const tb_grains *g, uint32_t lin, uint32_t first,
+                     cand_buf *cb) {
   const int nx = c->n[0], ny = c->n[1], nz = c->n[2];
   const int ix = (int)(lin % (uint32_t)nx), iy = (int)(lin / (uint32_t)nx % (uint32_t)ny),
             iz = (int)(lin / ((uint32_t)nx * (uint32_t)ny));
-  const double xi = g->x[i], yi = g->y[i], zi = g->z[i], ri = g->rad[i];
-  uint32_t count = 0;
-#if defined(__AVX512F__)
-  const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vzi = _mm512_set1_pd(zi),
-                vri = _mm512_set1_pd(ri), vskin = _mm512_set1_pd(skin);
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-#endif
+  uint32_t sb[18], se[18];
+  int ns = 0;
+  size_t total = 0;
   for (int dz = -1; dz <= 1; dz++) {
     const int cz = iz + dz;
     if (cz < 0 || cz >= nz) continue;
     for (int dy = -1; dy <= 1; dy++) {
       const int cy = iy + dy;
       if (cy < 0 || cy >= ny) continue;
-      for (int dx = 0; dx <= 1; dx++) { /* layer ix - 1 holds only grains before i (cells.h) */
+      for (int dx = 0; dx <= 1; dx++) {
         const int cx = ix + dx;
-        if (cx < 0 || cx >= nx) continue;
+        if (cx >= nx) continue;
         const uint32_t r = c->rank_of_cell[cx + nx * (cy + ny * cz)];
-        uint32_t b = c->start[r], e = c->start[r + 1];
-        if (b <= i) b = i + 1;
-#if defined(__AVX512F__)
-        /* 8 candidates per vector: contiguous loads (a cell is a slice of the sorted arrays), a
-         * compare, and the hits compressed in a register and stored in order (the buffer has 8
-         * entries of room past the limit) */
-        for (uint32_t j = b; j < e; j += 8) {
-          const __mmask8 live = e - j >= 8 ? 0xff : (__mmask8)((1u << (e - j)) - 1);
-          const __m512d ddx = _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(live, g->x + j));
-          const __m512d ddy = _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(live, g->y + j));
-          const __m512d ddz = _mm512_sub_pd(vzi, _mm512_maskz_loadu_pd(live, g->z + j));
-          const __m512d cut =
-              _mm512_add_pd(_mm512_add_pd(vri, _mm512_maskz_loadu_pd(live, g->rad + j)), vskin);
-          const __m512d d2 =
-              _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ddx, ddx), _mm512_mul_pd(ddy, ddy)),
-                            _mm512_mul_pd(ddz, ddz));
-          const __mmask8 hit =
-              _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ);
-          if (!hit) continue;
-          if (count < limit) {
-            const __m256i idx = _mm256_add_epi32(_mm256_set1_epi32((int)j), lane);
-            _mm256_storeu_si256((__m256i *)(out + count), _mm256_maskz_compress_epi32(hit, idx));
-          }
-          count += (uint32_t)__builtin_popcount(hit);
-        }
-#else
-        for (uint32_t j = b; j < e; j++) {
-          const double ddx = xi - g->x[j], ddy = yi - g->y[j], ddz = zi - g->z[j];
-          const double cut = ri + g->rad[j] + skin;
-          if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
-            if (count < limit) out[count] = j;
-            count++;
-          }
-        }
-#endif
+        uint32_t b = c->start[r];
+        const uint32_t e = c->start[r + 1];
+        if (e <= first) continue; /* only grains before this cell's */
+        if (b < first) b = first;
+        sb[ns] = b, se[ns] = e, ns++, total += e - b;
       }
     }
   }
+  const size_t need = (total + 7) / 8 * 8;
+  if (need > cb->cap) {
+    const size_t cap = need + need / 2 + 64;
+    cand_free(cb);
+    cb->x = malloc(cap * sizeof(double)), cb->y = malloc(cap * sizeof(double));
+    cb->z = malloc(cap * sizeof(double)), cb->r = malloc(cap * sizeof(double));
+    cb->idx = malloc(cap * sizeof(uint32_t));
+    if (!cb->x || !cb->y || !cb->z || !cb->r || !cb->idx) return cand_free(cb), -1;
+    cb->cap = cap;
+  }
+  size_t m = 0;
+  for (int k = 0; k < ns; k++) {
+    const uint32_t len = se[k] - sb[k];
+    memcpy(cb->x + m, g->x + sb[k], len * sizeof(double));
+    memcpy(cb->y + m, g->y + sb[k], len * sizeof(double));
+    memcpy(cb->z + m, g->z + sb[k], len * sizeof(double));
+    memcpy(cb->r + m, g->rad + sb[k], len * sizeof(double));
+    for (uint32_t q = 0; q < len; q++)
+      cb->idx[m + q] = sb[k] + q;
+    m += len;
+  }
+  for (; m < need; m++) /* padding: never within range, and index 0 is never after i */
+    cb->x[m] = 1e30, cb->y[m] = cb->z[m] = cb->r[m] = 0.0, cb->idx[m] = 0;
+  cb->n = need;
+  return 0;
+}
+
+/* The j > i within range of grain i among the candidates of its cell, in their order. Writes at
+ * most limit partners to out (which has 8 entries of room past limit) and returns how many there
+ * are. */
+static uint32_t scan_grain(const cand_buf *cb, const tb_grains *g, double skin, uint32_t i,
+                           uint32_t *out, uint32_t limit) {
+  const double xi = g->x[i], yi = g->y[i], zi = g->z[i], ri = g->rad[i];
+  uint32_t count = 0;
+#if defined(__AVX512F__)
+  const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vzi = _mm512_set1_pd(zi),
+                vri = _mm512_set1_pd(ri), vskin = _mm512_set1_pd(skin);
+  const __m256i vi = _mm256_set1_epi32((int)i);
+  for (size_t q = 0; q < cb->n; q += 8) {
+    const __m512d ddx = _mm512_sub_pd(vxi, _mm512_loadu_pd(cb->x + q));
+    const __m512d ddy = _mm512_sub_pd(vyi, _mm512_loadu_pd(cb->y + q));
+    const __m512d ddz = _mm512_sub_pd(vzi, _mm512_loadu_pd(cb->z + q));
+    const __m512d cut = _mm512_add_pd(_mm512_add_pd(vri, _mm512_loadu_pd(cb->r + q)), vskin);
+    const __m512d d2 = _mm512_add_pd(
+        _mm512_add_pd(_mm512_mul_pd(ddx, ddx), _mm512_mul_pd(ddy, ddy)), _mm512_mul_pd(ddz, ddz));
+    const __m256i idx = _mm256_loadu_si256((const __m256i *)(cb->idx + q));
+    const __mmask8 after = _mm256_cmpgt_epu32_mask(idx, vi);
+    const __mmask8 hit = _mm512_mask_cmp_pd_mask(after, d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ);
+    if (!hit) continue;
+    if (count < limit)
+      _mm256_storeu_si256((__m256i *)(out + count), _mm256_maskz_compress_epi32(hit, idx));
+    count += (uint32_t)__builtin_popcount(hit);
+  }
+#else
+  for (size_t q = 0; q < cb->n; q++) {
+    const double ddx = xi - cb->x[q], ddy = yi - cb->y[q], ddz = zi - cb->z[q];
+    const double cut = ri + cb->r[q] + skin;
+    if (cb->idx[q] > i && ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
+      if (count < limit) out[count] = cb->idx[q];
+      count++;
+    }
+  }
+#endif
   return count;
 }
 
@@ -185,26 +229,35 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
   {
     const int t = omp_get_thread_num();
     size_t used = 0;
+    cand_buf cb = {0};
 #pragma omp for schedule(dynamic, 1)
     for (int b = 0; b < nlay; b++) {
       const size_t off = used;
       const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
-      for (uint32_t i = i0; i < i1 && !oom; i++) {
-        if (used + limit + 8 > nl->buf_cap[t]) { /* + 8: room for a vector store (scan_grain) */
-          size_t cap = nl->buf_cap[t] + nl->buf_cap[t] / 4 + 1024 + limit;
-          uint32_t *nb = realloc(nl->buf[t], cap * sizeof *nb);
-          if (!nb) {
-            oom = 1;
-            break;
-          }
-          nl->buf[t] = nb, nl->buf_cap[t] = cap;
+      for (uint32_t i = i0; i < i1 && !oom;) { /* one cell at a time */
+        const uint32_t lin = c->gcell[i], cell_end = c->start[c->rank_of_cell[lin] + 1];
+        if (cand_fill(c, g, lin, i, &cb)) {
+          oom = 1;
+          break;
         }
-        cnt[i] = scan_grain(c, g, nl->skin, i, nl->buf[t] + used, limit);
-        used += cnt[i] < limit ? cnt[i] : limit;
+        for (; i < cell_end; i++) {
+          if (used + limit + 8 > nl->buf_cap[t]) { /* + 8: room for a vector store (scan_grain) */
+            size_t cap = nl->buf_cap[t] + nl->buf_cap[t] / 4 + 1024 + limit;
+            uint32_t *nb = realloc(nl->buf[t], cap * sizeof *nb);
+            if (!nb) {
+              oom = 1;
+              break;
+            }
+            nl->buf[t] = nb, nl->buf_cap[t] = cap;
+          }
+          cnt[i] = scan_grain(&cb, g, nl->skin, i, nl->buf[t] + used, limit);
+          used += cnt[i] < limit ? cnt[i] : limit;
+        }
       }
       nl->layer_src[3 * b] = (size_t)t, nl->layer_src[3 * b + 1] = off;
       nl->layer_src[3 * b + 2] = used - off;
     }
+    cand_free(&cb);
   }
   if (oom)
     return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
@@ -241,12 +294,25 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
     nl->state = ns;
     nl->cap_pairs = cap;
   }
+  if (nl->npairs > nl->cap_i) {
+    size_t cap = nl->npairs + nl->npairs / 4 + 64;
+    uint32_t *ni = realloc(nl->i, cap * sizeof(uint32_t));
+    if (!ni) {
+      tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory for %zu neighbour pairs", step,
+                 nl->npairs);
+      return -1;
+    }
+    nl->i = ni, nl->cap_i = cap;
+  }
   /* 3. the layers into place */
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < nlay; b++) {
     const size_t *src = nl->layer_src + 3 * b;
-    memcpy(nl->j + nl->start[tb_cells_layer_begin(c, b)], nl->buf[src[0]] + src[1],
-           src[2] * sizeof(uint32_t));
+    const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
+    memcpy(nl->j + nl->start[i0], nl->buf[src[0]] + src[1], src[2] * sizeof(uint32_t));
+    for (uint32_t i = i0; i < i1; i++)
+      for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++)
+        nl->i[k] = i;
   }
   /* 4. carry per-contact state: new (i, j) was old (perm[i], perm[j]) */
   const int w = nl->state_width;

@@ -20,6 +20,9 @@ typedef struct tb_nlist {
   size_t npairs, cap_pairs;
   uint32_t *start; /* n + 1: pairs of grain i are [start[i], start[i+1]) */
   uint32_t *j;     /* partner index (j > i) */
+  uint32_t *i;     /* first grain of each pair (i of pair k: start[i] <= k < start[i+1]), so that
+                    * the pair loop reads a block's pairs as two contiguous slices */
+  size_t cap_i;    /* entries of i (its own: j is swapped with old_j while state is carried) */
   int state_width; /* doubles of per-contact state per pair */
   double *state;   /* npairs * state_width */
   /* previous list, kept while state is transferred */

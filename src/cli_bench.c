@@ -17,9 +17,12 @@
 #include "tumble/topology.h"
 
 typedef struct run_stat {
-  double pss;             /* particle-steps/s */
-  double phase[5];        /* s per step: forces, walls, neighbours, sort, integration */
-  double npair, ncontact; /* per grain */
+  double pss;                /* particle-steps/s */
+  double phase[5];           /* s per step: forces, walls, neighbours, sort, integration */
+  double npair, ncontact;    /* per grain */
+  double busy[64], wait[64]; /* s per step, per thread: working in the step's pass, waiting */
+  double speed[64];          /* per thread: relative speed the partition used at the end */
+  int part[65];              /* the thread ranges of x-blocks at the end */
 } run_stat;
 
 static int cmp_d(const void *a, const void *b) {
@@ -105,8 +108,7 @@ static uint64_t bed_key(const tb_params *p, long settle_steps, size_t n) {
 }
 #define BED_FIELDS(X)                                                                              \
   X(x)                                                                                             \
-  X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(x0) X(y0) X(z0) X(rad) X(inv_mass)               \
-      X(inv_inertia)
+  X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(x0) X(y0) X(z0) X(rad) X(inv_mass) X(inv_inertia)
 static int bed_save(const tb_sim *s, const char *path, uint64_t key) {
   char tmp[700];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -267,6 +269,8 @@ int tb_cmd_bench(int argc, char **argv) {
       s->step = bed_step;
       if (tb_sim_start(s, &err)) return tb_cli_fail(&err, "bench");
       memset(s->timer, 0, sizeof s->timer);
+      for (int t = 0; t < s->nthread_diag; t++)
+        s->tbusy[t] = s->twait[t] = 0;
       s->nl.time_sort = 0;
       double npair = 0, ncont = 0;
       const long builds0 = s->nl.builds;
@@ -286,6 +290,12 @@ int tb_cmd_bench(int argc, char **argv) {
       st->phase[3] = s->nl.time_sort / steps;
       st->phase[4] = s->timer[TB_TIMER_INTEGRATE] / steps;
       st->npair = npair / steps / (double)s->g.n;
+      for (int t = 0; t < threads[k] && t < 64; t++) {
+        st->busy[t] = s->tbusy[t] / steps, st->wait[t] = s->twait[t] / steps;
+        st->speed[t] = s->part_nt == threads[k] ? s->speed[t] : 1.0;
+        st->part[t] = s->part_nt == threads[k] ? s->part[t] : -1;
+        st->part[t + 1] = s->part_nt == threads[k] ? s->part[t + 1] : -1;
+      }
       st->ncontact = ncont / steps / (double)s->g.n;
       fprintf(stderr,
               "bench: %d threads, run %d/%d: %.4g particle-steps/s, %.1f steps per list build\n",
@@ -340,6 +350,15 @@ int tb_cmd_bench(int argc, char **argv) {
            1e6 * ph[0], 1e6 * ph[1], 1e6 * ph[2], 1e6 * ph[3], 1e6 * ph[4], st[mi].npair,
            st[mi].ncontact, bpg);
     printf("#   pinning (%d threads): %s\n", threads[k], pins[k]);
+    if (threads[k] >
+        1) { /* where the parallel time goes: each thread's pass, its waits, its part */
+      printf("#   per thread (us/step in the pass: working + waiting for a neighbour; x-blocks; "
+             "relative speed):");
+      for (int t = 0; t < threads[k] && t < 64; t++)
+        printf("%s t%d %.1f + %.1f [%d,%d) %.2f", t ? "," : "", t, 1e6 * st[mi].busy[t],
+               1e6 * st[mi].wait[t], st[mi].part[t], st[mi].part[t + 1], st[mi].speed[t]);
+      printf("\n");
+    }
     if (js)
       fprintf(js,
               "    {\"threads\": %d, \"pss_median\": %.6g, \"pss_min\": %.6g, \"pss_max\": %.6g, "

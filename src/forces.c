@@ -19,7 +19,10 @@
  * gather (take_first); only the partners j are gathered. docs/architecture.md gives the
  * measurements behind this.
  */
+#define _POSIX_C_SOURCE 200809L
 #include <omp.h>
+#include <sched.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -266,7 +269,39 @@ static void block_pairs(tb_sim *s, const law_table *L, int b) {
   s->blocks[b] = d;
 }
 
-void tb_forces_pairs_team(tb_sim *s) {
+/* Thread t has done the even blocks at the ends of its range in this pass. */
+static void signal_even(tb_sim *s, int t) {
+  atomic_store_explicit(&s->pass_flag[t].even_done, s->pass, memory_order_release);
+}
+
+/* Wait until the owner of block c (not this thread's) has done its even range-end blocks. */
+static void wait_even_owner(tb_sim *s, int c, int nt, tb_thread_diag *slot) {
+  for (int u = 0; u < nt; u++) {
+    int u0, u1;
+    tb_sim_thread_blocks(s, u, nt, &u0, &u1);
+    if (c >= u0 && c < u1) {
+      if (atomic_load_explicit(&s->pass_flag[u].even_done, memory_order_acquire) >= s->pass) return;
+      const double t0 = omp_get_wtime();
+      for (long spin = 0;
+           atomic_load_explicit(&s->pass_flag[u].even_done, memory_order_acquire) < s->pass; spin++)
+        if (spin > 4096) sched_yield(); /* more threads than free cores: let the owner run */
+      slot->wait += omp_get_wtime() - t0;
+      return;
+    }
+  }
+}
+
+/* Layer L's forces are final: integrate its grains (mode TB_SWEEP_*), timed into slot->integ. */
+static void integrate_layer(tb_sim *s, int L, int mode, tb_thread_diag *slot) {
+  if (mode == TB_SWEEP_NONE || L >= s->nblocks) return;
+  const double t0 = omp_get_wtime();
+  tb_integrate_range(s, tb_cells_layer_begin(&s->cells, L), tb_cells_layer_begin(&s->cells, L + 1),
+                     mode, slot);
+  slot->integ += omp_get_wtime() - t0;
+}
+
+void tb_forces_pairs_team(tb_sim *s, int mode, tb_thread_diag *slot) {
+  const double t_start = omp_get_wtime();
   law_table L;
   for (int a = 0; a < 2; a++)
     for (int b = 0; b < 2; b++) {
@@ -278,46 +313,45 @@ void tb_forces_pairs_team(tb_sim *s) {
   int b0, b1;
   tb_sim_thread_blocks(s, t, nt, &b0, &b1);
   /* Blocks b and b + 1 (different colors) both write layer b + 1; blocks further apart never
-   * share a grain. Inside one thread the even blocks come before the odd ones; across a range
-   * boundary B only blocks B - 1 and B conflict, and the even one of them must go first (the
-   * order of HEAD's two phases, so every grain's force is summed in the same order). Instead of
-   * a barrier between the colors: each thread does its even blocks at the ends of its range
-   * first and then releases its lock (set before the preceding barrier, tb_forces_pairs_arm);
-   * an odd block at an end of a range waits on the lock of the neighbour that owns the even block
-   * next to it. A thread's even and odd work are then balanced together, not each on its own. */
+   * share a grain. Of two blocks that share a layer the even one goes first (the order of a
+   * two-phase even/odd loop, so every grain's force is summed in the same order on any thread
+   * count). Across a range boundary B only blocks B - 1 and B conflict. Instead of a barrier
+   * between the colors: each thread does its even blocks at the ends of its range first and then
+   * raises its flag; an odd block at an end of a range waits for the flag of the neighbour that
+   * owns the even block next to it. A thread's even and odd work are then balanced together.
+   * Integration: layer L is read and written by blocks L - 1 and L only, so it is final after
+   * the odd one of them: odd block o integrates layers o and o + 1 right after its pairs (the
+   * even block o + 1 is done: its own thread's even work comes first, or the flag was awaited),
+   * and layer 0 follows block 0. Every layer is integrated once, by one thread. */
   const int lo_even = b0 < b1 && (b0 & 1) == 0, hi_even = b1 - 1 > b0 && ((b1 - 1) & 1) == 0;
+  const int lo_odd = b0 < b1 && (b0 & 1) == 1, hi_odd = b1 - 1 > b0 && ((b1 - 1) & 1) == 1;
   if (lo_even) block_pairs(s, &L, b0);
   if (hi_even) block_pairs(s, &L, b1 - 1);
-  if (nt > 1) omp_unset_lock(&s->pair_lock[t]);
-  for (int b = b0 + (b0 & 1) + 2 * lo_even; b < b1 - hi_even; b += 2)
-    block_pairs(s, &L, b);
-  const int lo_odd = b0 < b1 && (b0 & 1) == 1, hi_odd = b1 - 1 > b0 && ((b1 - 1) & 1) == 1;
-  for (int b = b0 + ((b0 & 1) == 0) + 2 * lo_odd; b < b1 - hi_odd; b += 2)
-    block_pairs(s, &L, b);
+  if (nt > 1) signal_even(s, t);
+  if (b0 == 0 && b1 > 0) integrate_layer(s, 0, mode, slot);
+  /* The interior as a wavefront: even block b, then odd block b - 1 (its two even neighbours
+   * are done), then layers b - 1 and b are final and integrated. The working set is three
+   * layers, which stay in the core's cache from the pairs to the integration; the order of
+   * the contributions to every grain (even block first) is the same as in two separate phases. */
+  for (int b = b0; b < b1; b++) {
+    if ((b & 1) == 0 && !(b == b0 && lo_even) && !(b == b1 - 1 && hi_even)) block_pairs(s, &L, b);
+    const int o = b - 1;
+    if (o >= b0 && (o & 1) == 1 && !(o == b0 && lo_odd) && !(o == b1 - 1 && hi_odd)) {
+      block_pairs(s, &L, o);
+      integrate_layer(s, o, mode, slot);
+      integrate_layer(s, o + 1, mode, slot);
+    }
+  }
   for (int e = 0; e < 2; e++) {
     const int b = e == 0 ? (lo_odd ? b0 : -1) : (hi_odd ? b1 - 1 : -1);
     if (b < 0) continue;
     for (int d = -1; d <= 1; d += 2) { /* wait for the owners of the even blocks b - 1, b + 1 */
       const int c = b + d;
-      if (c < 0 || c >= nb || (c >= b0 && c < b1)) continue;
-      for (int u = 0; u < nt; u++) {
-        int u0, u1;
-        tb_sim_thread_blocks(s, u, nt, &u0, &u1);
-        if (c >= u0 && c < u1) {
-          omp_set_lock(&s->pair_lock[u]);
-          omp_unset_lock(&s->pair_lock[u]);
-          break;
-        }
-      }
+      if (c >= 0 && c < nb && (c < b0 || c >= b1)) wait_even_owner(s, c, nt, slot);
     }
     block_pairs(s, &L, b);
+    integrate_layer(s, b, mode, slot);
+    integrate_layer(s, b + 1, mode, slot);
   }
-}
-
-void tb_forces_pairs_arm(tb_sim *s) {
-  if (omp_get_num_threads() > 1) omp_set_lock(&s->pair_lock[omp_get_thread_num()]);
-}
-
-void tb_forces_pairs_disarm(tb_sim *s) {
-  if (omp_get_num_threads() > 1) omp_unset_lock(&s->pair_lock[omp_get_thread_num()]);
+  slot->busy = omp_get_wtime() - t_start;
 }

@@ -17,62 +17,99 @@
 
 #include "tumble/sim.h"
 
-void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot) {
+void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_diag *acc) {
   tb_grains *g = &s->g;
   const double dt = s->dt, h = 0.5 * dt, gz = s->gz;
-  const double R = s->radius, R2 = R * R, hl = s->half_len;
-  double md2 = 0.0, md2b = 0.0, wall_worst = 0.0;
-  size_t bad = SIZE_MAX, wall_i = SIZE_MAX;
-  double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z;
   double *restrict vx = g->vx, *restrict vy = g->vy, *restrict vz = g->vz;
   double *restrict wx = g->wx, *restrict wy = g->wy, *restrict wz = g->wz;
-  double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
-  double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
   double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
   double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
-  const double *restrict rad = g->rad, *restrict inv_mass = g->inv_mass,
-                         *restrict inv_inertia = g->inv_inertia;
+  const double *restrict inv_mass = g->inv_mass, *restrict inv_inertia = g->inv_inertia;
+  if (mode == TB_SWEEP_SECOND) { /* the second kick alone: the end of a run */
+    for (size_t i = i0; i < i1; i++) {
+      const double im = inv_mass[i], ii = inv_inertia[i];
+      vx[i] += h * fx[i] * im;
+      vy[i] += h * fy[i] * im;
+      vz[i] += h * (fz[i] * im + gz);
+      wx[i] += h * tx[i] * ii;
+      wy[i] += h * ty[i] * ii;
+      wz[i] += h * tz[i] * ii;
+    }
+    return;
+  }
+  const int fused = mode == TB_SWEEP_FUSED;
+  const double R = s->radius, R2 = R * R, hl = s->half_len;
+  double md2 = acc->md2, md2b = acc->md2b, wall_worst = acc->wall_ratio;
+  size_t bad = acc->bad, wall_i = acc->wall_i;
+  double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z;
+  double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
+  double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
+  const double *restrict rad = g->rad;
   const double *restrict xb = g->xb, *restrict yb = g->yb, *restrict zb = g->zb;
+  /* in chunks: a vector loop for the kinematics, then a short scalar pass for the displacement's
+   * top two, the guard and the walls of the grains that need them */
+  enum { CH = 256 };
+  double d2c[CH];
+  unsigned char flag[CH]; /* 1: outside or NaN, 2: near a wall */
+  for (size_t c0 = i0; c0 < i1; c0 += CH) {
+    const int n = i1 - c0 < CH ? (int)(i1 - c0) : CH;
+    double *restrict d2o = d2c;
+    unsigned char *restrict fo = flag;
+#pragma omp simd
+    for (int k = 0; k < n; k++) {
+      const size_t i = c0 + (size_t)k;
+      const double im = inv_mass[i], ii = inv_inertia[i];
+      double ux = vx[i], uy = vy[i], uz = vz[i], ox = wx[i], oy = wy[i], oz = wz[i];
+      if (fused) { /* second kick of the step whose forces are now final */
+        ux += h * fx[i] * im, uy += h * fy[i] * im, uz += h * (fz[i] * im + gz);
+        ox += h * tx[i] * ii, oy += h * ty[i] * ii, oz += h * tz[i] * ii;
+      }
+      const double ax = fx[i] * im, ay = fy[i] * im, az = fz[i] * im + gz;
+      const double ux1 = ux + h * ax, uy1 = uy + h * ay, uz1 = uz + h * az;
+      vx[i] = ux1, vy[i] = uy1, vz[i] = uz1;
+      px[i] = ux1 + h * ax, py[i] = uy1 + h * ay, pz[i] = uz1 + h * az;
+      const double xi = x[i] + dt * ux1, yi = y[i] + dt * uy1, zi = z[i] + dt * uz1;
+      x[i] = xi, y[i] = yi, z[i] = zi;
+      const double bx = tx[i] * ii, by = ty[i] * ii, bz = tz[i] * ii;
+      const double ox1 = ox + h * bx, oy1 = oy + h * by, oz1 = oz + h * bz;
+      wx[i] = ox1, wy[i] = oy1, wz[i] = oz1;
+      qx[i] = ox1 + h * bx, qy[i] = oy1 + h * by, qz[i] = oz1 + h * bz;
+      fx[i] = fy[i] = fz[i] = 0.0;
+      tx[i] = ty[i] = tz[i] = 0.0;
+      const double dx = xi - xb[i], dy = yi - yb[i], dz = zi - zb[i];
+      d2o[k] = dx * dx + dy * dy + dz * dz;
+      /* NaN fails every comparison, so test for "inside" rather than "outside" */
+      const double rho2 = yi * yi + zi * zi, ri = rad[i];
+      const int inside = rho2 <= R2 && xi <= hl && xi >= -hl && ox1 == ox1 && oy1 == oy1 &&
+                         oz1 == oz1 && ux1 == ux1 && uy1 == uy1 && uz1 == uz1;
+      const int wall = rho2 > (R - ri) * (R - ri) || xi + ri > hl || xi - ri < -hl;
+      fo[k] = (unsigned char)((inside ? 0 : 1) | (wall ? 2 : 0));
+    }
+    for (int k = 0; k < n; k++) {
+      const double d2 = d2c[k];
+      const double lo = d2 < md2 ? d2 : md2; /* keep the two largest, branch-free */
+      md2b = lo > md2b ? lo : md2b;
+      md2 = d2 > md2 ? d2 : md2;
+      if (!flag[k]) continue;
+      const size_t i = c0 + (size_t)k;
+      if ((flag[k] & 1) && i < bad) bad = i;
+      if (flag[k] & 2) {
+        const double ratio = tb_walls_grain(s, i); /* ties: the smaller index, on any partition */
+        if (ratio > wall_worst || (ratio == wall_worst && ratio > 0 && i < wall_i))
+          wall_worst = ratio, wall_i = i;
+      }
+    }
+  }
+  acc->md2 = md2, acc->md2b = md2b, acc->bad = bad, acc->wall_ratio = wall_worst,
+  acc->wall_i = wall_i;
+}
+
+void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot) {
   int b0, b1; /* the grains of this thread's pair blocks (sim.h) */
   tb_sim_thread_blocks(s, omp_get_thread_num(), omp_get_num_threads(), &b0, &b1);
   const size_t i0 = tb_cells_layer_begin(&s->cells, b0), i1 = tb_cells_layer_begin(&s->cells, b1);
-  for (size_t i = i0; i < i1; i++) {
-    const double im = inv_mass[i], ii = inv_inertia[i];
-    double ux = vx[i], uy = vy[i], uz = vz[i], ox = wx[i], oy = wy[i], oz = wz[i];
-    if (fused) { /* second kick of the previous step (tb_integrate_second_half) */
-      ux += h * fx[i] * im, uy += h * fy[i] * im, uz += h * (fz[i] * im + gz);
-      ox += h * tx[i] * ii, oy += h * ty[i] * ii, oz += h * tz[i] * ii;
-    }
-    const double ax = fx[i] * im, ay = fy[i] * im, az = fz[i] * im + gz;
-    const double ux1 = ux + h * ax, uy1 = uy + h * ay, uz1 = uz + h * az;
-    vx[i] = ux1, vy[i] = uy1, vz[i] = uz1;
-    px[i] = ux1 + h * ax, py[i] = uy1 + h * ay, pz[i] = uz1 + h * az;
-    const double xi = x[i] + dt * ux1, yi = y[i] + dt * uy1, zi = z[i] + dt * uz1;
-    x[i] = xi, y[i] = yi, z[i] = zi;
-    const double bx = tx[i] * ii, by = ty[i] * ii, bz = tz[i] * ii;
-    const double ox1 = ox + h * bx, oy1 = oy + h * by, oz1 = oz + h * bz;
-    wx[i] = ox1, wy[i] = oy1, wz[i] = oz1;
-    qx[i] = ox1 + h * bx, qy[i] = oy1 + h * by, qz[i] = oz1 + h * bz;
-    fx[i] = fy[i] = fz[i] = 0.0;
-    tx[i] = ty[i] = tz[i] = 0.0;
-    const double dx = xi - xb[i], dy = yi - yb[i], dz = zi - zb[i];
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    const double lo = d2 < md2 ? d2 : md2; /* keep the two largest, branch-free */
-    md2b = lo > md2b ? lo : md2b;
-    md2 = d2 > md2 ? d2 : md2;
-    /* NaN fails every comparison, so test for "inside" rather than "outside" */
-    const double rho2 = yi * yi + zi * zi;
-    const int inside = rho2 <= R2 && xi <= hl && xi >= -hl && ox1 == ox1 && oy1 == oy1 &&
-                       oz1 == oz1 && ux1 == ux1 && uy1 == uy1 && uz1 == uz1;
-    if (!inside && i < bad) bad = i;
-    const double ri = rad[i];
-    if (rho2 > (R - ri) * (R - ri) || xi + ri > hl || xi - ri < -hl) {
-      const double ratio = tb_walls_grain(s, i);
-      if (ratio > wall_worst) wall_worst = ratio, wall_i = i;
-    }
-  }
-  slot->md2 = md2, slot->md2b = md2b, slot->bad = bad, slot->wall_ratio = wall_worst,
-  slot->wall_i = wall_i;
+  *slot = tb_thread_diag_empty();
+  tb_integrate_range(s, i0, i1, fused ? TB_SWEEP_FUSED : TB_SWEEP_FIRST, slot);
 }
 
 int tb_integrate_report(tb_sim *s, size_t i, tb_err *err) {
@@ -91,19 +128,4 @@ int tb_integrate_report(tb_sim *s, size_t i, tb_err *err) {
                    "unstable at this dt)"
                  : "");
   return -1;
-}
-
-void tb_integrate_second_half(tb_sim *s) {
-  tb_grains *g = &s->g;
-  const double h = 0.5 * s->dt, gz = s->gz;
-#pragma omp parallel for schedule(static)
-  for (size_t i = 0; i < g->n; i++) {
-    const double im = g->inv_mass[i], ii = g->inv_inertia[i];
-    g->vx[i] += h * g->fx[i] * im;
-    g->vy[i] += h * g->fy[i] * im;
-    g->vz[i] += h * (g->fz[i] * im + gz);
-    g->wx[i] += h * g->tx[i] * ii;
-    g->wy[i] += h * g->ty[i] * ii;
-    g->wz[i] += h * g->tz[i] * ii;
-  }
 }

@@ -11,6 +11,9 @@
 
 #define TB_PI 3.14159265358979323846
 
+static int ensure_thread_diag(tb_sim *s, tb_err *err);
+static void partition(tb_sim *s, int nt);
+
 double tb_sim_time(const tb_sim *s) {
   return (double)s->step * s->dt;
 }
@@ -65,6 +68,8 @@ void tb_sim_set_grain(tb_sim *s, size_t i, int species, double x, double y, doub
 
 int tb_sim_start(tb_sim *s, tb_err *err) {
   if (tb_nlist_build(&s->nl, &s->cells, &s->g, s->step, err)) return -1;
+  if (ensure_thread_diag(s, err)) return -1;
+  partition(s, omp_get_max_threads());
   tb_grains *g = &s->g; /* predicted velocities at the start are the velocities */
   for (size_t i = 0; i < g->n; i++) {
     g->px[i] = g->vx[i], g->py[i] = g->vy[i], g->pz[i] = g->vz[i];
@@ -88,18 +93,33 @@ void tb_sim_free(tb_sim *s) {
   tb_nlist_free(&s->nl);
   free(s->blocks);
   free(s->thread_diag);
-  for (int t = 0; t < s->nthread_diag && s->pair_lock; t++)
-    omp_destroy_lock(&s->pair_lock[t]);
-  free(s->pair_lock);
+  free(s->pass_flag);
+  free(s->part);
+  free(s->speed);
+  free(s->acc_busy);
+  free(s->acc_work);
+  free(s->part_work);
+  free(s->tbusy);
+  free(s->twait);
   memset(s, 0, sizeof *s);
 }
 
-/* Work of block b for the thread partition: its listed pairs plus its grains (fixed between list
- * builds, so each thread keeps its part of the drum from step to step). */
+/* Work of block b for the thread partition: its listed pairs, plus the grains it integrates in
+ * a pass (forces.c: odd block o integrates layers o and o + 1, block 0 layer 0, other even blocks
+ * none), weighted by their measured costs (1 thread, pulse-L60: 7.2 ns per listed pair, 9.7 ns
+ * per integrated grain, so 3 : 4). Fixed between list builds, so each thread keeps its part of
+ * the drum from step to step. */
 static uint64_t block_work(const tb_sim *s, int b) {
-  const uint32_t i0 = tb_cells_layer_begin(&s->cells, b);
-  const uint32_t i1 = tb_cells_layer_begin(&s->cells, b + 1);
-  return (uint64_t)(s->nl.start[i1] - s->nl.start[i0]) + (i1 - i0);
+  const tb_cells *c = &s->cells;
+  const uint64_t pairs =
+      s->nl.start[tb_cells_layer_begin(c, b + 1)] - s->nl.start[tb_cells_layer_begin(c, b)];
+  const int l0 = b & 1 ? b : (b == 0 ? 0 : -1), l1 = b & 1 ? b + 2 : (b == 0 ? 1 : -1);
+  uint64_t grains = 0;
+  if (l0 >= 0) {
+    const int end = l1 < s->nblocks ? l1 : s->nblocks;
+    grains = tb_cells_layer_begin(c, end) - tb_cells_layer_begin(c, l0);
+  }
+  return 3 * pairs + 4 * grains;
 }
 
 /* Boundary k of nt: the block start whose work before it is nearest to k/nt of the total. */
@@ -118,11 +138,66 @@ static int thread_boundary(const tb_sim *s, int k, int nt, uint64_t total) {
 }
 
 void tb_sim_thread_blocks(const tb_sim *s, int t, int nt, int *b0, int *b1) {
-  uint64_t total = 0;
+  if (nt == s->part_nt) {
+    *b0 = s->part[t], *b1 = s->part[t + 1];
+    return;
+  }
+  uint64_t total = 0; /* no partition for this thread count yet: equal speeds */
   for (int b = 0; b < s->nblocks; b++)
     total += block_work(s, b);
   *b0 = thread_boundary(s, t, nt, total);
   *b1 = thread_boundary(s, t + 1, nt, total);
+}
+
+/* The partition for nt threads after a list build: the speeds measured since the last one
+ * (work over busy time, relative, smoothed: half old, half new, within 1/4..4) set each
+ * thread's share of the total work; boundaries at the block start nearest to each cumulative
+ * share. */
+static void partition(tb_sim *s, int nt) {
+  if (nt > s->nthread_diag || nt < 1) return;
+  int measured = s->part_nt == nt && nt > 1;
+  for (int t = 0; t < nt && measured; t++)
+    measured = s->acc_busy[t] > 0 && s->acc_work[t] > 0;
+  if (measured) {
+    double mean = 0;
+    for (int t = 0; t < nt; t++)
+      mean += s->acc_work[t] / s->acc_busy[t] / nt;
+    for (int t = 0; t < nt; t++) {
+      double v = 0.5 * s->speed[t] + 0.5 * (s->acc_work[t] / s->acc_busy[t]) / mean;
+      s->speed[t] = v < 0.25 ? 0.25 : (v > 4.0 ? 4.0 : v);
+    }
+  } else if (s->part_nt != nt) {
+    for (int t = 0; t < nt; t++)
+      s->speed[t] = 1.0;
+  }
+  double vsum = 0;
+  for (int t = 0; t < nt; t++)
+    vsum += s->speed[t], s->acc_busy[t] = s->acc_work[t] = 0;
+  const int nb = s->nblocks;
+  double total = 0;
+  for (int b = 0; b < nb; b++)
+    total += (double)block_work(s, b);
+  s->part[0] = 0;
+  double share = 0, cum = 0;
+  int b = 0;
+  for (int k = 1; k < nt; k++) {
+    share += s->speed[k - 1] / vsum;
+    const double target = share * total;
+    while (b < nb && cum + (double)block_work(s, b) <= target)
+      cum += (double)block_work(s, b), b++;
+    /* b: the last start at or before the target; b + 1 if that one is nearer */
+    int cut = b;
+    if (b < nb && target - cum > cum + (double)block_work(s, b) - target)
+      cut = b + 1, cum += (double)block_work(s, b), b++;
+    s->part[k] = cut < s->part[k - 1] ? s->part[k - 1] : cut;
+  }
+  s->part[nt] = nb;
+  for (int t = 0; t < nt; t++) {
+    s->part_work[t] = 0;
+    for (int q = s->part[t]; q < s->part[t + 1]; q++)
+      s->part_work[t] += block_work(s, q);
+  }
+  s->part_nt = nt;
 }
 
 static int ensure_thread_diag(tb_sim *s, tb_err *err) {
@@ -131,14 +206,32 @@ static int ensure_thread_diag(tb_sim *s, tb_err *err) {
   tb_thread_diag *d = realloc(s->thread_diag, (size_t)nt * sizeof *d);
   if (!d) return tb_err_add(err, TB_EXIT_GUARD, "out of memory"), -1;
   s->thread_diag = d;
-  omp_lock_t *lk = malloc((size_t)nt * sizeof *lk); /* locks are not moved: new ones */
-  if (!lk) return tb_err_add(err, TB_EXIT_GUARD, "out of memory"), -1;
-  for (int t = 0; t < s->nthread_diag; t++)
-    omp_destroy_lock(&s->pair_lock[t]);
-  free(s->pair_lock);
+  tb_pass_flag *f = aligned_alloc(64, (size_t)nt * sizeof *f); /* one cache line each */
+  int *part = realloc(s->part, (size_t)(nt + 1) * sizeof *part);
+  if (part) s->part = part;
+  double *sp = realloc(s->speed, (size_t)nt * sizeof *sp);
+  if (sp) s->speed = sp;
+  double *ab = realloc(s->acc_busy, (size_t)nt * sizeof *ab);
+  if (ab) s->acc_busy = ab;
+  double *aw = realloc(s->acc_work, (size_t)nt * sizeof *aw);
+  if (aw) s->acc_work = aw;
+  uint64_t *pw = realloc(s->part_work, (size_t)nt * sizeof *pw);
+  if (pw) s->part_work = pw;
+  double *tb = realloc(s->tbusy, (size_t)nt * sizeof *tb);
+  if (tb) s->tbusy = tb;
+  double *tw = realloc(s->twait, (size_t)nt * sizeof *tw);
+  if (tw) s->twait = tw;
+  if (!f || !part || !sp || !ab || !aw || !pw || !tb || !tw) {
+    free(f);
+    return tb_err_add(err, TB_EXIT_GUARD, "out of memory"), -1;
+  }
   for (int t = 0; t < nt; t++)
-    omp_init_lock(&lk[t]);
-  s->pair_lock = lk;
+    atomic_init(&f[t].even_done, s->pass);
+  for (int t = s->nthread_diag; t < nt; t++)
+    tb[t] = tw[t] = 0;
+  free(s->pass_flag);
+  s->pass_flag = f;
+  s->part_nt = 0; /* recomputed for the new size */
   memset(d + s->nthread_diag, 0,
          (size_t)(nt - s->nthread_diag) * sizeof *d); /* walls.c leaves md2b */
   s->thread_diag = d, s->nthread_diag = nt;
@@ -207,12 +300,13 @@ int tb_sim_forces(tb_sim *s, tb_err *err) {
   if (ensure_thread_diag(s, err)) return -1;
   const double t0 = omp_get_wtime();
   int nt = 1;
+  s->pass++;
 #pragma omp parallel
   {
-    tb_forces_pairs_arm(s);
-    tb_walls_zero_add(s, &s->thread_diag[omp_get_thread_num()]);
+    tb_thread_diag *slot = &s->thread_diag[omp_get_thread_num()];
+    tb_walls_zero_add(s, slot);
 #pragma omp barrier
-    tb_forces_pairs_team(s);
+    tb_forces_pairs_team(s, TB_SWEEP_NONE, slot);
 #pragma omp master
     nt = omp_get_num_threads();
   }
@@ -221,56 +315,75 @@ int tb_sim_forces(tb_sim *s, tb_err *err) {
   return overlap_guard(s, r.wall_ratio, r.wall_i == SIZE_MAX ? 0 : s->g.id[r.wall_i], err);
 }
 
-int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
-  const double skin = s->p.skin;
-  if (ensure_thread_diag(s, err)) return -1;
-  for (long k = 0; k < nsteps; k++) {
-    const double t0 = omp_get_wtime();
-    double t1 = t0;
-    tb_thread_diag r = {0};
+/* One pass of pair forces with the integration of mode (sim.h); returns the reduced results of
+ * the integration and splits the pass's wall time into pairs and integration (by thread 0's
+ * share of its own busy time). */
+static tb_thread_diag pass_run(tb_sim *s, int mode) {
+  const double t0 = omp_get_wtime();
+  int nt = 1;
+  s->pass++;
 #pragma omp parallel
-    {
-      tb_forces_pairs_arm(s);
-      tb_integrate_kick_drift(s, k > 0, &s->thread_diag[omp_get_thread_num()]);
-#pragma omp barrier
-      const tb_thread_diag mine = reduce_threads(s->thread_diag, omp_get_num_threads());
+  {
+    tb_thread_diag *slot = &s->thread_diag[omp_get_thread_num()];
+    *slot = tb_thread_diag_empty();
+    tb_forces_pairs_team(s, mode, slot);
 #pragma omp master
-      r = mine, t1 = omp_get_wtime();
-      /* every thread holds the same reduction, so all take the same branch */
-      if (!tb_nlist_needs_rebuild(mine.md2, mine.md2b, skin) && mine.bad == SIZE_MAX)
-        tb_forces_pairs_team(s);
-      else
-        tb_forces_pairs_disarm(s);
+    nt = omp_get_num_threads();
+  }
+  const double el = omp_get_wtime() - t0;
+  for (int t = 0; t < nt; t++)
+    s->tbusy[t] += s->thread_diag[t].busy - s->thread_diag[t].wait,
+        s->twait[t] += s->thread_diag[t].wait;
+  if (nt == s->part_nt)
+    for (int t = 0; t < nt; t++) {
+      s->acc_busy[t] += s->thread_diag[t].busy - s->thread_diag[t].wait;
+      s->acc_work[t] += (double)s->part_work[t];
     }
-    const double t2 = omp_get_wtime();
-    s->timer[TB_TIMER_INTEGRATE] += t1 - t0;
+  const tb_thread_diag *d0 = &s->thread_diag[0];
+  const double share = d0->busy > 0 ? d0->integ / d0->busy : 0.0;
+  s->timer[TB_TIMER_INTEGRATE] += el * share;
+  s->timer[TB_TIMER_PAIRS] += el * (1.0 - share);
+  return reduce_threads(s->thread_diag, nt);
+}
+
+int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
+  if (nsteps <= 0) return 0;
+  if (ensure_thread_diag(s, err)) return -1;
+  const double skin = s->p.skin;
+  /* the first kick and drift from the full-step state the caller holds */
+  const double t0 = omp_get_wtime();
+  int nt = 1;
+#pragma omp parallel
+  {
+    tb_integrate_kick_drift(s, 0, &s->thread_diag[omp_get_thread_num()]);
+#pragma omp master
+    nt = omp_get_num_threads();
+  }
+  tb_thread_diag r = reduce_threads(s->thread_diag, nt);
+  s->timer[TB_TIMER_INTEGRATE] += omp_get_wtime() - t0;
+  for (long k = 0; k < nsteps; k++) {
+    /* r: the sweep that moved the grains to this step's positions (guards, walls, displacement) */
     if (r.bad != SIZE_MAX) {
       tb_integrate_report(s, r.bad, err);
       s->step++;
       return -1;
     }
     s->step++;
+    const double wall_ratio = r.wall_ratio;
     const uint32_t wall_id = r.wall_i == SIZE_MAX ? 0 : s->g.id[r.wall_i];
     if (tb_nlist_needs_rebuild(r.md2, r.md2b, skin)) {
+      const double t1 = omp_get_wtime();
       if (tb_nlist_build(&s->nl, &s->cells, &s->g, s->step, err)) return -1;
-      const double t3 = omp_get_wtime();
-      s->timer[TB_TIMER_NEIGHBOR] += t3 - t1;
-#pragma omp parallel
-      {
-        tb_forces_pairs_arm(s);
-#pragma omp barrier
-        tb_forces_pairs_team(s);
-      }
-      s->timer[TB_TIMER_PAIRS] += omp_get_wtime() - t3;
-    } else {
-      s->timer[TB_TIMER_PAIRS] += t2 - t1;
+      partition(s, omp_get_max_threads());
+      s->timer[TB_TIMER_NEIGHBOR] += omp_get_wtime() - t1;
     }
-    if (overlap_guard(s, r.wall_ratio, wall_id, err)) return -1;
-  }
-  if (nsteps > 0) {
-    const double t0 = omp_get_wtime();
-    tb_integrate_second_half(s);
-    s->timer[TB_TIMER_INTEGRATE] += omp_get_wtime() - t0;
+    /* the pairs of this step; each layer then gets this step's second kick and, but on the last
+     * step, the next step's first kick and drift */
+    r = pass_run(s, k + 1 < nsteps ? TB_SWEEP_FUSED : TB_SWEEP_SECOND);
+    if (overlap_guard(s, wall_ratio, wall_id, err)) {
+      if (k + 1 < nsteps) s->step++; /* the grains have moved on: keep step and positions paired */
+      return -1;
+    }
   }
   return 0;
 }

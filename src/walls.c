@@ -62,5 +62,6 @@ void tb_walls_zero_add(tb_sim *s, tb_thread_diag *slot) {
     const double ratio = tb_walls_grain(s, i);
     if (ratio > worst) worst = ratio, worst_i = i;
   }
-  slot->md2 = 0.0, slot->bad = SIZE_MAX, slot->wall_ratio = worst, slot->wall_i = worst_i;
+  *slot = tb_thread_diag_empty();
+  slot->wall_ratio = worst, slot->wall_i = worst_i;
 }

@@ -1,16 +1,21 @@
 /* The simulation object: everything one drum needs, passed explicitly (no global state), so that a
- * test, a second drum or a later distributed mode can hold several. One step, one parallel region:
- *   kick_drift (the previous step's second kick fused with this step's first kick and drift,
- *   predicted velocities, guards, zeroed forces, wall forces) -> barrier
+ * test, a second drum or a later distributed mode can hold several. A run starts with one sweep
+ * (first kick and drift, predicted velocities, guards, zeroed forces, wall forces); then each step
+ * is one parallel region, one pass over the cell layers along the drum:
+ *   pair forces (colored x-blocks, no atomics: even blocks before odd ones, ordered across a
+ *   thread boundary by a flag per thread instead of a barrier between the colors), and as soon
+ *   as the last block that reads or writes a layer is done, that layer's grains are integrated
+ *   while their data are still in cache (second kick of this step, first kick and drift of the
+ *   next, guards, zeroed forces and the next step's wall forces)
  *   -> [neighbour rebuild + Morton sort when the two largest displacements since the last build
- *      sum to more than the skin (tb_nlist_needs_rebuild), outside the region]
- *   -> pair forces (colored x-blocks, no atomics: even blocks before odd ones, ordered across a
- *      thread boundary by a lock per thread instead of a barrier between the colors).
- * tb_sim_run ends with the second kick alone, so callers always see full-step velocities. */
+ *      sum to more than the skin (tb_nlist_needs_rebuild), between the regions].
+ * The last pass of tb_sim_run does the second kick alone, so callers always see full-step
+ * velocities, and the forces of the last state. */
 #ifndef TUMBLE_SIM_H
 #define TUMBLE_SIM_H
 
 #include <omp.h>
+#include <stdatomic.h>
 #include <stdint.h>
 
 #include "tumble/cells.h"
@@ -35,8 +40,26 @@ typedef struct tb_thread_diag { /* per thread results of the grain sweep, reduce
   size_t bad;                   /* first grain failing the NaN/escape guard, SIZE_MAX if none */
   double wall_ratio;            /* largest wall overlap / grain diameter */
   size_t wall_i;                /* its grain, SIZE_MAX if none */
-  char pad[24];                 /* keep threads on separate cache lines */
+  double busy, integ, wait;     /* s, this thread's time in the last pass, in its integration and
+                                   waiting for a neighbour's flag (64 bytes: one cache line) */
 } tb_thread_diag;
+
+static inline tb_thread_diag tb_thread_diag_empty(void) {
+  return (tb_thread_diag){.bad = SIZE_MAX, .wall_i = SIZE_MAX};
+}
+
+typedef struct tb_pass_flag { /* per thread: the pass whose even range-end blocks are done */
+  _Atomic long even_done;
+  char pad[56];
+} tb_pass_flag;
+
+/* What a pass integrates once a layer's forces are final (tb_integrate_range). */
+enum {
+  TB_SWEEP_NONE,  /* forces only */
+  TB_SWEEP_FIRST, /* first kick and drift from full-step velocities (the start of a run) */
+  TB_SWEEP_FUSED, /* second kick of this step, then first kick and drift of the next */
+  TB_SWEEP_SECOND /* second kick only (the end of a run) */
+};
 
 typedef struct tb_sim {
   tb_params p;
@@ -55,7 +78,17 @@ typedef struct tb_sim {
   tb_block_diag *blocks;
   int nthread_diag;
   tb_thread_diag *thread_diag; /* one per thread of the team */
-  omp_lock_t *pair_lock;       /* one per thread: held until its even range-end blocks are done */
+  /* thread partition (tb_sim_thread_blocks) for part_nt threads, recomputed after every list
+   * build from the work of the blocks and the speed each thread showed since the last one */
+  int part_nt;
+  int *part;               /* part_nt + 1 block boundaries */
+  double *speed;           /* per thread: relative speed (mean 1), smoothed over list builds */
+  double *acc_busy;        /* per thread: s of work (busy, not waiting) since the last partition */
+  double *acc_work;        /* per thread: work done in that time (block_work units, sim.c) */
+  uint64_t *part_work;     /* per thread: work of its range in one pass */
+  double *tbusy, *twait;   /* per thread: s in passes, working and waiting (callers reset them) */
+  tb_pass_flag *pass_flag; /* one per thread (tb_forces_pairs_team) */
+  long pass;               /* passes so far: the value a thread's flag takes in this one */
   /* diagnostics of the last force evaluation */
   double max_overlap_ratio;   /* largest overlap / mean diameter of the pair (R_i + R_j; a grain's
                                  diameter against a wall), last force evaluation */
@@ -84,18 +117,17 @@ int tb_sim_forces(tb_sim *s, tb_err *err);
 double tb_sim_time(const tb_sim *s);
 
 /* Phases (forces.c, walls.c, integrate.c). The _team and sweep functions are called by every
- * thread of a parallel region (work-shared loops inside); each writes its thread's slot. */
-void tb_forces_pairs_team(tb_sim *s);
-/* Every thread of the team takes its pair lock before the barrier that precedes
- * tb_forces_pairs_team (which releases it); disarm releases it when the pairs are not done. */
-void tb_forces_pairs_arm(tb_sim *s);
-void tb_forces_pairs_disarm(tb_sim *s);
-/* Thread t of nt owns the contiguous x-blocks [*b0, *b1), cut so that each thread gets about the
- * same work (listed pairs + grains; fixed between list builds). Its pair blocks of both colors and
- * its grain sweep use the same range, so each thread works on the same part of the drum in every
- * phase and every step and its grains stay in its cache (measured: the 2-thread integration sweep
- * 175 -> 100 us/step). Any partition gives the same result: a block is done by one thread, in a
- * fixed order. */
+ * thread of a parallel region (work-shared loops inside); each writes its thread's slot.
+ * tb_forces_pairs_team: the pair forces of pass s->pass (set by the caller before the region),
+ * and the integration of mode (TB_SWEEP_*) of each layer once its forces are final, accumulated
+ * into slot. */
+void tb_forces_pairs_team(tb_sim *s, int mode, tb_thread_diag *slot);
+/* Thread t of nt owns the contiguous x-blocks [*b0, *b1), cut so that each thread needs about the
+ * same time: the work of a block (listed pairs + the grains it integrates, weighted by their
+ * costs) over the thread's measured speed (a shared machine gives threads unequal speeds: a
+ * core busy with someone else's job). Fixed between list builds, so each thread works on the
+ * same part of the drum in every step and its grains stay in its cache. Any partition gives the
+ * same result: a block is done by one thread, in a fixed order. */
 void tb_sim_thread_blocks(const tb_sim *s, int t, int nt, int *b0, int *b1);
 /* Wall forces on grain i, added to its force and torque; returns its largest wall overlap over
  * its diameter (0 when it touches no wall). */
@@ -103,10 +135,12 @@ double tb_walls_grain(tb_sim *s, size_t i);
 /* Zero every force and torque and add the wall forces (no barrier at the end). */
 void tb_walls_zero_add(tb_sim *s, tb_thread_diag *slot);
 /* Kick (two half kicks when fused), drift, predicted velocities, guards, zeroed forces and wall
- * forces, in one sweep (no barrier at the end). */
+ * forces, in one sweep over this thread's range (no barrier at the end); resets slot. */
 void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot);
+/* The same on grains [i0, i1) for mode TB_SWEEP_FIRST, _FUSED or _SECOND (kick only), the
+ * displacement, guard and wall results merged into acc (independent of how grains are split). */
+void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_diag *acc);
 /* The error for grain i failing the guard; returns -1. */
 int tb_integrate_report(tb_sim *s, size_t i, tb_err *err);
-void tb_integrate_second_half(tb_sim *s);
 
 #endif

@@ -4,7 +4,8 @@
  * positions, velocities and angular velocities of every grain (compared by id, with memcmp: no
  * tolerance). Also the same run in calls of 7 steps: inside one tb_sim_run call a step's second
  * half kick is fused with the next step's first (sim.c), and a call ends with the second kick
- * alone; both must give the same bits.
+ * alone; both must give the same bits. The thread ranges are re-cut from each thread's measured
+ * speed at every list build, so each multi-thread run also uses its own sequence of partitions.
  */
 #include <omp.h>
 #include <stdint.h>
@@ -35,6 +36,23 @@ static double *run_once(const tb_params *p, int nthreads, int bind, long steps, 
     CHECK(0, "%d threads: %s", nthreads, err.msg);
     free(s);
     return NULL;
+  }
+  /* the thread ranges (re-cut from measured speeds at every list build, so they differ from run
+   * to run): contiguous, covering every block once, speeds within the clamp */
+  if (nthreads > 1) {
+    CHECK(s->part_nt == nthreads, "%d threads: the partition is for %d", nthreads, s->part_nt);
+    if (s->part_nt == nthreads) {
+      int ok = s->part[0] == 0 && s->part[nthreads] == s->nblocks;
+      double vsum = 0;
+      for (int t = 0; t < nthreads; t++) {
+        ok &= s->part[t] <= s->part[t + 1];
+        ok &= s->speed[t] >= 0.25 && s->speed[t] <= 4.0;
+        vsum += s->speed[t];
+      }
+      CHECK(ok && vsum > 0.5 * nthreads && vsum < 2.0 * nthreads,
+            "%d threads: bad partition (first %d, last %d of %d blocks, speeds sum %g)", nthreads,
+            s->part[0], s->part[nthreads], s->nblocks, vsum);
+    }
   }
   const tb_grains *g = &s->g;
   const size_t n = g->n;

@@ -83,8 +83,8 @@ static void cand_free(cand_buf *cb) {
 }
 
 /* Fill cb for the cell lin whose grains start at index first; returns -1 when out of memory. */
-static int cand_fill(const tb_cells *c, const tb_grains *g, uint32_t lin, uint32_t first,
-                     cand_buf *cb) {
+static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, uint32_t lin,
+                     uint32_t first, cand_buf *cb) {
   const int nx = c->n[0], ny = c->n[1], nz = c->n[2];
   const int ix = (int)(lin % (uint32_t)nx), iy = (int)(lin / (uint32_t)nx % (uint32_t)ny),
             iz = (int)(lin / ((uint32_t)nx * (uint32_t)ny));
@@ -109,9 +109,8 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, uint32_t lin, uint32
       }
     }
   }
-  const size_t need = (total + 7) / 8 * 8;
-  if (need > cb->cap) {
-    const size_t cap = need + need / 2 + 64;
+  if (total + 16 > cb->cap) { /* + 16: vector stores past the end, padding */
+    const size_t cap = total + total / 2 + 64;
     cand_free(cb);
     cb->x = malloc(cap * sizeof(double)), cb->y = malloc(cap * sizeof(double));
     cb->z = malloc(cap * sizeof(double)), cb->r = malloc(cap * sizeof(double));
@@ -120,6 +119,53 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, uint32_t lin, uint32
     cb->cap = cap;
   }
   size_t m = 0;
+#if defined(__AVX512F__)
+  /* Only the candidates that can reach some grain of the cell: nearer to the bounding box of the
+   * cell's grains than R_max (of the cell) + R_j + skin. Exact, not a heuristic: a coordinate
+   * difference to the box is at most the one to any grain inside it, and IEEE + and * are
+   * monotonic, so every pair scan_grain would accept survives (the list does not change). */
+  const uint32_t last = c->start[c->rank_of_cell[lin] + 1];
+  double lo[3] = {g->x[first], g->y[first], g->z[first]}, hi[3] = {lo[0], lo[1], lo[2]};
+  double rmax = g->rad[first];
+  for (uint32_t i = first + 1; i < last; i++) {
+    const double p[3] = {g->x[i], g->y[i], g->z[i]};
+    for (int d = 0; d < 3; d++)
+      lo[d] = p[d] < lo[d] ? p[d] : lo[d], hi[d] = p[d] > hi[d] ? p[d] : hi[d];
+    rmax = g->rad[i] > rmax ? g->rad[i] : rmax;
+  }
+  const __m512d zero = _mm512_setzero_pd(), vrmax = _mm512_set1_pd(rmax),
+                vskin = _mm512_set1_pd(skin);
+  const __m512d lox = _mm512_set1_pd(lo[0]), loy = _mm512_set1_pd(lo[1]),
+                loz = _mm512_set1_pd(lo[2]), hix = _mm512_set1_pd(hi[0]),
+                hiy = _mm512_set1_pd(hi[1]), hiz = _mm512_set1_pd(hi[2]);
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  for (int k = 0; k < ns; k++)
+    for (uint32_t j = sb[k]; j < se[k]; j += 8) {
+      const __mmask8 live = se[k] - j >= 8 ? 0xff : (__mmask8)((1u << (se[k] - j)) - 1);
+      const __m512d xj = _mm512_maskz_loadu_pd(live, g->x + j),
+                    yj = _mm512_maskz_loadu_pd(live, g->y + j),
+                    zj = _mm512_maskz_loadu_pd(live, g->z + j),
+                    rj = _mm512_maskz_loadu_pd(live, g->rad + j);
+      const __m512d dx =
+          _mm512_max_pd(_mm512_max_pd(_mm512_sub_pd(lox, xj), _mm512_sub_pd(xj, hix)), zero);
+      const __m512d dy =
+          _mm512_max_pd(_mm512_max_pd(_mm512_sub_pd(loy, yj), _mm512_sub_pd(yj, hiy)), zero);
+      const __m512d dz =
+          _mm512_max_pd(_mm512_max_pd(_mm512_sub_pd(loz, zj), _mm512_sub_pd(zj, hiz)), zero);
+      const __m512d cut = _mm512_add_pd(_mm512_add_pd(vrmax, rj), vskin);
+      const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                       _mm512_mul_pd(dz, dz));
+      const __mmask8 keep = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ);
+      if (!keep) continue;
+      _mm512_storeu_pd(cb->x + m, _mm512_maskz_compress_pd(keep, xj));
+      _mm512_storeu_pd(cb->y + m, _mm512_maskz_compress_pd(keep, yj));
+      _mm512_storeu_pd(cb->z + m, _mm512_maskz_compress_pd(keep, zj));
+      _mm512_storeu_pd(cb->r + m, _mm512_maskz_compress_pd(keep, rj));
+      const __m256i idx = _mm256_add_epi32(_mm256_set1_epi32((int)j), lane);
+      _mm256_storeu_si256((__m256i *)(cb->idx + m), _mm256_maskz_compress_epi32(keep, idx));
+      m += (size_t)__builtin_popcount(keep);
+    }
+#else
   for (int k = 0; k < ns; k++) {
     const uint32_t len = se[k] - sb[k];
     memcpy(cb->x + m, g->x + sb[k], len * sizeof(double));
@@ -130,6 +176,8 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, uint32_t lin, uint32
       cb->idx[m + q] = sb[k] + q;
     m += len;
   }
+#endif
+  const size_t need = (m + 7) / 8 * 8;
   for (; m < need; m++) /* padding: never within range, and index 0 is never after i */
     cb->x[m] = 1e30, cb->y[m] = cb->z[m] = cb->r[m] = 0.0, cb->idx[m] = 0;
   cb->n = need;
@@ -236,7 +284,7 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
       const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
       for (uint32_t i = i0; i < i1 && !oom;) { /* one cell at a time */
         const uint32_t lin = c->gcell[i], cell_end = c->start[c->rank_of_cell[lin] + 1];
-        if (cand_fill(c, g, lin, i, &cb)) {
+        if (cand_fill(c, g, nl->skin, lin, i, &cb)) {
           oom = 1;
           break;
         }

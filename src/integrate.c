@@ -24,10 +24,15 @@ void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_dia
   double *restrict wx = g->wx, *restrict wy = g->wy, *restrict wz = g->wz;
   double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
   double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
-  const double *restrict inv_mass = g->inv_mass, *restrict inv_inertia = g->inv_inertia;
+  /* 1/m, 1/I and R by species (the values tb_grains holds per grain: 1/mass, 1/inertia and
+   * radius of the species, which tb_sim_start checks, so the bits are the same): one byte per
+   * grain to read instead of 24 (the sweep is limited by memory traffic) */
+  const uint8_t *restrict sp = g->species;
+  const double im0 = 1.0 / s->model.mass[0], im1 = 1.0 / s->model.mass[1];
+  const double ii0 = 1.0 / s->model.inertia[0], ii1 = 1.0 / s->model.inertia[1];
   if (mode == TB_SWEEP_SECOND) { /* the second kick alone: the end of a run */
     for (size_t i = i0; i < i1; i++) {
-      const double im = inv_mass[i], ii = inv_inertia[i];
+      const double im = sp[i] ? im1 : im0, ii = sp[i] ? ii1 : ii0;
       vx[i] += h * fx[i] * im;
       vy[i] += h * fy[i] * im;
       vz[i] += h * (fz[i] * im + gz);
@@ -44,7 +49,7 @@ void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_dia
   double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z;
   double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
   double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
-  const double *restrict rad = g->rad;
+  const double r0 = s->model.radius[0], r1 = s->model.radius[1];
   const double *restrict xb = g->xb, *restrict yb = g->yb, *restrict zb = g->zb;
   /* in chunks: a vector loop for the kinematics, then a short scalar pass for the displacement's
    * top two, the guard and the walls of the grains that need them */
@@ -58,7 +63,7 @@ void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_dia
 #pragma omp simd
     for (int k = 0; k < n; k++) {
       const size_t i = c0 + (size_t)k;
-      const double im = inv_mass[i], ii = inv_inertia[i];
+      const double im = sp[i] ? im1 : im0, ii = sp[i] ? ii1 : ii0;
       double ux = vx[i], uy = vy[i], uz = vz[i], ox = wx[i], oy = wy[i], oz = wz[i];
       if (fused) { /* second kick of the step whose forces are now final */
         ux += h * fx[i] * im, uy += h * fy[i] * im, uz += h * (fz[i] * im + gz);
@@ -79,7 +84,7 @@ void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_dia
       const double dx = xi - xb[i], dy = yi - yb[i], dz = zi - zb[i];
       d2o[k] = dx * dx + dy * dy + dz * dz;
       /* NaN fails every comparison, so test for "inside" rather than "outside" */
-      const double rho2 = yi * yi + zi * zi, ri = rad[i];
+      const double rho2 = yi * yi + zi * zi, ri = sp[i] ? r1 : r0;
       const int inside = rho2 <= R2 && xi <= hl && xi >= -hl && ox1 == ox1 && oy1 == oy1 &&
                          oz1 == oz1 && ux1 == ux1 && uy1 == uy1 && uz1 == uz1;
       const int wall = rho2 > (R - ri) * (R - ri) || xi + ri > hl || xi - ri < -hl;

@@ -67,6 +67,21 @@ void tb_sim_set_grain(tb_sim *s, size_t i, int species, double x, double y, doub
 }
 
 int tb_sim_start(tb_sim *s, tb_err *err) {
+  /* the integrator takes 1/m, 1/I and R from the species (integrate.c): every grain must agree */
+  for (size_t i = 0; i < s->g.n; i++) {
+    const int sp = s->g.species[i];
+    if (sp >= TB_NSPECIES || s->g.rad[i] != s->model.radius[sp] ||
+        s->g.inv_mass[i] != 1.0 / s->model.mass[sp] ||
+        s->g.inv_inertia[i] != 1.0 / s->model.inertia[sp]) {
+      tb_err_add(err, TB_EXIT_INPUT,
+                 "grain %u: species %d with radius %g m and 1/m %g 1/kg, not the species' %g m "
+                 "and %g 1/kg (grains of one species must be identical in this version)",
+                 s->g.id[i], sp, s->g.rad[i], s->g.inv_mass[i],
+                 sp < TB_NSPECIES ? s->model.radius[sp] : 0.0,
+                 sp < TB_NSPECIES ? 1.0 / s->model.mass[sp] : 0.0);
+      return -1;
+    }
+  }
   if (tb_nlist_build(&s->nl, &s->cells, &s->g, s->step, err)) return -1;
   if (ensure_thread_diag(s, err)) return -1;
   partition(s, omp_get_max_threads());

@@ -14,6 +14,7 @@
 #include "cli.h"
 #include "tumble/scene.h"
 #include "tumble/sim.h"
+#include "tumble/state.h"
 #include "tumble/topology.h"
 
 typedef struct run_stat {
@@ -86,9 +87,8 @@ static int write_lammps(const tb_sim *s, const char *path) {
   return 0;
 }
 
-/* Cache of the settled bed (until tb_state_write/read is available for it): the arrays a restart
- * with tb_sim_start needs, keyed by a hash of the resolved profile and the settle length. */
-#define BED_MAGIC 0x54424245443031ULL /* "TBBED01" */
+/* Cache of the settled bed: a state file (tb_state_write, the checkpoint format), named by a hash
+ * of the resolved profile and the settle length. */
 static uint64_t fnv1a(const char *s, size_t n, uint64_t h) {
   for (size_t i = 0; i < n; i++)
     h = (h ^ (unsigned char)s[i]) * 1099511628211ULL;
@@ -105,41 +105,6 @@ static uint64_t bed_key(const tb_params *p, long settle_steps, size_t n) {
   uint64_t h = fnv1a(buf, len, 1469598103934665603ULL);
   free(buf);
   return h;
-}
-#define BED_FIELDS(X)                                                                              \
-  X(x)                                                                                             \
-  X(y) X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(x0) X(y0) X(z0) X(rad) X(inv_mass) X(inv_inertia)
-static int bed_save(const tb_sim *s, const char *path, uint64_t key) {
-  char tmp[700];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "wb");
-  if (!f) return -1;
-  const tb_grains *g = &s->g;
-  const uint64_t hdr[4] = {BED_MAGIC, key, g->n, (uint64_t)s->step};
-  int ok = fwrite(hdr, sizeof hdr, 1, f) == 1;
-#define W(fl) ok &= fwrite(g->fl, sizeof(double), g->n, f) == g->n;
-  BED_FIELDS(W)
-#undef W
-  ok &= fwrite(g->id, sizeof(uint32_t), g->n, f) == g->n;
-  ok &= fwrite(g->species, 1, g->n, f) == g->n;
-  ok &= fclose(f) == 0;
-  return ok && rename(tmp, path) == 0 ? 0 : -1;
-}
-static int bed_load(tb_sim *s, const char *path, uint64_t key) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return -1;
-  tb_grains *g = &s->g;
-  uint64_t hdr[4];
-  int ok =
-      fread(hdr, sizeof hdr, 1, f) == 1 && hdr[0] == BED_MAGIC && hdr[1] == key && hdr[2] == g->n;
-#define R(fl) ok = ok && fread(g->fl, sizeof(double), g->n, f) == g->n;
-  BED_FIELDS(R)
-#undef R
-  ok = ok && fread(g->id, sizeof(uint32_t), g->n, f) == g->n;
-  ok = ok && fread(g->species, 1, g->n, f) == g->n;
-  fclose(f);
-  if (ok) s->step = (long)hdr[3];
-  return ok ? 0 : -1;
 }
 
 static void usage_bench(void) {
@@ -242,16 +207,29 @@ int tb_cmd_bench(int argc, char **argv) {
     mkdir(dir, 0755);
     snprintf(dir, sizeof dir, "%s/.cache/tumble", home);
     mkdir(dir, 0755);
-    snprintf(cache, sizeof cache, "%s/bed-%016llx.bin", dir, (unsigned long long)key);
+    snprintf(cache, sizeof cache, "%s/bed-%016llx.state.h5", dir, (unsigned long long)key);
   }
-  if (cache[0] && bed_load(s, cache, key) == 0) {
-    if (tb_sim_start(s, &err)) return tb_cli_fail(&err, "bench");
+  tb_err cerr;
+  tb_err_clear(&cerr);
+  struct stat st_cache;
+  const int cached = cache[0] && stat(cache, &st_cache) == 0;
+  if (cached && tb_state_read(s, cache, &cerr) == 0 && s->step == settle_steps) {
     fprintf(stderr, "bench: settled bed read from the cache %s\n", cache);
   } else {
+    if (cached) { /* a damaged or foreign file: start from the profile again */
+      fprintf(stderr, "bench: cache %s not used (%s); settling again\n", cache,
+              cerr.count ? cerr.msg : "another step");
+      tb_sim_free(s);
+      if (tb_sim_init(s, &prof.p, &err)) return tb_cli_fail(&err, "bench");
+    }
     double t0 = omp_get_wtime();
     if (tb_sim_run(s, settle_steps, &err)) return tb_cli_fail(&err, "bench");
     fprintf(stderr, "bench: settled in %.1f s\n", omp_get_wtime() - t0);
-    if (cache[0] && bed_save(s, cache, key) == 0) fprintf(stderr, "bench: cached as %s\n", cache);
+    tb_err_clear(&cerr);
+    if (cache[0] && tb_state_write(s, cache, &cerr) == 0)
+      fprintf(stderr, "bench: cached as %s\n", cache);
+    else if (cache[0])
+      fprintf(stderr, "bench: cannot cache the bed: %s\n", cerr.msg);
   }
   if (lammps && write_lammps(s, lammps))
     return fprintf(stderr, "tumble bench: cannot write %s\n", lammps), TB_EXIT_INPUT;
@@ -370,10 +348,12 @@ int tb_cmd_bench(int argc, char **argv) {
               ph[1], ph[2], ph[3], ph[4], st[mi].npair, st[mi].ncontact, pins[k],
               k + 1 < nthr ? "," : "");
   }
-  printf("# Mps/s: million particle-steps/s; per core: median / min(threads, cores); eff: median / "
-         "(threads x 1-thread median); phases: wall time per step (forces = pair forces; integ = "
-         "the kick-drift sweep incl. zeroing and wall forces, walls = only evaluations outside a "
-         "step); nb/g: half-list pairs per grain; ct/g: grain-grain contacts per grain\n");
+  printf(
+      "# Mps/s: million particle-steps/s; per core: median / min(threads, cores); eff: median / "
+      "(threads x 1-thread median); phases: wall time per step (forces + integ = the step's "
+      "one pass: pair forces, and each layer's integration incl. zeroing and wall forces as "
+      "soon as its forces are final, split by thread 0's share; walls = only evaluations "
+      "outside a step); nb/g: half-list pairs per grain; ct/g: grain-grain contacts per grain\n");
   if (js) {
     fprintf(js, "  ]\n}\n");
     fclose(js);

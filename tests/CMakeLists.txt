@@ -21,3 +21,6 @@ add_test(NAME cli_restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.sh $<T
 add_test(NAME cli_kill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
 add_test(NAME cli_demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_demo.sh $<TARGET_FILE:tumble> ${CMAKE_SOURCE_DIR})
+# tumble bench: the settled-bed cache (state file) and the JSON report.
+add_test(NAME cli_bench COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench.sh $<TARGET_FILE:tumble>
+  ${CMAKE_SOURCE_DIR})

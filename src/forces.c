@@ -4,8 +4,9 @@
  * lies in layer b or b + 1. A pair is handled by the layer (block) of its first grain, which then
  * writes only to layers b and b + 1: the even blocks never touch each other, nor do the odd ones.
  * Two colors (even, odd), called by every thread of the step's team (sim.c); each thread does
- * the blocks of both colors in its contiguous range (tb_sim_thread_blocks), even before odd, and
- * only the two blocks at a range boundary are ordered across threads (a lock, not a barrier). The
+ * the blocks of both colors in its contiguous range (tb_sim_thread_blocks), the even block of two
+ * that share a layer first, and integrates each layer once its forces are final; only the two
+ * blocks at a range boundary are ordered across threads (a flag, not a barrier). The
  * blocks do not depend on the thread count and a block is done by one thread in a fixed order, so
  * every grain's force is summed in the same order on any number of threads: results are identical
  * bit for bit. Inside a block the pairs go through in chunks, read in place from the list (its

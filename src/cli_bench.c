@@ -248,7 +248,7 @@ int tb_cmd_bench(int argc, char **argv) {
       if (tb_sim_start(s, &err)) return tb_cli_fail(&err, "bench");
       memset(s->timer, 0, sizeof s->timer);
       for (int t = 0; t < s->nthread_diag; t++)
-        s->tbusy[t] = s->twait[t] = 0;
+        s->tstat[t].busy = s->tstat[t].wait = 0;
       s->nl.time_sort = 0;
       double npair = 0, ncont = 0;
       const long builds0 = s->nl.builds;
@@ -269,8 +269,8 @@ int tb_cmd_bench(int argc, char **argv) {
       st->phase[4] = s->timer[TB_TIMER_INTEGRATE] / steps;
       st->npair = npair / steps / (double)s->g.n;
       for (int t = 0; t < threads[k] && t < 64; t++) {
-        st->busy[t] = s->tbusy[t] / steps, st->wait[t] = s->twait[t] / steps;
-        st->speed[t] = s->part_nt == threads[k] ? s->speed[t] : 1.0;
+        st->busy[t] = s->tstat[t].busy / steps, st->wait[t] = s->tstat[t].wait / steps;
+        st->speed[t] = s->part_nt == threads[k] ? s->tstat[t].speed : 1.0;
         st->part[t] = s->part_nt == threads[k] ? s->part[t] : -1;
         st->part[t + 1] = s->part_nt == threads[k] ? s->part[t + 1] : -1;
       }

@@ -110,12 +110,7 @@ void tb_sim_free(tb_sim *s) {
   free(s->thread_diag);
   free(s->pass_flag);
   free(s->part);
-  free(s->speed);
-  free(s->acc_busy);
-  free(s->acc_work);
-  free(s->part_work);
-  free(s->tbusy);
-  free(s->twait);
+  free(s->tstat);
   memset(s, 0, sizeof *s);
 }
 
@@ -172,22 +167,23 @@ static void partition(tb_sim *s, int nt) {
   if (nt > s->nthread_diag || nt < 1) return;
   int measured = s->part_nt == nt && nt > 1;
   for (int t = 0; t < nt && measured; t++)
-    measured = s->acc_busy[t] > 0 && s->acc_work[t] > 0;
+    measured = s->tstat[t].acc_busy > 0 && s->tstat[t].acc_work > 0;
   if (measured) {
     double mean = 0;
     for (int t = 0; t < nt; t++)
-      mean += s->acc_work[t] / s->acc_busy[t] / nt;
+      mean += s->tstat[t].acc_work / s->tstat[t].acc_busy / nt;
     for (int t = 0; t < nt; t++) {
-      double v = 0.5 * s->speed[t] + 0.5 * (s->acc_work[t] / s->acc_busy[t]) / mean;
-      s->speed[t] = v < 0.25 ? 0.25 : (v > 4.0 ? 4.0 : v);
+      double v =
+          0.5 * s->tstat[t].speed + 0.5 * (s->tstat[t].acc_work / s->tstat[t].acc_busy) / mean;
+      s->tstat[t].speed = v < 0.25 ? 0.25 : (v > 4.0 ? 4.0 : v);
     }
   } else if (s->part_nt != nt) {
     for (int t = 0; t < nt; t++)
-      s->speed[t] = 1.0;
+      s->tstat[t].speed = 1.0;
   }
   double vsum = 0;
   for (int t = 0; t < nt; t++)
-    vsum += s->speed[t], s->acc_busy[t] = s->acc_work[t] = 0;
+    vsum += s->tstat[t].speed, s->tstat[t].acc_busy = s->tstat[t].acc_work = 0;
   const int nb = s->nblocks;
   double total = 0;
   for (int b = 0; b < nb; b++)
@@ -196,7 +192,7 @@ static void partition(tb_sim *s, int nt) {
   double share = 0, cum = 0;
   int b = 0;
   for (int k = 1; k < nt; k++) {
-    share += s->speed[k - 1] / vsum;
+    share += s->tstat[k - 1].speed / vsum;
     const double target = share * total;
     while (b < nb && cum + (double)block_work(s, b) <= target)
       cum += (double)block_work(s, b), b++;
@@ -208,9 +204,9 @@ static void partition(tb_sim *s, int nt) {
   }
   s->part[nt] = nb;
   for (int t = 0; t < nt; t++) {
-    s->part_work[t] = 0;
+    s->tstat[t].work = 0;
     for (int q = s->part[t]; q < s->part[t + 1]; q++)
-      s->part_work[t] += block_work(s, q);
+      s->tstat[t].work += block_work(s, q);
   }
   s->part_nt = nt;
 }
@@ -224,26 +220,15 @@ static int ensure_thread_diag(tb_sim *s, tb_err *err) {
   tb_pass_flag *f = aligned_alloc(64, (size_t)nt * sizeof *f); /* one cache line each */
   int *part = realloc(s->part, (size_t)(nt + 1) * sizeof *part);
   if (part) s->part = part;
-  double *sp = realloc(s->speed, (size_t)nt * sizeof *sp);
-  if (sp) s->speed = sp;
-  double *ab = realloc(s->acc_busy, (size_t)nt * sizeof *ab);
-  if (ab) s->acc_busy = ab;
-  double *aw = realloc(s->acc_work, (size_t)nt * sizeof *aw);
-  if (aw) s->acc_work = aw;
-  uint64_t *pw = realloc(s->part_work, (size_t)nt * sizeof *pw);
-  if (pw) s->part_work = pw;
-  double *tb = realloc(s->tbusy, (size_t)nt * sizeof *tb);
-  if (tb) s->tbusy = tb;
-  double *tw = realloc(s->twait, (size_t)nt * sizeof *tw);
-  if (tw) s->twait = tw;
-  if (!f || !part || !sp || !ab || !aw || !pw || !tb || !tw) {
+  tb_thread_stat *ts = realloc(s->tstat, (size_t)nt * sizeof *ts);
+  if (ts) s->tstat = ts;
+  if (!f || !part || !ts) {
     free(f);
     return tb_err_add(err, TB_EXIT_GUARD, "out of memory"), -1;
   }
   for (int t = 0; t < nt; t++)
     atomic_init(&f[t].even_done, s->pass);
-  for (int t = s->nthread_diag; t < nt; t++)
-    tb[t] = tw[t] = 0;
+  memset(ts + s->nthread_diag, 0, (size_t)(nt - s->nthread_diag) * sizeof *ts);
   free(s->pass_flag);
   s->pass_flag = f;
   s->part_nt = 0; /* recomputed for the new size */
@@ -347,12 +332,12 @@ static tb_thread_diag pass_run(tb_sim *s, int mode) {
   }
   const double el = omp_get_wtime() - t0;
   for (int t = 0; t < nt; t++)
-    s->tbusy[t] += s->thread_diag[t].busy - s->thread_diag[t].wait,
-        s->twait[t] += s->thread_diag[t].wait;
+    s->tstat[t].busy += s->thread_diag[t].busy - s->thread_diag[t].wait,
+        s->tstat[t].wait += s->thread_diag[t].wait;
   if (nt == s->part_nt)
     for (int t = 0; t < nt; t++) {
-      s->acc_busy[t] += s->thread_diag[t].busy - s->thread_diag[t].wait;
-      s->acc_work[t] += (double)s->part_work[t];
+      s->tstat[t].acc_busy += s->thread_diag[t].busy - s->thread_diag[t].wait;
+      s->tstat[t].acc_work += (double)s->tstat[t].work;
     }
   const tb_thread_diag *d0 = &s->thread_diag[0];
   const double share = d0->busy > 0 ? d0->integ / d0->busy : 0.0;

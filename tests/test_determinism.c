@@ -46,8 +46,8 @@ static double *run_once(const tb_params *p, int nthreads, int bind, long steps, 
       double vsum = 0;
       for (int t = 0; t < nthreads; t++) {
         ok &= s->part[t] <= s->part[t + 1];
-        ok &= s->speed[t] >= 0.25 && s->speed[t] <= 4.0;
-        vsum += s->speed[t];
+        ok &= s->tstat[t].speed >= 0.25 && s->tstat[t].speed <= 4.0;
+        vsum += s->tstat[t].speed;
       }
       CHECK(ok && vsum > 0.5 * nthreads && vsum < 2.0 * nthreads,
             "%d threads: bad partition (first %d, last %d of %d blocks, speeds sum %g)", nthreads,

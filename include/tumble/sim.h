@@ -48,6 +48,15 @@ static inline tb_thread_diag tb_thread_diag_empty(void) {
   return (tb_thread_diag){.bad = SIZE_MAX, .wall_i = SIZE_MAX};
 }
 
+typedef struct tb_thread_stat { /* per thread, for the partition and the bench report */
+  double speed;                 /* relative speed (mean 1), smoothed over list builds */
+  double acc_busy;              /* s of work (busy, not waiting) since the last partition */
+  double acc_work;              /* work done in that time (block_work units, sim.c) */
+  double work;                  /* work of its range in one pass */
+  double busy;                  /* s in passes, working (callers may reset busy and wait) */
+  double wait;                  /* s in passes, waiting for a neighbour's flag */
+} tb_thread_stat;
+
 typedef struct tb_pass_flag { /* per thread: the pass whose even range-end blocks are done */
   _Atomic long even_done;
   char pad[56];
@@ -82,11 +91,7 @@ typedef struct tb_sim {
    * build from the work of the blocks and the speed each thread showed since the last one */
   int part_nt;
   int *part;               /* part_nt + 1 block boundaries */
-  double *speed;           /* per thread: relative speed (mean 1), smoothed over list builds */
-  double *acc_busy;        /* per thread: s of work (busy, not waiting) since the last partition */
-  double *acc_work;        /* per thread: work done in that time (block_work units, sim.c) */
-  uint64_t *part_work;     /* per thread: work of its range in one pass */
-  double *tbusy, *twait;   /* per thread: s in passes, working and waiting (callers reset them) */
+  tb_thread_stat *tstat;   /* one per thread */
   tb_pass_flag *pass_flag; /* one per thread (tb_forces_pairs_team) */
   long pass;               /* passes so far: the value a thread's flag takes in this one */
   /* diagnostics of the last force evaluation */

@@ -119,7 +119,6 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, uint32_
     cb->cap = cap;
   }
   size_t m = 0;
-#if defined(__AVX512F__)
   /* Only the candidates that can reach some grain of the cell: nearer to the bounding box of the
    * cell's grains than R_max (of the cell) + R_j + skin. Exact, not a heuristic: a coordinate
    * difference to the box is at most the one to any grain inside it, and IEEE + and * are
@@ -133,6 +132,7 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, uint32_
       lo[d] = p[d] < lo[d] ? p[d] : lo[d], hi[d] = p[d] > hi[d] ? p[d] : hi[d];
     rmax = g->rad[i] > rmax ? g->rad[i] : rmax;
   }
+#if defined(__AVX512F__)
   const __m512d zero = _mm512_setzero_pd(), vrmax = _mm512_set1_pd(rmax),
                 vskin = _mm512_set1_pd(skin);
   const __m512d lox = _mm512_set1_pd(lo[0]), loy = _mm512_set1_pd(lo[1]),
@@ -166,16 +166,19 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, uint32_
       m += (size_t)__builtin_popcount(keep);
     }
 #else
-  for (int k = 0; k < ns; k++) {
-    const uint32_t len = se[k] - sb[k];
-    memcpy(cb->x + m, g->x + sb[k], len * sizeof(double));
-    memcpy(cb->y + m, g->y + sb[k], len * sizeof(double));
-    memcpy(cb->z + m, g->z + sb[k], len * sizeof(double));
-    memcpy(cb->r + m, g->rad + sb[k], len * sizeof(double));
-    for (uint32_t q = 0; q < len; q++)
-      cb->idx[m + q] = sb[k] + q;
-    m += len;
-  }
+  for (int k = 0; k < ns; k++)
+    for (uint32_t j = sb[k]; j < se[k]; j++) {
+      const double p[3] = {g->x[j], g->y[j], g->z[j]};
+      double d2 = 0;
+      for (int d = 0; d < 3; d++) {
+        const double a = lo[d] - p[d], b = p[d] - hi[d];
+        const double e = a > b ? (a > 0 ? a : 0) : (b > 0 ? b : 0);
+        d2 += e * e;
+      }
+      const double cut = rmax + g->rad[j] + skin;
+      if (d2 < cut * cut)
+        cb->x[m] = p[0], cb->y[m] = p[1], cb->z[m] = p[2], cb->r[m] = g->rad[j], cb->idx[m++] = j;
+    }
 #endif
   const size_t need = (m + 7) / 8 * 8;
   for (; m < need; m++) /* padding: never within range, and index 0 is never after i */

@@ -8,12 +8,26 @@
 
 #define TB_ALIGN 64
 
-static void *aligned(size_t bytes) {
+/* A zeroed buffer of at least bytes, registered in g for tb_grains_free. Every buffer starts at
+ * its own offset modulo 4 KiB (a multiple of 64 bytes: 64 distinct L1 sets for up to 64 buffers).
+ * Without it, element i of every array falls in the same cache set once the arrays are large
+ * enough to come page-aligned from mmap (more than ~16 000 grains), and the ~27 arrays that one
+ * sweep streams together thrash the 12-way L1: measured on this machine, 21 arrays of 30 292
+ * doubles updated in place took 3.98 ms page-aligned and 0.28 ms skewed. */
+static void *buffer(tb_grains *g, size_t bytes) {
+  if (g->nraw == g->capraw) {
+    const int cap = g->capraw ? 2 * g->capraw : 48;
+    void **r = realloc(g->raw, (size_t)cap * sizeof *r);
+    if (!r) return NULL;
+    g->raw = r, g->capraw = cap;
+  }
+  const size_t skew = (size_t)(g->nraw * 5 % 64) * TB_ALIGN;
+  const size_t sz = (bytes + TB_ALIGN - 1) / TB_ALIGN * TB_ALIGN + skew;
   void *p = NULL;
-  size_t sz = (bytes + TB_ALIGN - 1) / TB_ALIGN * TB_ALIGN;
-  if (posix_memalign(&p, TB_ALIGN, sz ? sz : TB_ALIGN) != 0) return NULL;
-  memset(p, 0, sz ? sz : TB_ALIGN);
-  return p;
+  if (posix_memalign(&p, 4096, sz ? sz : 4096) != 0) return NULL;
+  memset(p, 0, sz ? sz : 4096);
+  g->raw[g->nraw++] = p;
+  return (char *)p + skew;
 }
 
 size_t tb_grains_bytes_per_grain(void) {
@@ -29,14 +43,14 @@ int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err) {
   g->cap = cap;
   int ok = 1;
   /* + 8: the pair loop (forces.c) loads 8 consecutive entries from any grain's index */
-#define ALLOC(f) ok &= (g->f = aligned((cap + 8) * sizeof(double))) != NULL;
+#define ALLOC(f) ok &= (g->f = buffer(g, (cap + 8) * sizeof(double))) != NULL;
   TB_GRAINS_DOUBLE_FIELDS(ALLOC)
 #undef ALLOC
-  ok &= (g->species = aligned(cap + 8)) != NULL; /* +8: forces.c reads bytes as 32-bit words */
-  ok &= (g->id = aligned(cap * sizeof(uint32_t))) != NULL;
-  ok &= (g->spare_d = aligned((cap + 8) * sizeof(double))) != NULL; /* swapped with fields */
-  ok &= (g->spare_u32 = aligned(cap * sizeof(uint32_t))) != NULL;
-  ok &= (g->spare_u8 = aligned(cap + 8)) != NULL;
+  ok &= (g->species = buffer(g, cap + 8)) != NULL; /* +8: forces.c reads bytes as 32-bit words */
+  ok &= (g->id = buffer(g, cap * sizeof(uint32_t))) != NULL;
+  ok &= (g->spare_d = buffer(g, (cap + 8) * sizeof(double))) != NULL; /* swapped with fields */
+  ok &= (g->spare_u32 = buffer(g, cap * sizeof(uint32_t))) != NULL;
+  ok &= (g->spare_u8 = buffer(g, cap + 8)) != NULL;
   if (!ok) {
     tb_err_add(err, TB_EXIT_INPUT, "out of memory allocating %zu grains (%zu bytes each)", cap,
                tb_grains_bytes_per_grain());
@@ -47,17 +61,10 @@ int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err) {
 }
 
 void tb_grains_free(tb_grains *g) {
-#define FREE(f) free(g->f);
-  TB_GRAINS_DOUBLE_FIELDS(FREE)
-#undef FREE
-  free(g->species);
-  free(g->id);
-  free(g->spare_d);
-  for (int t = 0; t < g->nspare_t; t++)
-    free(g->spare_t[t]);
+  for (int k = 0; k < g->nraw; k++) /* every array and spare, whichever field holds it now */
+    free(g->raw[k]);
+  free(g->raw);
   free(g->spare_t);
-  free(g->spare_u32);
-  free(g->spare_u8);
   memset(g, 0, sizeof *g);
 }
 
@@ -83,7 +90,7 @@ void tb_grains_permute(tb_grains *g, const uint32_t *perm) {
     if (sp) {
       g->spare_t = sp;
       for (; g->nspare_t < nt - 1; g->nspare_t++)
-        if (!(sp[g->nspare_t] = aligned((g->cap + 8) * sizeof(double)))) break;
+        if (!(sp[g->nspare_t] = buffer(g, (g->cap + 8) * sizeof(double)))) break;
     }
   }
   double **fields[] = {

@@ -33,6 +33,8 @@ typedef struct tb_grains {
   uint8_t *spare_u8;
   double **spare_t; /* one more spare double array per thread beyond the first (permute) */
   int nspare_t;
+  void **raw; /* every buffer allocated (grains.c), for free: permutations swap the fields' */
+  int nraw, capraw;
 } tb_grains;
 
 /* Every double array of tb_grains, in one list so that alloc, free, permute and the checkpoint

@@ -353,7 +353,8 @@ int tb_cmd_run(int argc, char **argv) {
                     s->timer[TB_TIMER_NEIGHBOR] + s->timer[TB_TIMER_INTEGRATE];
   fprintf(stderr,
           "summary: time per phase: pairs %.1f%%, neighbours+sort %.1f%%, integration "
-          "with walls and zeroing (one sweep) %.1f%%\n",
+          "with walls and zeroing %.1f%% (pairs and integration share one pass per step, split "
+          "by thread 0's share)\n",
           100 * s->timer[TB_TIMER_PAIRS] / tt, 100 * s->timer[TB_TIMER_NEIGHBOR] / tt,
           100 * (s->timer[TB_TIMER_INTEGRATE] + s->timer[TB_TIMER_WALLS]) / tt);
   fprintf(stderr,

@@ -66,6 +66,9 @@ void tb_nlist_top2_disp2(const tb_grains *g, double *m1, double *m2) {
   *m1 = a, *m2 = b;
 }
 
+/* Grains of a 2 x 2 group of cells up to which the group shares one candidate buffer. */
+#define TB_GROUP_MAX 8
+
 /* Candidates shared by the grains of one cell: the grains of the cells (dx = 0, 1) x 3 x 3 around
  * it that can come after them (layer ix - 1 and the cells of layer ix with a lower rank hold only
  * earlier grains), copied contiguously in the order the stencil visits them, padded to a multiple
@@ -82,20 +85,19 @@ static void cand_free(cand_buf *cb) {
   memset(cb, 0, sizeof *cb);
 }
 
-/* Fill cb for the cell lin whose grains start at index first; returns -1 when out of memory. */
-static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, uint32_t lin,
-                     uint32_t first, cand_buf *cb) {
+/* Fill cb for the grains [first, last) of layer ix that lie in the cells y0..y1 x z0..z1 of it
+ * (one cell, or an aligned 2 x 2 group of cells: consecutive in the Morton order of the layer):
+ * their stencil is the cells y0 - 1..y1 + 1 x z0 - 1..z1 + 1 of layers ix and ix + 1. Returns -1
+ * when out of memory. */
+static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, int ix, int y0, int y1,
+                     int z0, int z1, uint32_t first, uint32_t last, cand_buf *cb) {
   const int nx = c->n[0], ny = c->n[1], nz = c->n[2];
-  const int ix = (int)(lin % (uint32_t)nx), iy = (int)(lin / (uint32_t)nx % (uint32_t)ny),
-            iz = (int)(lin / ((uint32_t)nx * (uint32_t)ny));
-  uint32_t sb[18], se[18];
+  uint32_t sb[32], se[32];
   int ns = 0;
   size_t total = 0;
-  for (int dz = -1; dz <= 1; dz++) {
-    const int cz = iz + dz;
+  for (int cz = z0 - 1; cz <= z1 + 1; cz++) {
     if (cz < 0 || cz >= nz) continue;
-    for (int dy = -1; dy <= 1; dy++) {
-      const int cy = iy + dy;
+    for (int cy = y0 - 1; cy <= y1 + 1; cy++) {
       if (cy < 0 || cy >= ny) continue;
       for (int dx = 0; dx <= 1; dx++) {
         const int cx = ix + dx;
@@ -123,7 +125,6 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, uint32_
    * cell's grains than R_max (of the cell) + R_j + skin. Exact, not a heuristic: a coordinate
    * difference to the box is at most the one to any grain inside it, and IEEE + and * are
    * monotonic, so every pair scan_grain would accept survives (the list does not change). */
-  const uint32_t last = c->start[c->rank_of_cell[lin] + 1];
   double lo[3] = {g->x[first], g->y[first], g->z[first]}, hi[3] = {lo[0], lo[1], lo[2]};
   double rmax = g->rad[first];
   for (uint32_t i = first + 1; i < last; i++) {
@@ -285,9 +286,29 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
     for (int b = 0; b < nlay; b++) {
       const size_t off = used;
       const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
-      for (uint32_t i = i0; i < i1 && !oom;) { /* one cell at a time */
-        const uint32_t lin = c->gcell[i], cell_end = c->start[c->rank_of_cell[lin] + 1];
-        if (cand_fill(c, g, nl->skin, lin, i, &cb)) {
+      for (uint32_t i = i0; i < i1 && !oom;) {
+        /* one cell at a time, or its aligned 2 x 2 group of cells in the layer when the group
+         * holds few grains (large grains: ~2 per cell): one candidate buffer then serves the
+         * whole group, and filling it, not scanning it, is what costs there */
+        const uint32_t lin = c->gcell[i];
+        const int ix = (int)(lin % (uint32_t)c->n[0]),
+                  iy = (int)(lin / (uint32_t)c->n[0] % (uint32_t)c->n[1]),
+                  iz = (int)(lin / ((uint32_t)c->n[0] * (uint32_t)c->n[1]));
+        int y0 = iy, y1 = iy, z0 = iz, z1 = iz;
+        uint32_t cell_end = c->start[c->rank_of_cell[lin] + 1];
+        const int gy0 = iy & ~1, gz0 = iz & ~1; /* the group: consecutive ranks, lowest first */
+        const int nx = c->n[0], ny = c->n[1];
+        if (c->start[c->rank_of_cell[ix + nx * (gy0 + ny * gz0)]] == i) { /* i is its first grain */
+          const int gy1 = gy0 + 1 < ny ? gy0 + 1 : gy0, gz1 = gz0 + 1 < c->n[2] ? gz0 + 1 : gz0;
+          uint32_t gend = cell_end;
+          for (int cz = gz0; cz <= gz1; cz++)
+            for (int cy = gy0; cy <= gy1; cy++) {
+              const uint32_t e = c->start[c->rank_of_cell[ix + nx * (cy + ny * cz)] + 1];
+              gend = e > gend ? e : gend;
+            }
+          if (gend - i <= TB_GROUP_MAX) y0 = gy0, y1 = gy1, z0 = gz0, z1 = gz1, cell_end = gend;
+        }
+        if (cand_fill(c, g, nl->skin, ix, y0, y1, z0, z1, i, cell_end, &cb)) {
           oom = 1;
           break;
         }

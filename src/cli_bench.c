@@ -337,16 +337,23 @@ int tb_cmd_bench(int argc, char **argv) {
                1e6 * st[mi].wait[t], st[mi].part[t], st[mi].part[t + 1], st[mi].speed[t]);
       printf("\n");
     }
-    if (js)
+    if (js) {
       fprintf(js,
               "    {\"threads\": %d, \"pss_median\": %.6g, \"pss_min\": %.6g, \"pss_max\": %.6g, "
               "\"pss_per_core_median\": %.6g, \"efficiency\": %.4f, \"phase_s_per_step\": "
               "{\"forces\": %.6g, \"walls\": %.6g, \"neighbours\": %.6g, \"sort\": %.6g, "
               "\"integration\": %.6g}, \"neighbours_per_grain\": %.4g, "
-              "\"contacts_per_grain\": %.4g, \"pinning\": \"%s\"}%s\n",
+              "\"contacts_per_grain\": %.4g, \"pinning\": \"%s\", \"per_thread\": [",
               threads[k], med, v[0], v[repeat - 1], med / cores, isnan(eff) ? -1.0 : eff, ph[0],
-              ph[1], ph[2], ph[3], ph[4], st[mi].npair, st[mi].ncontact, pins[k],
-              k + 1 < nthr ? "," : "");
+              ph[1], ph[2], ph[3], ph[4], st[mi].npair, st[mi].ncontact, pins[k]);
+      for (int t = 0; t < threads[k] && t < 64; t++) /* the run nearest the median */
+        fprintf(js,
+                "%s{\"busy_s_per_step\": %.6g, \"wait_s_per_step\": %.6g, \"blocks\": [%d, %d], "
+                "\"speed\": %.4f}",
+                t ? ", " : "", st[mi].busy[t], st[mi].wait[t], st[mi].part[t], st[mi].part[t + 1],
+                st[mi].speed[t]);
+      fprintf(js, "]}%s\n", k + 1 < nthr ? "," : "");
+    }
   }
   printf(
       "# Mps/s: million particle-steps/s; per core: median / min(threads, cores); eff: median / "

@@ -26,6 +26,12 @@ for j in (a, b):
         assert r["pss_median"] > 0 and r["pss_min"] <= r["pss_median"] <= r["pss_max"], r
         assert set(r["phase_s_per_step"]) == {"forces", "walls", "neighbours", "sort", "integration"}
         assert r["neighbours_per_grain"] > 1 and r["contacts_per_grain"] > 0.5, r
+        pt = r["per_thread"]  # each thread's working time, range of x-blocks and speed
+        assert len(pt) == r["threads"], pt
+        if r["threads"] > 1:
+            assert pt[0]["blocks"][0] == 0 and all(pt[t]["blocks"][1] == pt[t + 1]["blocks"][0]
+                                                   for t in range(len(pt) - 1)), pt
+            assert all(p["busy_s_per_step"] > 0 and 0.25 <= p["speed"] <= 4 for p in pt), pt
     assert 0 < j["bytes_per_grain"] <= 400, j["bytes_per_grain"]
 for ra, rb in zip(a["runs"], b["runs"]):  # the same bed, the same deterministic runs
     assert ra["neighbours_per_grain"] == rb["neighbours_per_grain"], (ra, rb)

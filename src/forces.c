@@ -301,8 +301,9 @@ static void integrate_layer(tb_sim *s, int L, int mode, tb_thread_diag *slot) {
   slot->integ += omp_get_wtime() - t0;
 }
 
-void tb_forces_pairs_team(tb_sim *s, int mode, tb_thread_diag *slot) {
+void tb_forces_pairs_team(tb_sim *s, int mode, tb_thread_diag *out) {
   const double t_start = omp_get_wtime();
+  tb_thread_diag mine = *out, *slot = &mine; /* kept local, written back once */
   law_table L;
   for (int a = 0; a < 2; a++)
     for (int b = 0; b < 2; b++) {
@@ -355,4 +356,5 @@ void tb_forces_pairs_team(tb_sim *s, int mode, tb_thread_diag *slot) {
     integrate_layer(s, b + 1, mode, slot);
   }
   slot->busy = omp_get_wtime() - t_start;
+  *out = mine;
 }

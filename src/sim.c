@@ -214,8 +214,11 @@ static void partition(tb_sim *s, int nt) {
 static int ensure_thread_diag(tb_sim *s, tb_err *err) {
   const int nt = omp_get_max_threads();
   if (nt <= s->nthread_diag) return 0;
-  tb_thread_diag *d = realloc(s->thread_diag, (size_t)nt * sizeof *d);
+  /* one cache line per slot (64-byte aligned): threads write their slots during the pass */
+  tb_thread_diag *d = aligned_alloc(64, (size_t)nt * sizeof *d);
   if (!d) return tb_err_add(err, TB_EXIT_GUARD, "out of memory"), -1;
+  if (s->thread_diag) memcpy(d, s->thread_diag, (size_t)s->nthread_diag * sizeof *d);
+  free(s->thread_diag);
   s->thread_diag = d;
   tb_pass_flag *f = aligned_alloc(64, (size_t)nt * sizeof *f); /* one cache line each */
   int *part = realloc(s->part, (size_t)(nt + 1) * sizeof *part);

@@ -5,10 +5,11 @@
  *   v <- v + dt/2 a(t);  x <- x + dt v;  v_pred = v + dt/2 a(t);  a(t+dt) = F(x, v_pred)/m;
  *   v <- v + dt/2 a(t+dt)
  * Inside tb_sim_run the second kick of a step and the first kick and drift of the next are one
- * sweep over the grains (tb_integrate_kick_drift, fused = 1), with the same operations in the same
- * order as the two separate kicks, so the result is the same bit for bit; the same sweep zeroes the
- * forces and adds the wall forces (walls need only the grain's own new position and predicted
- * velocities), so one step reads and writes the grain arrays once before the pair loop.
+ * sweep (tb_integrate_range, TB_SWEEP_FUSED), with the same operations in the same order as the two
+ * separate kicks, so the result is the same bit for bit; the same sweep zeroes the forces and adds
+ * the wall forces (walls need only the grain's own new position and predicted velocities). The
+ * pair pass (forces.c) calls it on each cell layer as soon as that layer's forces are final, so a
+ * step reads and writes each layer's arrays while they are still in cache.
  * The sweep also checks every grain in release builds: a NaN or a centre outside the drum stops
  * the run with the grain, the step and what to change. */
 #include <math.h>

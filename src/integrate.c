@@ -92,10 +92,7 @@ void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_dia
       fo[k] = (unsigned char)((inside ? 0 : 1) | (wall ? 2 : 0));
     }
     for (int k = 0; k < n; k++) {
-      const double d2 = d2c[k];
-      const double lo = d2 < md2 ? d2 : md2; /* keep the two largest, branch-free */
-      md2b = lo > md2b ? lo : md2b;
-      md2 = d2 > md2 ? d2 : md2;
+      tb_top2_add(d2c[k], &md2, &md2b);
       if (!flag[k]) continue;
       const size_t i = c0 + (size_t)k;
       if ((flag[k] & 1) && i < bad) bad = i;

@@ -58,10 +58,7 @@ void tb_nlist_top2_disp2(const tb_grains *g, double *m1, double *m2) {
   double a = 0.0, b = 0.0;
   for (size_t i = 0; i < g->n; i++) {
     const double dx = g->x[i] - g->xb[i], dy = g->y[i] - g->yb[i], dz = g->z[i] - g->zb[i];
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    const double lo = d2 < a ? d2 : a;
-    b = lo > b ? lo : b;
-    a = d2 > a ? d2 : a;
+    tb_top2_add(dx * dx + dy * dy + dz * dz, &a, &b);
   }
   *m1 = a, *m2 = b;
 }

@@ -132,31 +132,14 @@ static uint64_t block_work(const tb_sim *s, int b) {
   return 3 * pairs + 4 * grains;
 }
 
-/* Boundary k of nt: the block start whose work before it is nearest to k/nt of the total. */
-static int thread_boundary(const tb_sim *s, int k, int nt, uint64_t total) {
-  const int nb = s->nblocks;
-  if (k <= 0) return 0;
-  if (k >= nt) return nb;
-  const uint64_t target = total * (uint64_t)k; /* in units of work / nt */
-  uint64_t before = 0, cum = 0;                /* work before blocks b - 1 and b, times nt */
-  for (int b = 0; b <= nb; b++) {
-    if (cum >= target) return b > 0 && target - before <= cum - target ? b - 1 : b;
-    before = cum;
-    if (b < nb) cum += block_work(s, b) * (uint64_t)nt;
-  }
-  return nb;
-}
-
 void tb_sim_thread_blocks(const tb_sim *s, int t, int nt, int *b0, int *b1) {
   if (nt == s->part_nt) {
     *b0 = s->part[t], *b1 = s->part[t + 1];
     return;
   }
-  uint64_t total = 0; /* no partition for this thread count yet: equal speeds */
-  for (int b = 0; b < s->nblocks; b++)
-    total += block_work(s, b);
-  *b0 = thread_boundary(s, t, nt, total);
-  *b1 = thread_boundary(s, t + 1, nt, total);
+  /* a team of another size than the partition's (tb_sim's own regions never are: they call
+   * ensure_partition first): thread 0 does everything, which is correct on any team */
+  *b0 = 0, *b1 = t == 0 ? s->nblocks : 0;
 }
 
 /* The partition for nt threads after a list build: the speeds measured since the last one
@@ -211,6 +194,13 @@ static void partition(tb_sim *s, int nt) {
   s->part_nt = nt;
 }
 
+/* Per-thread slots and a partition for the team size of the next parallel region. */
+static int ensure_partition(tb_sim *s, tb_err *err) {
+  if (ensure_thread_diag(s, err)) return -1;
+  if (s->part_nt != omp_get_max_threads()) partition(s, omp_get_max_threads());
+  return 0;
+}
+
 static int ensure_thread_diag(tb_sim *s, tb_err *err) {
   const int nt = omp_get_max_threads();
   if (nt <= s->nthread_diag) return 0;
@@ -235,8 +225,7 @@ static int ensure_thread_diag(tb_sim *s, tb_err *err) {
   free(s->pass_flag);
   s->pass_flag = f;
   s->part_nt = 0; /* recomputed for the new size */
-  memset(d + s->nthread_diag, 0,
-         (size_t)(nt - s->nthread_diag) * sizeof *d); /* walls.c leaves md2b */
+  memset(d + s->nthread_diag, 0, (size_t)(nt - s->nthread_diag) * sizeof *d);
   s->thread_diag = d, s->nthread_diag = nt;
   return 0;
 }
@@ -247,10 +236,8 @@ static tb_thread_diag reduce_threads(const tb_thread_diag *d, int nt) {
   tb_thread_diag r = d[0];
   for (int t = 1; t < nt; t++) {
     /* the two largest of the union of both pairs (the same on any partition) */
-    const double lo = d[t].md2 < r.md2 ? d[t].md2 : r.md2;
-    const double b2 = d[t].md2b > r.md2b ? d[t].md2b : r.md2b;
-    if (d[t].md2 > r.md2) r.md2 = d[t].md2;
-    r.md2b = lo > b2 ? lo : b2;
+    tb_top2_add(d[t].md2, &r.md2, &r.md2b);
+    tb_top2_add(d[t].md2b, &r.md2, &r.md2b);
     if (d[t].bad < r.bad) r.bad = d[t].bad;
     if (d[t].wall_ratio > r.wall_ratio ||
         (d[t].wall_ratio == r.wall_ratio && d[t].wall_i < r.wall_i))
@@ -300,7 +287,7 @@ static int overlap_guard(tb_sim *s, double wall_ratio, uint32_t wall_id, tb_err 
 
 /* Forces at the current state in the order of a step: zero, walls, then pairs. */
 int tb_sim_forces(tb_sim *s, tb_err *err) {
-  if (ensure_thread_diag(s, err)) return -1;
+  if (ensure_partition(s, err)) return -1;
   const double t0 = omp_get_wtime();
   int nt = 1;
   s->pass++;
@@ -351,7 +338,7 @@ static tb_thread_diag pass_run(tb_sim *s, int mode) {
 
 int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
   if (nsteps <= 0) return 0;
-  if (ensure_thread_diag(s, err)) return -1;
+  if (ensure_partition(s, err)) return -1;
   const double skin = s->p.skin;
   /* the first kick and drift from the full-step state the caller holds */
   const double t0 = omp_get_wtime();

@@ -156,6 +156,15 @@ static const scase cases[] = {
 };
 #define NCASES (int)(sizeof cases / sizeof cases[0])
 
+/* The contact table of the impact profile with both species present, and case c's law in it. */
+static const tb_pair_law *case_law(const scase *c, double e, tb_contact_model *m) {
+  tb_profile prof;
+  impact_profile(&prof, e);
+  const int present[TB_NSPECIES] = {1, 1};
+  tb_contact_model_init(m, &prof.p, present);
+  return law_of(m, c->kind, c->a, c->b);
+}
+
 static void case_label(const scase *c, char *buf, size_t len) {
   if (c->kind == PAIR)
     snprintf(buf, len, "%s-%s", sp_name[c->a], sp_name[c->b]);
@@ -226,12 +235,8 @@ static void check_accuracy(double e, double tol_exact, int against_set) {
   for (int c = 0; c < NCASES; c++) {
     char label[64], what[256];
     case_label(&cases[c], label, sizeof label);
-    tb_profile prof;
-    impact_profile(&prof, e);
     tb_contact_model m;
-    const int present[TB_NSPECIES] = {1, 1};
-    tb_contact_model_init(&m, &prof.p, present);
-    const double dt = law_of(&m, cases[c].kind, cases[c].a, cases[c].b)->contact_time / 30;
+    const double dt = case_law(&cases[c], e, &m)->contact_time / 30;
     double emin = INFINITY, emax = -INFINITY, tmax = 0;
     for (int ph = 0; ph < 4; ph++) {
       impact r;
@@ -273,12 +278,8 @@ static void check_convergence(double e, int with_tc) {
   for (int c = 0; c < NCASES; c++) {
     char label[64], what[256];
     case_label(&cases[c], label, sizeof label);
-    tb_profile prof;
-    impact_profile(&prof, e);
     tb_contact_model m;
-    const int present[TB_NSPECIES] = {1, 1};
-    tb_contact_model_init(&m, &prof.p, present);
-    const tb_pair_law *law = law_of(&m, cases[c].kind, cases[c].a, cases[c].b);
+    const tb_pair_law *law = case_law(&cases[c], e, &m);
     const double beta = law->gamma_n / (2 * law->m_eff), w0 = sqrt(law->k / law->m_eff);
     const double w = sqrt(w0 * w0 - beta * beta), t_star = (PI - 2 * atan(beta / w)) / w;
     const double n0 = round(30 * t_star / law->contact_time);

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "beds.h"
 #include "check.h"
 #include "tumble/params.h"
 #include "tumble/scene.h"
@@ -109,18 +110,13 @@ static void check_list(const tb_sim *s, uint64_t *keys, stats *st) {
 
 int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
-  /* Bidisperse bed: a 25 mm slab of small grains (filled to 8 cm) between layers of large ones in a
-   * 5 cm drum, 2 404 grains. Rotating at 1 rev/s and stirred with random velocities of up to
-   * 0.3 m/s (impact overlap v sqrt(m_eff/k) ~ 1 % of d_S, far below the 10 % guard), so that grains
-   * cross the skin every few tens of steps while the bed stays dense. */
+  /* The bidisperse bed (beds.h), stirred with random velocities of up to 0.3 m/s (impact overlap
+   * v sqrt(m_eff/k) ~ 1 % of d_S, far below the 10 % guard), so that grains cross the skin every
+   * few tens of steps while the bed stays dense. */
   tb_profile prof;
   tb_params_defaults(&prof);
   tb_params *p = &prof.p;
-  p->drum_length = 0.05;
-  p->scene_kind = TB_SCENE_PULSE;
-  p->pulse_length = 0.025;
-  p->pulse_count = 0;
-  p->rotation_rate = 1.0;
+  bidisperse_bed(p);
   tb_err err;
   tb_err_clear(&err);
   tb_sim *s = malloc(sizeof *s);

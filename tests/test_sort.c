@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "beds.h"
 #include "check.h"
 #include "tumble/params.h"
 #include "tumble/scene.h"
@@ -151,8 +152,9 @@ static void test_one_build(const tb_params *p) {
   /* hot fields as functions of the id (positions stay those of the scene) */
 #define HOT(X)                                                                                     \
   X(vx, 1)                                                                                         \
-  X(vy, 2) X(vz, 3) X(wx, 4) X(wy, 5) X(wz, 6) X(px, 7) X(py, 8) X(pz, 9) X(qx, 10) X(qy, 11)      \
-      X(qz, 12) X(fx, 13) X(fy, 14) X(fz, 15) X(tx, 16) X(ty, 17) X(tz, 18)
+  X(vy, 2)                                                                                         \
+  X(vz, 3) X(wx, 4) X(wy, 5) X(wz, 6) X(px, 7) X(py, 8) X(pz, 9) X(qx, 10) X(qy, 11) X(qz, 12)     \
+      X(fx, 13) X(fy, 14) X(fz, 15) X(tx, 16) X(ty, 17) X(tz, 18)
 #define SET(f, k) g->f[i] = (k)*1e3 + (double)g->id[i];
   for (size_t i = 0; i < n; i++) {
     HOT(SET)
@@ -297,17 +299,12 @@ static void test_many_builds(const tb_params *p) {
 
 int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
-  /* The bidisperse bed of test_neighbor: a 25 mm slab of small grains between layers of large ones
-   * in a 5 cm drum (2 404 grains), rotating at 1 rev/s and stirred with random velocities of up to
-   * 0.1 m/s: a rebuild every few tens of steps. */
+  /* The bidisperse bed (beds.h), stirred with random velocities of up to 0.1 m/s: a rebuild every
+   * few tens of steps. */
   tb_profile prof;
   tb_params_defaults(&prof);
   tb_params *p = &prof.p;
-  p->drum_length = 0.05;
-  p->scene_kind = TB_SCENE_PULSE;
-  p->pulse_length = 0.025;
-  p->pulse_count = 0;
-  p->rotation_rate = 1.0;
+  bidisperse_bed(p);
   test_one_build(p);
   test_many_builds(p);
   free(species_of_id);

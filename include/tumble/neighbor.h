@@ -49,6 +49,13 @@ void tb_nlist_free(tb_nlist *nl);
 /* Sort the grains by cell (permuting every grain array), then rebuild the list. On a capacity
  * problem the error names the grain and what to change. */
 int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *err);
+/* Add a squared displacement to a running top two (*m1 >= *m2, both 0 to start), branch-free;
+ * the top two of a union is the top two of its parts' top twos added one by one. */
+static inline void tb_top2_add(double d2, double *m1, double *m2) {
+  const double lo = d2 < *m1 ? d2 : *m1;
+  *m2 = lo > *m2 ? lo : *m2;
+  *m1 = d2 > *m1 ? d2 : *m1;
+}
 /* The largest and the second largest squared displacement (of two different grains; 0 if n < 2)
  * since the last build. */
 void tb_nlist_top2_disp2(const tb_grains *g, double *m1, double *m2);

@@ -104,6 +104,7 @@ void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *
   out->rotations = q->time / a->period;
   out->ke_trans = bed.ke_trans, out->ke_rot = bed.ke_rot;
   out->angle_deg = bed.angle_deg;
+  out->omega_orbit = bed.omega_orbit;
   memcpy(out->com, bed.com, sizeof out->com);
   out->inside = (long)bed.inside;
   out->max_overlap = q->max_overlap;

@@ -16,6 +16,8 @@ typedef struct cli {
   int force;
   int bind;            /* tb_bind_mode (tumble/topology.h): --bind cores|none, default none */
   const char *restart; /* checkpoint to continue from (tumble run --restart) */
+  const char *from;    /* bed to start a new run from (tumble run --from; bed.h) */
+  long snapshot;       /* --snapshot K: row of an output file's /snapshots, -1 the last */
 } cli;
 
 int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err);
@@ -26,5 +28,6 @@ int tb_cmd_check(int argc, char **argv);
 int tb_cmd_run(int argc, char **argv);
 int tb_cmd_info(int argc, char **argv);  /* cli_info.c */
 int tb_cmd_bench(int argc, char **argv); /* cli_bench.c */
+int tb_cmd_export(int argc, char **argv); /* cli_export.c */
 
 #endif

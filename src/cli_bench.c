@@ -12,6 +12,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "tumble/bed.h"
 #include "tumble/scene.h"
 #include "tumble/sim.h"
 #include "tumble/state.h"
@@ -38,53 +39,15 @@ static double bytes_per_grain(const tb_sim *s) {
          (double)s->nblocks * sizeof(tb_block_diag) / n;
 }
 
-/* LAMMPS data file of the current bed (atom_style sphere), for bench/lammps_compare.sh. */
+/* LAMMPS data file of the current bed (bed.h), for bench/lammps_compare.sh. */
 static int write_lammps(const tb_sim *s, const char *path) {
-  FILE *f = fopen(path, "w");
-  if (!f) return -1;
-  const tb_grains *g = &s->g;
-  const double R = s->radius, hl = s->half_len;
-  fprintf(f, "tumble settled bed: %zu grains, step %ld, t = %.9g s\n\n%zu atoms\n2 atom types\n\n",
-          g->n, s->step, tb_sim_time(s), g->n);
-  fprintf(f, "%.9g %.9g xlo xhi\n%.9g %.9g ylo yhi\n%.9g %.9g zlo zhi\n\nAtoms # sphere\n\n",
-          -hl - 0.01, hl + 0.01, -R - 0.01, R + 0.01, -R - 0.01, R + 0.01);
-  const double dens = s->p.density;
-  for (size_t i = 0; i < g->n; i++)
-    fprintf(f, "%u %d %.17g %.17g %.17g %.17g %.17g\n", g->id[i] + 1, g->species[i] + 1,
-            2 * g->rad[i], dens, g->x[i], g->y[i], g->z[i]);
-  fprintf(f, "\nVelocities\n\n");
-  for (size_t i = 0; i < g->n; i++)
-    fprintf(f, "%u %.17g %.17g %.17g %.17g %.17g %.17g\n", g->id[i] + 1, g->vx[i], g->vy[i],
-            g->vz[i], g->wx[i], g->wy[i], g->wz[i]);
-  fclose(f);
-  /* the coefficients of the same model, as LAMMPS variables (path.vars) */
-  char vpath[600];
-  snprintf(vpath, sizeof vpath, "%s.vars", path);
-  f = fopen(vpath, "w");
-  if (!f) return -1;
-  const tb_contact_model *m = &s->model;
-  const double gt =
-      s->p.gamma_t; /* LAMMPS: eta_t = x_gammat eta_n, so x_gammat = gamma_t / eta_n */
-  fprintf(f, "# tumble's contact model for LAMMPS pair_style granular (hooke, damping velocity)\n");
-  for (int a = 0; a < 2; a++)
-    for (int b = a; b < 2; b++) {
-      const tb_pair_law *l = &m->pair[a][b];
-      fprintf(
-          f, "variable k%d%d equal %.17g\nvariable g%d%d equal %.17g\nvariable x%d%d equal %.17g\n",
-          a + 1, b + 1, l->k, a + 1, b + 1, l->gamma_n, a + 1, b + 1,
-          l->gamma_n > 0 ? gt / l->gamma_n : 0.0);
-    }
-  for (int a = 0; a < 2; a++) {
-    const tb_pair_law *l = &m->wall[a];
-    fprintf(f, "variable kw%d equal %.17g\nvariable gw%d equal %.17g\nvariable xw%d equal %.17g\n",
-            a + 1, l->k, a + 1, l->gamma_n, a + 1, l->gamma_n > 0 ? gt / l->gamma_n : 0.0);
-  }
-  fprintf(f,
-          "variable mu equal %.17g\nvariable dt equal %.17g\nvariable skin equal %.17g\n"
-          "variable omega equal %.17g\nvariable radius equal %.17g\nvariable halflen equal %.17g\n",
-          s->p.mu, s->dt, s->p.skin, s->omega, s->radius, s->half_len);
-  fclose(f);
-  return 0;
+  tb_err err;
+  tb_err_clear(&err);
+  tb_bed b;
+  int rc = tb_bed_from_sim(&b, s, &err);
+  if (rc == 0) rc = tb_bed_write_lammps(&b, s, path, &err), tb_bed_free(&b);
+  if (rc) fprintf(stderr, "%s\n", err.msg);
+  return rc;
 }
 
 /* Cache of the settled bed: a state file (tb_state_write, the checkpoint format), named by a hash

@@ -21,6 +21,7 @@ int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err) {
   memset(c, 0, sizeof *c);
   c->rotations = -1;
   c->steps = -1;
+  c->snapshot = -1;
   for (int i = 2; i < argc; i++) {
     const char *a = argv[i];
     const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -74,6 +75,18 @@ int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err) {
     } else if (allow_run && strcmp(a, "--restart") == 0) {
       NEED_VALUE();
       c->restart = v;
+    } else if (allow_run && strcmp(a, "--from") == 0) {
+      NEED_VALUE();
+      c->from = v;
+    } else if (allow_run && strcmp(a, "--snapshot") == 0) {
+      NEED_VALUE();
+      char *end = NULL;
+      errno = 0;
+      const long k = strtol(v, &end, 10);
+      if (errno || !end || *end || k < -1)
+        return tb_err_add(err, TB_EXIT_INPUT, "--snapshot '%s': expected a row >= 0 (-1: last)", v),
+               -1;
+      c->snapshot = k;
     } else if (a[0] == '-') {
       tb_err_add(err, TB_EXIT_INPUT, "unknown option '%s' (see tumble --help)", a);
       return -1;
@@ -89,6 +102,10 @@ int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err) {
     return tb_err_add(err, TB_EXIT_INPUT,
                       "--restart takes the profile from the checkpoint: give "
                       "--restart CHECKPOINT or PROFILE, not both"),
+           -1;
+  if (c->restart && c->from)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "--from starts a new run from a bed; --restart continues one: not both"),
            -1;
   if (c->restart && c->nsets)
     return tb_err_add(err, TB_EXIT_INPUT,

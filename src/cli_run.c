@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "tumble/bed.h"
 #include "tumble/insitu.h"
 #include "tumble/measure.h"
 #include "tumble/output.h"
@@ -213,16 +214,32 @@ int tb_cmd_run(int argc, char **argv) {
   char pinning[1024];
   int analysis_core = -1;
   tb_topology_bind_threads(omp_get_max_threads(), c.bind, pinning, sizeof pinning, &analysis_core);
-  size_t count[TB_NSPECIES];
-  if (tb_scene_count(p, count, &err)) return tb_cli_fail(&err, "run");
+  size_t count[TB_NSPECIES] = {0, 0};
+  tb_bed bed0; /* the grains of --from or of the checkpoint */
+  memset(&bed0, 0, sizeof bed0);
+  /* a new run from a bed: the profile's settings, the bed's grains (bed.h); a restart sets up
+   * from its checkpoint's grains too (the bed of a --from run need not be the profile's scene) */
+  const char *bed_path = c.from ? c.from : c.restart;
+  if (bed_path) {
+    if (tb_bed_read(&bed0, bed_path, c.snapshot, &err)) return tb_cli_fail(&err, "run");
+    for (size_t i = 0; i < bed0.n; i++)
+      count[bed0.species[i] < TB_NSPECIES ? bed0.species[i] : 0]++;
+  } else if (tb_scene_count(p, count, &err)) {
+    return tb_cli_fail(&err, "run");
+  }
   tb_sim *s = malloc(sizeof *s);
   tb_insitu *ins = malloc(sizeof *ins);
   tb_output *out = malloc(sizeof *out);
   if (!s || !ins || !out) return fprintf(stderr, "tumble run: out of memory\n"), TB_EXIT_INPUT;
   fprintf(stderr, "tumble run: %s%s\n", c.restart ? "continuing " : "",
           c.restart ? c.restart : c.profile);
+  if (c.from)
+    fprintf(stderr, "tumble run: starting from the bed in %s (%s, %zu grains, its t = %.6g s; time "
+            "and x0 start anew)\n", c.from, bed0.kind, bed0.n, bed0.time);
   int rc = 0;
-  if (tb_sim_init(s, p, &err) || (c.restart && tb_state_read(s, c.restart, &err))) {
+  const int init = bed_path ? tb_sim_init_bed(s, p, &bed0, &err) : tb_sim_init(s, p, &err);
+  tb_bed_free(&bed0);
+  if (init || (c.restart && tb_state_read(s, c.restart, &err))) {
     rc = tb_cli_fail(&err, "run");
     free(s), free(ins), free(out);
     return rc;

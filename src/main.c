@@ -25,7 +25,9 @@ static void usage(FILE *out) {
       "  tumble check PROFILE [--set section.key=value]...\n"
       "  tumble run PROFILE [--set section.key=value]... [--rotations R | --steps N]\n"
       "             [--threads N] [--bind cores|none] [-o OUTPUT.h5] [--force]\n"
+      "             [--from BED [--snapshot K]]   (start from a state, output snapshot or LAMMPS file)\n"
       "  tumble run --restart CHECKPOINT [--rotations R | --steps N] [--threads N] [-o OUTPUT.h5]\n"
+      "  tumble export SOURCE -o FILE.data [--snapshot K] [--set ...]   (LAMMPS data file + model)\n"
       "  tumble info                       (topology, build)\n"
       "  tumble bench PROFILE [--threads LIST] [--steps N] [--repeat K] [--json FILE]\n"
       "             [--settle R] [--bind cores|none] [--write-lammps FILE]\n"
@@ -45,6 +47,7 @@ int main(int argc, char **argv) {
   if (strcmp(cmd, "run") == 0) return tb_cmd_run(argc, argv);
   if (strcmp(cmd, "info") == 0) return tb_cmd_info(argc, argv);
   if (strcmp(cmd, "bench") == 0) return tb_cmd_bench(argc, argv);
+  if (strcmp(cmd, "export") == 0) return tb_cmd_export(argc, argv);
   if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
     printf("tumble %s\n", TUMBLE_VERSION);
     return 0;

@@ -10,7 +10,7 @@
 
 void tb_measure_bed(const tb_grains *g, double radius, double half_len, tb_bed_state *out) {
   memset(out, 0, sizeof *out);
-  double mt = 0, cx = 0, cy = 0, cz = 0, ket = 0, ker = 0, vmax = 0;
+  double mt = 0, cx = 0, cy = 0, cz = 0, ket = 0, ker = 0, vmax = 0, orb = 0;
   size_t inside = 0;
   for (size_t i = 0; i < g->n; i++) {
     const double m = 1.0 / g->inv_mass[i], I = 1.0 / g->inv_inertia[i];
@@ -20,6 +20,8 @@ void tb_measure_bed(const tb_grains *g, double radius, double half_len, tb_bed_s
     ker += 0.5 * I * w2;
     vmax = v2 > vmax ? v2 : vmax;
     mt += m, cx += m * g->x[i], cy += m * g->y[i], cz += m * g->z[i];
+    const double r2 = g->y[i] * g->y[i] + g->z[i] * g->z[i];
+    if (r2 > 0) orb += (g->y[i] * g->vz[i] - g->z[i] * g->vy[i]) / r2;
     if (g->y[i] * g->y[i] + g->z[i] * g->z[i] <= radius * radius && fabs(g->x[i]) <= half_len)
       inside++;
   }
@@ -27,6 +29,7 @@ void tb_measure_bed(const tb_grains *g, double radius, double half_len, tb_bed_s
   out->ke_rot = ker;
   out->max_speed = sqrt(vmax);
   out->inside = inside;
+  out->omega_orbit = g->n ? orb / (double)g->n : 0.0;
   if (mt > 0) {
     out->com[0] = cx / mt, out->com[1] = cy / mt, out->com[2] = cz / mt;
     out->angle_deg = atan2(out->com[1], -out->com[2]) * 180.0 / 3.14159265358979323846;

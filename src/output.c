@@ -43,11 +43,27 @@ static const series_def SERIES[TB_OUT_NSERIES] = {
     {"neighbor_builds", 1, 1, "", "neighbour-list builds so far"},
     {"wait_s", 1, 0, "s", "integrator time spent waiting for a free snapshot buffer, so far"},
     {"tracked_count", 2, 1, "", "tracked grains (small, large)"},
+    {"omega_orbit", 1, 0, "rad/s", "mean over grains of (y v_z - z v_y) / (y^2 + z^2), about the axis"},
 };
 
 static int h5fail(tb_err *err, const char *what, const char *path) {
   tb_err_add(err, TB_EXIT_INPUT, "%s: HDF5 error while %s", path, what);
   return -1;
+}
+
+char *tb_output_attr_get_str(hid_t obj, const char *name) {
+  if (H5Aexists(obj, name) <= 0) return NULL;
+  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  char *v = NULL, *out = NULL;
+  if (H5Aread(a, t, &v) >= 0 && v) {
+    out = strdup(v);
+    H5free_memory(v);
+  }
+  H5Tclose(t), H5Aclose(a);
+  return out;
 }
 
 void tb_output_attr_str(hid_t obj, const char *name, const char *value) {
@@ -363,6 +379,7 @@ int tb_output_append_sample(tb_output *o, const tb_sample *q, tb_err *err) {
   iv[17][0] = q->contacts, iv[18][0] = q->builds;
   v[19][0] = q->wait_s;
   iv[20][0] = q->tracked[0], iv[20][1] = q->tracked[1];
+  v[21][0] = q->omega_orbit;
   int rc = 0;
   for (int k = 0; k < TB_OUT_NSERIES; k++)
     rc |= SERIES[k].is_int ? append_row(o->series[k], o->nsamples, H5T_NATIVE_LLONG, iv[k])

@@ -24,21 +24,6 @@
 #define TB_STATE_FORMAT  "tumble-state"
 #define TB_STATE_VERSION 1
 
-static char *get_str(hid_t obj, const char *name) {
-  if (H5Aexists(obj, name) <= 0) return NULL;
-  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  char *v = NULL, *out = NULL;
-  if (H5Aread(a, t, &v) >= 0 && v) {
-    out = strdup(v);
-    H5free_memory(v);
-  }
-  H5Tclose(t), H5Aclose(a);
-  return out;
-}
-
 static void put_num(hid_t obj, const char *name, hid_t type, int len, const void *v) {
   hsize_t d = (hsize_t)len;
   hid_t sp = len == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &d, NULL);
@@ -166,7 +151,7 @@ static hid_t open_state(const char *path, tb_err *err) {
     tb_err_add(err, TB_EXIT_INPUT, "%s: cannot open (not an HDF5 file?)", path);
     return -1;
   }
-  char *fmt = get_str(f, "format");
+  char *fmt = tb_output_attr_get_str(f, "format");
   const int ok = fmt && strcmp(fmt, TB_STATE_FORMAT) == 0;
   free(fmt);
   if (!ok) {
@@ -181,15 +166,22 @@ static hid_t open_state(const char *path, tb_err *err) {
 int tb_state_read_params(const char *path, tb_profile *prof, tb_err *err) {
   hid_t f = open_state(path, err);
   if (f < 0) return -1;
-  char *text = get_str(f, "profile");
+  char *text = tb_output_attr_get_str(f, "profile");
   H5Fclose(f);
   tb_params_defaults(prof);
   snprintf(prof->path, sizeof prof->path, "%s", path);
   if (!text) return tb_err_add(err, TB_EXIT_INPUT, "%s: holds no profile", path), -1;
+  const int rc = tb_state_params_from_text(prof, text, err);
+  free(text);
+  return rc;
+}
+
+int tb_state_params_from_text(tb_profile *prof, char *text, tb_err *err) {
   /* lines of tb_params_write: "[section]" or "key = value   ; unit, help" */
   char section[64] = "";
   int before = err->count;
-  for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n")) {
+  char *save = NULL;
+  for (char *line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
     if (line[0] == '[') {
       char *e = strchr(line, ']');
       if (e) *e = '\0';
@@ -201,7 +193,6 @@ int tb_state_read_params(const char *path, tb_profile *prof, tb_err *err) {
     snprintf(set, sizeof set, "%s.%s=%s", section, key, value);
     tb_params_set(prof, set, err);
   }
-  free(text);
   return err->count > before ? -1 : 0;
 }
 
@@ -221,7 +212,7 @@ int tb_state_read_run(const char *path, tb_state_run *run, tb_err *err) {
          get_num(gr, "analysis", H5T_NATIVE_INT, &run->analysis);
     run->total_steps = (long)v[0], run->samples = (long)v[1], run->snapshots = (long)v[2];
     run->next_sample = (long)v[3], run->next_snapshot = (long)v[4];
-    char *o = get_str(gr, "output");
+    char *o = tb_output_attr_get_str(gr, "output");
     if (o)
       snprintf(run->output, sizeof run->output, "%s", o);
     else

@@ -36,6 +36,7 @@ typedef struct tb_sample {
   double time, rotations;      /* s, drum rotations */
   double ke_trans, ke_rot;     /* J */
   double angle_deg;            /* free-surface angle (measure.c) */
+  double omega_orbit;          /* rad/s, grains' mean orbital angular velocity about the axis */
   double com[3];               /* m, bed centre of mass */
   double surface_dist;         /* m, distance from the axis to the free surface line */
   double fill_area;            /* bed segment area / drum cross-section */

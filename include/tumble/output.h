@@ -15,7 +15,7 @@
 #include "tumble/error.h"
 #include "tumble/sim.h"
 
-enum { TB_OUT_NSERIES = 21 };
+enum { TB_OUT_NSERIES = 22 };
 
 typedef struct tb_output {
   hid_t file;
@@ -56,5 +56,7 @@ int tb_output_close(tb_output *o, tb_err *err);
 
 /* Write a UTF-8 string attribute (NULL writes ""); shared with the checkpoint writer. */
 void tb_output_attr_str(hid_t obj, const char *name, const char *value);
+/* A string attribute (malloc'd copy), NULL if absent. */
+char *tb_output_attr_get_str(hid_t obj, const char *name);
 
 #endif

@@ -29,5 +29,7 @@ int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *pat
 int tb_state_read_run(const char *path, tb_state_run *run, tb_err *err);
 /* The fully resolved profile stored in a state file, over the defaults (prof->path = path). */
 int tb_state_read_params(const char *path, tb_profile *prof, tb_err *err);
+/* Apply a profile written by tb_params_write (text is modified) over prof. */
+int tb_state_params_from_text(tb_profile *prof, char *text, tb_err *err);
 
 #endif

@@ -29,7 +29,7 @@ for r in $(seq "$REPEAT"); do
   for np in 1 2; do
     "$TUMBLE" bench "$PROFILE" --threads "$np" --steps "$STEPS" --repeat 1 --bind cores \
       --json "$work/tumble.$np.$r.json" > "$work/tumble.$np.$r.txt" 2>> "$work/tumble.err"
-    mpirun $ROOT --oversubscribe -np "$np" --bind-to core "$LMP" -in "$here/in.drum.lmp" \
+    mpirun $ROOT --oversubscribe -np "$np" --bind-to core "$LMP" -in "$here/in.drum.lmp" -var here "$here" \
       -var data "$work/bed.data" -var px "$np" -var warm 100 -var steps "$STEPS" \
       -log "$work/lmp.$np.$r.log" -screen none > /dev/null
     grep 'Loop time' "$work/lmp.$np.$r.log" | tail -1 >> "$work/lmp.$np.txt"

@@ -294,7 +294,7 @@ int tb_cmd_run(int argc, char **argv) {
     }
   } else {
     char *ptext = text_of_params(p), *dtext = text_of_report(p, &s->model, count);
-    tb_output_meta meta = {c.profile, ptext, dtext, omp_get_max_threads()};
+    tb_output_meta meta = {c.profile, ptext, dtext, omp_get_max_threads(), c.from};
     int orc = tb_output_create(out, out_path, s, &ins->an, &meta, &err);
     free(ptext), free(dtext);
     if (orc) {

@@ -207,6 +207,7 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   topology_text(topo, sizeof topo);
   tb_output_attr_str(f, "topology", topo);
   tb_output_attr_str(f, "profile_path", meta->profile_path);
+  tb_output_attr_str(f, "initial_bed", meta->bed_path ? meta->bed_path : "the profile's scene");
   tb_output_attr_str(f, "profile", meta->profile_text);
   tb_output_attr_str(f, "derived", meta->derived_text);
   char when[64];

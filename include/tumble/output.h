@@ -36,6 +36,7 @@ typedef struct tb_output_meta {
   const char *profile_text; /* fully resolved profile (tb_params_write) */
   const char *derived_text; /* derived table and warnings (tb_report_print) */
   int threads;              /* OpenMP threads */
+  const char *bed_path;     /* the bed the run started from (run --from), NULL: the profile's */
 } tb_output_meta;
 
 /* Create path (truncating it), write the attributes and the constant datasets, create every

@@ -19,8 +19,10 @@ Writes OUT/sweep.json, OUT/table.md and OUT/speed_vs_error.png.
 
 usage: bench/accuracy_sweep.py [--quick] [--tumble build/tumble] [--out DIR] [--threads N]
                                [--steady-bed CKPT] [--stages reference,floor,fixed,steady,rest,models]
+  --records: run nothing, rebuild table and figure from the compact records in OUT/series
+  (e.g. bench/accuracy_sweep.py --records --out results/accuracy --steady-bed x).
   --quick: the demo scene, a 0.5 s window, four treatments at two dt (about 3 minutes on 1 core);
-  the full sweep (pulse-L60, 2 s windows, 11 treatments x 5 dt) takes about 2 hours of one core.
+  the full sweep (pulse-L60, 2 s windows, 8 treatments x 5 dt) takes about 2 hours of one core.
 """
 import argparse
 import json
@@ -39,12 +41,15 @@ FULL = {
     "window": 2.0,
     "ref_spc": [900, 1800],
     "spc": [10, 20, 30, 50, 100],
-    "treatments": ["explicit"] + [f"{t}:{z}" for t in ("implicit", "limited") for z in (1, 2, 3, 6, 12)],
+    # limited:Z and implicit:Z differ by 1-2 % in g_t at the paper's dt (gamma_t dt/m_t >> 1), so
+    # limited is swept at Z = 1 and 6 only, implicit at every Z
+    "treatments": (["explicit"] + [f"implicit:{z}" for z in (1, 2, 3, 6, 12)] +
+                   [f"limited:{z}" for z in (1, 6)]),
     "steady_spc": [10, 30],
     "steady_ref_spc": 900,
     "floor_seeds": [1, 2, 3],
     "rest_spc": [100, 300, 900],
-    "rest_s": 1.0,
+    "rest_s": 2.0,
 }
 QUICK = {
     "profile": "profiles/demo.ini",
@@ -79,10 +84,12 @@ class Runner:
         rate: rotation rate (rev/s) of the run when a --set changes it (0: a drum at rest)."""
         h5 = os.path.join(self.a.out, name + ".h5")
         log = os.path.join(self.a.out, name + ".log")
+        if self.a.records:  # regenerate from the compact records alone (results/accuracy)
+            return self.load_compact(name)
         if os.path.exists(h5) and os.path.exists(log) and "summary:" in open(log).read():
             rec = motion.load_tumble(h5)
             if not os.path.exists(os.path.join(self.a.out, "series", name + ".csv")):
-                self.compact(name, open(log).readline()[2:].strip(), rec)
+                self.compact(name, open(log).readline()[2:].strip(), rec, self.speed(log))
             return rec, self.speed(log)
         if rate is None:
             rate = 0.5
@@ -109,18 +116,36 @@ class Runner:
         if rc != 0:
             return None, self.speed(log)
         rec = motion.load_tumble(h5)
-        self.compact(name, " ".join(cmd), rec)
+        self.compact(name, " ".join(cmd), rec, self.speed(log))
         return rec, self.speed(log)
 
-    def compact(self, name, cmd, rec):
-        """The run's compact record (OUT/series/NAME.csv): the command and the time series."""
+    COLS = ("time", "omega", "com_y", "com_z", "ke", "angle", "msd", "inside")
+
+    def compact(self, name, cmd, rec, speed):
+        """The run's compact record (OUT/series/NAME.csv): the command, its speed, the series."""
         d = os.path.join(self.a.out, "series")
         os.makedirs(d, exist_ok=True)
         with open(os.path.join(d, name + ".csv"), "w") as f:
-            f.write("# " + cmd + "\n# time_s,omega_orbit_rad_s,com_y_m,com_z_m,ke_J,angle_deg,msd_small_m2\n")
+            f.write("# " + cmd + "\n# speed " + json.dumps(speed) + "\n")
+            f.write("# time_s,omega_orbit_rad_s,com_y_m,com_z_m,ke_J,angle_deg,msd_small_m2,inside\n")
             for k in range(len(rec["time"])):
-                f.write(",".join(f"{rec[q][k]:.9g}" for q in
-                                 ("time", "omega", "com_y", "com_z", "ke", "angle", "msd")) + "\n")
+                f.write(",".join(f"{rec[q][k]:.9g}" for q in self.COLS) + "\n")
+
+    def load_compact(self, name):
+        path = os.path.join(self.a.out, "series", name + ".csv")
+        if not os.path.exists(path):
+            print(f"  {name}: no record {path}", flush=True)
+            return None, {}
+        speed = {}
+        with open(path) as f:
+            for line in f:
+                if line.startswith("# speed "):
+                    speed = json.loads(line[8:])
+                    break
+        import numpy as np
+        a = np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
+        rec = {q: a[:, k] for k, q in enumerate(self.COLS)}
+        return rec, speed
 
     @staticmethod
     def speed(log):
@@ -142,6 +167,8 @@ def main():
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--steady-bed", default=None)
     ap.add_argument("--stages", default="reference,floor,fixed,steady,rest,models")
+    ap.add_argument("--records", action="store_true",
+                    help="run nothing: rebuild the table and figure from OUT/series/*.csv")
     a = ap.parse_args()
     cfg = QUICK if a.quick else FULL
     a.out = a.out or ("out/accuracy-quick" if a.quick else "out/accuracy")
@@ -185,7 +212,7 @@ def main():
                 pending.append((res["fixed"][f"{tr}@{spc}"], rec))
 
     # steady rotation from a rotating bed
-    if "steady" in stages and a.steady_bed:
+    if "steady" in stages and (a.steady_bed or a.records):
         sref, _ = R.run(f"steady-ref-explicit-tc{cfg['steady_ref_spc']}",
                         ["contact.tangential=explicit",
                          f"time.steps_per_contact={cfg['steady_ref_spc']}"], W, bed=a.steady_bed)

@@ -24,3 +24,6 @@ add_test(NAME cli_demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_demo.sh $<TARGET_
 # tumble bench: the settled-bed cache (state file) and the JSON report.
 add_test(NAME cli_bench COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
+# tumble export and run --from (bed.c): LAMMPS data files, snapshots and checkpoints as beds.
+add_test(NAME cli_export COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_export.sh $<TARGET_FILE:tumble>
+  ${CMAKE_SOURCE_DIR})

@@ -3,8 +3,8 @@
 # pair_style granular hooke + damping velocity + tangential linear_nohistory, fix wall/gran/region
 # on a rotating region cylinder; same grains, dt and skin) on 1 and 2 MPI ranks, and tumble on 1 and
 # 2 threads; prints both throughputs (particle-steps/s, medians of REPEAT runs) and the ratio.
-# Where the models differ is written in bench/in.drum.lmp (tangential dashpot explicit in LAMMPS,
-# implicit in tumble; one wall fix per species group).
+# Where the models differ is written in bench/in.drum-model.lmp (one wall fix per species group;
+# the tangential dashpot is explicit in both, tumble's default).
 # usage: bench/lammps_compare.sh [TUMBLE] [PROFILE] [STEPS] [REPEAT]
 #   e.g. bench/lammps_compare.sh build-perf/tumble profiles/pulse-L60.ini 2000 5
 set -eu

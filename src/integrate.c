@@ -127,8 +127,8 @@ int tb_integrate_report(tb_sim *s, size_t i, tb_err *err) {
              nan ? "has a non-finite position or velocity" : "has left the drum", g->x[i], g->y[i],
              g->z[i], g->vx[i], g->vy[i], g->vz[i], s->dt,
              s->p.tangential == TB_TANG_EXPLICIT
-                 ? ", or use contact.tangential = implicit (the explicit tangential dashpot is "
-                   "unstable at this dt)"
+                 ? " (the explicit tangential dashpot chatters at this dt; contact.tangential = "
+                   "implicit is stable but changes the bed's motion, docs/accuracy.md)"
                  : "");
   return -1;
 }

@@ -100,8 +100,12 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
       fprintf(out,
               "WARNING: the tangential dashpot is too stiff for the explicit step: gamma_t "
               "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Near sticking "
-              "the friction force will flip sign every step, bounded only by mu F_n. Use "
-              "contact.tangential = implicit (exact update of linear damping) or limited.\n",
+              "the friction force flips sign every step, bounded by mu F_n. This is the paper's "
+              "law as printed and, measured against the law converged in dt, the closest to it "
+              "at this dt: the chatter leaves a bed at rest moving at a few mm/s, but the mean "
+              "friction force is right. The stable treatments (contact.tangential = implicit or "
+              "limited) let sticking contacts creep at F/g_t and change the bed's motion "
+              "(docs/accuracy.md).\n",
               worst, worst_name);
     else
       fprintf(
@@ -109,7 +113,9 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
           "WARNING: the tangential dashpot is too stiff for an explicit step: gamma_t "
           "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Using the "
           "%s treatment: %s with Z = contact.coordination = %g contacts per grain; see g_t above "
-          "for the viscosity in effect.\n",
+          "for the viscosity in effect. Stable, but a sticking contact that carries a force F "
+          "creeps at F/g_t: measured, this changes the bed's motion and its D "
+          "(docs/accuracy.md); contact.tangential = explicit is closer to the converged law.\n",
           worst, worst_name, TANG[p->tangential],
           p->tangential == TB_TANG_IMPLICIT
               ? "F_t = min(mu F_n, gamma_t |v_s| / (1 + Z gamma_t dt/m_t))"

@@ -1,7 +1,7 @@
 /* A bed in a drum at rest comes to rest: 8 rows of large grains (306) in a 3 cm drum that does not
  * turn. Checked: the kinetic energy falls below a tiny fraction of m g d per grain and keeps
  * falling, no grain leaves the drum, and the largest overlap is the static one (column weight /
- * stiffness). */
+ * stiffness). The default explicit dashpot never lets it rest: its chatter is bounded (case 4). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -104,11 +104,12 @@ int main(void) {
    * rate zeta omega_0 = 42/s for large-large) takes an impact of ~0.1 m g d to 1e-9 in ~0.3 s. */
   p->gamma_t = 0.02;
   settle("gamma_t = 0.02 kg/s", p, 1.0, 1e-9);
-  /* 2. The paper's friction (gamma_t = 6 kg/s, SPEC §2) with the default stable treatment. A bed at
-   * rest must come to rest here too: 1e-6 m g d per grain is an rms speed of ~1e-3 sqrt(2 g d) =
+  /* 2. The paper's friction (gamma_t = 6 kg/s, SPEC §2) with the stable treatments. A bed at rest
+   * must come to rest here too: 1e-6 m g d per grain is an rms speed of ~1e-3 sqrt(2 g d) =
    * 0.4 mm/s, far above the floor of case 1. */
   p->gamma_t = 6.0;
-  settle("gamma_t = 6 kg/s (paper)", p, 1.0, 1e-6);
+  p->tangential = TB_TANG_IMPLICIT;
+  settle("gamma_t = 6 kg/s (paper), implicit", p, 1.0, 1e-6);
   p->tangential = TB_TANG_LIMITED;
   settle("gamma_t = 6 kg/s (paper), limited", p, 1.0, 1e-6);
   /* 3. Regression (bug found in review): the implicit update sized for ONE contact
@@ -116,6 +117,17 @@ int main(void) {
    * contacts sees about z times that damping on its spin and chatters: the bed never settles
    * (measured: 1.2e-5 m g d per grain after 1 s, 98 % of it rotation). The default coordination
    * of 6 bounds the sum for the contacts a grain has in a packing. */
+  /* 4. The default, the paper's law as printed (explicit dashpot, gamma_t dt/m_t = 5.6 for
+   * large-large): near sticking its force flips sign every step, bounded by mu F_n, so the bed never
+   * comes to rest (measured: 2.4e-5 m g d per grain after 1 s, an rms speed of ~2 mm/s);
+   * bounded is what is asserted: below 1e-3 m g d (11 mm/s), and the chatter is there (above 1e-6),
+   * which is what docs/accuracy.md weighs against the creep of the stable treatments. */
+  p->tangential = TB_TANG_EXPLICIT;
+  const double ke_explicit = settle_ke(p, 1.0);
+  printf("explicit (the default): KE per grain %.3g m g d after 1 s\n", ke_explicit);
+  CHECK(ke_explicit > 1e-6 && ke_explicit < 1e-3,
+        "explicit: KE per grain %.3g m g d after 1 s, expected the bounded chatter in (1e-6, 1e-3)",
+        ke_explicit);
   p->tangential = TB_TANG_IMPLICIT;
   p->coordination = 1;
   const double ke_chatter = settle_ke(p, 1.0);

@@ -31,8 +31,10 @@ r0 = 0.004                  ; m, R_0 (paper)
 restitution = 0.9           ; normal restitution; gamma_n per pair from it (paper varied 0.4-0.9)
 mu = 0.3                    ; Coulomb friction (paper)
 gamma_t = 6                 ; kg/s, tangential regularisation (paper); too stiff for an explicit step
-tangential = implicit       ; implicit update of the linear damping: stable (see tumble check)
-coordination = 6            ; ... for up to ~6 simultaneous sticking contacts per grain
+tangential = explicit       ; the paper's law as printed: closest to the converged law at this dt
+                            ; (docs/accuracy.md); chatters near sticking, bounded by mu F_n.
+                            ; implicit | limited are stable but let sticking contacts creep
+coordination = 6            ; Z of implicit | limited: stable for ~6 sticking contacts per grain
 damping = linear            ; gamma_n by SPEC §2's formula (rebound 0.902 with the F_n >= 0 clamp)
 
 [time]

@@ -3,7 +3,8 @@
  * attraction) tangential: F_t = min(mu F_n, g |v_s|) opposite to the sliding velocity v_s of the
  * contact point where g is the tangential viscosity after the chosen treatment of the stiff dashpot
  * (one kernel for all three: the choice is made once, when the per-pair table is built): explicit
- * g = gamma_t                       (as printed; unstable when gamma_t dt/m_t > 2) implicit  g =
+ * g = gamma_t                       (as printed, the default: chatters when gamma_t dt/m_t > 2,
+ * bounded by mu F_n, and is the closest to the converged law on the bed, docs/accuracy.md) implicit g =
  * gamma_t / (1 + Z gamma_t dt/m_t) (backward-Euler update of linear damping) limited   g =
  * min(gamma_t, m_t/(Z dt))          (never more than stops sliding in Z steps) with m_t = 2/7 m_eff
  * the tangential effective mass of two solid spheres (I = m d^2/10) and Z = contact.coordination

@@ -195,7 +195,7 @@ def main():
         ds += [motion.distance(pert[i], pert[j], 0, W) for i in range(len(pert)) for j in range(i)]
         if ds:
             res["floor"] = {k: max(d[k] for d in ds) for k in ds[0]}
-            print(f"# chaos floor (largest distance between runs of beds 1e-4 d apart): {res['floor']}")
+            print(f"# realisation spread (largest distance between runs of beds 1e-4 d apart): {res['floor']}")
 
     # every treatment x dt from the bed at rest
     if "fixed" in stages:
@@ -305,7 +305,7 @@ def write_table(res, cfg, out):
         L.append(f"| reference t_c/{min(cfg['ref_spc'])} vs t_c/{max(cfg['ref_spc'])} (convergence) | "
                  f"{fmt(conv['omega_rms'])} | {fmt(conv['com_rms_mm'], 2)} | {fmt(conv['ke_rms_rel'])} |")
     if fl:
-        L.append(f"| chaos floor (beds 1e-4 d apart, largest pair) | {fmt(fl['omega_rms'])} | "
+        L.append(f"| realisation spread (beds 1e-4 d apart, largest of the pairs) | {fmt(fl['omega_rms'])} | "
                  f"{fmt(fl['com_rms_mm'], 2)} | {fmt(fl['ke_rms_rel'])} |")
     L.append("")
     L.append("| treatment | dt | RMS d omega (rad/s) | RMS d COM (mm) | RMS d KE (rel.) | "
@@ -373,15 +373,24 @@ def plot(res, cfg, out):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     marks = {"explicit": "o", "implicit": "s", "limited": "^"}
+    # the cost of a dt: the median over the treatments at that dt (they run one kernel, so their
+    # own timings differ only by the noise of the shared machine)
+    cost = {}
+    for spc in cfg["spc"]:
+        v = sorted(r["speed"]["core_s_per_sim_s"] for k, r in res["fixed"].items()
+                   if k.endswith(f"@{spc}") and r.get("speed"))
+        if v:
+            cost[spc] = v[len(v) // 2]
     for tr in cfg["treatments"]:
         xs, ys, zs = [], [], []
         for spc in cfg["spc"]:
             r = res["fixed"].get(f"{tr}@{spc}")
-            if not r or r.get("failed") or not r.get("speed"):
+            if not r or r.get("failed") or spc not in cost or "d" not in r:
                 continue
-            xs.append(r["speed"]["core_s_per_sim_s"])
+            xs.append(cost[spc])
             ys.append(r["d"]["omega_rms"])
             zs.append(r["d"]["com_rms_mm"])
         if xs:
@@ -392,13 +401,17 @@ def plot(res, cfg, out):
     conv = res["reference"].get("convergence") or {}
     for k, axis in (("omega_rms", ax[0]), ("com_rms_mm", ax[1])):
         if fl:
-            axis.axhline(fl[k], color="k", ls=":", lw=1, label="chaos floor" if axis is ax[0] else None)
+            axis.axhline(fl[k], color="k", ls=":", lw=1,
+                         label="realisation spread" if axis is ax[0] else None)
         if conv:
             axis.axhline(conv[k], color="grey", ls="--", lw=1,
                          label="reference convergence" if axis is ax[0] else None)
         axis.set_xscale("log")
         axis.set_yscale("log")
-        axis.set_xlabel("cost: core-seconds per simulated second")
+        for a_ in (axis.xaxis, axis.yaxis):
+            a_.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            a_.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        axis.set_xlabel("cost: core-seconds per simulated second (median at each dt)")
     ax[0].set_ylabel("RMS error of the mean orbital angular velocity (rad/s)")
     ax[1].set_ylabel("RMS error of the bed's centre of mass (mm)")
     ax[0].legend(fontsize=7, ncol=2)

@@ -33,6 +33,21 @@ def load_tumble(path):
     return rec
 
 
+def load_record(path):
+    """A compact record of bench/accuracy_sweep.py (results/accuracy/series/NAME.csv)."""
+    a = np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
+    cols = ("time", "omega", "com_y", "com_z", "ke", "angle", "msd", "inside")
+    return {q: a[:, k] for k, q in enumerate(cols[:a.shape[1]])}
+
+
+def load_any(path):
+    if path.endswith(".h5"):
+        return load_tumble(path)
+    if path.endswith(".csv"):
+        return load_record(path)
+    return load_lammps(path)
+
+
 def load_lammps(path):
     a = np.loadtxt(path, comments="#")
     a = a[np.argsort(a[:, 0], kind="stable")]

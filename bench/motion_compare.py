@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Collective motion of several runs of one bed, the first taken as the reference: values at a few
 times and the distance of each to the first over the window (bench/motion.py). Files: tumble
-output (.h5) or LAMMPS series (.txt from bench/in.motion.lmp).
+output (.h5), LAMMPS series (.txt from bench/in.motion.lmp) or the sweep's compact records (.csv).
 usage: motion_compare.py [--plot PNG] [--times 0.166,0.332,0.5,1,2] REF OTHER..."""
 import argparse
 import os
@@ -14,12 +14,12 @@ import motion  # noqa: E402
 
 
 def load(path):
-    return motion.load_tumble(path) if path.endswith(".h5") else motion.load_lammps(path)
+    return motion.load_any(path)
 
 
 def label(path):
     b = os.path.basename(path)
-    return "LAMMPS" if b.endswith(".txt") else b[:-3].replace("tumble-", "tumble ")
+    return "LAMMPS" if b.endswith(".txt") else os.path.splitext(b)[0].replace("tumble-", "tumble ")
 
 
 def main():

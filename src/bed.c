@@ -476,6 +476,16 @@ int tb_sim_init_bed(tb_sim *s, const tb_params *p, const tb_bed *b, tb_err *err)
                         b->density[i], p->density),
              -1;
   }
+  const double hl = 0.5 * p->drum_length, R = p->drum_radius;
+  for (size_t i = 0; i < b->n; i++) {
+    const double *x = b->pos + 3 * i;
+    if (!(fabs(x[0]) <= hl) || !(hypot(x[1], x[2]) <= R))
+      return tb_err_add(err, TB_EXIT_INPUT,
+                        "bed grain %zu at (%.6g, %.6g, %.6g) m is outside the profile's drum "
+                        "(radius %g m, length %g m): another drum's bed?",
+                        i, x[0], x[1], x[2], R, p->drum_length),
+             -1;
+  }
   if (tb_sim_init_custom(s, p, b->n, present, err)) return -1;
   for (size_t i = 0; i < b->n; i++) {
     const double *x = b->pos + 3 * i, *v = b->vel + 3 * i, *w = b->omega + 3 * i;

@@ -55,6 +55,9 @@ PYEOF
 printf 'title\n3 atoms\n\nAtoms # sphere\n\n1 1 0.005 600 0 0 0\n' > "$D/short.data"
 "$T" run "$P" --from "$D/short.data" -o "$D/y.h5" 2>"$D/y.log"; rc=$?
 [ $rc -eq 2 ] && [ ! -e "$D/y.h5" ] && grep -q "1 Atoms rows" "$D/y.log" || fail "short file: rc $rc"
+"$T" run "$P" --from "$D/snap.data" --set drum.length=0.05 -o "$D/w.h5" 2>"$D/w.log"; rc=$?
+[ $rc -eq 2 ] && [ ! -e "$D/w.h5" ] && grep -q "outside the profile's drum" "$D/w.log" ||
+  fail "a bed longer than the drum: rc $rc"
 "$T" run --restart "$D/a.ckpt" --from "$D/snap.data" 2>"$D/z.log"; rc=$?
 [ $rc -eq 2 ] && grep -q "not both" "$D/z.log" || fail "--restart with --from: rc $rc"
 "$T" export "$P" 2>/dev/null; [ $? -eq 2 ] || fail "export without -o"

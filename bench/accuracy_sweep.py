@@ -11,8 +11,9 @@ Stages, each resumable (a run whose output is complete is not run again):
   steady     every treatment at a few dt, WINDOW seconds from a rotating bed (a checkpoint of a
              long run at the paper's dt, --steady-bed): the dynamic angle and kinetic energy in
              steady rotation against the reference from the same bed.
-  rest       a bed of small grains at rest in a drum at rest, each treatment at the paper's dt and
-             the explicit one at finer dt: the kinetic energy its chattering leaves.
+  rest       a bed of small grains in a drum at rest, 6 s from the grid, four treatments at the
+             paper's dt and the explicit one at t_c/100: the kinetic energy its chattering leaves
+             (the grid's collapse takes a few seconds, hence the length).
   models     the paper's printed stiffness law and the clamped damping at the paper's dt (model
              changes, measured on the same scale as the numerical errors).
 Writes OUT/sweep.json, OUT/table.md and OUT/speed_vs_error.png.
@@ -48,8 +49,9 @@ FULL = {
     "steady_spc": [10, 30],
     "steady_ref_spc": 900,
     "floor_seeds": [1, 2, 3],
-    "rest_spc": [100, 300, 900],
-    "rest_s": 2.0,
+    "rest_spc": [100],
+    "rest_s": 6.0,
+    "rest_treatments": ["explicit", "implicit:1", "implicit:6", "limited:6"],
 }
 QUICK = {
     "profile": "profiles/demo.ini",
@@ -61,7 +63,8 @@ QUICK = {
     "steady_ref_spc": 300,
     "floor_seeds": [1, 2],
     "rest_spc": [100],
-    "rest_s": 1.0,
+    "rest_s": 2.0,
+    "rest_treatments": ["explicit", "implicit:1", "implicit:6", "limited:6"],
 }
 
 
@@ -86,8 +89,11 @@ class Runner:
         log = os.path.join(self.a.out, name + ".log")
         if self.a.records:  # regenerate from the compact records alone (results/accuracy)
             return self.load_compact(name)
-        if os.path.exists(h5) and os.path.exists(log) and "summary:" in open(log).read():
+        done = os.path.exists(h5) and os.path.exists(log) and "summary:" in open(log).read()
+        if done:  # a run stopped by a signal also prints its summary: check that it got to the end
             rec = motion.load_tumble(h5)
+            done = rec["time"][-1] >= seconds - 1e-3  # the last step is within dt/2 of it
+        if done:
             if not os.path.exists(os.path.join(self.a.out, "series", name + ".csv")):
                 self.compact(name, open(log).readline()[2:].strip(), rec, self.speed(log))
             return rec, self.speed(log)
@@ -239,8 +245,8 @@ def main():
     if "rest" in stages:
         rest_sets = ["scene.kind=mono", "scene.species=small", "drum.length=0.03",
                      "drum.rotation_rate=0", "run.max_overlap=0.3"]
-        for tr, spc in [(t, 30) for t in cfg["treatments"]] + [("explicit", x) for x in cfg["rest_spc"]]:
-            name = f"rest-{tr.replace(':', '-Z')}-tc{spc}"
+        for tr, spc in [(t, 30) for t in cfg["rest_treatments"]] + [("explicit", x) for x in cfg["rest_spc"]]:
+            name = f"rest-{tr.replace(':', '-Z')}-tc{spc}-{cfg['rest_s']:g}s"
             rec, sp = R.run(name, rest_sets + sets_of(tr) + [f"time.steps_per_contact={spc}"],
                             cfg["rest_s"], rate=0)
             if rec is None:
@@ -248,7 +254,7 @@ def main():
                 continue
             n = rec["inside"][-1]
             unit = 3.927e-5 * 9.81 * 0.005  # m g d of a small grain (J)
-            tail = rec["time"] >= 0.75 * cfg["rest_s"]
+            tail = rec["time"] >= cfg["rest_s"] - 1.0  # the last second
             ke = float(rec["ke"][tail].mean()) / n
             res["rest"][f"{tr}@{spc}"] = {"ke_per_grain_mgd": ke / unit,
                                            "v_rms_mm_s": 1e3 * math.sqrt(2 * ke / 3.927e-5)}
@@ -352,7 +358,7 @@ def write_table(res, cfg, out):
     rs = res.get("rest") or {}
     if rs:
         L.append("")
-        L.append(f"A bed of small grains at rest in a drum at rest (3 cm long), last quarter of {cfg['rest_s']:g} s: "
+        L.append(f"A bed of small grains at rest in a drum at rest (3 cm long), the last second of {cfg['rest_s']:g} s: "
                  "the kinetic energy that the treatment leaves (per grain, in m g d of a small "
                  "grain) and its rms speed.\n")
         L.append("| treatment | dt | KE per grain / (m g d) | rms speed (mm/s) |")

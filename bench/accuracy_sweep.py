@@ -34,6 +34,8 @@ import subprocess
 import sys
 import time
 
+import numpy as np
+
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import motion  # noqa: E402
 
@@ -148,7 +150,6 @@ class Runner:
                 if line.startswith("# speed "):
                     speed = json.loads(line[8:])
                     break
-        import numpy as np
         a = np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
         rec = {q: a[:, k] for k, q in enumerate(self.COLS)}
         return rec, speed
@@ -256,8 +257,11 @@ def main():
             unit = 3.927e-5 * 9.81 * 0.005  # m g d of a small grain (J)
             tail = rec["time"] >= cfg["rest_s"] - 1.0  # the last second
             ke = float(rec["ke"][tail].mean()) / n
+            T = cfg["rest_s"]
+            m2 = [float(np.interp(x, rec["time"], rec["msd"])) for x in (T - 2.0, T)]
             res["rest"][f"{tr}@{spc}"] = {"ke_per_grain_mgd": ke / unit,
-                                           "v_rms_mm_s": 1e3 * math.sqrt(2 * ke / 3.927e-5)}
+                                           "v_rms_mm_s": 1e3 * math.sqrt(2 * ke / 3.927e-5),
+                                           "drift_D": (m2[1] - m2[0]) / 4.0}
 
     # model changes at the paper's dt
     if "models" in stages:
@@ -358,17 +362,19 @@ def write_table(res, cfg, out):
     rs = res.get("rest") or {}
     if rs:
         L.append("")
-        L.append(f"A bed of small grains at rest in a drum at rest (3 cm long), the last second of {cfg['rest_s']:g} s: "
-                 "the kinetic energy that the treatment leaves (per grain, in m g d of a small "
-                 "grain) and its rms speed.\n")
-        L.append("| treatment | dt | KE per grain / (m g d) | rms speed (mm/s) |")
-        L.append("|---|---|---|---|")
+        L.append(f"A bed of small grains in a drum at rest (3 cm long, {cfg['rest_s']:g} s from the grid): "
+                 "the kinetic energy the treatment leaves in the last second (per grain, in m g d of a "
+                 "small grain), its rms speed, and the axial drift of the grains near x = 0 over the "
+                 "last 2 s as a diffusivity, d<x^2>/dt / 2.\n")
+        L.append("| treatment | dt | KE per grain / (m g d) | rms speed (mm/s) | axial drift (m^2/s) |")
+        L.append("|---|---|---|---|---|")
         for k, r in rs.items():
             tr, spc = k.split("@")
             if r.get("failed"):
-                L.append(f"| {tr} | t_c/{spc} | failed | |")
+                L.append(f"| {tr} | t_c/{spc} | failed | | |")
             else:
-                L.append(f"| {tr} | t_c/{spc} | {r['ke_per_grain_mgd']:.2e} | {r['v_rms_mm_s']:.3g} |")
+                L.append(f"| {tr} | t_c/{spc} | {r['ke_per_grain_mgd']:.2e} | {r['v_rms_mm_s']:.3g} | "
+                         f"{r.get('drift_D', math.nan):.2g} |")
     text = "\n".join(L) + "\n"
     with open(os.path.join(out, "table.md"), "w") as f:
         f.write(text)
@@ -415,6 +421,7 @@ def plot(res, cfg, out):
         axis.set_xscale("log")
         axis.set_yscale("log")
         for a_ in (axis.xaxis, axis.yaxis):
+            a_.set_major_locator(matplotlib.ticker.LogLocator(subs=(1.0, 2.0, 5.0)))
             a_.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
             a_.set_minor_formatter(matplotlib.ticker.NullFormatter())
         axis.set_xlabel("cost: core-seconds per simulated second (median at each dt)")

@@ -127,8 +127,6 @@ class Runner:
         self.compact(name, " ".join(cmd), rec, self.speed(log))
         return rec, self.speed(log)
 
-    COLS = ("time", "omega", "com_y", "com_z", "ke", "angle", "msd", "inside")
-
     def compact(self, name, cmd, rec, speed):
         """The run's compact record (OUT/series/NAME.csv): the command, its speed, the series."""
         d = os.path.join(self.a.out, "series")
@@ -137,7 +135,7 @@ class Runner:
             f.write("# " + cmd + "\n# speed " + json.dumps(speed) + "\n")
             f.write("# time_s,omega_orbit_rad_s,com_y_m,com_z_m,ke_J,angle_deg,msd_small_m2,inside\n")
             for k in range(len(rec["time"])):
-                f.write(",".join(f"{rec[q][k]:.9g}" for q in self.COLS) + "\n")
+                f.write(",".join(f"{rec[q][k]:.9g}" for q in motion.RECORD_COLS) + "\n")
 
     def load_compact(self, name):
         path = os.path.join(self.a.out, "series", name + ".csv")
@@ -150,8 +148,7 @@ class Runner:
                 if line.startswith("# speed "):
                     speed = json.loads(line[8:])
                     break
-        a = np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
-        rec = {q: a[:, k] for k, q in enumerate(self.COLS)}
+        rec = motion.load_record(path)
         return rec, speed
 
     @staticmethod

@@ -33,11 +33,14 @@ def load_tumble(path):
     return rec
 
 
+# the columns of a compact record of bench/accuracy_sweep.py (results/accuracy/series/NAME.csv)
+RECORD_COLS = ("time", "omega", "com_y", "com_z", "ke", "angle", "msd", "inside")
+
+
 def load_record(path):
-    """A compact record of bench/accuracy_sweep.py (results/accuracy/series/NAME.csv)."""
+    """A compact record of bench/accuracy_sweep.py."""
     a = np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
-    cols = ("time", "omega", "com_y", "com_z", "ke", "angle", "msd", "inside")
-    return {q: a[:, k] for k, q in enumerate(cols[:a.shape[1]])}
+    return {q: a[:, k] for k, q in enumerate(RECORD_COLS[:a.shape[1]])}
 
 
 def load_any(path):

@@ -68,14 +68,6 @@ static long long ds_len(hid_t loc, const char *name, int dim) {
   return dim < nd ? (long long)d[dim] : -1;
 }
 
-static int read_all(hid_t loc, const char *name, hid_t mtype, void *buf) {
-  hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
-  if (ds < 0) return -1;
-  herr_t rc = H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
-  H5Dclose(ds);
-  return rc < 0 ? -1 : 0;
-}
-
 /* Row `row` of a (F, N, 3) dataset into out (N x 3). */
 static int read_row3(hid_t loc, const char *name, hsize_t row, size_t n, double *out) {
   hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
@@ -92,12 +84,9 @@ static int read_row3(hid_t loc, const char *name, hsize_t row, size_t n, double 
 static int read_state(tb_bed *b, hid_t f, const char *path, tb_err *err) {
   long long n = -1, step = 0;
   double dt = 0;
-  hid_t a = H5Aopen(f, "grains", H5P_DEFAULT);
-  if (a >= 0) H5Aread(a, H5T_NATIVE_LLONG, &n), H5Aclose(a);
-  a = H5Aopen(f, "step", H5P_DEFAULT);
-  if (a >= 0) H5Aread(a, H5T_NATIVE_LLONG, &step), H5Aclose(a);
-  a = H5Aopen(f, "dt", H5P_DEFAULT);
-  if (a >= 0) H5Aread(a, H5T_NATIVE_DOUBLE, &dt), H5Aclose(a);
+  tb_output_attr_get_num(f, "grains", H5T_NATIVE_LLONG, &n);
+  tb_output_attr_get_num(f, "step", H5T_NATIVE_LLONG, &step);
+  tb_output_attr_get_num(f, "dt", H5T_NATIVE_DOUBLE, &dt);
   hid_t g = H5Gopen2(f, "grains", H5P_DEFAULT);
   if (n < 1 || g < 0) {
     if (g >= 0) H5Gclose(g);
@@ -111,20 +100,22 @@ static int read_state(tb_bed *b, hid_t f, const char *path, tb_err *err) {
   uint32_t *id = malloc(nn * sizeof(uint32_t));
   uint8_t *sp = malloc(nn);
   int rc = !tmp || !id || !sp;
-  rc |= rc ? 0 : read_all(g, "id", H5T_NATIVE_UINT32, id) | read_all(g, "species", H5T_NATIVE_UINT8, sp);
+  rc |= rc ? 0
+           : tb_output_read_array(g, "id", H5T_NATIVE_UINT32, nn, id) |
+                 tb_output_read_array(g, "species", H5T_NATIVE_UINT8, nn, sp);
   for (size_t i = 0; !rc && i < nn; i++)
     rc |= id[i] >= nn;
   static const char *const F[9] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"};
   for (int k = 0; k < 9 && !rc; k++) {
-    rc |= read_all(g, F[k], H5T_NATIVE_DOUBLE, tmp);
+    rc |= tb_output_read_array(g, F[k], H5T_NATIVE_DOUBLE, nn, tmp);
     double *dst = k < 3 ? b->pos : k < 6 ? b->vel : b->omega;
     for (size_t i = 0; !rc && i < nn; i++)
       dst[3 * id[i] + k % 3] = tmp[i];
   }
-  if (!rc) rc |= read_all(g, "rad", H5T_NATIVE_DOUBLE, tmp);
+  if (!rc) rc |= tb_output_read_array(g, "rad", H5T_NATIVE_DOUBLE, nn, tmp);
   for (size_t i = 0; !rc && i < nn; i++)
     b->diam[id[i]] = 2 * tmp[i], b->species[id[i]] = sp[i];
-  if (!rc) rc |= read_all(g, "inv_mass", H5T_NATIVE_DOUBLE, tmp);
+  if (!rc) rc |= tb_output_read_array(g, "inv_mass", H5T_NATIVE_DOUBLE, nn, tmp);
   for (size_t i = 0; !rc && i < nn; i++) {
     const double d = b->diam[id[i]];
     b->density[id[i]] = 1.0 / (tmp[i] * TB_PI / 6.0 * d * d * d);
@@ -149,20 +140,22 @@ static int read_output(tb_bed *b, hid_t f, const char *path, long snapshot, tb_e
   const long long row = snapshot < 0 ? frames - 1 : snapshot;
   if (row >= frames) {
     H5Gclose(g);
-    return tb_err_add(err, TB_EXIT_INPUT, "%s: snapshot %ld asked for, the file holds %lld (0 to %lld)",
-                      path, snapshot, frames, frames - 1),
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: snapshot %ld asked for, the file holds %lld (0 to %lld)", path, snapshot,
+                      frames, frames - 1),
            -1;
   }
   if (tb_bed_alloc(b, (size_t)n, err)) return H5Gclose(g), -1;
   snprintf(b->kind, sizeof b->kind, "output");
-  double *rad = malloc((size_t)n * sizeof(double)), *times = malloc((size_t)frames * sizeof(double));
+  double *rad = malloc((size_t)n * sizeof(double)),
+         *times = malloc((size_t)frames * sizeof(double));
   int rc = !rad || !times;
   rc |= rc ? 0 : read_row3(g, "position", (hsize_t)row, (size_t)n, b->pos);
   rc |= rc ? 0 : read_row3(g, "velocity", (hsize_t)row, (size_t)n, b->vel);
   rc |= rc ? 0 : read_row3(g, "angular_velocity", (hsize_t)row, (size_t)n, b->omega);
-  rc |= rc ? 0 : read_all(g, "radius", H5T_NATIVE_DOUBLE, rad);
-  rc |= rc ? 0 : read_all(g, "species", H5T_NATIVE_UINT8, b->species);
-  rc |= rc ? 0 : read_all(g, "time", H5T_NATIVE_DOUBLE, times);
+  rc |= rc ? 0 : tb_output_read_array(g, "radius", H5T_NATIVE_DOUBLE, (size_t)n, rad);
+  rc |= rc ? 0 : tb_output_read_array(g, "species", H5T_NATIVE_UINT8, (size_t)n, b->species);
+  rc |= rc ? 0 : tb_output_read_array(g, "time", H5T_NATIVE_DOUBLE, (size_t)frames, times);
   for (long long i = 0; !rc && i < n; i++)
     b->diam[i] = 2 * rad[i];
   if (!rc) b->time = times[row];
@@ -405,8 +398,8 @@ int tb_bed_write_lammps(const tb_bed *b, const tb_sim *s, const char *path, tb_e
   FILE *f = fopen(tmp, "w");
   if (!f) return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot create", tmp), -1;
   const double R = s->radius, hl = s->half_len, pad = 0.01;
-  fprintf(f, "tumble bed: %zu grains, t = %.17g s (source: %s)\n\n%zu atoms\n2 atom types\n\n", b->n,
-          b->time, b->kind, b->n);
+  fprintf(f, "tumble bed: %zu grains, t = %.17g s (source: %s)\n\n%zu atoms\n2 atom types\n\n",
+          b->n, b->time, b->kind, b->n);
   fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms # sphere\n\n",
           -hl - pad, hl + pad, -R - pad, R + pad, -R - pad, R + pad);
   for (size_t i = 0; i < b->n; i++) {
@@ -435,9 +428,10 @@ int tb_bed_write_lammps(const tb_bed *b, const tb_sim *s, const char *path, tb_e
   for (int x = 0; x < TB_NSPECIES; x++)
     for (int y = x; y < TB_NSPECIES; y++) {
       const tb_pair_law *l = &m->pair[x][y];
-      fprintf(f, "variable k%d%d equal %.17g\nvariable g%d%d equal %.17g\nvariable x%d%d equal %.17g\n",
-              x + 1, y + 1, l->k, x + 1, y + 1, l->gamma_n, x + 1, y + 1,
-              l->gamma_n > 0 ? gt / l->gamma_n : 0.0);
+      fprintf(
+          f, "variable k%d%d equal %.17g\nvariable g%d%d equal %.17g\nvariable x%d%d equal %.17g\n",
+          x + 1, y + 1, l->k, x + 1, y + 1, l->gamma_n, x + 1, y + 1,
+          l->gamma_n > 0 ? gt / l->gamma_n : 0.0);
     }
   for (int x = 0; x < TB_NSPECIES; x++) {
     const tb_pair_law *l = &m->wall[x];

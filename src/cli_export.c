@@ -21,17 +21,19 @@ int tb_cmd_export(int argc, char **argv) {
   tb_err_clear(&err);
   for (int i = 2; i < argc; i++)
     if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      printf("usage: tumble export SOURCE -o FILE.data [--snapshot K] [--set section.key=value]...\n"
-             "  SOURCE: a profile (.ini: its initial bed), a checkpoint or state file, an output\n"
-             "  file (.h5: snapshot K of /snapshots, default the last) or a LAMMPS data file.\n"
-             "  Writes FILE.data (LAMMPS atom_style sphere) and FILE.data.vars (the contact model\n"
-             "  as LAMMPS variables, for bench/in.drum.lmp). --set applies to the profile.\n");
+      printf(
+          "usage: tumble export SOURCE -o FILE.data [--snapshot K] [--set section.key=value]...\n"
+          "  SOURCE: a profile (.ini: its initial bed), a checkpoint or state file, an output\n"
+          "  file (.h5: snapshot K of /snapshots, default the last) or a LAMMPS data file.\n"
+          "  Writes FILE.data (LAMMPS atom_style sphere) and FILE.data.vars (the contact model\n"
+          "  as LAMMPS variables, for bench/in.drum.lmp). --set applies to the profile.\n");
       return 0;
     }
   cli c;
   if (tb_cli_parse(argc, argv, 1, &c, &err)) return tb_cli_fail(&err, "export");
   if (!c.profile || !c.out) {
-    tb_err_add(&err, TB_EXIT_INPUT, "usage: tumble export SOURCE -o FILE.data [--snapshot K] (see --help)");
+    tb_err_add(&err, TB_EXIT_INPUT,
+               "usage: tumble export SOURCE -o FILE.data [--snapshot K] (see --help)");
     return tb_cli_fail(&err, "export");
   }
   tb_profile prof;

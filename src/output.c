@@ -43,7 +43,8 @@ static const series_def SERIES[TB_OUT_NSERIES] = {
     {"neighbor_builds", 1, 1, "", "neighbour-list builds so far"},
     {"wait_s", 1, 0, "s", "integrator time spent waiting for a free snapshot buffer, so far"},
     {"tracked_count", 2, 1, "", "tracked grains (small, large)"},
-    {"omega_orbit", 1, 0, "rad/s", "mean over grains of (y v_z - z v_y) / (y^2 + z^2), about the axis"},
+    {"omega_orbit", 1, 0, "rad/s",
+     "mean over grains of (y v_z - z v_y) / (y^2 + z^2), about the axis"},
 };
 
 static int h5fail(tb_err *err, const char *what, const char *path) {
@@ -64,6 +65,24 @@ char *tb_output_attr_get_str(hid_t obj, const char *name) {
   }
   H5Tclose(t), H5Aclose(a);
   return out;
+}
+
+int tb_output_attr_get_num(hid_t obj, const char *name, hid_t type, void *v) {
+  if (H5Aexists(obj, name) <= 0) return -1;
+  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  herr_t rc = H5Aread(a, type, v);
+  H5Aclose(a);
+  return rc < 0 ? -1 : 0;
+}
+
+int tb_output_read_array(hid_t g, const char *name, hid_t mtype, size_t n, void *d) {
+  hid_t ds = H5Dopen2(g, name, H5P_DEFAULT);
+  if (ds < 0) return -1;
+  hid_t sp = H5Dget_space(ds);
+  hssize_t np = H5Sget_simple_extent_npoints(sp);
+  herr_t rc = np == (hssize_t)n ? H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, d) : -1;
+  H5Sclose(sp), H5Dclose(ds);
+  return rc < 0 ? -1 : 0;
 }
 
 void tb_output_attr_str(hid_t obj, const char *name, const char *value) {

@@ -32,14 +32,6 @@ static void put_num(hid_t obj, const char *name, hid_t type, int len, const void
   H5Aclose(a), H5Sclose(sp);
 }
 
-static int get_num(hid_t obj, const char *name, hid_t type, void *v) {
-  if (H5Aexists(obj, name) <= 0) return -1;
-  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-  herr_t rc = H5Aread(a, type, v);
-  H5Aclose(a);
-  return rc < 0 ? -1 : 0;
-}
-
 static int put_array(hid_t g, const char *name, hid_t ftype, hid_t mtype, size_t n, const void *d) {
   hsize_t dims = (hsize_t)n;
   hid_t sp = H5Screate_simple(1, &dims, NULL);
@@ -47,16 +39,6 @@ static int put_array(hid_t g, const char *name, hid_t ftype, hid_t mtype, size_t
   herr_t rc = ds < 0 ? -1 : H5Dwrite(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, d);
   if (ds >= 0) H5Dclose(ds);
   H5Sclose(sp);
-  return rc < 0 ? -1 : 0;
-}
-
-static int get_array(hid_t g, const char *name, hid_t mtype, size_t n, void *d) {
-  hid_t ds = H5Dopen2(g, name, H5P_DEFAULT);
-  if (ds < 0) return -1;
-  hid_t sp = H5Dget_space(ds);
-  hssize_t np = H5Sget_simple_extent_npoints(sp);
-  herr_t rc = np == (hssize_t)n ? H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, d) : -1;
-  H5Sclose(sp), H5Dclose(ds);
   return rc < 0 ? -1 : 0;
 }
 
@@ -204,12 +186,12 @@ int tb_state_read_run(const char *path, tb_state_run *run, tb_err *err) {
   if (H5Lexists(f, "run", H5P_DEFAULT) > 0) {
     hid_t gr = H5Gopen2(f, "run", H5P_DEFAULT);
     long long v[5];
-    rc = get_num(gr, "total_steps", H5T_NATIVE_LLONG, &v[0]) |
-         get_num(gr, "samples", H5T_NATIVE_LLONG, &v[1]) |
-         get_num(gr, "snapshots", H5T_NATIVE_LLONG, &v[2]) |
-         get_num(gr, "next_sample", H5T_NATIVE_LLONG, &v[3]) |
-         get_num(gr, "next_snapshot", H5T_NATIVE_LLONG, &v[4]) |
-         get_num(gr, "analysis", H5T_NATIVE_INT, &run->analysis);
+    rc = tb_output_attr_get_num(gr, "total_steps", H5T_NATIVE_LLONG, &v[0]) |
+         tb_output_attr_get_num(gr, "samples", H5T_NATIVE_LLONG, &v[1]) |
+         tb_output_attr_get_num(gr, "snapshots", H5T_NATIVE_LLONG, &v[2]) |
+         tb_output_attr_get_num(gr, "next_sample", H5T_NATIVE_LLONG, &v[3]) |
+         tb_output_attr_get_num(gr, "next_snapshot", H5T_NATIVE_LLONG, &v[4]) |
+         tb_output_attr_get_num(gr, "analysis", H5T_NATIVE_INT, &run->analysis);
     run->total_steps = (long)v[0], run->samples = (long)v[1], run->snapshots = (long)v[2];
     run->next_sample = (long)v[3], run->next_snapshot = (long)v[4];
     char *o = tb_output_attr_get_str(gr, "output");
@@ -235,8 +217,8 @@ int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
   tb_grains *g = &s->g;
   long long n = -1, step = 0, builds = 0, contacts = 0;
   double dt = 0;
-  get_num(f, "grains", H5T_NATIVE_LLONG, &n);
-  get_num(f, "dt", H5T_NATIVE_DOUBLE, &dt);
+  tb_output_attr_get_num(f, "grains", H5T_NATIVE_LLONG, &n);
+  tb_output_attr_get_num(f, "dt", H5T_NATIVE_DOUBLE, &dt);
   if (n != (long long)g->n || dt != s->dt) {
     H5Fclose(f);
     tb_err_add(err, TB_EXIT_INPUT,
@@ -245,21 +227,23 @@ int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
                path, n, dt, g->n, s->dt);
     return -1;
   }
-  int rc = get_num(f, "step", H5T_NATIVE_LLONG, &step) |
-           get_num(f, "neighbor_builds", H5T_NATIVE_LLONG, &builds) |
-           get_num(f, "max_overlap_ratio", H5T_NATIVE_DOUBLE, &s->max_overlap_ratio) |
-           get_num(f, "run_max_overlap", H5T_NATIVE_DOUBLE, &s->run_max_overlap) |
-           get_num(f, "max_overlap_id", H5T_NATIVE_UINT32, s->max_overlap_id) |
-           get_num(f, "contacts", H5T_NATIVE_LLONG, &contacts) |
-           get_num(f, "timer", H5T_NATIVE_DOUBLE, s->timer);
+  int rc =
+      tb_output_attr_get_num(f, "step", H5T_NATIVE_LLONG, &step) |
+      tb_output_attr_get_num(f, "neighbor_builds", H5T_NATIVE_LLONG, &builds) |
+      tb_output_attr_get_num(f, "max_overlap_ratio", H5T_NATIVE_DOUBLE, &s->max_overlap_ratio) |
+      tb_output_attr_get_num(f, "run_max_overlap", H5T_NATIVE_DOUBLE, &s->run_max_overlap) |
+      tb_output_attr_get_num(f, "max_overlap_id", H5T_NATIVE_UINT32, s->max_overlap_id) |
+      tb_output_attr_get_num(f, "contacts", H5T_NATIVE_LLONG, &contacts) |
+      tb_output_attr_get_num(f, "timer", H5T_NATIVE_DOUBLE, s->timer);
   hid_t gg = H5Gopen2(f, "grains", H5P_DEFAULT);
   if (gg < 0) rc = -1;
-#define GET(name) rc |= gg < 0 ? -1 : get_array(gg, #name, H5T_NATIVE_DOUBLE, g->n, g->name);
+#define GET(name)                                                                                  \
+  rc |= gg < 0 ? -1 : tb_output_read_array(gg, #name, H5T_NATIVE_DOUBLE, g->n, g->name);
   TB_GRAINS_DOUBLE_FIELDS(GET)
 #undef GET
   if (gg >= 0) {
-    rc |= get_array(gg, "id", H5T_NATIVE_UINT32, g->n, g->id);
-    rc |= get_array(gg, "species", H5T_NATIVE_UINT8, g->n, g->species);
+    rc |= tb_output_read_array(gg, "id", H5T_NATIVE_UINT32, g->n, g->id);
+    rc |= tb_output_read_array(gg, "species", H5T_NATIVE_UINT8, g->n, g->species);
     H5Gclose(gg);
   }
   H5Fclose(f);

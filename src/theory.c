@@ -79,7 +79,8 @@ double tb_confined_msd(double t, double D, double L, double l) {
     const double k = n * TB_PI / L;
     const double X = -2.0 / (k * k);
     const double sg = ((n - 1) / 2) % 2 ? -1.0 : 1.0;
-    const double Y = -sg * (2.0 / l) * (sin(0.5 * k * l) / (k * k) - 0.5 * l * cos(0.5 * k * l) / k);
+    const double Y =
+        -sg * (2.0 / l) * (sin(0.5 * k * l) / (k * k) - 0.5 * l * cos(0.5 * k * l) / k);
     xx0 += (2.0 / L) * X * Y * exp(-D * k * k * t);
   }
   return tb_confined_var(t, D, L, l) + l * l / 12.0 - 2.0 * xx0;

@@ -15,4 +15,13 @@ static inline void bidisperse_bed(tb_params *p) {
   p->rotation_rate = 1.0;
 }
 
+/* profiles/demo.ini: 2 464 grains (1 648 small in a 2 cm pulse, large ones beside it) in a 10 cm
+ * drum, over the defaults. */
+static inline void demo_bed(tb_profile *prof) {
+  tb_params_defaults(prof);
+  prof->p.drum_length = 0.1;
+  prof->p.pulse_length = 0.02;
+  prof->p.pulse_count = 1648;
+}
+
 #endif

@@ -9,18 +9,12 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "beds.h"
 #include "check.h"
 #include "tumble/bed.h"
 #include "tumble/params.h"
 #include "tumble/sim.h"
 #include "tumble/state.h"
-
-static void demo_params(tb_profile *prof) { /* profiles/demo.ini: 2464 grains */
-  tb_params_defaults(prof);
-  prof->p.drum_length = 0.1;
-  prof->p.pulse_length = 0.02;
-  prof->p.pulse_count = 1648;
-}
 
 static int same(const double *a, const double *b, size_t n, const char *what) {
   for (size_t k = 0; k < n; k++)
@@ -54,7 +48,7 @@ int main(void) {
   tb_err err;
   tb_err_clear(&err);
   tb_profile prof;
-  demo_params(&prof);
+  demo_bed(&prof);
   char data[64], state[64], bad[64];
   snprintf(data, sizeof data, "test_bed_%d.data", (int)getpid());
   snprintf(state, sizeof state, "test_bed_%d.ckpt", (int)getpid());
@@ -140,8 +134,10 @@ int main(void) {
   refused(bad, "title\n2 atoms\n\nAtoms # sphere\n\n1 1 0.005 600 0 0 0\n1 1 0.005 600 0 0 0\n",
           "twice");
   refused(bad, "title\n1 atoms\n\nAtoms # sphere\n\n1 1 0.005 600 0 0 nan\n", ":6:");
-  refused(bad, "title\n1 atoms\n\nAtoms # sphere\n\n1 1 0.005 600 0 0 0\n\nVelocities\n\n2 0 0 0 0 0 0\n",
-          "not in Atoms");
+  refused(
+      bad,
+      "title\n1 atoms\n\nAtoms # sphere\n\n1 1 0.005 600 0 0 0\n\nVelocities\n\n2 0 0 0 0 0 0\n",
+      "not in Atoms");
 
   tb_bed_free(&a), tb_bed_free(&b), tb_bed_free(&c);
   tb_sim_free(s);

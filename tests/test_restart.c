@@ -9,19 +9,13 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "beds.h"
 #include "check.h"
 #include "tumble/params.h"
 #include "tumble/sim.h"
 #include "tumble/state.h"
 
 enum { N = 300 }; /* the first list rebuild comes at about step 245, as the grid settles */
-
-static void demo_params(tb_profile *prof) { /* profiles/demo.ini: 2464 grains */
-  tb_params_defaults(prof);
-  prof->p.drum_length = 0.1;
-  prof->p.pulse_length = 0.02;
-  prof->p.pulse_count = 1648;
-}
 
 static int same_array(const double *a, const double *b, size_t n, const char *name) {
   if (memcmp(a, b, n * sizeof(double)) == 0) return 1;
@@ -36,7 +30,7 @@ int main(void) {
   tb_err err;
   tb_err_clear(&err);
   tb_profile prof;
-  demo_params(&prof);
+  demo_bed(&prof);
   char path[64];
   snprintf(path, sizeof path, "test_restart_%d.ckpt", (int)getpid());
 
@@ -87,7 +81,7 @@ int main(void) {
 
   /* a state of another scene is refused with a message */
   tb_profile other;
-  demo_params(&other);
+  demo_bed(&other);
   other.p.pulse_count = 1236;
   tb_sim *c = malloc(sizeof *c);
   CHECK(tb_sim_init(c, &other.p, &err) == 0, "init: %s", err.msg);

@@ -59,5 +59,9 @@ int tb_output_close(tb_output *o, tb_err *err);
 void tb_output_attr_str(hid_t obj, const char *name, const char *value);
 /* A string attribute (malloc'd copy), NULL if absent. */
 char *tb_output_attr_get_str(hid_t obj, const char *name);
+/* A numeric attribute into v (-1 if absent or unreadable). */
+int tb_output_attr_get_num(hid_t obj, const char *name, hid_t type, void *v);
+/* A whole dataset of exactly n elements into d (-1 if absent, of another size or unreadable). */
+int tb_output_read_array(hid_t loc, const char *name, hid_t mtype, size_t n, void *d);
 
 #endif

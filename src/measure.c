@@ -22,8 +22,7 @@ void tb_measure_bed(const tb_grains *g, double radius, double half_len, tb_bed_s
     mt += m, cx += m * g->x[i], cy += m * g->y[i], cz += m * g->z[i];
     const double r2 = g->y[i] * g->y[i] + g->z[i] * g->z[i];
     if (r2 > 0) orb += (g->y[i] * g->vz[i] - g->z[i] * g->vy[i]) / r2;
-    if (g->y[i] * g->y[i] + g->z[i] * g->z[i] <= radius * radius && fabs(g->x[i]) <= half_len)
-      inside++;
+    if (r2 <= radius * radius && fabs(g->x[i]) <= half_len) inside++;
   }
   out->ke_trans = ket;
   out->ke_rot = ker;

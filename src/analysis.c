@@ -26,6 +26,9 @@ int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err) {
   const double w = s->p.d_small;
   a->nslices = (int)ceil(2 * s->half_len / w - 1e-9);
   if (a->nslices < 1) a->nslices = 1;
+  a->d_small = w;
+  a->shadow_nx = 4 * a->nslices;
+  a->shadow_nt = (int)ceil(2 * s->radius / (0.25 * w));
   int ok = (a->edges = malloc((size_t)(a->nslices + 1) * sizeof(double))) != NULL;
   ok &= (a->species = malloc(n)) != NULL && (a->tracked = malloc(n)) != NULL;
   double **f[] = {&a->rad, &a->inv_mass, &a->inv_inertia, &a->x0, &a->y0, &a->z0, &a->x, &a->y,
@@ -69,6 +72,50 @@ void tb_analysis_free(tb_analysis *a) {
   free(a->inv_inertia), free(a->x0), free(a->y0), free(a->z0), free(a->x), free(a->y), free(a->z);
   free(a->vx), free(a->vy), free(a->vz), free(a->wx), free(a->wy), free(a->wz);
   memset(a, 0, sizeof *a);
+}
+
+int tb_sample_alloc(const tb_analysis *a, tb_sample *q, tb_err *err) {
+  memset(q, 0, sizeof *q);
+  const size_t ns = (size_t)a->nslices;
+  int ok = 1;
+  for (int sp = 0; sp < TB_NSPECIES; sp++) {
+    ok &= (q->count[sp] = calloc(ns, sizeof(int32_t))) != NULL;
+    ok &= (q->surface[sp] = calloc(ns, sizeof(int32_t))) != NULL;
+    ok &= (q->wall[sp] = calloc(ns, sizeof(int32_t))) != NULL;
+  }
+  ok &= (q->shadow = calloc(ns, sizeof(double))) != NULL;
+  ok &= (q->grid = calloc((size_t)a->shadow_nx * (size_t)a->shadow_nt, 1)) != NULL;
+  if (!ok) {
+    tb_sample_free(q);
+    return tb_err_add(err, TB_EXIT_INPUT, "out of memory for the profiles"), -1;
+  }
+  return 0;
+}
+
+void tb_sample_free(tb_sample *q) {
+  for (int sp = 0; sp < TB_NSPECIES; sp++)
+    free(q->count[sp]), free(q->surface[sp]), free(q->wall[sp]);
+  free(q->shadow), free(q->grid);
+  memset(q, 0, sizeof *q);
+}
+
+/* Mark the cells of the shadow grid that grain (x, t) of radius r covers: bit 1 any grain, bit 2
+ * a small one. Cell (i, j) has its centre at x = -L/2 + (i + 1/2) c, t = -R + (j + 1/2) c. */
+static void shadow_mark(const tb_analysis *a, uint8_t *grid, double x, double t, double r,
+                        uint8_t bits) {
+  const double c = 0.25 * a->d_small;
+  const double u = (x + a->half_len) / c - 0.5, v = (t + a->radius) / c - 0.5, rr = r / c;
+  int i0 = (int)ceil(u - rr), i1 = (int)floor(u + rr), j0 = (int)ceil(v - rr),
+      j1 = (int)floor(v + rr);
+  if (i0 < 0) i0 = 0;
+  if (j0 < 0) j0 = 0;
+  if (i1 >= a->shadow_nx) i1 = a->shadow_nx - 1;
+  if (j1 >= a->shadow_nt) j1 = a->shadow_nt - 1;
+  for (int i = i0; i <= i1; i++)
+    for (int j = j0; j <= j1; j++) {
+      const double du = i - u, dv = j - v;
+      if (du * du + dv * dv <= rr * rr) grid[(size_t)i * (size_t)a->shadow_nt + (size_t)j] |= bits;
+    }
 }
 
 void tb_analysis_load(tb_analysis *a, const tb_snapshot *q) {
@@ -124,17 +171,32 @@ void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *
   const double ny = dc > 0 ? bed.com[1] / dc : 0, nz = dc > 0 ? bed.com[2] / dc : -1;
   double depth[TB_NSPECIES] = {0, 0}, sdx[TB_NSPECIES] = {0, 0}, sdx2[TB_NSPECIES] = {0, 0};
   size_t cnt[TB_NSPECIES] = {0, 0};
-  for (int sp = 0; sp < TB_NSPECIES; sp++)
-    memset(out->count[sp], 0, (size_t)a->nslices * sizeof(int32_t));
+  const size_t ns = (size_t)a->nslices;
+  for (int sp = 0; sp < TB_NSPECIES; sp++) {
+    memset(out->count[sp], 0, ns * sizeof(int32_t));
+    memset(out->surface[sp], 0, ns * sizeof(int32_t));
+    memset(out->wall[sp], 0, ns * sizeof(int32_t));
+  }
+  memset(out->grid, 0, (size_t)a->shadow_nx * (size_t)a->shadow_nt);
   const double w = a->nslices > 1 ? a->edges[1] - a->edges[0] : L;
+  const double half_ds = 0.5 * a->d_small;
   for (size_t id = 0; id < a->n; id++) {
     const int sp = a->species[id];
-    depth[sp] += a->y[id] * ny + a->z[id] * nz - out->surface_dist;
+    const double dep = a->y[id] * ny + a->z[id] * nz - out->surface_dist;
+    depth[sp] += dep;
     cnt[sp]++;
     long k = (long)floor((a->x[id] + a->half_len) / w);
     if (k < 0) k = 0;
     if (k >= a->nslices) k = a->nslices - 1;
     out->count[sp][k]++;
+    /* the camera's layers and the projection perpendicular to the free surface */
+    const double r = a->rad[id];
+    if (dep < r + half_ds) out->surface[sp][k]++;
+    if (dep > 0 && hypot(a->y[id], a->z[id]) >= R - r - half_ds) out->wall[sp][k]++;
+    if (dep > -r) {
+      const double t = -a->y[id] * nz + a->z[id] * ny;
+      shadow_mark(a, out->grid, a->x[id], t, r, (uint8_t)(sp == TB_SMALL ? 3 : 1));
+    }
     if (a->tracked[id]) {
       const double dx = a->x[id] - a->x0[id];
       sdx[sp] += dx, sdx2[sp] += dx * dx;
@@ -147,6 +209,13 @@ void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *
     out->depth[sp] = cnt[sp] ? depth[sp] / (double)cnt[sp] : NAN;
     out->mean_dx[sp] = a->ntracked[sp] ? sdx[sp] / (double)a->ntracked[sp] : NAN;
     out->msd[sp] = a->ntracked[sp] ? sdx2[sp] / (double)a->ntracked[sp] : NAN;
+  }
+  for (int k = 0; k < a->nslices; k++) {
+    size_t bed = 0, dark = 0;
+    for (size_t c = (size_t)k * 4 * (size_t)a->shadow_nt; c < (size_t)(k + 1) * 4 * (size_t)a->shadow_nt;
+         c++)
+      bed += out->grid[c] & 1, dark += (out->grid[c] >> 1) & 1;
+    out->shadow[k] = bed ? (double)dark / (double)bed : 0;
   }
   out->segregation =
       cnt[TB_SMALL] && nall && all != 0 ? out->depth[TB_SMALL] / (all / (double)nall) : NAN;

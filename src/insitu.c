@@ -13,10 +13,7 @@ int tb_insitu_init(tb_insitu *p, const tb_sim *s, int nbuf, tb_err *err) {
   memset(p, 0, sizeof *p);
   p->core = -1;
   if (tb_analysis_init(&p->an, s, err)) return -1;
-  for (int sp = 0; sp < TB_NSPECIES; sp++) {
-    p->sample.count[sp] = calloc((size_t)p->an.nslices, sizeof(int32_t));
-    if (!p->sample.count[sp]) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
-  }
+  if (tb_sample_alloc(&p->an, &p->sample, err)) return -1;
   return tb_snap_ring_init(&p->ring, nbuf, s->g.n, err);
 }
 
@@ -86,6 +83,6 @@ int tb_insitu_stop(tb_insitu *p, tb_err *err) {
 void tb_insitu_free(tb_insitu *p) {
   tb_snap_ring_free(&p->ring);
   tb_analysis_free(&p->an);
-  free(p->sample.count[0]), free(p->sample.count[1]);
+  tb_sample_free(&p->sample);
   memset(p, 0, sizeof *p);
 }

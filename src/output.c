@@ -21,6 +21,21 @@ typedef struct series_def {
   const char *unit, *help;
 } series_def;
 
+static const struct {
+  const char *name, *help;
+} PROF[TB_OUT_NPROF] = {
+    {"small", "small grains per slice, one row per /series sample"},
+    {"large", "large grains per slice, one row per /series sample"},
+    {"surface_small", "small grains in the free surface's top layer (centre < r + d_S/2 below the "
+                      "surface chord), per slice: what a camera sees of the surface"},
+    {"surface_large", "large grains in the free surface's top layer, per slice"},
+    {"wall_small", "small grains of the bed within d_S/2 of the cylinder, per slice: what a camera "
+                   "sees through the wall"},
+    {"wall_large", "large grains of the bed within d_S/2 of the cylinder, per slice"},
+    {"shadow", "fraction of the bed's projection perpendicular to the free surface covered by small "
+               "grains, per slice (cells of d_S/4): Khan et al.'s back-lit projection"},
+};
+
 static const series_def SERIES[TB_OUT_NSERIES] = {
     {"step", 1, 1, "", "steps done"},
     {"time", 1, 0, "s", "simulated time"},
@@ -260,10 +275,10 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   d = make_fixed(gp, "centers", H5T_IEEE_F64LE, 1, &nsl, o->buf);
   tb_output_attr_str(d, "unit", "m");
   H5Dclose(d);
-  static const char *PN[TB_NSPECIES] = {"small", "large"};
-  for (int sp = 0; sp < TB_NSPECIES; sp++) {
-    o->prof[sp] = make_growing(gp, PN[sp], H5T_STD_I32LE, 2, &nsl, 64, 4);
-    tb_output_attr_str(o->prof[sp], "description", "grains per slice, one row per /series sample");
+  for (int k = 0; k < TB_OUT_NPROF; k++) {
+    o->prof[k] = make_growing(gp, PROF[k].name, k == TB_OUT_NPROF - 1 ? H5T_IEEE_F64LE : H5T_STD_I32LE,
+                              2, &nsl, 64, 4);
+    tb_output_attr_str(o->prof[k], "description", PROF[k].help);
   }
   H5Gclose(gp);
   /* snapshots */
@@ -334,14 +349,28 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
     snprintf(name, sizeof name, "series/%s", SERIES[k].name);
     o->series[k] = H5Dopen2(f, name, H5P_DEFAULT);
   }
-  o->prof[0] = H5Dopen2(f, "profiles/small", H5P_DEFAULT);
-  o->prof[1] = H5Dopen2(f, "profiles/large", H5P_DEFAULT);
+  int missing = 0;
+  for (int k = 0; k < TB_OUT_NPROF; k++) {
+    snprintf(name, sizeof name, "profiles/%s", PROF[k].name);
+    H5E_BEGIN_TRY {
+      o->prof[k] = H5Dopen2(f, name, H5P_DEFAULT);
+    }
+    H5E_END_TRY;
+    if (o->prof[k] < 0 && !missing) {
+      missing = 1;
+      tb_err_add(err, TB_EXIT_INPUT,
+                 "%s has no /%s: written by an older tumble, it cannot be continued (start the run "
+                 "again, or continue it into a new file with run --from CHECKPOINT)",
+                 path, name);
+    }
+  }
+  if (missing) return -1;
   o->snap_step = H5Dopen2(f, "snapshots/step", H5P_DEFAULT);
   o->snap_time = H5Dopen2(f, "snapshots/time", H5P_DEFAULT);
   o->snap_pos = H5Dopen2(f, "snapshots/position", H5P_DEFAULT);
   o->snap_vel = H5Dopen2(f, "snapshots/velocity", H5P_DEFAULT);
   o->snap_omega = H5Dopen2(f, "snapshots/angular_velocity", H5P_DEFAULT);
-  int bad = o->snap_omega < 0 || o->prof[1] < 0;
+  int bad = o->snap_omega < 0;
   for (int k = 0; k < TB_OUT_NSERIES; k++)
     bad |= o->series[k] < 0;
   if (bad) return h5fail(err, "opening its datasets (is it a tumble output?)", path);
@@ -349,7 +378,8 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
   int cut = 0;
   for (int k = 0; k < TB_OUT_NSERIES; k++)
     cut |= cut_rows(o->series[k], (hsize_t)nsamples);
-  cut |= cut_rows(o->prof[0], (hsize_t)nsamples) | cut_rows(o->prof[1], (hsize_t)nsamples);
+  for (int k = 0; k < TB_OUT_NPROF; k++)
+    cut |= cut_rows(o->prof[k], (hsize_t)nsamples);
   cut |= cut_rows(o->snap_step, (hsize_t)nsnaps) | cut_rows(o->snap_time, (hsize_t)nsnaps);
   cut |= cut_rows(o->snap_pos, (hsize_t)nsnaps) | cut_rows(o->snap_vel, (hsize_t)nsnaps);
   cut |= cut_rows(o->snap_omega, (hsize_t)nsnaps);
@@ -404,8 +434,11 @@ int tb_output_append_sample(tb_output *o, const tb_sample *q, tb_err *err) {
   for (int k = 0; k < TB_OUT_NSERIES; k++)
     rc |= SERIES[k].is_int ? append_row(o->series[k], o->nsamples, H5T_NATIVE_LLONG, iv[k])
                            : append_row(o->series[k], o->nsamples, H5T_NATIVE_DOUBLE, v[k]);
-  for (int sp = 0; sp < TB_NSPECIES; sp++)
-    rc |= append_row(o->prof[sp], o->nsamples, H5T_NATIVE_INT32, q->count[sp]);
+  const int32_t *rows[TB_OUT_NPROF - 1] = {q->count[0],   q->count[1], q->surface[0],
+                                           q->surface[1], q->wall[0],  q->wall[1]};
+  for (int k = 0; k < TB_OUT_NPROF - 1; k++)
+    rc |= append_row(o->prof[k], o->nsamples, H5T_NATIVE_INT32, rows[k]);
+  rc |= append_row(o->prof[TB_OUT_NPROF - 1], o->nsamples, H5T_NATIVE_DOUBLE, q->shadow);
   if (rc) return h5fail(err, "appending a sample", o->path);
   o->nsamples++;
   return 0;
@@ -524,7 +557,9 @@ int tb_output_close(tb_output *o, tb_err *err) {
   if (o->file < 0) return 0;
   for (int k = 0; k < TB_OUT_NSERIES; k++)
     H5Dclose(o->series[k]);
-  H5Dclose(o->prof[0]), H5Dclose(o->prof[1]), H5Dclose(o->snap_step), H5Dclose(o->snap_time);
+  for (int k = 0; k < TB_OUT_NPROF; k++)
+    H5Dclose(o->prof[k]);
+  H5Dclose(o->snap_step), H5Dclose(o->snap_time);
   H5Dclose(o->snap_pos), H5Dclose(o->snap_vel), H5Dclose(o->snap_omega);
   write_xdmf(o);
   herr_t rc = H5Fclose(o->file);

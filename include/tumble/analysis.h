@@ -26,6 +26,8 @@ typedef struct tb_analysis {
   uint8_t *tracked; /* counted in <x>, <x^2> */
   size_t ntracked[TB_NSPECIES];
   double grain_volume; /* m^3, all grains */
+  double d_small;      /* m, slice width and the camera layers' unit */
+  int shadow_nx, shadow_nt; /* cells of the shadow grid along x and across the chord */
   /* the last snapshot in id order */
   double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
   tb_grains view; /* points into the arrays above, for tb_measure_bed */
@@ -51,7 +53,18 @@ typedef struct tb_sample {
   long contacts, builds;
   double wait_s;               /* s, integrator waits for a free buffer so far */
   long tracked[TB_NSPECIES];   /* tracked grains per species */
-  int32_t *count[TB_NSPECIES]; /* nslices each, grains per slice (owned by tb_analysis_sample) */
+  int32_t *count[TB_NSPECIES]; /* nslices each, grains per slice */
+  /* what a camera outside the drum sees, per slice (tb_sample_alloc owns these):
+   *   surface: grains in the free surface's top layer, centre less than r_i + d_S/2 below the
+   *            surface chord (the chord of analysis.c);
+   *   wall:    grains of the bed (centre below the chord) whose surface is within d_S/2 of the
+   *            cylinder, seen through a transparent wall;
+   *   shadow:  the fraction of the bed's projection perpendicular to the free surface (x along the
+   *            axis, the chord's direction across) that small grains cover: Khan et al.'s
+   *            back-lit projection of opaque small grains; cells of d_S/4 */
+  int32_t *surface[TB_NSPECIES], *wall[TB_NSPECIES];
+  double *shadow;
+  uint8_t *grid; /* scratch for the shadow: 2 bits per cell */
 } tb_sample;
 
 /* Keep x0, species, radius, mass by id from the simulation's current state (x0 is part of the
@@ -59,9 +72,12 @@ typedef struct tb_sample {
  * scene; grains with |x0| < scene.track_halfwidth otherwise. */
 int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err);
 void tb_analysis_free(tb_analysis *a);
+/* The per-slice arrays of a sample (count, surface, wall, shadow, the shadow's scratch). */
+int tb_sample_alloc(const tb_analysis *a, tb_sample *q, tb_err *err);
+void tb_sample_free(tb_sample *q);
 /* Put the snapshot into id order (a->x ... a->wz). */
 void tb_analysis_load(tb_analysis *a, const tb_snapshot *q);
-/* Measure the loaded snapshot; out->count must point to nslices int32 per species. */
+/* Measure the loaded snapshot into a sample from tb_sample_alloc. */
 void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *out);
 
 #endif

@@ -17,13 +17,17 @@
 
 enum { TB_OUT_NSERIES = 22 };
 
+/* /profiles/NAME, one row per sample: small, large (grains per slice), surface_small,
+ * surface_large, wall_small, wall_large (the camera's layers), shadow (fraction, float) */
+#define TB_OUT_NPROF 7
+
 typedef struct tb_output {
   hid_t file;
   char path[1024], xmf_path[1040];
   size_t n;
   int nslices;
   hsize_t nsamples, nsnaps; /* rows written */
-  hid_t series[TB_OUT_NSERIES], prof[TB_NSPECIES];
+  hid_t series[TB_OUT_NSERIES], prof[TB_OUT_NPROF];
   hid_t snap_step, snap_time, snap_pos, snap_vel, snap_omega;
   double *buf;        /* 3 n scratch */
   double *snap_times; /* s, per snapshot (for the XDMF file) */

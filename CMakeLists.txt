@@ -19,7 +19,7 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 add_library(tumble_core STATIC
   src/error.c src/params.c src/contact.c src/grains.c src/cells.c src/neighbor.c
   src/scene.c src/forces.c src/walls.c src/integrate.c src/sim.c src/measure.c src/report.c src/topology.c
-  src/snapshot.c src/analysis.c src/output.c src/insitu.c src/state.c src/bed.c src/theory.c)
+  src/snapshot.c src/analysis.c src/output.c src/insitu.c src/state.c src/bed.c src/theory.c src/diffusion.c)
 target_include_directories(tumble_core PUBLIC include)
 target_compile_options(tumble_core PUBLIC -Wall -Wextra)
 if(TUMBLE_NATIVE)

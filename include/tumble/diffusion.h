@@ -1,0 +1,55 @@
+/* The numerics of tumble analyze (SPEC §4), on plain arrays, independent of files: the collapse
+ * test of concentration profiles, straight-line and power-law fits with their standard errors, the
+ * local exponent of a curve on log-log axes, the fit of the confined diffusion law (theory.h) to a
+ * mean squared displacement, and the flux (generalised Boltzmann-Matano) estimate of a
+ * concentration-dependent diffusivity D(c) = D0 c^m. Every function is deterministic and has a
+ * synthetic test in tests/test_diffusion.c. */
+#ifndef TUMBLE_DIFFUSION_H
+#define TUMBLE_DIFFUSION_H
+
+/* A family of profiles: c[k * nx + j] at time t[k] (> 0) and position x[j] (ascending, uniform
+ * spacing). Each row is normalised to unit integral over x by the caller. */
+typedef struct tb_profiles {
+  int nt, nx;
+  const double *t, *x, *c;
+} tb_profiles;
+
+/* Collapse quality of rows [k0, k1) rescaled with exponent alpha and time origin t0 (the profile
+ * at t is scaled by tau = t + t0: u = x / tau^alpha, f = tau^alpha c):
+ *   semilog = 0: sum_k sum_u (f_k - <f>)^2 / sum_k sum_u <f>^2 on a common u grid (0 = perfect);
+ *   semilog = 1: the rms of ln f_k - <ln f> over the u where every f_k exceeds 1 % of max <f>.
+ * Returns NAN if fewer than two rows. */
+double tb_collapse_quality(const tb_profiles *p, int k0, int k1, double alpha, double t0,
+                           int semilog);
+/* The alpha in [lo, hi] that minimises the linear quality (grid of 0.01, then golden section). */
+double tb_collapse_alpha(const tb_profiles *p, int k0, int k1, double t0, double lo, double hi,
+                         double *quality);
+/* Joint minimisation over alpha and a time origin t0 in [0, t0_max] (for a pulse of finite initial
+ * width, whose profiles are self-similar only in time counted from a virtual origin). */
+double tb_collapse_alpha_t0(const tb_profiles *p, int k0, int k1, double t0_max, double *t0,
+                            double *quality);
+
+/* Least squares y = a + b x over n points; se_b: standard error of b from the residuals (NAN
+ * for n < 3). Returns 0, or -1 for n < 2 or degenerate x. */
+int tb_fit_line(int n, const double *x, const double *y, double *a, double *b, double *se_b);
+/* Local slope d ln y / d ln t at every point: least squares over the points with
+ * |ln t_i - ln t| <= half_width (natural log units); NAN where fewer than 3 points or y <= 0. */
+void tb_local_exponent(int n, const double *t, const double *y, double half_width, double *out);
+
+/* The D that best fits msd(t) = tb_confined_msd(t, D, L, l) + b over n points (b fitted for each
+ * D: the offset of the fast transient before the window), searched over [D_lo, D_hi] in log D.
+ * Writes b and the rms residual; returns D. */
+double tb_fit_confined(int n, const double *t, const double *msd, double L, double l, double D_lo,
+                       double D_hi, double *b, double *rms);
+
+/* Flux estimate of D(c) from the profile sequence. Between rows k - lag and k + lag, the flux
+ * through x_j + dx/2 is J = -int_{-inf}^{x} dc/dt (mass conservation, no similarity assumed), the
+ * gradient is taken at the mid time; the model J = -D0 (c / cscale)^m dc/dx is fitted (m on a grid
+ * of 0.01 in [-1, 3], D0 by least squares for each m) over rows [k0, k1) and the interfaces where
+ * c / cscale > cmin. Returns D0 for the best m; *m_out the exponent; *D_const the least-squares D
+ * at m = 0; *gain the fraction of the fluxes' sum of squares that the exponent explains beyond a
+ * constant D (0: the data do not need a concentration dependence). -1 if too few points. */
+int tb_flux_diffusivity(const tb_profiles *p, int k0, int k1, int lag, double cscale, double cmin,
+                        double *D0, double *m_out, double *D_const, double *gain);
+
+#endif

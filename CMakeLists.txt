@@ -19,7 +19,7 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 add_library(tumble_core STATIC
   src/error.c src/params.c src/contact.c src/grains.c src/cells.c src/neighbor.c
   src/scene.c src/forces.c src/walls.c src/integrate.c src/sim.c src/measure.c src/report.c src/topology.c
-  src/snapshot.c src/analysis.c src/output.c src/insitu.c src/state.c src/bed.c src/theory.c src/diffusion.c)
+  src/snapshot.c src/analysis.c src/output.c src/insitu.c src/state.c src/bed.c src/theory.c src/diffusion.c src/analyze.c)
 target_include_directories(tumble_core PUBLIC include)
 target_compile_options(tumble_core PUBLIC -Wall -Wextra)
 if(TUMBLE_NATIVE)
@@ -38,8 +38,9 @@ find_package(Threads REQUIRED)
 target_link_libraries(tumble_core PUBLIC Threads::Threads)
 
 add_executable(tumble src/main.c src/cli_common.c src/cli_check.c src/cli_run.c
-  src/cli_info.c src/cli_bench.c src/cli_export.c)
+  src/cli_info.c src/cli_bench.c src/cli_export.c src/cli_analyze.c)
 target_link_libraries(tumble PRIVATE tumble_core)
+target_compile_definitions(tumble PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 enable_testing()
 add_subdirectory(tests)

@@ -29,5 +29,6 @@ int tb_cmd_run(int argc, char **argv);
 int tb_cmd_info(int argc, char **argv);  /* cli_info.c */
 int tb_cmd_bench(int argc, char **argv); /* cli_bench.c */
 int tb_cmd_export(int argc, char **argv); /* cli_export.c */
+int tb_cmd_analyze(int argc, char **argv); /* cli_analyze.c */
 
 #endif

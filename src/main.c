@@ -28,6 +28,7 @@ static void usage(FILE *out) {
       "             [--from BED [--snapshot K]]   (start from a state, output snapshot or LAMMPS file)\n"
       "  tumble run --restart CHECKPOINT [--rotations R | --steps N] [--threads N] [-o OUTPUT.h5]\n"
       "  tumble export SOURCE -o FILE.data [--snapshot K] [--set ...]   (LAMMPS data file + model)\n"
+      "  tumble analyze OUTPUT.h5 [MORE.h5 ...] [--plots DIR] [--json FILE]   (the paper's analysis)\n"
       "  tumble info                       (topology, build)\n"
       "  tumble bench PROFILE [--threads LIST] [--steps N] [--repeat K] [--json FILE]\n"
       "             [--settle R] [--bind cores|none] [--write-lammps FILE]\n"
@@ -48,6 +49,7 @@ int main(int argc, char **argv) {
   if (strcmp(cmd, "info") == 0) return tb_cmd_info(argc, argv);
   if (strcmp(cmd, "bench") == 0) return tb_cmd_bench(argc, argv);
   if (strcmp(cmd, "export") == 0) return tb_cmd_export(argc, argv);
+  if (strcmp(cmd, "analyze") == 0) return tb_cmd_analyze(argc, argv);
   if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
     printf("tumble %s\n", TUMBLE_VERSION);
     return 0;

@@ -1,0 +1,240 @@
+#!/usr/bin/python3
+"""Figures of `tumble analyze` (called by it with --plots DIR): the numbers and theory curves come
+from the JSON that tumble analyze wrote, the profiles and snapshots from the files themselves (read
+with h5py, SWMR, so a file still being written works). Prints the path of every figure written.
+
+  analyze_plots.py --json DIR/analysis.json --out DIR
+"""
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+try:
+    import h5py
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError as e:  # pragma: no cover
+    sys.exit(f"analyze_plots.py: {e} (Debian: apt-get install python3-matplotlib python3-h5py)")
+
+
+def open_h5(path):
+    try:
+        return h5py.File(path, "r", swmr=True)
+    except (OSError, ValueError):
+        return h5py.File(path, "r")
+
+
+def profiles(run):
+    """Normalised small-grain profiles c (1/m), slice centres, and the camera/shadow ones."""
+    with open_h5(run["path"]) as f:
+        x = f["profiles/centers"][:]
+        n = len(run["t"])
+        small = f["profiles/small"][:n].astype(float)
+        large = f["profiles/large"][:n].astype(float)
+        cam = shadow = None
+        if "profiles/shadow" in f:
+            vs = f["profiles/surface_small"][:n] + f["profiles/wall_small"][:n]
+            va = vs + f["profiles/surface_large"][:n] + f["profiles/wall_large"][:n]
+            cam = np.where(va > 0, vs / np.maximum(va, 1), 0.0)
+            shadow = f["profiles/shadow"][:n]
+        snap = None
+        if "snapshots/position" in f and f["snapshots/position"].shape[0] > 0:
+            sp = f["snapshots/species"][:]
+            pos = f["snapshots/position"][-1]
+            snap = (pos[sp == 0], float(f["snapshots/time"][-1]))
+    w = x[1] - x[0]
+    tracked = small if run["species"] == "small" else large
+    c = tracked / np.maximum(tracked.sum(axis=1, keepdims=True), 1) / w
+    return x, c, cam, shadow, snap
+
+
+def label(run):
+    return f"{os.path.basename(run['path'])}"
+
+
+def pick_times(run, k0, k1, m=6):
+    return sorted(set(int(round(k)) for k in np.linspace(k0, k1 - 1, m)))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", required=True)
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    with open(a.json) as fh:
+        J = json.load(fh)
+    os.makedirs(a.out, exist_ok=True)
+    runs, groups = J["runs"], J["groups"]
+    written = []
+
+    def save(fig, name):
+        p = os.path.join(a.out, name)
+        fig.savefig(p, dpi=90)
+        plt.close(fig)
+        written.append(p)
+
+    first = runs[0]
+    P = {i: profiles(r) for i, r in enumerate(runs)}
+    # 1. profiles at several times with the confined law (Fig. 4)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    x, c, *_ = P[0]
+    cols = plt.cm.viridis(np.linspace(0, 1, len(first["profile_theory"])))
+    for pt, col in zip(first["profile_theory"], cols):
+        k = pt["k"]
+        ax.plot(x / first["length"], c[k], "o", ms=3, color=col,
+                label=f"{first['rot'][k]:.0f} rot")
+        ax.plot(x / first["length"], pt["c"], "-", color=col, lw=1)
+    ax.set_xlabel("x / L")
+    ax.set_ylabel("c (1/m), small grains")
+    ax.set_title(f"profiles of {label(first)}; lines: confined law, D = {first['D_confined']:.3g}")
+    ax.legend(fontsize=7)
+    save(fig, "profiles.png")
+    # 2. the collapse at 1/2 and 1/3, linear and semilog (Fig. 5)
+    fig, axs = plt.subplots(2, 2, figsize=(8, 6))
+    ks = pick_times(first, first["k_a"], first["k_b"], 8)
+    t = np.array(first["t"])
+    for col, alpha in enumerate((0.5, 1 / 3)):
+        for row, log in enumerate((False, True)):
+            axx = axs[row, col]
+            for k, cc in zip(ks, plt.cm.plasma(np.linspace(0, 0.9, len(ks)))):
+                s = t[k] ** alpha
+                axx.plot(x / s, c[k] * s, "-", color=cc, lw=1, label=f"{first['rot'][k]:.0f}")
+            if log:
+                axx.set_yscale("log")
+                axx.set_ylim(bottom=max(1e-3, axx.get_ylim()[0]))
+            axx.set_title(f"alpha = {alpha:.3g}, {'semilog' if log else 'linear'}, "
+                          f"q = {first['q_log' if log else 'q_lin'][col]:.3g}", fontsize=9)
+            axx.set_xlabel(f"x / t^{alpha:.2g}")
+    axs[0, 0].legend(fontsize=6, title="rotations")
+    fig.suptitle(f"{label(first)}: best alpha {first['alpha']:.3f} (window "
+                 f"{first['t_a_rotations']:.0f}-{first['t_b_rotations']:.0f} rot, variance x"
+                 f"{first['var_growth']:.2f})", fontsize=9)
+    fig.tight_layout()
+    save(fig, "collapse.png")
+    # 3. MSD, linear and log-log, with 2 D t and the confined law (Fig. 6a, paper's Fig. for L420)
+    fig, axs = plt.subplots(1, 2, figsize=(9, 3.8))
+    for r in runs:
+        tt, m = np.array(r["t"]), np.array(r["msd"], dtype=float)
+        for axx in axs:
+            axx.plot(tt / r["period"], m, lw=1, label=label(r))
+    r = first
+    tt = np.array(r["t"])
+    for axx in axs:
+        axx.plot(tt / r["period"], np.array(r["msd_theory"], dtype=float), "k--", lw=1,
+                 label="confined law (fit)")
+        axx.axhline(r["msd_inf"], color="grey", ls=":", lw=1, label="(L^2+l^2)/12")
+        axx.set_xlabel("rotations")
+        axx.set_ylabel("<(x - x0)^2> (m^2)")
+    axs[1].set_xscale("log"), axs[1].set_yscale("log")
+    tl = np.logspace(np.log10(max(tt[1], 1e-3)), np.log10(tt[-1]), 20)
+    axs[1].plot(tl / r["period"], 2 * r["D"] * tl, "r:", label="slope 1")
+    axs[0].legend(fontsize=6)
+    fig.tight_layout()
+    save(fig, "msd.png")
+    # 4. local exponent over the whole run
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for r in runs:
+        ax.plot(np.array(r["rot"]), np.array(r["local_exponent"], dtype=float), lw=1,
+                label=label(r))
+    ax.axhline(1, color="k", lw=0.8)
+    ax.axhline(2 / 3, color="grey", ls="--", lw=0.8, label="2/3 (x ~ t^1/3)")
+    ax.set_ylim(0, 2)
+    ax.set_xscale("log")
+    ax.set_xlabel("rotations")
+    ax.set_ylabel("d ln <x^2> / d ln t")
+    ax.legend(fontsize=6)
+    save(fig, "local_exponent.png")
+    # 5. MSD / MSD_inf against t / L^2 across drum lengths (Fig. 6b)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for r in runs:
+        L = r["L_eff"]
+        tt = np.array(r["t"])
+        ax.plot(tt / L ** 2, np.array(r["msd"], dtype=float) / r["msd_inf"], lw=1,
+                label=f"L = {r['length'] / J['groups'][r['group']]['d_small']:.0f} d_S {label(r)}")
+        ax.plot(tt / L ** 2, np.array(r["msd_theory"], dtype=float) / r["msd_inf"], "k--", lw=0.7)
+    ax.axhline(1, color="grey", ls=":")
+    ax.set_xlabel("t / L^2 (s/m^2)")
+    ax.set_ylabel("<x^2> / <x^2>_inf")
+    ax.legend(fontsize=6)
+    save(fig, "msd_scaled.png")
+    # 6. steady profile (Fig. 7): the mean over the last 10 % of each run
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for i, r in enumerate(runs):
+        x, c, *_ = P[i]
+        n = len(c)
+        ax.plot(x / r["length"], c[n - max(n // 10, 1):].mean(axis=0) * r["L_eff"], "-o", ms=2,
+                lw=1, label=f"{label(r)} ({r['rotations']:.0f} rot)")
+    ax.axhline(1, color="grey", ls=":")
+    ax.set_xlabel("x / L")
+    ax.set_ylabel("c L (1 = uniform)")
+    ax.set_title("the profile at the end of each run (last 10 %)")
+    ax.legend(fontsize=6)
+    save(fig, "steady_profile.png")
+    # 7. MSD of every group (Fig. 8: pulse against self-diffusion of small and large)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for g, G in enumerate(groups):
+        rs = [r for r in runs if r["group"] == g]
+        n = min(len(r["t"]) for r in rs)
+        m = np.mean([np.array(r["msd"][:n], dtype=float) for r in rs], axis=0)
+        ax.plot(np.array(rs[0]["rot"][:n]), m, lw=1.2,
+                label=f"{G['kind']} {G['species']} L={G['length']:.3g} m "
+                      f"(D = {G['pooled']['D']['mean']:.3g}, {G['realisations']} runs)")
+    ax.set_xlabel("rotations")
+    ax.set_ylabel("<(x - x0)^2> (m^2)")
+    ax.legend(fontsize=6)
+    save(fig, "msd_groups.png")
+    # 8. the profile's variance against the MSD: the pulse against its grains
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    for r in runs:
+        if r["kind"] != "pulse":
+            continue
+        v = np.array(r["profile_var"], dtype=float)
+        ax.plot(np.array(r["rot"]), v - v[r["k_a"]], lw=1, label=f"var - var(t_a) {label(r)}")
+        m = np.array(r["msd"], dtype=float)
+        ax.plot(np.array(r["rot"]), m - m[r["k_a"]], "--", lw=1, label=f"MSD - MSD(t_a)")
+    ax.set_xlabel("rotations")
+    ax.set_ylabel("m^2")
+    ax.set_title("spreading of the pulse (profile) and of its grains (MSD)", fontsize=9)
+    ax.legend(fontsize=6)
+    save(fig, "variance_vs_msd.png")
+    # 9. the camera's view and the shadow against the true profile
+    x, c, cam, shadow, snap = P[0]
+    if cam is not None:
+        fig, ax = plt.subplots(figsize=(6, 3.8))
+        for k, cc in zip(pick_times(first, first["k_a"], len(c), 3), ("C0", "C1", "C2")):
+            ax.plot(x / first["length"], c[k] / c[k].max(), "-", color=cc,
+                    label=f"true, {first['rot'][k]:.0f} rot")
+            ax.plot(x / first["length"], cam[k] / max(cam[k].max(), 1e-9), "--", color=cc,
+                    label="camera (surface + wall)")
+            ax.plot(x / first["length"], shadow[k] / max(shadow[k].max(), 1e-9), ":", color=cc,
+                    label="shadow (projection)")
+        ax.set_xlabel("x / L")
+        ax.set_ylabel("normalised to its peak")
+        ax.set_title(f"what a camera sees: alpha camera {first['alpha_camera']}, "
+                     f"shadow {first['alpha_shadow']}", fontsize=8)
+        ax.legend(fontsize=6)
+        save(fig, "camera.png")
+    # 10. the small grains projected perpendicular to the free surface (Fig. 9)
+    if snap is not None:
+        pos, ts = snap
+        yc, zc = pos[:, 1].mean(), pos[:, 2].mean()
+        n = np.array([yc, zc]) / max(np.hypot(yc, zc), 1e-12)
+        tdir = np.array([-n[1], n[0]])
+        fig, ax = plt.subplots(figsize=(8, 2.6))
+        ax.scatter(pos[:, 0], pos[:, 1] * tdir[0] + pos[:, 2] * tdir[1], s=1, c="k")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("across the surface (m)")
+        ax.set_title(f"small grains projected perpendicular to the free surface, t = {ts:.0f} s")
+        fig.tight_layout()
+        save(fig, "core.png")
+    for p in written:
+        print(f"figure: {p}")
+
+
+if __name__ == "__main__":
+    main()

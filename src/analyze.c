@@ -267,12 +267,15 @@ int tb_run_analyze(const tb_run *r, tb_run_result *o, tb_err *err) {
   }
   o->k_a = sample_at(r, t_a);
   o->t_a = t_a;
-  if (nt - o->k_a < 4) {
-    return tb_err_add(err, TB_EXIT_INPUT,
-                      "%s: the run ends at %.1f rotations, before its transient (%.1f rotations) "
-                      "is over: nothing to analyse yet",
-                      r->path, r->rot[nt - 1], t_a / r->period),
-           -1;
+  if (nt - o->k_a < 8) { /* a short run: the window is its second half, and the result says so */
+    if (nt < 8)
+      return tb_err_add(err, TB_EXIT_INPUT,
+                        "%s: %d samples (%.1f rotations): too few to analyse yet (at least 8)",
+                        r->path, nt, r->rot[nt - 1]),
+             -1;
+    o->short_run = 1;
+    o->k_a = nt / 2;
+    o->t_a = t_a = r->t[o->k_a];
   }
   /* the confined law over the whole run after t_a gives the D that sets the confinement onset */
   const int nfit = nt - o->k_a;
@@ -292,6 +295,7 @@ int tb_run_analyze(const tb_run *r, tb_run_result *o, tb_err *err) {
   o->k_b = sample_at(r, t_b) + 1;
   if (o->k_b > nt) o->k_b = nt;
   if (o->k_b - o->k_a < 8) o->k_b = o->k_a + 8 <= nt ? o->k_a + 8 : nt;
+  o->t_b = r->t[o->k_b - 1];
   /* MSD slope and exponent, with their block errors */
   msd_fits(r, o->k_a, o->k_b, &o->D, &o->beta);
   {

@@ -230,6 +230,11 @@ int tb_cmd_analyze(int argc, char **argv) {
         if (group[i] == g) v[m++] = res[i].alpha;
       tb_mean_se(m, v, &am, &ase);
       if (m < 2) ase = o0->alpha_se;
+      for (int i = 0; i < nf; i++)
+        if (group[i] == g && res[i].short_run)
+          printf("  caution: %s ends (%.1f rotations) before its transient does: its window is "
+                 "its second half, and its numbers are not the paper's\n",
+                 runs[i].path, runs[i].rot[runs[i].nt - 1]);
       if (o0->var_growth < 2)
         printf("  caution: the profiles' variance grows only %.2fx over the window: the collapse "
                "cannot tell exponents apart here (the initial pulse's width dominates; the paper "
@@ -254,6 +259,7 @@ int tb_cmd_analyze(int argc, char **argv) {
             group[i], r->kind, species_name(r->species), r->length, r->jitter, r->seed, r->period,
             r->rot[r->nt - 1]);
     fputs("\"wall_s\": ", jf), jnum(jf, r->wall_s);
+    fprintf(jf, ", \"short_run\": %d", o->short_run);
     fprintf(jf, ", \"k_a\": %d, \"k_b\": %d, \"L_eff\": %.9g, \"l\": %.9g, \"msd_inf\": %.9g,\n ",
             o->k_a, o->k_b, o->L_eff, o->l, o->msd_inf);
     for (int q = 0; q < NPOOLED; q++)

@@ -6,7 +6,8 @@
 
 #include "tumble/theory.h"
 
-#define NU 201 /* points of the common grid of the rescaled profiles */
+#define NU 201     /* points of the common grid of the rescaled profiles */
+#define MAXROWS 40 /* profiles compared by one collapse */
 
 /* Linear interpolation of row c (nx points on the uniform grid x) at position xq; 0 outside. */
 static double interp(const double *x, const double *c, int nx, double xq) {
@@ -23,21 +24,28 @@ double tb_collapse_quality(const tb_profiles *p, int k0, int k1, double alpha, d
                            int semilog) {
   if (k0 < 0) k0 = 0;
   if (k1 > p->nt) k1 = p->nt;
-  const int nk = k1 - k0;
-  if (nk < 2 || p->nx < 2) return NAN;
+  const int nrow = k1 - k0;
+  if (nrow < 2 || p->nx < 2) return NAN;
+  /* at most MAXROWS rows, evenly spaced: neighbouring samples are nearly the same profile */
+  int rows[MAXROWS];
+  const int nk = nrow < MAXROWS ? nrow : MAXROWS;
+  for (int i = 0; i < nk; i++)
+    rows[i] = k0 + (int)((double)i * (nrow - 1) / (nk - 1) + 0.5);
   double umin = -INFINITY, umax = INFINITY;
-  for (int k = k0; k < k1; k++) {
+  for (int i = 0; i < nk; i++) {
+    const int k = rows[i];
     const double s = pow(p->t[k] + t0, alpha);
     if (p->x[0] / s > umin) umin = p->x[0] / s;
     if (p->x[p->nx - 1] / s < umax) umax = p->x[p->nx - 1] / s;
   }
   double *f = malloc((size_t)nk * NU * sizeof *f);
   if (!f) return NAN;
-  for (int k = k0; k < k1; k++) {
+  for (int q = 0; q < nk; q++) {
+    const int k = rows[q];
     const double s = pow(p->t[k] + t0, alpha);
     for (int i = 0; i < NU; i++) {
       const double u = umin + (umax - umin) * i / (NU - 1);
-      f[(size_t)(k - k0) * NU + i] = s * interp(p->x, p->c + (size_t)k * p->nx, p->nx, u * s);
+      f[(size_t)q * NU + i] = s * interp(p->x, p->c + (size_t)k * p->nx, p->nx, u * s);
     }
   }
   double num = 0, den = 0, fmax = 0;

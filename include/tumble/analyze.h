@@ -45,6 +45,7 @@ typedef struct tb_run_result {
   double L_eff, l;        /* m: lengths of the confined law (the centres' range, the pulse) */
   double t_a, t_b;        /* s: window (see above) */
   int k_a, k_b;           /* its samples [k_a, k_b) */
+  int short_run;          /* the run ends before its transient does: the window is its second half */
   double D, D_se;         /* m^2/s: slope of MSD = 2 D t + b over the window; block SE */
   double beta, beta_se;   /* MSD exponent on log-log over the window; block SE */
   double D_conf, conf_b, conf_rms; /* the confined law fitted to the MSD after t_a */

@@ -14,7 +14,7 @@ typedef struct tb_profiles {
   const double *t, *x, *c;
 } tb_profiles;
 
-/* Collapse quality of rows [k0, k1) rescaled with exponent alpha and time origin t0 (the profile
+/* Collapse quality of rows [k0, k1) (at most 40 of them, evenly spaced) rescaled with exponent alpha and time origin t0 (the profile
  * at t is scaled by tau = t + t0: u = x / tau^alpha, f = tau^alpha c):
  *   semilog = 0: sum_k sum_u (f_k - <f>)^2 / sum_k sum_u <f>^2 on a common u grid (0 = perfect);
  *   semilog = 1: the rms of ln f_k - <ln f> over the u where every f_k exceeds 1 % of max <f>.

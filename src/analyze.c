@@ -310,7 +310,19 @@ int tb_run_analyze(const tb_run *r, tb_run_result *o, tb_err *err) {
     tb_mean_se(4, bb, &m, &o->beta_se);
   }
   o->local_exp = malloc((size_t)nt * sizeof *o->local_exp);
-  tb_local_exponent(nt, r->t, r->msd, 0.1, o->local_exp);
+  { /* on the MSD averaged over one rotation (it oscillates with the bed's circulation) */
+    double *sm = malloc((size_t)nt * sizeof *sm);
+    const int hw = nt > 1 ? (int)(0.5 * r->period / (r->t[1] - r->t[0]) + 0.5) : 0;
+    for (int k = 0; k < nt; k++) {
+      double a = 0;
+      int q = 0;
+      for (int i = k - hw; i <= k + hw; i++)
+        if (i >= 0 && i < nt) a += r->msd[i], q++;
+      sm[k] = a / q;
+    }
+    tb_local_exponent(nt, r->t, sm, 0.2, o->local_exp);
+    free(sm);
+  }
   /* the collapse over the window; the virtual origin searched up to the window's start */
   const double w = ns > 1 ? r->xc[1] - r->xc[0] : r->length;
   const double *num = r->species == TB_SMALL ? r->small : r->large;

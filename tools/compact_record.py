@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """A run's compact record for results/: the output file without its grain snapshots (attributes,
-/drum, /series, /profiles: a few hundred kB), plus the command that made it and its wall time as
-attributes. The record reads like the output it came from (bench/motion.py, h5py), minus /snapshots.
+/drum, /series, /profiles, gzip-compressed: a few hundred kB to a few MB), plus the command that
+made it and its wall time as attributes, and the last snapshot's positions and species only (float32,
+for the projection of the small grains, Fig. 9). The record reads like the output it came from
+(tumble analyze, bench/motion.py, h5py).
 usage: tools/compact_record.py OUTPUT.h5 RECORD.h5 [--command CMD] [--wall-s S] [--note TEXT]"""
 import argparse
 
@@ -19,9 +21,31 @@ def main():
     with h5py.File(a.src, "r", swmr=True) as s, h5py.File(a.dst, "w") as d:
         for k, v in s.attrs.items():
             d.attrs[k] = v
+        def copy(name, obj):
+            if isinstance(obj, h5py.Group):
+                d.require_group(name)
+            else:
+                data = obj[()]
+                big = data.ndim > 0 and data.size > 64
+                ds = d.create_dataset(name, data=data, compression="gzip" if big else None,
+                                      compression_opts=6 if big else None)
+                for k, v in obj.attrs.items():
+                    ds.attrs[k] = v
+            for k, v in obj.attrs.items():
+                d[name].attrs[k] = v
         for g in ("drum", "series", "profiles"):
             if g in s:
-                s.copy(g, d, name=g)
+                d.require_group(g)
+                for k, v in s[g].attrs.items():
+                    d[g].attrs[k] = v
+                s[g].visititems(lambda n, o, g=g: copy(f"{g}/{n}", o))
+        if "snapshots/position" in s and s["snapshots/position"].shape[0] > 0:
+            g = d.create_group("snapshots")
+            g.attrs["note"] = "the last snapshot's positions only (float32), for Fig. 9"
+            g.create_dataset("species", data=s["snapshots/species"][()], compression="gzip")
+            g.create_dataset("position", data=s["snapshots/position"][-1:].astype("f4"),
+                             compression="gzip")
+            g.create_dataset("time", data=s["snapshots/time"][-1:])
         d.attrs["record_of"] = a.src
         d.attrs["record_command"] = a.command
         if a.wall_s is not None:

@@ -63,7 +63,7 @@ typedef struct tb_run_result {
   double drop;                      /* steady profile: c near the plates / c in the middle half */
   double seg_rot;                   /* rotations to radial segregation (t_a's criterion) */
   double fill_end, packing_end;     /* bed segment / drum section; grains / segment, at the end */
-  double *local_exp;                /* nt: d ln MSD / d ln t (+-0.1 in ln t) */
+  double *local_exp;                /* nt: d ln MSD / d ln t (MSD averaged over a rotation, +-0.2 in ln t) */
   double *var;                      /* nt: the small grains' profile variance (m^2) */
 } tb_run_result;
 

@@ -232,6 +232,32 @@ def main():
         ax.set_title(f"small grains projected perpendicular to the free surface, t = {ts:.0f} s")
         fig.tight_layout()
         save(fig, "core.png")
+    # 11. D(c) from the fluxes, against the constant D of the MSD and of the profile's variance
+    pr = [r for r in runs if r["kind"] == "pulse" and r.get("dc_bin")]
+    if pr:
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for r in pr:
+            e = np.array(r["dc_edges"], dtype=float)
+            cb = np.sqrt(e[:-1] * e[1:])
+            Db = np.array(r["dc_bin"], dtype=float)
+            ax.plot(cb, Db, "o-", ms=4, lw=1, label=f"fluxes, {label(r)}")
+        r = pr[0]
+        e = np.array(r["dc_edges"], dtype=float)
+        ok = np.isfinite(np.array(r["dc_bin"], dtype=float))
+        lo, hi = (e[:-1][ok].min(), e[1:][ok].max()) if ok.any() else (0.05, 20)
+        cc = np.logspace(np.log10(lo), np.log10(hi), 50)
+        if r.get("Dc_D0") is not None and r.get("Dc_m") is not None:
+            ax.plot(cc, r["Dc_D0"] * cc ** r["Dc_m"], "k--", lw=1,
+                    label=f"fit D0 (cL)^m, m = {r['Dc_m']:.2f}")
+        ax.axhline(r["D"], color="C3", ls=":", label=f"MSD slope D = {r['D']:.3g}")
+        if r.get("D_profile") is not None:
+            ax.axhline(r["D_profile"], color="C4", ls="-.", label=f"profile variance D = {r['D_profile']:.3g}")
+        ax.set_xscale("log")
+        ax.set_xlabel("c L (1 = uniform)")
+        ax.set_ylabel("D (m^2/s)")
+        ax.set_title("does D depend on the concentration? (flux estimate, after t_a)", fontsize=9)
+        ax.legend(fontsize=6)
+        save(fig, "diffusivity_c.png")
     for p in written:
         print(f"figure: {p}")
 

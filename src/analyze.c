@@ -379,6 +379,8 @@ int tb_run_analyze(const tb_run *r, tb_run_result *o, tb_err *err) {
   }
   /* D(c) from the fluxes: profiles smoothed over +-5 samples, differences over +-10 */
   o->dc_m = o->dc_D0 = o->dc_Dconst = o->dc_gain = NAN;
+  for (int b = 0; b < TB_DC_BINS; b++)
+    o->dc_bin[b] = NAN, o->dc_count[b] = 0;
   if (pulse) {
     double *sm = malloc((size_t)nt * ns * sizeof *sm);
     for (int k = 0; k < nt; k++)
@@ -393,6 +395,10 @@ int tb_run_analyze(const tb_run *r, tb_run_result *o, tb_err *err) {
     if (tb_flux_diffusivity(&psm, o->k_a, nt, 10, 1 / o->L_eff, 0.05, &o->dc_D0, &o->dc_m,
                             &o->dc_Dconst, &o->dc_gain))
       o->dc_m = o->dc_D0 = o->dc_Dconst = o->dc_gain = NAN;
+    for (int b = 0; b <= TB_DC_BINS; b++) /* c L from 0.05 to 20, geometric */
+      o->dc_edges[b] = 0.05 * pow(400.0, (double)b / TB_DC_BINS);
+    tb_flux_binned(&psm, o->k_a, nt, 10, 1 / o->L_eff, TB_DC_BINS, o->dc_edges, o->dc_bin,
+                   o->dc_count);
     free(sm);
   }
   /* the end state: the last 10 % of the run */

@@ -272,6 +272,11 @@ int tb_cmd_analyze(int argc, char **argv) {
     fputs(", \"Dc_D0\": ", jf), jnum(jf, o->dc_D0);
     fprintf(jf, ", \"q_lin\": [%.6g, %.6g], \"q_log\": [%.6g, %.6g],\n ", o->q_lin[0], o->q_lin[1],
             o->q_log[0], o->q_log[1]);
+    jarr(jf, "dc_edges", TB_DC_BINS + 1, o->dc_edges, 1), fputs(", ", jf);
+    jarr(jf, "dc_bin", TB_DC_BINS, o->dc_bin, 1), fputs(", \"dc_count\": [", jf);
+    for (int b = 0; b < TB_DC_BINS; b++)
+      fprintf(jf, "%s%ld", b ? "," : "", o->dc_count[b]);
+    fputs("],\n ", jf);
     jarr(jf, "t", r->nt, r->t, 1), fputs(",\n ", jf);
     jarr(jf, "msd", r->nt, r->msd, 1), fputs(",\n ", jf);
     jarr(jf, "local_exponent", r->nt, o->local_exp, 1), fputs(",\n ", jf);

@@ -222,8 +222,9 @@ double tb_fit_confined(int n, const double *t, const double *msd, double L, doub
   return D;
 }
 
-int tb_flux_diffusivity(const tb_profiles *p, int k0, int k1, int lag, double cscale, double cmin,
-                        double *D0, double *m_out, double *D_const, double *gain) {
+/* the (flux, gradient, concentration / cscale) triples of the flux estimate; the count, -1 */
+static long flux_points(const tb_profiles *p, int k0, int k1, int lag, double cscale, double cmin,
+                        double **Jo, double **Go, double **Co) {
   const int nx = p->nx;
   if (lag < 1 || nx < 3) return -1;
   const double dx = (p->x[nx - 1] - p->x[0]) / (nx - 1);
@@ -266,6 +267,16 @@ int tb_flux_diffusivity(const tb_profiles *p, int k0, int k1, int lag, double cs
     free(J), free(G), free(C);
     return -1;
   }
+  *Jo = J, *Go = G, *Co = C;
+  return (long)np;
+}
+
+int tb_flux_diffusivity(const tb_profiles *p, int k0, int k1, int lag, double cscale, double cmin,
+                        double *D0, double *m_out, double *D_const, double *gain) {
+  double *J, *G, *C;
+  const long n = flux_points(p, k0, k1, lag, cscale, cmin, &J, &G, &C);
+  if (n < 0) return -1;
+  const size_t np = (size_t)n;
   double best_m = 0, best_ss = INFINITY, best_D = NAN, ss0 = NAN, D0c = NAN, sjj = 0;
   for (size_t i = 0; i < np; i++)
     sjj += J[i] * J[i];
@@ -291,5 +302,22 @@ int tb_flux_diffusivity(const tb_profiles *p, int k0, int k1, int lag, double cs
   if (m_out) *m_out = best_m;
   if (D_const) *D_const = D0c;
   if (gain) *gain = sjj > 0 ? (ss0 - best_ss) / sjj : NAN;
+  return 0;
+}
+
+int tb_flux_binned(const tb_profiles *p, int k0, int k1, int lag, double cscale, int nb,
+                   const double *edges, double *D, long *count) {
+  double *J, *G, *C;
+  const long n = flux_points(p, k0, k1, lag, cscale, edges[0], &J, &G, &C);
+  for (int b = 0; b < nb; b++)
+    D[b] = NAN, count[b] = 0;
+  if (n < 0) return -1;
+  for (int b = 0; b < nb; b++) {
+    double sgg = 0, sjg = 0;
+    for (long i = 0; i < n; i++)
+      if (C[i] >= edges[b] && C[i] < edges[b + 1]) sgg += G[i] * G[i], sjg += J[i] * G[i], count[b]++;
+    D[b] = count[b] >= 5 && sgg > 0 ? -sjg / sgg : NAN;
+  }
+  free(J), free(G), free(C);
   return 0;
 }

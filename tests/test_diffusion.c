@@ -190,6 +190,18 @@ int main(void) {
     CHECK(fabs(m - 1) < 0.1, "nonlinear case: m %.2f, want 1", m);
     CHECK(fabs(D0f - D0) < 0.1 * D0, "nonlinear case: D0 %.4g, want %.4g", D0f, D0);
     CHECK(chi > 0.05, "nonlinear case: m = 1 explains %.3f of the fluxes beyond constant D", chi);
+    /* the model-free view: each bin's D is D0 c/cref at the bin's centre */
+    double edges[7], Db[6];
+    long nb[6];
+    for (int b = 0; b <= 6; b++)
+      edges[b] = 0.1 * pow(2.0, b);
+    CHECK(tb_flux_binned(&p, 0, NT, 2, cref, 6, edges, Db, nb) == 0, "binned flux runs");
+    for (int b = 0; b < 6; b++) {
+      if (nb[b] < 20) continue;
+      const double want = D0 * sqrt(edges[b] * edges[b + 1]);
+      CHECK(fabs(Db[b] - want) < 0.2 * want, "bin %d (c/cref %.2g-%.2g, %ld points): D %.4g, want ~%.4g",
+            b, edges[b], edges[b + 1], nb[b], Db[b], want);
+    }
     /* its collapse exponent at intermediate times is below 1/2 (Christov & Stone) */
     const double a = tb_collapse_alpha(&p, 0, NT, 0, 0.05, 1.5, NULL);
     printf("nonlinear case: collapse alpha %.3f (porous-medium similarity 1/3)\n", a);

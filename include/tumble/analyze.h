@@ -41,6 +41,8 @@ typedef struct tb_run {
 int tb_run_read(tb_run *r, const char *path, tb_err *err);
 void tb_run_free(tb_run *r);
 
+#define TB_DC_BINS 12
+
 typedef struct tb_run_result {
   double L_eff, l;        /* m: lengths of the confined law (the centres' range, the pulse) */
   double t_a, t_b;        /* s: window (see above) */
@@ -59,6 +61,8 @@ typedef struct tb_run_result {
   double var_growth;               /* var(t_b) / var(t_a): below 2 the collapse cannot tell
                                     * exponents apart (the initial width dominates) */
   double dc_m, dc_D0, dc_Dconst, dc_gain; /* D(c) = D0 (c L)^m from the fluxes, after t_a */
+  double dc_edges[TB_DC_BINS + 1], dc_bin[TB_DC_BINS]; /* the fluxes' D in bins of c L */
+  long dc_count[TB_DC_BINS];
   double msd_end, msd_inf;          /* m^2: mean MSD over the last 10 % of the run; (L^2+l^2)/12 */
   double drop;                      /* steady profile: c near the plates / c in the middle half */
   double seg_rot;                   /* rotations to radial segregation (t_a's criterion) */

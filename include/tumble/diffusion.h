@@ -52,4 +52,9 @@ double tb_fit_confined(int n, const double *t, const double *msd, double L, doub
 int tb_flux_diffusivity(const tb_profiles *p, int k0, int k1, int lag, double cscale, double cmin,
                         double *D0, double *m_out, double *D_const, double *gain);
 
+/* The same fluxes binned by c / cscale (nb bins, edges[nb + 1]): the least-squares D of each bin
+ * (NAN with fewer than 5 points), count[b] the points in it. A model-free view of D(c). */
+int tb_flux_binned(const tb_profiles *p, int k0, int k1, int lag, double cscale, int nb,
+                   const double *edges, double *D, long *count);
+
 #endif

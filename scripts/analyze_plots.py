@@ -233,7 +233,8 @@ def main():
         fig.tight_layout()
         save(fig, "core.png")
     # 11. D(c) from the fluxes, against the constant D of the MSD and of the profile's variance
-    pr = [r for r in runs if r["kind"] == "pulse" and r.get("dc_bin")]
+    pr = [r for r in runs if r["kind"] == "pulse"
+          and np.isfinite(np.array(r.get("dc_bin") or [], dtype=float)).any()]
     if pr:
         fig, ax = plt.subplots(figsize=(6, 4))
         for r in pr:

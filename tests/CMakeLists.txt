@@ -27,3 +27,6 @@ add_test(NAME cli_bench COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench.sh $<TARGE
 # tumble export and run --from (bed.c): LAMMPS data files, snapshots and checkpoints as beds.
 add_test(NAME cli_export COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_export.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
+# tumble analyze on real outputs: refusals, the demo's alpha and D, JSON, figures, a live file.
+add_test(NAME cli_analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_analyze.sh $<TARGET_FILE:tumble>
+  ${CMAKE_SOURCE_DIR})

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# tumble analyze from the command line: --help exits 0; a missing file, a file that is not HDF5 and
+# an HDF5 file that is not a tumble output are refused with exit 2 and a message naming the file;
+# on a short demo run it prints alpha with its uncertainty and D, writes the JSON (valid, with the
+# pooled numbers) and the figures (when python3 has matplotlib and h5py); and it reads a file that
+# a running tumble is still writing.
+# usage: cli_analyze.sh TUMBLE SOURCE_DIR
+set -u
+T=$1
+SRC=$2
+D=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$D"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+export OMP_WAIT_POLICY=passive
+P="$SRC/profiles/demo.ini"
+"$T" analyze --help | grep -q '^usage: tumble analyze' || fail "--help"
+"$T" analyze "$D/none.h5" 2>"$D/e1"; [ $? -eq 2 ] && grep -q none.h5 "$D/e1" || fail "missing file: $(cat "$D/e1")"
+echo junk > "$D/junk.h5"
+"$T" analyze "$D/junk.h5" 2>"$D/e2"; [ $? -eq 2 ] && grep -q junk.h5 "$D/e2" || fail "not HDF5: $(cat "$D/e2")"
+"$T" run "$P" --steps 50 -o "$D/tiny.h5" --threads 1 >/dev/null 2>&1 || fail "tiny run"
+"$T" analyze "$D/tiny.ckpt" 2>"$D/e3"; [ $? -eq 2 ] && grep -q "tiny.ckpt" "$D/e3" || fail "a checkpoint is not an output: $(cat "$D/e3")"
+"$T" analyze "$D/tiny.h5" 2>"$D/e4"; [ $? -eq 2 ] && grep -Eq "too few|nothing to analyse" "$D/e4" || fail "too short: $(cat "$D/e4")"
+"$T" run "$P" --rotations 3 -o "$D/demo.h5" --threads 1 --set output.snapshot_interval=1 >/dev/null 2>&1 || fail "demo run"
+out=$("$T" analyze "$D/demo.h5" --json "$D/a.json") || fail "analyze the demo"
+grep -Eq '^  alpha +[0-9.]+ \+- [0-9.e-]+ +\(blocks\)' <<< "$out" || fail "no alpha +- SE: $out"
+grep -Eq '^  D +[0-9.e-]+ \+- ' <<< "$out" || fail "no D +- SE: $out"
+if /usr/bin/python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); assert j["groups"][0]["pooled"]["D"]["mean"] > 0' "$D/a.json"; then :; else fail "JSON"; fi
+if /usr/bin/python3 -c 'import matplotlib, h5py' 2>/dev/null; then
+  "$T" analyze "$D/demo.h5" --plots "$D/fig" > "$D/p.log" || fail "plots: $(tail -3 "$D/p.log")"
+  n=$(grep -c '^figure: ' "$D/p.log")
+  [ "$n" -ge 8 ] || fail "only $n figures"
+  for f in $(sed -n 's/^figure: //p' "$D/p.log"); do [ -s "$f" ] || fail "figure $f missing"; done
+fi
+# a live file: analyse while the run writes it
+"$T" run "$P" --rotations 40 -o "$D/live.h5" --threads 1 --set output.snapshot_interval=0 >/dev/null 2>&1 &
+pid=$!
+ok=0
+for i in $(seq 1 120); do
+  sleep 1
+  if "$T" analyze "$D/live.h5" --quiet --json "$D/live.json" 2>/dev/null; then ok=1; break; fi
+done
+kill -0 $pid 2>/dev/null || fail "the run ended before the live analysis (ok=$ok)"
+[ $ok = 1 ] || fail "a live file was never analysed"
+kill -TERM $pid; wait $pid
+echo "cli_analyze: all checks passed"

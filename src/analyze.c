@@ -309,6 +309,16 @@ int tb_run_analyze(const tb_run *r, tb_run_result *o, tb_err *err) {
     tb_mean_se(4, Db, &m, &o->D_se);
     tb_mean_se(4, bb, &m, &o->beta_se);
   }
+  {
+    const int n = o->k_b - o->k_a;
+    double b, *lx = malloc((size_t)n * sizeof *lx), *ly = malloc((size_t)n * sizeof *ly);
+    const double ta = r->t[o->k_a], ma = r->msd[o->k_a];
+    int m = 0;
+    for (int k = o->k_a + 1; k < o->k_b; k++)
+      if (r->msd[k] > ma) lx[m] = log(r->t[k] - ta), ly[m] = log(r->msd[k] - ma), m++;
+    o->beta_a = tb_fit_line(m, lx, ly, NULL, &b, NULL) == 0 ? b : NAN;
+    free(lx), free(ly);
+  }
   o->local_exp = malloc((size_t)nt * sizeof *o->local_exp);
   { /* on the MSD averaged over one rotation (it oscillates with the bed's circulation) */
     double *sm = malloc((size_t)nt * sizeof *sm);

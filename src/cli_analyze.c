@@ -61,6 +61,7 @@ static const struct {
 } POOLED[] = {
     {"D", RES(D), (long)RES(D_se), "m^2/s", "slope of MSD = 2 D t over [t_a, t_b]"},
     {"beta", RES(beta), (long)RES(beta_se), "", "MSD exponent on log-log over [t_a, t_b]"},
+    {"beta_a", RES(beta_a), -1, "", "log-log slope of MSD - MSD(t_a) vs t - t_a"},
     {"D_confined", RES(D_conf), -1, "m^2/s", "confined law fitted to the MSD after t_a"},
     {"alpha", RES(alpha), (long)RES(alpha_se), "", "collapse exponent, time from the start"},
     {"alpha_t0", RES(alpha_t0), -1, "", "collapse exponent with a virtual time origin"},
@@ -240,6 +241,18 @@ int tb_cmd_analyze(int argc, char **argv) {
                "cannot tell exponents apart here (the initial pulse's width dominates; the paper "
                "used L = 420 d_S); alpha_var and beta are the tests that hold\n",
                o0->var_growth);
+      {
+        double bm, bse, bv[256];
+        int nb = 0;
+        for (int i = 0; i < nf && nb < 256; i++)
+          if (group[i] == g) bv[nb++] = res[i].beta;
+        tb_mean_se(nb, bv, &bm, &bse);
+        if (nb < 2) bse = o0->beta_se;
+        if (isfinite(bse) && bse > 0)
+          printf("  verdict: the MSD's exponent beta = %.3f +- %.3f is %.1f SE from 1 (normal) and "
+                 "%.1f SE from 2/3 (x ~ t^1/3); after the transient (beta_a) %.3f\n",
+                 bm, bse, fabs(bm - 1) / bse, fabs(bm - 2.0 / 3.0) / bse, o0->beta_a);
+      }
       if (isfinite(ase) && ase > 0)
         printf("  verdict: alpha = %.3f +- %.3f is %.1f SE from 1/2 and %.1f SE from 1/3 (time "
                "from the start; see alpha_t0 for a finite pulse)\n",

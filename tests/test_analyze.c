@@ -135,6 +135,7 @@ int main(void) {
     if (fam == 0) {
       WITHIN(o.D, o.D_se, D, 0.03 * D, "gauss: D");
       WITHIN(o.beta, o.beta_se, 1.0, 0.03, "gauss: beta");
+      WITHIN(o.beta_a, NAN, 1.0, 0.05, "gauss: beta after the transient");
       WITHIN(o.alpha_var, NAN, 0.5, 0.03, "gauss: alpha_var");
       WITHIN(o.alpha_t0, NAN, 0.5, 0.03, "gauss: alpha_t0");
       WITHIN(o.D_var, NAN, D, 0.03 * D, "gauss: D from the profile");

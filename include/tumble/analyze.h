@@ -50,6 +50,9 @@ typedef struct tb_run_result {
   int short_run;          /* the run ends before its transient does: the window is its second half */
   double D, D_se;         /* m^2/s: slope of MSD = 2 D t + b over the window; block SE */
   double beta, beta_se;   /* MSD exponent on log-log over the window; block SE */
+  double beta_a;          /* log-log slope of MSD - MSD(t_a) against t - t_a over the window: 1 for
+                           * normal diffusion after any transient (beta is biased low by the
+                           * transient's offset) */
   double D_conf, conf_b, conf_rms; /* the confined law fitted to the MSD after t_a */
   double alpha, alpha_se, alpha_q; /* collapse of the small grains' profiles over the window */
   double alpha_t0, t0;             /* with a virtual time origin t0 (s) */

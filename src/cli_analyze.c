@@ -253,6 +253,20 @@ int tb_cmd_analyze(int argc, char **argv) {
                  "%.1f SE from 2/3 (x ~ t^1/3); after the transient (beta_a) %.3f\n",
                  bm, bse, fabs(bm - 1) / bse, fabs(bm - 2.0 / 3.0) / bse, o0->beta_a);
       }
+      {
+        double mm, mse, mv[256];
+        int nm = 0;
+        for (int i = 0; i < nf && nm < 256; i++)
+          if (group[i] == g && isfinite(res[i].dc_m)) mv[nm++] = res[i].dc_m;
+        tb_mean_se(nm, mv, &mm, &mse);
+        if (nm >= 2 && isfinite(mse) && mse > 0)
+          printf("  verdict: D(c) = D0 (c L)^m with m = %.2f +- %.2f (%.1f SE from 0, realisations): "
+                 "the data %s a concentration-dependent D\n",
+                 mm, mse, fabs(mm) / mse, fabs(mm) > 2 * mse ? "need" : "do not need");
+        else if (nm == 1)
+          printf("  D(c): m = %.2f from one run; its significance needs two realisations or more\n",
+                 mm);
+      }
       if (isfinite(ase) && ase > 0)
         printf("  verdict: alpha = %.3f +- %.3f is %.1f SE from 1/2 and %.1f SE from 1/3 (time "
                "from the start; see alpha_t0 for a finite pulse)\n",

@@ -51,8 +51,9 @@ int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err) {
     a->inv_mass[id] = g->inv_mass[i];
     a->inv_inertia[id] = g->inv_inertia[i];
     a->x0[id] = g->x0[i], a->y0[id] = g->y0[i], a->z0[id] = g->z0[i];
-    a->grain_volume += 4.0 / 3.0 * TB_PI * g->rad[i] * g->rad[i] * g->rad[i];
   }
+  for (size_t id = 0; id < n; id++) /* in id order: the same sum after any re-sort or restart */
+    a->grain_volume += 4.0 / 3.0 * TB_PI * a->rad[id] * a->rad[id] * a->rad[id];
   for (size_t id = 0; id < n; id++) {
     a->tracked[id] = s->p.scene_kind == TB_SCENE_PULSE ? a->species[id] == TB_SMALL
                                                        : fabs(a->x0[id]) < s->p.track_halfwidth;

@@ -17,6 +17,7 @@ typedef struct cli {
   int bind;            /* tb_bind_mode (tumble/topology.h): --bind cores|none, default none */
   const char *restart; /* checkpoint to continue from (tumble run --restart) */
   const char *from;    /* bed to start a new run from (tumble run --from; bed.h) */
+  const char *record;  /* a compact record of the checkpoint's run: restart into a new output */
   long snapshot;       /* --snapshot K: row of an output file's /snapshots, -1 the last */
 } cli;
 

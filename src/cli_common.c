@@ -75,6 +75,9 @@ int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err) {
     } else if (allow_run && strcmp(a, "--restart") == 0) {
       NEED_VALUE();
       c->restart = v;
+    } else if (allow_run && strcmp(a, "--record") == 0) {
+      NEED_VALUE();
+      c->record = v;
     } else if (allow_run && strcmp(a, "--from") == 0) {
       NEED_VALUE();
       c->from = v;
@@ -102,6 +105,11 @@ int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err) {
     return tb_err_add(err, TB_EXIT_INPUT,
                       "--restart takes the profile from the checkpoint: give "
                       "--restart CHECKPOINT or PROFILE, not both"),
+           -1;
+  if (c->record && !c->restart)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "--record RECORD.h5 goes with --restart CHECKPOINT (it continues a run whose "
+                      "full output is gone into a new output)"),
            -1;
   if (c->restart && c->from)
     return tb_err_add(err, TB_EXIT_INPUT,

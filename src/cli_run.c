@@ -196,17 +196,26 @@ int tb_cmd_run(int argc, char **argv) {
     if (dot && (!slash || dot > slash) && strcmp(dot, ".h5") == 0) *dot = '\0';
     strncat(ckpt_path, ".ckpt", sizeof ckpt_path - strlen(ckpt_path) - 1);
   }
-  if (!c.restart && !c.force && exists(out_path)) {
+  if ((!c.restart || c.record) && !c.force && exists(out_path)) {
     tb_err_add(&err, TB_EXIT_INPUT,
                "%s exists: refusing to overwrite it; give --force, another "
                "-o, or continue it with --restart %s",
                out_path, ckpt_path);
     return tb_cli_fail(&err, "run");
   }
-  if (c.restart && !exists(out_path)) {
+  if (c.record && !exists(c.record)) {
+    tb_err_add(&err, TB_EXIT_INPUT, "%s: no such record (--record)", c.record);
+    return tb_cli_fail(&err, "run");
+  }
+  if (c.record && strcmp(c.record, out_path) == 0) {
     tb_err_add(&err, TB_EXIT_INPUT,
-               "%s: the output of the checkpoint's run is missing (give -o "
-               "if it moved)",
+               "-o %s is the record itself: give the continued run a new output", out_path);
+    return tb_cli_fail(&err, "run");
+  }
+  if (c.restart && !c.record && !exists(out_path)) {
+    tb_err_add(&err, TB_EXIT_INPUT,
+               "%s: the output of the checkpoint's run is missing (give -o if it moved, or "
+               "--record RECORD.h5 -o NEW.h5 to continue from its compact record)",
                out_path);
     return tb_cli_fail(&err, "run");
   }
@@ -286,7 +295,19 @@ int tb_cmd_run(int argc, char **argv) {
     rc = tb_cli_fail(&err, "run");
     goto done_sim;
   }
-  if (c.restart) {
+  if (c.record) { /* a new output holding the record's rows up to the checkpoint, no snapshots */
+    char *ptext = text_of_params(p), *dtext = text_of_report(p, &s->model, count);
+    tb_output_meta meta = {c.restart, ptext, dtext, omp_get_max_threads(), c.restart};
+    int orc = tb_output_create(out, out_path, s, &ins->an, &meta, &err) ||
+              tb_output_seed(out, c.record, run.samples, &err);
+    free(ptext), free(dtext);
+    if (orc) {
+      rc = tb_cli_fail(&err, "run");
+      goto done_ins;
+    }
+    ins->samples = run.samples, ins->snapshots = 0;
+    run.snapshots = 0;
+  } else if (c.restart) {
     ins->samples = run.samples, ins->snapshots = run.snapshots;
     if (tb_output_open_append(out, out_path, s, &ins->an, run.samples, run.snapshots, &err)) {
       rc = tb_cli_fail(&err, "run");

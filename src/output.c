@@ -411,6 +411,73 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
   return 0;
 }
 
+/* rows [0, n) of dataset name in src into dst (same inner shape) */
+static int seed_rows(hid_t src, const char *name, hid_t dst, hsize_t n, hid_t mtype, size_t esize) {
+  hid_t d = H5Dopen2(src, name, H5P_DEFAULT);
+  if (d < 0) return -1;
+  hid_t fs = H5Dget_space(d);
+  hsize_t dims[3] = {0, 1, 1};
+  const int rank = H5Sget_simple_extent_ndims(fs);
+  H5Sget_simple_extent_dims(fs, dims, NULL);
+  hid_t ts = H5Dget_space(dst);
+  hsize_t tdims[3] = {0, 1, 1};
+  const int trank = H5Sget_simple_extent_ndims(ts);
+  H5Sget_simple_extent_dims(ts, tdims, NULL);
+  H5Sclose(ts);
+  int rc = -1;
+  if (rank == trank && dims[0] >= n && (rank < 2 || dims[1] == tdims[1])) {
+    hsize_t inner = rank > 1 ? dims[1] : 1, start[3] = {0, 0, 0}, count[3] = {n, inner, 1};
+    void *buf = malloc((n ? n : 1) * inner * esize);
+    H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
+    hid_t ms = H5Screate_simple(rank, count, NULL);
+    if (buf && H5Dread(d, mtype, ms, fs, H5P_DEFAULT, buf) >= 0) {
+      tdims[0] = n;
+      if (H5Dset_extent(dst, tdims) >= 0 && (n == 0 || H5Dwrite(dst, mtype, H5S_ALL, H5S_ALL,
+                                                                 H5P_DEFAULT, buf) >= 0))
+        rc = 0;
+    }
+    H5Sclose(ms);
+    free(buf);
+  }
+  H5Sclose(fs), H5Dclose(d);
+  return rc;
+}
+
+int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err) {
+  hid_t f;
+  H5E_BEGIN_TRY {
+    f = H5Fopen(record, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+    if (f < 0) f = H5Fopen(record, H5F_ACC_RDONLY, H5P_DEFAULT);
+  }
+  H5E_END_TRY;
+  if (f < 0) return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot be opened as HDF5", record), -1;
+  char name[96];
+  int bad = 0;
+  H5E_BEGIN_TRY {
+    for (int k = 0; k < TB_OUT_NSERIES && !bad; k++) {
+      snprintf(name, sizeof name, "series/%s", SERIES[k].name);
+      bad = seed_rows(f, name, o->series[k], (hsize_t)nsamples,
+                      SERIES[k].is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, 8);
+      if (bad) break;
+    }
+    for (int k = 0; k < TB_OUT_NPROF && !bad; k++) {
+      snprintf(name, sizeof name, "profiles/%s", PROF[k].name);
+      bad = seed_rows(f, name, o->prof[k], (hsize_t)nsamples,
+                      k == TB_OUT_NPROF - 1 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT32, 8);
+    }
+  }
+  H5E_END_TRY;
+  H5Fclose(f);
+  if (bad)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: /%s is missing or holds fewer than the checkpoint's %ld samples: not "
+                      "the record of this checkpoint's run",
+                      record, name, nsamples),
+           -1;
+  o->nsamples = (hsize_t)nsamples;
+  return 0;
+}
+
 int tb_output_append_sample(tb_output *o, const tb_sample *q, tb_err *err) {
   double v[TB_OUT_NSERIES][3];
   long long iv[TB_OUT_NSERIES][3];

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tumble run --restart: a run of 2N steps against N steps + restart + N steps, compared dataset by
 # dataset in the output (every time series, profile and snapshot bit for bit; wait_s is a timing).
-# Also: an existing output is not overwritten without --force.
+# Also: a run continued from its compact record (--record) after its output is gone equals it too;
+# an existing output is not overwritten without --force.
 # usage: cli_restart.sh TUMBLE SOURCE_DIR
 set -u
 T=$1
@@ -28,6 +29,25 @@ assert not bad, "differ: %s" % bad
 assert da["snapshots/position"].shape[0] >= 3
 print("restarted output identical: %d datasets, %d samples" % (len(da), da["series/step"].shape[0]))
 PYEOF
+# continued from its compact record after the full output is gone (another machine): the series and
+# profiles equal the straight run's bit for bit
+"$T" run "$SRC/profiles/demo.ini" --steps 350 -o "$D/p2.h5" "${OPTS[@]}" 2>/dev/null || fail "p2"
+/usr/bin/python3 "$SRC/tools/compact_record.py" "$D/p2.h5" "$D/p2-record.h5" >/dev/null || fail "record"
+rm "$D/p2.h5"
+"$T" run --restart "$D/p2.ckpt" --steps 700 --threads 2 2>"$D/r0.log"
+[ $? -eq 2 ] && grep -q -- "--record" "$D/r0.log" || fail "a missing output does not point to --record: $(cat "$D/r0.log")"
+"$T" run --restart "$D/p2.ckpt" --record "$D/p2-record.h5" -o "$D/p3.h5" --steps 700 --threads 2 \
+  2>"$D/r1.log" || { cat "$D/r1.log"; fail "restart --record"; }
+/usr/bin/python3 - "$D/full.h5" "$D/p3.h5" <<'PYEOF' || fail "the run continued from its record differs"
+import h5py, sys, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+bad = [f"{g}/{k}" for g in ("series", "profiles") for k in a[g] if k != "wait_s" and not
+       (a[g][k].shape == b[g][k].shape and np.array_equal(a[g][k][()], b[g][k][()], equal_nan=True))]
+assert not bad, "differ: %s" % bad
+print("continued from the record: identical series and profiles, %d samples" % b["series/step"].shape[0])
+PYEOF
+"$T" run --restart "$D/p2.ckpt" --record "$D/none.h5" -o "$D/p4.h5" 2>/dev/null
+[ $? -eq 2 ] || fail "a missing record is not refused"
 # refuse to overwrite
 "$T" run "$SRC/profiles/demo.ini" --steps 10 -o "$D/full.h5" --threads 2 2>"$D/d.log"
 rc=$?

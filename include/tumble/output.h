@@ -52,6 +52,10 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
  * by a killed writer (its status flags are cleared). */
 int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a,
                           long nsamples, long nsnaps, tb_err *err);
+/* Copy rows [0, nsamples) of every series and profile of record (an output or its compact
+ * record, tools/compact_record.py) into o, just created: a run continued from its checkpoint
+ * after its full output is gone (tumble run --restart CKPT --record RECORD.h5 -o NEW.h5). */
+int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err);
 int tb_output_append_sample(tb_output *o, const tb_sample *q, tb_err *err);
 /* The analysis' loaded snapshot (id order). Rewrites OUTPUT.xmf (atomically). */
 int tb_output_append_snapshot(tb_output *o, const tb_analysis *a, long step, double time,

@@ -83,6 +83,7 @@ int tb_sample_alloc(const tb_analysis *a, tb_sample *q, tb_err *err) {
     ok &= (q->count[sp] = calloc(ns, sizeof(int32_t))) != NULL;
     ok &= (q->surface[sp] = calloc(ns, sizeof(int32_t))) != NULL;
     ok &= (q->wall[sp] = calloc(ns, sizeof(int32_t))) != NULL;
+    ok &= (q->dsum[sp] = calloc(ns, sizeof(double))) != NULL;
   }
   ok &= (q->shadow = calloc(ns, sizeof(double))) != NULL;
   ok &= (q->grid = calloc((size_t)a->shadow_nx * (size_t)a->shadow_nt, 1)) != NULL;
@@ -95,7 +96,7 @@ int tb_sample_alloc(const tb_analysis *a, tb_sample *q, tb_err *err) {
 
 void tb_sample_free(tb_sample *q) {
   for (int sp = 0; sp < TB_NSPECIES; sp++)
-    free(q->count[sp]), free(q->surface[sp]), free(q->wall[sp]);
+    free(q->count[sp]), free(q->surface[sp]), free(q->wall[sp]), free(q->dsum[sp]);
   free(q->shadow), free(q->grid);
   memset(q, 0, sizeof *q);
 }
@@ -177,6 +178,7 @@ void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *
     memset(out->count[sp], 0, ns * sizeof(int32_t));
     memset(out->surface[sp], 0, ns * sizeof(int32_t));
     memset(out->wall[sp], 0, ns * sizeof(int32_t));
+    memset(out->dsum[sp], 0, ns * sizeof(double));
   }
   memset(out->grid, 0, (size_t)a->shadow_nx * (size_t)a->shadow_nt);
   const double w = a->nslices > 1 ? a->edges[1] - a->edges[0] : L;
@@ -190,6 +192,7 @@ void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *
     if (k < 0) k = 0;
     if (k >= a->nslices) k = a->nslices - 1;
     out->count[sp][k]++;
+    out->dsum[sp][k] += dep;
     /* the camera's layers and the projection perpendicular to the free surface */
     const double r = a->rad[id];
     if (dep < r + half_ds) out->surface[sp][k]++;
@@ -217,6 +220,17 @@ void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *
          c++)
       bed += out->grid[c] & 1, dark += (out->grid[c] >> 1) & 1;
     out->shadow[k] = bed ? (double)dark / (double)bed : 0;
+  }
+  {
+    double ds = 0, da = 0;
+    long ns_ = 0, na = 0;
+    for (int k = 0; k < a->nslices; k++) {
+      const long cs = out->count[TB_SMALL][k], cl = out->count[TB_LARGE][k], ct = cs + cl;
+      if (ct == 0 || 10 * cs < ct || 10 * cl < ct) continue;
+      ds += out->dsum[TB_SMALL][k], ns_ += cs;
+      da += out->dsum[TB_SMALL][k] + out->dsum[TB_LARGE][k], na += ct;
+    }
+    out->segregation_mixed = ns_ && na && da != 0 ? (ds / (double)ns_) / (da / (double)na) : NAN;
   }
   out->segregation =
       cnt[TB_SMALL] && nall && all != 0 ? out->depth[TB_SMALL] / (all / (double)nall) : NAN;

@@ -102,7 +102,9 @@ int tb_run_read(tb_run *r, const char *path, tb_err *err) {
   double *msd2 = read_rows(f, "series/msd", 2, &n[k++]);
   r->t = read_rows(f, "series/time", 1, &n[k++]);
   r->rot = read_rows(f, "series/rotations", 1, &n[k++]);
-  r->seg = read_rows(f, "series/segregation", 1, &n[k++]);
+  r->seg = read_rows(f, "series/segregation_mixed", 1, &n[k]);
+  if (!r->seg) r->seg = read_rows(f, "series/segregation", 1, &n[k]); /* older outputs */
+  k++;
   r->fill = read_rows(f, "series/fill_area", 1, &n[k++]);
   r->packing = read_rows(f, "series/packing_fraction", 1, &n[k++]);
   r->angle = read_rows(f, "series/angle_deg", 1, &n[k++]);
@@ -255,7 +257,10 @@ int tb_run_analyze(const tb_run *r, tb_run_result *o, tb_err *err) {
           const double x = tail[j];
           tail[j] = tail[j - 1], tail[j - 1] = x;
         }
-      const double plateau = tail[m / 2], s0 = r->seg[0];
+      double s0 = NAN; /* the first finite value: a mixed-zone index has none on the grid */
+      for (int k = 0; k < nt && !isfinite(s0); k++)
+        s0 = r->seg[k];
+      const double plateau = tail[m / 2];
       for (int k = 0; k < nt && fabs(plateau - s0) > 1e-9; k++)
         if (isfinite(sg[k]) && (sg[k] - s0) / (plateau - s0) >= 0.9) {
           o->seg_rot = r->rot[k];

@@ -60,6 +60,8 @@ static const series_def SERIES[TB_OUT_NSERIES] = {
     {"tracked_count", 2, 1, "", "tracked grains (small, large)"},
     {"omega_orbit", 1, 0, "rad/s",
      "mean over grains of (y v_z - z v_y) / (y^2 + z^2), about the axis"},
+    {"segregation_mixed", 1, 0, "",
+     "segregation over the slices holding both species (each >= 10 % of the slice's grains)"},
 };
 
 static int h5fail(tb_err *err, const char *what, const char *path) {
@@ -497,6 +499,7 @@ int tb_output_append_sample(tb_output *o, const tb_sample *q, tb_err *err) {
   v[19][0] = q->wait_s;
   iv[20][0] = q->tracked[0], iv[20][1] = q->tracked[1];
   v[21][0] = q->omega_orbit;
+  v[22][0] = q->segregation_mixed;
   int rc = 0;
   for (int k = 0; k < TB_OUT_NSERIES; k++)
     rc |= SERIES[k].is_int ? append_row(o->series[k], o->nsamples, H5T_NATIVE_LLONG, iv[k])

@@ -46,6 +46,9 @@ typedef struct tb_sample {
   double packing_fraction;     /* grain volume / bed segment volume */
   double depth[TB_NSPECIES];   /* m, mean depth below the free surface per species */
   double segregation;          /* depth of small grains / depth of all grains (1 = mixed) */
+  double segregation_mixed;    /* the same over the slices that hold both species (each at least
+                                * 10 % of the slice's grains): the radial segregation where small
+                                * and large grains meet, not diluted by a pure slab */
   double mean_dx[TB_NSPECIES]; /* m, <x - x0> over the tracked grains */
   double msd[TB_NSPECIES];     /* m^2, <(x - x0)^2> over the tracked grains */
   long inside;                 /* grains whose centre is inside the drum */
@@ -65,6 +68,7 @@ typedef struct tb_sample {
   int32_t *surface[TB_NSPECIES], *wall[TB_NSPECIES];
   double *shadow;
   uint8_t *grid; /* scratch for the shadow: 2 bits per cell */
+  double *dsum[TB_NSPECIES]; /* scratch: depth sums per slice */
 } tb_sample;
 
 /* Keep x0, species, radius, mass by id from the simulation's current state (x0 is part of the

@@ -5,7 +5,9 @@
  *
  * Windows, from the data:
  *   t_a  end of the transient: the pulse's radial segregation (the first sample where the
- *        segregation index has made 90 % of its change to its median over the run's second half),
+ *        segregation index (series/segregation_mixed, the slices where both species meet; plain
+ *        series/segregation in older outputs), averaged over a rotation, has made 90 % of its
+ *        change from its first value to its median over the run's second half),
  *        at least 2 rotations (the bed's compaction); 2 rotations for a monodisperse scene.
  *   t_b  onset of confinement: where the confined law, with the D fitted to the whole run after
  *        t_a, falls 5 % below free diffusion (the MSD below 0.95 * 2 D t; the profile's variance

@@ -15,7 +15,7 @@
 #include "tumble/error.h"
 #include "tumble/sim.h"
 
-enum { TB_OUT_NSERIES = 22 };
+enum { TB_OUT_NSERIES = 23 };
 
 /* /profiles/NAME, one row per sample: small, large (grains per slice), surface_small,
  * surface_large, wall_small, wall_large (the camera's layers), shadow (fraction, float) */

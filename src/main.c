@@ -38,12 +38,43 @@ static void usage(FILE *out) {
       TUMBLE_VERSION);
 }
 
+/* tumble CMD --help for the commands without their own (export and analyze print theirs) */
+static const struct {
+  const char *cmd, *text;
+} HELP[] = {
+    {"check", "usage: tumble check PROFILE [--set section.key=value]...\n"
+              "  Validates PROFILE and prints the derived table (grains per species; per pair k,\n"
+              "  gamma_n, restitution, contact time; dt, steps per rotation, memory) and every\n"
+              "  stability warning. Exit 0 if it can run, 2 on bad input.\n"},
+    {"run", "usage: tumble run PROFILE [--set section.key=value]... [--rotations R | --steps N]\n"
+            "                  [--threads N] [--bind cores|none] [-o OUTPUT.h5] [--force]\n"
+            "                  [--from BED [--snapshot K]]\n"
+            "       tumble run --restart CHECKPOINT [--rotations R | --steps N] [--threads N]\n"
+            "                  [-o OUTPUT.h5] [--record RECORD.h5 -o NEW.h5]\n"
+            "  Runs the scene (or continues a checkpoint; --record continues it into a new output\n"
+            "  from its compact record when the full output is gone), writing OUTPUT.h5, .xmf and\n"
+            "  .ckpt (docs/output.md). SIGINT/SIGTERM checkpoint and exit 0. Exit 2 bad input,\n"
+            "  3 a run-time guard stopped the run.\n"},
+    {"bench", "usage: tumble bench PROFILE [--threads LIST] [--steps N] [--repeat K] [--json FILE]\n"
+              "                    [--settle R] [--bind cores|none] [--write-lammps FILE]\n"
+              "  Times a settled bed of PROFILE on each thread count: particle-steps/s in total and\n"
+              "  per core, efficiency, the phase split and each thread's work and wait.\n"},
+    {"info", "usage: tumble info\n  The machine's topology (hwloc) and the build.\n"},
+};
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     usage(stderr);
     return TB_EXIT_INPUT;
   }
   const char *cmd = argv[1];
+  for (size_t h = 0; h < sizeof HELP / sizeof HELP[0]; h++)
+    if (strcmp(cmd, HELP[h].cmd) == 0)
+      for (int i = 2; i < argc; i++)
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+          fputs(HELP[h].text, stdout);
+          return 0;
+        }
   if (strcmp(cmd, "check") == 0) return tb_cmd_check(argc, argv);
   if (strcmp(cmd, "run") == 0) return tb_cmd_run(argc, argv);
   if (strcmp(cmd, "info") == 0) return tb_cmd_info(argc, argv);

@@ -99,12 +99,14 @@ for f in $names; do ! cmp -s "$out/$f" <(echo keep) && replaced=$((replaced + 1)
 [ "$replaced" -ge 1 ] && ok || bad "run --force replaced no output"
 
 # tumble CMD --help: that command's usage on stdout, exit 0, nothing written
+hdir="$work/help"
+mkdir -p "$hdir"
 for c in check run bench info export analyze; do
-  msg=$(cd "$out" && "$tumble" $c --help 2>/dev/null)
+  msg=$(cd "$hdir" && "$tumble" $c --help 2>/dev/null)
   rc=$?
   [ "$rc" -eq 0 ] && grep -q "^usage: tumble $c" <<< "$msg" && ok || bad "$c --help: exit $rc, '$msg'"
 done
-[ -z "$(ls -A "$out")" ] && ok || bad "--help wrote $(ls -A "$out")"
+[ -z "$(ls -A "$hdir")" ] && ok || bad "--help wrote $(ls -A "$hdir")"
 
 echo "cli_bad_input: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

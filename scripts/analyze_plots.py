@@ -77,11 +77,22 @@ def main():
         plt.close(fig)
         written.append(p)
 
-    first = runs[0]
+    ipulse = next((i for i, r in enumerate(runs) if r["kind"] == "pulse"), None)
+    first = runs[ipulse if ipulse is not None else 0]
     P = {i: profiles(r) for i, r in enumerate(runs)}
+    pulse_figures(first, P[ipulse] if ipulse is not None else None, save)
+    mean_figures(runs, groups, P, J, save)
+    for p in written:
+        print(f"figure: {p}")
+
+
+def pulse_figures(first, prof, save):
+    """The figures of a pulse's profiles: Fig. 4, 5, the camera's view and Fig. 9."""
+    if prof is None:
+        return
     # 1. profiles at several times with the confined law (Fig. 4)
     fig, ax = plt.subplots(figsize=(6, 4))
-    x, c, *_ = P[0]
+    x, c, cam, shadow, snap = prof
     cols = plt.cm.viridis(np.linspace(0, 1, len(first["profile_theory"])))
     for pt, col in zip(first["profile_theory"], cols):
         k = pt["k"]
@@ -115,6 +126,41 @@ def main():
                  f"{first['var_growth']:.2f})", fontsize=9)
     fig.tight_layout()
     save(fig, "collapse.png")
+    # 9. the camera's view and the shadow against the true profile
+    if cam is not None:
+        fig, ax = plt.subplots(figsize=(6, 3.8))
+        for k, cc in zip(pick_times(first, first["k_a"], len(c), 3), ("C0", "C1", "C2")):
+            ax.plot(x / first["length"], c[k] / c[k].max(), "-", color=cc,
+                    label=f"true, {first['rot'][k]:.0f} rot")
+            ax.plot(x / first["length"], cam[k] / max(cam[k].max(), 1e-9), "--", color=cc,
+                    label="camera (surface + wall)")
+            ax.plot(x / first["length"], shadow[k] / max(shadow[k].max(), 1e-9), ":", color=cc,
+                    label="shadow (projection)")
+        ax.set_xlabel("x / L")
+        ax.set_ylabel("normalised to its peak")
+        ax.set_title(f"what a camera sees: alpha camera {first['alpha_camera']}, "
+                     f"shadow {first['alpha_shadow']}", fontsize=8)
+        ax.legend(fontsize=6)
+        save(fig, "camera.png")
+    # 10. the small grains projected perpendicular to the free surface (Fig. 9)
+    if snap is not None:
+        pos, ts = snap
+        yc, zc = pos[:, 1].mean(), pos[:, 2].mean()
+        n = np.array([yc, zc]) / max(np.hypot(yc, zc), 1e-12)
+        tdir = np.array([-n[1], n[0]])
+        fig, ax = plt.subplots(figsize=(8, 2.6))
+        ax.scatter(pos[:, 0], pos[:, 1] * tdir[0] + pos[:, 2] * tdir[1], s=1, c="k")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("across the surface (m)")
+        ax.set_title(f"small grains projected perpendicular to the free surface, t = {ts:.0f} s")
+        fig.tight_layout()
+        save(fig, "core.png")
+
+
+def mean_figures(runs, groups, P, J, save):
+    """The figures of every run's MSD, profile ends, variance and D(c)."""
+    first = runs[0]
     # 3. MSD, linear and log-log, with 2 D t and the confined law (Fig. 6a, paper's Fig. for L420)
     fig, axs = plt.subplots(1, 2, figsize=(9, 3.8))
     for r in runs:
@@ -188,6 +234,8 @@ def main():
     ax.legend(fontsize=6)
     save(fig, "msd_groups.png")
     # 8. the profile's variance against the MSD: the pulse against its grains
+    if not any(r["kind"] == "pulse" for r in runs):
+        return
     fig, ax = plt.subplots(figsize=(6, 3.8))
     for r in runs:
         if r["kind"] != "pulse":
@@ -201,37 +249,6 @@ def main():
     ax.set_title("spreading of the pulse (profile) and of its grains (MSD)", fontsize=9)
     ax.legend(fontsize=6)
     save(fig, "variance_vs_msd.png")
-    # 9. the camera's view and the shadow against the true profile
-    x, c, cam, shadow, snap = P[0]
-    if cam is not None:
-        fig, ax = plt.subplots(figsize=(6, 3.8))
-        for k, cc in zip(pick_times(first, first["k_a"], len(c), 3), ("C0", "C1", "C2")):
-            ax.plot(x / first["length"], c[k] / c[k].max(), "-", color=cc,
-                    label=f"true, {first['rot'][k]:.0f} rot")
-            ax.plot(x / first["length"], cam[k] / max(cam[k].max(), 1e-9), "--", color=cc,
-                    label="camera (surface + wall)")
-            ax.plot(x / first["length"], shadow[k] / max(shadow[k].max(), 1e-9), ":", color=cc,
-                    label="shadow (projection)")
-        ax.set_xlabel("x / L")
-        ax.set_ylabel("normalised to its peak")
-        ax.set_title(f"what a camera sees: alpha camera {first['alpha_camera']}, "
-                     f"shadow {first['alpha_shadow']}", fontsize=8)
-        ax.legend(fontsize=6)
-        save(fig, "camera.png")
-    # 10. the small grains projected perpendicular to the free surface (Fig. 9)
-    if snap is not None:
-        pos, ts = snap
-        yc, zc = pos[:, 1].mean(), pos[:, 2].mean()
-        n = np.array([yc, zc]) / max(np.hypot(yc, zc), 1e-12)
-        tdir = np.array([-n[1], n[0]])
-        fig, ax = plt.subplots(figsize=(8, 2.6))
-        ax.scatter(pos[:, 0], pos[:, 1] * tdir[0] + pos[:, 2] * tdir[1], s=1, c="k")
-        ax.set_aspect("equal")
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("across the surface (m)")
-        ax.set_title(f"small grains projected perpendicular to the free surface, t = {ts:.0f} s")
-        fig.tight_layout()
-        save(fig, "core.png")
     # 11. D(c) from the fluxes, against the constant D of the MSD and of the profile's variance
     pr = [r for r in runs if r["kind"] == "pulse"
           and np.isfinite(np.array(r.get("dc_bin") or [], dtype=float)).any()]
@@ -259,8 +276,6 @@ def main():
         ax.set_title("does D depend on the concentration? (flux estimate, after t_a)", fontsize=9)
         ax.legend(fontsize=6)
         save(fig, "diffusivity_c.png")
-    for p in written:
-        print(f"figure: {p}")
 
 
 if __name__ == "__main__":

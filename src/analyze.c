@@ -437,5 +437,9 @@ int tb_run_analyze(const tb_run *r, tb_run_result *o, tb_err *err) {
     o->drop = nm && ne && mid > 0 ? (end / ne) / (mid / nm) : NAN;
   }
   free(c);
+  if (!pulse) /* the profile of a monodisperse drum is uniform: no collapse to test (the paper's
+               * self-diffusion is measured by the tracked grains' MSD alone) */
+    o->alpha = o->alpha_se = o->alpha_q = o->alpha_t0 = o->t0 = o->alpha_var = o->D_var =
+        o->var_growth = o->q_lin[0] = o->q_lin[1] = o->q_log[0] = o->q_log[1] = NAN;
   return 0;
 }

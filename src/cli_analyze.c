@@ -222,7 +222,8 @@ int tb_cmd_analyze(int argc, char **argv) {
       }
     }
     if (!quiet) {
-      printf("  collapse quality (0 = perfect): alpha = 1/2 linear %.3g, semilog %.3g; alpha = 1/3 "
+      if (isfinite(o0->q_lin[0]))
+        printf("  collapse quality (0 = perfect): alpha = 1/2 linear %.3g, semilog %.3g; alpha = 1/3 "
              "linear %.3g, semilog %.3g (first file)\n",
              o0->q_lin[0], o0->q_log[0], o0->q_lin[1], o0->q_log[1]);
       double am = 0, ase = 0, v[256];
@@ -236,7 +237,7 @@ int tb_cmd_analyze(int argc, char **argv) {
           printf("  caution: %s ends (%.1f rotations) before its transient does: its window is "
                  "its second half, and its numbers are not the paper's\n",
                  runs[i].path, runs[i].rot[runs[i].nt - 1]);
-      if (o0->var_growth < 2)
+      if (isfinite(o0->var_growth) && o0->var_growth < 2)
         printf("  caution: the profiles' variance grows only %.2fx over the window: the collapse "
                "cannot tell exponents apart here (the initial pulse's width dominates; the paper "
                "used L = 420 d_S); alpha_var and beta are the tests that hold\n",
@@ -297,8 +298,9 @@ int tb_cmd_analyze(int argc, char **argv) {
     fputs(", \"conf_offset\": ", jf), jnum(jf, o->conf_b);
     fputs(", \"conf_rms\": ", jf), jnum(jf, o->conf_rms);
     fputs(", \"Dc_D0\": ", jf), jnum(jf, o->dc_D0);
-    fprintf(jf, ", \"q_lin\": [%.6g, %.6g], \"q_log\": [%.6g, %.6g],\n ", o->q_lin[0], o->q_lin[1],
-            o->q_log[0], o->q_log[1]);
+    fputs(", \"q_lin\": [", jf), jnum(jf, o->q_lin[0]), fputs(", ", jf), jnum(jf, o->q_lin[1]);
+    fputs("], \"q_log\": [", jf), jnum(jf, o->q_log[0]), fputs(", ", jf), jnum(jf, o->q_log[1]);
+    fputs("],\n ", jf);
     jarr(jf, "dc_edges", TB_DC_BINS + 1, o->dc_edges, 1), fputs(", ", jf);
     jarr(jf, "dc_bin", TB_DC_BINS, o->dc_bin, 1), fputs(", \"dc_count\": [", jf);
     for (int b = 0; b < TB_DC_BINS; b++)

@@ -45,7 +45,9 @@ def profiles(run):
         if "snapshots/position" in f and f["snapshots/position"].shape[0] > 0:
             sp = f["snapshots/species"][:]
             pos = f["snapshots/position"][-1]
-            snap = (pos[sp == 0], float(f["snapshots/time"][-1]))
+            x0 = f["snapshots/initial_position"][:, 0] if "snapshots/initial_position" in f else None
+            snap = (pos[sp == 0], float(f["snapshots/time"][-1]),
+                    None if x0 is None else x0[sp == 0])
     w = x[1] - x[0]
     tracked = small if run["species"] == "small" else large
     c = tracked / np.maximum(tracked.sum(axis=1, keepdims=True), 1) / w
@@ -143,8 +145,29 @@ def pulse_figures(first, prof, save):
         ax.legend(fontsize=6)
         save(fig, "camera.png")
     # 10. the small grains projected perpendicular to the free surface (Fig. 9)
+    if snap is not None and snap[2] is not None:
+        # 10b. where each small grain went from where it began: the drift sign(x0) <x - x0> in
+        # bins of |x0| (outward > 0); a pulse that spreads by diffusion has none
+        pos, ts, x0 = snap
+        dx = pos[:, 0] - x0
+        edges = np.linspace(0, np.abs(x0).max() + 1e-9, 13)
+        idx = np.digitize(np.abs(x0), edges) - 1
+        mid = 0.5 * (edges[:-1] + edges[1:])
+        drift = [np.mean(np.sign(x0[idx == b]) * dx[idx == b]) if np.any(idx == b) else np.nan
+                 for b in range(len(mid))]
+        spread = [np.sqrt(np.mean(dx[idx == b] ** 2)) if np.any(idx == b) else np.nan
+                  for b in range(len(mid))]
+        fig, ax = plt.subplots(figsize=(6, 3.5))
+        ax.plot(mid * 100, np.array(drift) * 100, "o-", label="sign(x0) <x - x0> (drift outward)")
+        ax.plot(mid * 100, np.array(spread) * 100, "s--", label="rms of x - x0")
+        ax.axhline(0, color="k", lw=0.8)
+        ax.set_xlabel("|x0| (cm), where the small grain began")
+        ax.set_ylabel("cm")
+        ax.set_title(f"{label(first)}, t = {ts:.0f} s: where the pulse's grains went", fontsize=9)
+        ax.legend(fontsize=7)
+        save(fig, "drift.png")
     if snap is not None:
-        pos, ts = snap
+        pos, ts = snap[0], snap[1]
         yc, zc = pos[:, 1].mean(), pos[:, 2].mean()
         n = np.array([yc, zc]) / max(np.hypot(yc, zc), 1e-12)
         tdir = np.array([-n[1], n[0]])

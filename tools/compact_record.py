@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """A run's compact record for results/: the output file without its grain snapshots (attributes,
 /drum, /series, /profiles, gzip-compressed: a few hundred kB to a few MB), plus the command that
-made it and its wall time as attributes, and the last snapshot's positions and species only (float32,
-for the projection of the small grains, Fig. 9). The record reads like the output it came from
+made it and its wall time as attributes, and the last snapshot's positions, the initial positions and the species only (float32,
+for the projection of the small grains, Fig. 9, and the drift of each grain from where it began). The record reads like the output it came from
 (tumble analyze, bench/motion.py, h5py).
 usage: tools/compact_record.py OUTPUT.h5 RECORD.h5 [--command CMD] [--wall-s S] [--note TEXT]"""
 import argparse
@@ -46,6 +46,8 @@ def main():
             g.create_dataset("position", data=s["snapshots/position"][-1:].astype("f4"),
                              compression="gzip")
             g.create_dataset("time", data=s["snapshots/time"][-1:])
+            g.create_dataset("initial_position", data=s["snapshots/initial_position"][()].astype("f4"),
+                             compression="gzip")
         d.attrs["record_of"] = a.src
         d.attrs["record_command"] = a.command
         if a.wall_s is not None:

@@ -220,12 +220,13 @@ static void msd_fits(const tb_run *r, int k0, int k1, double *D, double *beta) {
 
 static int sample_at(const tb_run *r, double t) {
   int k = 0;
-  while (k < r->nt && r->t[k] < t)
+  const double eps = 1e-6 * r->period; /* sample times carry rounding */
+  while (k < r->nt && r->t[k] < t - eps)
     k++;
   return k;
 }
 
-int tb_run_analyze(const tb_run *r, tb_run_result *o, tb_err *err) {
+int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *o, tb_err *err) {
   memset(o, 0, sizeof *o);
   const int nt = r->nt, ns = r->ns;
   const double d = r->species == TB_SMALL ? r->d_small : r->d_large;
@@ -296,6 +297,17 @@ int tb_run_analyze(const tb_run *r, tb_run_result *o, tb_err *err) {
       break;
     }
   }
+  if (opts && isfinite(opts->window_a)) { /* the user's window */
+    o->k_a = sample_at(r, opts->window_a * r->period);
+    o->t_a = r->t[o->k_a < nt ? o->k_a : nt - 1];
+    o->short_run = 0;
+  }
+  if (opts && isfinite(opts->window_b)) t_b = opts->window_b * r->period;
+  if (o->k_a > nt - 8)
+    return tb_err_add(err, TB_EXIT_INPUT, "%s: the window starts at %.1f rotations, too close to "
+                      "the run's end (%.1f rotations)", r->path, r->rot[nt - 1 > o->k_a ? o->k_a : nt - 1],
+                      r->rot[nt - 1]),
+           -1;
   o->t_b = t_b;
   o->k_b = sample_at(r, t_b) + 1;
   if (o->k_b > nt) o->k_b = nt;

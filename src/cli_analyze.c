@@ -93,7 +93,8 @@ static double pooled_value(const tb_run *r, const tb_run_result *o, int q) {
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: tumble analyze OUTPUT.h5 [MORE.h5 ...] [--plots DIR] [--json FILE] [--quiet]\n"
+          "usage: tumble analyze OUTPUT.h5 [MORE.h5 ...] [--plots DIR] [--json FILE] [--window A:B]\n"
+          "                      [--quiet]\n"
           "  The paper's analysis of tumble outputs (or their compact records, or a file still\n"
           "  being written): the collapse exponent alpha of the small grains' profiles, the MSD's\n"
           "  local and fitted exponents, D with its uncertainty, the confined diffusion law fitted\n"
@@ -101,6 +102,7 @@ static void usage(FILE *f) {
           "  camera's view. Files of one scene (kind, species, length) are realisations: pooled,\n"
           "  with the standard error between them; a single run's errors come from blocks.\n"
           "  --json FILE   every number and the theory curves (default DIR/analysis.json)\n"
+          "  --window A:B  fit over rotations A to B instead of the window chosen from the data\n"
           "  --plots DIR   PNG figures (python3 with matplotlib and h5py: %s/scripts/analyze_plots.py)\n",
           TUMBLE_SOURCE_DIR);
 }
@@ -110,6 +112,7 @@ int tb_cmd_analyze(int argc, char **argv) {
   tb_err_clear(&err);
   const char *plots = NULL, *json = NULL;
   int quiet = 0, nf = 0;
+  tb_analyze_opts opts = {NAN, NAN};
   const char **files = calloc((size_t)argc, sizeof *files);
   for (int i = 2; i < argc; i++) {
     if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
@@ -120,6 +123,13 @@ int tb_cmd_analyze(int argc, char **argv) {
       plots = argv[++i];
     } else if (strcmp(argv[i], "--json") == 0 && i + 1 < argc) {
       json = argv[++i];
+    } else if (strcmp(argv[i], "--window") == 0 && i + 1 < argc) {
+      const char *v = argv[++i];
+      char *end = NULL;
+      opts.window_a = strtod(v, &end);
+      if (end == v || *end != ':' || !(opts.window_a >= 0) ||
+          !((opts.window_b = strtod(end + 1, &end)) > opts.window_a) || *end)
+        tb_err_add(&err, TB_EXIT_INPUT, "--window '%s': expected A:B in rotations, 0 <= A < B", v);
     } else if (strcmp(argv[i], "--quiet") == 0) {
       quiet = 1;
     } else if (argv[i][0] == '-') {
@@ -137,7 +147,7 @@ int tb_cmd_analyze(int argc, char **argv) {
   tb_run_result *res = calloc((size_t)nf, sizeof *res);
   int *group = calloc((size_t)nf, sizeof *group), ng = 0;
   for (int i = 0; i < nf; i++) {
-    if (tb_run_read(&runs[i], files[i], &err) || tb_run_analyze(&runs[i], &res[i], &err)) break;
+    if (tb_run_read(&runs[i], files[i], &err) || tb_run_analyze(&runs[i], &opts, &res[i], &err)) break;
     group[i] = -1;
     for (int j = 0; j < i; j++)
       if (same_group(&runs[i], &runs[j])) group[i] = group[j];

@@ -24,6 +24,9 @@ echo junk > "$D/junk.h5"
 out=$("$T" analyze "$D/demo.h5" --json "$D/a.json") || fail "analyze the demo"
 grep -Eq '^  alpha +[0-9.]+ \+- [0-9.e-]+ +\(blocks\)' <<< "$out" || fail "no alpha +- SE: $out"
 grep -Eq '^  D +[0-9.e-]+ \+- ' <<< "$out" || fail "no D +- SE: $out"
+out2=$("$T" analyze "$D/demo.h5" --window 1:2.5) || fail "--window 1:2.5"
+grep -q "window 1.0-2.5 rotations" <<< "$out2" || fail "--window not applied: $out2"
+"$T" analyze "$D/demo.h5" --window 2:1 2>/dev/null; [ $? -eq 2 ] || fail "--window 2:1 not refused"
 if /usr/bin/python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); assert j["groups"][0]["pooled"]["D"]["mean"] > 0' "$D/a.json"; then :; else fail "JSON"; fi
 if /usr/bin/python3 -c 'import matplotlib, h5py' 2>/dev/null; then
   "$T" analyze "$D/demo.h5" --plots "$D/fig" > "$D/p.log" || fail "plots: $(tail -3 "$D/p.log")"

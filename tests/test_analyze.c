@@ -87,7 +87,7 @@ static void write_file(const char *path, double length, double pulse, int nt, do
 static int analyse(const char *path, tb_run *r, tb_run_result *o) {
   tb_err err;
   tb_err_clear(&err);
-  if (tb_run_read(r, path, &err) || tb_run_analyze(r, o, &err)) {
+  if (tb_run_read(r, path, &err) || tb_run_analyze(r, NULL, o, &err)) {
     fprintf(stderr, "%s\n", err.msg);
     return -1;
   }

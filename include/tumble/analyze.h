@@ -76,7 +76,13 @@ typedef struct tb_run_result {
   double *var;                      /* nt: the small grains' profile variance (m^2) */
 } tb_run_result;
 
-int tb_run_analyze(const tb_run *r, tb_run_result *out, tb_err *err);
+/* Choices of the user (tumble analyze --window A:B): the window in rotations instead of the one
+ * from the data (NAN: from the data). NULL: all from the data. */
+typedef struct tb_analyze_opts {
+  double window_a, window_b;
+} tb_analyze_opts;
+
+int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *out, tb_err *err);
 void tb_run_result_free(tb_run_result *out);
 
 /* Mean and standard error of the mean of n values (se NAN for n < 2). */

@@ -220,7 +220,8 @@ static void msd_fits(const tb_run *r, int k0, int k1, double *D, double *beta) {
 
 static int sample_at(const tb_run *r, double t) {
   int k = 0;
-  const double eps = 1e-6 * r->period; /* sample times carry rounding */
+  /* sample times are whole steps: allow half a sample interval */
+  const double eps = r->nt > 1 ? 0.5 * (r->t[1] - r->t[0]) : 0;
   while (k < r->nt && r->t[k] < t - eps)
     k++;
   return k;

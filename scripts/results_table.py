@@ -68,13 +68,13 @@ def table(groups):
     for G in main:
         rows.append(("MSD slope 1 on log-log (Fig. 6, 7)", name(G),
                      f"β {v(G, 'beta')}; after the transient's offset β_a {v(G, 'beta_a')}"))
-    for G in main:
-        rows.append(("D independent of L (Fig. 6)", name(G),
+    for G in pick(groups, "lengths"):
+        rows.append(("D independent of L (Fig. 6), rotations 2-20", name(G),
                      f"D {v(G, 'D', 3, 1e5)} ×1e-5 m²/s (slope, t_a–t_b = "
                      f"{G['pooled']['t_a_rotations']['mean']:.0f}–{G['pooled']['t_b_rotations']['mean']:.0f} rot); "
                      f"confined-law fit {v(G, 'D_confined', 3, 1e5)} ×1e-5"))
     for G in pick(groups, "self"):
-        rows.append(("D independent of grain size (Fig. 8)", name(G),
+        rows.append(("D independent of grain size (Fig. 8), rotations 2-20", name(G),
                      f"D {v(G, 'D', 3, 1e5)} ×1e-5 m²/s; β_a {v(G, 'beta_a')}"))
     for G in main:
         rows.append(("saturation below L²/12 (Fig. 6b)", name(G),
@@ -95,6 +95,10 @@ def table(groups):
     for G in main:
         rows.append(("beyond: the camera's view (Khan et al.)", name(G),
                      f"collapse α of the camera's profile {v(G, 'alpha_camera')}, of the shadow {v(G, 'alpha_shadow')}"))
+    for G in pick(groups, "treatments"):
+        rows.append(("(issue 8) D, rotations 10-30, by tangential treatment", name(G) + " " +
+                     ("implicit Z=6" if "implicit" in " ".join(G["files"]) else "explicit"),
+                     f"D {v(G, 'D', 3, 1e5)} ×1e-5 m²/s; β_a {v(G, 'beta_a')}"))
     out = ["| claim (paper) | run set | tumble measured |", "|---|---|---|"]
     out += [f"| {a} | {b} | {c} |" for a, b, c in rows]
     out.append("")

@@ -22,6 +22,10 @@ int tb_cmd_check(int argc, char **argv) {
   tb_err_clear(&err);
   cli c;
   tb_profile prof;
+  if (argc == 3 && strcmp(argv[2], "--keys") == 0) { /* the parameter table, for scripts */
+    tb_params_list(stdout);
+    return 0;
+  }
   if (tb_cli_parse(argc, argv, 0, &c, &err) || tb_cli_load_profile(&c, &prof, &err))
     return tb_cli_fail(&err, "check");
   size_t count[TB_NSPECIES];

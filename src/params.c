@@ -109,6 +109,65 @@ static int find_key(const char *section, const char *key) {
   return -1;
 }
 
+/* Edit distance (insertions, deletions, substitutions), for did-you-mean; capped at 32 chars. */
+static int edit_distance(const char *a, const char *b) {
+  int la = (int)strlen(a), lb = (int)strlen(b);
+  if (la > 32) la = 32;
+  if (lb > 32) lb = 32;
+  int d[33][33];
+  for (int i = 0; i <= la; i++)
+    d[i][0] = i;
+  for (int j = 0; j <= lb; j++)
+    d[0][j] = j;
+  for (int i = 1; i <= la; i++)
+    for (int j = 1; j <= lb; j++) {
+      int v = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+      if (d[i - 1][j] + 1 < v) v = d[i - 1][j] + 1;
+      if (d[i][j - 1] + 1 < v) v = d[i][j - 1] + 1;
+      d[i][j] = v;
+    }
+  return d[la][lb];
+}
+
+/* The closest known "section.key" to the one given (a typo in the key or in the section), or
+ * NULL when nothing is close (distance above a third of the length, at least 2); ties are all
+ * named ("a or b"). */
+static const char *did_you_mean(const char *section, const char *key, char *buf, size_t len) {
+  int dist[64], best = 1 << 30;
+  char given[256], cand[256];
+  snprintf(given, sizeof given, "%s.%s", section, key);
+  for (int i = 0; i < NKEYS; i++) {
+    snprintf(cand, sizeof cand, "%s.%s", KEYS[i].section, KEYS[i].key);
+    dist[i] = edit_distance(given, cand);
+    if (strcmp(KEYS[i].key, key) == 0) dist[i] = 1; /* the right key in the wrong section */
+    if (dist[i] < best) best = dist[i];
+  }
+  const int n = (int)strlen(given), tol = n / 3 > 2 ? n / 3 : 2;
+  if (best > tol) return NULL;
+  size_t o = 0;
+  buf[0] = '\0';
+  for (int i = 0; i < NKEYS && o < len; i++)
+    if (dist[i] == best)
+      o += (size_t)snprintf(buf + o, len - o, "%s%s.%s", o ? " or " : "", KEYS[i].section,
+                            KEYS[i].key);
+  return buf;
+}
+
+void tb_params_list(FILE *out) {
+  static const char *TN[] = {"number", "integer", "integer", "enum"};
+  for (int i = 0; i < NKEYS; i++) {
+    const key_def *k = &KEYS[i];
+    fprintf(out, "%s.%s\t%s\t%.17g\t%.17g\t", k->section, k->key, TN[k->type], k->lo, k->hi);
+    if (k->type == T_ENUM) {
+      for (int j = 0; j < 4 && k->names[j]; j++)
+        fprintf(out, "%s%s", j ? "|" : "", k->names[j]);
+    } else {
+      fprintf(out, "%.17g", k->def);
+    }
+    fprintf(out, "\t%s\n", k->unit);
+  }
+}
+
 static int section_known(const char *section) {
   for (int i = 0; i < NKEYS; i++)
     if (strcmp(KEYS[i].section, section) == 0) return 1;
@@ -147,7 +206,13 @@ static int assign(tb_profile *prof, const char *where, int line, const char *sec
                   const char *key, const char *value, tb_err *err) {
   int idx = find_key(section, key);
   if (idx < 0) {
-    if (!section_known(section))
+    char sug[256];
+    const char *dym = did_you_mean(section, key, sug, sizeof sug);
+    if (dym)
+      tb_err_add(err, TB_EXIT_INPUT,
+                 "%s: unknown key '%s' in section [%s] (= '%s'); did you mean %s?", where, key,
+                 section, value, dym);
+    else if (!section_known(section))
       tb_err_add(err, TB_EXIT_INPUT,
                  "%s: unknown section [%s] (key '%s'); known sections: drum, "
                  "grains, scene, contact, time, neighbor, run, output",
@@ -166,6 +231,12 @@ static int assign(tb_profile *prof, const char *where, int line, const char *sec
     return -1;
   }
   const key_def *k = &KEYS[idx];
+  if (line > 0 && prof->line[idx] > 0) {
+    tb_err_add(err, TB_EXIT_INPUT,
+               "%s: %s.%s given twice (first on line %d); a profile sets each key once", where,
+               section, key, prof->line[idx]);
+    return -1;
+  }
   char allowed[160];
   allowed_text(k, allowed, sizeof allowed);
   char *base = (char *)&prof->p;

@@ -30,3 +30,5 @@ add_test(NAME cli_export COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_export.sh $<TAR
 # tumble analyze on real outputs: refusals, the demo's alpha and D, JSON, figures, a live file.
 add_test(NAME cli_analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_analyze.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
+# Bad input generated from the parameter table (tumble check --keys): every key, every kind of error.
+add_test(NAME cli_bad_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_table.py $<TARGET_FILE:tumble>)

@@ -81,6 +81,10 @@ int tb_params_set(tb_profile *prof, const char *assignment, tb_err *err);
 int tb_params_validate(const tb_profile *prof, tb_err *err);
 /* Print every key as "section.key = value  # unit" (the fully resolved profile). */
 void tb_params_write(const tb_params *p, FILE *out);
+/* The parameter table, one key per line: section.key, type (number | integer | enum), lowest and
+ * highest allowed value, default (or the enum's names separated by |), unit; tab-separated
+ * (tumble check --keys; the table-driven bad-input test). */
+void tb_params_list(FILE *out);
 /* Print where a key was set, for cross-key messages: "FILE:LINE" or "--set" or "default". */
 const char *tb_params_origin(const tb_profile *prof, const char *section, const char *key,
                              char *buf, size_t len);

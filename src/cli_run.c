@@ -248,7 +248,8 @@ int tb_cmd_run(int argc, char **argv) {
   int rc = 0;
   const int init = bed_path ? tb_sim_init_bed(s, p, &bed0, &err) : tb_sim_init(s, p, &err);
   tb_bed_free(&bed0);
-  if (init || (c.restart && tb_state_read(s, c.restart, &err))) {
+  if (init || (c.restart && tb_state_read(s, c.restart, &err)) ||
+      tb_report_check_dt(p, &s->model, &err)) {
     rc = tb_cli_fail(&err, "run");
     free(s), free(ins), free(out);
     return rc;

@@ -80,6 +80,8 @@ static const key_def KEYS[] = {
      "dt = shortest contact time / this"},
     {"time", "dt", T_DOUBLE, OFF(dt), 0, 0, 1, E4(0, 0, 0, 0), "s",
      "time step; 0 = from steps_per_contact"},
+    {"time", "min_steps_per_contact", T_DOUBLE, OFF(min_steps_per_contact), 10, 0, 1e6,
+     E4(0, 0, 0, 0), "", "check and run refuse a dt with fewer steps per contact; 0 = allow any"},
     {"time", "rotations", T_DOUBLE, OFF(rotations), 10, 0, 1e7, E4(0, 0, 0, 0), "",
      "default run length in rotations"},
     {"neighbor", "skin", T_DOUBLE, OFF(skin), 0.001, 0, 1, E4(0, 0, 0, 0), "m", "Verlet skin"},

@@ -159,3 +159,29 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
             p->restitution);
   return warnings;
 }
+
+int tb_report_check_dt(const tb_params *p, const tb_contact_model *m, tb_err *err) {
+  static const char *PAIRN[2][2] = {{"small-small", "small-large"}, {"small-large", "large-large"}};
+  double worst = INFINITY, tc = 0;
+  const char *name = "";
+  for (int a = 0; a < TB_NSPECIES; a++) {
+    for (int b = a; b < TB_NSPECIES; b++)
+      if (m->pair[a][b].present && m->pair[a][b].contact_time / m->dt < worst)
+        worst = m->pair[a][b].contact_time / m->dt, tc = m->pair[a][b].contact_time,
+        name = PAIRN[a][b];
+    if (m->wall[a].present && m->wall[a].contact_time / m->dt < worst)
+      worst = m->wall[a].contact_time / m->dt, tc = m->wall[a].contact_time,
+      name = a ? "large-wall" : "small-wall";
+  }
+  if (!(p->min_steps_per_contact > 0) || !(worst < p->min_steps_per_contact * (1 - 1e-9))) return 0;
+  return tb_err_add(err, TB_EXIT_INPUT,
+                    "dt = %.4g s is the %s contact time / %.2f (%.4g s / %.2f): fewer steps per "
+                    "contact than time.min_steps_per_contact = %g. The largest safe dt is %.4g s "
+                    "(contact time / %g: time.steps_per_contact = %g, or time.dt = %.4g). To run "
+                    "it anyway, set time.min_steps_per_contact = 0; the run-time guards (NaN, "
+                    "overlap, escape) then stop it if it fails",
+                    m->dt, name, worst, tc, worst, p->min_steps_per_contact,
+                    tc / p->min_steps_per_contact, p->min_steps_per_contact,
+                    p->min_steps_per_contact, tc / p->min_steps_per_contact),
+         -1;
+}

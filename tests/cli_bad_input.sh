@@ -98,6 +98,20 @@ replaced=0
 for f in $names; do ! cmp -s "$out/$f" <(echo keep) && replaced=$((replaced + 1)); done
 [ "$replaced" -ge 1 ] && ok || bad "run --force replaced no output"
 
+# dt too large for the stiffest pair (contact time / 3): check and run refuse, naming the factor and
+# the largest safe dt; overridden (time.min_steps_per_contact = 0) at contact time / 1.2, the
+# overlap guard stops the run (exit 3) and the output stays readable
+rm -rf "${out:?}"/* # the --force checks above leave their outputs
+expect_bad "dt = contact time / 3" "contact time / 3.00|largest safe dt is|time.min_steps_per_contact = 0" \
+  "$src/profiles/demo.ini" --set time.steps_per_contact=3
+hdir2="$work/coarse"
+mkdir -p "$hdir2"
+(cd "$hdir2" && "$tumble" run "$src/profiles/demo.ini" --set time.steps_per_contact=1.2 \
+  --set time.min_steps_per_contact=0 --rotations 1 --threads 1 -o coarse.h5 > log 2>&1)
+rc=$?
+[ "$rc" -eq 3 ] && grep -q "above run.max_overlap" "$hdir2/log" && ok || bad "overridden coarse dt: exit $rc, $(tail -3 "$hdir2/log")"
+h5dump -H "$hdir2/coarse.h5" > /dev/null 2>&1 || /usr/bin/python3 -c "import h5py,sys; h5py.File(sys.argv[1])['series/time'][:]" "$hdir2/coarse.h5" && ok || bad "the stopped run's output is not readable"
+
 # tumble CMD --help: that command's usage on stdout, exit 0, nothing written
 hdir="$work/help"
 mkdir -p "$hdir"

@@ -49,6 +49,7 @@ typedef struct tb_params {
   /* [time] */
   double steps_per_contact; /* dt = shortest contact time / this */
   double dt;                /* s; > 0 overrides steps_per_contact */
+  double min_steps_per_contact; /* check and run refuse fewer steps per contact; 0 = allow any */
   double rotations;         /* default run length in drum rotations */
   /* [neighbor] */
   double skin;       /* m, Verlet skin */

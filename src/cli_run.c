@@ -92,6 +92,11 @@ static int run_steps(tb_sim *s, tb_insitu *ins, tb_state_run *run, run_loop *L,
   const long step_start = s->step;
   double t_last = t_start, t_ckpt = t_start;
   tb_bed_state bed;
+  /* fault injection for the tests (tests/cli_faults.sh): TUMBLE_FAULT_NAN=STEP:ID sets grain ID's
+   * velocity to NaN once the run reaches STEP; the guards must catch it within a step */
+  long fault_step = -1, fault_id = -1;
+  const char *fault = getenv("TUMBLE_FAULT_NAN");
+  if (fault && sscanf(fault, "%ld:%ld", &fault_step, &fault_id) != 2) fault_step = -1;
   while (1) {
     int what = 0;
     if (s->step >= L->next_sample) {
@@ -117,6 +122,15 @@ static int run_steps(tb_sim *s, tb_insitu *ins, tb_state_run *run, run_loop *L,
     if (L->analysis && L->next_sample < stop_at) stop_at = L->next_sample;
     if (L->analysis && L->next_snap < stop_at) stop_at = L->next_snap;
     if (L->next_ckpt < stop_at) stop_at = L->next_ckpt;
+    if (fault_step >= s->step && fault_step < stop_at) stop_at = fault_step;
+    if (fault_step >= 0 && s->step == fault_step) {
+      for (size_t i = 0; i < s->g.n; i++)
+        if ((long)s->g.id[i] == fault_id) s->g.vx[i] = NAN;
+      fprintf(stderr, "tumble run: TUMBLE_FAULT_NAN: grain %ld's velocity set to NaN at step %ld\n",
+              fault_id, fault_step);
+      fault_step = -1;
+      if (stop_at == s->step) stop_at = s->step + 1;
+    }
     long chunk = stop_at - s->step;
     if (chunk > TB_MAX_CHUNK) chunk = TB_MAX_CHUNK;
     if (chunk < 1) chunk = 1;
@@ -360,7 +374,21 @@ int tb_cmd_run(int argc, char **argv) {
   if (run_rc) {
     rc = err.code ? err.code : TB_EXIT_GUARD;
     fprintf(stderr, "tumble run: stopped: %s\n", err.msg);
-    fprintf(stderr, "tumble run: the time series and the state at the stop are in %s\n", out_path);
+    if (strstr(err.msg, "HDF5 error") || cerr.count) {
+      struct stat st;
+      const int have_ckpt = stat(ckpt_path, &st) == 0;
+      fprintf(stderr,
+              "tumble run: the output could not be written (a full disk or a file-size limit?): "
+              "%s holds the samples up to its last flush; %s. Once there is space: tumble run "
+              "--restart %s (it repairs the output and continues; tumble repair %s makes it "
+              "readable by h5dump meanwhile)\n",
+              out_path,
+              have_ckpt ? "the last checkpoint is intact" : "no checkpoint was written yet",
+              ckpt_path, out_path);
+    } else {
+      fprintf(stderr, "tumble run: the time series and the state at the stop are in %s\n",
+              out_path);
+    }
   } else if (stop_signal) {
     fprintf(stderr,
             "tumble run: stopped by signal %d at step %ld; %s; continue with: tumble run "

@@ -12,6 +12,9 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "tumble/output.h"
+
+#include <hdf5.h>
 
 #ifndef TUMBLE_VERSION
 #define TUMBLE_VERSION "0.1.0"
@@ -29,6 +32,7 @@ static void usage(FILE *out) {
       "  tumble run --restart CHECKPOINT [--rotations R | --steps N] [--threads N] [-o OUTPUT.h5]\n"
       "  tumble export SOURCE -o FILE.data [--snapshot K] [--set ...]   (LAMMPS data file + model)\n"
       "  tumble analyze OUTPUT.h5 [MORE.h5 ...] [--plots DIR] [--json FILE]   (the paper's analysis)\n"
+      "  tumble repair OUTPUT.h5           (an output left by a killed run, for h5dump/ParaView)\n"
       "  tumble info                       (topology, build)\n"
       "  tumble bench PROFILE [--threads LIST] [--steps N] [--repeat K] [--json FILE]\n"
       "             [--settle R] [--bind cores|none] [--write-lammps FILE]\n"
@@ -61,9 +65,17 @@ static const struct {
               "  Times a settled bed of PROFILE on each thread count: particle-steps/s in total and\n"
               "  per core, efficiency, the phase split and each thread's work and wait.\n"},
     {"info", "usage: tumble info\n  The machine's topology (hwloc) and the build.\n"},
+    {"repair", "usage: tumble repair OUTPUT.h5 [MORE.h5 ...]\n"
+               "  After a SIGKILL (or a crash) the output is readable with h5py and by tumble (which\n"
+               "  continues it with --restart); plain HDF5 tools (h5dump, h5ls, ParaView) refuse it\n"
+               "  until its SWMR status flags are cleared: this does that (as h5clear -s). A file\n"
+               "  that a running tumble still writes is refused (its lock).\n"},
 };
 
 int main(int argc, char **argv) {
+  /* no HDF5 clean-up at exit: after a failed close (a full disk) the library's atexit handler
+   * closes the file again and crashes; every file is closed explicitly before exit anyway */
+  H5dont_atexit();
   if (argc < 2) {
     usage(stderr);
     return TB_EXIT_INPUT;
@@ -82,6 +94,26 @@ int main(int argc, char **argv) {
   if (strcmp(cmd, "bench") == 0) return tb_cmd_bench(argc, argv);
   if (strcmp(cmd, "export") == 0) return tb_cmd_export(argc, argv);
   if (strcmp(cmd, "analyze") == 0) return tb_cmd_analyze(argc, argv);
+  if (strcmp(cmd, "repair") == 0) {
+    tb_err err;
+    tb_err_clear(&err);
+    if (argc < 3) {
+      fputs("usage: tumble repair OUTPUT.h5 [MORE.h5 ...]\n", stderr);
+      return TB_EXIT_INPUT;
+    }
+    for (int i = 2; i < argc; i++) {
+      const int rc = tb_output_repair(argv[i], &err);
+      if (rc >= 0)
+        printf("%s: %s\n", argv[i],
+               rc == 2   ? "extended to the end its last flush recorded (a write had failed for "
+                           "lack of space; rows past the last checkpoint may read as zeros) and "
+                           "its status flags cleared: h5dump, h5ls and ParaView open it"
+               : rc == 1 ? "status flags of a killed writer cleared: h5dump, h5ls and ParaView "
+                           "open it"
+                         : "closed cleanly, nothing to do");
+    }
+    return err.count ? tb_cli_fail(&err, "repair") : 0;
+  }
   if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
     printf("tumble %s\n", TUMBLE_VERSION);
     return 0;

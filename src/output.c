@@ -3,13 +3,17 @@
  * sees the new row; the library orders its metadata writes so that the file on disk is always a
  * consistent (if possibly slightly older) view, which is what lets a file survive SIGKILL. */
 #define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE /* gethostname */
 #include "tumble/output.h"
 #include "tumble/topology.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/types.h>
 #include <time.h>
+#include <unistd.h>
 
 #ifndef TUMBLE_VERSION
 #define TUMBLE_VERSION "0.1.0"
@@ -200,6 +204,107 @@ static hid_t fapl_latest(int clear_flags) {
   return fapl;
 }
 
+/* "host pid" of the process writing the file, for tb_output_repair's liveness check */
+static void write_writer(hid_t f) {
+  char host[256] = "", w[300];
+  gethostname(host, sizeof host - 1);
+  snprintf(w, sizeof w, "%s %ld", host, (long)getpid());
+  if (H5Aexists(f, "writer") > 0) H5Adelete(f, "writer");
+  tb_output_attr_str(f, "writer", w);
+}
+
+/* 1 if the file's writer is a live tumble process on this host */
+static int writer_alive(const char *path) {
+  hid_t f;
+  H5E_BEGIN_TRY {
+    f = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  }
+  H5E_END_TRY;
+  if (f < 0) return 0;
+  char *w = tb_output_attr_get_str(f, "writer");
+  H5Fclose(f);
+  if (!w) return 0;
+  char host[256] = "", whost[256] = "";
+  long pid = 0;
+  gethostname(host, sizeof host - 1);
+  int alive = 0;
+  if (sscanf(w, "%255s %ld", whost, &pid) == 2 && strcmp(host, whost) == 0 && pid > 0 &&
+      kill((pid_t)pid, 0) == 0) {
+    char proc[64], cmd[256] = "";
+    snprintf(proc, sizeof proc, "/proc/%ld/cmdline", pid);
+    FILE *c = fopen(proc, "r");
+    if (c) {
+      size_t n = fread(cmd, 1, sizeof cmd - 1, c);
+      cmd[n] = 0;
+      fclose(c);
+      alive = strstr(cmd, "tumble") != NULL;
+    } else {
+      alive = 1; /* no /proc: a live process of that pid, assume it is the writer */
+    }
+  }
+  free(w);
+  return alive;
+}
+
+/* A write that failed for lack of space leaves the superblock's end-of-file beyond the file's
+ * end: HDF5 then refuses the file as truncated. Extend it with zeros to that end (the rows whose
+ * data never reached the disk read as zeros; a restart cuts them off). Superblock version 2/3:
+ * signature (8), version, sizes of offsets and lengths, flags, base, extension, EOF, root. */
+static int extend_to_stored_eof(const char *path) {
+  FILE *f = fopen(path, "r+b");
+  if (!f) return -1;
+  unsigned char sb[48];
+  int rc = 0;
+  if (fread(sb, 1, sizeof sb, f) == sizeof sb && memcmp(sb, "\x89HDF\r\n\x1a\n", 8) == 0 &&
+      (sb[8] == 2 || sb[8] == 3) && sb[9] == 8) {
+    unsigned long long eof = 0;
+    for (int i = 7; i >= 0; i--)
+      eof = eof << 8 | sb[28 + i];
+    fseek(f, 0, SEEK_END);
+    const long size = ftell(f);
+    if (size >= 0 && (unsigned long long)size < eof && eof < (1ULL << 50))
+      rc = ftruncate(fileno(f), (off_t)eof) == 0 ? 1 : -1;
+  }
+  fclose(f);
+  return rc;
+}
+
+int tb_output_repair(const char *path, tb_err *err) {
+  if (writer_alive(path))
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: a running tumble is still writing it (its writer attribute names a live "
+                      "process): read it with h5py (swmr=True) or tumble analyze, or stop the run "
+                      "(SIGTERM checkpoints and closes it cleanly)",
+                      path),
+           -1;
+  hid_t f;
+  H5E_BEGIN_TRY {
+    f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+  }
+  H5E_END_TRY;
+  if (f >= 0) {
+    H5Fclose(f);
+    return 0;
+  }
+  const int extended = extend_to_stored_eof(path);
+  hid_t fapl = fapl_latest(1);
+  H5E_BEGIN_TRY {
+    f = H5Fopen(path, H5F_ACC_RDWR, fapl);
+  }
+  H5E_END_TRY;
+  H5Pclose(fapl);
+  if (f < 0)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: cannot be opened for writing (not HDF5, not writable, or still held by "
+                      "a running tumble: its file lock)",
+                      path),
+           -1;
+  H5Fclose(f);
+  return extended > 0 ? 2 : 1;
+}
+
+static int extend_to_stored_eof(const char *path);
+
 static void set_paths(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a) {
   memset(o, 0, sizeof *o);
   o->file = -1;
@@ -325,6 +430,7 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   o->snap_cap = 64;
   o->snap_times = malloc(o->snap_cap * sizeof(double));
   if (!o->snap_times) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  write_writer(f);
   if (H5Fstart_swmr_write(f) < 0) return h5fail(err, "starting SWMR writing", path);
   return 0;
 }
@@ -339,7 +445,9 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
   }
   H5E_END_TRY;
   H5Pclose(fapl);
-  if (o->file < 0) { /* left by a killed writer: clear its status flags, as h5clear -s does */
+  if (o->file < 0) { /* left by a killed writer: clear its status flags, as h5clear -s does,
+                      * after extending it to the end its last flush recorded (a full disk) */
+    extend_to_stored_eof(path);
     fapl = fapl_latest(1);
     o->file = H5Fopen(path, H5F_ACC_RDWR, fapl);
     H5Pclose(fapl);
@@ -409,6 +517,7 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
   }
   restarts++;
   attr_num(f, "restarts", H5T_NATIVE_LONG, &restarts);
+  write_writer(f);
   if (H5Fstart_swmr_write(f) < 0) return h5fail(err, "starting SWMR writing", path);
   return 0;
 }

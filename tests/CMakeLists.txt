@@ -32,3 +32,6 @@ add_test(NAME cli_analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_analyze.sh $<T
   ${CMAKE_SOURCE_DIR})
 # Bad input generated from the parameter table (tumble check --keys): every key, every kind of error.
 add_test(NAME cli_bad_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_table.py $<TARGET_FILE:tumble>)
+# Faults: an injected NaN, SIGKILL then h5dump, an unwritable output, a full disk mid-run.
+add_test(NAME cli_faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_faults.sh $<TARGET_FILE:tumble>
+  ${CMAKE_SOURCE_DIR})

@@ -63,6 +63,11 @@ int tb_output_append_snapshot(tb_output *o, const tb_analysis *a, long step, dou
 int tb_output_flush(tb_output *o, tb_err *err);
 int tb_output_close(tb_output *o, tb_err *err);
 
+/* Make an output that a killed writer left behind readable by every HDF5 tool (h5dump, h5ls,
+ * ParaView): clear the SWMR status flags, as h5clear -s does. Returns 1 if flags were cleared, 0
+ * if the file was already closed cleanly, -1 if it cannot be opened for writing (a live writer
+ * holds its lock). */
+int tb_output_repair(const char *path, tb_err *err);
 /* Write a UTF-8 string attribute (NULL writes ""); shared with the checkpoint writer. */
 void tb_output_attr_str(hid_t obj, const char *name, const char *value);
 /* A string attribute (malloc'd copy), NULL if absent. */

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <math.h>
 #include <signal.h>
 #include <sys/types.h>
 #include <time.h>
@@ -567,6 +568,18 @@ int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err)
   H5E_BEGIN_TRY {
     for (int k = 0; k < TB_OUT_NSERIES && !bad; k++) {
       snprintf(name, sizeof name, "series/%s", SERIES[k].name);
+      if (H5Lexists(f, name, H5P_DEFAULT) <= 0 && !SERIES[k].is_int) {
+        /* a series that a later tumble added: NaN for the record's rows */
+        const size_t w = (size_t)SERIES[k].width, m = (size_t)nsamples * w;
+        double *nan = malloc((m ? m : 1) * sizeof *nan);
+        for (size_t i = 0; i < m; i++)
+          nan[i] = NAN;
+        hsize_t dims[2] = {(hsize_t)nsamples, (hsize_t)w};
+        bad = !nan || H5Dset_extent(o->series[k], dims) < 0 ||
+              (m && H5Dwrite(o->series[k], H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, nan) < 0);
+        free(nan);
+        continue;
+      }
       bad = seed_rows(f, name, o->series[k], (hsize_t)nsamples,
                       SERIES[k].is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, 8);
       if (bad) break;

@@ -10,6 +10,6 @@ mkdir -p "$dir"
 /usr/bin/python3 "$here/tools/compact_record.py" "$src" "$dir/$name.h5" --command "$cmd" --wall-s "$wall"
 if [ -n "$keep" ]; then
   cp "${src%.h5}.ckpt" "$dir/$name.ckpt"
-  echo "$dir/$name.ckpt: continue with tumble run --restart $dir/$name.ckpt -o $name.h5 (the full output, or --from for a new file)"
+  echo "$dir/$name.ckpt: continue with tumble run --restart $dir/$name.ckpt --record $dir/$name.h5 -o $name.h5 --rotations R"
 fi
 grep -q "^# $name:" "$dir/COMMANDS" 2>/dev/null || printf '# %s: %s (wall %s s)\n%s\n' "$name" "$(date -u +%F)" "$wall" "$cmd" >> "$dir/COMMANDS"

@@ -278,7 +278,11 @@ int tb_cmd_analyze(int argc, char **argv) {
           printf("  D(c): m = %.2f from one run; its significance needs two realisations or more\n",
                  mm);
       }
-      if (isfinite(ase) && ase > 0)
+      if (isfinite(am) && am <= 0.06)
+        printf("  verdict: alpha = %.3f is at the search's lower bound (0.05): the profiles do not "
+               "widen over the window, so no exponent collapses them (see var_growth)\n",
+               am);
+      else if (isfinite(ase) && ase > 0)
         printf("  verdict: alpha = %.3f +- %.3f is %.1f SE from 1/2 and %.1f SE from 1/3 (time "
                "from the start; see alpha_t0 for a finite pulse)\n",
                am, ase, fabs(am - 0.5) / ase, fabs(am - 1.0 / 3.0) / ase);

@@ -18,6 +18,9 @@ analyze() { # NAME "OPTIONS" FILES...
 }
 shopt -s nullglob
 analyze L60 "" results/pulse-L60/*.h5
+# the two regimes of L = 60 d_S: the grains' normal diffusion, then the band
+analyze L60-early "--window 2:20" results/pulse-L60/*.h5
+analyze L60-late "--window 25:150" results/pulse-L60/*.h5
 analyze L150 "" results/pulse-L150/*.h5
 analyze L420 "" results/pulse-L420/*.h5
 # the same fixed window for every scene, so that D compares like with like

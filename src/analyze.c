@@ -38,12 +38,7 @@ static double *read_rows(hid_t f, const char *name, int cols, int *rows) {
 int tb_run_read(tb_run *r, const char *path, tb_err *err) {
   memset(r, 0, sizeof *r);
   snprintf(r->path, sizeof r->path, "%s", path);
-  hid_t f;
-  H5E_BEGIN_TRY {
-    f = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
-    if (f < 0) f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-  }
-  H5E_END_TRY;
+  hid_t f = tb_output_open_read(path);
   if (f < 0)
     return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot be opened as HDF5 (not a tumble output?)",
                       path),

@@ -347,12 +347,7 @@ int tb_bed_read(tb_bed *b, const char *path, long snapshot, tb_err *err) {
     return rc;
   }
   fclose(f);
-  hid_t h;
-  H5E_BEGIN_TRY {
-    h = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
-    if (h < 0) h = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-  }
-  H5E_END_TRY;
+  hid_t h = tb_output_open_read(path);
   if (h < 0)
     return tb_err_add(err, TB_EXIT_INPUT,
                       "%s: cannot open the HDF5 file (killed while writing? h5clear -s %s)", path,
@@ -375,12 +370,7 @@ int tb_bed_read(tb_bed *b, const char *path, long snapshot, tb_err *err) {
 }
 
 int tb_bed_read_profile(const char *path, tb_profile *prof, tb_err *err) {
-  hid_t h;
-  H5E_BEGIN_TRY {
-    h = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
-    if (h < 0) h = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-  }
-  H5E_END_TRY;
+  hid_t h = tb_output_open_read(path);
   if (h < 0) return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot open the HDF5 file", path), -1;
   char *text = tb_output_attr_get_str(h, "profile");
   H5Fclose(h);

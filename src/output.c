@@ -89,6 +89,16 @@ char *tb_output_attr_get_str(hid_t obj, const char *name) {
   return out;
 }
 
+hid_t tb_output_open_read(const char *path) {
+  hid_t f;
+  H5E_BEGIN_TRY {
+    f = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+    if (f < 0) f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  }
+  H5E_END_TRY;
+  return f;
+}
+
 int tb_output_attr_get_num(hid_t obj, const char *name, hid_t type, void *v) {
   if (H5Aexists(obj, name) <= 0) return -1;
   hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
@@ -556,12 +566,7 @@ static int seed_rows(hid_t src, const char *name, hid_t dst, hsize_t n, hid_t mt
 }
 
 int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err) {
-  hid_t f;
-  H5E_BEGIN_TRY {
-    f = H5Fopen(record, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
-    if (f < 0) f = H5Fopen(record, H5F_ACC_RDONLY, H5P_DEFAULT);
-  }
-  H5E_END_TRY;
+  hid_t f = tb_output_open_read(record);
   if (f < 0) return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot be opened as HDF5", record), -1;
   char name[96];
   int bad = 0;

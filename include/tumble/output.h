@@ -68,6 +68,9 @@ int tb_output_close(tb_output *o, tb_err *err);
  * if the file was already closed cleanly, -1 if it cannot be opened for writing (a live writer
  * holds its lock). */
 int tb_output_repair(const char *path, tb_err *err);
+/* Open an HDF5 file for reading: SWMR (a file a run still writes) where it can, plain otherwise
+ * (a compact record, a state file); quiet, < 0 if it cannot be opened. */
+hid_t tb_output_open_read(const char *path);
 /* Write a UTF-8 string attribute (NULL writes ""); shared with the checkpoint writer. */
 void tb_output_attr_str(hid_t obj, const char *name, const char *value);
 /* A string attribute (malloc'd copy), NULL if absent. */

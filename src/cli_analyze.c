@@ -247,6 +247,11 @@ int tb_cmd_analyze(int argc, char **argv) {
           printf("  caution: %s ends (%.1f rotations) before its transient does: its window is "
                  "its second half, and its numbers are not the paper's\n",
                  runs[i].path, runs[i].rot[runs[i].nt - 1]);
+      for (int i = 0; i < nf; i++)
+        if (group[i] == g && runs[i].tracked < 100)
+          printf("  caution: %s tracks only %ld grain%s: its MSD and profiles are not statistics "
+                 "(D and alpha need hundreds; the paper's pulse has 10 300)\n",
+                 runs[i].path, runs[i].tracked, runs[i].tracked == 1 ? "" : "s");
       if (isfinite(o0->var_growth) && o0->var_growth < 2)
         printf("  caution: the profiles' variance grows only %.2fx over the window: the collapse "
                "cannot tell exponents apart here (the initial pulse's width dominates; the paper "

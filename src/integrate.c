@@ -119,16 +119,29 @@ int tb_integrate_report(tb_sim *s, size_t i, tb_err *err) {
   const tb_grains *g = &s->g;
   const int nan = !(isfinite(g->x[i]) && isfinite(g->y[i]) && isfinite(g->z[i]) &&
                     isfinite(g->vx[i]) && isfinite(g->wx[i]));
-  tb_err_add(err, TB_EXIT_GUARD,
-             "step %ld (t = %.6g s): grain %u (species %s) %s at (%.6g, %.6g, %.6g) m, velocity "
-             "(%.4g, %.4g, %.4g) m/s. The explicit step is unstable here: raise "
-             "time.steps_per_contact (dt = %.4g s now)%s",
-             s->step, s->step * s->dt, g->id[i], g->species[i] ? "large" : "small",
-             nan ? "has a non-finite position or velocity" : "has left the drum", g->x[i], g->y[i],
-             g->z[i], g->vx[i], g->vy[i], g->vz[i], s->dt,
+  char cause[512];
+  if (!nan && s->run_max_overlap > 0.3)
+    /* an impact too fast for the contacts, let through by an opened overlap guard */
+    snprintf(cause, sizeof cause,
+             "The largest overlap in this run was %.0f%% of a mean diameter (run.max_overlap = "
+             "%.0f%%): the contacts are too soft for the impact speeds, and an overlap beyond a "
+             "grain's radius carries its centre through the wall; raise contact.k0, or keep "
+             "run.max_overlap at its default (10%%) so that the run stops before",
+             100 * s->run_max_overlap, 100 * s->p.max_overlap);
+  else
+    snprintf(cause, sizeof cause,
+             "The explicit step is unstable here: raise time.steps_per_contact (dt = %.4g s "
+             "now)%s",
+             s->dt,
              s->p.tangential == TB_TANG_EXPLICIT
                  ? " (the explicit tangential dashpot chatters at this dt; contact.tangential = "
                    "implicit is stable but changes the bed's motion, docs/accuracy.md)"
                  : "");
+  tb_err_add(err, TB_EXIT_GUARD,
+             "step %ld (t = %.6g s): grain %u (species %s) %s at (%.6g, %.6g, %.6g) m, velocity "
+             "(%.4g, %.4g, %.4g) m/s. %s",
+             s->step, s->step * s->dt, g->id[i], g->species[i] ? "large" : "small",
+             nan ? "has a non-finite position or velocity" : "has left the drum", g->x[i], g->y[i],
+             g->z[i], g->vx[i], g->vy[i], g->vz[i], cause);
   return -1;
 }

@@ -378,7 +378,7 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
   for (int b = 0; b < nlay; b++) {
     const size_t *src = nl->layer_src + 3 * b;
     const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
-    memcpy(nl->j + nl->start[i0], nl->buf[src[0]] + src[1], src[2] * sizeof(uint32_t));
+    if (src[2]) memcpy(nl->j + nl->start[i0], nl->buf[src[0]] + src[1], src[2] * sizeof(uint32_t));
     for (uint32_t i = i0; i < i1; i++)
       for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++)
         nl->i[k] = i;

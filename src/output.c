@@ -331,7 +331,11 @@ static void set_paths(tb_output *o, const char *path, const tb_sim *s, const tb_
 }
 
 static int alloc_scratch(tb_output *o, tb_err *err) {
-  o->buf = malloc(3 * (o->n ? o->n : 1) * sizeof(double));
+  /* one row of a snapshot (3 per grain) or the slice centres (fewer grains than slices: a bed of
+   * one grain overflowed it, found by tests/cli_hard.sh under AddressSanitizer) */
+  size_t nb = 3 * o->n;
+  if (nb < (size_t)o->nslices + 1) nb = (size_t)o->nslices + 1;
+  o->buf = malloc(nb * sizeof(double));
   if (!o->buf) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
   return 0;
 }

@@ -102,8 +102,9 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
               "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Near sticking "
               "the friction force flips sign every step, bounded by mu F_n. This is the paper's "
               "law as printed and, measured against the law converged in dt, the closest to it "
-              "at this dt: the chatter leaves a bed at rest moving at a few mm/s, but the mean "
-              "friction force is right. The stable treatments (contact.tangential = implicit or "
+              "at this dt: the chatter leaves a bed at rest moving at a few mm/s and creeping "
+              "(a grain 0.85 d in 8 s, 40 times the converged law; tests/test_hard), but the mean "
+              "friction force is right: a scene at rest is better run implicit. The stable treatments (contact.tangential = implicit or "
               "limited) let sticking contacts creep at F/g_t and change the bed's motion "
               "(docs/accuracy.md).\n",
               worst, worst_name);
@@ -121,6 +122,16 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
               ? "F_t = min(mu F_n, gamma_t |v_s| / (1 + Z gamma_t dt/m_t))"
               : "F_t = min(mu F_n, gamma_t |v_s|, m_t |v_s| / (Z dt))",
           p->coordination);
+  }
+  /* the corrected law gives every pair the same zeta, hence the same rebound: one warning */
+  if (nall > 0 && p->stiffness_law == TB_STIFF_CORRECTED && p->damping == TB_DAMP_LINEAR &&
+      fabs(all[0]->restitution - p->restitution) > 0.05 * p->restitution) {
+    warnings++;
+    fprintf(out,
+            "WARNING: the contacts rebound at e = %.3g, not the set %.3g: gamma_n follows from e by "
+            "the linear rule of SPEC §2, which ignores the clamp F_n >= 0 (it matters at low e); "
+            "contact.damping = clamped makes the rebound the set e (for e >= 0.1353)\n",
+            all[0]->restitution, p->restitution);
   }
   for (int i = 0; i < nall; i++) {
     if (all[i]->contact_time / dt < 10) {

@@ -35,3 +35,6 @@ add_test(NAME cli_bad_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
 # Faults: an injected NaN, SIGKILL then h5dump, an unwritable output, a full disk mid-run.
 add_test(NAME cli_faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_faults.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
+# Hard scenes through run, output and analyze: one grain, no small grains, a drum filled to 95 %.
+add_test(NAME cli_hard COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_hard.sh $<TARGET_FILE:tumble>
+  ${CMAKE_SOURCE_DIR})

@@ -244,9 +244,13 @@ static void check_accuracy(double e, double tol_exact, int against_set) {
         CHECK(0, "%s e=%g: the impact did not run", label, e);
         continue;
       }
-      snprintf(what, sizeof what, "%s e=%g phase %.2f: contact time vs pi/omega (30 steps)", label,
-               e, phases[ph]);
-      CHECK_REL(r.tc, r.tc_linear, 0.01, what);
+      /* below e ~ 0.2 the clamp ends the force well before the overlap: the overlap lasts the
+       * exact clamped time (its force phase plus the free flight out of the remaining overlap),
+       * no longer pi/omega */
+      const int clamp_time = e < 0.2;
+      snprintf(what, sizeof what, "%s e=%g phase %.2f: contact time vs %s (30 steps)", label, e,
+               phases[ph], clamp_time ? "the exact clamped one" : "pi/omega");
+      CHECK_REL(r.tc, clamp_time ? r.tc_exact : r.tc_linear, 0.01, what);
       snprintf(what, sizeof what, "%s e=%g phase %.2f: restitution vs exact clamped (30 steps)",
                label, e, phases[ph]);
       CHECK_REL(r.e, r.e_exact, tol_exact, what);
@@ -258,10 +262,10 @@ static void check_accuracy(double e, double tol_exact, int against_set) {
       emin = fmin(emin, r.e / e - 1), emax = fmax(emax, r.e / e - 1);
       tmax = fmax(tmax, fabs(r.tc / r.tc_linear - 1));
       if (ph == 0)
-        printf("%-20s e=%.1f  exact clamped e* = %.6f (%+.3f %% of set)  t_c* = %.6e s\n", label, e,
+        printf("%-20s e=%.2f  exact clamped e* = %.6f (%+.3f %% of set)  t_c* = %.6e s\n", label, e,
                r.e_exact, 100 * (r.e_exact / e - 1), r.tc_exact);
     }
-    printf("%-20s e=%.1f  30 steps: e/e_set - 1 in [%+.3e, %+.3e], |t_c/t_c0 - 1| <= %.3e\n", label,
+    printf("%-20s e=%.2f  30 steps: e/e_set - 1 in [%+.3e, %+.3e], |t_c/t_c0 - 1| <= %.3e\n", label,
            e, emin, emax, tmax);
   }
 }
@@ -334,6 +338,13 @@ int main(void) {
   check_table();
   check_accuracy(0.9, 0.01, 1);
   check_accuracy(0.5, 0.03, 0);
+  /* the extremes (issue 10): nearly plastic and perfectly elastic. At e = 1 there is no dashpot
+   * (gamma_n = 0) and velocity Verlet conserves the energy of a contact: e to 1e-3 */
+  /* At e = 0.05 the linear rule gives zeta = 0.69 and the clamped law rebounds at 0.214 (tumble
+   * check warns); the onset jump 2 zeta = 1.4 of the peak force makes the first-order, phase-signed
+   * error large at 30 steps (measured +6.1 % .. -9.6 %): held to 12 %. */
+  check_accuracy(0.05, 0.12, 0);
+  check_accuracy(1.0, 1e-3, 1);
   check_convergence(0.9, 1);
   /* at e = 0.5 the overlap-time error nearly cancels between the two ends of the contact (5e-5,
    * 6e-6, 5e-7 relative), so only the restitution is held to the order there */

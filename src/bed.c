@@ -88,6 +88,12 @@ static int read_state(tb_bed *b, hid_t f, const char *path, tb_err *err) {
   tb_output_attr_get_num(f, "step", H5T_NATIVE_LLONG, &step);
   tb_output_attr_get_num(f, "dt", H5T_NATIVE_DOUBLE, &dt);
   hid_t g = H5Gopen2(f, "grains", H5P_DEFAULT);
+  if (g >= 0 && tb_state_array_len(f, "grains/x") != n) {
+    H5Gclose(g);
+    return tb_err_add(err, TB_EXIT_INPUT, "%s: damaged state: its header says %lld grains", path,
+                      n),
+           -1;
+  }
   if (n < 1 || g < 0) {
     if (g >= 0) H5Gclose(g);
     return tb_err_add(err, TB_EXIT_INPUT, "%s: a state file without grains", path), -1;
@@ -186,6 +192,22 @@ static int cmp_row(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
+/* Double the four row arrays of read_lammps. */
+static int grow_rows(lmp_row **arow, lmp_row **vrow, double **a, double **v, size_t *cap) {
+  const size_t c = 2 * *cap;
+  lmp_row *ar = realloc(*arow, c * sizeof *ar);
+  if (ar) *arow = ar;
+  lmp_row *vr = realloc(*vrow, c * sizeof *vr);
+  if (vr) *vrow = vr;
+  double *na = realloc(*a, c * 6 * sizeof *na);
+  if (na) *a = na;
+  double *nv = realloc(*v, c * 6 * sizeof *nv);
+  if (nv) *v = nv;
+  if (!ar || !vr || !na || !nv) return -1;
+  *cap = c;
+  return 0;
+}
+
 /* Atoms rows in id order; Velocities rows matched by id (atoms without one are at rest). */
 static int read_lammps(tb_bed *b, FILE *f, const char *path, tb_err *err) {
   char line[1024];
@@ -193,6 +215,7 @@ static int read_lammps(tb_bed *b, FILE *f, const char *path, tb_err *err) {
   int section = 0; /* 0 header, 1 Atoms, 2 Velocities, 3 another (skipped) */
   lmp_row *arow = NULL, *vrow = NULL;
   double *a = NULL, *v = NULL; /* per row: type d rho x y z | vx vy vz wx wy wz */
+  size_t cap = 0;              /* rows allocated in each of the four arrays */
   const char *why = NULL;
   if (!fgets(line, sizeof line, f)) { /* the first line is a title by definition */
     why = "empty file";
@@ -231,13 +254,20 @@ static int read_lammps(tb_bed *b, FILE *f, const char *path, tb_err *err) {
       long long n;
       char word[64];
       if (sscanf(p, "%lld %63s", &n, word) == 2 && strcmp(word, "atoms") == 0) {
+        if (natoms >= 0) {
+          why = "a second 'N atoms' header line";
+          goto fail;
+        }
         if (n < 1 || n > (1LL << 31)) {
           why = "the atom count must be in [1, 2^31]";
           goto fail;
         }
         natoms = n;
-        arow = malloc((size_t)n * sizeof *arow), vrow = malloc((size_t)n * sizeof *vrow);
-        a = malloc((size_t)n * 6 * sizeof *a), v = malloc((size_t)n * 6 * sizeof *v);
+        /* grown as rows arrive (grow_rows): a header that claims more atoms than the file holds
+         * costs nothing (found by tests/fuzz/fuzz_bed) */
+        cap = n < 4096 ? (size_t)n : 4096;
+        arow = malloc(cap * sizeof *arow), vrow = malloc(cap * sizeof *vrow);
+        a = malloc(cap * 6 * sizeof *a), v = malloc(cap * 6 * sizeof *v);
         if (!arow || !vrow || !a || !v) {
           why = "out of memory";
           goto fail;
@@ -265,6 +295,10 @@ static int read_lammps(tb_bed *b, FILE *f, const char *path, tb_err *err) {
         why = "more Atoms rows than the header's atom count";
         goto fail;
       }
+      if ((size_t)na == cap && grow_rows(&arow, &vrow, &a, &v, &cap)) {
+        why = "out of memory";
+        goto fail;
+      }
       arow[na] = (lmp_row){id, (size_t)na};
       a[6 * na] = type - 1;
       memcpy(a + 6 * na + 1, r, 5 * sizeof(double));
@@ -281,6 +315,10 @@ static int read_lammps(tb_bed *b, FILE *f, const char *path, tb_err *err) {
       }
       if (nv >= natoms) {
         why = "more Velocities rows than the header's atom count";
+        goto fail;
+      }
+      if ((size_t)nv == cap && grow_rows(&arow, &vrow, &a, &v, &cap)) {
+        why = "out of memory";
         goto fail;
       }
       vrow[nv] = (lmp_row){id, (size_t)nv};
@@ -356,7 +394,7 @@ int tb_bed_read(tb_bed *b, const char *path, long snapshot, tb_err *err) {
   char *fmt = tb_output_attr_get_str(h, "format");
   int rc;
   if (fmt && strcmp(fmt, "tumble-state") == 0)
-    rc = read_state(b, h, path, err);
+    rc = tb_state_verify(path, err) ? -1 : read_state(b, h, path, err);
   else if (H5Lexists(h, "snapshots", H5P_DEFAULT) > 0)
     rc = read_output(b, h, path, snapshot, err);
   else {
@@ -476,5 +514,9 @@ int tb_sim_init_bed(tb_sim *s, const tb_params *p, const tb_bed *b, tb_err *err)
     tb_sim_set_grain(s, i, b->species[i], x[0], x[1], x[2], v[0], v[1], v[2]);
     s->g.wx[i] = w[0], s->g.wy[i] = w[1], s->g.wz[i] = w[2];
   }
-  return tb_sim_start(s, err);
+  if (tb_sim_start(s, err)) {
+    tb_sim_free(s); /* nothing left for the caller to free */
+    return -1;
+  }
+  return 0;
 }

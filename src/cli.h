@@ -32,4 +32,11 @@ int tb_cmd_bench(int argc, char **argv); /* cli_bench.c */
 int tb_cmd_export(int argc, char **argv); /* cli_export.c */
 int tb_cmd_analyze(int argc, char **argv); /* cli_analyze.c */
 
+/* A watchdog over reading an input file: if it takes longer than seconds, print why and exit 2.
+ * libhdf5 1.10 can loop forever on some damaged files (found by tests/fuzz/fuzz_bed: a corrupt
+ * global heap under a string attribute); no input may hang tumble. seconds = 0 disarms it. */
+void tb_cli_watchdog(unsigned seconds, const char *path);
+/* s: the limit on reading a bed or a checkpoint (a 10^6-grain checkpoint reads in about 2 s) */
+#define TB_CLI_READ_LIMIT_S 120
+
 #endif

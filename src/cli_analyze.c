@@ -85,7 +85,8 @@ static const struct {
 
 static double pooled_value(const tb_run *r, const tb_run_result *o, int q) {
   if (strcmp(POOLED[q].name, "msd_end_over_inf") == 0) return o->msd_end / o->msd_inf;
-  double v = *(const double *)((const char *)o + POOLED[q].off);
+  double v; /* the field at its offset (memcpy: no cast between pointer types) */
+  memcpy(&v, (const char *)o + POOLED[q].off, sizeof v);
   if (strstr(POOLED[q].name, "_rotations") && strncmp(POOLED[q].name, "t_", 2) == 0)
     v /= r->period;
   return v;
@@ -209,7 +210,8 @@ int tb_cmd_analyze(int argc, char **argv) {
       tb_mean_se(m, v, &mean, &se);
       const char *how = "realisations";
       if (m < 2) {
-        se = POOLED[q].se >= 0 ? *(const double *)((const char *)o0 + POOLED[q].se) : NAN;
+        se = NAN;
+        if (POOLED[q].se >= 0) memcpy(&se, (const char *)o0 + POOLED[q].se, sizeof se);
         how = POOLED[q].se >= 0 ? "blocks" : "none";
       }
       if (jf) {

@@ -1,6 +1,7 @@
 /* Option parsing and profile loading shared by the commands. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <signal.h>
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
@@ -151,4 +152,32 @@ int tb_cli_fail(const tb_err *err, const char *cmd) {
   fprintf(stderr, "tumble %s: %s\n", cmd, err->msg);
   if (err->count > 1) fprintf(stderr, "tumble %s: %d problems\n", cmd, err->count);
   return err->code ? err->code : TB_EXIT_INPUT;
+}
+
+static char watchdog_msg[1400];
+
+static void watchdog_fire(int sig) {
+  (void)sig;
+  /* async-signal-safe: write and _exit only */
+  const ssize_t w = write(2, watchdog_msg, strlen(watchdog_msg));
+  (void)w;
+  _exit(TB_EXIT_INPUT);
+}
+
+void tb_cli_watchdog(unsigned seconds, const char *path) {
+  if (seconds == 0) {
+    alarm(0);
+    return;
+  }
+  const char *env = getenv("TUMBLE_READ_LIMIT_S"); /* tests shorten it */
+  if (env && atoi(env) > 0) seconds = (unsigned)atoi(env);
+  snprintf(watchdog_msg, sizeof watchdog_msg,
+           "tumble: reading %s took more than %u s: the file is damaged in a way that makes "
+           "HDF5 loop (a known libhdf5 1.10 failure on corrupt metadata); not using it\n",
+           path, seconds);
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = watchdog_fire;
+  sigaction(SIGALRM, &sa, NULL);
+  alarm(seconds);
 }

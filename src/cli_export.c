@@ -51,11 +51,13 @@ int tb_cmd_export(int argc, char **argv) {
      * a profile given with --set only over the defaults */
     tb_err perr;
     tb_err_clear(&perr);
+    tb_cli_watchdog(TB_CLI_READ_LIMIT_S, c.profile);
     if (tb_bed_read(&bed, c.profile, c.snapshot, &err)) {
       rc = -1;
     } else {
       if (strcmp(bed.kind, "lammps") == 0 || tb_bed_read_profile(c.profile, &prof, &perr))
         tb_params_defaults(&prof);
+      tb_cli_watchdog(0, NULL);
       for (int i = 0; i < c.nsets; i++)
         tb_params_set(&prof, c.sets[i], &err);
       if (err.count == 0) tb_params_validate(&prof, &err);

@@ -184,8 +184,10 @@ int tb_cmd_run(int argc, char **argv) {
   memset(&run, 0, sizeof run);
   if (tb_cli_parse(argc, argv, 1, &c, &err)) return tb_cli_fail(&err, "run");
   if (c.restart) {
+    tb_cli_watchdog(TB_CLI_READ_LIMIT_S, c.restart);
     if (tb_state_read_params(c.restart, &prof, &err) || tb_state_read_run(c.restart, &run, &err))
       return tb_cli_fail(&err, "run");
+    tb_cli_watchdog(0, NULL);
   } else if (tb_cli_load_profile(&c, &prof, &err)) {
     return tb_cli_fail(&err, "run");
   }
@@ -244,7 +246,9 @@ int tb_cmd_run(int argc, char **argv) {
    * from its checkpoint's grains too (the bed of a --from run need not be the profile's scene) */
   const char *bed_path = c.from ? c.from : c.restart;
   if (bed_path) {
+    tb_cli_watchdog(TB_CLI_READ_LIMIT_S, bed_path);
     if (tb_bed_read(&bed0, bed_path, c.snapshot, &err)) return tb_cli_fail(&err, "run");
+    tb_cli_watchdog(0, NULL);
     for (size_t i = 0; i < bed0.n; i++)
       count[bed0.species[i] < TB_NSPECIES ? bed0.species[i] : 0]++;
   } else if (tb_scene_count(p, count, &err)) {
@@ -265,6 +269,7 @@ int tb_cmd_run(int argc, char **argv) {
   if (init || (c.restart && tb_state_read(s, c.restart, &err)) ||
       tb_report_check_dt(p, &s->model, &err)) {
     rc = tb_cli_fail(&err, "run");
+    if (!init) tb_sim_free(s);
     free(s), free(ins), free(out);
     return rc;
   }
@@ -305,6 +310,10 @@ int tb_cmd_run(int argc, char **argv) {
           L.analysis ? "on its own thread" : "off", L.sample_every,
           L.snap_every == LONG_MAX ? 0 : L.snap_every, ckpt_path);
   fprintf(stderr, "pinning: %s\n", pinning);
+  fprintf(stderr, "waiting: OMP_WAIT_POLICY=%s GOMP_SPINCOUNT=%s%s\n",
+          getenv("OMP_WAIT_POLICY") ? getenv("OMP_WAIT_POLICY") : "unset",
+          getenv("GOMP_SPINCOUNT") ? getenv("GOMP_SPINCOUNT") : "unset (libgomp: 300000)",
+          getenv("TUMBLE_OMP_WAIT") ? "" : " (tumble sets 300 unless you choose: main.c)");
   /* output and analysis thread */
   if (tb_insitu_init(ins, s, TB_RING_BUFFERS, &err)) {
     rc = tb_cli_fail(&err, "run");

@@ -72,7 +72,23 @@ static const struct {
                "  that a running tumble still writes is refused (its lock).\n"},
 };
 
+/* How OpenMP threads wait. libgomp spins 300 000 times at every barrier before it sleeps, and it
+ * reads its settings when it is loaded, before main: two 2-thread runs on 2 cores then took 56
+ * times as long as one alone (bench/oversubscribe.sh). Unless the user chose (OMP_WAIT_POLICY or
+ * GOMP_SPINCOUNT in the environment, or TUMBLE_OMP_WAIT=libgomp for libgomp's own default),
+ * tumble sets GOMP_SPINCOUNT = 300 and executes itself again, once, so that the runtime sees it:
+ * measured, the pair then takes 1.5-2.6 times one run alone (2 is the fair share) and a run alone
+ * is as fast or faster (its analysis thread gets the core the spinning took; docs/robustness.md). */
+static void set_wait_policy(char **argv) {
+  if (getenv("OMP_WAIT_POLICY") || getenv("GOMP_SPINCOUNT")) return;
+  const char *w = getenv("TUMBLE_OMP_WAIT");
+  if (w && strcmp(w, "libgomp") == 0) return;
+  if (setenv("GOMP_SPINCOUNT", "300", 1) != 0) return;
+  execv("/proc/self/exe", argv); /* returns only on failure: then go on as we are */
+}
+
 int main(int argc, char **argv) {
+  set_wait_policy(argv);
   /* no HDF5 clean-up at exit: after a failed close (a full disk) the library's atexit handler
    * closes the file again and crashes; every file is closed explicitly before exit anyway */
   H5dont_atexit();

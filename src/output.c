@@ -77,15 +77,34 @@ static int h5fail(tb_err *err, const char *what, const char *path) {
 char *tb_output_attr_get_str(hid_t obj, const char *name) {
   if (H5Aexists(obj, name) <= 0) return NULL;
   hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  char *v = NULL, *out = NULL;
-  if (H5Aread(a, t, &v) >= 0 && v) {
-    out = strdup(v);
-    H5free_memory(v);
+  if (a < 0) return NULL;
+  hid_t ft = H5Aget_type(a);
+  char *out = NULL;
+  if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0) {
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    H5Tset_cset(t, H5Tget_cset(ft));
+    char *v = NULL;
+    if (H5Aread(a, t, &v) >= 0 && v) {
+      out = strdup(v);
+      H5free_memory(v);
+    }
+    H5Tclose(t);
+  } else if (ft >= 0 && H5Tget_class(ft) == H5T_STRING) {
+    /* a fixed-length string (as other tools write them, e.g. numpy's bytes_ from h5py) */
+    const size_t len = H5Tget_size(ft);
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, len + 1);
+    H5Tset_cset(t, H5Tget_cset(ft));
+    char *v = len < (1u << 28) ? calloc(len + 2, 1) : NULL;
+    if (v && H5Aread(a, t, v) >= 0)
+      out = v;
+    else
+      free(v);
+    H5Tclose(t);
   }
-  H5Tclose(t), H5Aclose(a);
+  if (ft >= 0) H5Tclose(ft);
+  H5Aclose(a);
   return out;
 }
 
@@ -347,7 +366,10 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   hid_t fapl = fapl_latest(0);
   o->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
   H5Pclose(fapl);
-  if (o->file < 0) return h5fail(err, "creating the output file (does the folder exist?)", path);
+  if (o->file < 0) {
+    free(o->buf), o->buf = NULL;
+    return h5fail(err, "creating the output file (does the folder exist?)", path);
+  }
   hid_t f = o->file;
   /* attributes of the run */
   tb_output_attr_str(f, "code", "tumble " TUMBLE_VERSION);

@@ -195,7 +195,7 @@ void tb_params_defaults(tb_profile *prof) {
   for (int i = 0; i < NKEYS; i++) {
     const key_def *k = &KEYS[i];
     if (k->type == T_DOUBLE)
-      *(double *)(base + k->offset) = k->def;
+      memcpy(base + k->offset, &k->def, sizeof(double));
     else if (k->type == T_I64)
       *(int64_t *)(base + k->offset) = (int64_t)k->def;
     else
@@ -272,7 +272,7 @@ static int assign(tb_profile *prof, const char *where, int line, const char *sec
     return -1;
   }
   if (k->type == T_DOUBLE)
-    *(double *)(base + k->offset) = v;
+    memcpy(base + k->offset, &v, sizeof v);
   else if (k->type == T_I64)
     *(int64_t *)(base + k->offset) = (int64_t)v;
   else
@@ -309,6 +309,17 @@ static int on_key(void *user, const char *section, const char *name, const char 
   return 1; /* keep going: collect every problem */
 }
 
+int tb_params_read_stream(tb_profile *prof, FILE *f, const char *name, tb_err *err) {
+  snprintf(prof->path, sizeof prof->path, "%s", name);
+  reader_ctx c = {f, 0, prof, err};
+  int before = err->count;
+  int rc = ini_parse_stream(count_lines, &c, on_key, &c);
+  if (rc > 0 && err->count == before)
+    tb_err_add(err, TB_EXIT_INPUT, "%s:%d: syntax error (expected [section] or key = value)", name,
+               rc);
+  return err->count > before ? -1 : 0;
+}
+
 int tb_params_read_file(tb_profile *prof, const char *path, tb_err *err) {
   snprintf(prof->path, sizeof prof->path, "%s", path);
   FILE *f = fopen(path, "r");
@@ -316,14 +327,9 @@ int tb_params_read_file(tb_profile *prof, const char *path, tb_err *err) {
     tb_err_add(err, TB_EXIT_INPUT, "%s: cannot open profile: %s", path, strerror(errno));
     return -1;
   }
-  reader_ctx c = {f, 0, prof, err};
-  int before = err->count;
-  int rc = ini_parse_stream(count_lines, &c, on_key, &c);
+  const int rc = tb_params_read_stream(prof, f, path, err);
   fclose(f);
-  if (rc > 0 && err->count == before)
-    tb_err_add(err, TB_EXIT_INPUT, "%s:%d: syntax error (expected [section] or key = value)", path,
-               rc);
-  return err->count > before ? -1 : 0;
+  return rc;
 }
 
 int tb_params_set(tb_profile *prof, const char *assignment, tb_err *err) {
@@ -412,9 +418,11 @@ void tb_params_write(const tb_params *p, FILE *out) {
     const key_def *k = &KEYS[i];
     if (strcmp(sect, k->section) != 0) fprintf(out, "[%s]\n", sect = k->section);
     char val[64];
-    if (k->type == T_DOUBLE)
-      snprintf(val, sizeof val, "%.17g", *(const double *)(base + k->offset));
-    else if (k->type == T_I64)
+    if (k->type == T_DOUBLE) {
+      double v;
+      memcpy(&v, base + k->offset, sizeof v);
+      snprintf(val, sizeof val, "%.17g", v);
+    } else if (k->type == T_I64)
       snprintf(val, sizeof val, "%lld", (long long)*(const int64_t *)(base + k->offset));
     else if (k->type == T_INT)
       snprintf(val, sizeof val, "%d", *(const int *)(base + k->offset));

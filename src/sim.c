@@ -98,8 +98,11 @@ int tb_sim_init(tb_sim *s, const tb_params *p, tb_err *err) {
   if (tb_scene_count(p, count, err)) return -1;
   const int present[TB_NSPECIES] = {count[0] > 0, count[1] > 0};
   if (tb_sim_init_custom(s, p, count[0] + count[1], present, err)) return -1;
-  if (tb_scene_build(p, &s->model, &s->g, err)) return -1;
-  return tb_sim_start(s, err);
+  if (tb_scene_build(p, &s->model, &s->g, err) || tb_sim_start(s, err)) {
+    tb_sim_free(s); /* nothing left for the caller to free */
+    return -1;
+  }
+  return 0;
 }
 
 void tb_sim_free(tb_sim *s) {

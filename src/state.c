@@ -12,6 +12,8 @@
 #include <fcntl.h>
 #include <hdf5.h>
 #include <libgen.h>
+#include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,7 +24,36 @@
 #endif
 
 #define TB_STATE_FORMAT  "tumble-state"
-#define TB_STATE_VERSION 1
+/* 1: the first format; 2: adds "checksum" (state_checksum below). This tumble writes 2 and reads
+ * both; any other version is refused, naming the two. */
+#define TB_STATE_VERSION     2
+#define TB_STATE_VERSION_MIN 1
+
+/* 64-bit checksum of the grain count, the step and every grain array in the order written
+ * (FNV-1a over 64-bit values, so the same on any byte order): a damaged checkpoint is refused
+ * instead of being read as garbage. */
+static uint64_t state_checksum(const tb_grains *g, long long step) {
+  const uint64_t prime = 1099511628211ull;
+  uint64_t h = 14695981039346656037ull;
+#define MIX(v)                                                                                     \
+  do {                                                                                             \
+    h ^= (v);                                                                                      \
+    h *= prime;                                                                                    \
+  } while (0)
+  MIX((uint64_t)g->n);
+  MIX((uint64_t)step);
+#define HASH(name)                                                                                 \
+  for (size_t i = 0; i < g->n; i++) {                                                              \
+    uint64_t u;                                                                                    \
+    memcpy(&u, &g->name[i], sizeof u);                                                             \
+    MIX(u);                                                                                        \
+  }
+  TB_GRAINS_DOUBLE_FIELDS(HASH)
+#undef HASH
+  for (size_t i = 0; i < g->n; i++) MIX(((uint64_t)g->id[i] << 8) | g->species[i]);
+#undef MIX
+  return h;
+}
 
 static void put_num(hid_t obj, const char *name, hid_t type, int len, const void *v) {
   hsize_t d = (hsize_t)len;
@@ -85,6 +116,8 @@ int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *pat
   }
   tb_output_attr_str(f, "profile", text ? text : "");
   free(text);
+  const unsigned long long sum = state_checksum(g, step);
+  put_num(f, "checksum", H5T_NATIVE_ULLONG, 1, &sum);
   hid_t gg = H5Gcreate2(f, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   int rc = 0;
 #define PUT(name) rc |= put_array(gg, #name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, g->n, g->name);
@@ -142,19 +175,165 @@ static hid_t open_state(const char *path, tb_err *err) {
                TB_STATE_FORMAT);
     return -1;
   }
+  int version = -1;
+  if (tb_output_attr_get_num(f, "format_version", H5T_NATIVE_INT, &version) ||
+      version < TB_STATE_VERSION_MIN || version > TB_STATE_VERSION) {
+    char *code = tb_output_attr_get_str(f, "code");
+    H5Fclose(f);
+    if (version < 0)
+      tb_err_add(err, TB_EXIT_INPUT, "%s: a tumble state without a format version (damaged?)",
+                 path);
+    else
+      tb_err_add(err, TB_EXIT_INPUT,
+                 "%s: checkpoint format version %d (written by %s); this tumble (%s) reads "
+                 "versions %d to %d: continue it with the tumble that wrote it",
+                 path, version, code ? code : "an unknown tumble", "tumble " TUMBLE_VERSION,
+                 TB_STATE_VERSION_MIN, TB_STATE_VERSION);
+    free(code);
+    return -1;
+  }
   return f;
+}
+
+/* Values a state can hold: ids a permutation of 0..n-1, known species, finite arrays, positive
+ * radii and masses, every centre inside the drum (radius > 0; radius 0 skips it), a step and a
+ * build count >= 0. */
+static int validate_state(const tb_grains *g, double radius, double half_len, const char *path,
+                          long long step, long long builds, tb_err *err) {
+  const size_t n = g->n;
+  if (step < 0 || builds < 0)
+    return tb_err_add(err, TB_EXIT_INPUT, "%s: damaged state: step %lld, %lld list builds", path,
+                      step, builds),
+           -1;
+  unsigned char *seen = calloc(n ? n : 1, 1);
+  if (!seen) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  int rc = 0;
+  for (size_t i = 0; i < n && !rc; i++) {
+    const char *bad = NULL;
+    if (g->id[i] >= n)
+      bad = "an id beyond the grain count";
+    else if (seen[g->id[i]]++)
+      bad = "an id that another grain has too";
+    else if (g->species[i] >= TB_NSPECIES)
+      bad = "an unknown species";
+#define FIN(name)                                                                                  \
+  else if (!isfinite(g->name[i])) bad = "a non-finite " #name;
+    TB_GRAINS_DOUBLE_FIELDS(FIN)
+#undef FIN
+    else if (!(g->rad[i] > 0 && g->inv_mass[i] > 0 && g->inv_inertia[i] > 0))
+      bad = "a radius, mass or inertia that is not positive";
+    else if (radius > 0 && (hypot(g->y[i], g->z[i]) > radius || fabs(g->x[i]) > half_len))
+      bad = "its centre outside the drum";
+    /* where it was at the last list build: inside too, within a skin (the list is rebuilt from
+     * these; found by tests/fuzz/fuzz_state) */
+    else if (radius > 0 && (hypot(g->yb[i], g->zb[i]) > radius + 0.01 * radius ||
+                            fabs(g->xb[i]) > half_len + 0.01 * radius))
+      bad = "its position at the last list build outside the drum";
+    if (bad) {
+      tb_err_add(err, TB_EXIT_INPUT,
+                 "%s: damaged state: grain %zu (id %u) has %s; refusing to continue from it", path,
+                 i, g->id[i], bad);
+      rc = -1;
+    }
+  }
+  free(seen);
+  return rc;
+}
+
+/* The step, the build count and every grain array of g (g->n grains) from f; for format 2 also
+ * the checksum, verified. */
+static int load_grains(hid_t f, const char *path, tb_grains *g, long long *step,
+                       long long *builds, tb_err *err) {
+  int rc = tb_output_attr_get_num(f, "step", H5T_NATIVE_LLONG, step) |
+           tb_output_attr_get_num(f, "neighbor_builds", H5T_NATIVE_LLONG, builds);
+  hid_t gg = H5Gopen2(f, "grains", H5P_DEFAULT);
+  if (gg < 0) rc = -1;
+#define GET(name)                                                                                  \
+  rc |= gg < 0 ? -1 : tb_output_read_array(gg, #name, H5T_NATIVE_DOUBLE, g->n, g->name);
+  TB_GRAINS_DOUBLE_FIELDS(GET)
+#undef GET
+  if (gg >= 0) {
+    rc |= tb_output_read_array(gg, "id", H5T_NATIVE_UINT32, g->n, g->id);
+    rc |= tb_output_read_array(gg, "species", H5T_NATIVE_UINT8, g->n, g->species);
+    H5Gclose(gg);
+  }
+  if (rc) return tb_err_add(err, TB_EXIT_INPUT, "%s: incomplete or damaged state", path), -1;
+  int version = 1;
+  unsigned long long stored = 0;
+  tb_output_attr_get_num(f, "format_version", H5T_NATIVE_INT, &version);
+  if (version >= 2) {
+    const int have_sum = tb_output_attr_get_num(f, "checksum", H5T_NATIVE_ULLONG, &stored) == 0;
+    const unsigned long long sum = state_checksum(g, *step);
+    if (!have_sum || sum != stored)
+      return tb_err_add(err, TB_EXIT_INPUT,
+                        "%s: damaged state: %s (stored %016llx, computed %016llx); refusing to "
+                        "continue from it",
+                        path, have_sum ? "its checksum does not match its contents" : "no checksum",
+                        stored, sum),
+             -1;
+  }
+  return 0;
+}
+
+long long tb_state_array_len(hid_t f, const char *name) {
+  long long len = -1;
+  H5E_BEGIN_TRY {
+    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    if (d >= 0) {
+      hid_t sp = H5Dget_space(d);
+      if (sp >= 0) len = (long long)H5Sget_simple_extent_npoints(sp), H5Sclose(sp);
+      H5Dclose(d);
+    }
+  }
+  H5E_END_TRY;
+  return len;
+}
+
+int tb_state_verify(const char *path, tb_err *err) {
+  hid_t f = open_state(path, err);
+  if (f < 0) return -1;
+  long long n = -1, step = 0, builds = 0;
+  tb_output_attr_get_num(f, "grains", H5T_NATIVE_LLONG, &n);
+  if (n < 1 || n > (long long)UINT32_MAX) {
+    H5Fclose(f);
+    return tb_err_add(err, TB_EXIT_INPUT, "%s: damaged state: %lld grains", path, n), -1;
+  }
+  tb_grains g;
+  memset(&g, 0, sizeof g);
+  if (tb_grains_alloc(&g, (size_t)n, err)) {
+    H5Fclose(f);
+    return -1;
+  }
+  g.n = (size_t)n;
+  int rc = load_grains(f, path, &g, &step, &builds, err);
+  H5Fclose(f);
+  if (!rc) rc = validate_state(&g, 0, 0, path, step, builds, err);
+  tb_grains_free(&g);
+  return rc;
 }
 
 int tb_state_read_params(const char *path, tb_profile *prof, tb_err *err) {
   hid_t f = open_state(path, err);
   if (f < 0) return -1;
   char *text = tb_output_attr_get_str(f, "profile");
+  char *code = tb_output_attr_get_str(f, "code");
   H5Fclose(f);
   tb_params_defaults(prof);
   snprintf(prof->path, sizeof prof->path, "%s", path);
-  if (!text) return tb_err_add(err, TB_EXIT_INPUT, "%s: holds no profile", path), -1;
-  const int rc = tb_state_params_from_text(prof, text, err);
+  if (!text) {
+    free(code);
+    return tb_err_add(err, TB_EXIT_INPUT, "%s: holds no profile", path), -1;
+  }
+  /* the stored profile must still be a valid one: each key (tb_params_set) and across keys */
+  int rc = tb_state_params_from_text(prof, text, err);
+  if (!rc) rc = tb_params_validate(prof, err);
+  if (rc)
+    tb_err_add(err, TB_EXIT_INPUT,
+               "%s: the profile stored in this checkpoint (written by %s) does not validate with "
+               "this tumble (%s): the lines above say what differs",
+               path, code ? code : "an unknown tumble", "tumble " TUMBLE_VERSION);
   free(text);
+  free(code);
   return rc;
 }
 
@@ -228,26 +407,19 @@ int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
     return -1;
   }
   int rc =
-      tb_output_attr_get_num(f, "step", H5T_NATIVE_LLONG, &step) |
-      tb_output_attr_get_num(f, "neighbor_builds", H5T_NATIVE_LLONG, &builds) |
       tb_output_attr_get_num(f, "max_overlap_ratio", H5T_NATIVE_DOUBLE, &s->max_overlap_ratio) |
       tb_output_attr_get_num(f, "run_max_overlap", H5T_NATIVE_DOUBLE, &s->run_max_overlap) |
       tb_output_attr_get_num(f, "max_overlap_id", H5T_NATIVE_UINT32, s->max_overlap_id) |
       tb_output_attr_get_num(f, "contacts", H5T_NATIVE_LLONG, &contacts) |
       tb_output_attr_get_num(f, "timer", H5T_NATIVE_DOUBLE, s->timer);
-  hid_t gg = H5Gopen2(f, "grains", H5P_DEFAULT);
-  if (gg < 0) rc = -1;
-#define GET(name)                                                                                  \
-  rc |= gg < 0 ? -1 : tb_output_read_array(gg, #name, H5T_NATIVE_DOUBLE, g->n, g->name);
-  TB_GRAINS_DOUBLE_FIELDS(GET)
-#undef GET
-  if (gg >= 0) {
-    rc |= tb_output_read_array(gg, "id", H5T_NATIVE_UINT32, g->n, g->id);
-    rc |= tb_output_read_array(gg, "species", H5T_NATIVE_UINT8, g->n, g->species);
-    H5Gclose(gg);
+  if (rc) {
+    H5Fclose(f);
+    return tb_err_add(err, TB_EXIT_INPUT, "%s: incomplete or damaged state", path), -1;
   }
+  rc = load_grains(f, path, g, &step, &builds, err);
   H5Fclose(f);
-  if (rc) return tb_err_add(err, TB_EXIT_INPUT, "%s: incomplete or damaged state", path), -1;
+  if (rc) return -1;
+  if (validate_state(g, s->radius, s->half_len, path, step, builds, err)) return -1;
   s->step = (long)step;
   s->contacts = (size_t)contacts;
   /* the list of the last build: from the positions then (xb), in the saved order */

@@ -38,3 +38,6 @@ add_test(NAME cli_faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_faults.sh $<TAR
 # Hard scenes through run, output and analyze: one grain, no small grains, a drum filled to 95 %.
 add_test(NAME cli_hard COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_hard.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
+# Damaged, foreign and other-version checkpoints refused (format version, checksum, values).
+add_test(NAME cli_checkpoint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_checkpoint.sh $<TARGET_FILE:tumble>
+  ${CMAKE_SOURCE_DIR})

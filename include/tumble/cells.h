@@ -33,12 +33,13 @@ int tb_cells_init(tb_cells *c, double half_len, double radius, double range, siz
 void tb_cells_free(tb_cells *c);
 /* Linear cell index of a point (clamped into the grid). */
 static inline uint32_t tb_cells_index(const tb_cells *c, double x, double y, double z) {
-  int ix = (int)((x - c->origin[0]) * c->inv_h);
-  int iy = (int)((y - c->origin[1]) * c->inv_h);
-  int iz = (int)((z - c->origin[2]) * c->inv_h);
-  ix = ix < 0 ? 0 : (ix >= c->n[0] ? c->n[0] - 1 : ix);
-  iy = iy < 0 ? 0 : (iy >= c->n[1] ? c->n[1] - 1 : iy);
-  iz = iz < 0 ? 0 : (iz >= c->n[2] ? c->n[2] - 1 : iz);
+  /* clamped before the conversion: a coordinate far outside the grid must not overflow int
+   * (undefined behaviour; found by tests/fuzz/fuzz_state) */
+  const double fx = (x - c->origin[0]) * c->inv_h, fy = (y - c->origin[1]) * c->inv_h,
+               fz = (z - c->origin[2]) * c->inv_h;
+  const int ix = fx < 1 ? 0 : (fx >= c->n[0] ? c->n[0] - 1 : (int)fx);
+  const int iy = fy < 1 ? 0 : (fy >= c->n[1] ? c->n[1] - 1 : (int)fy);
+  const int iz = fz < 1 ? 0 : (fz >= c->n[2] ? c->n[2] - 1 : (int)fz);
   return (uint32_t)(ix + c->n[0] * (iy + c->n[1] * iz));
 }
 /* Compute each grain's cell and the permutation that sorts them by Morton rank (into c->perm);

@@ -76,6 +76,9 @@ typedef struct tb_profile {
 void tb_params_defaults(tb_profile *prof);
 /* Read an INI file over the defaults; collects every problem into err (code TB_EXIT_INPUT). */
 int tb_params_read_file(tb_profile *prof, const char *path, tb_err *err);
+/* The same from an open stream; name stands for the file in messages (the fuzz target reads a
+ * memory buffer through fmemopen). */
+int tb_params_read_stream(tb_profile *prof, FILE *f, const char *name, tb_err *err);
 /* Apply one "section.key=value" override. */
 int tb_params_set(tb_profile *prof, const char *assignment, tb_err *err);
 /* Cross-key checks (fill beyond the drum, pulse longer than the drum, ...). */

@@ -104,7 +104,7 @@ typedef struct tb_sim {
 } tb_sim;
 
 /* Build the scene of the profile, the contact table, the cells and the first neighbour list, and
- * evaluate the forces at t = 0. */
+ * evaluate the forces at t = 0. On failure nothing is left to free (also tb_sim_init_bed). */
 int tb_sim_init(tb_sim *s, const tb_params *p, tb_err *err);
 void tb_sim_free(tb_sim *s);
 /* For tests and custom scenes: set up everything but the grains (storage for n of them), place

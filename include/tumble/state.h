@@ -5,9 +5,16 @@
 #ifndef TUMBLE_STATE_H
 #define TUMBLE_STATE_H
 
+#include <hdf5.h>
+
 #include "tumble/error.h"
 #include "tumble/sim.h"
 
+/* Check a state file without a simulation: its format version, its checksum (format 2) and its
+ * values (ids a permutation, known species, finite arrays, positive radii and masses). */
+int tb_state_verify(const char *path, tb_err *err);
+/* Elements of dataset name in the open HDF5 file f, -1 if it has none. */
+long long tb_state_array_len(hid_t f, const char *name);
 /* Write s to path (atomically). */
 int tb_state_write(const tb_sim *s, const char *path, tb_err *err);
 /* Replace the state of s (initialised from the same profile with tb_sim_init) by the one in path.

@@ -170,6 +170,9 @@ int tb_cmd_analyze(int argc, char **argv) {
   FILE *jf = jpath[0] ? fopen(jpath, "w") : NULL;
   if (jpath[0] && !jf) {
     tb_err_add(&err, TB_EXIT_INPUT, "%s: cannot be written", jpath);
+    for (int i = 0; i < nf; i++)
+      tb_run_free(&runs[i]), tb_run_result_free(&res[i]);
+    free(runs), free(res), free(group), free(files);
     return tb_cli_fail(&err, "analyze");
   }
   /* per group: the pooled values */

@@ -294,9 +294,14 @@ int tb_state_verify(const char *path, tb_err *err) {
   if (f < 0) return -1;
   long long n = -1, step = 0, builds = 0;
   tb_output_attr_get_num(f, "grains", H5T_NATIVE_LLONG, &n);
-  if (n < 1 || n > (long long)UINT32_MAX) {
+  const long long held = tb_state_array_len(f, "grains/x");
+  if (n < 1 || n > (long long)UINT32_MAX || held != n) {
     H5Fclose(f);
-    return tb_err_add(err, TB_EXIT_INPUT, "%s: damaged state: %lld grains", path, n), -1;
+    /* checked before allocating: a header may claim any count (found by tests/fuzz/fuzz_state) */
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: damaged state: its header says %lld grains, its arrays hold %lld", path,
+                      n, held),
+           -1;
   }
   tb_grains g;
   memset(&g, 0, sizeof g);

@@ -38,18 +38,23 @@ wait $pid 2>/dev/null
 $PY - "$D/k.h5" <<'PYEOF' || fail "killed output not readable"
 import h5py, sys, numpy as np
 f = h5py.File(sys.argv[1], "r", libver="latest", swmr=True)
-s = f["series/step"][()]
-assert len(s) >= 4, len(s)
+# A SIGKILL may fall between the appends of two series: the rows every series holds are the
+# readable record (tumble's readers take that shortest length; seen under AddressSanitizer, where
+# the appends are slower: step had one row more than msd)
+names = ("step", "time", "angle_deg", "ke_trans", "msd")
+rows = min(f["series/" + k].shape[0] for k in names)
+s = f["series/step"][:rows]
+assert rows >= 4, rows
 assert np.all(np.diff(s) > 0), s
-for k in ("time", "angle_deg", "ke_trans", "msd"):
-    v = f["series/" + k][()]
+for k in names[1:]:
+    v = f["series/" + k][:rows]
     v = v[:, 0] if v.ndim == 2 else v  # small grains (a pulse tracks no large grain: NaN)
-    assert v.shape[0] == len(s) and np.all(np.isfinite(v)), k
-assert f["profiles/small"].shape == (len(s), f["profiles/centers"].shape[0])
-assert f["profiles/small"][-1].sum() == (f["snapshots/species"][()] == 0).sum()
+    assert np.all(np.isfinite(v)), k
+assert f["profiles/small"].shape[0] >= rows - 1 and f["profiles/small"].shape[1] == f["profiles/centers"].shape[0]
+assert f["profiles/small"][rows - 2].sum() == (f["snapshots/species"][()] == 0).sum()
 p = f["snapshots/position"]
 assert p.shape[0] >= 1 and np.all(np.isfinite(p[p.shape[0] - 1]))
-print("killed file: %d samples, %d snapshots readable" % (len(s), p.shape[0]))
+print("killed file: %d samples, %d snapshots readable" % (rows, p.shape[0]))
 PYEOF
 cp "$D/k.h5" "$D/copy.h5"
 h5clear -s "$D/copy.h5" && h5dump -H "$D/copy.h5" | grep -q 'DATASET "angle_deg"' ||

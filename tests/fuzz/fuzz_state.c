@@ -87,7 +87,7 @@ static void edit(hid_t f, int field, unsigned elem, const unsigned char v[8]) {
     return;
   }
   static const char *const ATTRS[] = {"grains", "step", "neighbor_builds", "dt", "format_version"};
-  const int k = (field - NDF - 2) % 5;
+  const unsigned k = (unsigned)(field - NDF - 2) % 5u; /* field >= NDF + 2 here */
   hid_t at = H5Aopen(f, ATTRS[k], H5P_DEFAULT);
   if (at < 0) return;
   long long ll;

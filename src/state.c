@@ -30,9 +30,9 @@
 #define TB_STATE_VERSION_MIN 1
 
 /* 64-bit checksum of the grain count, the step and every grain array in the order written
- * (FNV-1a over 64-bit values, so the same on any byte order): a damaged checkpoint is refused
- * instead of being read as garbage. */
-static uint64_t state_checksum(const tb_grains *g, long long step) {
+ * (FNV-1a over 64-bit values, so the same on any byte order), then the stored profile's
+ * characters: a damaged checkpoint is refused instead of being read as garbage. */
+static uint64_t state_checksum(const tb_grains *g, long long step, const char *profile) {
   const uint64_t prime = 1099511628211ull;
   uint64_t h = 14695981039346656037ull;
 #define MIX(v)                                                                                     \
@@ -51,6 +51,8 @@ static uint64_t state_checksum(const tb_grains *g, long long step) {
   TB_GRAINS_DOUBLE_FIELDS(HASH)
 #undef HASH
   for (size_t i = 0; i < g->n; i++) MIX(((uint64_t)g->id[i] << 8) | g->species[i]);
+  /* and the stored profile, which sets the physics of a restart */
+  for (const char *c = profile ? profile : ""; *c; c++) MIX((uint64_t)(unsigned char)*c);
 #undef MIX
   return h;
 }
@@ -115,8 +117,8 @@ int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *pat
     fclose(mem);
   }
   tb_output_attr_str(f, "profile", text ? text : "");
+  const unsigned long long sum = state_checksum(g, step, text);
   free(text);
-  const unsigned long long sum = state_checksum(g, step);
   put_num(f, "checksum", H5T_NATIVE_ULLONG, 1, &sum);
   hid_t gg = H5Gcreate2(f, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   int rc = 0;
@@ -263,7 +265,9 @@ static int load_grains(hid_t f, const char *path, tb_grains *g, long long *step,
   tb_output_attr_get_num(f, "format_version", H5T_NATIVE_INT, &version);
   if (version >= 2) {
     const int have_sum = tb_output_attr_get_num(f, "checksum", H5T_NATIVE_ULLONG, &stored) == 0;
-    const unsigned long long sum = state_checksum(g, *step);
+    char *profile = tb_output_attr_get_str(f, "profile");
+    const unsigned long long sum = state_checksum(g, *step, profile);
+    free(profile);
     if (!have_sum || sum != stored)
       return tb_err_add(err, TB_EXIT_INPUT,
                         "%s: damaged state: %s (stored %016llx, computed %016llx); refusing to "

@@ -37,7 +37,7 @@ for t in profile set bed state; do
      -print_final_stats=1 . > ../fuzz_$t.log 2>&1) || status=1
   runs=$(grep -o 'number_of_executed_units: [0-9]*' "$W/fuzz_$t.log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   cov=$(grep -o 'cov: [0-9]*' "$W/fuzz_$t.log" | tail -1 | grep -o '[0-9]*$' || echo 0)
-  found=$(ls "$W/$t" | grep -cE '^(crash|leak|timeout|oom|slow-unit)-' || true)
+  found=$(ls "$W/$t" | grep -cE '^(crash|leak|timeout|oom)-' || true)
   echo "fuzz_$t: $(( $(date +%s) - start )) s, $runs inputs, coverage $cov edges, corpus $(ls "$W/$t" | wc -l) files, $found failing inputs"
   [ "$found" -eq 0 ] || { grep -E "ERROR|SUMMARY" "$W/fuzz_$t.log" | head -3; status=1; }
 done

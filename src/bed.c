@@ -285,10 +285,11 @@ static int read_lammps(tb_bed *b, FILE *f, const char *path, tb_err *err) {
                    extra);
       /* optional image flags (three integers) may follow */
       if (got < 7 || type < 1 || type > TB_NSPECIES || !(r[0] > 0) || !(r[1] > 0) ||
+          !isfinite(r[0]) || !isfinite(r[1]) || /* an infinite diameter: fuzz_bed */
           !isfinite(r[2]) || !isfinite(r[3]) || !isfinite(r[4]) ||
           (got == 8 && !(isdigit((unsigned char)extra[0]) || extra[0] == '-'))) {
         why = "cannot read this Atoms row (id type diameter density x y z; type 1 small or 2 "
-              "large; diameter and density > 0)";
+              "large; diameter and density finite and > 0)";
         goto fail;
       }
       if (na >= natoms) {

@@ -290,7 +290,9 @@ int tb_cmd_bench(int argc, char **argv) {
            threads[k], med / 1e6, v[0] / 1e6, v[repeat - 1] / 1e6, med / cores / 1e6, 100 * eff,
            1e6 * ph[0], 1e6 * ph[1], 1e6 * ph[2], 1e6 * ph[3], 1e6 * ph[4], st[mi].npair,
            st[mi].ncontact, bpg);
-    printf("#   pinning (%d threads): %s\n", threads[k], pins[k]);
+    printf("#   pinning (%d threads): %s; waiting: GOMP_SPINCOUNT=%s OMP_WAIT_POLICY=%s\n", threads[k],
+           pins[k], getenv("GOMP_SPINCOUNT") ? getenv("GOMP_SPINCOUNT") : "unset (libgomp: 300000)",
+           getenv("OMP_WAIT_POLICY") ? getenv("OMP_WAIT_POLICY") : "unset");
     if (threads[k] >
         1) { /* where the parallel time goes: each thread's pass, its waits, its part */
       printf("#   per thread (us/step in the pass: working + waiting for a neighbour; x-blocks; "

@@ -313,7 +313,7 @@ int tb_cmd_run(int argc, char **argv) {
   fprintf(stderr, "waiting: OMP_WAIT_POLICY=%s GOMP_SPINCOUNT=%s%s\n",
           getenv("OMP_WAIT_POLICY") ? getenv("OMP_WAIT_POLICY") : "unset",
           getenv("GOMP_SPINCOUNT") ? getenv("GOMP_SPINCOUNT") : "unset (libgomp: 300000)",
-          getenv("TUMBLE_OMP_WAIT") ? "" : " (tumble sets 300 unless you choose: main.c)");
+          getenv("TUMBLE_OMP_WAIT") ? "" : " (tumble sets 1000 unless you choose: main.c)");
   /* output and analysis thread */
   if (tb_insitu_init(ins, s, TB_RING_BUFFERS, &err)) {
     rc = tb_cli_fail(&err, "run");

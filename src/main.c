@@ -76,14 +76,16 @@ static const struct {
  * reads its settings when it is loaded, before main: two 2-thread runs on 2 cores then took 56
  * times as long as one alone (bench/oversubscribe.sh). Unless the user chose (OMP_WAIT_POLICY or
  * GOMP_SPINCOUNT in the environment, or TUMBLE_OMP_WAIT=libgomp for libgomp's own default),
- * tumble sets GOMP_SPINCOUNT = 300 and executes itself again, once, so that the runtime sees it:
- * measured, the pair then takes 1.5-2.6 times one run alone (2 is the fair share) and a run alone
- * is as fast or faster (its analysis thread gets the core the spinning took; docs/robustness.md). */
+ * tumble sets GOMP_SPINCOUNT = 1000 and executes itself again, once, so that the runtime sees it:
+ * measured, the pair then takes 2.3 times one run alone (2 is the fair share), and a run alone is
+ * as fast as with 3000 spins (300 spins: pair 1.7x, but a run alone 15 % slower; 3000: pair 3.5x).
+ * A pinned 2-thread `tumble bench` without an analysis thread loses 10-35 % against libgomp's
+ * spinning on this VM: TUMBLE_OMP_WAIT=libgomp for dedicated cores (docs/robustness.md). */
 static void set_wait_policy(char **argv) {
   if (getenv("OMP_WAIT_POLICY") || getenv("GOMP_SPINCOUNT")) return;
   const char *w = getenv("TUMBLE_OMP_WAIT");
   if (w && strcmp(w, "libgomp") == 0) return;
-  if (setenv("GOMP_SPINCOUNT", "300", 1) != 0) return;
+  if (setenv("GOMP_SPINCOUNT", "1000", 1) != 0) return;
   execv("/proc/self/exe", argv); /* returns only on failure: then go on as we are */
 }
 

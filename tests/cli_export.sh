@@ -55,6 +55,14 @@ PYEOF
 printf 'title\n3 atoms\n\nAtoms # sphere\n\n1 1 0.005 600 0 0 0\n' > "$D/short.data"
 "$T" run "$P" --from "$D/short.data" -o "$D/y.h5" 2>"$D/y.log"; rc=$?
 [ $rc -eq 2 ] && [ ! -e "$D/y.h5" ] && grep -q "1 Atoms rows" "$D/y.log" || fail "short file: rc $rc"
+# an infinite diameter (1e999 reads as inf; found by tests/fuzz/fuzz_bed) and a second header
+printf 'title\n1 atoms\n\nAtoms # sphere\n\n1 1 1e999 600 0 0 0\n' > "$D/inf.data"
+"$T" run "$P" --from "$D/inf.data" -o "$D/i.h5" 2>"$D/i.log"; rc=$?
+[ $rc -eq 2 ] && [ ! -e "$D/i.h5" ] && grep -q "inf.data:6: cannot read this Atoms row" "$D/i.log" ||
+  fail "infinite diameter: rc $rc: $(tail -1 "$D/i.log")"
+printf 'title\n1 atoms\n2 atoms\n' > "$D/two.data"
+"$T" run "$P" --from "$D/two.data" -o "$D/t.h5" 2>"$D/t.log"; rc=$?
+[ $rc -eq 2 ] && grep -q "a second 'N atoms' header line" "$D/t.log" || fail "two headers: rc $rc"
 "$T" run "$P" --from "$D/snap.data" --set drum.length=0.05 -o "$D/w.h5" 2>"$D/w.log"; rc=$?
 [ $rc -eq 2 ] && [ ! -e "$D/w.h5" ] && grep -q "outside the profile's drum" "$D/w.log" ||
   fail "a bed longer than the drum: rc $rc"

@@ -181,8 +181,7 @@ void tb_cli_watchdog(unsigned seconds, const char *path) {
   sigaction(SIGALRM, &sa, NULL);
   alarm(seconds);
   /* fault injection for the test of the watchdog itself (tests/cli_checkpoint.sh): a read that
-   * never returns, as libhdf5's on tests/fuzz/known/hdf5-vlen-hang.h5 (which does not hang on
-   * every machine) */
+   * never returns, as libhdf5's on tests/fuzz/known/hdf5-vlen-hang.h5 */
   if (getenv("TUMBLE_FAULT_READ_HANG"))
     for (;;) pause();
 }

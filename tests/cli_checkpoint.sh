@@ -11,8 +11,8 @@
 #  6. 24 single-byte flips at spread offsets: each restart either refuses (exit 2) or, when the
 #     byte did not matter (padding, free space), continues to exactly the state of the undamaged
 #     restart; never a crash, never a different state;
-#  7. a read that never returns (injected) is stopped by the read watchdog; the file on which
-#     libhdf5 1.10 looped forever here (found by fuzz_bed) ends within the limit.
+#  7. a read that never returns (injected) is stopped by the read watchdog, and so is the file on
+#     which libhdf5 1.10 loops forever (found by fuzz_bed).
 # usage: cli_checkpoint.sh TUMBLE SOURCE_DIR
 set -u
 T=$(realpath "$1")
@@ -106,19 +106,17 @@ sys.exit('differs in ' + ', '.join(bad) if bad else 0)
 done
 echo "byte flips: $ref refused, $ok harmless (continued to the undamaged restart's state exactly)"
 [ $ref -gt 0 ] || fail "no byte flip was refused"
-# 7. a read that never returns (injected: TUMBLE_FAULT_READ_HANG) is stopped by the watchdog; the
-#    damaged file on which libhdf5 looped forever here (tests/fuzz/known) is, on another machine,
-#    read or refused at once (the library's loop depends on what its memory holds): either way it
-#    ends within the limit, with exit 0 or 2, never a hang
+# 7. a read that never returns (injected: TUMBLE_FAULT_READ_HANG) is stopped by the watchdog, and so
+#    is the damaged file on which libhdf5 1.10.8 loops forever (tests/fuzz/known)
 case_dir hang && start=$(date +%s)
 (cd hang && TUMBLE_FAULT_READ_HANG=1 TUMBLE_READ_LIMIT_S=2 timeout 60 "$T" run --restart a.ckpt --threads 1 > log 2>&1)
 rc=$?; took=$(( $(date +%s) - start ))
 [ $rc -eq 2 ] && grep -q "took more than 2 s" hang/log || fail "hang: exit $rc after $took s: $(tail -2 hang/log)"
 echo "hang: stopped by the watchdog after $took s"
-case_dir known && cp "$SRC/tests/fuzz/known/hdf5-vlen-hang.h5" known/a.ckpt && start=$(date +%s)
+case_dir known && cp "$SRC/tests/fuzz/known/hdf5-vlen-hang.h5" known/a.ckpt || fail "known: the file is missing"
+start=$(date +%s)
 (cd known && TUMBLE_READ_LIMIT_S=3 timeout 60 "$T" run --restart a.ckpt --steps 300 --threads 1 > log 2>&1)
 rc=$?; took=$(( $(date +%s) - start ))
-[ $rc -eq 0 ] || [ $rc -eq 2 ] || fail "known: exit $rc after $took s: $(tail -2 known/log)"
-[ $took -lt 30 ] || fail "known: took $took s"
+[ $rc -eq 2 ] && [ $took -lt 30 ] || fail "known: exit $rc after $took s: $(tail -2 known/log)"
 echo "known libhdf5 hang file: exit $rc after $took s ($(grep -v '^WARN' known/log | tail -1 | cut -c1-100))"
 echo "cli_checkpoint: damaged, foreign and other-version checkpoints refused"

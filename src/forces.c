@@ -255,6 +255,51 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
   d->contacts += (uint32_t)m;
 }
 
+/* The general laws (Hertz, the tangential spring: tb_contact_general) over the pairs [k0, k1) of
+ * the list, one scalar pass that adds each contact's force in list order, as chunk_run does. A
+ * listed pair out of contact has its spring displacement cleared: the contact has ended. */
+static void pairs_general(tb_sim *s, uint32_t k0, uint32_t k1, tb_block_diag *d) {
+  tb_grains *restrict g = &s->g;
+  const tb_nlist *nl = &s->nl;
+  const uint32_t *restrict li = nl->i, *restrict lj = nl->j;
+  double *restrict st = s->model.history ? nl->state : NULL;
+  const double dt = s->dt;
+  const double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z, *restrict rad = g->rad;
+  const uint8_t *restrict sp = g->species;
+  double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
+  double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
+  const tb_pair_law *laws[4] = {&s->model.pair[0][0], &s->model.pair[0][1], &s->model.pair[1][0],
+                                &s->model.pair[1][1]};
+  for (uint32_t k = k0; k < k1; k++) {
+    const uint32_t i = li[k], j = lj[k];
+    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+    const double ri = rad[i], rj = rad[j], rs = ri + rj;
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    if (!(rs * rs - r2 > 0.0)) {
+      if (st) st[3 * (size_t)k] = st[3 * (size_t)k + 1] = st[3 * (size_t)k + 2] = 0.0;
+      continue;
+    }
+    const double dist = sqrt(r2), inv = 1.0 / dist, delta = rs - dist;
+    const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+    const double vr[3] = {g->px[i] - g->px[j], g->py[i] - g->py[j], g->pz[i] - g->pz[j]};
+    const double cw[3] = {ri * g->qx[i] + rj * g->qx[j], ri * g->qy[i] + rj * g->qy[j],
+                          ri * g->qz[i] + rj * g->qz[j]};
+    const double ur[3] = {g->vx[i] - g->vx[j], g->vy[i] - g->vy[j], g->vz[i] - g->vz[j]};
+    const double uw[3] = {ri * g->wx[i] + rj * g->wx[j], ri * g->wy[i] + rj * g->wy[j],
+                          ri * g->wz[i] + rj * g->wz[j]};
+    double f[3], t[3];
+    tb_contact_general(laws[2 * sp[i] + sp[j]], dt, nx, ny, nz, delta, vr, cw, ur, uw,
+                       st ? st + 3 * (size_t)k : NULL, f, t);
+    fx[i] += f[0], fy[i] += f[1], fz[i] += f[2];
+    tx[i] += ri * t[0], ty[i] += ri * t[1], tz[i] += ri * t[2];
+    fx[j] -= f[0], fy[j] -= f[1], fz[j] -= f[2];
+    tx[j] += rj * t[0], ty[j] += rj * t[1], tz[j] += rj * t[2];
+    const double ratio = delta / rs;
+    if (ratio > d->max_ratio) d->max_ratio = ratio, d->i = i, d->j = j;
+    d->contacts++;
+  }
+}
+
 static void block_pairs(tb_sim *s, const law_table *L, int b) {
   tb_grains *g = &s->g;
   const tb_nlist *nl = &s->nl;
@@ -263,6 +308,11 @@ static void block_pairs(tb_sim *s, const law_table *L, int b) {
   const uint32_t i0 = tb_cells_layer_begin(&s->cells, b),
                  i1 = tb_cells_layer_begin(&s->cells, b + 1);
   const uint32_t k1 = nl->start[i1];
+  if (s->model.general) { /* decided once per block: the paper's law never sees this branch */
+    pairs_general(s, nl->start[i0], k1, &d);
+    s->blocks[b] = d;
+    return;
+  }
   for (uint32_t k = nl->start[i0]; k < k1; k += TB_CHUNK) {
     const int n = k1 - k < TB_CHUNK ? (int)(k1 - k) : TB_CHUNK;
     chunk_run(g, L, &c, nl->i + k, nl->j + k, n, &d);

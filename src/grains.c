@@ -60,6 +60,15 @@ int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err) {
   return 0;
 }
 
+int tb_grains_alloc_history(tb_grains *g, tb_err *err) {
+  int ok = 1;
+#define ALLOC(f) ok &= (g->f = buffer(g, (g->cap + 8) * sizeof(double))) != NULL;
+  TB_GRAINS_HISTORY_FIELDS(ALLOC)
+#undef ALLOC
+  if (!ok) return tb_err_add(err, TB_EXIT_INPUT, "out of memory (wall contact history)"), -1;
+  return 0;
+}
+
 void tb_grains_free(tb_grains *g) {
   for (int k = 0; k < g->nraw; k++) /* every array and spare, whichever field holds it now */
     free(g->raw[k]);
@@ -74,6 +83,10 @@ void tb_grains_copy(tb_grains *dst, const tb_grains *src) {
 #define COPY(f) memcpy(dst->f, src->f, n * sizeof(double));
   TB_GRAINS_DOUBLE_FIELDS(COPY)
 #undef COPY
+#define COPYH(f)                                                                                   \
+  if (dst->f && src->f) memcpy(dst->f, src->f, n * sizeof(double));
+  TB_GRAINS_HISTORY_FIELDS(COPYH)
+#undef COPYH
   memcpy(dst->id, src->id, n * sizeof(uint32_t));
   memcpy(dst->species, src->species, n);
 }
@@ -95,10 +108,11 @@ void tb_grains_permute(tb_grains *g, const uint32_t *perm) {
   }
   double **fields[] = {
 #define REF(f) &g->f,
-      TB_GRAINS_DOUBLE_FIELDS(REF)
+      TB_GRAINS_DOUBLE_FIELDS(REF) TB_GRAINS_HISTORY_FIELDS(REF)
 #undef REF
   };
-  const int nf = (int)(sizeof fields / sizeof fields[0]);
+  int nf = (int)(sizeof fields / sizeof fields[0]);
+  if (!g->hcx) nf -= 8; /* no wall history: the last eight are NULL */
 #pragma omp parallel if (nt - 1 <= g->nspare_t)
   {
     const int t = omp_get_thread_num();

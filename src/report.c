@@ -13,7 +13,7 @@
 
 static const char *SPECIES[TB_NSPECIES] = {"small", "large"};
 static const char *KIND[] = {"pulse", "mono", "mixed"};
-static const char *TANG[] = {"implicit", "explicit", "limited"};
+static const char *TANG[] = {"implicit", "explicit", "limited", "spring"};
 
 double tb_report_bytes_per_grain(void) {
   /* grain storage + half list (about 6 pairs per grain, two copies of the index arrays while
@@ -47,29 +47,81 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
           p->stiffness_law == TB_STIFF_CORRECTED ? "k = k0 Reff/R0, gamma_n from e"
                                                  : "k = k0 R0/Reff, gamma_n = gamma0 Reff^2/R0^2",
           p->restitution, p->mu, p->gamma_t, TANG[p->tangential]);
-  fprintf(out, "  %-12s %8s %10s %9s %11s %7s %10s %8s %9s %10s\n", "pair", "Reff(mm)", "m_eff(kg)",
-          "k(N/m)", "gamma_n", "e_eff", "t_c(s)", "steps/tc", "gt*dt/mt", "g_t(kg/s)");
-  fprintf(out,
-          "  (e_eff: the rebound of this law with the clamp F_n >= 0; gamma_n from e by the %s "
-          "rule%s)\n",
-          p->damping == TB_DAMP_LINEAR ? "linear" : "clamped",
-          p->damping == TB_DAMP_LINEAR ? " of SPEC §2, which ignores the clamp; contact.damping = "
-                                         "clamped makes e_eff equal the set e"
-                                       : "");
   int warnings = 0;
-  for (int a = 0; a < TB_NSPECIES; a++)
-    for (int b = a; b < TB_NSPECIES; b++)
-      if (m->pair[a][b].present) {
+  if (p->normal == TB_NORMAL_LINEAR) { /* the linear law's table (Hertz has its own below) */
+    fprintf(out, "  %-12s %8s %10s %9s %11s %7s %10s %8s %9s %10s\n", "pair", "Reff(mm)",
+            "m_eff(kg)", "k(N/m)", "gamma_n", "e_eff", "t_c(s)", "steps/tc", "gt*dt/mt",
+            "g_t(kg/s)");
+    fprintf(out,
+            "  (e_eff: the rebound of this law with the clamp F_n >= 0; gamma_n from e by the %s "
+            "rule%s)\n",
+            p->damping == TB_DAMP_LINEAR ? "linear" : "clamped",
+            p->damping == TB_DAMP_LINEAR
+                ? " of SPEC §2, which ignores the clamp; contact.damping = "
+                  "clamped makes e_eff equal the set e"
+                : "");
+    for (int a = 0; a < TB_NSPECIES; a++)
+      for (int b = a; b < TB_NSPECIES; b++)
+        if (m->pair[a][b].present) {
+          char name[32];
+          snprintf(name, sizeof name, "%s-%s", SPECIES[a], SPECIES[b]);
+          row(out, name, &m->pair[a][b], dt);
+        }
+    for (int a = 0; a < TB_NSPECIES; a++)
+      if (m->wall[a].present) {
         char name[32];
-        snprintf(name, sizeof name, "%s-%s", SPECIES[a], SPECIES[b]);
-        row(out, name, &m->pair[a][b], dt);
+        snprintf(name, sizeof name, "%s-wall", SPECIES[a]);
+        row(out, name, &m->wall[a], dt);
       }
-  for (int a = 0; a < TB_NSPECIES; a++)
-    if (m->wall[a].present) {
-      char name[32];
-      snprintf(name, sizeof name, "%s-wall", SPECIES[a]);
-      row(out, name, &m->wall[a], dt);
-    }
+  }
+  if (m->general) { /* Hertz and the tangential spring: their own table */
+    fprintf(out, "laws:    normal %s, tangential %s%s\n",
+            p->normal == TB_NORMAL_HERTZ ? "hertz" : "linear",
+            p->tangential == TB_TANG_SPRING ? "spring (per-contact history)" : "dashpot ",
+            p->tangential == TB_TANG_SPRING ? "" : TANG[p->tangential]);
+    if (p->normal == TB_NORMAL_HERTZ)
+      fprintf(out,
+              "  Hertz: E = %g Pa, nu = %g, damping c = %.5g (gives e = %g exactly with F_n >= 0), "
+              "impact speed %.3g m/s (%s)\n",
+              p->youngs, p->poisson, m->hertz_c, p->restitution, m->pair[0][0].impact_speed,
+              p->impact_speed > 0 ? "contact.impact_speed" : "the drum wall's speed");
+    fprintf(out, "  %-12s %10s %10s %10s %9s %10s %10s %9s\n", "pair", "t_c(s)", "steps/tc",
+            "overlap%", "k_t(N/m)", "T_t(s)", "steps/T_t", "E_match");
+    for (int a = 0; a < TB_NSPECIES; a++)
+      for (int b = a; b < TB_NSPECIES + 1; b++) {
+        const tb_pair_law *l = b < TB_NSPECIES ? &m->pair[a][b] : &m->wall[a];
+        if (!l->present) continue;
+        char name[32];
+        snprintf(name, sizeof name, "%s-%s", SPECIES[a], b < TB_NSPECIES ? SPECIES[b] : "wall");
+        const double dpk = l->kh > 0 ? l->peak_overlap : l->impact_speed * sqrt(l->m_eff / l->k);
+        /* k_t at the impact's peak overlap (Mindlin) or the constant spring; its period with
+         * the tangential mass of solid spheres m_t = 2/7 m_eff */
+        const double kt = l->kt + l->kth * sqrt(dpk);
+        const double Tt = kt > 0 ? 2 * TB_PI * sqrt(l->m_t / kt) : 0;
+        /* t_c of Hertz goes as E*^(-2/5): the E whose t_c at the impact speed is the linear law's
+         */
+        const double em = l->kh > 0 ? p->youngs * pow(l->contact_time / l->linear_time, 2.5) : 0.0;
+        fprintf(out, "  %-12s %10.4g %10.1f %10.3g %9.4g %10.4g %10.1f %9.3g\n", name,
+                l->contact_time, l->contact_time / dt, 100 * dpk / (2 * l->r_eff),
+                p->tangential == TB_TANG_SPRING ? kt : 0.0,
+                p->tangential == TB_TANG_SPRING ? Tt : 0.0,
+                p->tangential == TB_TANG_SPRING ? Tt / dt : 0.0, em);
+        if (p->tangential == TB_TANG_SPRING && Tt > 0 && Tt / dt < 10) {
+          warnings++;
+          fprintf(out,
+                  "WARNING: the tangential spring of %s contacts oscillates in %.1f steps (fewer "
+                  "than 10): lower contact.kt_ratio or raise time.steps_per_contact\n",
+                  name, Tt / dt);
+        }
+      }
+    fprintf(out,
+            "  (t_c, overlap: a head-on impact at the impact speed; overlap%%: of the pair's mean "
+            "diameter%s; k_t at that overlap%s; E_match: the Young's modulus whose Hertz t_c at "
+            "that speed equals the linear law's of contact.k0)\n",
+            p->normal == TB_NORMAL_HERTZ ? "; slower impacts last longer, t_c ~ v^(-1/5)" : "",
+            p->normal == TB_NORMAL_HERTZ ? " (Mindlin: 8 G* sqrt(R* d))" : " (kt_ratio k)");
+  }
+
   const double rot_period = p->rotation_rate > 0 ? 1.0 / p->rotation_rate : 0;
   fprintf(out, "time:    dt = %.6g s (%s), %.0f steps per rotation\n", dt,
           p->dt > 0 ? "set by time.dt" : "shortest contact time / time.steps_per_contact",
@@ -104,7 +156,8 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
               "law as printed and, measured against the law converged in dt, the closest to it "
               "at this dt: the chatter leaves a bed at rest moving at a few mm/s and creeping "
               "(a grain 0.85 d in 8 s, 40 times the converged law; tests/test_hard), but the mean "
-              "friction force is right: a scene at rest is better run implicit. The stable treatments (contact.tangential = implicit or "
+              "friction force is right: a scene at rest is better run implicit. The stable "
+              "treatments (contact.tangential = implicit or "
               "limited) let sticking contacts creep at F/g_t and change the bed's motion "
               "(docs/accuracy.md).\n",
               worst, worst_name);
@@ -127,11 +180,12 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
   if (nall > 0 && p->stiffness_law == TB_STIFF_CORRECTED && p->damping == TB_DAMP_LINEAR &&
       fabs(all[0]->restitution - p->restitution) > 0.05 * p->restitution) {
     warnings++;
-    fprintf(out,
-            "WARNING: the contacts rebound at e = %.3g, not the set %.3g: gamma_n follows from e by "
-            "the linear rule of SPEC §2, which ignores the clamp F_n >= 0 (it matters at low e); "
-            "contact.damping = clamped makes the rebound the set e (for e >= 0.1353)\n",
-            all[0]->restitution, p->restitution);
+    fprintf(
+        out,
+        "WARNING: the contacts rebound at e = %.3g, not the set %.3g: gamma_n follows from e by "
+        "the linear rule of SPEC §2, which ignores the clamp F_n >= 0 (it matters at low e); "
+        "contact.damping = clamped makes the rebound the set e (for e >= 0.1353)\n",
+        all[0]->restitution, p->restitution);
   }
   for (int i = 0; i < nall; i++) {
     if (all[i]->contact_time / dt < 10) {
@@ -141,7 +195,7 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
               "contact forces will be inaccurate; raise time.steps_per_contact to 30 or more\n",
               all[i]->contact_time / dt, names[i], dt);
     }
-    if (all[i]->zeta >= 1) {
+    if (all[i]->kh == 0 && all[i]->zeta >= 1) {
       warnings++;
       fprintf(out, "WARNING: %s contacts are overdamped (damping ratio %.3g): no rebound\n",
               names[i], all[i]->zeta);
@@ -149,7 +203,9 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
     /* overlap of a head-on impact at the drum's wall speed, undamped estimate v sqrt(m_eff/k),
      * against the pair's smaller diameter */
     const double v = 2 * TB_PI * p->rotation_rate * p->drum_radius;
-    const double ov = v * sqrt(all[i]->m_eff / all[i]->k) / dmin[i];
+    const double ov = (all[i]->kh > 0 ? all[i]->peak_overlap * pow(v / all[i]->impact_speed, 0.8)
+                                      : v * sqrt(all[i]->m_eff / all[i]->k)) /
+                      dmin[i];
     if (ov > 0.5 * p->max_overlap) {
       warnings++;
       fprintf(out,

@@ -24,9 +24,11 @@
 #endif
 
 #define TB_STATE_FORMAT  "tumble-state"
-/* 1: the first format; 2: adds "checksum" (state_checksum below). This tumble writes 2 and reads
- * both; any other version is refused, naming the two. */
-#define TB_STATE_VERSION     2
+/* 1: the first format; 2: adds "checksum" (state_checksum below); 3: adds the group "history"
+ * when the tangential spring is on (its wall displacements per grain, and the displacement of
+ * every contact by the ids of its two grains, with a checksum of its own). This tumble writes 3
+ * and reads 1 to 3; any other version is refused, naming them. */
+#define TB_STATE_VERSION     3
 #define TB_STATE_VERSION_MIN 1
 
 /* 64-bit checksum of the grain count, the step and every grain array in the order written
@@ -83,6 +85,132 @@ static int fsync_path(const char *path, int dir) {
   return rc;
 }
 
+/* FNV-1a over the history group's arrays (64-bit words), as state_checksum. */
+static uint64_t history_checksum(const tb_grains *g, const uint32_t *pid, const double *xi,
+                                 size_t m) {
+  const uint64_t prime = 1099511628211ull;
+  uint64_t h = 14695981039346656037ull, u;
+#define MIXD(v) (memcpy(&u, &(v), sizeof u), h ^= u, h *= prime)
+#define HASH(name)                                                                                 \
+  for (size_t i = 0; i < g->n; i++) MIXD(g->name[i]);
+  TB_GRAINS_HISTORY_FIELDS(HASH)
+#undef HASH
+  h ^= (uint64_t)m, h *= prime;
+  for (size_t k = 0; k < 2 * m; k++) h ^= pid[k], h *= prime;
+  for (size_t k = 0; k < 3 * m; k++) MIXD(xi[k]);
+#undef MIXD
+  return h;
+}
+
+/* The contacts of the list with a spring displacement, as (id_i, id_j) and xi: they are found
+ * again by id whatever list a restart builds. */
+static size_t history_pairs(const tb_sim *s, uint32_t **pid, double **xi) {
+  const tb_nlist *nl = &s->nl;
+  size_t m = 0;
+  for (size_t k = 0; k < nl->npairs; k++)
+    m += nl->state[3 * k] != 0 || nl->state[3 * k + 1] != 0 || nl->state[3 * k + 2] != 0;
+  *pid = malloc((2 * m + 1) * sizeof **pid);
+  *xi = malloc((3 * m + 1) * sizeof **xi);
+  if (!*pid || !*xi) return (size_t)-1;
+  size_t q = 0;
+  for (size_t k = 0; k < nl->npairs; k++) {
+    const double *x = nl->state + 3 * k;
+    if (x[0] == 0 && x[1] == 0 && x[2] == 0) continue;
+    (*pid)[2 * q] = s->g.id[nl->i[k]], (*pid)[2 * q + 1] = s->g.id[nl->j[k]];
+    memcpy(*xi + 3 * q, x, 3 * sizeof(double));
+    q++;
+  }
+  return m;
+}
+
+static int write_history(hid_t f, const tb_sim *s) {
+  uint32_t *pid = NULL;
+  double *xi = NULL;
+  const size_t m = history_pairs(s, &pid, &xi);
+  int rc = m == (size_t)-1 ? -1 : 0;
+  hid_t gh = rc ? -1 : H5Gcreate2(f, "history", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (gh < 0) rc = -1;
+  if (!rc) {
+    const tb_grains *g = &s->g;
+#define PUT(name) rc |= put_array(gh, #name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, g->n, g->name);
+    TB_GRAINS_HISTORY_FIELDS(PUT)
+#undef PUT
+    rc |= put_array(gh, "pair_ids", H5T_STD_U32LE, H5T_NATIVE_UINT32, 2 * m, pid);
+    rc |= put_array(gh, "pair_xi", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 3 * m, xi);
+    const long long mm = (long long)m;
+    put_num(gh, "pairs", H5T_NATIVE_LLONG, 1, &mm);
+    const unsigned long long sum = history_checksum(g, pid, xi, m);
+    put_num(gh, "checksum", H5T_NATIVE_ULLONG, 1, &sum);
+    H5Gclose(gh);
+  }
+  free(pid), free(xi);
+  return rc;
+}
+
+/* The history group of f into g's wall arrays (if g has them) and *pid, *xi (m pairs), checked:
+ * its checksum, finite values, ids below n. Returns 1 if f has no history group. */
+static int read_history(hid_t f, const char *path, tb_grains *g, uint32_t **pid, double **xi,
+                        size_t *m, tb_err *err) {
+  *pid = NULL, *xi = NULL, *m = 0;
+  if (H5Lexists(f, "history", H5P_DEFAULT) <= 0) return 1;
+  hid_t gh = H5Gopen2(f, "history", H5P_DEFAULT);
+  long long mm = -1;
+  unsigned long long stored = 0;
+  int rc = gh < 0 ? -1 : 0;
+  if (!rc)
+    rc |= tb_output_attr_get_num(gh, "pairs", H5T_NATIVE_LLONG, &mm) |
+          tb_output_attr_get_num(gh, "checksum", H5T_NATIVE_ULLONG, &stored);
+  const long long held = gh < 0 ? -1 : tb_state_array_len(gh, "pair_xi");
+  if (!rc && (mm < 0 || held != 3 * mm || mm > 64LL * (long long)g->n)) rc = -1;
+  if (!rc) {
+    *pid = malloc((2 * (size_t)mm + 1) * sizeof **pid);
+    *xi = malloc((3 * (size_t)mm + 1) * sizeof **xi);
+    rc = *pid && *xi ? 0 : -1;
+  }
+  tb_grains tmp;
+  memset(&tmp, 0, sizeof tmp);
+  tb_grains *h = g;
+  if (!rc && !g->hcx) { /* a reader without wall arrays (tb_state_verify): its own */
+    tmp.cap = g->n, tmp.n = g->n;
+    rc = tb_grains_alloc_history(&tmp, err);
+    h = &tmp;
+  }
+#define GET(name) rc |= rc ? -1 : tb_output_read_array(gh, #name, H5T_NATIVE_DOUBLE, g->n, h->name);
+  TB_GRAINS_HISTORY_FIELDS(GET)
+#undef GET
+  if (!rc) {
+    rc |= tb_output_read_array(gh, "pair_ids", H5T_NATIVE_UINT32, 2 * (size_t)mm, *pid);
+    rc |= tb_output_read_array(gh, "pair_xi", H5T_NATIVE_DOUBLE, 3 * (size_t)mm, *xi);
+  }
+  if (gh >= 0) H5Gclose(gh);
+  const char *bad = rc ? "incomplete" : NULL;
+  if (!bad) {
+    h->n = g->n;
+    if (history_checksum(h, *pid, *xi, (size_t)mm) != stored)
+      bad = "its checksum does not match its contents";
+    for (size_t k = 0; !bad && k < 2 * (size_t)mm; k++)
+      if ((*pid)[k] >= g->n) bad = "a contact with an id beyond the grain count";
+    for (size_t k = 0; !bad && k < 3 * (size_t)mm; k++)
+      if (!isfinite((*xi)[k])) bad = "a non-finite spring displacement";
+#define FIN(name)                                                                                  \
+  for (size_t i = 0; !bad && i < g->n; i++)                                                        \
+    if (!isfinite(h->name[i])) bad = "a non-finite wall history (" #name ")";
+    TB_GRAINS_HISTORY_FIELDS(FIN)
+#undef FIN
+  }
+  if (h == &tmp) tb_grains_free(&tmp);
+  if (bad) {
+    free(*pid), free(*xi);
+    *pid = NULL, *xi = NULL;
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: damaged state: its contact history has %s; refusing to continue from it",
+                      path, bad),
+           -1;
+  }
+  *m = (size_t)mm;
+  return 0;
+}
+
 int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *path, tb_err *err) {
   char tmp[1100];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -128,6 +256,7 @@ int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *pat
   rc |= put_array(gg, "id", H5T_STD_U32LE, H5T_NATIVE_UINT32, g->n, g->id);
   rc |= put_array(gg, "species", H5T_STD_U8LE, H5T_NATIVE_UINT8, g->n, g->species);
   H5Gclose(gg);
+  if (s->model.history) rc |= write_history(f, s);
   if (run) {
     hid_t gr = H5Gcreate2(f, "run", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const long long v[5] = {run->total_steps, run->samples, run->snapshots, run->next_sample,
@@ -315,6 +444,13 @@ int tb_state_verify(const char *path, tb_err *err) {
   }
   g.n = (size_t)n;
   int rc = load_grains(f, path, &g, &step, &builds, err);
+  if (!rc) {
+    uint32_t *pid;
+    double *xi;
+    size_t m;
+    rc = read_history(f, path, &g, &pid, &xi, &m, err) < 0 ? -1 : 0;
+    free(pid), free(xi);
+  }
   H5Fclose(f);
   if (!rc) rc = validate_state(&g, 0, 0, path, step, builds, err);
   tb_grains_free(&g);
@@ -399,6 +535,41 @@ int tb_state_read_run(const char *path, tb_state_run *run, tb_err *err) {
   return rc ? -1 : 0;
 }
 
+/* Each stored contact's displacement into the rebuilt list, found by its grains' ids (in either
+ * order: the vector changes sign with it). */
+static int restore_pairs(tb_sim *s, const uint32_t *pid, const double *xi, size_t m,
+                         const char *path, tb_err *err) {
+  tb_nlist *nl = &s->nl;
+  const size_t n = s->g.n;
+  uint32_t *at = malloc((n + 1) * sizeof *at); /* index of each id */
+  if (!at) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  for (size_t i = 0; i < n; i++) at[s->g.id[i]] = (uint32_t)i;
+  memset(nl->state, 0, nl->npairs * 3 * sizeof(double));
+  int rc = 0;
+  for (size_t q = 0; q < m && !rc; q++) {
+    uint32_t a = at[pid[2 * q]], b = at[pid[2 * q + 1]];
+    double sign = 1.0;
+    if (a > b) {
+      const uint32_t t = a;
+      a = b, b = t, sign = -1.0;
+    }
+    long k = -1;
+    for (uint32_t p = nl->start[a]; p < nl->start[a + 1]; p++)
+      if (nl->j[p] == b) k = (long)p;
+    if (k < 0) {
+      tb_err_add(err, TB_EXIT_INPUT,
+                 "%s: damaged state: a contact between grains %u and %u is not a neighbour "
+                 "pair of the restored positions",
+                 path, pid[2 * q], pid[2 * q + 1]);
+      rc = -1;
+      break;
+    }
+    for (int c = 0; c < 3; c++) nl->state[3 * (size_t)k + c] = sign * xi[3 * q + c];
+  }
+  free(at);
+  return rc ? -1 : 0;
+}
+
 int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
   hid_t f = open_state(path, err);
   if (f < 0) return -1;
@@ -426,9 +597,24 @@ int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
     return tb_err_add(err, TB_EXIT_INPUT, "%s: incomplete or damaged state", path), -1;
   }
   rc = load_grains(f, path, g, &step, &builds, err);
+  uint32_t *pid = NULL;
+  double *xi = NULL;
+  size_t npid = 0;
+  if (!rc) {
+    const int h = read_history(f, path, g, &pid, &xi, &npid, err);
+    if (h < 0) rc = -1;
+    if (h == 1 && s->model.history) { /* cannot happen with the profile stored beside it */
+      tb_err_add(err, TB_EXIT_INPUT,
+                 "%s: holds no contact history, but its profile has the tangential spring", path);
+      rc = -1;
+    }
+  }
   H5Fclose(f);
-  if (rc) return -1;
-  if (validate_state(g, s->radius, s->half_len, path, step, builds, err)) return -1;
+  if (!rc && validate_state(g, s->radius, s->half_len, path, step, builds, err)) rc = -1;
+  if (rc) {
+    free(pid), free(xi);
+    return -1;
+  }
   s->step = (long)step;
   s->contacts = (size_t)contacts;
   /* the list of the last build: from the positions then (xb), in the saved order */
@@ -443,9 +629,14 @@ int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
   memcpy(g->z, g->zb, nn * sizeof(double));
   s->nl.builds = (long)builds - 1;
   if (tb_nlist_build(&s->nl, &s->cells, g, s->step, err)) {
-    free(cur);
+    free(cur), free(pid), free(xi);
     return -1;
   }
+  if (s->model.history && restore_pairs(s, pid, xi, npid, path, err)) {
+    free(cur), free(pid), free(xi);
+    return -1;
+  }
+  free(pid), free(xi);
   size_t moved = 0;
   for (size_t k = 0; k < nn; k++) {
     const uint32_t o = s->cells.perm[k];

@@ -16,7 +16,62 @@ static inline double wall_contact(const tb_pair_law *law, double nx, double ny, 
                            ri * g->qx[i], ri * g->qy[i], ri * g->qz[i], f, t);
 }
 
+/* One wall contact of the general laws; h: the wall's history slot of grain i (x, y, z, step) or
+ * NULL. A slot last updated before the previous step's evaluation belongs to a contact that has
+ * ended, so it starts from zero. */
+static void wall_general(const tb_sim *s, const tb_pair_law *law, double nx, double ny, double nz,
+                         double delta, double vwx, double vwy, double vwz, const tb_grains *g,
+                         size_t i, double *hx, double *hy, double *hz, double *hs, double f[3],
+                         double t[3]) {
+  const double ri = g->rad[i];
+  const double vr[3] = {g->px[i] - vwx, g->py[i] - vwy, g->pz[i] - vwz};
+  const double cw[3] = {ri * g->qx[i], ri * g->qy[i], ri * g->qz[i]};
+  const double ur[3] = {g->vx[i] - vwx, g->vy[i] - vwy, g->vz[i] - vwz};
+  const double uw[3] = {ri * g->wx[i], ri * g->wy[i], ri * g->wz[i]};
+  if (!hx) {
+    tb_contact_general(law, s->dt, nx, ny, nz, delta, vr, cw, ur, uw, NULL, f, t);
+    return;
+  }
+  double xi[3] = {hx[i], hy[i], hz[i]};
+  if (hs[i] < (double)s->step - 1.0) xi[0] = xi[1] = xi[2] = 0.0;
+  tb_contact_general(law, s->dt, nx, ny, nz, delta, vr, cw, ur, uw, xi, f, t);
+  hx[i] = xi[0], hy[i] = xi[1], hz[i] = xi[2], hs[i] = (double)s->step;
+}
+
+/* The walls of grain i under the general laws (tb_walls_grain's geometry). */
+static double walls_grain_general(tb_sim *s, size_t i) {
+  tb_grains *g = &s->g;
+  const double R = s->radius, hl = s->half_len, om = s->omega;
+  const double ri = g->rad[i], x = g->x[i], y = g->y[i], z = g->z[i];
+  const tb_pair_law *law = &s->model.wall[g->species[i]];
+  const int h = s->model.history;
+  double f[3], t[3], fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0, dmax = 0;
+  const double rho2 = y * y + z * z;
+  if (rho2 > (R - ri) * (R - ri)) {
+    const double rho = sqrt(rho2), delta = rho + ri - R;
+    if (delta > 0 && rho > 0) {
+      const double ny = -y / rho, nz = -z / rho, sc = R / rho;
+      wall_general(s, law, 0, ny, nz, delta, 0, -om * z * sc, om * y * sc, g, i, h ? g->hcx : NULL,
+                   g->hcy, g->hcz, g->hcs, f, t);
+      fx += f[0], fy += f[1], fz += f[2], tx += t[0], ty += t[1], tz += t[2];
+      dmax = delta;
+    }
+  }
+  for (int side = -1; side <= 1; side += 2) { /* plate at side L/2, normal -side x */
+    const double delta = side > 0 ? x + ri - hl : -hl - (x - ri);
+    if (!(delta > 0)) continue;
+    wall_general(s, law, -side, 0, 0, delta, 0, -om * z, om * y, g, i, h ? g->hpx : NULL, g->hpy,
+                 g->hpz, g->hps, f, t);
+    fx += f[0], fy += f[1], fz += f[2], tx += t[0], ty += t[1], tz += t[2];
+    dmax = delta > dmax ? delta : dmax;
+  }
+  g->fx[i] += fx, g->fy[i] += fy, g->fz[i] += fz;
+  g->tx[i] += ri * tx, g->ty[i] += ri * ty, g->tz[i] += ri * tz;
+  return dmax / (2.0 * ri);
+}
+
 double tb_walls_grain(tb_sim *s, size_t i) {
+  if (s->model.general) return walls_grain_general(s, i);
   tb_grains *g = &s->g;
   const double R = s->radius, hl = s->half_len, om = s->omega;
   const double ri = g->rad[i], x = g->x[i], y = g->y[i], z = g->z[i];

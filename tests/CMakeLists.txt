@@ -41,3 +41,8 @@ add_test(NAME cli_hard COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_hard.sh $<TARGET_
 # Damaged, foreign and other-version checkpoints refused (format version, checksum, values).
 add_test(NAME cli_checkpoint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_checkpoint.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
+# The history laws through the same checks: Hertz with the tangential spring (per-contact state
+# carried across rebuilds, reorders, thread counts and restarts).
+add_test(NAME test_determinism_history COMMAND test_determinism contact.normal=hertz contact.tangential=spring)
+add_test(NAME test_restart_history COMMAND test_restart contact.normal=hertz contact.tangential=spring)
+set_tests_properties(test_determinism_history test_restart_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")

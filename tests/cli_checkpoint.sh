@@ -45,7 +45,7 @@ case_dir output && cp a.h5 output/a.ckpt && refused output "not a tumble state"
 # 2.
 case_dir version && py "
 import h5py; f = h5py.File('version/a.ckpt', 'r+'); f.attrs['format_version'] = 99" &&
-  refused version "format version 99 .*reads versions 1 to 2"
+  refused version "format version 99 .*reads versions 1 to 3"
 # 3.
 edit_profile() { # dir, python expression on the profile text p
   py "

@@ -69,7 +69,10 @@ static double *run_once(const tb_params *p, int nthreads, int bind, long steps, 
   return out;
 }
 
-int main(void) {
+/* Arguments: --set assignments over the demo scene, e.g. contact.tangential=spring (ctest runs
+ * the paper's law and Hertz with the tangential spring, whose per-contact history is updated by
+ * the thread that owns each pair's block and carried across every rebuild). */
+int main(int argc, char **argv) {
   tb_profile prof;
   tb_err err;
   tb_err_clear(&err);
@@ -79,6 +82,10 @@ int main(void) {
                         "scene.pulse_count=1648"};
   for (size_t k = 0; k < sizeof sets / sizeof *sets; k++)
     tb_params_set(&prof, sets[k], &err);
+  for (int k = 1; k < argc; k++) {
+    tb_params_set(&prof, argv[k], &err);
+    printf("law: %s\n", argv[k]);
+  }
   CHECK(err.count == 0, "profile: %s", err.msg);
   if (err.count) TEST_DONE();
   const long steps = 2000;

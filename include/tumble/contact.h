@@ -36,10 +36,27 @@ typedef struct tb_pair_law {
   double contact_time; /* s, pi / (omega0 sqrt(1 - zeta^2)) */
   double stiff_ratio;  /* gamma_t dt / m_t: explicit damping is unstable above 2 */
   int present;         /* this pair type can occur in the scene */
+  /* the general laws (contact.normal = hertz, contact.tangential = spring): forces.c's general
+   * kernel evaluates F_n = (k + kh sqrt(d)) d - (gamma_n + ch d^(1/4)) v_n, so the linear law has
+   * kh = ch = 0 and Hertz k = gamma_n = 0; the spring's k_t = kt + kth sqrt(d) and its damping
+   * gamma_t = gts + gth d^(1/4) likewise */
+  double kh;  /* N/m^1.5, 4/3 E* sqrt(R*) (Hertz) */
+  double ch;  /* kg/(s m^0.25), C of the Hertz damping C d^(1/4): c(e) sqrt(m* kh) */
+  double kt;  /* N/m, tangential spring stiffness (linear normal law: kt_ratio k) */
+  double kth; /* N/m^1.5, Mindlin's 8 G* sqrt(R*) (Hertz) */
+  double gts; /* kg/s, the spring's damping (linear: gamma_n sqrt(kt/k)) */
+  double gth; /* kg/(s m^0.25), the same for Hertz: ch sqrt(kth / (1.5 kh)) */
+  double impact_speed; /* m/s, the speed at which a Hertz law's contact time is given */
+  double peak_overlap; /* m, the largest overlap of an impact at impact_speed (Hertz) */
+  double linear_time;  /* s, the contact time the linear law of the profile would have */
 } tb_pair_law;
 
 typedef struct tb_contact_model {
   int tangential;              /* tb_tangential_mode */
+  int normal;                  /* tb_normal_law */
+  int history;                 /* 1: the tangential spring keeps a displacement per contact */
+  int general;                 /* 1: forces.c uses the general kernel (any law but the paper's) */
+  double hertz_c;              /* the dimensionless Hertz damping that gives the set e */
   double radius[TB_NSPECIES];  /* m */
   double mass[TB_NSPECIES];    /* kg */
   double inertia[TB_NSPECIES]; /* kg m^2, m d^2 / 10 */
@@ -50,6 +67,13 @@ typedef struct tb_contact_model {
 
 /* Build the per-pair table and dt. present[s] says which species the scene holds. */
 void tb_contact_model_init(tb_contact_model *m, const tb_params *p, const int present[TB_NSPECIES]);
+/* The damped Hertz impact in units of its own scales (u = d / X, s = t / T with
+ * X = (v^2 m/kh)^(2/5), T = sqrt(m/kh) X^(-1/4)): u'' = -(u^1.5 + c u^0.25 u'), u(0) = 0,
+ * u'(0) = 1, to the instant the force returns to zero (F_n >= 0). Gives the restitution, the
+ * contact time s_c, the peak overlap and the peak force (in units of kh X^1.5). */
+void tb_hertz_impact(double c, double *e, double *s_c, double *u_max, double *f_max);
+/* The c that gives restitution e (bisection on tb_hertz_impact); -1 if e cannot be reached. */
+double tb_hertz_damping_for(double e);
 /* Fill k, gamma_n and the derived values of one pair (g_t and stiff_ratio need dt: see init). */
 void tb_pair_law_derive(tb_pair_law *law, const tb_params *p, double r_eff, double m_eff);
 
@@ -81,6 +105,80 @@ static inline double tb_contact_kernel(const tb_pair_law *law, double nx, double
   t[0] = ft_over_vs * (ny * vsz - nz * vsy);
   t[1] = ft_over_vs * (nz * vsx - nx * vsz);
   t[2] = ft_over_vs * (nx * vsy - ny * vsx);
+  return fn;
+}
+
+/* One contact of the general laws (any but the paper's linear spring-dashpot with its dashpot
+ * friction, which the vector kernel of forces.c evaluates): the same inputs as tb_contact_kernel,
+ * the relative velocity of the contact point (vr, cw) at the predicted velocities of the force
+ * evaluation (for the dashpots) and (ur, uw) at the half-step velocities (the ones the drift
+ * moved the grains with, for the spring's displacement: its increment is then the motion of the
+ * contact point over the step), dt, and xi, the contact's spring displacement (m; NULL for the
+ * dashpot friction).
+ *   normal:  F_n = (k + kh sqrt(d)) d - (gamma_n + ch d^(1/4)) v_n, clamped F_n >= 0
+ *   dashpot: F_t = -min(g_t |v_s|, mu F_n) v_s / |v_s|
+ *   spring:  xi is first turned into the contact's tangent plane at its length (the contact has
+ *            rotated since the last step: xi - (xi.n) n, rescaled), then xi += dt u_s,
+ *            F_t = -k_t xi - gamma_t v_s with k_t = kt + kth sqrt(d), gamma_t = gts + gth d^(1/4);
+ *            above mu F_n, F_t is scaled onto the Coulomb limit and xi set to the displacement
+ *            that gives it (xi = -(F_t + gamma_t v_s) / k_t), as in Cundall & Strack and LAMMPS's
+ *            granular pair style. */
+static inline double tb_contact_general(const tb_pair_law *law, double dt, double nx, double ny,
+                                        double nz, double delta, const double vr[3],
+                                        const double cw[3], const double ur[3],
+                                        const double uw[3], double *xi, double f[3], double t[3]) {
+  const double sx = vr[0] - (cw[1] * nz - cw[2] * ny);
+  const double sy = vr[1] - (cw[2] * nx - cw[0] * nz);
+  const double sz = vr[2] - (cw[0] * ny - cw[1] * nx);
+  const double vn = sx * nx + sy * ny + sz * nz;
+  const double sd = sqrt(delta), qd = sqrt(sd);
+  double fn = (law->k + law->kh * sd) * delta - (law->gamma_n + law->ch * qd) * vn;
+  fn = fn > 0.0 ? fn : 0.0;
+  const double vsx = sx - vn * nx, vsy = sy - vn * ny, vsz = sz - vn * nz;
+  double ftx, fty, ftz;
+  const double cap = law->mu * fn;
+  if (xi) {
+    /* the displacement in the current tangent plane, at its length */
+    const double xn = xi[0] * nx + xi[1] * ny + xi[2] * nz;
+    const double old2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
+    double ex = xi[0] - xn * nx, ey = xi[1] - xn * ny, ez = xi[2] - xn * nz;
+    const double new2 = ex * ex + ey * ey + ez * ez;
+    if (new2 > 0.0 && new2 != old2) {
+      const double r = sqrt(old2 / new2);
+      ex *= r, ey *= r, ez *= r;
+    }
+    /* the contact point's tangential motion over the step, at the drift's velocities */
+    const double ux = ur[0] - (uw[1] * nz - uw[2] * ny);
+    const double uy = ur[1] - (uw[2] * nx - uw[0] * nz);
+    const double uz = ur[2] - (uw[0] * ny - uw[1] * nx);
+    const double un = ux * nx + uy * ny + uz * nz;
+    ex += dt * (ux - un * nx), ey += dt * (uy - un * ny), ez += dt * (uz - un * nz);
+    const double kt = law->kt + law->kth * sd, gt = law->gts + law->gth * qd;
+    ftx = -kt * ex - gt * vsx, fty = -kt * ey - gt * vsy, ftz = -kt * ez - gt * vsz;
+    const double f2 = ftx * ftx + fty * fty + ftz * ftz;
+    if (f2 > cap * cap) { /* sliding: onto the Coulomb limit, the spring with it */
+      const double r = f2 > 0.0 ? cap / sqrt(f2) : 0.0;
+      ftx *= r, fty *= r, ftz *= r;
+      const double ik = kt > 0.0 ? 1.0 / kt : 0.0;
+      ex = -(ftx + gt * vsx) * ik, ey = -(fty + gt * vsy) * ik, ez = -(ftz + gt * vsz) * ik;
+    }
+    xi[0] = ex, xi[1] = ey, xi[2] = ez;
+  } else {
+    const double vs = sqrt(vsx * vsx + vsy * vsy + vsz * vsz);
+    double ft_over_vs = 0.0;
+    if (vs > 0.0) {
+      const double visc = law->g_t * vs;
+      ft_over_vs = (visc < cap ? visc : cap) / vs;
+    }
+    ftx = -ft_over_vs * vsx, fty = -ft_over_vs * vsy, ftz = -ft_over_vs * vsz;
+  }
+  f[0] = fn * nx + ftx;
+  f[1] = fn * ny + fty;
+  f[2] = fn * nz + ftz;
+  /* t = F_t x n: the torque on i is R_i t, on j R_j t */
+  t[0] = fty * nz - ftz * ny;
+  t[1] = ftz * nx - ftx * nz;
+  t[2] = ftx * ny - fty * nx;
   return fn;
 }
 

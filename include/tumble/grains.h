@@ -27,6 +27,11 @@ typedef struct tb_grains {
   uint32_t *id;         /* permanent id: index at creation */
   double *x0, *y0, *z0; /* m, initial position */
   double *xb, *yb, *zb; /* m, position at the last neighbour-list build */
+  /* wall contact history of the tangential spring (tb_grains_alloc_history; NULL otherwise): the
+   * spring displacement (m) of the grain's contact with the cylinder (hc*) and with an end plate
+   * (hp*; a grain is shorter than the drum, so it touches one plate at a time), and the step of
+   * its last update (hcs, hps: a contact not updated in the previous step has ended) */
+  double *hcx, *hcy, *hcz, *hcs, *hpx, *hpy, *hpz, *hps;
   /* scratch for permutations (one spare array of each element type) */
   double *spare_d;
   uint32_t *spare_u32;
@@ -45,7 +50,11 @@ typedef struct tb_grains {
   X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx) X(fy) X(fz)   \
       X(tx) X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb) X(yb) X(zb)
 
+#define TB_GRAINS_HISTORY_FIELDS(X) X(hcx) X(hcy) X(hcz) X(hcs) X(hpx) X(hpy) X(hpz) X(hps)
+
 int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err);
+/* Add the wall-history arrays (zero), permuted with the rest from then on. */
+int tb_grains_alloc_history(tb_grains *g, tb_err *err);
 void tb_grains_free(tb_grains *g);
 /* Reorder every per-grain array: new index k takes old index perm[k]. */
 void tb_grains_permute(tb_grains *g, const uint32_t *perm);

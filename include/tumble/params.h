@@ -11,7 +11,17 @@
 
 typedef enum { TB_SCENE_PULSE = 0, TB_SCENE_MONO = 1, TB_SCENE_MIXED = 2 } tb_scene_kind;
 typedef enum { TB_STIFF_CORRECTED = 0, TB_STIFF_PRINTED = 1 } tb_stiffness_law;
-typedef enum { TB_TANG_IMPLICIT = 0, TB_TANG_EXPLICIT = 1, TB_TANG_LIMITED = 2 } tb_tangential_mode;
+/* The tangential law: the paper's viscous friction (a dashpot capped at mu F_n) under one of three
+ * treatments of its stiff viscosity, or a tangential spring with per-contact history (Cundall &
+ * Strack; Mindlin's stiffness with the Hertz normal law). */
+typedef enum {
+  TB_TANG_IMPLICIT = 0,
+  TB_TANG_EXPLICIT = 1,
+  TB_TANG_LIMITED = 2,
+  TB_TANG_SPRING = 3
+} tb_tangential_mode;
+/* The normal law: the paper's linear spring-dashpot or Hertz's with damping that keeps e. */
+typedef enum { TB_NORMAL_LINEAR = 0, TB_NORMAL_HERTZ = 1 } tb_normal_law;
 typedef enum { TB_DAMP_LINEAR = 0, TB_DAMP_CLAMPED = 1 } tb_damping_rule;
 typedef enum { TB_SMALL = 0, TB_LARGE = 1, TB_NSPECIES = 2 } tb_species;
 
@@ -46,6 +56,11 @@ typedef struct tb_params {
   int tangential;      /* tb_tangential_mode */
   int damping;         /* tb_damping_rule: how gamma_n follows from the restitution */
   double coordination; /* contacts per grain that the stable tangential treatments allow for */
+  int normal;          /* tb_normal_law */
+  double youngs;       /* Pa, Young's modulus of grains and walls (Hertz) */
+  double poisson;      /* Poisson ratio of grains and walls (Hertz, Mindlin) */
+  double kt_ratio;     /* k_t / k_n of the tangential spring with the linear normal law */
+  double impact_speed; /* m/s, typical impact speed for the Hertz contact time; 0 = drum wall */
   /* [time] */
   double steps_per_contact; /* dt = shortest contact time / this */
   double dt;                /* s; > 0 overrides steps_per_contact */

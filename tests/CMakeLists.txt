@@ -10,7 +10,7 @@ endforeach()
 # The analytic single-contact cases have one to a few grains: a second thread only adds barrier
 # waits (and, on a loaded machine, spinning), so they run on one. The parallel paths are covered by
 # test_determinism, test_neighbor, test_sort, test_rest and the command-line tests.
-set_tests_properties(test_impact test_energy test_sliding test_wall_carry PROPERTIES
+set_tests_properties(test_impact test_energy test_sliding test_wall_carry test_laws PROPERTIES
   ENVIRONMENT "OMP_NUM_THREADS=1")
 # Command-line tests (bad input, demo scene) run the built program through a shell script.
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:tumble>

@@ -1,7 +1,11 @@
 /* A sphere launched sliding without spin on a flat wall with Coulomb friction (SPEC §2): while it
  * slides dv/dt = -mu g and r dw/dt = 5/2 mu g, so the slip v - r w falls as v0 - 7/2 mu g t and it
  * rolls from t_r = 2 v0 / (7 mu g) on at v = 5/7 v0, w = v / r. Checked for all three treatments
- * of the stiff tangential dashpot (implicit, explicit, limited). */
+ * of the stiff tangential dashpot (implicit, explicit, limited) and for the tangential spring with
+ * the linear and the Hertz normal law. The spring stores mu m g / k_t when the sliding ends and
+ * gives it back as a damped elastic oscillation of the contact point (amplitude about
+ * 7/2 mu g / omega_t, decaying in ~10 ms): the slip after the transition is bounded by 1e-2 v0
+ * there instead of 1e-3 v0, and the first instant of slip < 1e-3 v0 is not asserted. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -9,7 +13,7 @@
 #include "check.h"
 #include "tumble/sim.h"
 
-static const char *mode_name[] = {"implicit", "explicit", "limited"};
+static const char *mode_name[] = {"implicit", "explicit", "limited", "spring", "hertz+spring"};
 
 typedef struct slide {
   double t_thr;        /* s, first time the slip is below 1e-3 v0 */
@@ -40,7 +44,8 @@ static int run_slide(int mode, double v0, double mu, slide *out) {
   prof.p.rotation_rate = 0;
   prof.p.gravity = 9.81;
   prof.p.mu = mu;
-  prof.p.tangential = mode;
+  prof.p.tangential = mode > TB_TANG_SPRING ? TB_TANG_SPRING : mode;
+  if (mode > TB_TANG_SPRING) prof.p.normal = TB_NORMAL_HERTZ;
   const int present[TB_NSPECIES] = {1, 0};
   tb_sim s;
   tb_err err;
@@ -52,7 +57,7 @@ static int run_slide(int mode, double v0, double mu, slide *out) {
   const tb_pair_law *law = &s.model.wall[TB_SMALL];
   const double r = s.model.radius[TB_SMALL], m = s.model.mass[TB_SMALL], g = prof.p.gravity;
   /* resting at the static overlap m g / k: no normal oscillation, N = m g from the start */
-  const double z0 = -s.radius + r - m * g / law->k;
+  const double z0 = -s.radius + r - (law->kh > 0 ? pow(m * g / law->kh, 2.0 / 3.0) : m * g / law->k);
   tb_sim_set_grain(&s, 0, TB_SMALL, -0.12, 0, z0, v0, 0, 0);
   int rc = -1;
   if (tb_sim_start(&s, &err)) goto done;
@@ -95,7 +100,8 @@ int main(void) {
   const double t_r = 2 * v0 / (7 * mu * g);
   printf("analytic: t_r = %.6f s, v = %.6f m/s, w = %.3f rad/s, deceleration %.4f m/s^2\n", t_r,
          5.0 / 7.0 * v0, 5.0 / 7.0 * v0 / r, mu * g);
-  for (int mode = 0; mode < 3; mode++) {
+  for (int mode = 0; mode < 5; mode++) {
+    const int spring = mode >= TB_TANG_SPRING;
     slide res;
     char what[128];
     if (run_slide(mode, v0, mu, &res)) {
@@ -112,7 +118,7 @@ int main(void) {
     /* the threshold is crossed 1e-3 / (7/2 mu g) = 1e-4 s (0.1 %) before t_r in the exact solution
      */
     snprintf(what, sizeof what, "%s: time the slip falls below 1e-3 v0 (s)", mode_name[mode]);
-    CHECK_REL(res.t_thr, t_r, 0.01, what);
+    if (!spring) CHECK_REL(res.t_thr, t_r, 0.01, what);
     snprintf(what, sizeof what, "%s: zero of the fitted slip line (s)", mode_name[mode]);
     CHECK_REL(res.t_fit, t_r, 0.01, what);
     snprintf(what, sizeof what, "%s: deceleration while sliding, mu g (m/s^2)", mode_name[mode]);
@@ -121,8 +127,9 @@ int main(void) {
     CHECK_REL(res.v_end, 5.0 / 7.0 * v0, 0.01, what);
     snprintf(what, sizeof what, "%s: spin w = v / r (rad/s)", mode_name[mode]);
     CHECK_REL(res.w_end, 5.0 / 7.0 * v0 / r, 0.01, what);
-    CHECK(res.slip_after < 1e-3 * v0, "%s: slip %.3e m/s after the transition, want < 1e-3 v0",
-          mode_name[mode], res.slip_after);
+    CHECK(res.slip_after < (spring ? 1e-2 : 1e-3) * v0,
+          "%s: slip %.3e m/s after the transition, want < %g v0", mode_name[mode], res.slip_after,
+          spring ? 1e-2 : 1e-3);
     CHECK(res.z_drift < 1e-6, "%s: the grain moved %.3e m off its resting height, want < 1 um",
           mode_name[mode], res.z_drift);
   }

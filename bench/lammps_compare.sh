@@ -5,7 +5,9 @@
 # 2 threads; prints both throughputs (particle-steps/s, medians of REPEAT runs) and the ratio.
 # Where the models differ is written in bench/in.drum-model.lmp (one wall fix per species group;
 # the tangential dashpot is explicit in both, tumble's default).
-# usage: bench/lammps_compare.sh [TUMBLE] [PROFILE] [STEPS] [REPEAT]
+# With HM=1 both run Hertz-Mindlin instead (tumble: --set contact.normal=hertz
+# --set contact.tangential=spring; LAMMPS: bench/in.drum-hm.lmp, hertz/material + mindlin).
+# usage: [HM=1] bench/lammps_compare.sh [TUMBLE] [PROFILE] [STEPS] [REPEAT]
 #   e.g. bench/lammps_compare.sh build-perf/tumble profiles/pulse-L60.ini 2000 5
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
@@ -13,6 +15,11 @@ TUMBLE=${1:-build-perf/tumble}
 PROFILE=${2:-profiles/pulse-L60.ini}
 STEPS=${3:-2000}
 REPEAT=${4:-5}
+HM=${HM:-0}
+LAW=""; LMPIN="$here/in.drum.lmp"
+if [ "$HM" = 1 ]; then
+  LAW="--set contact.normal=hertz --set contact.tangential=spring"; LMPIN="$here/in.drum-hm.lmp"
+fi
 LMP=$(command -v lmp || command -v lmp_mpi || command -v lmp_serial)
 work=${TMPDIR:-/tmp}/tumble-lammps.$$
 mkdir -p "$work"
@@ -20,16 +27,19 @@ trap 'rm -rf "$work"' EXIT
 echo "# machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), $(nproc) CPUs; $(uptime | sed 's/.*load/load/')"
 echo "# LAMMPS: $("$LMP" -h | grep -m1 'Large-scale' | sed 's/.*Simulator - //'), $LMP; tumble: $TUMBLE"
 # 1. the settled bed (tumble settles it, or reads its cache) written for LAMMPS
-"$TUMBLE" bench "$PROFILE" --threads 1 --steps 10 --repeat 1 --write-lammps "$work/bed.data" \
+echo "# law: $([ "$HM" = 1 ] && echo "Hertz-Mindlin ($LAW; LAMMPS $LMPIN)" || echo "the paper's (LAMMPS $LMPIN)")"
+# shellcheck disable=SC2086
+"$TUMBLE" bench "$PROFILE" $LAW --threads 1 --steps 10 --repeat 1 --write-lammps "$work/bed.data" \
   > /dev/null 2> "$work/tumble.err"
 # 2. interleaved, so that both codes see the same load on a shared machine: per repeat, tumble on
 #    np threads then LAMMPS on np ranks (processor grid cut along the drum axis: 2x1x1 is the fast one)
 ROOT=""; [ "$(id -u)" = 0 ] && ROOT="--allow-run-as-root"
 for r in $(seq "$REPEAT"); do
   for np in 1 2; do
-    "$TUMBLE" bench "$PROFILE" --threads "$np" --steps "$STEPS" --repeat 1 --bind cores \
+    # shellcheck disable=SC2086
+    "$TUMBLE" bench "$PROFILE" $LAW --threads "$np" --steps "$STEPS" --repeat 1 --bind cores \
       --json "$work/tumble.$np.$r.json" > "$work/tumble.$np.$r.txt" 2>> "$work/tumble.err"
-    mpirun $ROOT --oversubscribe -np "$np" --bind-to core "$LMP" -in "$here/in.drum.lmp" -var here "$here" \
+    mpirun $ROOT --oversubscribe -np "$np" --bind-to core "$LMP" -in "$LMPIN" -var here "$here" \
       -var data "$work/bed.data" -var px "$np" -var warm 100 -var steps "$STEPS" \
       -log "$work/lmp.$np.$r.log" -screen none > /dev/null
     grep 'Loop time' "$work/lmp.$np.$r.log" | tail -1 >> "$work/lmp.$np.txt"

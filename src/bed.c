@@ -472,7 +472,14 @@ int tb_bed_write_lammps(const tb_bed *b, const tb_sim *s, const char *path, tb_e
           "variable omega equal %.17g\nvariable radius equal %.17g\nvariable halflen equal %.17g\n"
           "variable gravity equal %.17g\n",
           s->p.mu, s->dt, s->p.skin, s->omega, s->radius, s->half_len, s->p.gravity);
-  if (fclose(f) != 0) return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot write", vpath), -1;
+  /* Hertz-Mindlin (bench/in.drum-hm.lmp): pair_style granular hertz/material E e nu with damping
+   * coeff_restitution, tangential mindlin NULL x_gammat mu, whose tangential damping is x_gammat
+   * times the normal one: tumble's gth / ch = sqrt(8 G* / (2 E*)) */
+  const tb_pair_law *l0 = &m->pair[0][0];
+  fprintf(f,
+          "variable youngs equal %.17g\nvariable poisson equal %.17g\nvariable restitution equal "
+          "%.17g\nvariable xt_hm equal %.17g\n",
+          s->p.youngs, s->p.poisson, s->p.restitution, l0->ch > 0 ? l0->gth / l0->ch : 0.0);
   return 0;
 }
 

@@ -12,7 +12,9 @@
 #     byte did not matter (padding, free space), continues to exactly the state of the undamaged
 #     restart; never a crash, never a different state;
 #  7. a read that never returns (injected) is stopped by the read watchdog, and so is the file on
-#     which libhdf5 1.10 loops forever (found by fuzz_bed).
+#     which libhdf5 1.10 loops forever (found by fuzz_bed);
+#  8. a checkpoint of the tangential spring (format 3, group history): it continues; a changed
+#     spring displacement is refused by the history's checksum, a missing history group by name.
 # usage: cli_checkpoint.sh TUMBLE SOURCE_DIR
 set -u
 T=$(realpath "$1")
@@ -119,4 +121,20 @@ start=$(date +%s)
 rc=$?; took=$(( $(date +%s) - start ))
 [ $rc -eq 2 ] && [ $took -lt 30 ] || fail "known: exit $rc after $took s: $(tail -2 known/log)"
 echo "known libhdf5 hang file: exit $rc after $took s ($(grep -v '^WARN' known/log | tail -1 | cut -c1-100))"
+# 8. contact history
+mkdir hist && (cd hist && "$T" run "$P" --steps 200 --threads 1 -o a.h5 --set contact.normal=hertz \
+  --set contact.tangential=spring > log 2>&1) || fail "history base run: $(tail -2 hist/log)"
+py "
+import h5py; h = h5py.File('hist/a.ckpt', 'r')['history']
+assert h.attrs['pairs'] > 100 and h['pair_xi'].shape[0] == 3 * h.attrs['pairs'], 'history group'
+print('history group:', h.attrs['pairs'], 'contacts with a spring')" || fail "no history group"
+hist_case() { mkdir "$1" && cp hist/a.h5 hist/a.ckpt "$1/"; }
+hist_case histok && (cd histok && "$T" run --restart a.ckpt --steps 300 --threads 1 > log 2>&1) ||
+  fail "history checkpoint does not continue: $(tail -2 histok/log)"
+hist_case histval && py "
+import h5py; import numpy as np; d = h5py.File('histval/a.ckpt', 'r+')['history/pair_xi']; a = d[:]; a[np.argmax(abs(a))] *= 1.5; d[...] = a" &&
+  refused histval "contact history has its checksum does not match"
+hist_case histgone && py "
+import h5py; f = h5py.File('histgone/a.ckpt', 'r+'); del f['history']" &&
+  refused histgone "holds no contact history"
 echo "cli_checkpoint: damaged, foreign and other-version checkpoints refused"

@@ -77,6 +77,17 @@ msg=$("$tumble" check "$good" 2>&1)
 rc=$?
 [ "$rc" -eq 0 ] && ok || bad "check $good: exit $rc: $msg"
 grep -q '11932' <<< "$msg" && ok || bad "check $good does not print 11932"
+# The general laws: check prints the Hertz damping, the contact time at the impact speed, k_t and
+# steps per contact; a tangential spring too stiff for dt is warned about; a bad law name refused.
+msg=$("$tumble" check "$good" --set contact.normal=hertz --set contact.tangential=spring 2>&1)
+grep -q 'Hertz: E = 440000 Pa, nu = 0.25, damping c = 0.0766' <<< "$msg" &&
+  grep -qE '^  small-small +0.001244 +30.0 ' <<< "$msg" && grep -q 'k_t(N/m)' <<< "$msg" && ok ||
+  bad "check with Hertz-Mindlin: $msg"
+msg=$("$tumble" check "$good" --set contact.tangential=spring --set contact.kt_ratio=10 --set time.steps_per_contact=12 2>&1)
+grep -q 'WARNING: the tangential spring of small-small contacts oscillates in' <<< "$msg" && ok ||
+  bad "no warning for a stiff tangential spring: $msg"
+msg=$("$tumble" check "$good" --set contact.normal=mindlin 2>&1)
+[ $? -eq 2 ] && grep -q 'linear | hertz' <<< "$msg" && ok || bad "unknown normal law: $msg"
 
 # An existing output is kept without --force (exit 2, the message names it and --force), replaced
 # with --force. -o o writes o.series.csv + o.final.csv (CSV output) or o (HDF5 output): all exist.

@@ -473,8 +473,8 @@ int tb_bed_write_lammps(const tb_bed *b, const tb_sim *s, const char *path, tb_e
           "variable gravity equal %.17g\n",
           s->p.mu, s->dt, s->p.skin, s->omega, s->radius, s->half_len, s->p.gravity);
   /* Hertz-Mindlin (bench/in.drum-hm.lmp): pair_style granular hertz/material E e nu with damping
-   * coeff_restitution, tangential mindlin NULL x_gammat mu, whose tangential damping is x_gammat
-   * times the normal one: tumble's gth / ch = sqrt(8 G* / (2 E*)) */
+   * tsuji (e given, its coefficient from Tsuji's fit), tangential mindlin NULL x_gammat mu, whose
+   * tangential damping is x_gammat times the normal one: tumble's gth / ch = sqrt(8 G* / (2 E*)) */
   const tb_pair_law *l0 = &m->pair[0][0];
   fprintf(f,
           "variable youngs equal %.17g\nvariable poisson equal %.17g\nvariable restitution equal "

@@ -38,6 +38,7 @@ typedef struct chunk {
   double ov[TB_CHUNK];                        /* (R_i + R_j)^2 - r^2 > 0 in contact */
   int32_t ki[TB_CHUNK + 8], kj[TB_CHUNK + 8]; /* pairs in contact (+8: vector stores) */
   int32_t kt[TB_CHUNK + 8];                   /* their law: 2 species_i + species_j */
+  int32_t kk[TB_CHUNK + 8];                   /* their list index (general laws with state) */
   double kdx[TB_CHUNK + 8], kdy[TB_CHUNK + 8], kdz[TB_CHUNK + 8]; /* their x_i - x_j */
   double kr2[TB_CHUNK + 8], kri[TB_CHUNK + 8], krj[TB_CHUNK + 8]; /* |x_i - x_j|^2, R_i, R_j */
   double fx[TB_CHUNK], fy[TB_CHUNK], fz[TB_CHUNK];
@@ -62,9 +63,14 @@ static inline __m512d take_first(const double *restrict a, uint32_t base, int wi
 #endif
 
 /* The pairs ci[0..n), cj[0..n) (slices of the list: ci non-decreasing). */
-static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk *restrict c,
-                      const uint32_t *restrict ci, const uint32_t *restrict cj, int n,
-                      tb_block_diag *d) {
+/* Steps 1 and 2 of a chunk: the overlaps of the listed pairs ci[0..n), cj[0..n) (slices of the
+ * list from index kbase: ci non-decreasing) and the packing of those in contact; returns how many.
+ * With st (the tangential spring's state), the contacts' list indices go to c->kk and a listed
+ * pair out of contact has its displacement cleared: that contact has ended. Inlined into both
+ * callers, so the paper's law (st = NULL) compiles without the state code. */
+static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uint32_t *restrict ci,
+                             const uint32_t *restrict cj, int n, uint32_t kbase,
+                             double *restrict st) {
   const double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z, *restrict rad = g->rad;
   const uint8_t *restrict sp = g->species;
   int m = 0;
@@ -93,6 +99,15 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
                                      _mm512_mul_pd(dz, dz));
     const __m512d ov = _mm512_sub_pd(_mm512_mul_pd(rs, rs), r2);
     const __mmask8 hit = _mm512_mask_cmp_pd_mask(live, ov, zero, _CMP_GT_OQ);
+    if (st) {
+      for (unsigned miss = (unsigned)(live & ~hit); miss; miss &= miss - 1) {
+        double *x = st + 3 * (size_t)(kbase + (uint32_t)q + (uint32_t)__builtin_ctz(miss));
+        x[0] = x[1] = x[2] = 0.0;
+      }
+      const __m256i kv = _mm256_add_epi32(_mm256_set1_epi32((int)(kbase + (uint32_t)q)),
+                                          _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+      _mm256_storeu_si256((__m256i *)(c->kk + m), _mm256_maskz_compress_epi32(hit, kv));
+    }
     if (!hit) continue;
     /* species are bytes: gather 32-bit words at byte offsets and keep the low byte (grains.c
      * pads the species array so the last word stays inside it) */
@@ -130,10 +145,46 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
     c->ki[m] = (int32_t)i, c->kj[m] = (int32_t)j, c->kt[m] = 2 * sp[i] + sp[j];
     c->kdx[m] = dx, c->kdy[m] = dy, c->kdz[m] = dz, c->kr2[m] = dx * dx + dy * dy + dz * dz;
     c->kri[m] = rad[i], c->krj[m] = rad[j];
+    if (st) {
+      c->kk[m] = (int32_t)(kbase + (uint32_t)q);
+      if (!(c->ov[q] > 0.0)) {
+        double *x = st + 3 * (size_t)(kbase + (uint32_t)q);
+        x[0] = x[1] = x[2] = 0.0;
+      }
+    }
     m += c->ov[q] > 0.0;
   }
 #endif
+  return m;
+}
+
+/* Step 4 of a chunk: the m contacts' forces and torques added to both grains in list order
+ * (scalar: i and j repeat inside a chunk), the largest overlap and the contact count. */
+static inline void chunk_add(tb_grains *restrict g, const chunk *restrict c, int m,
+                             tb_block_diag *d) {
+  /* 4. accumulate in list order (scalar: i and j repeat inside a chunk) */
+  double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
+  double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
+  for (int q = 0; q < m; q++) {
+    const int32_t i = c->ki[q], j = c->kj[q];
+    fx[i] += c->fx[q], fy[i] += c->fy[q], fz[i] += c->fz[q];
+    tx[i] += c->tix[q], ty[i] += c->tiy[q], tz[i] += c->tiz[q];
+    fx[j] -= c->fx[q], fy[j] -= c->fy[q], fz[j] -= c->fz[q];
+    tx[j] += c->tjx[q], ty[j] += c->tjy[q], tz[j] += c->tjz[q];
+    if (c->ratio[q] > d->max_ratio)
+      d->max_ratio = c->ratio[q], d->i = (uint32_t)i, d->j = (uint32_t)j;
+  }
+  d->contacts += (uint32_t)m;
+}
+
+static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk *restrict c,
+                      const uint32_t *restrict ci, const uint32_t *restrict cj, int n,
+                      tb_block_diag *d) {
+  const int m = chunk_pack(g, c, ci, cj, n, 0, NULL);
   if (m == 0) return;
+#if defined(__AVX512F__)
+  const __m512d zero = _mm512_setzero_pd();
+#endif
   /* 3. the contact law (vector); see tb_contact_kernel for the equations */
   const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
   const double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
@@ -240,64 +291,60 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
     c->ratio[q] = delta / rs; /* overlap over the pair's mean diameter */
   }
 #endif
-  /* 4. accumulate in list order (scalar: i and j repeat inside a chunk) */
-  double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
-  double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
-  for (int q = 0; q < m; q++) {
-    const int32_t i = c->ki[q], j = c->kj[q];
-    fx[i] += c->fx[q], fy[i] += c->fy[q], fz[i] += c->fz[q];
-    tx[i] += c->tix[q], ty[i] += c->tiy[q], tz[i] += c->tiz[q];
-    fx[j] -= c->fx[q], fy[j] -= c->fy[q], fz[j] -= c->fz[q];
-    tx[j] += c->tjx[q], ty[j] += c->tjy[q], tz[j] += c->tjz[q];
-    if (c->ratio[q] > d->max_ratio)
-      d->max_ratio = c->ratio[q], d->i = (uint32_t)i, d->j = (uint32_t)j;
-  }
-  d->contacts += (uint32_t)m;
+  chunk_add(g, c, m, d);
 }
 
-/* The general laws (Hertz, the tangential spring: tb_contact_general) over the pairs [k0, k1) of
- * the list, one scalar pass that adds each contact's force in list order, as chunk_run does. A
- * listed pair out of contact has its spring displacement cleared: the contact has ended. */
-static void pairs_general(tb_sim *s, uint32_t k0, uint32_t k1, tb_block_diag *d) {
-  tb_grains *restrict g = &s->g;
-  const tb_nlist *nl = &s->nl;
-  const uint32_t *restrict li = nl->i, *restrict lj = nl->j;
-  double *restrict st = s->model.history ? nl->state : NULL;
+/* A chunk of the general laws (Hertz, the tangential spring: tb_contact_general): the same packing
+ * and accumulation as chunk_run, with the law evaluated contact by contact (scalar) on the packed
+ * contacts; the spring's displacement of contact q lives at st + 3 kk[q]. */
+__attribute__((noinline)) static void chunk_general(const tb_sim *s, chunk *restrict c, const uint32_t *restrict ci,
+                          const uint32_t *restrict cj, int n, uint32_t kbase, tb_block_diag *d) {
+  tb_grains *restrict g = (tb_grains *)&s->g;
+  double *restrict st = s->model.history ? s->nl.state : NULL;
+  const int m = chunk_pack(g, c, ci, cj, n, kbase, st);
+  if (m == 0) return;
   const double dt = s->dt;
-  const double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z, *restrict rad = g->rad;
-  const uint8_t *restrict sp = g->species;
-  double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
-  double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
-  const tb_pair_law *laws[4] = {&s->model.pair[0][0], &s->model.pair[0][1], &s->model.pair[1][0],
-                                &s->model.pair[1][1]};
-  for (uint32_t k = k0; k < k1; k++) {
-    const uint32_t i = li[k], j = lj[k];
-    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-    const double ri = rad[i], rj = rad[j], rs = ri + rj;
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    if (!(rs * rs - r2 > 0.0)) {
-      if (st) st[3 * (size_t)k] = st[3 * (size_t)k + 1] = st[3 * (size_t)k + 2] = 0.0;
-      continue;
-    }
-    const double dist = sqrt(r2), inv = 1.0 / dist, delta = rs - dist;
-    const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-    const double vr[3] = {g->px[i] - g->px[j], g->py[i] - g->py[j], g->pz[i] - g->pz[j]};
-    const double cw[3] = {ri * g->qx[i] + rj * g->qx[j], ri * g->qy[i] + rj * g->qy[j],
-                          ri * g->qz[i] + rj * g->qz[j]};
-    const double ur[3] = {g->vx[i] - g->vx[j], g->vy[i] - g->vy[j], g->vz[i] - g->vz[j]};
-    const double uw[3] = {ri * g->wx[i] + rj * g->wx[j], ri * g->wy[i] + rj * g->wy[j],
-                          ri * g->wz[i] + rj * g->wz[j]};
-    double f[3], t[3];
-    tb_contact_general(laws[2 * sp[i] + sp[j]], dt, nx, ny, nz, delta, vr, cw, ur, uw,
-                       st ? st + 3 * (size_t)k : NULL, f, t);
-    fx[i] += f[0], fy[i] += f[1], fz[i] += f[2];
-    tx[i] += ri * t[0], ty[i] += ri * t[1], tz[i] += ri * t[2];
-    fx[j] -= f[0], fy[j] -= f[1], fz[j] -= f[2];
-    tx[j] += rj * t[0], ty[j] += rj * t[1], tz[j] += rj * t[2];
-    const double ratio = delta / rs;
-    if (ratio > d->max_ratio) d->max_ratio = ratio, d->i = i, d->j = j;
-    d->contacts++;
+  /* the four pair laws as small arrays indexed by 2 s_i + s_j (vector gathers) */
+  double Lk[4], Lkh[4], Lgn[4], Lch[4], Lmu[4], Lgt[4], Lkt[4], Lkth[4], Lgts[4], Lgth[4];
+  for (int a = 0; a < 4; a++) {
+    const tb_pair_law *l = &s->model.pair[a >> 1][a & 1];
+    Lk[a] = l->k, Lkh[a] = l->kh, Lgn[a] = l->gamma_n, Lch[a] = l->ch, Lmu[a] = l->mu;
+    Lgt[a] = l->g_t, Lkt[a] = l->kt, Lkth[a] = l->kth, Lgts[a] = l->gts, Lgth[a] = l->gth;
   }
+  /* one contact per lane (the law is branch-free); the spring's or the dashpot's loop */
+#define GENERAL_CONTACT(SPRING)                                                                    \
+  for (int q = 0; q < m; q++) {                                                                    \
+    const int32_t i = c->ki[q], j = c->kj[q];                                                      \
+    const double ri = c->kri[q], rj = c->krj[q], rs = ri + rj;                                     \
+    const double dist = sqrt(c->kr2[q]), inv = 1.0 / dist, delta = rs - dist;                      \
+    const double nx = c->kdx[q] * inv, ny = c->kdy[q] * inv, nz = c->kdz[q] * inv;                 \
+    const tb_v3 vr = {g->px[i] - g->px[j], g->py[i] - g->py[j], g->pz[i] - g->pz[j]};              \
+    const tb_v3 cw = {ri * g->qx[i] + rj * g->qx[j], ri * g->qy[i] + rj * g->qy[j],                \
+                      ri * g->qz[i] + rj * g->qz[j]};                                              \
+    const tb_v3 ur = {g->vx[i] - g->vx[j], g->vy[i] - g->vy[j], g->vz[i] - g->vz[j]};              \
+    const tb_v3 uw = {ri * g->wx[i] + rj * g->wx[j], ri * g->wy[i] + rj * g->wy[j],                \
+                      ri * g->wz[i] + rj * g->wz[j]};                                              \
+    const int32_t a = c->kt[q];                                                                    \
+    const tb_law_coef law = {Lk[a],  Lkh[a], Lgn[a],  Lch[a],  Lmu[a],                             \
+                             Lgt[a], Lkt[a], Lkth[a], Lgts[a], Lgth[a]};                           \
+    const size_t k3 = 3 * (size_t)c->kk[q];                                                        \
+    const tb_v3 xi = SPRING ? (tb_v3){st[k3], st[k3 + 1], st[k3 + 2]} : (tb_v3){0, 0, 0};          \
+    const tb_ft r = tb_contact_general(law, SPRING, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);    \
+    if (SPRING) st[k3] = r.xx, st[k3 + 1] = r.xy, st[k3 + 2] = r.xz;                               \
+    c->fx[q] = r.fx, c->fy[q] = r.fy, c->fz[q] = r.fz;                                             \
+    c->tix[q] = ri * r.tx, c->tiy[q] = ri * r.ty, c->tiz[q] = ri * r.tz;                           \
+    c->tjx[q] = rj * r.tx, c->tjy[q] = rj * r.ty, c->tjz[q] = rj * r.tz;                           \
+    c->ratio[q] = delta / rs;                                                                      \
+  }
+  if (st) {
+#pragma omp simd
+    GENERAL_CONTACT(1)
+  } else {
+#pragma omp simd
+    GENERAL_CONTACT(0)
+  }
+#undef GENERAL_CONTACT
+  chunk_add(g, c, m, d);
 }
 
 static void block_pairs(tb_sim *s, const law_table *L, int b) {
@@ -308,14 +355,13 @@ static void block_pairs(tb_sim *s, const law_table *L, int b) {
   const uint32_t i0 = tb_cells_layer_begin(&s->cells, b),
                  i1 = tb_cells_layer_begin(&s->cells, b + 1);
   const uint32_t k1 = nl->start[i1];
-  if (s->model.general) { /* decided once per block: the paper's law never sees this branch */
-    pairs_general(s, nl->start[i0], k1, &d);
-    s->blocks[b] = d;
-    return;
-  }
+  const int general = s->model.general; /* decided once per block, outside the pair loops */
   for (uint32_t k = nl->start[i0]; k < k1; k += TB_CHUNK) {
     const int n = k1 - k < TB_CHUNK ? (int)(k1 - k) : TB_CHUNK;
-    chunk_run(g, L, &c, nl->i + k, nl->j + k, n, &d);
+    if (general)
+      chunk_general(s, &c, nl->i + k, nl->j + k, n, k, &d);
+    else
+      chunk_run(g, L, &c, nl->i + k, nl->j + k, n, &d);
   }
   s->blocks[b] = d;
 }

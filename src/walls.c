@@ -24,18 +24,16 @@ static void wall_general(const tb_sim *s, const tb_pair_law *law, double nx, dou
                          size_t i, double *hx, double *hy, double *hz, double *hs, double f[3],
                          double t[3]) {
   const double ri = g->rad[i];
-  const double vr[3] = {g->px[i] - vwx, g->py[i] - vwy, g->pz[i] - vwz};
-  const double cw[3] = {ri * g->qx[i], ri * g->qy[i], ri * g->qz[i]};
-  const double ur[3] = {g->vx[i] - vwx, g->vy[i] - vwy, g->vz[i] - vwz};
-  const double uw[3] = {ri * g->wx[i], ri * g->wy[i], ri * g->wz[i]};
-  if (!hx) {
-    tb_contact_general(law, s->dt, nx, ny, nz, delta, vr, cw, ur, uw, NULL, f, t);
-    return;
-  }
-  double xi[3] = {hx[i], hy[i], hz[i]};
-  if (hs[i] < (double)s->step - 1.0) xi[0] = xi[1] = xi[2] = 0.0;
-  tb_contact_general(law, s->dt, nx, ny, nz, delta, vr, cw, ur, uw, xi, f, t);
-  hx[i] = xi[0], hy[i] = xi[1], hz[i] = xi[2], hs[i] = (double)s->step;
+  const tb_v3 vr = {g->px[i] - vwx, g->py[i] - vwy, g->pz[i] - vwz};
+  const tb_v3 cw = {ri * g->qx[i], ri * g->qy[i], ri * g->qz[i]};
+  const tb_v3 ur = {g->vx[i] - vwx, g->vy[i] - vwy, g->vz[i] - vwz};
+  const tb_v3 uw = {ri * g->wx[i], ri * g->wy[i], ri * g->wz[i]};
+  tb_v3 xi = {0, 0, 0};
+  if (hx && hs[i] >= (double)s->step - 1.0) xi = (tb_v3){hx[i], hy[i], hz[i]};
+  const tb_ft r = tb_contact_general(tb_law_coef_of(law), hx != NULL, s->dt, nx, ny, nz, delta,
+                                     vr, cw, ur, uw, xi);
+  f[0] = r.fx, f[1] = r.fy, f[2] = r.fz, t[0] = r.tx, t[1] = r.ty, t[2] = r.tz;
+  if (hx) hx[i] = r.xx, hy[i] = r.xy, hz[i] = r.xz, hs[i] = (double)s->step;
 }
 
 /* The walls of grain i under the general laws (tb_walls_grain's geometry). */

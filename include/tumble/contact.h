@@ -113,8 +113,8 @@ static inline double tb_contact_kernel(const tb_pair_law *law, double nx, double
  * the relative velocity of the contact point (vr, cw) at the predicted velocities of the force
  * evaluation (for the dashpots) and (ur, uw) at the half-step velocities (the ones the drift
  * moved the grains with, for the spring's displacement: its increment is then the motion of the
- * contact point over the step), dt, and xi, the contact's spring displacement (m; NULL for the
- * dashpot friction).
+ * contact point over the step), dt, and xi, the contact's spring displacement (m; when
+ * spring = 1 the new one is returned in xx, xy, xz).
  *   normal:  F_n = (k + kh sqrt(d)) d - (gamma_n + ch d^(1/4)) v_n, clamped F_n >= 0
  *   dashpot: F_t = -min(g_t |v_s|, mu F_n) v_s / |v_s|
  *   spring:  xi is first turned into the contact's tangent plane at its length (the contact has
@@ -123,10 +123,31 @@ static inline double tb_contact_kernel(const tb_pair_law *law, double nx, double
  *            above mu F_n, F_t is scaled onto the Coulomb limit and xi set to the displacement
  *            that gives it (xi = -(F_t + gamma_t v_s) / k_t), as in Cundall & Strack and LAMMPS's
  *            granular pair style. */
-static inline double tb_contact_general(const tb_pair_law *law, double dt, double nx, double ny,
-                                        double nz, double delta, const double vr[3],
-                                        const double cw[3], const double ur[3],
-                                        const double uw[3], double *xi, double f[3], double t[3]) {
+typedef struct tb_law_coef { /* the coefficients tb_contact_general reads, by value */
+  double k, kh, gamma_n, ch, mu, g_t, kt, kth, gts, gth;
+} tb_law_coef;
+
+static inline tb_law_coef tb_law_coef_of(const tb_pair_law *l) {
+  return (tb_law_coef){l->k, l->kh, l->gamma_n, l->ch, l->mu, l->g_t, l->kt, l->kth, l->gts, l->gth};
+}
+
+/* spring = 1: xi is the contact's displacement (read and written); 0: the dashpot friction (xi is
+ * not touched). Branch-free (selects), so that forces.c evaluates it 8 contacts per vector. */
+typedef struct tb_v3 { /* a vector by value (the general kernel keeps no arrays: simd lanes) */
+  double x, y, z;
+} tb_v3;
+typedef struct tb_ft { /* force on i, t (torque on i = R_i t), the spring's new displacement */
+  double fx, fy, fz, tx, ty, tz, xx, xy, xz;
+} tb_ft;
+
+static inline tb_ft tb_contact_general(tb_law_coef law_, int spring, double dt, double nx,
+                                       double ny, double nz, double delta, tb_v3 vr_, tb_v3 cw_,
+                                       tb_v3 ur_, tb_v3 uw_, tb_v3 xi_) {
+  const tb_law_coef *law = &law_;
+  const double xi[3] = {xi_.x, xi_.y, xi_.z};
+  double xo[3] = {0.0, 0.0, 0.0};
+  const double vr[3] = {vr_.x, vr_.y, vr_.z}, cw[3] = {cw_.x, cw_.y, cw_.z};
+  const double ur[3] = {ur_.x, ur_.y, ur_.z}, uw[3] = {uw_.x, uw_.y, uw_.z};
   const double sx = vr[0] - (cw[1] * nz - cw[2] * ny);
   const double sy = vr[1] - (cw[2] * nx - cw[0] * nz);
   const double sz = vr[2] - (cw[0] * ny - cw[1] * nx);
@@ -137,16 +158,14 @@ static inline double tb_contact_general(const tb_pair_law *law, double dt, doubl
   const double vsx = sx - vn * nx, vsy = sy - vn * ny, vsz = sz - vn * nz;
   double ftx, fty, ftz;
   const double cap = law->mu * fn;
-  if (xi) {
+  if (spring) {
     /* the displacement in the current tangent plane, at its length */
     const double xn = xi[0] * nx + xi[1] * ny + xi[2] * nz;
     const double old2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
     double ex = xi[0] - xn * nx, ey = xi[1] - xn * ny, ez = xi[2] - xn * nz;
     const double new2 = ex * ex + ey * ey + ez * ez;
-    if (new2 > 0.0 && new2 != old2) {
-      const double r = sqrt(old2 / new2);
-      ex *= r, ey *= r, ez *= r;
-    }
+    const double r = new2 > 0.0 && new2 != old2 ? sqrt(old2 / (new2 > 0.0 ? new2 : 1.0)) : 1.0;
+    ex *= r, ey *= r, ez *= r;
     /* the contact point's tangential motion over the step, at the drift's velocities */
     const double ux = ur[0] - (uw[1] * nz - uw[2] * ny);
     const double uy = ur[1] - (uw[2] * nx - uw[0] * nz);
@@ -156,30 +175,24 @@ static inline double tb_contact_general(const tb_pair_law *law, double dt, doubl
     const double kt = law->kt + law->kth * sd, gt = law->gts + law->gth * qd;
     ftx = -kt * ex - gt * vsx, fty = -kt * ey - gt * vsy, ftz = -kt * ez - gt * vsz;
     const double f2 = ftx * ftx + fty * fty + ftz * ftz;
-    if (f2 > cap * cap) { /* sliding: onto the Coulomb limit, the spring with it */
-      const double r = f2 > 0.0 ? cap / sqrt(f2) : 0.0;
-      ftx *= r, fty *= r, ftz *= r;
-      const double ik = kt > 0.0 ? 1.0 / kt : 0.0;
-      ex = -(ftx + gt * vsx) * ik, ey = -(fty + gt * vsy) * ik, ez = -(ftz + gt * vsz) * ik;
-    }
-    xi[0] = ex, xi[1] = ey, xi[2] = ez;
+    /* sliding: onto the Coulomb limit (f2 > cap^2 >= 0, so f2 > 0), the spring with it */
+    const double c2 = cap * cap;
+    const double q = f2 > c2 ? cap / sqrt(f2 > c2 ? f2 : 1.0) : 1.0;
+    ftx *= q, fty *= q, ftz *= q;
+    const double ik = kt > 0.0 ? 1.0 / (kt > 0.0 ? kt : 1.0) : 0.0;
+    xo[0] = f2 > c2 ? -(ftx + gt * vsx) * ik : ex;
+    xo[1] = f2 > c2 ? -(fty + gt * vsy) * ik : ey;
+    xo[2] = f2 > c2 ? -(ftz + gt * vsz) * ik : ez;
   } else {
     const double vs = sqrt(vsx * vsx + vsy * vsy + vsz * vsz);
-    double ft_over_vs = 0.0;
-    if (vs > 0.0) {
-      const double visc = law->g_t * vs;
-      ft_over_vs = (visc < cap ? visc : cap) / vs;
-    }
+    const double visc = law->g_t * vs;
+    const double ft_over_vs = vs > 0.0 ? (visc < cap ? visc : cap) / (vs > 0.0 ? vs : 1.0) : 0.0;
     ftx = -ft_over_vs * vsx, fty = -ft_over_vs * vsy, ftz = -ft_over_vs * vsz;
   }
-  f[0] = fn * nx + ftx;
-  f[1] = fn * ny + fty;
-  f[2] = fn * nz + ftz;
   /* t = F_t x n: the torque on i is R_i t, on j R_j t */
-  t[0] = fty * nz - ftz * ny;
-  t[1] = ftz * nx - ftx * nz;
-  t[2] = ftx * ny - fty * nx;
-  return fn;
+  return (tb_ft){fn * nx + ftx,        fn * ny + fty,        fn * nz + ftz,
+                 fty * nz - ftz * ny, ftz * nx - ftx * nz, ftx * ny - fty * nx,
+                 xo[0],               xo[1],               xo[2]};
 }
 
 #endif

@@ -19,9 +19,7 @@ import numpy as np
 KEYS = [("D", "D (m²/s)", "{:.3g}"), ("beta", "β (MSD exponent)", "{:.3f}"),
         ("beta_a", "β_a (after t_a)", "{:.3f}"), ("D_confined", "D, confined law", "{:.3g}"),
         ("alpha_var", "α from the variance", "{:.3f}"), ("alpha", "α (collapse)", "{:.3f}"),
-        ("var_growth", "variance growth", "{:.3f}"), ("segregation_rotations",
-                                                       "segregation (rot.)", "{:.2f}"),
-        ("filling", "filling", "{:.3f}")]
+        ("var_growth", "variance growth", "{:.3f}"), ("filling", "filling", "{:.3f}")]
 
 
 def series(path):

@@ -33,8 +33,13 @@ export OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so
 D=$(mktemp -d)
 trap 'rm -rf "$D"' EXIT
 tsan_ok=1
-for t in test_determinism test_neighbor test_sort test_restart; do
-  OMP_NUM_THREADS=2 build-tsan/tests/$t > "$D/$t.log" 2>&1 || tsan_ok=0
+# (test_determinism_history: the same with Hertz and the tangential spring, whose per-contact state
+#  every thread updates in its own blocks)
+for t in test_determinism test_determinism_history test_neighbor test_sort test_restart; do
+  args=""; exe=$t
+  [ $t = test_determinism_history ] && exe=test_determinism && args="contact.normal=hertz contact.tangential=spring"
+  # shellcheck disable=SC2086
+  OMP_NUM_THREADS=2 build-tsan/tests/$exe $args > "$D/$t.log" 2>&1 || tsan_ok=0
   n=$(grep -c "WARNING: ThreadSanitizer" "$D/$t.log" || true)
   echo "$t: $n race reports$(grep -q 'all checks passed' "$D/$t.log" && echo ', all checks passed')"
   [ "$n" -eq 0 ] || { grep -A12 "WARNING: ThreadSanitizer" "$D/$t.log" | head -40; tsan_ok=0; }

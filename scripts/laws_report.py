@@ -111,6 +111,7 @@ def main():
     rr = np.array([1, 15])
     ax[1].loglog(rr, 3 * rr, "k:", lw=0.8, label="slope 1 (normal)")
     ax[1].loglog(rr, 3 * rr ** (2 / 3), "k--", lw=0.8, label="slope 2/3")
+    ax[1].set_xlim(0.5, shortest)
     ax[1].set_xlabel("rotations")
     ax[1].set_title("log-log: the MSD's exponent β")
     ax[1].legend(fontsize=8)

@@ -297,8 +297,10 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
 /* A chunk of the general laws (Hertz, the tangential spring: tb_contact_general): the same packing
  * and accumulation as chunk_run, with the law evaluated contact by contact (scalar) on the packed
  * contacts; the spring's displacement of contact q lives at st + 3 kk[q]. */
-__attribute__((noinline)) static void chunk_general(const tb_sim *s, chunk *restrict c, const uint32_t *restrict ci,
-                          const uint32_t *restrict cj, int n, uint32_t kbase, tb_block_diag *d) {
+__attribute__((noinline)) static void chunk_general(const tb_sim *s, chunk *restrict c,
+                                                    const uint32_t *restrict ci,
+                                                    const uint32_t *restrict cj, int n,
+                                                    uint32_t kbase, tb_block_diag *d) {
   tb_grains *restrict g = (tb_grains *)&s->g;
   double *restrict st = s->model.history ? s->nl.state : NULL;
   const int m = chunk_pack(g, c, ci, cj, n, kbase, st);

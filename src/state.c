@@ -23,7 +23,7 @@
 #define TUMBLE_VERSION "0.1.0"
 #endif
 
-#define TB_STATE_FORMAT  "tumble-state"
+#define TB_STATE_FORMAT "tumble-state"
 /* 1: the first format; 2: adds "checksum" (state_checksum below); 3: adds the group "history"
  * when the tangential spring is on (its wall displacements per grain, and the displacement of
  * every contact by the ids of its two grains, with a checksum of its own). This tumble writes 3
@@ -52,9 +52,11 @@ static uint64_t state_checksum(const tb_grains *g, long long step, const char *p
   }
   TB_GRAINS_DOUBLE_FIELDS(HASH)
 #undef HASH
-  for (size_t i = 0; i < g->n; i++) MIX(((uint64_t)g->id[i] << 8) | g->species[i]);
+  for (size_t i = 0; i < g->n; i++)
+    MIX(((uint64_t)g->id[i] << 8) | g->species[i]);
   /* and the stored profile, which sets the physics of a restart */
-  for (const char *c = profile ? profile : ""; *c; c++) MIX((uint64_t)(unsigned char)*c);
+  for (const char *c = profile ? profile : ""; *c; c++)
+    MIX((uint64_t)(unsigned char)*c);
 #undef MIX
   return h;
 }
@@ -92,12 +94,15 @@ static uint64_t history_checksum(const tb_grains *g, const uint32_t *pid, const 
   uint64_t h = 14695981039346656037ull, u;
 #define MIXD(v) (memcpy(&u, &(v), sizeof u), h ^= u, h *= prime)
 #define HASH(name)                                                                                 \
-  for (size_t i = 0; i < g->n; i++) MIXD(g->name[i]);
+  for (size_t i = 0; i < g->n; i++)                                                                \
+    MIXD(g->name[i]);
   TB_GRAINS_HISTORY_FIELDS(HASH)
 #undef HASH
   h ^= (uint64_t)m, h *= prime;
-  for (size_t k = 0; k < 2 * m; k++) h ^= pid[k], h *= prime;
-  for (size_t k = 0; k < 3 * m; k++) MIXD(xi[k]);
+  for (size_t k = 0; k < 2 * m; k++)
+    h ^= pid[k], h *= prime;
+  for (size_t k = 0; k < 3 * m; k++)
+    MIXD(xi[k]);
 #undef MIXD
   return h;
 }
@@ -347,19 +352,18 @@ static int validate_state(const tb_grains *g, double radius, double half_len, co
       bad = "an id that another grain has too";
     else if (g->species[i] >= TB_NSPECIES)
       bad = "an unknown species";
-#define FIN(name)                                                                                  \
-  else if (!isfinite(g->name[i])) bad = "a non-finite " #name;
+#define FIN(name) else if (!isfinite(g->name[i])) bad = "a non-finite " #name;
     TB_GRAINS_DOUBLE_FIELDS(FIN)
 #undef FIN
-    else if (!(g->rad[i] > 0 && g->inv_mass[i] > 0 && g->inv_inertia[i] > 0))
-      bad = "a radius, mass or inertia that is not positive";
-    else if (radius > 0 && (hypot(g->y[i], g->z[i]) > radius || fabs(g->x[i]) > half_len))
-      bad = "its centre outside the drum";
+    else if (!(g->rad[i] > 0 && g->inv_mass[i] > 0 && g->inv_inertia[i] > 0)) bad =
+        "a radius, mass or inertia that is not positive";
+    else if (radius > 0 && (hypot(g->y[i], g->z[i]) > radius || fabs(g->x[i]) > half_len)) bad =
+        "its centre outside the drum";
     /* where it was at the last list build: inside too, within a skin (the list is rebuilt from
      * these; found by tests/fuzz/fuzz_state) */
     else if (radius > 0 && (hypot(g->yb[i], g->zb[i]) > radius + 0.01 * radius ||
-                            fabs(g->xb[i]) > half_len + 0.01 * radius))
-      bad = "its position at the last list build outside the drum";
+                            fabs(g->xb[i]) > half_len + 0.01 * radius)) bad =
+        "its position at the last list build outside the drum";
     if (bad) {
       tb_err_add(err, TB_EXIT_INPUT,
                  "%s: damaged state: grain %zu (id %u) has %s; refusing to continue from it", path,
@@ -373,8 +377,8 @@ static int validate_state(const tb_grains *g, double radius, double half_len, co
 
 /* The step, the build count and every grain array of g (g->n grains) from f; for format 2 also
  * the checksum, verified. */
-static int load_grains(hid_t f, const char *path, tb_grains *g, long long *step,
-                       long long *builds, tb_err *err) {
+static int load_grains(hid_t f, const char *path, tb_grains *g, long long *step, long long *builds,
+                       tb_err *err) {
   int rc = tb_output_attr_get_num(f, "step", H5T_NATIVE_LLONG, step) |
            tb_output_attr_get_num(f, "neighbor_builds", H5T_NATIVE_LLONG, builds);
   hid_t gg = H5Gopen2(f, "grains", H5P_DEFAULT);
@@ -543,7 +547,8 @@ static int restore_pairs(tb_sim *s, const uint32_t *pid, const double *xi, size_
   const size_t n = s->g.n;
   uint32_t *at = malloc((n + 1) * sizeof *at); /* index of each id */
   if (!at) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
-  for (size_t i = 0; i < n; i++) at[s->g.id[i]] = (uint32_t)i;
+  for (size_t i = 0; i < n; i++)
+    at[s->g.id[i]] = (uint32_t)i;
   memset(nl->state, 0, nl->npairs * 3 * sizeof(double));
   int rc = 0;
   for (size_t q = 0; q < m && !rc; q++) {
@@ -564,7 +569,8 @@ static int restore_pairs(tb_sim *s, const uint32_t *pid, const double *xi, size_
       rc = -1;
       break;
     }
-    for (int c = 0; c < 3; c++) nl->state[3 * (size_t)k + c] = sign * xi[3 * q + c];
+    for (int c = 0; c < 3; c++)
+      nl->state[3 * (size_t)k + c] = sign * xi[3 * q + c];
   }
   free(at);
   return rc ? -1 : 0;

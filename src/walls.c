@@ -30,8 +30,8 @@ static void wall_general(const tb_sim *s, const tb_pair_law *law, double nx, dou
   const tb_v3 uw = {ri * g->wx[i], ri * g->wy[i], ri * g->wz[i]};
   tb_v3 xi = {0, 0, 0};
   if (hx && hs[i] >= (double)s->step - 1.0) xi = (tb_v3){hx[i], hy[i], hz[i]};
-  const tb_ft r = tb_contact_general(tb_law_coef_of(law), hx != NULL, s->dt, nx, ny, nz, delta,
-                                     vr, cw, ur, uw, xi);
+  const tb_ft r = tb_contact_general(tb_law_coef_of(law), hx != NULL, s->dt, nx, ny, nz, delta, vr,
+                                     cw, ur, uw, xi);
   f[0] = r.fx, f[1] = r.fy, f[2] = r.fz, t[0] = r.tx, t[1] = r.ty, t[2] = r.tz;
   if (hx) hx[i] = r.xx, hy[i] = r.xy, hz[i] = r.xz, hs[i] = (double)s->step;
 }

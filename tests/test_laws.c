@@ -3,8 +3,8 @@
  * 1. Hertz head-on impacts (two small grains, a small grain on an end plate), undamped (e = 1):
  *    contact time t_c = 2.8683 (m*^2 / (R* E*^2 v))^(1/5), peak overlap
  *    d_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5), peak force 4/3 E* sqrt(R*) d_max^(3/2)
- *    (Johnson, Contact Mechanics, 1985, section 11.4); and damped (e = 0.9): the rebound is the set e
- *    (the damping c of contact.c is solved for it) and the time with a force equals the table's.
+ *    (Johnson, Contact Mechanics, 1985, section 11.4); and damped (e = 0.9): the rebound is the set
+ * e (the damping c of contact.c is solved for it) and the time with a force equals the table's.
  * 2. Oblique impacts on an end plate (a flat wall), after Chung & Ooi's (Granular Matter 13, 2011)
  *    tests 6-7: a sphere without spin, normal speed v_n, tangential v_t; e_t is the ratio of the
  *    contact point's tangential velocity after and before.
@@ -37,13 +37,13 @@
 #define PI 3.14159265358979323846
 
 typedef struct result {
-  double e;          /* normal rebound -v_n' / v_n */
-  double et;         /* tangential rebound of the contact point */
-  double t_overlap;  /* s, time with geometric overlap */
-  double t_force;    /* s, time with a force */
-  double max_force;  /* N */
-  double max_delta;  /* m */
-  double dvt, dwz;   /* changes of the centre's tangential velocity and of the spin */
+  double e;         /* normal rebound -v_n' / v_n */
+  double et;        /* tangential rebound of the contact point */
+  double t_overlap; /* s, time with geometric overlap */
+  double t_force;   /* s, time with a force */
+  double max_force; /* N */
+  double max_delta; /* m */
+  double dvt, dwz;  /* changes of the centre's tangential velocity and of the spin */
 } result;
 
 /* A small grain hitting the plate at +L/2 (normal speed vn along +x, tangential vt along y), or
@@ -107,6 +107,18 @@ done:
   return rc;
 }
 
+/* The small-small (pair) or small-wall law of profile p, as tb_sim_init_custom derives it. */
+static tb_pair_law law_of(const tb_params *p, int pair) {
+  tb_sim s;
+  tb_err err;
+  tb_err_clear(&err);
+  const int present[TB_NSPECIES] = {1, 0};
+  tb_sim_init_custom(&s, p, 1, present, &err);
+  const tb_pair_law l = pair ? s.model.pair[0][0] : s.model.wall[0];
+  tb_sim_free(&s);
+  return l;
+}
+
 static void hertz_params(tb_profile *prof, double e, double spc) {
   tb_params_defaults(prof);
   prof->p.normal = TB_NORMAL_HERTZ;
@@ -139,24 +151,16 @@ static void check_hertz_normal(void) {
           res.t_overlap, tc);
     CHECK(fabs(res.max_delta / dmax - 1) < 1e-3, "%s: peak overlap %.6e vs %.6e", what,
           res.max_delta, dmax);
-    CHECK(fabs(res.max_force / fmax - 1) < 2e-3, "%s: peak force %.6e vs %.6e", what,
-          res.max_force, fmax);
+    CHECK(fabs(res.max_force / fmax - 1) < 2e-3, "%s: peak force %.6e vs %.6e", what, res.max_force,
+          fmax);
     CHECK(fabs(res.e - 1) < 1e-4, "%s: undamped rebound %.6f", what, res.e);
     /* damped: e = 0.9 set, the rebound and the time with a force from the table */
     hertz_params(&prof, 0.9, 400);
-    tb_sim s;
-    tb_err err;
-    tb_err_clear(&err);
-    const int present[TB_NSPECIES] = {1, 0};
-    tb_sim_init_custom(&s, &prof.p, 1, present, &err);
-    const tb_pair_law *law = pair ? &s.model.pair[0][0] : &s.model.wall[0];
-    const double tc_law = law->contact_time;
-    tb_sim_free(&s);
+    const double tc_law = law_of(&prof.p, pair).contact_time;
     CHECK(impact(&prof.p, pair, v, 0, &res) == 0, "damped Hertz impact ran");
     printf("Hertz e=0.9, %s: rebound %.6f, time with a force %.6e s (table %.6e, %+.2e)\n", what,
            res.e, res.t_force, tc_law, res.t_force / tc_law - 1);
-    CHECK(fabs(res.e - 0.9) < 2e-3, "%s: damped Hertz rebound %.6f, want the set 0.9", what,
-          res.e);
+    CHECK(fabs(res.e - 0.9) < 2e-3, "%s: damped Hertz rebound %.6f, want the set 0.9", what, res.e);
     CHECK(fabs(res.t_force / tc_law - 1) < 5e-3, "%s: time with a force %.6e vs the table's %.6e",
           what, res.t_force, tc_law);
   }
@@ -242,13 +246,7 @@ static void check_sticking(void) {
     prof.p.restitution = 0.9;
     prof.p.steps_per_contact = 200;
     prof.p.gravity = 0, prof.p.rotation_rate = 0;
-    tb_sim s;
-    tb_err err;
-    tb_err_clear(&err);
-    const int present[TB_NSPECIES] = {1, 0};
-    tb_sim_init_custom(&s, &prof.p, 1, present, &err);
-    const tb_pair_law l = s.model.wall[0];
-    tb_sim_free(&s);
+    const tb_pair_law l = law_of(&prof.p, 0);
     const double bn = l.gamma_n / (2 * l.m_eff), wn = sqrt(l.k / l.m_eff - bn * bn);
     const double tstar = (PI - 2 * atan(bn / wn)) / wn;
     const double b = l.gts / (2 * l.m_t), w = sqrt(l.kt / l.m_t - b * b);
@@ -269,13 +267,7 @@ static void check_sticking(void) {
     tb_profile prof;
     alumina(&prof, TB_NORMAL_HERTZ, TB_TANG_SPRING, 1e3);
     prof.p.steps_per_contact = 200;
-    tb_sim s;
-    tb_err err;
-    tb_err_clear(&err);
-    const int present[TB_NSPECIES] = {1, 0};
-    tb_sim_init_custom(&s, &prof.p, 1, present, &err);
-    const tb_pair_law l = s.model.wall[0];
-    tb_sim_free(&s);
+    const tb_pair_law l = law_of(&prof.p, 0);
     const double E = 3.8e11, nu = 0.23, R = 0.0025;
     const double es = E / (2 * (1 - nu * nu)), gs = E / (2 * (1 + nu)) / (2 * (2 - nu));
     CHECK(fabs(l.kh / (4.0 / 3.0 * es * sqrt(R)) - 1) < 1e-12 &&
@@ -287,8 +279,7 @@ static void check_sticking(void) {
     CHECK(impact(&prof.p, 0, vn, vt, &res) == 0, "Mindlin sticking impact ran");
     printf("sticking, Hertz-Mindlin, v_t/v_n = %.3f: e_t %.5f (RK4 %.5f, %+.2e), e_n %.4f\n",
            vt / vn, res.et, ref, res.et - ref, res.e);
-    CHECK(fabs(res.et - ref) < 2e-3, "Mindlin sticking: e_t %.5f vs RK4 %.5f",
-          res.et, ref);
+    CHECK(fabs(res.et - ref) < 2e-3, "Mindlin sticking: e_t %.5f vs RK4 %.5f", res.et, ref);
   }
 }
 
@@ -316,7 +307,8 @@ static size_t springs_by_id(const tb_sim *s, spring_rec *out) {
       a = b, b = t;
     }
     out[m].key = (uint64_t)a << 32 | b;
-    for (int c = 0; c < 3; c++) out[m].xi[c] = sign * x[c];
+    for (int c = 0; c < 3; c++)
+      out[m].xi[c] = sign * x[c];
     m++;
   }
   qsort(out, m, sizeof *out, cmp_rec);
@@ -345,14 +337,16 @@ static void check_rebuild(void) {
   s->nl.skin *= 1.5;
   CHECK(tb_nlist_build(&s->nl, &s->cells, &s->g, s->step, &err) == 0, "rebuild: %s", err.msg);
   size_t moved = 0;
-  for (size_t i = 0; i < s->g.n; i++) moved += before[i] != s->g.id[i];
+  for (size_t i = 0; i < s->g.n; i++)
+    moved += before[i] != s->g.id[i];
   b = malloc(s->nl.npairs * sizeof *b);
   const size_t nb = springs_by_id(s, b);
   int same = na == nb;
   for (size_t k = 0; same && k < na; k++)
     same = a[k].key == b[k].key && memcmp(a[k].xi, b[k].xi, sizeof a[k].xi) == 0;
-  printf("forced rebuild: %zu contacts with a spring, %zu grains reordered, list %zu -> %zu pairs\n",
-         na, moved, pairs_before, s->nl.npairs);
+  printf(
+      "forced rebuild: %zu contacts with a spring, %zu grains reordered, list %zu -> %zu pairs\n",
+      na, moved, pairs_before, s->nl.npairs);
   CHECK(na > 1000 && moved > 100 && s->nl.npairs > pairs_before,
         "the case means something: %zu springs, %zu reordered", na, moved);
   CHECK(same, "every spring displacement carried exactly across the rebuild (%zu vs %zu)", na, nb);

@@ -33,7 +33,8 @@ int main(int argc, char **argv) {
   tb_err_clear(&err);
   tb_profile prof;
   demo_bed(&prof);
-  for (int k = 1; k < argc; k++) tb_params_set(&prof, argv[k], &err);
+  for (int k = 1; k < argc; k++)
+    tb_params_set(&prof, argv[k], &err);
   CHECK(err.count == 0, "arguments: %s", err.msg);
   char path[64];
   snprintf(path, sizeof path, "test_restart_%d.ckpt", (int)getpid());
@@ -77,17 +78,21 @@ int main(int argc, char **argv) {
   CHECK(memcmp(a->g.species, b->g.species, n) == 0, "same species");
 #define SAME(f) CHECK(same_array(a->g.f, b->g.f, n, #f), "grain array %s bit-identical", #f);
   SAME(x)
-  SAME(y) SAME(z) SAME(vx) SAME(vy) SAME(vz) SAME(wx) SAME(wy) SAME(wz) SAME(fx) SAME(fy) SAME(fz)
-      SAME(tx) SAME(ty) SAME(tz) SAME(xb) SAME(yb) SAME(zb) SAME(x0) SAME(y0) SAME(z0)
-  if (a->model.history) { /* the wall history and every contact's spring, in list order */
+  SAME(y)
+  SAME(z) SAME(vx) SAME(vy) SAME(vz) SAME(wx) SAME(wy) SAME(wz) SAME(fx) SAME(fy) SAME(fz) SAME(tx)
+      SAME(ty) SAME(tz) SAME(xb) SAME(yb) SAME(zb) SAME(x0) SAME(y0) SAME(
+          z0) if (a->model
+                      .history) { /* the wall history and every contact's spring, in list order */
     size_t wall_contacts = 0, springs = 0;
-    for (size_t i = 0; i < n; i++) wall_contacts += a->g.hcs[i] >= (double)a->step - 1;
+    for (size_t i = 0; i < n; i++)
+      wall_contacts += a->g.hcs[i] >= (double)a->step - 1;
     TB_GRAINS_HISTORY_FIELDS(SAME)
     CHECK(a->nl.npairs == b->nl.npairs, "same list length");
     if (a->nl.npairs == b->nl.npairs) {
       CHECK(same_array(a->nl.state, b->nl.state, 3 * a->nl.npairs, "spring"),
             "every contact's spring displacement bit-identical");
-      for (size_t k = 0; k < 3 * a->nl.npairs; k++) springs += a->nl.state[k] != 0;
+      for (size_t k = 0; k < 3 * a->nl.npairs; k++)
+        springs += a->nl.state[k] != 0;
     }
     printf("history: %zu grains on the cylinder, %zu nonzero spring components\n", wall_contacts,
            springs);

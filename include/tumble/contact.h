@@ -4,8 +4,8 @@
  * contact point where g is the tangential viscosity after the chosen treatment of the stiff dashpot
  * (one kernel for all three: the choice is made once, when the per-pair table is built): explicit
  * g = gamma_t                       (as printed, the default: chatters when gamma_t dt/m_t > 2,
- * bounded by mu F_n, and is the closest to the converged law on the bed, docs/accuracy.md) implicit g =
- * gamma_t / (1 + Z gamma_t dt/m_t) (backward-Euler update of linear damping) limited   g =
+ * bounded by mu F_n, and is the closest to the converged law on the bed, docs/accuracy.md) implicit
+ * g = gamma_t / (1 + Z gamma_t dt/m_t) (backward-Euler update of linear damping) limited   g =
  * min(gamma_t, m_t/(Z dt))          (never more than stops sliding in Z steps) with m_t = 2/7 m_eff
  * the tangential effective mass of two solid spheres (I = m d^2/10) and Z = contact.coordination
  * (6). Z = 1 is exact for one contact, but a grain's spin is shared by all its contacts: with z
@@ -40,12 +40,12 @@ typedef struct tb_pair_law {
    * kernel evaluates F_n = (k + kh sqrt(d)) d - (gamma_n + ch d^(1/4)) v_n, so the linear law has
    * kh = ch = 0 and Hertz k = gamma_n = 0; the spring's k_t = kt + kth sqrt(d) and its damping
    * gamma_t = gts + gth d^(1/4) likewise */
-  double kh;  /* N/m^1.5, 4/3 E* sqrt(R*) (Hertz) */
-  double ch;  /* kg/(s m^0.25), C of the Hertz damping C d^(1/4): c(e) sqrt(m* kh) */
-  double kt;  /* N/m, tangential spring stiffness (linear normal law: kt_ratio k) */
-  double kth; /* N/m^1.5, Mindlin's 8 G* sqrt(R*) (Hertz) */
-  double gts; /* kg/s, the spring's damping (linear: gamma_n sqrt(kt/k)) */
-  double gth; /* kg/(s m^0.25), the same for Hertz: ch sqrt(kth / (1.5 kh)) */
+  double kh;           /* N/m^1.5, 4/3 E* sqrt(R*) (Hertz) */
+  double ch;           /* kg/(s m^0.25), C of the Hertz damping C d^(1/4): c(e) sqrt(m* kh) */
+  double kt;           /* N/m, tangential spring stiffness (linear normal law: kt_ratio k) */
+  double kth;          /* N/m^1.5, Mindlin's 8 G* sqrt(R*) (Hertz) */
+  double gts;          /* kg/s, the spring's damping (linear: gamma_n sqrt(kt/k)) */
+  double gth;          /* kg/(s m^0.25), the same for Hertz: ch sqrt(kth / (1.5 kh)) */
   double impact_speed; /* m/s, the speed at which a Hertz law's contact time is given */
   double peak_overlap; /* m, the largest overlap of an impact at impact_speed (Hertz) */
   double linear_time;  /* s, the contact time the linear law of the profile would have */
@@ -128,7 +128,8 @@ typedef struct tb_law_coef { /* the coefficients tb_contact_general reads, by va
 } tb_law_coef;
 
 static inline tb_law_coef tb_law_coef_of(const tb_pair_law *l) {
-  return (tb_law_coef){l->k, l->kh, l->gamma_n, l->ch, l->mu, l->g_t, l->kt, l->kth, l->gts, l->gth};
+  return (tb_law_coef){l->k,   l->kh, l->gamma_n, l->ch,  l->mu,
+                       l->g_t, l->kt, l->kth,     l->gts, l->gth};
 }
 
 /* spring = 1: xi is the contact's displacement (read and written); 0: the dashpot friction (xi is
@@ -190,9 +191,15 @@ static inline tb_ft tb_contact_general(tb_law_coef law_, int spring, double dt, 
     ftx = -ft_over_vs * vsx, fty = -ft_over_vs * vsy, ftz = -ft_over_vs * vsz;
   }
   /* t = F_t x n: the torque on i is R_i t, on j R_j t */
-  return (tb_ft){fn * nx + ftx,        fn * ny + fty,        fn * nz + ftz,
-                 fty * nz - ftz * ny, ftz * nx - ftx * nz, ftx * ny - fty * nx,
-                 xo[0],               xo[1],               xo[2]};
+  return (tb_ft){fn * nx + ftx,
+                 fn * ny + fty,
+                 fn * nz + ftz,
+                 fty * nz - ftz * ny,
+                 ftz * nx - ftx * nz,
+                 ftx * ny - fty * nx,
+                 xo[0],
+                 xo[1],
+                 xo[2]};
 }
 
 #endif

@@ -47,8 +47,9 @@ typedef struct tb_grains {
 #define TB_GRAINS_DOUBLE_FIELDS(X)                                                                 \
   X(x)                                                                                             \
   X(y)                                                                                             \
-  X(z) X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx) X(fy) X(fz)   \
-      X(tx) X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb) X(yb) X(zb)
+  X(z)                                                                                             \
+  X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx) X(fy) X(fz) X(tx)  \
+      X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb) X(yb) X(zb)
 
 #define TB_GRAINS_HISTORY_FIELDS(X) X(hcx) X(hcy) X(hcz) X(hcs) X(hpx) X(hpy) X(hpz) X(hps)
 

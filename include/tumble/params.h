@@ -62,10 +62,10 @@ typedef struct tb_params {
   double kt_ratio;     /* k_t / k_n of the tangential spring with the linear normal law */
   double impact_speed; /* m/s, typical impact speed for the Hertz contact time; 0 = drum wall */
   /* [time] */
-  double steps_per_contact; /* dt = shortest contact time / this */
-  double dt;                /* s; > 0 overrides steps_per_contact */
+  double steps_per_contact;     /* dt = shortest contact time / this */
+  double dt;                    /* s; > 0 overrides steps_per_contact */
   double min_steps_per_contact; /* check and run refuse fewer steps per contact; 0 = allow any */
-  double rotations;         /* default run length in drum rotations */
+  double rotations;             /* default run length in drum rotations */
   /* [neighbor] */
   double skin;       /* m, Verlet skin */
   int max_neighbors; /* per grain (half list), a capacity guard */

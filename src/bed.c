@@ -480,6 +480,7 @@ int tb_bed_write_lammps(const tb_bed *b, const tb_sim *s, const char *path, tb_e
           "variable youngs equal %.17g\nvariable poisson equal %.17g\nvariable restitution equal "
           "%.17g\nvariable xt_hm equal %.17g\n",
           s->p.youngs, s->p.poisson, s->p.restitution, l0->ch > 0 ? l0->gth / l0->ch : 0.0);
+  if (fclose(f) != 0) return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot write", vpath), -1;
   return 0;
 }
 

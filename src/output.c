@@ -37,8 +37,9 @@ static const struct {
     {"wall_small", "small grains of the bed within d_S/2 of the cylinder, per slice: what a camera "
                    "sees through the wall"},
     {"wall_large", "large grains of the bed within d_S/2 of the cylinder, per slice"},
-    {"shadow", "fraction of the bed's projection perpendicular to the free surface covered by small "
-               "grains, per slice (cells of d_S/4): Khan et al.'s back-lit projection"},
+    {"shadow",
+     "fraction of the bed's projection perpendicular to the free surface covered by small "
+     "grains, per slice (cells of d_S/4): Khan et al.'s back-lit projection"},
 };
 
 static const series_def SERIES[TB_OUT_NSERIES] = {
@@ -200,14 +201,85 @@ static int append_row(hid_t d, hsize_t row, hid_t memtype, const void *data) {
   return rc < 0 ? -1 : 0;
 }
 
-static int cut_rows(hid_t d, hsize_t rows) {
-  hid_t fs = H5Dget_space(d);
-  hsize_t dims[3];
-  H5Sget_simple_extent_dims(fs, dims, NULL);
+/* H5Aiterate2 callback: copy attribute name of loc to the dataset *(hid_t *)to. */
+static herr_t copy_attr(hid_t loc, const char *name, const H5A_info_t *info, void *to) {
+  (void)info;
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT), t = H5Aget_type(a), sp = H5Aget_space(a);
+  const size_t n = (size_t)H5Sget_simple_extent_npoints(sp) * H5Tget_size(t);
+  void *buf = malloc(n + 1);
+  herr_t rc = -1;
+  if (buf && H5Aread(a, t, buf) >= 0) {
+    hid_t b = H5Acreate2(*(hid_t *)to, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    rc = b >= 0 && H5Awrite(b, t, buf) >= 0 ? 0 : -1;
+    if (b >= 0) H5Aclose(b);
+  }
+  free(buf);
+  H5Sclose(sp), H5Tclose(t), H5Aclose(a);
+  return rc;
+}
+
+/* Cut dataset *d back to its first rows. Shrinking rewrites the chunk that holds the new last row,
+ * which HDF5 must read first; after a SIGKILL the chunks written after the checkpoint can lie past
+ * the end of the file (the chunk index reached the disk, the data did not: seen once on a fresh
+ * machine, "addr overflow ... eoa"), and the shrink fails. Then the dataset is rebuilt from its
+ * kept rows: created beside it with the same type, creation properties and attributes, filled, and
+ * moved to its name over the old one; *d is the new handle. TUMBLE_FAULT_CUT=1 takes that path
+ * always (tests/cli_kill.sh). */
+static int cut_rows(hid_t *d, hsize_t rows) {
+  hid_t fs = H5Dget_space(*d);
+  hsize_t dims[3], maxd[3];
+  const int rank = H5Sget_simple_extent_ndims(fs);
+  H5Sget_simple_extent_dims(fs, dims, maxd);
   H5Sclose(fs);
   if (dims[0] < rows) return -1; /* the file has fewer rows than the checkpoint says */
   dims[0] = rows;
-  return H5Dset_extent(d, dims) < 0 ? -1 : 0;
+  const char *fault = getenv("TUMBLE_FAULT_CUT");
+  if (!(fault && *fault == '1')) {
+    herr_t rc;
+    H5E_BEGIN_TRY {
+      rc = H5Dset_extent(*d, dims);
+    }
+    H5E_END_TRY;
+    if (rc >= 0) return 0;
+  }
+  hid_t type = H5Dget_type(*d), dcpl = H5Dget_create_plist(*d), file = H5Iget_file_id(*d);
+  char name[256], tmp[270];
+  size_t row = H5Tget_size(type);
+  for (int r = 1; r < rank; r++)
+    row *= (size_t)dims[r];
+  void *buf = malloc(rows * row + 1);
+  int rc = buf && H5Iget_name(*d, name, sizeof name) > 0 ? 0 : -1;
+  snprintf(tmp, sizeof tmp, "%s~cut", name);
+  if (!rc && rows > 0) {
+    hid_t src = H5Dget_space(*d), ms = H5Screate_simple(rank, dims, NULL);
+    const hsize_t start[3] = {0, 0, 0};
+    H5Sselect_hyperslab(src, H5S_SELECT_SET, start, NULL, dims, NULL);
+    rc = H5Dread(*d, type, ms, src, H5P_DEFAULT, buf) < 0 ? -1 : 0;
+    H5Sclose(ms), H5Sclose(src);
+  }
+  hid_t nd = -1;
+  if (!rc) {
+    hid_t sp = H5Screate_simple(rank, dims, maxd);
+    nd = H5Dcreate2(file, tmp, type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    H5Sclose(sp);
+    rc = nd < 0 || (rows > 0 && H5Dwrite(nd, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) ||
+                 H5Aiterate2(*d, H5_INDEX_NAME, H5_ITER_NATIVE, NULL, copy_attr, &nd) < 0
+             ? -1
+             : 0;
+  }
+  if (!rc) {
+    H5Dclose(*d);
+    *d = nd;
+    rc = H5Ldelete(file, name, H5P_DEFAULT) < 0 ||
+                 H5Lmove(file, tmp, file, name, H5P_DEFAULT, H5P_DEFAULT) < 0
+             ? -1
+             : 0;
+  } else if (nd >= 0) {
+    H5Dclose(nd);
+  }
+  free(buf);
+  H5Tclose(type), H5Pclose(dcpl), H5Fclose(file);
+  return rc;
 }
 
 static void topology_text(char *buf, size_t len) {
@@ -420,8 +492,8 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   tb_output_attr_str(d, "unit", "m");
   H5Dclose(d);
   for (int k = 0; k < TB_OUT_NPROF; k++) {
-    o->prof[k] = make_growing(gp, PROF[k].name, k == TB_OUT_NPROF - 1 ? H5T_IEEE_F64LE : H5T_STD_I32LE,
-                              2, &nsl, 64, 4);
+    o->prof[k] = make_growing(
+        gp, PROF[k].name, k == TB_OUT_NPROF - 1 ? H5T_IEEE_F64LE : H5T_STD_I32LE, 2, &nsl, 64, 4);
     tb_output_attr_str(o->prof[k], "description", PROF[k].help);
   }
   H5Gclose(gp);
@@ -524,12 +596,12 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
   /* the rows past the checkpoint were written by the run that stopped; they are recomputed */
   int cut = 0;
   for (int k = 0; k < TB_OUT_NSERIES; k++)
-    cut |= cut_rows(o->series[k], (hsize_t)nsamples);
+    cut |= cut_rows(&o->series[k], (hsize_t)nsamples);
   for (int k = 0; k < TB_OUT_NPROF; k++)
-    cut |= cut_rows(o->prof[k], (hsize_t)nsamples);
-  cut |= cut_rows(o->snap_step, (hsize_t)nsnaps) | cut_rows(o->snap_time, (hsize_t)nsnaps);
-  cut |= cut_rows(o->snap_pos, (hsize_t)nsnaps) | cut_rows(o->snap_vel, (hsize_t)nsnaps);
-  cut |= cut_rows(o->snap_omega, (hsize_t)nsnaps);
+    cut |= cut_rows(&o->prof[k], (hsize_t)nsamples);
+  cut |= cut_rows(&o->snap_step, (hsize_t)nsnaps) | cut_rows(&o->snap_time, (hsize_t)nsnaps);
+  cut |= cut_rows(&o->snap_pos, (hsize_t)nsnaps) | cut_rows(&o->snap_vel, (hsize_t)nsnaps);
+  cut |= cut_rows(&o->snap_omega, (hsize_t)nsnaps);
   if (cut) {
     tb_err_add(err, TB_EXIT_INPUT,
                "%s holds fewer samples or snapshots than the checkpoint (%ld, %ld): not the "
@@ -580,8 +652,8 @@ static int seed_rows(hid_t src, const char *name, hid_t dst, hsize_t n, hid_t mt
     hid_t ms = H5Screate_simple(rank, count, NULL);
     if (buf && H5Dread(d, mtype, ms, fs, H5P_DEFAULT, buf) >= 0) {
       tdims[0] = n;
-      if (H5Dset_extent(dst, tdims) >= 0 && (n == 0 || H5Dwrite(dst, mtype, H5S_ALL, H5S_ALL,
-                                                                 H5P_DEFAULT, buf) >= 0))
+      if (H5Dset_extent(dst, tdims) >= 0 &&
+          (n == 0 || H5Dwrite(dst, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0))
         rc = 0;
     }
     H5Sclose(ms);
@@ -607,7 +679,8 @@ int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err)
           nan[i] = NAN;
         hsize_t dims[2] = {(hsize_t)nsamples, (hsize_t)w};
         bad = !nan || H5Dset_extent(o->series[k], dims) < 0 ||
-              (m && H5Dwrite(o->series[k], H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, nan) < 0);
+              (m &&
+               H5Dwrite(o->series[k], H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, nan) < 0);
         free(nan);
         continue;
       }

@@ -63,7 +63,26 @@ h5clear -s "$D/copy.h5" && h5dump -H "$D/copy.h5" | grep -q 'DATASET "angle_deg"
 # 2. continue the killed run from its checkpoint (the file's leftover SWMR flags are cleared)
 ck=$($PY -c 'import h5py, sys; print(h5py.File(sys.argv[1], "r").attrs["step"])' "$D/k.ckpt")
 end=$((ck + 250))
+mkdir "$D/rebuilt" && cp "$D/k.h5" "$D/k.ckpt" "$D/rebuilt/"
 "$T" run --restart "$D/k.ckpt" --steps $end --threads 2 2>"$D/r.log" || { cat "$D/r.log"; fail "restart after kill"; }
+# the same restart when cutting the datasets back must rebuild them from their kept rows (after a
+# SIGKILL the chunks past the checkpoint can lie beyond the file's end: seen once on a fresh
+# machine): the same output, values and attributes
+(cd "$D/rebuilt" && TUMBLE_FAULT_CUT=1 "$T" run --restart k.ckpt -o "$D/rebuilt/k.h5" --steps $end --threads 2 2>r.log) ||
+  { cat "$D/rebuilt/r.log"; fail "restart with rebuilt datasets"; }
+$PY - "$D/k.h5" "$D/rebuilt/k.h5" <<'PYEOF' || fail "rebuilt datasets differ"
+import h5py, sys, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+bad = []
+def cmp(name, o):
+    if isinstance(o, h5py.Dataset) and (name.startswith("series") or name.startswith("profiles")):
+        p = b[name]
+        if o.shape != p.shape or sorted(o.attrs) != sorted(p.attrs) or not np.array_equal(o[()], p[()], equal_nan=o.dtype.kind == "f"):
+            bad.append(name)
+a.visititems(cmp)
+assert not bad, bad
+print("rebuilt datasets: the same series and profiles, values and attributes")
+PYEOF
 $PY - "$D/k.h5" $end <<'PYEOF' || fail "continued output inconsistent"
 import h5py, sys, numpy as np
 f = h5py.File(sys.argv[1], "r")

@@ -56,7 +56,8 @@ int tb_run_read(tb_run *r, const char *path, tb_err *err) {
         const size_t len = next ? (size_t)(next - line) : strlen(line);
         if (next) next++;
         if (line[0] == '[') skip = strncmp(line, "[output]", 8) == 0 || strncmp(line, "[run]", 5) == 0;
-        if (skip || strncmp(line, "jitter", 6) == 0 || strncmp(line, "seed", 4) == 0 ||
+        /* seed and agitation choose the microstate; jitter changes the grid (another scene) */
+        if (skip || strncmp(line, "agitation", 9) == 0 || strncmp(line, "seed", 4) == 0 ||
             strncmp(line, "rotations", 9) == 0 || line[0] == ';' || line[0] == '#')
           continue;
         size_t keep = len; /* without the comment and the padding before it */

@@ -52,10 +52,15 @@ static const key_def KEYS[] = {
     {"scene", "small_fraction", T_DOUBLE, OFF(small_fraction), 0.5, 0, 1, E4(0, 0, 0, 0), "",
      "number fraction of small grains in a mixed scene"},
     {"scene", "jitter", T_DOUBLE, OFF(jitter), 0.0, 0, 0.2, E4(0, 0, 0, 0), "",
-     "random offset of the grid, fraction of a diameter"},
+     "widens the grid by this fraction of a diameter and offsets each grain: another scene "
+     "(other grain counts), not a realisation"},
     {"scene", "track_halfwidth", T_DOUBLE, OFF(track_halfwidth), 0.05, 0, 100, E4(0, 0, 0, 0), "m",
      "tracked grains of mono/mixed scenes: |x0| below this"},
-    {"scene", "seed", T_I64, OFF(seed), 1, 0, 9.0e15, E4(0, 0, 0, 0), "", "random seed"},
+    {"scene", "seed", T_I64, OFF(seed), 0, 0, 9.0e15, E4(0, 0, 0, 0), "",
+     "realisation: 0 = the grid at rest; k >= 1 = the same grid with random velocities "
+     "(scene.agitation) drawn from k"},
+    {"scene", "agitation", T_DOUBLE, OFF(agitation), 0.01, 0, 1, E4(0, 0, 0, 0), "m/s",
+     "rms of each velocity component of a realisation (scene.seed >= 1)"},
     {"contact", "stiffness_law", T_ENUM, OFF(stiffness_law), TB_STIFF_CORRECTED, 0, 1,
      E4("corrected", "printed", 0, 0), "", "corrected: k=k0 Reff/R0; printed: k=k0 R0/Reff"},
     {"contact", "k0", T_DOUBLE, OFF(k0), 400, 1e-6, 1e12, E4(0, 0, 0, 0), "N/m",

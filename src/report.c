@@ -40,6 +40,18 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
           "grains:  %zu in all: %zu small (d = %g m, m = %.4g kg), %zu large (d = %g m, m = "
           "%.4g kg)\n",
           n, count[0], p->d_small, m->mass[0], count[1], p->d_large, m->mass[1]);
+  if (p->seed > 0 && p->agitation > 0)
+    fprintf(out,
+            "realisation: seed %lld: the grid's sites, each grain given a random velocity (rms "
+            "%g m/s per component)\n",
+            (long long)p->seed, p->agitation);
+  else
+    fprintf(out, "realisation: the grid at rest (scene.seed = 0)%s\n",
+            p->seed > 0 ? "; scene.agitation = 0 leaves the seed unused" : "");
+  if (p->jitter > 0)
+    fprintf(out, "note:    scene.jitter = %g widens the grid by %g %% of a diameter: another scene "
+            "(other grain counts), not a realisation of the grid; use scene.seed for those\n",
+            p->jitter, 100 * p->jitter);
   fprintf(out,
           "contact: stiffness %s (%s), restitution %g, mu %g, gamma_t %g kg/s, tangential "
           "%s\n",

@@ -34,6 +34,13 @@ static void put(placer *pl, int s, double x, double y, double z) {
     y += p->jitter * d * (uniform((uint64_t)p->seed, id, 2) - 0.5);
     z += p->jitter * d * (uniform((uint64_t)p->seed, id, 3) - 0.5);
   }
+  if (p->seed > 0 && p->agitation > 0) {
+    /* a realisation: the same site, a random velocity (uniform per component, rms agitation) */
+    const double a = p->agitation * 1.7320508075688772; /* sqrt(3): rms of U(-a, a) is a/sqrt(3) */
+    g->vx[id] = a * (2 * uniform((uint64_t)p->seed, id, 4) - 1);
+    g->vy[id] = a * (2 * uniform((uint64_t)p->seed, id, 5) - 1);
+    g->vz[id] = a * (2 * uniform((uint64_t)p->seed, id, 6) - 1);
+  }
   g->x[id] = g->x0[id] = g->xb[id] = x;
   g->y[id] = g->y0[id] = g->yb[id] = y;
   g->z[id] = g->z0[id] = g->zb[id] = z;

@@ -10,7 +10,9 @@ endforeach()
 # The analytic single-contact cases have one to a few grains: a second thread only adds barrier
 # waits (and, on a loaded machine, spinning), so they run on one. The parallel paths are covered by
 # test_determinism, test_neighbor, test_sort, test_rest and the command-line tests.
-set_tests_properties(test_impact test_energy test_sliding test_wall_carry test_laws PROPERTIES
+# The mirror test compares beds, not thread counts (test_determinism does that); one thread keeps
+# its steps-at-a-time biased run cheap on a loaded machine.
+set_tests_properties(test_impact test_energy test_sliding test_wall_carry test_laws test_mirror PROPERTIES
   ENVIRONMENT "OMP_NUM_THREADS=1")
 # Command-line tests (bad input, demo scene) run the built program through a shell script.
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:tumble>
@@ -45,4 +47,6 @@ add_test(NAME cli_checkpoint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_checkpoint.
 # carried across rebuilds, reorders, thread counts and restarts).
 add_test(NAME test_determinism_history COMMAND test_determinism contact.normal=hertz contact.tangential=spring)
 add_test(NAME test_restart_history COMMAND test_restart contact.normal=hertz contact.tangential=spring)
+add_test(NAME test_mirror_history COMMAND test_mirror contact.normal=hertz contact.tangential=spring)
+set_tests_properties(test_mirror_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 set_tests_properties(test_determinism_history test_restart_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")

@@ -1,9 +1,14 @@
 /* Scene builder against SPEC §1: exact grain counts of the paper's scenes (pulse L = 60, 150, 420
  * d_S; self-diffusion drums of small or large grains, L = 60 d_S), and for the built L = 60 d_S
  * pulse: no initial overlap (all pairs, brute force), every grain inside the drum, a pulse
- * symmetric about x = 0, ids in creation order, and dt = shortest contact time / 30 = 4.15e-5 s. */
+ * symmetric about x = 0, ids in creation order, and dt = shortest contact time / 30 = 4.15e-5 s.
+ * Realisations (scene.seed >= 1) of pulse-L60 and pulse-L420: the same grid (every grain at the
+ * same site, so the same counts per species and per side, the same pulse bounds, the mirror image
+ * of every grain present), another microstate (velocities drawn from the seed: rms
+ * scene.agitation, different for every seed, none at seed 0); scene.jitter is another scene. */
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -182,9 +187,137 @@ static void test_built_pulse(void) {
   free(s);
 }
 
+/* Build a scene into g (allocated here); 0 on success. */
+static int build_scene(const tb_params *p, tb_grains *g) {
+  tb_err err;
+  tb_err_clear(&err);
+  size_t c[TB_NSPECIES];
+  count_scene(p, c);
+  const int present[TB_NSPECIES] = {1, 1};
+  tb_contact_model m;
+  tb_contact_model_init(&m, p, present);
+  if (tb_grains_alloc(g, c[0] + c[1], &err) || tb_scene_build(p, &m, g, &err)) {
+    CHECK(0, "building the scene failed: %s", err.msg);
+    return -1;
+  }
+  return 0;
+}
+
+typedef struct site {
+  int s;
+  double x, y, z;
+} site;
+static int site_cmp(const void *a, const void *b) {
+  const site *u = a, *v = b;
+  if (u->s != v->s) return u->s - v->s;
+  if (u->x != v->x) return u->x < v->x ? -1 : 1;
+  if (u->y != v->y) return u->y < v->y ? -1 : 1;
+  return u->z < v->z ? -1 : u->z > v->z;
+}
+
+/* The grid of g is its own mirror image in x: the sorted sites of (s, x, y, z) and (s, -x, y, z)
+ * agree exactly (the layers are placed outwards from the middle, so -x is computed, not rounded
+ * differently). */
+static size_t mirror_mismatches(const tb_grains *g) {
+  site *a = malloc(g->n * sizeof *a), *b = malloc(g->n * sizeof *b);
+  for (size_t i = 0; i < g->n; i++) {
+    a[i] = (site){g->species[i], g->x[i], g->y[i], g->z[i]};
+    b[i] = (site){g->species[i], -g->x[i], g->y[i], g->z[i]};
+    if (b[i].x == 0) b[i].x = 0; /* -0 == 0 */
+    if (a[i].x == 0) a[i].x = 0;
+  }
+  qsort(a, g->n, sizeof *a, site_cmp);
+  qsort(b, g->n, sizeof *b, site_cmp);
+  size_t bad = 0;
+  for (size_t i = 0; i < g->n; i++)
+    bad += site_cmp(&a[i], &b[i]) != 0 && fabs(a[i].x - b[i].x) > 1e-15;
+  free(a), free(b);
+  return bad;
+}
+
+static void test_realisations(const char *name, double length, size_t n_small, size_t n_large) {
+  tb_params p = paper_defaults();
+  p.scene_kind = TB_SCENE_PULSE;
+  p.drum_length = length;
+  CHECK(p.seed == 0, "%s: the default scene.seed is %lld, want 0 (the grid at rest)", name,
+        (long long)p.seed);
+  tb_grains ref;
+  if (build_scene(&p, &ref)) return;
+  size_t side[TB_NSPECIES][3] = {{0}}; /* x < 0, x == 0, x > 0 */
+  double lo = 1e9, hi = -1e9, v0 = 0;
+  for (size_t i = 0; i < ref.n; i++) {
+    const int s = ref.species[i];
+    side[s][ref.x[i] < 0 ? 0 : ref.x[i] == 0 ? 1 : 2]++;
+    if (s == TB_SMALL) lo = fmin(lo, ref.x[i] - ref.rad[i]), hi = fmax(hi, ref.x[i] + ref.rad[i]);
+    v0 += fabs(ref.vx[i]) + fabs(ref.vy[i]) + fabs(ref.vz[i]);
+  }
+  CHECK(side[TB_SMALL][0] + side[TB_SMALL][1] + side[TB_SMALL][2] == n_small &&
+            side[TB_LARGE][0] + side[TB_LARGE][1] + side[TB_LARGE][2] == n_large,
+        "%s seed 0: %zu small, %zu large", name,
+        side[TB_SMALL][0] + side[TB_SMALL][1] + side[TB_SMALL][2],
+        side[TB_LARGE][0] + side[TB_LARGE][1] + side[TB_LARGE][2]);
+  CHECK(side[TB_SMALL][0] == side[TB_SMALL][2] && side[TB_LARGE][0] == side[TB_LARGE][2],
+        "%s seed 0: small %zu | %zu | %zu, large %zu | %zu | %zu on x < 0 | = 0 | > 0", name,
+        side[0][0], side[0][1], side[0][2], side[1][0], side[1][1], side[1][2]);
+  CHECK(fabs(lo + 0.5 * p.pulse_length) < 1e-12 && fabs(hi - 0.5 * p.pulse_length) < 1e-12,
+        "%s seed 0: pulse from %.9g to %.9g m, want -+%g", name, lo, hi, 0.5 * p.pulse_length);
+  CHECK(v0 == 0, "%s seed 0: the grid is not at rest (sum |v| = %g)", name, v0);
+  size_t mm = mirror_mismatches(&ref);
+  CHECK(mm == 0, "%s seed 0: %zu grains without a mirror image in x", name, mm);
+  printf("%s: %zu small (%zu | %zu | %zu on x < 0 | = 0 | > 0), %zu large (%zu | %zu), pulse "
+         "[%.4f, %.4f] m, mirror-symmetric\n",
+         name, n_small, side[0][0], side[0][1], side[0][2], n_large, side[1][0], side[1][2], lo, hi);
+  double *vprev = NULL;
+  for (int seed = 1; seed <= 3; seed++) {
+    p.seed = seed;
+    tb_grains g;
+    if (build_scene(&p, &g)) break;
+    size_t moved = 0, same_v = 0;
+    double v2 = 0, vm[3] = {0, 0, 0};
+    CHECK(g.n == ref.n, "%s seed %d: %zu grains, the grid has %zu", name, seed, g.n, ref.n);
+    for (size_t i = 0; i < g.n && g.n == ref.n; i++) {
+      moved += g.x[i] != ref.x[i] || g.y[i] != ref.y[i] || g.z[i] != ref.z[i] ||
+               g.species[i] != ref.species[i];
+      v2 += g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i];
+      vm[0] += g.vx[i], vm[1] += g.vy[i], vm[2] += g.vz[i];
+      if (vprev) same_v += g.vx[i] == vprev[i];
+    }
+    const double rms = sqrt(v2 / (3.0 * (double)g.n));
+    /* the mean of n uniform velocities has a standard error rms/sqrt(n): 5 of them */
+    const double se = p.agitation / sqrt((double)g.n);
+    CHECK(moved == 0, "%s seed %d: %zu grains not on the grid's site or species", name, seed,
+          moved);
+    CHECK(fabs(rms - p.agitation) < 0.02 * p.agitation,
+          "%s seed %d: rms velocity component %g m/s, want scene.agitation %g", name, seed, rms,
+          p.agitation);
+    CHECK(fabs(vm[0] / g.n) < 5 * se && fabs(vm[1] / g.n) < 5 * se && fabs(vm[2] / g.n) < 5 * se,
+          "%s seed %d: mean velocity (%g, %g, %g) m/s, more than 5 standard errors (%g)", name,
+          seed, vm[0] / g.n, vm[1] / g.n, vm[2] / g.n, se);
+    CHECK(!vprev || same_v == 0, "%s seed %d: %zu grains with the previous seed's velocity", name,
+          seed, same_v);
+    printf("%s seed %d: same %zu sites, rms velocity %.5f m/s, mean vx %.2g m/s\n", name, seed,
+           g.n - moved, rms, vm[0] / g.n);
+    free(vprev);
+    vprev = malloc(g.n * sizeof *vprev);
+    memcpy(vprev, g.vx, g.n * sizeof *vprev);
+    tb_grains_free(&g);
+  }
+  free(vprev);
+  /* jitter widens the grid: another scene (fewer grains), which is why it is not a realisation */
+  p.seed = 2, p.jitter = 2e-4;
+  size_t c[TB_NSPECIES];
+  count_scene(&p, c);
+  CHECK(c[TB_LARGE] != n_large, "%s jitter 2e-4: %zu large grains, the same as the grid", name,
+        c[TB_LARGE]);
+  printf("%s jitter 2e-4 (another scene): %zu small, %zu large\n", name, c[0], c[1]);
+  tb_grains_free(&ref);
+}
+
 int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   test_counts();
   test_built_pulse();
+  test_realisations("pulse L = 60 d_S", 0.3, 10300, 1632);
+  test_realisations("pulse L = 420 d_S", 2.1, 10300, 19992);
   TEST_DONE();
 }

@@ -21,8 +21,10 @@ density = 600             ; kg/m^3 for both species (paper: 0.6 g/cm^3)
 kind = {kind}{kpad}; pulse: small grains in a central slab, large elsewhere; mono: one species
 {scene_extra}fill_height = 0.08          ; m above the drum bottom: 16 rows of small grains (440 per layer),
                             ; 8 rows of large ones (102 per layer); about 37 % filling once compacted
-jitter = 0                  ; cubic grid exactly as in the paper (no random offsets)
-seed = 1                    ; only used by jitter and mixed scenes
+jitter = 0                  ; cubic grid exactly as in the paper (jitter > 0 widens it: another scene)
+seed = 0                    ; realisation: 0 = the grid at rest (the paper's); k >= 1 = the same grid,
+                            ; counts and pulse, each grain given a random velocity drawn from k
+agitation = 0.01            ; m/s, rms of each velocity component of a realisation (seed >= 1)
 
 [contact]
 stiffness_law = corrected   ; k = k0 Reff/R0 keeps e constant (SPEC §2); "printed" = k0 R0/Reff

@@ -35,7 +35,7 @@ typedef struct tb_run {
   double *small, *large;                                 /* nt * ns grains per slice */
   double *cam_small, *cam_all, *shadow; /* nt * ns: camera layers (surface + wall), NULL if absent */
   long tracked;
-  char model[2048]; /* the resolved profile without the realisation's keys (seed, jitter, run
+  char model[2048]; /* the resolved profile without the realisation's keys (seed, agitation, run
                      * length, output): files with the same model are realisations of one scene */
 } tb_run;
 

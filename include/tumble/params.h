@@ -44,7 +44,8 @@ typedef struct tb_params {
   double small_fraction; /* number fraction of small grains (scene = mixed) */
   double jitter;         /* fraction of a diameter, random offset of the initial grid */
   double track_halfwidth; /* m, tracked set of a mono/mixed scene: |x0| < this */
-  int64_t seed;           /* random seed for jitter and mixing */
+  int64_t seed;           /* realisation (0: the grid at rest), jitter and mixing */
+  double agitation;       /* m/s, rms velocity component of a realisation (seed >= 1) */
   /* [contact] */
   int stiffness_law;   /* tb_stiffness_law */
   double k0;           /* N/m, reference stiffness */

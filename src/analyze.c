@@ -99,12 +99,17 @@ int tb_run_read(tb_run *r, const char *path, tb_err *err) {
   r->t = read_rows(f, "series/time", 1, &n[k++]);
   r->rot = read_rows(f, "series/rotations", 1, &n[k++]);
   r->seg = read_rows(f, "series/segregation_mixed", 1, &n[k]);
-  if (!r->seg) r->seg = read_rows(f, "series/segregation", 1, &n[k]); /* older outputs */
+  if (!r->seg) { /* older outputs */
+    r->seg = read_rows(f, "series/segregation", 1, &n[k]);
+    r->seg_all = 1;
+  }
   k++;
   r->fill = read_rows(f, "series/fill_area", 1, &n[k++]);
   r->packing = read_rows(f, "series/packing_fraction", 1, &n[k++]);
   r->angle = read_rows(f, "series/angle_deg", 1, &n[k++]);
   double *tracked = read_rows(f, "series/tracked_count", 2, &n[k++]);
+  int nmdx = 0;
+  double *mdx2 = read_rows(f, "series/mean_dx", 2, &nmdx); /* optional: older files lack it */
   int ns = 0;
   r->xc = read_rows(f, "profiles/centers", 1, &ns);
   r->ns = ns;
@@ -125,7 +130,7 @@ int tb_run_read(tb_run *r, const char *path, tb_err *err) {
     if (n[i] < nt) nt = n[i];
   r->nt = nt;
   if (bad || nt < 3) {
-    free(msd2), free(tracked);
+    free(msd2), free(tracked), free(mdx2);
     for (int c = 0; c < 5; c++)
       free(cam[c]);
     tb_run_free(r);
@@ -138,6 +143,12 @@ int tb_run_read(tb_run *r, const char *path, tb_err *err) {
   r->msd = malloc((size_t)nt * sizeof *r->msd);
   for (int i = 0; i < nt; i++)
     r->msd[i] = msd2[2 * i + r->species];
+  if (mdx2 && nmdx >= nt) {
+    r->mdx = malloc((size_t)nt * sizeof *r->mdx);
+    for (int i = 0; i < nt; i++)
+      r->mdx[i] = mdx2[2 * i + r->species];
+  }
+  free(mdx2);
   r->tracked = (long)tracked[r->species];
   free(msd2), free(tracked);
   int have_cam = 1;
@@ -158,15 +169,16 @@ int tb_run_read(tb_run *r, const char *path, tb_err *err) {
 }
 
 void tb_run_free(tb_run *r) {
-  double **f[] = {&r->t,     &r->rot, &r->msd,   &r->seg,   &r->fill,      &r->packing, &r->angle,
-                  &r->xc,    &r->small, &r->large, &r->cam_small, &r->cam_all, &r->shadow};
+  double **f[] = {&r->t,     &r->rot,   &r->msd,   &r->seg,       &r->fill,
+                  &r->packing, &r->angle, &r->xc,  &r->small,     &r->large,
+                  &r->cam_small, &r->cam_all, &r->shadow, &r->mdx};
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
     free(*f[k]), *f[k] = NULL;
 }
 
 void tb_run_result_free(tb_run_result *out) {
-  free(out->local_exp), free(out->var);
-  out->local_exp = out->var = NULL;
+  free(out->local_exp), free(out->var), free(out->msd_c);
+  out->local_exp = out->var = out->msd_c = NULL;
 }
 
 void tb_mean_se(int n, const double *v, double *mean, double *se) {
@@ -352,22 +364,6 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
   const double *num = r->species == TB_SMALL ? r->small : r->large;
   double *c = normalised(num, NULL, nt, ns, w);
   tb_profiles p = {nt, ns, r->t, r->xc, c};
-  o->alpha = tb_collapse_alpha(&p, o->k_a, o->k_b, 0, 0.05, 1.5, &o->alpha_q);
-  o->alpha_t0 = tb_collapse_alpha_t0(&p, o->k_a, o->k_b, 2 * r->t[o->k_b - 1], &o->t0, NULL);
-  {
-    double ab[3];
-    const int nk = o->k_b - o->k_a;
-    for (int b = 0; b < 3; b++)
-      ab[b] = tb_collapse_alpha(&p, o->k_a + b * nk / 3, o->k_a + (b + 1) * nk / 3, 0, 0.05, 1.5,
-                                NULL);
-    double m;
-    tb_mean_se(3, ab, &m, &o->alpha_se);
-  }
-  for (int q = 0; q < 2; q++) {
-    const double a = q == 0 ? 0.5 : 1.0 / 3.0;
-    o->q_lin[q] = tb_collapse_quality(&p, o->k_a, o->k_b, a, 0, 0);
-    o->q_log[q] = tb_collapse_quality(&p, o->k_a, o->k_b, a, 0, 1);
-  }
   /* the profile's variance */
   o->var = malloc((size_t)nt * sizeof *o->var);
   for (int k = 0; k < nt; k++) {
@@ -377,6 +373,38 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
       m1 += v * r->xc[j], m2 += v * r->xc[j] * r->xc[j];
     }
     o->var[k] = m2 - m1 * m1;
+  }
+  /* the collapse needs self-similar profiles: a finite pulse becomes one only once its width
+   * dominates the initial one, so its window starts where the variance has reached 4x the
+   * initial profile's (for the paper's uniform pulse: 4 l^2/12) */
+  o->k_s = o->k_b;
+  for (int k = o->k_a; k < o->k_b; k++)
+    if (o->var[k] >= 4 * o->var[0]) {
+      o->k_s = k;
+      break;
+    }
+  o->t_s = o->k_s < nt ? r->t[o->k_s] : NAN;
+  o->collapse_growth = o->k_b - o->k_s >= 3 ? o->var[o->k_b - 1] / o->var[o->k_s] : NAN;
+  const int cs = o->k_s, ce = o->k_b;
+  o->alpha = o->alpha_q = o->alpha_t0 = o->t0 = o->alpha_se = NAN;
+  o->q_lin[0] = o->q_lin[1] = o->q_log[0] = o->q_log[1] = NAN;
+  if (ce - cs >= 3) {
+  o->alpha = tb_collapse_alpha(&p, cs, ce, 0, 0.05, 1.5, &o->alpha_q);
+  o->alpha_t0 = tb_collapse_alpha_t0(&p, cs, ce, 2 * r->t[ce - 1], &o->t0, NULL);
+  {
+    double ab[3];
+    const int nk = ce - cs;
+    for (int b = 0; b < 3; b++)
+      ab[b] = tb_collapse_alpha(&p, cs + b * nk / 3, cs + (b + 1) * nk / 3, 0, 0.05, 1.5,
+                                NULL);
+    double m;
+    tb_mean_se(3, ab, &m, &o->alpha_se);
+  }
+  for (int q = 0; q < 2; q++) {
+    const double a = q == 0 ? 0.5 : 1.0 / 3.0;
+    o->q_lin[q] = tb_collapse_quality(&p, cs, ce, a, 0, 0);
+    o->q_log[q] = tb_collapse_quality(&p, cs, ce, a, 0, 1);
+  }
   }
   {
     const int n = o->k_b - o->k_a;
@@ -390,15 +418,51 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
     o->var_growth = o->var[o->k_b - 1] / o->var[o->k_a];
     free(lx), free(ly);
   }
+  /* the drift and the spreading about the pulse's own mean */
+  o->msd_c = malloc((size_t)nt * sizeof *o->msd_c);
+  for (int k = 0; k < nt; k++)
+    o->msd_c[k] = r->mdx ? r->msd[k] - r->mdx[k] * r->mdx[k] : r->msd[k];
+  o->drift_b = o->drift_end = o->drift_max = o->drift_share = o->drift_diffusive = NAN;
+  if (r->mdx) {
+    const int kb = o->k_b - 1;
+    o->drift_b = r->mdx[kb], o->drift_end = r->mdx[nt - 1];
+    o->drift_max = 0;
+    for (int k = 0; k < nt; k++)
+      if (fabs(r->mdx[k]) > o->drift_max) o->drift_max = fabs(r->mdx[k]);
+    o->drift_share = r->msd[kb] > 0 ? r->mdx[kb] * r->mdx[kb] / r->msd[kb] : NAN;
+    o->drift_diffusive = r->tracked > 0 ? sqrt(fmax(o->msd_c[kb], 0) / (double)r->tracked) : NAN;
+  }
+  {
+    const int n = o->k_b - o->k_a;
+    double b;
+    o->D_c = tb_fit_line(n, r->t + o->k_a, o->msd_c + o->k_a, NULL, &b, NULL) == 0 ? 0.5 * b : NAN;
+    o->beta_c = tb_fit_power_offset(n, r->t + o->k_a, o->msd_c + o->k_a, 0.05, 3, &o->beta_c_b,
+                                    NULL, NULL);
+    o->alpha_v = 0.5 * tb_fit_power_offset(n, r->t + o->k_a, o->var + o->k_a, 0.05, 3, &o->var_b,
+                                           NULL, NULL);
+  }
+  {
+    double *crc = malloc((size_t)nt * ns * sizeof *crc);
+    tb_profiles_recentre(&p, crc, NULL);
+    tb_profiles prc = {nt, ns, r->t, r->xc, crc};
+    o->alpha_rc = o->alpha_rc_t0 = o->t0_rc = NAN;
+    if (ce - cs >= 3) {
+      o->alpha_rc = tb_collapse_alpha(&prc, cs, ce, 0, 0.05, 1.5, NULL);
+      o->alpha_rc_t0 = tb_collapse_alpha_t0(&prc, cs, ce, 2 * r->t[ce - 1], &o->t0_rc, NULL);
+    }
+    free(crc);
+  }
+  o->relax_time = o->D_c > 0 ? o->L_eff * o->L_eff / (9.869604401089358 * o->D_c) /* pi^2 */ : NAN;
+  o->end_over_relax = r->t[nt - 1] / o->relax_time;
   o->alpha_cam = o->alpha_shadow = NAN;
-  if (r->cam_small && pulse) {
+  if (r->cam_small && pulse && ce - cs >= 3) {
     double *cc = normalised(r->cam_small, r->cam_all, nt, ns, w);
     tb_profiles pc = {nt, ns, r->t, r->xc, cc};
-    o->alpha_cam = tb_collapse_alpha(&pc, o->k_a, o->k_b, 0, 0.05, 1.5, NULL);
+    o->alpha_cam = tb_collapse_alpha(&pc, cs, ce, 0, 0.05, 1.5, NULL);
     free(cc);
     cc = normalised(r->shadow, NULL, nt, ns, w);
     tb_profiles ps = {nt, ns, r->t, r->xc, cc};
-    o->alpha_shadow = tb_collapse_alpha(&ps, o->k_a, o->k_b, 0, 0.05, 1.5, NULL);
+    o->alpha_shadow = tb_collapse_alpha(&ps, cs, ce, 0, 0.05, 1.5, NULL);
     free(cc);
   }
   /* D(c) from the fluxes: profiles smoothed over +-5 samples, differences over +-10 */
@@ -443,12 +507,105 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
       if (fabs(r->xc[j]) < 0.25 * r->length) mid += v, nm++;
       if (j < 3 || j >= ns - 3) end += v, ne++;
     }
-    o->drop = nm && ne && mid > 0 ? (end / ne) / (mid / nm) : NAN;
+    o->drop = o->plate_ratio_end = nm && ne && mid > 0 ? (end / ne) / (mid / nm) : NAN;
   }
   free(c);
   if (!pulse) /* the profile of a monodisperse drum is uniform: no collapse to test (the paper's
                * self-diffusion is measured by the tracked grains' MSD alone) */
     o->alpha = o->alpha_se = o->alpha_q = o->alpha_t0 = o->t0 = o->alpha_var = o->D_var =
-        o->var_growth = o->q_lin[0] = o->q_lin[1] = o->q_log[0] = o->q_log[1] = NAN;
+        o->var_growth = o->q_lin[0] = o->q_lin[1] = o->q_log[0] = o->q_log[1] = o->alpha_v =
+            o->var_b = o->alpha_rc = o->alpha_rc_t0 = o->t0_rc = o->plate_ratio_end = NAN;
   return 0;
+}
+
+tb_pooled tb_pool(int n, const double *v) {
+  tb_pooled p = {NAN, NAN, NAN, NAN, NAN, 0, 0};
+  int k = 0;
+  for (int i = 0; i < n; i++)
+    k += isfinite(v[i]);
+  tb_mean_se(n, v, &p.mean, &p.se);
+  p.n = k;
+  if (k >= 2) {
+    p.dof = k - 1;
+    p.t95 = tb_t_quantile(0.975, p.dof);
+    p.lo = p.mean - p.t95 * p.se, p.hi = p.mean + p.t95 * p.se;
+  } else {
+    p.se = NAN;
+  }
+  return p;
+}
+
+void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v) {
+  memset(v, 0, sizeof *v);
+  double a[256] = {0}, growth = INFINITY;
+  int m = 0;
+  for (int i = 0; i < n && m < 256; i++) {
+    a[m++] = res[i]->alpha_v;
+    if (res[i]->var_growth < growth) growth = res[i]->var_growth;
+  }
+  v->alpha = tb_pool(m, a);
+  v->from_half = fabs(v->alpha.mean - 0.5) / v->alpha.se;
+  v->from_third = fabs(v->alpha.mean - 1.0 / 3.0) / v->alpha.se;
+  v->kind = TB_VERDICT_NOT_MEASURABLE;
+  if (!(growth >= 2)) {
+    snprintf(v->text, sizeof v->text,
+             "not measurable yet: the profile's variance grows only %.2fx over the window (at "
+             "least 2x is needed; the pulse's initial width dominates)",
+             growth);
+    return;
+  }
+  if (v->alpha.n < 2) {
+    snprintf(v->text, sizeof v->text,
+             "not measurable yet: %s (alpha_v = %.3f); the spread between realisations is not "
+             "known, and blocks of one smooth run are correlated and far too small to carry a "
+             "verdict",
+             v->alpha.n ? "one realisation" : "no finite alpha_v", v->alpha.mean);
+    return;
+  }
+  const int half = fabs(v->alpha.mean - 0.5) <= v->alpha.t95 * v->alpha.se;
+  const int third = fabs(v->alpha.mean - 1.0 / 3.0) <= v->alpha.t95 * v->alpha.se;
+  v->kind = half && !third   ? TB_VERDICT_HALF
+            : third && !half ? TB_VERDICT_THIRD
+            : half           ? TB_VERDICT_BOTH
+                             : TB_VERDICT_NEITHER;
+  static const char *NAME[] = {"", "t^1/2 (normal diffusion)", "t^1/3 (Khan et al.)",
+                               "neither t^1/2 nor t^1/3", "cannot tell t^1/2 from t^1/3"};
+  snprintf(v->text, sizeof v->text,
+           "%s: alpha_v = %.3f +- %.3f (SE between %d realisations, %d dof; 95 %% interval "
+           "[%.3f, %.3f] with t = %.2f): %.1f SE from 1/2, %.1f SE from 1/3",
+           NAME[v->kind], v->alpha.mean, v->alpha.se, v->alpha.n, v->alpha.dof, v->alpha.lo,
+           v->alpha.hi, v->alpha.t95, v->from_half, v->from_third);
+}
+
+void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d) {
+  memset(d, 0, sizeof *d);
+  double x[256] = {0}, s2 = 0, diff = 0, share = 0;
+  int m = 0;
+  for (int i = 0; i < n && m < 256; i++) {
+    const tb_run_result *o = res[i];
+    if (!isfinite(o->drift_b)) continue;
+    x[m++] = o->drift_b;
+    s2 += o->drift_b * o->drift_b, diff += o->drift_diffusive, share += o->drift_share;
+    d->positive += o->drift_b > 0, d->negative += o->drift_b < 0;
+    d->significant += fabs(o->drift_b) > 5 * o->drift_diffusive;
+  }
+  d->at_b = tb_pool(m, x);
+  if (!m) {
+    d->rms = d->diffusive = d->share = NAN;
+    snprintf(d->text, sizeof d->text,
+             "not measurable: the files hold no <x - x0> (series/mean_dx)");
+    return;
+  }
+  d->rms = sqrt(s2 / m), d->diffusive = diff / m, d->share = share / m;
+  int k = snprintf(d->text, sizeof d->text,
+                   "<x - x0> at the window's end: rms %.3g m over %d realisation%s (%d to +x, %d "
+                   "to -x; %d beyond 5x the %.2g m that independent diffusion of the tracked "
+                   "grains would give); drift^2 is %.0f %% of the MSD there",
+                   d->rms, m, m > 1 ? "s" : "", d->positive, d->negative, d->significant,
+                   d->diffusive, 100 * d->share);
+  if (m >= 2 && k > 0 && (size_t)k < sizeof d->text)
+    snprintf(d->text + k, sizeof d->text - (size_t)k,
+             "; mean %.3g +- %.2g m (%d dof; 95 %% interval [%.3g, %.3g]%s)", d->at_b.mean,
+             d->at_b.se, d->at_b.dof, d->at_b.lo, d->at_b.hi,
+             d->at_b.lo <= 0 && d->at_b.hi >= 0 ? ": no preferred side" : ": a preferred side");
 }

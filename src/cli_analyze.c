@@ -59,29 +59,118 @@ static const struct {
   long se;
   const char *unit, *what;
 } POOLED[] = {
-    {"D", RES(D), (long)RES(D_se), "m^2/s", "slope of MSD = 2 D t over [t_a, t_b]"},
+    {"D", RES(D), (long)RES(D_se), "m^2/s", "slope of MSD = 2 D t over [t_a, t_b] (MSD about x0)"},
+    {"D_c", RES(D_c), -1, "m^2/s",
+     "slope of MSD_c = MSD - <x - x0>^2 over [t_a, t_b] (spreading about the pulse's mean)"},
     {"beta", RES(beta), (long)RES(beta_se), "", "MSD exponent on log-log over [t_a, t_b]"},
-    {"beta_a", RES(beta_a), -1, "", "log-log slope of MSD - MSD(t_a) vs t - t_a"},
+    {"beta_c", RES(beta_c), -1, "", "exponent of MSD_c = b + A t^beta over [t_a, t_b]"},
+    {"beta_a", RES(beta_a), -1, "",
+     "log-log slope of MSD - MSD(t_a) vs t - t_a (compresses exponents towards 1)"},
     {"D_confined", RES(D_conf), -1, "m^2/s", "confined law fitted to the MSD after t_a"},
-    {"alpha", RES(alpha), (long)RES(alpha_se), "", "collapse exponent, time from the start"},
-    {"alpha_t0", RES(alpha_t0), -1, "", "collapse exponent with a virtual time origin"},
-    {"alpha_var", RES(alpha_var), -1, "", "half the log-log slope of var - var(t_a) vs t - t_a"},
+    {"alpha_v", RES(alpha_v), -1, "",
+     "half the exponent of the profile's variance = b + A t^(2 alpha) (the verdict's estimator)"},
+    {"alpha_rc_t0", RES(alpha_rc_t0), -1, "",
+     "collapse of the profiles recentred on their mean, virtual time origin"},
+    {"alpha_rc", RES(alpha_rc), -1, "", "collapse of the recentred profiles, time from the start"},
+    {"alpha", RES(alpha), (long)RES(alpha_se), "",
+     "collapse about x = 0, time from the start (biased low by a finite pulse)"},
+    {"alpha_t0", RES(alpha_t0), -1, "", "collapse about x = 0 with a virtual time origin"},
+    {"alpha_var", RES(alpha_var), -1, "",
+     "half the log-log slope of var - var(t_a) vs t - t_a (compresses towards 1/2)"},
     {"D_profile", RES(D_var), -1, "m^2/s", "the profile's variance = var0 + 2 D t over the window"},
     {"var_growth", RES(var_growth), -1, "", "the profile's variance at t_b / at t_a"},
+    {"collapse_growth", RES(collapse_growth), -1, "",
+     "the variance at t_b / at t_s, the collapse's window (from 4x the initial variance)"},
+    {"t_s_rotations", RES(t_s), -1, "rotations", "the collapse's window start"},
     {"t0", RES(t0), -1, "s", "the virtual time origin"},
+    {"drift_b", RES(drift_b), -1, "m", "<x - x0> of the tracked grains at t_b"},
+    {"drift_end", RES(drift_end), -1, "m", "<x - x0> at the run's end"},
+    {"drift_max", RES(drift_max), -1, "m", "largest |<x - x0>| over the run"},
+    {"drift_share", RES(drift_share), -1, "", "<x - x0>^2 / MSD at t_b: the MSD's share of drift"},
     {"alpha_camera", RES(alpha_cam), -1, "", "collapse of the camera's profile"},
     {"alpha_shadow", RES(alpha_shadow), -1, "", "collapse of the projection's shadow"},
     {"Dc_m", RES(dc_m), -1, "", "exponent m of D(c) = D0 (c L)^m from the fluxes"},
     {"Dc_gain", RES(dc_gain), -1, "", "flux variance explained by m beyond a constant D"},
     {"Dc_const", RES(dc_Dconst), -1, "m^2/s", "constant D from the fluxes"},
-    {"msd_end_over_inf", 0, -1, "", "MSD over the last 10 % / (L^2 + l^2)/12"},
+    {"end_over_relax", RES(end_over_relax), -1, "",
+     "the run's end / L_eff^2/(pi^2 D_c), the confined law's slowest mode (steady state: >= 3)"},
+    {"msd_end_over_inf", 0, -1, "", "MSD over the last 10 % / (L^2 + l^2)/12 (steady state)"},
     {"end_drop", RES(drop), -1, "", "steady profile near the plates / middle half"},
+    {"plate_ratio_end", RES(plate_ratio_end), -1, "",
+     "c near the plates / c in the middle half over the run's last 10 %, whatever its state"},
     {"segregation_rotations", RES(seg_rot), -1, "rotations", "radial segregation (90 %)"},
     {"filling", RES(fill_end), -1, "", "bed segment / drum cross-section at the end"},
     {"t_a_rotations", RES(t_a), -1, "rotations", "window start"},
     {"t_b_rotations", RES(t_b), -1, "rotations", "window end"},
 };
 #define NPOOLED ((int)(sizeof POOLED / sizeof POOLED[0]))
+
+/* NULL where quantity q of run r measures what it says; otherwise why not (into buf) */
+static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q, char *buf,
+                                  size_t len) {
+  const char *name = POOLED[q].name;
+  double v;
+  memcpy(&v, (const char *)o + POOLED[q].off, sizeof v);
+  if (strncmp(name, "alpha", 5) == 0 && strcmp(name, "alpha_v") != 0 && isfinite(v) &&
+      (v <= 0.06 || v >= 1.49)) {
+    snprintf(buf, len, "at the search's bound (%.2f): the profiles do not widen over the window", v);
+    return buf;
+  }
+  const int variance = strcmp(name, "alpha_v") == 0 || strcmp(name, "alpha_var") == 0;
+  if (variance && isfinite(o->var_growth) && o->var_growth < 2) {
+    snprintf(buf, len, "the profile's variance grows only %.2fx over the window (the pulse's "
+             "initial width dominates; 2x at least)", o->var_growth);
+    return buf;
+  }
+  if ((strcmp(name, "beta_c") == 0 && isfinite(v) && (v <= 0.06 || v >= 2.99)) ||
+      (strcmp(name, "alpha_v") == 0 && isfinite(v) && (v <= 0.03 || v >= 1.49))) {
+    snprintf(buf, len, "the fit b + A t^beta ends at its search's bound (%.3g): over this window "
+             "the offset takes the growth, and no exponent is determined", v);
+    return buf;
+  }
+  if ((strncmp(name, "alpha", 5) == 0 || strcmp(name, "t0") == 0) && !variance &&
+      strcmp(r->kind, "pulse") == 0) {
+    if (!isfinite(o->t_s)) {
+      snprintf(buf, len, "the profiles never reach 4x their initial variance within the window: "
+               "not yet self-similar, so no collapse applies");
+      return buf;
+    }
+    if (!(o->collapse_growth >= 2)) {
+      snprintf(buf, len, "once self-similar (from %.1f rotations) the variance grows only %.2fx "
+               "to the window's end (2x at least)", o->t_s / r->period, o->collapse_growth);
+      return buf;
+    }
+    if ((strcmp(name, "alpha") == 0 || strcmp(name, "alpha_rc") == 0 ||
+         strcmp(name, "alpha_camera") == 0 || strcmp(name, "alpha_shadow") == 0) &&
+        isfinite(o->t0_rc) && o->t0_rc > 0.1 * o->t_s) {
+      snprintf(buf, len, "timed from the start, a finite pulse's collapse is biased low: its "
+               "virtual origin (%.3g s) is not small against the window's start (%.3g s); "
+               "alpha_rc_t0 holds", o->t0_rc, o->t_s);
+      return buf;
+    }
+  }
+  if ((strcmp(name, "msd_end_over_inf") == 0 || strcmp(name, "end_drop") == 0) &&
+      !(o->end_over_relax >= 3)) {
+    snprintf(buf, len, "the run ends at %.2f of the confined law's relaxation time "
+             "L_eff^2/(pi^2 D_c); the steady state needs 3", o->end_over_relax);
+    return buf;
+  }
+  if (strcmp(name, "segregation_rotations") == 0 && r->seg_all) {
+    snprintf(buf, len, "this record's segregation index (all small grains) shows only the "
+             "compaction of the grid's pure slab; records with series/segregation_mixed measure it");
+    return buf;
+  }
+  if (strcmp(name, "Dc_m") == 0 && isfinite(o->dc_gain) && o->dc_gain < 0.01) {
+    snprintf(buf, len, "the exponent explains %.2g %% of the fluxes' variance beyond a constant "
+             "D: no evidence for a concentration dependence", 100 * o->dc_gain);
+    return buf;
+  }
+  if (strncmp(name, "drift", 5) == 0 && !r->mdx) {
+    snprintf(buf, len, "the file holds no <x - x0> (series/mean_dx)");
+    return buf;
+  }
+  return NULL;
+}
 
 static double pooled_value(const tb_run *r, const tb_run_result *o, int q) {
   if (strcmp(POOLED[q].name, "msd_end_over_inf") == 0) return o->msd_end / o->msd_inf;
@@ -205,48 +294,75 @@ int tb_cmd_analyze(int argc, char **argv) {
         if (group[i] == g) fputs(c++ ? ", " : "", jf), jstr(jf, runs[i].path);
       fputs("],\n \"pooled\": {", jf);
     }
+    const tb_run_result *gres[256];
+    int ngr = 0;
+    for (int i = 0; i < nf && ngr < 256; i++)
+      if (group[i] == g) gres[ngr++] = &res[i];
     for (int q = 0; q < NPOOLED; q++) {
-      double v[256], mean, se;
+      double v[256];
       int m = 0;
+      char why[300] = "";
+      const char *nm = NULL;
       for (int i = 0; i < nf && m < 256; i++)
-        if (group[i] == g) v[m++] = pooled_value(&runs[i], &res[i], q);
-      tb_mean_se(m, v, &mean, &se);
+        if (group[i] == g) {
+          v[m++] = pooled_value(&runs[i], &res[i], q);
+          if (!nm) nm = not_measurable(&runs[i], &res[i], q, why, sizeof why);
+        }
+      tb_pooled pl = tb_pool(m, v);
       const char *how = "realisations";
       if (m < 2) {
-        se = NAN;
-        if (POOLED[q].se >= 0) memcpy(&se, (const char *)o0 + POOLED[q].se, sizeof se);
-        how = POOLED[q].se >= 0 ? "blocks" : "none";
+        if (POOLED[q].se >= 0) memcpy(&pl.se, (const char *)o0 + POOLED[q].se, sizeof pl.se);
+        how = POOLED[q].se >= 0 ? "blocks of one run" : "none";
       }
       if (jf) {
         fprintf(jf, "%s\n  \"%s\": {\"mean\": ", q ? "," : "", POOLED[q].name);
-        jnum(jf, mean);
-        fputs(", \"se\": ", jf);
-        jnum(jf, se);
-        fprintf(jf, ", \"se_from\": \"%s\", \"unit\": \"%s\", \"values\": [", how, POOLED[q].unit);
+        jnum(jf, pl.mean);
+        fputs(", \"se\": ", jf), jnum(jf, pl.se);
+        fprintf(jf, ", \"n\": %d, \"dof\": %d, \"t95\": ", pl.n, pl.dof), jnum(jf, pl.t95);
+        fputs(", \"ci95\": [", jf), jnum(jf, pl.lo), fputs(", ", jf), jnum(jf, pl.hi);
+        fprintf(jf, "], \"se_from\": \"%s\", \"unit\": \"%s\", \"measurable\": %s, \"why\": ",
+                how, POOLED[q].unit, nm ? "false" : "true");
+        jstr(jf, nm ? nm : "");
+        fputs(", \"values\": [", jf);
         for (int i = 0; i < m; i++)
           fputs(i ? "," : "", jf), jnum(jf, v[i]);
         fputs("]}", jf);
       }
-      if (!quiet && isfinite(mean)) {
-        printf("  %-22s %11.4g", POOLED[q].name, mean);
-        if (isfinite(se))
-          printf(" +- %-9.2g (%s)", se, how);
-        else
-          printf("    %-20s", "");
-        printf("  %s%s%s\n", POOLED[q].what, POOLED[q].unit[0] ? ", " : "", POOLED[q].unit);
+      if (quiet) continue;
+      if (nm) {
+        printf("  %-22s not measurable yet: %s\n", POOLED[q].name, nm);
+        continue;
       }
+      if (!isfinite(pl.mean)) continue;
+      printf("  %-22s %11.4g", POOLED[q].name, pl.mean);
+      if (m >= 2 && isfinite(pl.se))
+        printf(" +- %-9.2g (%d runs, %d dof; 95 %% [%.4g, %.4g])", pl.se, pl.n, pl.dof, pl.lo,
+               pl.hi);
+      else if (isfinite(pl.se))
+        printf(" +- %-9.2g (blocks of one run: correlated, a lower bound)", pl.se);
+      printf("  %s%s%s\n", POOLED[q].what, POOLED[q].unit[0] ? ", " : "", POOLED[q].unit);
+    }
+    tb_verdict verdict;
+    tb_spreading_verdict(ngr, gres, &verdict);
+    tb_drift drift;
+    tb_drift_summary(ngr, gres, &drift);
+    if (jf) {
+      static const char *KINDS[] = {"not measurable", "t^1/2", "t^1/3", "neither", "both"};
+      fprintf(jf, "},\n \"verdict\": {\"kind\": \"%s\", \"text\": ", KINDS[verdict.kind]);
+      jstr(jf, verdict.text);
+      fputs("},\n \"drift\": {\"rms\": ", jf), jnum(jf, drift.rms);
+      fputs(", \"diffusive\": ", jf), jnum(jf, drift.diffusive);
+      fputs(", \"share\": ", jf), jnum(jf, drift.share);
+      fprintf(jf, ", \"positive\": %d, \"negative\": %d, \"significant\": %d, \"text\": ",
+              drift.positive, drift.negative, drift.significant);
+      jstr(jf, drift.text);
+      fputs("}", jf);
     }
     if (!quiet) {
       if (isfinite(o0->q_lin[0]))
         printf("  collapse quality (0 = perfect): alpha = 1/2 linear %.3g, semilog %.3g; alpha = 1/3 "
-             "linear %.3g, semilog %.3g (first file)\n",
+             "linear %.3g, semilog %.3g (first file, about x = 0)\n",
              o0->q_lin[0], o0->q_log[0], o0->q_lin[1], o0->q_log[1]);
-      double am = 0, ase = 0, v[256];
-      int m = 0;
-      for (int i = 0; i < nf && m < 256; i++)
-        if (group[i] == g) v[m++] = res[i].alpha;
-      tb_mean_se(m, v, &am, &ase);
-      if (m < 2) ase = o0->alpha_se;
       for (int i = 0; i < nf; i++)
         if (group[i] == g && res[i].short_run)
           printf("  caution: %s ends (%.1f rotations) before its transient does: its window is "
@@ -257,47 +373,57 @@ int tb_cmd_analyze(int argc, char **argv) {
           printf("  caution: %s tracks only %ld grain%s: its MSD and profiles are not statistics "
                  "(D and alpha need hundreds; the paper's pulse has 10 300)\n",
                  runs[i].path, runs[i].tracked, runs[i].tracked == 1 ? "" : "s");
-      if (isfinite(o0->var_growth) && o0->var_growth < 2)
-        printf("  caution: the profiles' variance grows only %.2fx over the window: the collapse "
-               "cannot tell exponents apart here (the initial pulse's width dominates; the paper "
-               "used L = 420 d_S); alpha_var and beta are the tests that hold\n",
-               o0->var_growth);
+      printf("  drift: %s\n", drift.text);
+      if (isfinite(drift.share) && drift.share > 0.1)
+        printf("  caution: drift^2 is %.0f %% of the MSD at the window's end: the MSD about x0 "
+               "(D, beta) measures the migration as much as the spreading; D_c, beta_c and "
+               "alpha_v are about the pulse's own mean\n",
+               100 * drift.share);
+      if (strcmp(r0->kind, "pulse") == 0) printf("  verdict: %s\n", verdict.text);
       {
-        double bm, bse, bv[256];
+        tb_pooled bc;
+        double bv[256];
         int nb = 0;
         for (int i = 0; i < nf && nb < 256; i++)
-          if (group[i] == g) bv[nb++] = res[i].beta;
-        tb_mean_se(nb, bv, &bm, &bse);
-        if (nb < 2) bse = o0->beta_se;
-        if (isfinite(bse) && bse > 0)
-          printf("  verdict: the MSD's exponent beta = %.3f +- %.3f is %.1f SE from 1 (normal) and "
-                 "%.1f SE from 2/3 (x ~ t^1/3); after the transient (beta_a) %.3f\n",
-                 bm, bse, fabs(bm - 1) / bse, fabs(bm - 2.0 / 3.0) / bse, o0->beta_a);
+          if (group[i] == g) bv[nb++] = res[i].beta_c;
+        bc = tb_pool(nb, bv);
+        if (bc.n >= 2 && bc.se > 0) {
+          const double t = bc.t95;
+          printf("  MSD_c's exponent: beta_c = %.3f +- %.3f (%d runs, %d dof; 95 %% [%.3f, %.3f]): "
+                 "1 (normal) %s, 2/3 (x ~ t^1/3) %s\n",
+                 bc.mean, bc.se, bc.n, bc.dof, bc.lo, bc.hi,
+                 fabs(bc.mean - 1) <= t * bc.se ? "inside" : "outside",
+                 fabs(bc.mean - 2.0 / 3.0) <= t * bc.se ? "inside" : "outside");
+        } else if (bc.n == 1) {
+          printf("  MSD_c's exponent: beta_c = %.3f from one run: its interval needs two "
+                 "realisations or more\n", bc.mean);
+        }
       }
       {
-        double mm, mse, mv[256];
-        int nm = 0;
+        double mv[256];
+        int nm = 0, weak = 0;
         for (int i = 0; i < nf && nm < 256; i++)
-          if (group[i] == g && isfinite(res[i].dc_m)) mv[nm++] = res[i].dc_m;
-        tb_mean_se(nm, mv, &mm, &mse);
-        if (nm >= 2 && isfinite(mse) && mse > 0)
-          printf("  verdict: D(c) = D0 (c L)^m with m = %.2f +- %.2f (%.1f SE from 0, realisations): "
-                 "the data %s a concentration-dependent D\n",
-                 mm, mse, fabs(mm) / mse, fabs(mm) > 2 * mse ? "need" : "do not need");
+          if (group[i] == g && isfinite(res[i].dc_m)) {
+            mv[nm++] = res[i].dc_m;
+            weak += res[i].dc_gain < 0.01;
+          }
+        tb_pooled dm = tb_pool(nm, mv);
+        if (nm && weak)
+          printf("  D(c): no evidence for a concentration-dependent D: in %d of %d runs the "
+                 "exponent explains under 1 %% of the fluxes' variance beyond a constant D\n",
+                 weak, nm);
+        else if (dm.n >= 2 && dm.se > 0)
+          printf("  D(c) = D0 (c L)^m: m = %.2f +- %.2f (%d runs, %d dof; 95 %% [%.2f, %.2f]): "
+                 "%s\n",
+                 dm.mean, dm.se, dm.n, dm.dof, dm.lo, dm.hi,
+                 dm.lo > 0 || dm.hi < 0 ? "a concentration-dependent D (0 outside the interval)"
+                                        : "consistent with a constant D");
         else if (nm == 1)
           printf("  D(c): m = %.2f from one run; its significance needs two realisations or more\n",
-                 mm);
+                 dm.mean);
       }
-      if (isfinite(am) && am <= 0.06)
-        printf("  verdict: alpha = %.3f is at the search's lower bound (0.05): the profiles do not "
-               "widen over the window, so no exponent collapses them (see var_growth)\n",
-               am);
-      else if (isfinite(ase) && ase > 0)
-        printf("  verdict: alpha = %.3f +- %.3f is %.1f SE from 1/2 and %.1f SE from 1/3 (time "
-               "from the start; see alpha_t0 for a finite pulse)\n",
-               am, ase, fabs(am - 0.5) / ase, fabs(am - 1.0 / 3.0) / ase);
     }
-    if (jf) fputs("}}", jf);
+    if (jf) fputs("}", jf);
   }
   /* per run: its numbers and the curves the figures need */
   if (jf) fputs("\n],\n\"runs\": [\n", jf);

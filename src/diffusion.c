@@ -321,3 +321,139 @@ int tb_flux_binned(const tb_profiles *p, int k0, int k1, int lag, double cscale,
   free(J), free(G), free(C);
   return 0;
 }
+
+/* Regularised incomplete beta I_x(a, b) by its continued fraction (modified Lentz), using the
+ * symmetry I_x(a, b) = 1 - I_{1-x}(b, a) where the fraction converges slowly. */
+static double beta_cf(double a, double b, double x) {
+  const double tiny = 1e-300;
+  double c = 1, d = 1 - (a + b) * x / (a + 1);
+  if (fabs(d) < tiny) d = tiny;
+  d = 1 / d;
+  double h = d;
+  for (int m = 1; m <= 300; m++) {
+    const double m2 = 2.0 * m;
+    double aa = m * (b - m) * x / ((a + m2 - 1) * (a + m2));
+    d = 1 + aa * d, c = 1 + aa / c;
+    if (fabs(d) < tiny) d = tiny;
+    if (fabs(c) < tiny) c = tiny;
+    d = 1 / d, h *= d * c;
+    aa = -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1));
+    d = 1 + aa * d, c = 1 + aa / c;
+    if (fabs(d) < tiny) d = tiny;
+    if (fabs(c) < tiny) c = tiny;
+    d = 1 / d;
+    const double del = d * c;
+    h *= del;
+    if (fabs(del - 1) < 1e-15) break;
+  }
+  return h;
+}
+
+static double inc_beta(double a, double b, double x) {
+  if (x <= 0) return 0;
+  if (x >= 1) return 1;
+  const double lbt = lgamma(a + b) - lgamma(a) - lgamma(b) + a * log(x) + b * log1p(-x);
+  if (x < (a + 1) / (a + b + 2)) return exp(lbt) * beta_cf(a, b, x) / a;
+  return 1 - exp(lbt) * beta_cf(b, a, 1 - x) / b;
+}
+
+double tb_t_cdf(double t, int dof) {
+  if (dof < 1 || !isfinite(t)) return t > 0 ? 1 : t < 0 ? 0 : NAN;
+  const double v = dof, x = v / (v + t * t);
+  const double tail = 0.5 * inc_beta(0.5 * v, 0.5, x); /* P(T > |t|) */
+  return t >= 0 ? 1 - tail : tail;
+}
+
+double tb_t_quantile(double p, int dof) {
+  if (dof < 1 || !(p > 0 && p < 1)) return NAN;
+  if (p < 0.5) return -tb_t_quantile(1 - p, dof);
+  double lo = 0, hi = 1;
+  while (tb_t_cdf(hi, dof) < p && hi < 1e12)
+    hi *= 2;
+  for (int it = 0; it < 200 && hi - lo > 1e-13 * hi; it++) {
+    const double m = 0.5 * (lo + hi);
+    if (tb_t_cdf(m, dof) < p)
+      lo = m;
+    else
+      hi = m;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/* Sum of squared residuals of y = b + A t^beta at fixed beta, b and A by least squares. */
+static double power_offset_ss(int n, const double *t, const double *y, double beta, double *b,
+                              double *A) {
+  double su = 0, sy = 0, suu = 0, suy = 0;
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    if (!(t[i] > 0) || !isfinite(y[i])) continue;
+    const double u = pow(t[i], beta);
+    su += u, sy += y[i], suu += u * u, suy += u * y[i], m++;
+  }
+  const double det = m * suu - su * su;
+  if (m < 3 || !(fabs(det) > 0)) return INFINITY;
+  const double a = (m * suy - su * sy) / det, c = (sy - a * su) / m;
+  double ss = 0;
+  for (int i = 0; i < n; i++) {
+    if (!(t[i] > 0) || !isfinite(y[i])) continue;
+    const double r = y[i] - c - a * pow(t[i], beta);
+    ss += r * r;
+  }
+  if (b) *b = c;
+  if (A) *A = a;
+  return ss;
+}
+
+double tb_fit_power_offset(int n, const double *t, const double *y, double lo, double hi,
+                           double *b, double *A, double *rms) {
+  double best = NAN, sbest = INFINITY;
+  for (double be = lo; be <= hi + 1e-12; be += 0.005) {
+    const double ss = power_offset_ss(n, t, y, be, NULL, NULL);
+    if (ss < sbest) sbest = ss, best = be;
+  }
+  if (!(sbest < INFINITY)) {
+    if (b) *b = NAN;
+    if (A) *A = NAN;
+    if (rms) *rms = NAN;
+    return NAN;
+  }
+  const double g = 0.5 * (sqrt(5.0) - 1);
+  double a = fmax(lo, best - 0.005), z = fmin(hi, best + 0.005);
+  double c = z - g * (z - a), d = a + g * (z - a);
+  double fc = power_offset_ss(n, t, y, c, NULL, NULL), fd = power_offset_ss(n, t, y, d, NULL, NULL);
+  for (int it = 0; it < 40; it++) {
+    if (fc < fd)
+      z = d, d = c, fd = fc, c = z - g * (z - a), fc = power_offset_ss(n, t, y, c, NULL, NULL);
+    else
+      a = c, c = d, fc = fd, d = a + g * (z - a), fd = power_offset_ss(n, t, y, d, NULL, NULL);
+  }
+  const double bm = 0.5 * (a + z);
+  const double sm = power_offset_ss(n, t, y, bm, NULL, NULL);
+  if (sm < sbest) sbest = sm, best = bm;
+  power_offset_ss(n, t, y, best, b, A);
+  int m = 0;
+  for (int i = 0; i < n; i++)
+    m += t[i] > 0 && isfinite(y[i]);
+  if (rms) *rms = m ? sqrt(sbest / m) : NAN;
+  return best;
+}
+
+void tb_profiles_recentre(const tb_profiles *p, double *out, double *mean) {
+  const int nx = p->nx;
+  const double dx = nx > 1 ? (p->x[nx - 1] - p->x[0]) / (nx - 1) : 1;
+  for (int k = 0; k < p->nt; k++) {
+    const double *c = p->c + (size_t)k * nx;
+    double s = 0, s1 = 0;
+    for (int j = 0; j < nx; j++)
+      s += c[j], s1 += c[j] * p->x[j];
+    const double mu = s > 0 ? s1 / s : 0;
+    if (mean) mean[k] = mu;
+    double tot = 0;
+    for (int j = 0; j < nx; j++)
+      out[(size_t)k * nx + j] = interp(p->x, c, nx, p->x[j] + mu), tot += out[(size_t)k * nx + j];
+    /* keep the unit integral (a shift loses what moves past an end) */
+    for (int j = 0; j < nx && tot > 0; j++)
+      out[(size_t)k * nx + j] *= s / tot;
+    (void)dx;
+  }
+}

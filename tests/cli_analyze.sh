@@ -22,12 +22,16 @@ echo junk > "$D/junk.h5"
 "$T" analyze "$D/tiny.h5" 2>"$D/e4"; [ $? -eq 2 ] && grep -Eq "too few|nothing to analyse" "$D/e4" || fail "too short: $(cat "$D/e4")"
 "$T" run "$P" --rotations 3 -o "$D/demo.h5" --threads 1 --set output.snapshot_interval=1 >/dev/null 2>&1 || fail "demo run"
 out=$("$T" analyze "$D/demo.h5" --json "$D/a.json") || fail "analyze the demo"
-grep -Eq '^  alpha +[0-9.]+ \+- [0-9.e-]+ +\(blocks\)' <<< "$out" || fail "no alpha +- SE: $out"
-grep -Eq '^  D +[0-9.e-]+ \+- ' <<< "$out" || fail "no D +- SE: $out"
+# 3 rotations: D with its block error (said to be one run's), the collapse not measurable (the
+# pulse barely widens) and said why, the verdict refused, the drift reported
+grep -Eq '^  D +[0-9.e-]+ \+- [0-9.e-]+ +\(blocks of one run' <<< "$out" || fail "no D +- SE: $out"
+grep -Eq '^  alpha_v +not measurable yet: the profile.s variance grows only' <<< "$out" || fail "alpha_v: $out"
+grep -Eq '^  verdict: not measurable yet' <<< "$out" || fail "verdict: $out"
+grep -Eq '^  drift: <x - x0> at the window.s end' <<< "$out" || fail "drift: $out"
 out2=$("$T" analyze "$D/demo.h5" --window 1:2.5) || fail "--window 1:2.5"
 grep -q "window 1.0-2.5 rotations" <<< "$out2" || fail "--window not applied: $out2"
 "$T" analyze "$D/demo.h5" --window 2:1 2>/dev/null; [ $? -eq 2 ] || fail "--window 2:1 not refused"
-if /usr/bin/python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); assert j["groups"][0]["pooled"]["D"]["mean"] > 0' "$D/a.json"; then :; else fail "JSON"; fi
+if /usr/bin/python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); g = j["groups"][0]; assert g["pooled"]["D"]["mean"] > 0 and g["pooled"]["alpha_v"]["measurable"] is False and g["verdict"]["kind"] == "not measurable"' "$D/a.json"; then :; else fail "JSON"; fi
 if /usr/bin/python3 -c 'import matplotlib, h5py' 2>/dev/null; then
   "$T" analyze "$D/demo.h5" --plots "$D/fig" > "$D/p.log" || fail "plots: $(tail -3 "$D/p.log")"
   n=$(grep -c '^figure: ' "$D/p.log")

@@ -7,7 +7,13 @@
  *             confined fit, the MSD's saturation;
  *   nonlinear a pulse spreading by dc/dt = d/dx (D0 (c L) dc/dx) (finite volumes): D(c) exponent 1.
  * Each value must come back within its stated uncertainty (the block standard error, 3 SE) and
- * within a fixed tolerance of the truth. */
+ * within a fixed tolerance of the truth.
+ * Then (issue 17) finite pulses as the paper's grid starts them (a uniform slab of l = 25 d_S),
+ * four realisations each, spreading as t^1/2, as t^1/3, and as t^1/2 while drifting to 0.1 L:
+ * every estimator of the spreading (alpha_v, beta_c, D_c, the recentred collapse where it is
+ * measurable) must hold the truth in its t interval between realisations, the verdict must name
+ * the truth (and refuse one realisation), the drift must be reported as itself, and constant-D
+ * data must give no evidence for D(c). Student's t quantiles against tables. */
 #define _POSIX_C_SOURCE 200809L
 #include <hdf5.h>
 #include <math.h>
@@ -20,6 +26,7 @@
 
 #include "check.h"
 #include "tumble/analyze.h"
+#include "tumble/diffusion.h"
 #include "tumble/output.h"
 #include "tumble/params.h"
 #include "tumble/theory.h"
@@ -42,8 +49,8 @@ static void put(hid_t g, const char *name, int rank, hsize_t n0, hsize_t n1, hid
 
 /* write a file: nt samples every dt_s, ns slices of width w over the drum, the small grains'
  * counts per slice (nt * ns) and the MSD */
-static void write_file(const char *path, double length, double pulse, int nt, double dt_s, int ns,
-                       const double *counts, const double *msd) {
+static void write_file_dx(const char *path, double length, double pulse, int nt, double dt_s,
+                          int ns, const double *counts, const double *msd, const double *mdx) {
   tb_profile prof;
   tb_params_defaults(&prof);
   prof.p.drum_length = length;
@@ -73,6 +80,11 @@ static void write_file(const char *path, double length, double pulse, int nt, do
   put(gs, "angle_deg", 1, nt, 0, H5T_NATIVE_DOUBLE, one);
   put(gs, "msd", 2, nt, 2, H5T_NATIVE_DOUBLE, m2);
   put(gs, "tracked_count", 2, nt, 2, H5T_NATIVE_DOUBLE, tr);
+  if (mdx) {
+    for (int k = 0; k < nt; k++)
+      m2[2 * k] = mdx[k], m2[2 * k + 1] = NAN;
+    put(gs, "mean_dx", 2, nt, 2, H5T_NATIVE_DOUBLE, m2);
+  }
   double *xc = malloc(ns * sizeof *xc), *zero = calloc((size_t)nt * ns, sizeof *zero);
   const double w = length / ns;
   for (int j = 0; j < ns; j++)
@@ -82,6 +94,11 @@ static void write_file(const char *path, double length, double pulse, int nt, do
   put(gp, "large", 2, nt, ns, H5T_NATIVE_DOUBLE, zero);
   H5Gclose(gs), H5Gclose(gp), H5Fclose(f);
   free(t), free(rot), free(one), free(m2), free(tr), free(xc), free(zero);
+}
+
+static void write_file(const char *path, double length, double pulse, int nt, double dt_s, int ns,
+                       const double *counts, const double *msd) {
+  write_file_dx(path, length, pulse, nt, dt_s, ns, counts, msd, NULL);
 }
 
 static int analyse(const char *path, tb_run *r, tb_run_result *o) {
@@ -102,6 +119,157 @@ static int analyse(const char *path, tb_run *r, tb_run_result *o) {
 #define WITHIN(got, se, want, tol, what)                                                           \
   CHECK(fabs((got) - (want)) <= fmax(3 * (isfinite(se) ? (se) : 0), (tol)), "%s: %.4g +- %.2g, want %.4g", \
         what, (double)(got), (double)(se), (double)(want))
+
+/* Student's t against tables (two-sided 95 %: t_0.975), and the interval of two realisations */
+static void test_t_quantiles(void) {
+  const int dof[] = {1, 2, 3, 4, 9, 30, 1000};
+  const double want[] = {12.7062047, 4.3026527, 3.1824463, 2.7764451, 2.2621572, 2.0422725,
+                         1.9623391};
+  for (int i = 0; i < 7; i++)
+    CHECK_REL(tb_t_quantile(0.975, dof[i]), want[i], 1e-6, "t_0.975");
+  CHECK_REL(tb_t_quantile(0.95, 5), 2.0150484, 1e-6, "t_0.95, 5 dof");
+  CHECK_REL(tb_t_cdf(2.2621572, 9), 0.975, 1e-7, "P(T <= t_0.975), 9 dof");
+  const double two[2] = {0.48, 0.52};
+  const tb_pooled p = tb_pool(2, two);
+  CHECK(p.n == 2 && p.dof == 1, "two realisations: n %d, dof %d", p.n, p.dof);
+  CHECK_REL(p.se, 0.02, 1e-12, "SE of two values");
+  CHECK_REL(p.hi - p.mean, 12.7062047 * 0.02, 1e-6, "95 % half-width from two realisations");
+  const tb_pooled one = tb_pool(1, two);
+  CHECK(one.n == 1 && one.dof == 0 && isnan(one.lo) && isnan(one.se),
+        "one realisation: no interval (n %d, dof %d, lo %g)", one.n, one.dof, one.lo);
+  printf("t quantiles: 1 dof %.4f, 3 dof %.4f; two realisations 0.50 +- 0.02 -> [%.3f, %.3f]\n",
+         tb_t_quantile(0.975, 1), tb_t_quantile(0.975, 3), p.lo, p.hi);
+}
+
+/* Finite pulses in tumble's layout (L = 420 d_S, 420 slices, the paper's l = 25 d_S uniform pulse,
+ * 10 300 grains with Poisson noise), each realisation with its own D (+-5 %) and a wobble of its
+ * spreading (+-2 % of the width over ~60 s, as the bed's collective motion gives):
+ *   half    width^2 = 2 D t: the verdict must say t^1/2
+ *   third   width^2 = A t^(2/3) (Khan et al.): the verdict must say t^1/3
+ *   drift   half, with the whole pulse moving to 0.1 L (<x - x0> = 0.1 L (t/T)^1.5): the drift
+ *           reported as itself, the spreading exponent and D about the pulse's mean true, the
+ *           naive MSD about x0 biased (as the issue measured), and the verdict t^1/2
+ *   flat    half again, for D(c): constant D, so no evidence for a concentration dependence
+ * Every estimator of the spreading must return the truth within its interval. */
+static void finite_family(const char *dir, const char *name, int fam, int real, char *path,
+                          size_t plen) {
+  const int ns = 420, nt = 451;
+  const double L = 2.1, l = 0.125, D = 1.5e-5, T = 450, N = 10300;
+  const double Dr = D * (1 + 0.05 * grand()), ph = 6.283185307179586 * urand();
+  const double A = 2 * Dr * pow(60.0, 1.0 / 3.0); /* width^2 = 2 D t at 60 s for 'third' */
+  double *cnt = malloc((size_t)nt * ns * sizeof *cnt), *msd = malloc(nt * sizeof *msd);
+  double *mdx = malloc(nt * sizeof *mdx);
+  for (int k = 0; k < nt; k++) {
+    const double t = T * k / (nt - 1);
+    const double wob = 1 + 0.02 * sin(6.283185307179586 * t / 60 + ph) * (t > 0);
+    const double s2 = (fam == 1 ? A * pow(t, 2.0 / 3.0) : 2 * Dr * t) * wob;
+    const double X = fam == 2 ? 0.1 * L * pow(t / T, 1.5) : 0;
+    mdx[k] = X + sqrt(s2 / N) * grand();
+    msd[k] = s2 * (1 + 0.005 * grand()) + mdx[k] * mdx[k];
+    const double s = sqrt(fmax(s2, 1e-14)) * 1.4142135623730951;
+    for (int j = 0; j < ns; j++) {
+      const double x = -0.5 * L + (j + 0.5) * L / ns - X;
+      const double mean = N / l * (L / ns) * 0.5 * (erf((x + 0.5 * l) / s) - erf((x - 0.5 * l) / s));
+      const double v = round(mean + sqrt(fmax(mean, 0)) * grand());
+      cnt[(size_t)k * ns + j] = v > 0 ? v : 0;
+    }
+  }
+  snprintf(path, plen, "%s/%s-%d.h5", dir, name, real);
+  write_file_dx(path, L, l, nt, T / (nt - 1), ns, cnt, msd, mdx);
+  free(cnt), free(msd), free(mdx);
+}
+
+static void test_finite_pulses(const char *dir) {
+  static const char *NAMES[] = {"half", "third", "drift"};
+  const double D = 1.5e-5, L = 2.1;
+  enum { R = 4 };
+  for (int fam = 0; fam < 3; fam++) {
+    tb_run run[R];
+    tb_run_result res[R];
+    const tb_run_result *pr[R];
+    char path[300];
+    int ok = 1;
+    double av[R], bc[R], dcv[R];
+    for (int i = 0; i < R; i++) {
+      finite_family(dir, NAMES[fam], fam, i, path, sizeof path);
+      ok &= analyse(path, &run[i], &res[i]) == 0;
+      pr[i] = &res[i];
+      av[i] = res[i].alpha_v, bc[i] = res[i].beta_c, dcv[i] = res[i].D_c;
+    }
+    if (!ok) {
+      CHECK(0, "%s: analysis failed", NAMES[fam]);
+      continue;
+    }
+    const double want_a = fam == 1 ? 1.0 / 3.0 : 0.5;
+    const tb_pooled pa = tb_pool(R, av), pb = tb_pool(R, bc), pd = tb_pool(R, dcv);
+    printf("%s: alpha_v %.4f +- %.4f [%.4f, %.4f], beta_c %.4f +- %.4f, alpha_rc_t0 %.3f, "
+           "alpha (about 0, from t = 0) %.3f, D_c %.4g, D %.4g, drift_b %.4g m\n",
+           NAMES[fam], pa.mean, pa.se, pa.lo, pa.hi, pb.mean, pb.se, res[0].alpha_rc_t0,
+           res[0].alpha, pd.mean, res[0].D, res[0].drift_b);
+    CHECK(pa.lo <= want_a && want_a <= pa.hi, "%s: alpha_v interval [%.4f, %.4f] misses %.4f",
+          NAMES[fam], pa.lo, pa.hi, want_a);
+    CHECK(pb.lo <= 2 * want_a && 2 * want_a <= pb.hi,
+          "%s: beta_c interval [%.4f, %.4f] misses %.4f", NAMES[fam], pb.lo, pb.hi, 2 * want_a);
+    { /* the recentred collapse with a virtual origin, where the profiles are self-similar long
+       * enough to tell (its alpha and t0 trade off: a wide spread between runs, so its interval) */
+      double ac[R];
+      int m = 0;
+      for (int i = 0; i < R; i++)
+        if (res[i].collapse_growth >= 2) ac[m++] = res[i].alpha_rc_t0;
+      const tb_pooled pc = tb_pool(m, ac);
+      printf("  collapse window from %.0f s, variance growth %.2fx there; alpha_rc_t0 %.3f +- "
+             "%.3f [%.3f, %.3f] over %d runs%s\n",
+             res[0].t_s, res[0].collapse_growth, pc.mean, pc.se, pc.lo, pc.hi, m,
+             m >= 2 ? "" : ": not measurable");
+      CHECK(m < 2 || (pc.lo <= want_a && want_a <= pc.hi),
+            "%s: alpha_rc_t0 interval [%.3f, %.3f] misses %.4f", NAMES[fam], pc.lo, pc.hi, want_a);
+    }
+    tb_verdict v;
+    tb_spreading_verdict(R, pr, &v);
+    printf("  verdict: %s\n", v.text);
+    CHECK(v.kind == (fam == 1 ? TB_VERDICT_THIRD : TB_VERDICT_HALF), "%s: the verdict says %s",
+          NAMES[fam], v.text);
+    /* one realisation is not enough for a verdict */
+    tb_spreading_verdict(1, pr, &v);
+    CHECK(v.kind == TB_VERDICT_NOT_MEASURABLE, "%s, one run: the verdict says %s", NAMES[fam],
+          v.text);
+    tb_drift dr;
+    tb_drift_summary(R, pr, &dr);
+    printf("  drift: %s\n", dr.text);
+    if (fam != 1) /* D about the pulse's mean, within 5 % per run's own D (+-5 %): 10 % */
+      CHECK(fabs(pd.mean - D) <= fmax(pd.t95 * pd.se, 0.1 * D), "%s: D_c %.4g +- %.2g, want %.4g",
+            NAMES[fam], pd.mean, pd.se, D);
+    if (fam == 2) {
+      const double want = 0.1 * L * pow(res[0].t_b / 450, 1.5);
+      for (int i = 0; i < R; i++)
+        WITHIN(res[i].drift_b, NAN, want, 0.02 * want, "drift: <x - x0> at t_b");
+      CHECK(dr.significant == R && dr.positive == R, "drift: %d of %d runs seen drifting",
+            dr.significant, R);
+      CHECK(res[0].D > 1.3 * D && res[0].beta > 1.1,
+            "drift: the MSD about x0 should be biased by the drift (D %.3g, beta %.3f)", res[0].D,
+            res[0].beta);
+      CHECK(dr.share > 0.2, "drift: its share of the MSD %.3f", dr.share);
+    } else {
+      CHECK(dr.significant == 0, "%s: %d runs seen drifting", NAMES[fam], dr.significant);
+      CHECK(dr.at_b.lo <= 0 && dr.at_b.hi >= 0, "%s: mean drift interval [%g, %g] excludes 0",
+            NAMES[fam], dr.at_b.lo, dr.at_b.hi);
+    }
+    if (fam == 0) { /* constant D: the flux fit must not claim a concentration dependence */
+      double m[R];
+      int weak = 0;
+      for (int i = 0; i < R; i++)
+        m[i] = res[i].dc_m, weak += res[i].dc_gain < 0.01;
+      const tb_pooled pm = tb_pool(R, m);
+      printf("  D(c) on constant D: m %.3f +- %.3f [%.3f, %.3f], gain %.3g (%d of %d under 1 %%)\n",
+             pm.mean, pm.se, pm.lo, pm.hi, res[0].dc_gain, weak, R);
+      CHECK(weak == R || (pm.lo <= 0 && pm.hi >= 0),
+            "constant D: m = %.3f [%.3f, %.3f], gain %.3g: a concentration dependence claimed",
+            pm.mean, pm.lo, pm.hi, res[0].dc_gain);
+    }
+    for (int i = 0; i < R; i++)
+      tb_run_free(&run[i]), tb_run_result_free(&res[i]);
+  }
+}
 
 int main(void) {
   char dir[] = "/tmp/tumble-analyze-XXXXXX";
@@ -224,6 +392,8 @@ int main(void) {
     }
     free(u), free(fl), free(c2), free(m2);
   }
+  test_t_quantiles();
+  test_finite_pulses(dir);
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   if (system(cmd)) fprintf(stderr, "could not remove %s\n", dir);

@@ -57,4 +57,22 @@ int tb_flux_diffusivity(const tb_profiles *p, int k0, int k1, int lag, double cs
 int tb_flux_binned(const tb_profiles *p, int k0, int k1, int lag, double cscale, int nb,
                    const double *edges, double *D, long *count);
 
+/* Student's t distribution with dof degrees of freedom: P(T <= t), and the quantile t_p (for a
+ * two-sided 95 % interval of a mean with n values: tb_t_quantile(0.975, n - 1) times its SE). */
+double tb_t_cdf(double t, int dof);
+double tb_t_quantile(double p, int dof);
+
+/* y = b + A t^beta over n points (t > 0): beta in [lo, hi] (grid of 0.005, then golden section),
+ * b and A by linear least squares for each beta. The offset b takes what a transient before the
+ * window (or a pulse's initial width) added; for y = var0 + 2 D t or MSD = A t^beta it returns the
+ * exponent exactly, unlike the log-log slope of y - y(t_a) against t - t_a, which compresses every
+ * exponent towards 1. Writes b, A and the rms residual; returns beta (NAN if too few points). */
+double tb_fit_power_offset(int n, const double *t, const double *y, double lo, double hi,
+                           double *b, double *A, double *rms);
+
+/* Each row of p shifted by its own mean (linear interpolation, the integral kept): the profiles
+ * of a pulse about its centre, so that a drift of the whole pulse is not read as spreading.
+ * out: nt * nx; mean: nt row means (may be NULL). */
+void tb_profiles_recentre(const tb_profiles *p, double *out, double *mean);
+
 #endif

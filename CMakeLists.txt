@@ -48,7 +48,7 @@ find_package(Threads REQUIRED)
 target_link_libraries(tumble_core PUBLIC Threads::Threads)
 
 add_executable(tumble src/main.c src/cli_common.c src/cli_check.c src/cli_run.c
-  src/cli_info.c src/cli_bench.c src/cli_export.c src/cli_analyze.c)
+  src/cli_info.c src/cli_bench.c src/cli_export.c src/cli_analyze.c src/cli_ensemble.c)
 target_link_libraries(tumble PRIVATE tumble_core)
 target_compile_definitions(tumble PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

@@ -31,6 +31,7 @@ int tb_cmd_info(int argc, char **argv);  /* cli_info.c */
 int tb_cmd_bench(int argc, char **argv); /* cli_bench.c */
 int tb_cmd_export(int argc, char **argv); /* cli_export.c */
 int tb_cmd_analyze(int argc, char **argv); /* cli_analyze.c */
+int tb_cmd_ensemble(int argc, char **argv); /* cli_ensemble.c */
 
 /* A watchdog over reading an input file: if it takes longer than seconds, print why and exit 2.
  * libhdf5 1.10 can loop forever on some damaged files (found by tests/fuzz/fuzz_bed: a corrupt

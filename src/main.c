@@ -32,6 +32,8 @@ static void usage(FILE *out) {
       "  tumble run --restart CHECKPOINT [--rotations R | --steps N] [--threads N] [-o OUTPUT.h5]\n"
       "  tumble export SOURCE -o FILE.data [--snapshot K] [--set ...]   (LAMMPS data file + model)\n"
       "  tumble analyze OUTPUT.h5 [MORE.h5 ...] [--plots DIR] [--json FILE]   (the paper's analysis)\n"
+      "  tumble ensemble PROFILE -o DIR --realisations K [--rotations R] [--threads-per-run T]\n"
+      "             [--jobs J] [--only I] [--set ...]   (K realisations, resumable; Slurm arrays)\n"
       "  tumble repair OUTPUT.h5           (an output left by a killed run, for h5dump/ParaView)\n"
       "  tumble info                       (topology, build)\n"
       "  tumble bench PROFILE [--threads LIST] [--steps N] [--repeat K] [--json FILE]\n"
@@ -112,6 +114,7 @@ int main(int argc, char **argv) {
   if (strcmp(cmd, "bench") == 0) return tb_cmd_bench(argc, argv);
   if (strcmp(cmd, "export") == 0) return tb_cmd_export(argc, argv);
   if (strcmp(cmd, "analyze") == 0) return tb_cmd_analyze(argc, argv);
+  if (strcmp(cmd, "ensemble") == 0) return tb_cmd_ensemble(argc, argv);
   if (strcmp(cmd, "repair") == 0) {
     tb_err err;
     tb_err_clear(&err);

@@ -55,7 +55,9 @@ def profiles(run):
 
 
 def label(run):
-    return f"{os.path.basename(run['path'])}"
+    """The file's name with its folder (realisations of several sets share names like s1.h5)."""
+    parts = os.path.normpath(run["path"]).split(os.sep)
+    return os.path.join(*parts[-2:]) if len(parts) > 1 else parts[-1]
 
 
 def pick_times(run, k0, k1, m=6):
@@ -272,6 +274,52 @@ def mean_figures(runs, groups, P, J, save):
     ax.set_title("spreading of the pulse (profile) and of its grains (MSD)", fontsize=9)
     ax.legend(fontsize=6)
     save(fig, "variance_vs_msd.png")
+    # 12. the drift: <x - x0> of every realisation, against the scale that independent diffusion
+    # of the tracked grains would give (3 sqrt(MSD_c / N))
+    dr = [r for r in runs if r["kind"] == "pulse" and r.get("mean_dx") is not None]
+    if dr:
+        d = J["groups"][dr[0]["group"]]["d_small"]
+        fig, ax = plt.subplots(figsize=(6.5, 3.8))
+        for r in dr:
+            rot = np.array(r["rot"])
+            ax.plot(rot, np.array(r["mean_dx"], dtype=float) / d, lw=1, label=label(r))
+        r = dr[0]
+        noise = 3 * np.sqrt(np.maximum(np.array(r["msd_c"], dtype=float), 0) / max(r["tracked"], 1))
+        ax.fill_between(np.array(r["rot"]), -noise / d, noise / d, color="grey", alpha=0.3,
+                        label="3 sqrt(MSD_c / N): independent grains")
+        ax.axhline(0, color="k", lw=0.6)
+        ax.set_xlabel("rotations")
+        ax.set_ylabel("<x - x0> of the pulse (d_S)")
+        ax.set_title("the pulse's mean position, per realisation", fontsize=9)
+        ax.legend(fontsize=6)
+        save(fig, "drift_series.png")
+        # 13. the spreading about the pulse's own mean, raw: the profile variance and
+        # MSD_c = MSD - <x - x0>^2 on log-log, each run's window marked, slopes 1 and 2/3 beside
+        fig, axs = plt.subplots(1, 2, figsize=(10, 3.8))
+        for r, col in zip(dr, plt.cm.tab10(np.arange(len(dr)) % 10)):
+            rot = np.array(r["rot"])
+            ok = rot > 0
+            for axx, key, fit in ((axs[0], "profile_var", "alpha_v"), (axs[1], "msd_c", "beta_c")):
+                y = np.array(r[key], dtype=float) / d ** 2
+                f = r.get(fit)
+                axx.plot(rot[ok], np.where(y[ok] > 0, y[ok], np.nan), lw=1, color=col,
+                         label=f"{label(r)} ({fit} {f:.3f})" if f is not None else label(r))
+                kb = min(r["k_b"], len(rot)) - 1
+                axx.plot([rot[r["k_a"]], rot[kb]], [y[r["k_a"]], y[kb]], "|", ms=12, color=col)
+        for axx, what in zip(axs, ("profile variance about its mean", "MSD - <x - x0>^2")):
+            axx.set_xscale("log"), axx.set_yscale("log")
+            lo, hi = axx.get_xlim()
+            xs = np.array([max(lo, 1.0), hi])
+            yl = axx.get_ylim()
+            y0 = np.sqrt(yl[0] * yl[1])
+            axx.plot(xs, y0 * xs / xs[0], "k--", lw=0.8, label="slope 1 (t^1/2)")
+            axx.plot(xs, y0 * (xs / xs[0]) ** (2 / 3), "k:", lw=0.8, label="slope 2/3 (t^1/3)")
+            axx.set_xlabel("rotations")
+            axx.set_ylabel(f"{what} (d_S^2)")
+            axx.legend(fontsize=6)
+        fig.suptitle("the pulse's spreading about its own mean (| : each run's window)", fontsize=9)
+        fig.tight_layout()
+        save(fig, "spreading.png")
     # 11. D(c) from the fluxes, against the constant D of the MSD and of the profile's variance
     pr = [r for r in runs if r["kind"] == "pulse"
           and np.isfinite(np.array(r.get("dc_bin") or [], dtype=float)).any()]

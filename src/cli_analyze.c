@@ -460,6 +460,11 @@ int tb_cmd_analyze(int argc, char **argv) {
     jarr(jf, "msd", r->nt, r->msd, 1), fputs(",\n ", jf);
     jarr(jf, "local_exponent", r->nt, o->local_exp, 1), fputs(",\n ", jf);
     jarr(jf, "profile_var", r->nt, o->var, 1), fputs(",\n ", jf);
+    jarr(jf, "msd_c", r->nt, o->msd_c, 1), fputs(",\n ", jf);
+    if (r->mdx) jarr(jf, "mean_dx", r->nt, r->mdx, 1), fputs(",\n ", jf);
+    fprintf(jf, "\"k_s\": %d, \"tracked\": %ld, \"var_b\": ", o->k_s, r->tracked);
+    jnum(jf, o->var_b), fputs(", \"beta_c_b\": ", jf), jnum(jf, o->beta_c_b);
+    fputs(",\n ", jf);
     jarr(jf, "rot", r->nt, r->rot, 1), fputs(",\n ", jf);
     double *th = malloc((size_t)r->nt * sizeof *th);
     for (int k = 0; k < r->nt; k++)

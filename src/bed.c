@@ -454,6 +454,9 @@ int tb_bed_write_lammps(const tb_bed *b, const tb_sim *s, const char *path, tb_e
   const tb_contact_model *m = &s->model;
   const double gt = s->p.gamma_t;
   fprintf(f, "# tumble's contact model for LAMMPS pair_style granular (hooke, damping velocity)\n");
+  if (s->p.plates != TB_PLATES_TURNING || s->p.plate_mu >= 0)
+    fprintf(f, "# NOTE: this profile's end plates (drum.plates, drum.plate_mu) differ from the "
+               "cylinder's; bench/in.drum*.lmp model turning plates with mu\n");
   for (int x = 0; x < TB_NSPECIES; x++)
     for (int y = x; y < TB_NSPECIES; y++) {
       const tb_pair_law *l = &m->pair[x][y];

@@ -185,4 +185,8 @@ void tb_contact_model_init(tb_contact_model *m, const tb_params *p,
     else
       l->g_t = fmin(p->gamma_t, l->m_t / (p->coordination * m->dt));
   }
+  for (int a = 0; a < TB_NSPECIES; a++) { /* the plates: the cylinder's law, their own friction */
+    m->plate[a] = m->wall[a];
+    if (p->plate_mu >= 0) m->plate[a].mu = p->plate_mu;
+  }
 }

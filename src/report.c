@@ -48,6 +48,12 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
   else
     fprintf(out, "realisation: the grid at rest (scene.seed = 0)%s\n",
             p->seed > 0 ? "; scene.agitation = 0 leaves the seed unused" : "");
+  if (p->plates != TB_PLATES_TURNING || p->plate_mu >= 0)
+    fprintf(out, "plates:  %s, friction %g%s\n",
+            p->plates == TB_PLATES_FIXED ? "fixed (at rest while the cylinder turns)"
+                                         : "turning with the drum",
+            p->plate_mu >= 0 ? p->plate_mu : p->mu,
+            p->plate_mu == 0 ? " (frictionless: no tangential force)" : "");
   if (p->jitter > 0)
     fprintf(out, "note:    scene.jitter = %g widens the grid by %g %% of a diameter: another scene "
             "(other grain counts), not a realisation of the grid; use scene.seed for those\n",

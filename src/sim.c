@@ -26,6 +26,7 @@ int tb_sim_init_custom(tb_sim *s, const tb_params *p, size_t n, const int presen
   tb_contact_model_init(&s->model, p, present);
   s->dt = s->model.dt;
   s->omega = 2.0 * TB_PI * p->rotation_rate;
+  s->omega_plates = p->plates == TB_PLATES_FIXED ? 0.0 : s->omega;
   s->half_len = 0.5 * p->drum_length;
   s->radius = p->drum_radius;
   s->gz = -p->gravity;

@@ -1,6 +1,8 @@
 /* Drum walls of SPEC §2: the cylinder (radius R about the x axis) and the two end plates at
  * x = +-L/2, each a particle of infinite mass and radius that turns with the drum, so the wall's
- * velocity at the contact point r_c is Omega x r_c = omega (0, -z_c, y_c). Each grain touches the
+ * velocity at the contact point r_c is Omega x r_c = omega (0, -z_c, y_c). The plates have their
+ * own law (the cylinder's with drum.plate_mu: 0 = frictionless) and their own rotation
+ * (drum.plates = fixed: at rest), for issue 18's end-plate scenes. Each grain touches the
  * walls independently of all others, so the wall forces are added grain by grain inside the
  * integration sweep (integrate.c) of the step, before the pair forces. */
 #include <omp.h>
@@ -42,6 +44,8 @@ static double walls_grain_general(tb_sim *s, size_t i) {
   const double R = s->radius, hl = s->half_len, om = s->omega;
   const double ri = g->rad[i], x = g->x[i], y = g->y[i], z = g->z[i];
   const tb_pair_law *law = &s->model.wall[g->species[i]];
+  const tb_pair_law *plaw = &s->model.plate[g->species[i]];
+  const double op = s->omega_plates;
   const int h = s->model.history;
   double f[3], t[3], fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0, dmax = 0;
   const double rho2 = y * y + z * z;
@@ -58,7 +62,7 @@ static double walls_grain_general(tb_sim *s, size_t i) {
   for (int side = -1; side <= 1; side += 2) { /* plate at side L/2, normal -side x */
     const double delta = side > 0 ? x + ri - hl : -hl - (x - ri);
     if (!(delta > 0)) continue;
-    wall_general(s, law, -side, 0, 0, delta, 0, -om * z, om * y, g, i, h ? g->hpx : NULL, g->hpy,
+    wall_general(s, plaw, -side, 0, 0, delta, 0, -op * z, op * y, g, i, h ? g->hpx : NULL, g->hpy,
                  g->hpz, g->hps, f, t);
     fx += f[0], fy += f[1], fz += f[2], tx += t[0], ty += t[1], tz += t[2];
     dmax = delta > dmax ? delta : dmax;
@@ -74,6 +78,8 @@ double tb_walls_grain(tb_sim *s, size_t i) {
   const double R = s->radius, hl = s->half_len, om = s->omega;
   const double ri = g->rad[i], x = g->x[i], y = g->y[i], z = g->z[i];
   const tb_pair_law *law = &s->model.wall[g->species[i]];
+  const tb_pair_law *plaw = &s->model.plate[g->species[i]];
+  const double op = s->omega_plates;
   double f[3], t[3], fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0, dmax = 0;
   const double rho2 = y * y + z * z;
   if (rho2 > (R - ri) * (R - ri)) { /* cylinder */
@@ -87,13 +93,13 @@ double tb_walls_grain(tb_sim *s, size_t i) {
   }
   if (x + ri > hl) { /* plate at +L/2, normal -x */
     const double delta = x + ri - hl;
-    wall_contact(law, -1, 0, 0, delta, 0, -om * z, om * y, g, i, f, t);
+    wall_contact(plaw, -1, 0, 0, delta, 0, -op * z, op * y, g, i, f, t);
     fx += f[0], fy += f[1], fz += f[2], tx += t[0], ty += t[1], tz += t[2];
     dmax = delta > dmax ? delta : dmax;
   }
   if (x - ri < -hl) { /* plate at -L/2, normal +x */
     const double delta = -hl - (x - ri);
-    wall_contact(law, 1, 0, 0, delta, 0, -om * z, om * y, g, i, f, t);
+    wall_contact(plaw, 1, 0, 0, delta, 0, -op * z, op * y, g, i, f, t);
     fx += f[0], fy += f[1], fz += f[2], tx += t[0], ty += t[1], tz += t[2];
     dmax = delta > dmax ? delta : dmax;
   }

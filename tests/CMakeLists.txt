@@ -12,7 +12,8 @@ endforeach()
 # test_determinism, test_neighbor, test_sort, test_rest and the command-line tests.
 # The mirror test compares beds, not thread counts (test_determinism does that); one thread keeps
 # its steps-at-a-time biased run cheap on a loaded machine.
-set_tests_properties(test_impact test_energy test_sliding test_wall_carry test_laws test_mirror PROPERTIES
+set_tests_properties(test_impact test_energy test_sliding test_wall_carry test_laws test_mirror
+  test_plates PROPERTIES
   ENVIRONMENT "OMP_NUM_THREADS=1")
 # Command-line tests (bad input, demo scene) run the built program through a shell script.
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:tumble>

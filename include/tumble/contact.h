@@ -61,7 +61,8 @@ typedef struct tb_contact_model {
   double mass[TB_NSPECIES];    /* kg */
   double inertia[TB_NSPECIES]; /* kg m^2, m d^2 / 10 */
   tb_pair_law pair[TB_NSPECIES][TB_NSPECIES];
-  tb_pair_law wall[TB_NSPECIES];
+  tb_pair_law wall[TB_NSPECIES];  /* the cylinder */
+  tb_pair_law plate[TB_NSPECIES]; /* the end plates: the cylinder's law with drum.plate_mu */
   double dt; /* s */
 } tb_contact_model;
 

@@ -24,6 +24,8 @@ typedef enum {
 typedef enum { TB_NORMAL_LINEAR = 0, TB_NORMAL_HERTZ = 1 } tb_normal_law;
 typedef enum { TB_DAMP_LINEAR = 0, TB_DAMP_CLAMPED = 1 } tb_damping_rule;
 typedef enum { TB_SMALL = 0, TB_LARGE = 1, TB_NSPECIES = 2 } tb_species;
+/* The end plates: turning with the drum (the paper's) or at rest while the cylinder turns. */
+typedef enum { TB_PLATES_TURNING = 0, TB_PLATES_FIXED = 1 } tb_plates_mode;
 
 typedef struct tb_params {
   /* [drum] */
@@ -31,6 +33,8 @@ typedef struct tb_params {
   double drum_length;   /* m, distance between the end plates (at x = +-L/2) */
   double rotation_rate; /* rev/s, about +x */
   double gravity;       /* m/s^2, along -z */
+  int plates;           /* tb_plates_mode */
+  double plate_mu;      /* friction coefficient of the end plates; < 0: contact.mu */
   /* [grains] */
   double d_small; /* m */
   double d_large; /* m */

@@ -78,6 +78,7 @@ typedef struct tb_sim {
   tb_nlist nl;
   double dt;       /* s */
   double omega;    /* rad/s, drum rotation about +x */
+  double omega_plates; /* rad/s, the end plates' rotation (omega, or 0 with drum.plates = fixed) */
   double half_len; /* m, end plates at x = +-half_len */
   double radius;   /* m, drum radius */
   double gz;       /* m/s^2, gravity along z (negative) */

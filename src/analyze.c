@@ -81,8 +81,10 @@ int tb_run_read(tb_run *r, const char *path, tb_err *err) {
   free(text);
   const tb_params *p = &prof.p;
   snprintf(r->kind, sizeof r->kind, "%s",
-           p->scene_kind == TB_SCENE_PULSE ? "pulse" : p->scene_kind == TB_SCENE_MONO ? "mono"
-                                                                                       : "mixed");
+           p->scene_kind == TB_SCENE_PULSE     ? "pulse"
+           : p->scene_kind == TB_SCENE_MONO    ? "mono"
+           : p->scene_kind == TB_SCENE_MIXTURE ? "mixture"
+                                               : "mixed");
   r->species = p->scene_kind == TB_SCENE_MONO ? p->mono_species : TB_SMALL;
   r->d_small = p->d_small, r->d_large = p->d_large;
   r->radius = p->drum_radius;

@@ -12,7 +12,7 @@
 #define TB_PI 3.14159265358979323846
 
 static const char *SPECIES[TB_NSPECIES] = {"small", "large"};
-static const char *KIND[] = {"pulse", "mono", "mixed"};
+static const char *KIND[] = {"pulse", "mono", "mixed", "mixture"};
 static const char *TANG[] = {"implicit", "explicit", "limited", "spring"};
 
 double tb_report_bytes_per_grain(void) {

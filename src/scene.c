@@ -52,6 +52,8 @@ static void put(placer *pl, int s, double x, double y, double z) {
   g->n = id + 1;
 }
 
+static int build(placer *pl, tb_err *err);
+
 /* Sites of one cross-section, bottom row first and, within a row, from the middle outwards, so
  * that a partly filled top row stays symmetric. Returns the number of sites written to yz (pairs);
  * with yz NULL only counts. top: the highest allowed grain top above the drum bottom. */
@@ -116,9 +118,95 @@ static int fill_region(placer *pl, int s, double a, double b, int from_b, const 
   return 0;
 }
 
+typedef struct site {
+  double x, y, z;
+  size_t order; /* creation order, for a stable sort by height */
+} site;
+static int site_lower(const void *a, const void *b) {
+  const site *u = a, *v = b;
+  if (u->z != v->z) return u->z < v->z ? -1 : 1;
+  return u->order < v->order ? -1 : u->order > v->order;
+}
+
+/* kind = mixture: the grains of this profile's pulse scene (the same counts per species) mixed at
+ * random over the whole drum. The sites of the large grid (every layer along the drum, every site
+ * of each cross-section), lowest first, each take one large grain or a block of q^3 small ones
+ * (q = d_L / d_S rounded down: 8 for the paper's 2:1) at the small grid's offsets inside it, chosen
+ * by draws from scene.seed with the exact counts left (so the mixture is uniform in expectation);
+ * a site where a small block would stick out of the drum takes a large grain. */
+static int build_mixture(placer *pl, tb_err *err) {
+  const tb_params *p = pl->p;
+  tb_params pp = *p;
+  pp.scene_kind = TB_SCENE_PULSE, pp.jitter = 0;
+  placer probe = {&pp, pl->m, NULL, {0, 0}};
+  if (build(&probe, err)) return -1;
+  const size_t want_s = probe.count[TB_SMALL], want_l = probe.count[TB_LARGE];
+  const double R = p->drum_radius, hl = 0.5 * p->drum_length, dS = p->d_small, dL = p->d_large;
+  int q = (int)floor(dL / dS + 1e-9);
+  if (q < 1) q = 1;
+  const int nl = layer_count(-hl, hl, dL, dL);
+  const size_t per = layer_sites(R, dL, dL, 2 * R, NULL);
+  const size_t nsite = (size_t)nl * per;
+  site *st = malloc((nsite ? nsite : 1) * sizeof *st);
+  double *yz = malloc((per ? per : 1) * 2 * sizeof *yz);
+  if (!st || !yz) {
+    free(st), free(yz);
+    return tb_err_add(err, TB_EXIT_INPUT, "out of memory building the scene"), -1;
+  }
+  layer_sites(R, dL, dL, 2 * R, yz);
+  for (int l = 0; l < nl; l++)
+    for (size_t k = 0; k < per; k++) {
+      const size_t i = (size_t)l * per + k;
+      st[i] = (site){-hl + 0.5 * dL + l * dL, yz[2 * k], yz[2 * k + 1], i};
+    }
+  free(yz);
+  qsort(st, nsite, sizeof *st, site_lower);
+  const double lim2 = (R - 0.5 * dS) * (R - 0.5 * dS) * (1 + 1e-12), o = 0.5 * (dL - dS) / (q > 1 ? q - 1 : 1);
+  size_t left_s = want_s, left_l = want_l, used = 0;
+  const size_t qs = (size_t)q * q * q;
+  for (size_t i = 0; i < nsite && (left_s || left_l); i++) {
+    const site *c = &st[i];
+    int fits = 1; /* every small grain of a block at c inside the drum */
+    for (int a = 0; a < q && fits; a++)
+      for (int b = 0; b < q && fits; b++) {
+        const double y = c->y + (q > 1 ? -0.5 * (dL - dS) + a * 2 * o : 0);
+        const double z = c->z + (q > 1 ? -0.5 * (dL - dS) + b * 2 * o : 0);
+        fits = y * y + z * z <= lim2;
+      }
+    const size_t blocks_s = (left_s + qs - 1) / qs;
+    int large = left_l > 0 && (!fits || !blocks_s ||
+                               uniform((uint64_t)p->seed, i, 11) * (double)(left_l + blocks_s) <
+                                   (double)left_l);
+    if (!large && !fits) continue; /* no large grain left to put here */
+    used++;
+    if (large) {
+      put(pl, TB_LARGE, c->x, c->y, c->z);
+      left_l--;
+      continue;
+    }
+    for (int a = 0; a < q && left_s; a++)
+      for (int b = 0; b < q && left_s; b++)
+        for (int e = 0; e < q && left_s; e++) {
+          const double off = q > 1 ? -0.5 * (dL - dS) : 0, step = 2 * o;
+          put(pl, TB_SMALL, c->x + off + e * step, c->y + off + a * step, c->z + off + b * step);
+          left_s--;
+        }
+  }
+  free(st);
+  if (left_s || left_l)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "scene.kind = mixture: the drum's %zu sites of the large grid hold %zu small "
+                      "and %zu large grains less than the pulse scene's %zu and %zu",
+                      nsite, left_s, left_l, want_s, want_l),
+           -1;
+  (void)used;
+  return 0;
+}
+
 static int build(placer *pl, tb_err *err) {
   const tb_params *p = pl->p;
   const double hl = 0.5 * p->drum_length;
+  if (p->scene_kind == TB_SCENE_MIXTURE) return build_mixture(pl, err);
   if (p->scene_kind == TB_SCENE_MONO)
     return fill_region(pl, p->mono_species, -hl, hl, 0, NULL, err);
   if (p->scene_kind == TB_SCENE_MIXED) {

@@ -313,11 +313,60 @@ static void test_realisations(const char *name, double length, size_t n_small, s
   tb_grains_free(&ref);
 }
 
+/* kind = mixture: the pulse-L60 scene's grains (10 300 small, 1 632 large) mixed at random over the
+ * whole drum: the same counts, no overlap (all pairs), all inside, the small grains spread along
+ * the whole drum (not in the pulse's slab), another mixture for another seed. */
+static void test_mixture(void) {
+  tb_params p = paper_defaults();
+  p.drum_length = 0.3;
+  p.scene_kind = TB_SCENE_MIXTURE;
+  tb_grains g;
+  if (build_scene(&p, &g)) return;
+  size_t ns = 0, nl = 0, outside = 0, overlaps = 0, beyond = 0;
+  double mx = 0, zmax = -1;
+  const double R = p.drum_radius, hl = 0.5 * p.drum_length;
+  for (size_t i = 0; i < g.n; i++) {
+    const int s = g.species[i];
+    ns += s == TB_SMALL, nl += s == TB_LARGE;
+    const double r = g.rad[i];
+    outside += hypot(g.y[i], g.z[i]) + r > R + 1e-12 || fabs(g.x[i]) + r > hl + 1e-12;
+    if (s == TB_SMALL) mx += g.x[i], beyond += fabs(g.x[i]) > 0.5 * p.pulse_length;
+    if (g.z[i] + r > zmax) zmax = g.z[i] + r;
+    for (size_t j = i + 1; j < g.n; j++) {
+      const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], dz = g.z[i] - g.z[j];
+      const double rs = g.rad[i] + g.rad[j];
+      overlaps += dx * dx + dy * dy + dz * dz < rs * rs * (1 - 1e-9);
+    }
+  }
+  mx /= (double)ns;
+  const double share = (double)beyond / (double)ns, want = 1 - p.pulse_length / p.drum_length;
+  printf("mixture L = 60 d_S: %zu small, %zu large, %zu outside, %zu overlaps, small grains' mean "
+         "x %.4f m, %.3f of them beyond the pulse's slab (uniform: %.3f), bed top %.4f m above "
+         "the axis\n", ns, nl, outside, overlaps, mx, share, want, zmax);
+  CHECK(ns == 10300 && nl == 1632, "mixture: %zu small, %zu large, want 10300 and 1632", ns, nl);
+  CHECK(outside == 0 && overlaps == 0, "mixture: %zu outside, %zu overlapping pairs", outside,
+        overlaps);
+  CHECK(fabs(share - want) < 0.05, "mixture: %.3f of the small grains beyond |x| = l/2, want %.3f",
+        share, want);
+  CHECK(fabs(mx) < 0.01, "mixture: the small grains' mean x %.4f m", mx);
+  p.seed = 2;
+  tb_grains g2;
+  if (build_scene(&p, &g2) == 0) {
+    size_t diff = 0;
+    for (size_t i = 0; i < g.n && i < g2.n; i++)
+      diff += g.x[i] != g2.x[i] || g.y[i] != g2.y[i] || g.z[i] != g2.z[i];
+    CHECK(g2.n == g.n && diff > g.n / 4, "mixture seed 2: %zu of %zu grains elsewhere", diff, g.n);
+    tb_grains_free(&g2);
+  }
+  tb_grains_free(&g);
+}
+
 int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   test_counts();
   test_built_pulse();
   test_realisations("pulse L = 60 d_S", 0.3, 10300, 1632);
   test_realisations("pulse L = 420 d_S", 2.1, 10300, 19992);
+  test_mixture();
   TEST_DONE();
 }

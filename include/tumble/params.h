@@ -9,7 +9,15 @@
 
 #include "tumble/error.h"
 
-typedef enum { TB_SCENE_PULSE = 0, TB_SCENE_MONO = 1, TB_SCENE_MIXED = 2 } tb_scene_kind;
+/* pulse: the paper's; mono: one species; mixed: each site of the large grid small with
+ * probability small_fraction; mixture: the pulse scene's grains (the same counts) in a uniform
+ * random mixture over the whole drum (issue 18: does the model band from scratch?) */
+typedef enum {
+  TB_SCENE_PULSE = 0,
+  TB_SCENE_MONO = 1,
+  TB_SCENE_MIXED = 2,
+  TB_SCENE_MIXTURE = 3
+} tb_scene_kind;
 typedef enum { TB_STIFF_CORRECTED = 0, TB_STIFF_PRINTED = 1 } tb_stiffness_law;
 /* The tangential law: the paper's viscous friction (a dashpot capped at mu F_n) under one of three
  * treatments of its stiff viscosity, or a tangential spring with per-contact history (Cundall &

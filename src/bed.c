@@ -498,11 +498,16 @@ int tb_sim_init_bed(tb_sim *s, const tb_params *p, const tb_bed *b, tb_err *err)
     if (sp >= TB_NSPECIES)
       return tb_err_add(err, TB_EXIT_INPUT, "bed grain %zu: species %d (0 small, 1 large)", i, sp),
              -1;
-    if (fabs(b->diam[i] - d[sp]) > 1e-9 * d[sp])
+    const double pd = p->polydispersity;
+    if (pd > 0 ? !(fabs(b->diam[i] - d[sp]) <= pd * d[sp] * (1 + 1e-9))
+               : fabs(b->diam[i] - d[sp]) > 1e-9 * d[sp])
       return tb_err_add(err, TB_EXIT_INPUT,
                         "bed grain %zu (%s): diameter %.9g m, but the profile's d_%s is %.9g m "
-                        "(grains of one species are identical in this version)",
-                        i, name[sp], b->diam[i], name[sp], d[sp]),
+                        "%s",
+                        i, name[sp], b->diam[i], name[sp], d[sp],
+                        pd > 0 ? "beyond its grains.polydispersity"
+                               : "(grains of one species are identical unless "
+                                 "grains.polydispersity > 0)"),
              -1;
     if (isfinite(b->density[i]) && fabs(b->density[i] - p->density) > 1e-9 * p->density)
       return tb_err_add(err, TB_EXIT_INPUT,
@@ -524,6 +529,7 @@ int tb_sim_init_bed(tb_sim *s, const tb_params *p, const tb_bed *b, tb_err *err)
   for (size_t i = 0; i < b->n; i++) {
     const double *x = b->pos + 3 * i, *v = b->vel + 3 * i, *w = b->omega + 3 * i;
     tb_sim_set_grain(s, i, b->species[i], x[0], x[1], x[2], v[0], v[1], v[2]);
+    if (p->polydispersity > 0) tb_sim_set_grain_size(s, i, b->diam[i]);
     s->g.wx[i] = w[0], s->g.wy[i] = w[1], s->g.wz[i] = w[2];
   }
   if (tb_sim_start(s, err)) {

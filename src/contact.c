@@ -144,6 +144,7 @@ void tb_contact_model_init(tb_contact_model *m, const tb_params *p,
   if (v_imp <= 0) v_imp = sqrt(2.0 * p->gravity * p->d_small); /* a fall of one diameter */
   if (v_imp <= 0) v_imp = 1.0;
   const double d[TB_NSPECIES] = {p->d_small, p->d_large};
+  m->poly = p->polydispersity;
   for (int s = 0; s < TB_NSPECIES; s++) {
     m->radius[s] = 0.5 * d[s];
     m->mass[s] = p->density * TB_PI / 6.0 * d[s] * d[s] * d[s];

@@ -18,7 +18,11 @@
 
 #include "tumble/sim.h"
 
-void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_diag *acc) {
+/* The sweep over grains [i0, i1). poly: each grain's own 1/m, 1/I and R (grains.polydispersity),
+ * else its species' (a byte per grain instead of 24: the sweep is limited by memory traffic).
+ * Always inlined with poly a constant, so the paper's scenes keep their loop. */
+static inline __attribute__((always_inline)) void sweep(tb_sim *s, size_t i0, size_t i1, int mode,
+                                                        tb_thread_diag *acc, const int poly) {
   tb_grains *g = &s->g;
   const double dt = s->dt, h = 0.5 * dt, gz = s->gz;
   double *restrict vx = g->vx, *restrict vy = g->vy, *restrict vz = g->vz;
@@ -26,14 +30,14 @@ void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_dia
   double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
   double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
   /* 1/m, 1/I and R by species (the values tb_grains holds per grain: 1/mass, 1/inertia and
-   * radius of the species, which tb_sim_start checks, so the bits are the same): one byte per
-   * grain to read instead of 24 (the sweep is limited by memory traffic) */
+   * radius of the species, which tb_sim_start checks, so the bits are the same) */
   const uint8_t *restrict sp = g->species;
+  const double *restrict gim = g->inv_mass, *restrict gii = g->inv_inertia, *restrict grad = g->rad;
   const double im0 = 1.0 / s->model.mass[0], im1 = 1.0 / s->model.mass[1];
   const double ii0 = 1.0 / s->model.inertia[0], ii1 = 1.0 / s->model.inertia[1];
   if (mode == TB_SWEEP_SECOND) { /* the second kick alone: the end of a run */
     for (size_t i = i0; i < i1; i++) {
-      const double im = sp[i] ? im1 : im0, ii = sp[i] ? ii1 : ii0;
+      const double im = poly ? gim[i] : sp[i] ? im1 : im0, ii = poly ? gii[i] : sp[i] ? ii1 : ii0;
       vx[i] += h * fx[i] * im;
       vy[i] += h * fy[i] * im;
       vz[i] += h * (fz[i] * im + gz);
@@ -64,7 +68,7 @@ void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_dia
 #pragma omp simd
     for (int k = 0; k < n; k++) {
       const size_t i = c0 + (size_t)k;
-      const double im = sp[i] ? im1 : im0, ii = sp[i] ? ii1 : ii0;
+      const double im = poly ? gim[i] : sp[i] ? im1 : im0, ii = poly ? gii[i] : sp[i] ? ii1 : ii0;
       double ux = vx[i], uy = vy[i], uz = vz[i], ox = wx[i], oy = wy[i], oz = wz[i];
       if (fused) { /* second kick of the step whose forces are now final */
         ux += h * fx[i] * im, uy += h * fy[i] * im, uz += h * (fz[i] * im + gz);
@@ -85,7 +89,7 @@ void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_dia
       const double dx = xi - xb[i], dy = yi - yb[i], dz = zi - zb[i];
       d2o[k] = dx * dx + dy * dy + dz * dz;
       /* NaN fails every comparison, so test for "inside" rather than "outside" */
-      const double rho2 = yi * yi + zi * zi, ri = sp[i] ? r1 : r0;
+      const double rho2 = yi * yi + zi * zi, ri = poly ? grad[i] : sp[i] ? r1 : r0;
       const int inside = rho2 <= R2 && xi <= hl && xi >= -hl && ox1 == ox1 && oy1 == oy1 &&
                          oz1 == oz1 && ux1 == ux1 && uy1 == uy1 && uz1 == uz1;
       const int wall = rho2 > (R - ri) * (R - ri) || xi + ri > hl || xi - ri < -hl;
@@ -105,6 +109,13 @@ void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_dia
   }
   acc->md2 = md2, acc->md2b = md2b, acc->bad = bad, acc->wall_ratio = wall_worst,
   acc->wall_i = wall_i;
+}
+
+void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_diag *acc) {
+  if (s->model.poly > 0)
+    sweep(s, i0, i1, mode, acc, 1);
+  else
+    sweep(s, i0, i1, mode, acc, 0);
 }
 
 void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot) {

@@ -43,6 +43,9 @@ static const key_def KEYS[] = {
      "diameter of the large species"},
     {"grains", "density", T_DOUBLE, OFF(density), 600, 1, 1e5, E4(0, 0, 0, 0), "kg/m^3",
      "density of both species"},
+    {"grains", "polydispersity", T_DOUBLE, OFF(polydispersity), 0, 0, 0.2, E4(0, 0, 0, 0), "",
+     "each grain's diameter uniform in d (1 +- this), its mass from its own; the grid widens by "
+     "as much (0: identical grains, the paper's)"},
     {"scene", "kind", T_ENUM, OFF(scene_kind), TB_SCENE_PULSE, 0, 3,
      E4("pulse", "mono", "mixed", "mixture"), "",
      "pulse | mono | mixed | mixture (the pulse's grains mixed at random over the drum)"},
@@ -385,6 +388,12 @@ int tb_params_validate(const tb_profile *prof, tb_err *err) {
   const tb_params *p = &prof->p;
   char o1[600], o2[600];
   int before = err->count;
+  if (p->scene_kind == TB_SCENE_MIXTURE && p->polydispersity > 0)
+    tb_err_add(err, TB_EXIT_INPUT,
+               "%s: grains.polydispersity = %g with scene.kind = mixture: its blocks of small "
+               "grains are built for identical grains only; use a pulse or mono scene",
+               tb_params_origin(prof, "grains", "polydispersity", o1, sizeof o1),
+               p->polydispersity);
   if (p->d_large < p->d_small)
     tb_err_add(err, TB_EXIT_INPUT,
                "%s: grains.d_large = %g is smaller than grains.d_small = %g; allowed: d_large >= "

@@ -28,7 +28,7 @@ static void put(placer *pl, int s, double x, double y, double z) {
   tb_grains *g = pl->g;
   if (!g) return;
   const tb_params *p = pl->p;
-  const double d = s == TB_SMALL ? p->d_small : p->d_large;
+  const double d = s == TB_SMALL ? p->d_small : p->d_large; /* nominal */
   if (p->jitter > 0) { /* offsets within the enlarged grid cell: never an initial overlap */
     x += p->jitter * d * (uniform((uint64_t)p->seed, id, 1) - 0.5);
     y += p->jitter * d * (uniform((uint64_t)p->seed, id, 2) - 0.5);
@@ -47,6 +47,11 @@ static void put(placer *pl, int s, double x, double y, double z) {
   g->rad[id] = pl->m->radius[s];
   g->inv_mass[id] = 1.0 / pl->m->mass[s];
   g->inv_inertia[id] = 1.0 / pl->m->inertia[s];
+  if (p->polydispersity > 0) { /* its own diameter, and the mass and inertia of it */
+    const double di = d * (1 + p->polydispersity * (2 * uniform((uint64_t)p->seed, id, 9) - 1));
+    const double mi = p->density * 0.5235987755982988 * di * di * di; /* pi/6 */
+    g->rad[id] = 0.5 * di, g->inv_mass[id] = 1.0 / mi, g->inv_inertia[id] = 1.0 / (0.1 * mi * di * di);
+  }
   g->species[id] = (uint8_t)s;
   g->id[id] = (uint32_t)id;
   g->n = id + 1;
@@ -87,7 +92,8 @@ static int layer_count(double a, double b, double d, double s) {
 static int fill_region(placer *pl, int s, double a, double b, int from_b, const long *per_layer,
                        tb_err *err) {
   const tb_params *p = pl->p;
-  const double d = s == TB_SMALL ? p->d_small : p->d_large;
+  /* the largest diameter of the species (polydispersity): sites keep every grain inside */
+  const double d = (s == TB_SMALL ? p->d_small : p->d_large) * (1.0 + p->polydispersity);
   const double spacing = d * (1.0 + p->jitter), R = p->drum_radius;
   const int nl = layer_count(a, b, d, spacing);
   const double top = per_layer ? 2 * R : p->fill_height;
@@ -231,8 +237,8 @@ static int build(placer *pl, tb_err *err) {
   }
   /* pulse: small grains in |x| < l/2, large grains beyond it on both sides */
   const double hp = 0.5 * p->pulse_length;
-  const double spacing = p->d_small * (1.0 + p->jitter);
-  const int nl = layer_count(-hp, hp, p->d_small, spacing);
+  const double spacing = p->d_small * (1.0 + p->jitter) * (1.0 + p->polydispersity);
+  const int nl = layer_count(-hp, hp, p->d_small * (1.0 + p->polydispersity), spacing);
   if (nl < 1) {
     tb_err_add(err, TB_EXIT_INPUT, "scene.pulse_length = %g m holds no layer of small grains",
                p->pulse_length);
@@ -244,7 +250,8 @@ static int build(placer *pl, tb_err *err) {
     for (int l = 0; l < nl; l++)
       per[l] = p->pulse_count / nl + (l < p->pulse_count % nl);
   } else {
-    const long full = (long)layer_sites(p->drum_radius, p->d_small, spacing, p->fill_height, NULL);
+    const long full = (long)layer_sites(p->drum_radius, p->d_small * (1.0 + p->polydispersity),
+                                        spacing, p->fill_height, NULL);
     for (int l = 0; l < nl; l++)
       per[l] = full;
   }

@@ -43,6 +43,7 @@ int tb_sim_init_custom(tb_sim *s, const tb_params *p, size_t n, const int presen
   double rmax = 0;
   for (int sp = 0; sp < TB_NSPECIES; sp++)
     if (present[sp] && s->model.radius[sp] > rmax) rmax = s->model.radius[sp];
+  rmax *= 1.0 + s->model.poly; /* the largest grain of a polydisperse scene */
   if (tb_cells_init(&s->cells, s->half_len, s->radius, 2 * rmax + p->skin, n, err)) return -1;
   /* the tangential spring keeps its displacement (3 doubles) per listed pair */
   if (tb_nlist_init(&s->nl, n, p->skin, p->max_neighbors, s->model.history ? 3 : 0, err)) return -1;
@@ -69,9 +70,38 @@ void tb_sim_set_grain(tb_sim *s, size_t i, int species, double x, double y, doub
   if (i + 1 > g->n) g->n = i + 1;
 }
 
+void tb_sim_set_grain_size(tb_sim *s, size_t i, double diameter) {
+  tb_grains *g = &s->g;
+  const double m = s->p.density * 0.5235987755982988 * diameter * diameter * diameter; /* pi/6 */
+  g->rad[i] = 0.5 * diameter;
+  g->inv_mass[i] = 1.0 / m;
+  g->inv_inertia[i] = 1.0 / (0.1 * m * diameter * diameter);
+}
+
+/* A polydisperse scene's grains: each radius within its species' bounds, its mass and inertia
+ * those of its own diameter (to rounding). */
+static int check_poly(const tb_sim *s, tb_err *err) {
+  const tb_grains *g = &s->g;
+  const double pd = s->model.poly;
+  for (size_t i = 0; i < g->n; i++) {
+    const int sp = g->species[i];
+    const double R = sp < TB_NSPECIES ? s->model.radius[sp] : 0, r = g->rad[i], d = 2 * r;
+    const double m = s->p.density * 0.5235987755982988 * d * d * d;
+    if (sp >= TB_NSPECIES || !(r >= R * (1 - pd) * (1 - 1e-12) && r <= R * (1 + pd) * (1 + 1e-12)) ||
+        fabs(g->inv_mass[i] * m - 1) > 1e-12 || fabs(g->inv_inertia[i] * 0.1 * m * d * d - 1) > 1e-12)
+      return tb_err_add(err, TB_EXIT_INPUT,
+                        "grain %u: species %d, radius %g m (allowed %g to %g m by "
+                        "grains.polydispersity = %g), 1/m %g 1/kg (its own diameter's: %g)",
+                        g->id[i], sp, r, R * (1 - pd), R * (1 + pd), pd, g->inv_mass[i], 1 / m),
+             -1;
+  }
+  return 0;
+}
+
 int tb_sim_start(tb_sim *s, tb_err *err) {
   /* the integrator takes 1/m, 1/I and R from the species (integrate.c): every grain must agree */
-  for (size_t i = 0; i < s->g.n; i++) {
+  if (s->model.poly > 0 && check_poly(s, err)) return -1;
+  for (size_t i = 0; i < s->g.n && !(s->model.poly > 0); i++) {
     const int sp = s->g.species[i];
     if (sp >= TB_NSPECIES || s->g.rad[i] != s->model.radius[sp] ||
         s->g.inv_mass[i] != 1.0 / s->model.mass[sp] ||

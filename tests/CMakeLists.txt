@@ -50,6 +50,8 @@ add_test(NAME cli_checkpoint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_checkpoint.
 # carried across rebuilds, reorders, thread counts and restarts).
 add_test(NAME test_determinism_history COMMAND test_determinism contact.normal=hertz contact.tangential=spring)
 add_test(NAME test_restart_history COMMAND test_restart contact.normal=hertz contact.tangential=spring)
+add_test(NAME test_determinism_poly COMMAND test_determinism grains.polydispersity=0.05 run.max_overlap=0.2)
+set_tests_properties(test_determinism_poly PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 add_test(NAME test_mirror_history COMMAND test_mirror contact.normal=hertz contact.tangential=spring)
 set_tests_properties(test_mirror_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 set_tests_properties(test_determinism_history test_restart_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")

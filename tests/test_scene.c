@@ -361,6 +361,62 @@ static void test_mixture(void) {
   tb_grains_free(&g);
 }
 
+/* grains.polydispersity = 0.05 on pulse-L60: every diameter within d (1 +- 0.05) of its species
+ * and spread over that range, each grain's 1/m and 1/I those of its own diameter, no overlap on
+ * the widened grid, all inside; and tb_sim_init accepts the bed and steps it (the sweep's
+ * per-grain path) with no grain lost. */
+static void test_poly(void) {
+  tb_params p = paper_defaults();
+  p.drum_length = 0.3;
+  p.scene_kind = TB_SCENE_PULSE;
+  p.polydispersity = 0.05;
+  tb_grains g;
+  if (build_scene(&p, &g)) return;
+  size_t out_of_bounds = 0, bad_mass = 0, overlaps = 0, outside = 0, ns = 0;
+  double lo[2] = {1, 1}, hi[2] = {0, 0};
+  const double d0[2] = {p.d_small, p.d_large}, R = p.drum_radius, hl = 0.5 * p.drum_length;
+  for (size_t i = 0; i < g.n; i++) {
+    const int s = g.species[i];
+    const double d = 2 * g.rad[i], m = p.density * 3.14159265358979323846 / 6 * d * d * d;
+    ns += s == TB_SMALL;
+    lo[s] = fmin(lo[s], d / d0[s]), hi[s] = fmax(hi[s], d / d0[s]);
+    out_of_bounds += fabs(d / d0[s] - 1) > 0.05 * (1 + 1e-12);
+    bad_mass += fabs(g.inv_mass[i] * m - 1) > 1e-12 || fabs(g.inv_inertia[i] * 0.1 * m * d * d - 1) > 1e-12;
+    outside += hypot(g.y[i], g.z[i]) + g.rad[i] > R + 1e-12 || fabs(g.x[i]) + g.rad[i] > hl + 1e-12;
+    for (size_t j = i + 1; j < g.n; j++) {
+      const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], dz = g.z[i] - g.z[j];
+      const double rs = g.rad[i] + g.rad[j];
+      overlaps += dx * dx + dy * dy + dz * dz < rs * rs * (1 - 1e-9);
+    }
+  }
+  printf("polydisperse pulse L = 60 d_S: %zu grains (%zu small); d/d_S in [%.4f, %.4f], d/d_L in "
+         "[%.4f, %.4f]; %zu out of bounds, %zu with another grain's mass, %zu overlaps, %zu "
+         "outside\n", g.n, ns, lo[0], hi[0], lo[1], hi[1], out_of_bounds, bad_mass, overlaps,
+         outside);
+  CHECK(ns == 10300, "polydisperse pulse: %zu small grains, want 10300", ns);
+  CHECK(out_of_bounds == 0 && bad_mass == 0, "polydisperse: %zu radii out of bounds, %zu masses "
+        "not their own", out_of_bounds, bad_mass);
+  CHECK(lo[0] < 0.96 && hi[0] > 1.04 && lo[1] < 0.96 && hi[1] > 1.04,
+        "polydisperse: diameters not spread over +-5 %%: [%g, %g], [%g, %g]", lo[0], hi[0], lo[1],
+        hi[1]);
+  CHECK(overlaps == 0 && outside == 0, "polydisperse: %zu overlaps, %zu outside", overlaps,
+        outside);
+  tb_grains_free(&g);
+  tb_sim *s = malloc(sizeof *s);
+  tb_err err;
+  tb_err_clear(&err);
+  if (tb_sim_init(s, &p, &err) || tb_sim_run(s, 500, &err)) {
+    CHECK(0, "polydisperse pulse: %s", err.msg);
+  } else {
+    size_t moved = 0;
+    for (size_t i = 0; i < s->g.n; i++)
+      moved += s->g.z[i] != s->g.z0[i];
+    CHECK(moved > s->g.n / 2, "polydisperse pulse: only %zu grains moved in 500 steps", moved);
+    tb_sim_free(s);
+  }
+  free(s);
+}
+
 int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   test_counts();
@@ -368,5 +424,6 @@ int main(void) {
   test_realisations("pulse L = 60 d_S", 0.3, 10300, 1632);
   test_realisations("pulse L = 420 d_S", 2.1, 10300, 19992);
   test_mixture();
+  test_poly();
   TEST_DONE();
 }

@@ -57,7 +57,10 @@ typedef struct tb_contact_model {
   int history;                 /* 1: the tangential spring keeps a displacement per contact */
   int general;                 /* 1: forces.c uses the general kernel (any law but the paper's) */
   double hertz_c;              /* the dimensionless Hertz damping that gives the set e */
-  double radius[TB_NSPECIES];  /* m */
+  double radius[TB_NSPECIES];  /* m, each species' nominal radius */
+  double poly;                 /* grains.polydispersity: radii in radius (1 +- poly), each grain's
+                                * mass and inertia its own; the pair and wall laws stay those of
+                                * the nominal radii (k, gamma_n: e varies by about +-1 % at 5 %) */
   double mass[TB_NSPECIES];    /* kg */
   double inertia[TB_NSPECIES]; /* kg m^2, m d^2 / 10 */
   tb_pair_law pair[TB_NSPECIES][TB_NSPECIES];

@@ -47,6 +47,7 @@ typedef struct tb_params {
   double d_small; /* m */
   double d_large; /* m */
   double density; /* kg/m^3, both species */
+  double polydispersity; /* fraction: diameters uniform in d (1 +- it) per species; 0: identical */
   /* [scene] */
   int scene_kind;        /* tb_scene_kind */
   int mono_species;      /* tb_species, for scene = mono */

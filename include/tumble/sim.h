@@ -114,6 +114,8 @@ int tb_sim_init_custom(tb_sim *s, const tb_params *p, size_t n, const int presen
                        tb_err *err);
 void tb_sim_set_grain(tb_sim *s, size_t i, int species, double x, double y, double z, double vx,
                       double vy, double vz);
+/* A polydisperse scene's grain i: its own diameter, and the mass and inertia of it. */
+void tb_sim_set_grain_size(tb_sim *s, size_t i, double diameter);
 /* Build the neighbour list (sorting the grains) and evaluate the forces at the current state. */
 int tb_sim_start(tb_sim *s, tb_err *err);
 /* Advance nsteps steps; stops at the first guard (NaN, escape, overlap, capacity). */

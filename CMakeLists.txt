@@ -31,7 +31,10 @@ add_library(tumble_core STATIC
   src/scene.c src/forces.c src/walls.c src/integrate.c src/sim.c src/measure.c src/report.c src/topology.c
   src/snapshot.c src/analysis.c src/output.c src/insitu.c src/state.c src/bed.c src/theory.c src/diffusion.c src/analyze.c)
 target_include_directories(tumble_core PUBLIC include)
-target_compile_options(tumble_core PUBLIC -Wall -Wextra)
+# No fused multiply-add unless written: every vector path (AVX-512, AVX2, baseline) then computes
+# each pair with the same IEEE operations, so a run continues bit for bit on another host
+# (tests/test_golden.c holds one set of checksums for every build)
+target_compile_options(tumble_core PUBLIC -Wall -Wextra -ffp-contract=off)
 if(TUMBLE_NATIVE)
   target_compile_options(tumble_core PUBLIC -march=native)
 endif()

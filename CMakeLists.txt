@@ -26,10 +26,18 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HWLOC REQUIRED IMPORTED_TARGET hwloc)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 
+# The layers (docs/architecture.md): sys (errors, topology), model (the profile, the scene, the
+# derived table), contact (the laws), engine (grains, cells, list, kernels, the step driver), io
+# (HDF5 output, checkpoints, beds), analysis (in-situ sampling and tumble analyze), cli.
 add_library(tumble_core STATIC
-  src/error.c src/params.c src/contact.c src/grains.c src/cells.c src/neighbor.c
-  src/scene.c src/forces.c src/walls.c src/integrate.c src/sim.c src/measure.c src/report.c src/topology.c
-  src/snapshot.c src/analysis.c src/output.c src/insitu.c src/state.c src/bed.c src/theory.c src/diffusion.c src/analyze.c)
+  src/sys/error.c src/sys/topology.c
+  src/model/params.c src/model/scene.c src/model/derived.c
+  src/contact/laws.c
+  src/engine/grains.c src/engine/cells.c src/engine/neighbor.c src/engine/pairs.c
+  src/engine/sweep.c src/engine/walls.c src/engine/sim.c
+  src/io/output.c src/io/checkpoint.c src/io/bed.c
+  src/analysis/sample.c src/analysis/insitu.c src/analysis/snapring.c src/analysis/bedstate.c
+  src/analysis/analyze.c src/analysis/diffusion.c src/analysis/theory.c)
 target_include_directories(tumble_core PUBLIC include)
 # No fused multiply-add unless written: every vector path (AVX-512, AVX2, baseline) then computes
 # each pair with the same IEEE operations, so a run continues bit for bit on another host
@@ -40,9 +48,9 @@ if(TUMBLE_NATIVE)
 endif()
 target_compile_definitions(tumble_core PUBLIC TUMBLE_VERSION="${PROJECT_VERSION}")
 # sqrt without errno, so that the contact-law loops vectorise (results unchanged: sqrt is exact)
-set_source_files_properties(src/forces.c src/walls.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(src/engine/pairs.c src/engine/walls.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" TUMBLE_BT)
-set_source_files_properties(src/topology.c PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(src/sys/topology.c PROPERTIES COMPILE_DEFINITIONS
   "TUMBLE_C_FLAGS=\"${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${TUMBLE_BT}} $<$<BOOL:${TUMBLE_NATIVE}>:-march=native> -fopenmp\"")
 target_link_libraries(tumble_core PUBLIC OpenMP::OpenMP_C PkgConfig::INIH PkgConfig::HWLOC m)
 target_include_directories(tumble_core PUBLIC ${HDF5_C_INCLUDE_DIRS})
@@ -50,8 +58,8 @@ target_link_libraries(tumble_core PUBLIC ${HDF5_C_LIBRARIES})
 find_package(Threads REQUIRED)
 target_link_libraries(tumble_core PUBLIC Threads::Threads)
 
-add_executable(tumble src/main.c src/cli_common.c src/cli_check.c src/cli_run.c
-  src/cli_info.c src/cli_bench.c src/cli_export.c src/cli_analyze.c src/cli_ensemble.c)
+add_executable(tumble src/cli/main.c src/cli/common.c src/cli/check.c src/cli/run.c
+  src/cli/info.c src/cli/bench.c src/cli/export.c src/cli/analyze.c src/cli/ensemble.c)
 target_link_libraries(tumble PRIVATE tumble_core)
 target_compile_definitions(tumble PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

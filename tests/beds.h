@@ -2,7 +2,7 @@
 #ifndef TUMBLE_TEST_BEDS_H
 #define TUMBLE_TEST_BEDS_H
 
-#include "tumble/params.h"
+#include "tumble/model/params.h"
 
 /* The bidisperse bed of test_neighbor and test_sort: a 25 mm slab of small grains (filled to 8 cm)
  * between layers of large ones in a 5 cm drum, 2 404 grains, rotating at 1 rev/s. Each test stirs

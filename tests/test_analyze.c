@@ -25,11 +25,11 @@
 #include <string.h>
 
 #include "check.h"
-#include "tumble/analyze.h"
-#include "tumble/diffusion.h"
-#include "tumble/output.h"
-#include "tumble/params.h"
-#include "tumble/theory.h"
+#include "tumble/analysis/analyze.h"
+#include "tumble/analysis/diffusion.h"
+#include "tumble/io/output.h"
+#include "tumble/model/params.h"
+#include "tumble/analysis/theory.h"
 
 static unsigned long long rng = 987654321;
 static double urand(void) {

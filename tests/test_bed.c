@@ -11,10 +11,10 @@
 
 #include "beds.h"
 #include "check.h"
-#include "tumble/bed.h"
-#include "tumble/params.h"
-#include "tumble/sim.h"
-#include "tumble/state.h"
+#include "tumble/io/bed.h"
+#include "tumble/model/params.h"
+#include "tumble/engine/sim.h"
+#include "tumble/io/checkpoint.h"
 
 static int same(const double *a, const double *b, size_t n, const char *what) {
   for (size_t k = 0; k < n; k++)

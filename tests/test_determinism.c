@@ -14,9 +14,9 @@
 #include <string.h>
 
 #include "check.h"
-#include "tumble/params.h"
-#include "tumble/sim.h"
-#include "tumble/topology.h"
+#include "tumble/model/params.h"
+#include "tumble/engine/sim.h"
+#include "tumble/sys/topology.h"
 
 enum { NF = 9 };
 

@@ -17,8 +17,8 @@
 #include <stdlib.h>
 
 #include "check.h"
-#include "tumble/diffusion.h"
-#include "tumble/theory.h"
+#include "tumble/analysis/diffusion.h"
+#include "tumble/analysis/theory.h"
 
 #define NX 60
 #define NT 40

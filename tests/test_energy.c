@@ -7,7 +7,7 @@
 #include <stdlib.h>
 
 #include "check.h"
-#include "tumble/sim.h"
+#include "tumble/engine/sim.h"
 
 /* The scene: many independent chains parallel to the drum axis, each two grains of one species
  * placed mirror-symmetric about x = 0 between the end plates. Every normal is along x, so each

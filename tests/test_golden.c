@@ -22,8 +22,8 @@
 
 #include "beds.h"
 #include "check.h"
-#include "tumble/params.h"
-#include "tumble/sim.h"
+#include "tumble/model/params.h"
+#include "tumble/engine/sim.h"
 
 static const struct {
   const char *name, *normal, *tangential;

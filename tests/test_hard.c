@@ -18,8 +18,8 @@
 #include <string.h>
 
 #include "check.h"
-#include "tumble/measure.h"
-#include "tumble/sim.h"
+#include "tumble/analysis/bedstate.h"
+#include "tumble/engine/sim.h"
 
 #define PI 3.14159265358979323846
 

@@ -32,7 +32,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "tumble/sim.h"
+#include "tumble/engine/sim.h"
 
 #define PI 3.14159265358979323846
 

@@ -19,8 +19,8 @@
 
 #include "beds.h"
 #include "check.h"
-#include "tumble/params.h"
-#include "tumble/sim.h"
+#include "tumble/model/params.h"
+#include "tumble/engine/sim.h"
 
 /* A new simulation from the grains of src (by id), mirrored in x when mirror is set; with reverse
  * the grains are loaded in the opposite order (grain k gets id n - 1 - k), so that every cell

@@ -9,9 +9,9 @@
 
 #include "beds.h"
 #include "check.h"
-#include "tumble/params.h"
-#include "tumble/scene.h"
-#include "tumble/sim.h"
+#include "tumble/model/params.h"
+#include "tumble/model/scene.h"
+#include "tumble/engine/sim.h"
 
 static int cmp_u64(const void *a, const void *b) {
   const uint64_t p = *(const uint64_t *)a, q = *(const uint64_t *)b;

@@ -13,8 +13,8 @@
 #include <stdlib.h>
 
 #include "check.h"
-#include "tumble/params.h"
-#include "tumble/sim.h"
+#include "tumble/model/params.h"
+#include "tumble/engine/sim.h"
 
 typedef struct forces {
   double fn, ft[3], t[3];

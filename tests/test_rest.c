@@ -7,9 +7,9 @@
 #include <stdlib.h>
 
 #include "check.h"
-#include "tumble/measure.h"
-#include "tumble/params.h"
-#include "tumble/sim.h"
+#include "tumble/analysis/bedstate.h"
+#include "tumble/model/params.h"
+#include "tumble/engine/sim.h"
 
 /* Run the bed for t_end seconds; check the kinetic energy per grain (units of m g d) at t_end
  * against ke_max and against its value at 0.75 t_end, containment, and the static overlap. */

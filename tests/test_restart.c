@@ -11,9 +11,9 @@
 
 #include "beds.h"
 #include "check.h"
-#include "tumble/params.h"
-#include "tumble/sim.h"
-#include "tumble/state.h"
+#include "tumble/model/params.h"
+#include "tumble/engine/sim.h"
+#include "tumble/io/checkpoint.h"
 
 enum { N = 300 }; /* the first list rebuild comes at about step 245, as the grid settles */
 

@@ -13,11 +13,11 @@
 #include <stdlib.h>
 
 #include "check.h"
-#include "tumble/contact.h"
-#include "tumble/grains.h"
-#include "tumble/params.h"
-#include "tumble/scene.h"
-#include "tumble/sim.h"
+#include "tumble/contact/laws.h"
+#include "tumble/engine/grains.h"
+#include "tumble/model/params.h"
+#include "tumble/model/scene.h"
+#include "tumble/engine/sim.h"
 
 /* Count a scene set up in code (no profile file). */
 static void count_scene(const tb_params *p, size_t count[TB_NSPECIES]) {

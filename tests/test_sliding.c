@@ -11,7 +11,7 @@
 #include <stdio.h>
 
 #include "check.h"
-#include "tumble/sim.h"
+#include "tumble/engine/sim.h"
 
 static const char *mode_name[] = {"implicit", "explicit", "limited", "spring", "hertz+spring"};
 

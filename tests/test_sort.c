@@ -11,9 +11,9 @@
 
 #include "beds.h"
 #include "check.h"
-#include "tumble/params.h"
-#include "tumble/scene.h"
-#include "tumble/sim.h"
+#include "tumble/model/params.h"
+#include "tumble/model/scene.h"
+#include "tumble/engine/sim.h"
 
 #define W 3 /* doubles of per-contact state */
 

@@ -8,7 +8,7 @@
 #include <stdio.h>
 
 #include "check.h"
-#include "tumble/theory.h"
+#include "tumble/analysis/theory.h"
 
 static double integrate_c(double t, double D, double L, double l, int power) {
   const int n = 4000; /* Simpson over the drum */

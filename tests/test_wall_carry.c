@@ -8,7 +8,7 @@
 #include <stdio.h>
 
 #include "check.h"
-#include "tumble/sim.h"
+#include "tumble/engine/sim.h"
 
 #define PI 3.14159265358979323846
 

@@ -10,7 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "tumble/bed.h"
+#include "tumble/io/bed.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   /* raw HDF5 bytes mostly fuzz libhdf5, which loops forever on some (tests/fuzz/known): only with

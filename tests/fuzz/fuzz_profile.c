@@ -8,8 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tumble/params.h"
-#include "tumble/state.h"
+#include "tumble/model/params.h"
+#include "tumble/io/checkpoint.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   tb_profile prof;

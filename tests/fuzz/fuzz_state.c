@@ -19,8 +19,8 @@
 
 #include <hdf5.h>
 
-#include "tumble/bed.h"
-#include "tumble/state.h"
+#include "tumble/io/bed.h"
+#include "tumble/io/checkpoint.h"
 
 static const char *const DFIELDS[] = {"x",  "y",  "z",  "vx", "vy", "vz",       "wx",
                                       "wy", "wz", "fx", "rad", "inv_mass", "xb"};

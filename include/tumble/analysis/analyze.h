@@ -1,0 +1,160 @@
+/* tumble analyze (SPEC §4, issue 9): one output file (or its compact record) read into a tb_run,
+ * measured into a tb_run_result, and several realisations of one scene pooled into a tb_group.
+ * The numerics are in diffusion.h, the theory in theory.h; this layer chooses the windows from the
+ * data and states how every uncertainty is estimated.
+ *
+ * Windows, from the data:
+ *   t_a  end of the transient: the pulse's radial segregation (the first sample where the
+ *        segregation index (series/segregation_mixed, the slices where both species meet; plain
+ *        series/segregation in older outputs), averaged over a rotation, has made 90 % of its
+ *        change from its first value to its median over the run's second half),
+ *        at least 2 rotations (the bed's compaction); 2 rotations for a monodisperse scene.
+ *   t_b  onset of confinement: where the confined law, with the D fitted to the whole run after
+ *        t_a, falls 5 % below free diffusion (the MSD below 0.95 * 2 D t; the profile's variance
+ *        below 0.95 (l^2/12 + 2 D t)), at most the run's end.
+ * Uncertainties: over realisations (the standard error of the mean of the runs of a group) when a
+ * group has two or more; otherwise a block analysis of the one run (the window cut into 4 blocks
+ * of equal duration for D and the MSD exponent, 3 for alpha; the standard error of the block
+ * values), and the result says which. */
+#ifndef TUMBLE_ANALYZE_H
+#define TUMBLE_ANALYZE_H
+
+#include "tumble/sys/error.h"
+
+typedef struct tb_run {
+  char path[1024];
+  char kind[16]; /* pulse | mono | mixed */
+  int species;   /* the tracked species of the MSD: 0 small, 1 large */
+  double d_small, d_large, radius, length, omega, period; /* m, m, m, m, rad/s, s */
+  double pulse_length, track_halfwidth, jitter;
+  long long seed;
+  double wall_s; /* wall time of the run (record_wall_s), NAN if unknown */
+  int nt, ns;    /* samples, slices */
+  double *t, *rot, *msd, *seg, *fill, *packing, *angle; /* nt each; msd of the tracked species */
+  double *mdx; /* nt: <x - x0> of the tracked species (m; series/mean_dx), NULL if absent */
+  double *xc;                                            /* ns slice centres (m) */
+  double *small, *large;                                 /* nt * ns grains per slice */
+  double *cam_small, *cam_all, *shadow; /* nt * ns: camera layers (surface + wall), NULL if absent */
+  long tracked;
+  int seg_all; /* the segregation index is the older one over all small grains (series/segregation):
+                * on the grid's pure slab it shows only the compaction, not the radial segregation */
+  char model[2048]; /* the resolved profile without the realisation's keys (seed, agitation, run
+                     * length, output): files with the same model are realisations of one scene */
+} tb_run;
+
+/* Read path (an output, possibly still being written, or a compact record). */
+int tb_run_read(tb_run *r, const char *path, tb_err *err);
+void tb_run_free(tb_run *r);
+
+#define TB_DC_BINS 12
+
+typedef struct tb_run_result {
+  double L_eff, l;        /* m: lengths of the confined law (the centres' range, the pulse) */
+  double t_a, t_b;        /* s: window (see above) */
+  int k_a, k_b;           /* its samples [k_a, k_b) */
+  int short_run;          /* the run ends before its transient does: the window is its second half */
+  double D, D_se;         /* m^2/s: slope of MSD = 2 D t + b over the window; block SE */
+  double beta, beta_se;   /* MSD exponent on log-log over the window; block SE */
+  double beta_a;          /* log-log slope of MSD - MSD(t_a) against t - t_a over the window: 1 for
+                           * normal diffusion after any transient (beta is biased low by the
+                           * transient's offset) */
+  double D_conf, conf_b, conf_rms; /* the confined law fitted to the MSD after t_a */
+  int k_s;                /* the collapse's window [k_s, k_b): from where the profile's variance
+                           * reaches 4x the initial profile's (a finite pulse is self-similar only
+                           * once its width dominates its initial one) */
+  double t_s;             /* s: its start (NAN when it never does within the window) */
+  double collapse_growth; /* var(t_b) / var(t_s): below 2 no collapse tells exponents apart */
+  double alpha, alpha_se, alpha_q; /* collapse of the small grains' profiles over [t_s, t_b] */
+  double alpha_t0, t0;             /* with a virtual time origin t0 (s) */
+  double q_lin[2], q_log[2];       /* collapse quality at alpha = 1/2, 1/3 */
+  double alpha_cam, alpha_shadow;  /* collapse of the camera's and the shadow's profiles */
+  double D_var, alpha_var;         /* the profile's variance: var = var0 + 2 D_var t over the window;
+                                    * alpha_var = half the log-log slope of var - var(t_a) against
+                                    * t - t_a (exactly 1/2 for free diffusion from any profile) */
+  double var_growth;               /* var(t_b) / var(t_a): below 2 the collapse cannot tell
+                                    * exponents apart (the initial width dominates) */
+  double dc_m, dc_D0, dc_Dconst, dc_gain; /* D(c) = D0 (c L)^m from the fluxes, after t_a */
+  double dc_edges[TB_DC_BINS + 1], dc_bin[TB_DC_BINS]; /* the fluxes' D in bins of c L */
+  long dc_count[TB_DC_BINS];
+  double msd_end, msd_inf;          /* m^2: mean MSD over the last 10 % of the run; (L^2+l^2)/12 */
+  double drop;                      /* steady profile: c near the plates / c in the middle half */
+  double seg_rot;                   /* rotations to radial segregation (t_a's criterion) */
+  double fill_end, packing_end;     /* bed segment / drum section; grains / segment, at the end */
+  /* the pulse's drift and its spreading about its own mean (issue 17) */
+  double drift_b, drift_end;        /* m: <x - x0> at t_b and at the run's end */
+  double drift_max;                 /* m: the largest |<x - x0>| over the run */
+  double drift_share;               /* <x - x0>^2 / MSD at t_b: the part of the MSD that is drift */
+  double drift_diffusive;           /* m: sqrt(MSD_c / N) at t_b, the drift that N independent
+                                     * grains diffusing would show (the scale of pure noise) */
+  double D_c, beta_c, beta_c_b;     /* MSD_c = MSD - <x - x0>^2 over the window: D from its slope,
+                                     * the exponent of MSD_c = b + A t^beta, and that b (m^2) */
+  double alpha_v, var_b;            /* half the exponent of var = b + A t^(2 alpha) over the window
+                                     * (the profile's variance about its own mean), and that b */
+  double alpha_rc, alpha_rc_t0, t0_rc; /* collapse of the profiles recentred on their mean: time
+                                        * from the start; with a virtual origin t0_rc (s) */
+  double relax_time;                /* s: L_eff^2 / (pi^2 D_c), the confined law's slowest mode */
+  double end_over_relax;            /* the run's end / relax_time: the steady state needs >= 3 */
+  double plate_ratio_end;           /* c near the plates / c in the middle half over the last 10 %
+                                     * of the run, whatever the state (a band has it << 1) */
+  double *local_exp;                /* nt: d ln MSD / d ln t (MSD averaged over a rotation, +-0.2 in ln t) */
+  double *var;                      /* nt: the small grains' profile variance (m^2) */
+  double *msd_c;                    /* nt: MSD - <x - x0>^2 (m^2; the MSD where mdx is absent) */
+} tb_run_result;
+
+/* Choices of the user (tumble analyze --window A:B): the window in rotations instead of the one
+ * from the data (NAN: from the data). NULL: all from the data. */
+typedef struct tb_analyze_opts {
+  double window_a, window_b;
+} tb_analyze_opts;
+
+int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *out, tb_err *err);
+void tb_run_result_free(tb_run_result *out);
+
+/* Mean and standard error of the mean of n values (se NAN for n < 2). */
+void tb_mean_se(int n, const double *v, double *mean, double *se);
+
+/* A value pooled over realisations: the mean of the finite values, its standard error between
+ * them, the degrees of freedom (n - 1) and the two-sided 95 % interval from Student's t for
+ * them (t_0.975 = 12.71 for 1 dof, 4.30 for 2, 3.18 for 3). n < 2: se, lo, hi NAN, dof 0. */
+typedef struct tb_pooled {
+  double mean, se, lo, hi, t95;
+  int n, dof;
+} tb_pooled;
+tb_pooled tb_pool(int n, const double *v);
+
+/* The verdict on the spreading law, from the estimator that holds for a finite pulse that may
+ * drift: alpha_v, half the exponent of the profile's variance about its own mean,
+ * var = b + A t^(2 alpha) over each run's window (b takes the pulse's initial width). Pooled over
+ * the realisations with a t interval; "t^1/2" when 1/2 lies in the 95 % interval and 1/3 does not,
+ * "t^1/3" the other way, "neither", or "both" (cannot tell them apart). Not measurable with one
+ * realisation (blocks of one smooth run are correlated and far too small) or where the variance
+ * grows less than 2x over the window (the initial width dominates). */
+typedef enum {
+  TB_VERDICT_NOT_MEASURABLE,
+  TB_VERDICT_HALF,
+  TB_VERDICT_THIRD,
+  TB_VERDICT_NEITHER,
+  TB_VERDICT_BOTH
+} tb_verdict_kind;
+typedef struct tb_verdict {
+  tb_verdict_kind kind;
+  tb_pooled alpha;          /* alpha_v pooled */
+  double from_half, from_third; /* |alpha - 1/2| / se, |alpha - 1/3| / se */
+  char text[512];
+} tb_verdict;
+void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v);
+
+/* The drift of the pulse across realisations: <x - x0> at each run's t_b, pooled (a symmetric
+ * instability picks either side, so the mean should be 0 within its interval while the rms is
+ * not), the rms over realisations, and the scale pure diffusion would give (sqrt(MSD_c / N)). */
+typedef struct tb_drift {
+  tb_pooled at_b;      /* m */
+  double rms;          /* m, rms over realisations of <x - x0> at t_b */
+  double diffusive;    /* m, mean of sqrt(MSD_c / N) at t_b */
+  double share;        /* mean share of the MSD at t_b that is drift */
+  int positive, negative, significant; /* runs that moved to +x, to -x; beyond 5x the diffusive */
+  char text[512];
+} tb_drift;
+void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d);
+
+#endif

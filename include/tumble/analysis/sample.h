@@ -1,0 +1,87 @@
+/* In-situ measurements of SPEC §3 from one snapshot: concentration profiles of each species in
+ * slices of width d_small along x, <x> and <x^2> = (1/N) sum (x_i - x_i0)^2 of the tracked grains
+ * per species, the free surface (from the bed's centre of mass, see analysis.c), the small grains'
+ * depth below it (radial segregation), the filling and packing fractions, the dynamic angle
+ * (tb_measure_bed) and the kinetic energy. Everything per grain is kept by permanent id, since the
+ * integrator re-sorts the grains. */
+#ifndef TUMBLE_ANALYSIS_H
+#define TUMBLE_ANALYSIS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tumble/sys/error.h"
+#include "tumble/engine/grains.h"
+#include "tumble/engine/sim.h"
+#include "tumble/analysis/snapring.h"
+
+typedef struct tb_analysis {
+  size_t n;
+  double radius, half_len, period; /* m, m, s per rotation */
+  int nslices;
+  double *edges; /* nslices + 1, m: slice k is [edges[k], edges[k+1]) */
+  /* constant per id */
+  uint8_t *species;
+  double *rad, *inv_mass, *inv_inertia, *x0, *y0, *z0;
+  uint8_t *tracked; /* counted in <x>, <x^2> */
+  size_t ntracked[TB_NSPECIES];
+  double grain_volume; /* m^3, all grains */
+  double d_small;      /* m, slice width and the camera layers' unit */
+  int shadow_nx, shadow_nt; /* cells of the shadow grid along x and across the chord */
+  /* the last snapshot in id order */
+  double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
+  tb_grains view; /* points into the arrays above, for tb_measure_bed */
+} tb_analysis;
+
+typedef struct tb_sample {
+  long step;
+  double time, rotations;      /* s, drum rotations */
+  double ke_trans, ke_rot;     /* J */
+  double angle_deg;            /* free-surface angle (measure.c) */
+  double omega_orbit;          /* rad/s, grains' mean orbital angular velocity about the axis */
+  double com[3];               /* m, bed centre of mass */
+  double surface_dist;         /* m, distance from the axis to the free surface line */
+  double fill_area;            /* bed segment area / drum cross-section */
+  double volume_fraction;      /* grain volume / drum volume */
+  double packing_fraction;     /* grain volume / bed segment volume */
+  double depth[TB_NSPECIES];   /* m, mean depth below the free surface per species */
+  double segregation;          /* depth of small grains / depth of all grains (1 = mixed) */
+  double segregation_mixed;    /* the same over the slices that hold both species (each at least
+                                * 10 % of the slice's grains): the radial segregation where small
+                                * and large grains meet, not diluted by a pure slab */
+  double mean_dx[TB_NSPECIES]; /* m, <x - x0> over the tracked grains */
+  double msd[TB_NSPECIES];     /* m^2, <(x - x0)^2> over the tracked grains */
+  long inside;                 /* grains whose centre is inside the drum */
+  double max_overlap;          /* overlap / mean pair diameter */
+  long contacts, builds;
+  double wait_s;               /* s, integrator waits for a free buffer so far */
+  long tracked[TB_NSPECIES];   /* tracked grains per species */
+  int32_t *count[TB_NSPECIES]; /* nslices each, grains per slice */
+  /* what a camera outside the drum sees, per slice (tb_sample_alloc owns these):
+   *   surface: grains in the free surface's top layer, centre less than r_i + d_S/2 below the
+   *            surface chord (the chord of analysis.c);
+   *   wall:    grains of the bed (centre below the chord) whose surface is within d_S/2 of the
+   *            cylinder, seen through a transparent wall;
+   *   shadow:  the fraction of the bed's projection perpendicular to the free surface (x along the
+   *            axis, the chord's direction across) that small grains cover: Khan et al.'s
+   *            back-lit projection of opaque small grains; cells of d_S/4 */
+  int32_t *surface[TB_NSPECIES], *wall[TB_NSPECIES];
+  double *shadow;
+  uint8_t *grid; /* scratch for the shadow: 2 bits per cell */
+  double *dsum[TB_NSPECIES]; /* scratch: depth sums per slice */
+} tb_sample;
+
+/* Keep x0, species, radius, mass by id from the simulation's current state (x0 is part of the
+ * state, so this is the same after a restart). Tracked grains: every small grain of a pulse
+ * scene; grains with |x0| < scene.track_halfwidth otherwise. */
+int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err);
+void tb_analysis_free(tb_analysis *a);
+/* The per-slice arrays of a sample (count, surface, wall, shadow, the shadow's scratch). */
+int tb_sample_alloc(const tb_analysis *a, tb_sample *q, tb_err *err);
+void tb_sample_free(tb_sample *q);
+/* Put the snapshot into id order (a->x ... a->wz). */
+void tb_analysis_load(tb_analysis *a, const tb_snapshot *q);
+/* Measure the loaded snapshot into a sample from tb_sample_alloc. */
+void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *out);
+
+#endif

@@ -1,0 +1,67 @@
+/* Grain storage as a structure of arrays. Hot fields (touched by the pair loop every step) are
+ * separate aligned arrays; cold fields (id, species, initial position) sit beside them and are
+ * permuted with them whenever grains are reordered (tb_grains_permute). */
+#ifndef TUMBLE_GRAINS_H
+#define TUMBLE_GRAINS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tumble/sys/error.h"
+
+typedef struct tb_grains {
+  size_t n, cap;
+  /* hot */
+  double *x, *y, *z;    /* m, position */
+  double *vx, *vy, *vz; /* m/s, velocity (at the half step between the two kicks) */
+  double *wx, *wy, *wz; /* rad/s, angular velocity */
+  double *px, *py, *pz; /* m/s, predicted velocity at the force evaluation (second order) */
+  double *qx, *qy, *qz; /* rad/s, predicted angular velocity at the force evaluation */
+  double *fx, *fy, *fz; /* N, force */
+  double *tx, *ty, *tz; /* N m, torque */
+  double *rad;          /* m, radius */
+  double *inv_mass;     /* 1/kg */
+  double *inv_inertia;  /* 1/(kg m^2) */
+  uint8_t *species;     /* tb_species */
+  /* cold */
+  uint32_t *id;         /* permanent id: index at creation */
+  double *x0, *y0, *z0; /* m, initial position */
+  double *xb, *yb, *zb; /* m, position at the last neighbour-list build */
+  /* wall contact history of the tangential spring (tb_grains_alloc_history; NULL otherwise): the
+   * spring displacement (m) of the grain's contact with the cylinder (hc*) and with an end plate
+   * (hp*; a grain is shorter than the drum, so it touches one plate at a time), and the step of
+   * its last update (hcs, hps: a contact not updated in the previous step has ended) */
+  double *hcx, *hcy, *hcz, *hcs, *hpx, *hpy, *hpz, *hps;
+  /* scratch for permutations (one spare array of each element type) */
+  double *spare_d;
+  uint32_t *spare_u32;
+  uint8_t *spare_u8;
+  double **spare_t; /* one more spare double array per thread beyond the first (permute) */
+  int nspare_t;
+  void **raw; /* every buffer allocated (grains.c), for free: permutations swap the fields' */
+  int nraw, capraw;
+} tb_grains;
+
+/* Every double array of tb_grains, in one list so that alloc, free, permute and the checkpoint
+ * (state.c) cannot miss one. */
+#define TB_GRAINS_DOUBLE_FIELDS(X)                                                                 \
+  X(x)                                                                                             \
+  X(y)                                                                                             \
+  X(z)                                                                                             \
+  X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx) X(fy) X(fz) X(tx)  \
+      X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb) X(yb) X(zb)
+
+#define TB_GRAINS_HISTORY_FIELDS(X) X(hcx) X(hcy) X(hcz) X(hcs) X(hpx) X(hpy) X(hpz) X(hps)
+
+int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err);
+/* Add the wall-history arrays (zero), permuted with the rest from then on. */
+int tb_grains_alloc_history(tb_grains *g, tb_err *err);
+void tb_grains_free(tb_grains *g);
+/* Reorder every per-grain array: new index k takes old index perm[k]. */
+void tb_grains_permute(tb_grains *g, const uint32_t *perm);
+/* Copy every per-grain array of src into dst (allocated for at least src->n grains). */
+void tb_grains_copy(tb_grains *dst, const tb_grains *src);
+/* Bytes held per grain by this storage (for the memory estimate). */
+size_t tb_grains_bytes_per_grain(void);
+
+#endif

@@ -1,0 +1,83 @@
+/* The run's output file (HDF5, layout in docs/output.md): time series of the measurements, the
+ * concentration profiles (time x slice), snapshots of all grains in id order, and as attributes the
+ * resolved profile, the derived table, the code version, compiler, threads and topology. Written
+ * in SWMR mode (single writer, multiple readers): every dataset exists before H5Fstart_swmr_write
+ * and grows by appends, each followed by a flush, so h5py (swmr=True) and h5dump read the file
+ * while the run goes on, and a killed run leaves a file readable up to its last flush. An XDMF file
+ * beside it (OUTPUT.xmf) lets ParaView open the snapshots as points with radius and species. */
+#ifndef TUMBLE_OUTPUT_H
+#define TUMBLE_OUTPUT_H
+
+#include <hdf5.h>
+#include <stddef.h>
+
+#include "tumble/analysis/sample.h"
+#include "tumble/sys/error.h"
+#include "tumble/engine/sim.h"
+
+enum { TB_OUT_NSERIES = 23 };
+
+/* /profiles/NAME, one row per sample: small, large (grains per slice), surface_small,
+ * surface_large, wall_small, wall_large (the camera's layers), shadow (fraction, float) */
+#define TB_OUT_NPROF 7
+
+typedef struct tb_output {
+  hid_t file;
+  char path[1024], xmf_path[1040];
+  size_t n;
+  int nslices;
+  hsize_t nsamples, nsnaps; /* rows written */
+  hid_t series[TB_OUT_NSERIES], prof[TB_OUT_NPROF];
+  hid_t snap_step, snap_time, snap_pos, snap_vel, snap_omega;
+  double *buf;        /* 3 n scratch */
+  double *snap_times; /* s, per snapshot (for the XDMF file) */
+  size_t snap_cap;
+  double radius, half_len; /* m, for the drum outline in the XDMF file */
+} tb_output;
+
+typedef struct tb_output_meta {
+  const char *profile_path; /* where the profile came from */
+  const char *profile_text; /* fully resolved profile (tb_params_write) */
+  const char *derived_text; /* derived table and warnings (tb_report_print) */
+  int threads;              /* OpenMP threads */
+  const char *bed_path;     /* the bed the run started from (run --from), NULL: the profile's */
+} tb_output_meta;
+
+/* Create path (truncating it), write the attributes and the constant datasets, create every
+ * growing dataset, then start SWMR writing. */
+int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a,
+                     const tb_output_meta *meta, tb_err *err);
+/* Reopen an existing output to continue a run: cut every time series back to nsamples rows and the
+ * snapshots to nsnaps (what the checkpoint had), then start SWMR writing. Works on a file left
+ * by a killed writer (its status flags are cleared). */
+int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a,
+                          long nsamples, long nsnaps, tb_err *err);
+/* Copy rows [0, nsamples) of every series and profile of record (an output or its compact
+ * record, tools/compact_record.py) into o, just created: a run continued from its checkpoint
+ * after its full output is gone (tumble run --restart CKPT --record RECORD.h5 -o NEW.h5). */
+int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err);
+int tb_output_append_sample(tb_output *o, const tb_sample *q, tb_err *err);
+/* The analysis' loaded snapshot (id order). Rewrites OUTPUT.xmf (atomically). */
+int tb_output_append_snapshot(tb_output *o, const tb_analysis *a, long step, double time,
+                              tb_err *err);
+int tb_output_flush(tb_output *o, tb_err *err);
+int tb_output_close(tb_output *o, tb_err *err);
+
+/* Make an output that a killed writer left behind readable by every HDF5 tool (h5dump, h5ls,
+ * ParaView): clear the SWMR status flags, as h5clear -s does. Returns 1 if flags were cleared, 0
+ * if the file was already closed cleanly, -1 if it cannot be opened for writing (a live writer
+ * holds its lock). */
+int tb_output_repair(const char *path, tb_err *err);
+/* Open an HDF5 file for reading: SWMR (a file a run still writes) where it can, plain otherwise
+ * (a compact record, a state file); quiet, < 0 if it cannot be opened. */
+hid_t tb_output_open_read(const char *path);
+/* Write a UTF-8 string attribute (NULL writes ""); shared with the checkpoint writer. */
+void tb_output_attr_str(hid_t obj, const char *name, const char *value);
+/* A string attribute (malloc'd copy), NULL if absent. */
+char *tb_output_attr_get_str(hid_t obj, const char *name);
+/* A numeric attribute into v (-1 if absent or unreadable). */
+int tb_output_attr_get_num(hid_t obj, const char *name, hid_t type, void *v);
+/* A whole dataset of exactly n elements into d (-1 if absent, of another size or unreadable). */
+int tb_output_read_array(hid_t loc, const char *name, hid_t mtype, size_t n, void *d);
+
+#endif

@@ -1,0 +1,459 @@
+/* Numerics of tumble analyze (see diffusion.h). */
+#include "tumble/analysis/diffusion.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "tumble/analysis/theory.h"
+
+#define NU 201     /* points of the common grid of the rescaled profiles */
+#define MAXROWS 40 /* profiles compared by one collapse */
+
+/* Linear interpolation of row c (nx points on the uniform grid x) at position xq; 0 outside. */
+static double interp(const double *x, const double *c, int nx, double xq) {
+  const double dx = (x[nx - 1] - x[0]) / (nx - 1);
+  const double s = (xq - x[0]) / dx;
+  if (s < 0 || s > nx - 1) return 0;
+  int j = (int)s;
+  if (j >= nx - 1) j = nx - 2;
+  const double w = s - j;
+  return (1 - w) * c[j] + w * c[j + 1];
+}
+
+double tb_collapse_quality(const tb_profiles *p, int k0, int k1, double alpha, double t0,
+                           int semilog) {
+  if (k0 < 0) k0 = 0;
+  if (k1 > p->nt) k1 = p->nt;
+  const int nrow = k1 - k0;
+  if (nrow < 2 || p->nx < 2) return NAN;
+  /* at most MAXROWS rows, evenly spaced: neighbouring samples are nearly the same profile */
+  int rows[MAXROWS];
+  const int nk = nrow < MAXROWS ? nrow : MAXROWS;
+  for (int i = 0; i < nk; i++)
+    rows[i] = k0 + (int)((double)i * (nrow - 1) / (nk - 1) + 0.5);
+  double umin = -INFINITY, umax = INFINITY;
+  for (int i = 0; i < nk; i++) {
+    const int k = rows[i];
+    const double s = pow(p->t[k] + t0, alpha);
+    if (p->x[0] / s > umin) umin = p->x[0] / s;
+    if (p->x[p->nx - 1] / s < umax) umax = p->x[p->nx - 1] / s;
+  }
+  double *f = malloc((size_t)nk * NU * sizeof *f);
+  if (!f) return NAN;
+  for (int q = 0; q < nk; q++) {
+    const int k = rows[q];
+    const double s = pow(p->t[k] + t0, alpha);
+    for (int i = 0; i < NU; i++) {
+      const double u = umin + (umax - umin) * i / (NU - 1);
+      f[(size_t)q * NU + i] = s * interp(p->x, p->c + (size_t)k * p->nx, p->nx, u * s);
+    }
+  }
+  double num = 0, den = 0, fmax = 0;
+  int used = 0;
+  double mean[NU];
+  for (int i = 0; i < NU; i++) {
+    double m = 0;
+    for (int k = 0; k < nk; k++)
+      m += f[(size_t)k * NU + i];
+    mean[i] = m / nk;
+    if (mean[i] > fmax) fmax = mean[i];
+  }
+  for (int i = 0; i < NU; i++) {
+    if (!semilog) {
+      for (int k = 0; k < nk; k++) {
+        const double d = f[(size_t)k * NU + i] - mean[i];
+        num += d * d, den += mean[i] * mean[i];
+      }
+      continue;
+    }
+    int ok = 1;
+    double ml = 0;
+    for (int k = 0; k < nk; k++) {
+      const double v = f[(size_t)k * NU + i];
+      ok &= v > 0.01 * fmax;
+      if (ok) ml += log(v);
+    }
+    if (!ok) continue;
+    ml /= nk;
+    for (int k = 0; k < nk; k++) {
+      const double d = log(f[(size_t)k * NU + i]) - ml;
+      num += d * d;
+    }
+    used += nk;
+  }
+  free(f);
+  if (semilog) return used ? sqrt(num / used) : NAN;
+  return den > 0 ? num / den : NAN;
+}
+
+double tb_collapse_alpha(const tb_profiles *p, int k0, int k1, double t0, double lo, double hi,
+                         double *quality) {
+  double best = NAN, qbest = INFINITY;
+  for (double a = lo; a <= hi + 1e-12; a += 0.01) {
+    const double q = tb_collapse_quality(p, k0, k1, a, t0, 0);
+    if (q < qbest) qbest = q, best = a;
+  }
+  if (!(qbest < INFINITY)) {
+    if (quality) *quality = NAN;
+    return NAN;
+  }
+  /* golden section on [best - 0.01, best + 0.01] */
+  const double g = 0.5 * (sqrt(5.0) - 1);
+  double a = best - 0.01, b = best + 0.01;
+  double c = b - g * (b - a), d = a + g * (b - a);
+  double fc = tb_collapse_quality(p, k0, k1, c, t0, 0), fd = tb_collapse_quality(p, k0, k1, d, t0, 0);
+  for (int it = 0; it < 30; it++) {
+    if (fc < fd)
+      b = d, d = c, fd = fc, c = b - g * (b - a), fc = tb_collapse_quality(p, k0, k1, c, t0, 0);
+    else
+      a = c, c = d, fc = fd, d = a + g * (b - a), fd = tb_collapse_quality(p, k0, k1, d, t0, 0);
+  }
+  const double am = 0.5 * (a + b), qm = tb_collapse_quality(p, k0, k1, am, t0, 0);
+  if (qm < qbest) qbest = qm, best = am;
+  if (quality) *quality = qbest;
+  return best;
+}
+
+double tb_collapse_alpha_t0(const tb_profiles *p, int k0, int k1, double t0_max, double *t0,
+                            double *quality) {
+  double best_a = NAN, best_t = 0, qbest = INFINITY;
+  const int nt0 = 40;
+  for (int i = 0; i <= nt0; i++) {
+    const double tt = t0_max * i / nt0;
+    double q;
+    const double a = tb_collapse_alpha(p, k0, k1, tt, 0.05, 1.5, &q);
+    if (q < qbest) qbest = q, best_a = a, best_t = tt;
+  }
+  /* refine t0 around the best grid value */
+  double lo = best_t - t0_max / nt0, hi = best_t + t0_max / nt0;
+  if (lo < 0) lo = 0;
+  for (int i = 0; i <= 20; i++) {
+    const double tt = lo + (hi - lo) * i / 20;
+    double q;
+    const double a = tb_collapse_alpha(p, k0, k1, tt, 0.05, 1.5, &q);
+    if (q < qbest) qbest = q, best_a = a, best_t = tt;
+  }
+  if (t0) *t0 = best_t;
+  if (quality) *quality = qbest;
+  return best_a;
+}
+
+int tb_fit_line(int n, const double *x, const double *y, double *a, double *b, double *se_b) {
+  if (n < 2) return -1;
+  double mx = 0, my = 0;
+  for (int i = 0; i < n; i++)
+    mx += x[i], my += y[i];
+  mx /= n, my /= n;
+  double sxx = 0, sxy = 0;
+  for (int i = 0; i < n; i++)
+    sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
+  if (!(sxx > 0)) return -1;
+  const double bb = sxy / sxx, aa = my - bb * mx;
+  double ss = 0;
+  for (int i = 0; i < n; i++) {
+    const double r = y[i] - aa - bb * x[i];
+    ss += r * r;
+  }
+  if (a) *a = aa;
+  if (b) *b = bb;
+  if (se_b) *se_b = n > 2 ? sqrt(ss / (n - 2) / sxx) : NAN;
+  return 0;
+}
+
+void tb_local_exponent(int n, const double *t, const double *y, double half_width, double *out) {
+  for (int i = 0; i < n; i++) {
+    out[i] = NAN;
+    if (!(t[i] > 0) || !(y[i] > 0)) continue;
+    const double lt = log(t[i]);
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int m = 0;
+    for (int j = 0; j < n; j++) {
+      if (!(t[j] > 0) || !(y[j] > 0) || fabs(log(t[j]) - lt) > half_width) continue;
+      const double u = log(t[j]) - lt, v = log(y[j]);
+      sx += u, sy += v, sxx += u * u, sxy += u * v, m++;
+    }
+    const double det = m * sxx - sx * sx;
+    if (m >= 3 && det > 0) out[i] = (m * sxy - sx * sy) / det;
+  }
+}
+
+/* residual sum of squares of the confined law at D with its best offset */
+static double confined_ss(int n, const double *t, const double *msd, double L, double l, double D,
+                          double *b) {
+  double mb = 0;
+  for (int i = 0; i < n; i++)
+    mb += msd[i] - tb_confined_msd(t[i], D, L, l);
+  mb /= n;
+  double ss = 0;
+  for (int i = 0; i < n; i++) {
+    const double r = msd[i] - tb_confined_msd(t[i], D, L, l) - mb;
+    ss += r * r;
+  }
+  if (b) *b = mb;
+  return ss;
+}
+
+double tb_fit_confined(int n, const double *t, const double *msd, double L, double l, double D_lo,
+                       double D_hi, double *b, double *rms) {
+  if (n < 2 || !(D_lo > 0) || !(D_hi > D_lo)) return NAN;
+  const int ng = 60;
+  double best = D_lo, sbest = INFINITY;
+  const double r = log(D_hi / D_lo);
+  for (int i = 0; i <= ng; i++) {
+    const double D = D_lo * exp(r * i / ng);
+    const double s = confined_ss(n, t, msd, L, l, D, NULL);
+    if (s < sbest) sbest = s, best = D;
+  }
+  const double gr = 0.5 * (sqrt(5.0) - 1);
+  double lo = log(best) - r / ng, hi = log(best) + r / ng;
+  double c = hi - gr * (hi - lo), d = lo + gr * (hi - lo);
+  double fc = confined_ss(n, t, msd, L, l, exp(c), NULL), fd = confined_ss(n, t, msd, L, l, exp(d), NULL);
+  for (int it = 0; it < 40; it++) {
+    if (fc < fd)
+      hi = d, d = c, fd = fc, c = hi - gr * (hi - lo), fc = confined_ss(n, t, msd, L, l, exp(c), NULL);
+    else
+      lo = c, c = d, fc = fd, d = lo + gr * (hi - lo), fd = confined_ss(n, t, msd, L, l, exp(d), NULL);
+  }
+  const double D = exp(0.5 * (lo + hi));
+  double bb;
+  const double ss = confined_ss(n, t, msd, L, l, D, &bb);
+  if (b) *b = bb;
+  if (rms) *rms = sqrt(ss / n);
+  return D;
+}
+
+/* the (flux, gradient, concentration / cscale) triples of the flux estimate; the count, -1 */
+static long flux_points(const tb_profiles *p, int k0, int k1, int lag, double cscale, double cmin,
+                        double **Jo, double **Go, double **Co) {
+  const int nx = p->nx;
+  if (lag < 1 || nx < 3) return -1;
+  const double dx = (p->x[nx - 1] - p->x[0]) / (nx - 1);
+  if (k0 < lag) k0 = lag;
+  if (k1 > p->nt - lag) k1 = p->nt - lag;
+  if (k1 <= k0) return -1;
+  size_t cap = (size_t)(k1 - k0) * (size_t)(nx - 1), np = 0;
+  double *J = malloc(cap * sizeof *J), *G = malloc(cap * sizeof *G), *C = malloc(cap * sizeof *C);
+  double *dcdt = malloc((size_t)nx * sizeof *dcdt);
+  if (!J || !G || !C || !dcdt) {
+    free(J), free(G), free(C), free(dcdt);
+    return -1;
+  }
+  for (int k = k0; k < k1; k++) {
+    const double *a = p->c + (size_t)(k - lag) * nx, *b = p->c + (size_t)(k + lag) * nx;
+    const double *c = p->c + (size_t)k * nx;
+    const double dt = p->t[k + lag] - p->t[k - lag];
+    if (!(dt > 0)) continue;
+    double total = 0;
+    for (int j = 0; j < nx; j++)
+      dcdt[j] = (b[j] - a[j]) / dt, total += dcdt[j] * dx;
+    (void)total;
+    /* J at the interface j + 1/2: integrate from the nearer end (less accumulated noise) */
+    for (int j = 0; j < nx - 1; j++) {
+      double flux = 0;
+      if (j < nx / 2) {
+        for (int i = 0; i <= j; i++)
+          flux -= dcdt[i] * dx;
+      } else {
+        for (int i = j + 1; i < nx; i++)
+          flux += dcdt[i] * dx;
+      }
+      const double cm = 0.5 * (c[j] + c[j + 1]) / cscale;
+      if (!(cm > cmin)) continue;
+      J[np] = flux, G[np] = (c[j + 1] - c[j]) / dx, C[np] = cm, np++;
+    }
+  }
+  free(dcdt);
+  if (np < 5) {
+    free(J), free(G), free(C);
+    return -1;
+  }
+  *Jo = J, *Go = G, *Co = C;
+  return (long)np;
+}
+
+int tb_flux_diffusivity(const tb_profiles *p, int k0, int k1, int lag, double cscale, double cmin,
+                        double *D0, double *m_out, double *D_const, double *gain) {
+  double *J, *G, *C;
+  const long n = flux_points(p, k0, k1, lag, cscale, cmin, &J, &G, &C);
+  if (n < 0) return -1;
+  const size_t np = (size_t)n;
+  double best_m = 0, best_ss = INFINITY, best_D = NAN, ss0 = NAN, D0c = NAN, sjj = 0;
+  for (size_t i = 0; i < np; i++)
+    sjj += J[i] * J[i];
+  for (int im = -100; im <= 300; im++) {
+    const double m = im * 0.01;
+    double sgg = 0, sjg = 0;
+    for (size_t i = 0; i < np; i++) {
+      const double g = pow(C[i], m) * G[i];
+      sgg += g * g, sjg += J[i] * g;
+    }
+    if (!(sgg > 0)) continue;
+    const double D = -sjg / sgg;
+    double ss = 0;
+    for (size_t i = 0; i < np; i++) {
+      const double r = J[i] + D * pow(C[i], m) * G[i];
+      ss += r * r;
+    }
+    if (im == 0) ss0 = ss, D0c = D;
+    if (ss < best_ss) best_ss = ss, best_m = m, best_D = D;
+  }
+  free(J), free(G), free(C);
+  if (D0) *D0 = best_D;
+  if (m_out) *m_out = best_m;
+  if (D_const) *D_const = D0c;
+  if (gain) *gain = sjj > 0 ? (ss0 - best_ss) / sjj : NAN;
+  return 0;
+}
+
+int tb_flux_binned(const tb_profiles *p, int k0, int k1, int lag, double cscale, int nb,
+                   const double *edges, double *D, long *count) {
+  double *J, *G, *C;
+  const long n = flux_points(p, k0, k1, lag, cscale, edges[0], &J, &G, &C);
+  for (int b = 0; b < nb; b++)
+    D[b] = NAN, count[b] = 0;
+  if (n < 0) return -1;
+  for (int b = 0; b < nb; b++) {
+    double sgg = 0, sjg = 0;
+    for (long i = 0; i < n; i++)
+      if (C[i] >= edges[b] && C[i] < edges[b + 1]) sgg += G[i] * G[i], sjg += J[i] * G[i], count[b]++;
+    D[b] = count[b] >= 5 && sgg > 0 ? -sjg / sgg : NAN;
+  }
+  free(J), free(G), free(C);
+  return 0;
+}
+
+/* Regularised incomplete beta I_x(a, b) by its continued fraction (modified Lentz), using the
+ * symmetry I_x(a, b) = 1 - I_{1-x}(b, a) where the fraction converges slowly. */
+static double beta_cf(double a, double b, double x) {
+  const double tiny = 1e-300;
+  double c = 1, d = 1 - (a + b) * x / (a + 1);
+  if (fabs(d) < tiny) d = tiny;
+  d = 1 / d;
+  double h = d;
+  for (int m = 1; m <= 300; m++) {
+    const double m2 = 2.0 * m;
+    double aa = m * (b - m) * x / ((a + m2 - 1) * (a + m2));
+    d = 1 + aa * d, c = 1 + aa / c;
+    if (fabs(d) < tiny) d = tiny;
+    if (fabs(c) < tiny) c = tiny;
+    d = 1 / d, h *= d * c;
+    aa = -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1));
+    d = 1 + aa * d, c = 1 + aa / c;
+    if (fabs(d) < tiny) d = tiny;
+    if (fabs(c) < tiny) c = tiny;
+    d = 1 / d;
+    const double del = d * c;
+    h *= del;
+    if (fabs(del - 1) < 1e-15) break;
+  }
+  return h;
+}
+
+static double inc_beta(double a, double b, double x) {
+  if (x <= 0) return 0;
+  if (x >= 1) return 1;
+  const double lbt = lgamma(a + b) - lgamma(a) - lgamma(b) + a * log(x) + b * log1p(-x);
+  if (x < (a + 1) / (a + b + 2)) return exp(lbt) * beta_cf(a, b, x) / a;
+  return 1 - exp(lbt) * beta_cf(b, a, 1 - x) / b;
+}
+
+double tb_t_cdf(double t, int dof) {
+  if (dof < 1 || !isfinite(t)) return t > 0 ? 1 : t < 0 ? 0 : NAN;
+  const double v = dof, x = v / (v + t * t);
+  const double tail = 0.5 * inc_beta(0.5 * v, 0.5, x); /* P(T > |t|) */
+  return t >= 0 ? 1 - tail : tail;
+}
+
+double tb_t_quantile(double p, int dof) {
+  if (dof < 1 || !(p > 0 && p < 1)) return NAN;
+  if (p < 0.5) return -tb_t_quantile(1 - p, dof);
+  double lo = 0, hi = 1;
+  while (tb_t_cdf(hi, dof) < p && hi < 1e12)
+    hi *= 2;
+  for (int it = 0; it < 200 && hi - lo > 1e-13 * hi; it++) {
+    const double m = 0.5 * (lo + hi);
+    if (tb_t_cdf(m, dof) < p)
+      lo = m;
+    else
+      hi = m;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/* Sum of squared residuals of y = b + A t^beta at fixed beta, b and A by least squares. */
+static double power_offset_ss(int n, const double *t, const double *y, double beta, double *b,
+                              double *A) {
+  double su = 0, sy = 0, suu = 0, suy = 0;
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    if (!(t[i] > 0) || !isfinite(y[i])) continue;
+    const double u = pow(t[i], beta);
+    su += u, sy += y[i], suu += u * u, suy += u * y[i], m++;
+  }
+  const double det = m * suu - su * su;
+  if (m < 3 || !(fabs(det) > 0)) return INFINITY;
+  const double a = (m * suy - su * sy) / det, c = (sy - a * su) / m;
+  double ss = 0;
+  for (int i = 0; i < n; i++) {
+    if (!(t[i] > 0) || !isfinite(y[i])) continue;
+    const double r = y[i] - c - a * pow(t[i], beta);
+    ss += r * r;
+  }
+  if (b) *b = c;
+  if (A) *A = a;
+  return ss;
+}
+
+double tb_fit_power_offset(int n, const double *t, const double *y, double lo, double hi,
+                           double *b, double *A, double *rms) {
+  double best = NAN, sbest = INFINITY;
+  for (double be = lo; be <= hi + 1e-12; be += 0.005) {
+    const double ss = power_offset_ss(n, t, y, be, NULL, NULL);
+    if (ss < sbest) sbest = ss, best = be;
+  }
+  if (!(sbest < INFINITY)) {
+    if (b) *b = NAN;
+    if (A) *A = NAN;
+    if (rms) *rms = NAN;
+    return NAN;
+  }
+  const double g = 0.5 * (sqrt(5.0) - 1);
+  double a = fmax(lo, best - 0.005), z = fmin(hi, best + 0.005);
+  double c = z - g * (z - a), d = a + g * (z - a);
+  double fc = power_offset_ss(n, t, y, c, NULL, NULL), fd = power_offset_ss(n, t, y, d, NULL, NULL);
+  for (int it = 0; it < 40; it++) {
+    if (fc < fd)
+      z = d, d = c, fd = fc, c = z - g * (z - a), fc = power_offset_ss(n, t, y, c, NULL, NULL);
+    else
+      a = c, c = d, fc = fd, d = a + g * (z - a), fd = power_offset_ss(n, t, y, d, NULL, NULL);
+  }
+  const double bm = 0.5 * (a + z);
+  const double sm = power_offset_ss(n, t, y, bm, NULL, NULL);
+  if (sm < sbest) sbest = sm, best = bm;
+  power_offset_ss(n, t, y, best, b, A);
+  int m = 0;
+  for (int i = 0; i < n; i++)
+    m += t[i] > 0 && isfinite(y[i]);
+  if (rms) *rms = m ? sqrt(sbest / m) : NAN;
+  return best;
+}
+
+void tb_profiles_recentre(const tb_profiles *p, double *out, double *mean) {
+  const int nx = p->nx;
+  const double dx = nx > 1 ? (p->x[nx - 1] - p->x[0]) / (nx - 1) : 1;
+  for (int k = 0; k < p->nt; k++) {
+    const double *c = p->c + (size_t)k * nx;
+    double s = 0, s1 = 0;
+    for (int j = 0; j < nx; j++)
+      s += c[j], s1 += c[j] * p->x[j];
+    const double mu = s > 0 ? s1 / s : 0;
+    if (mean) mean[k] = mu;
+    double tot = 0;
+    for (int j = 0; j < nx; j++)
+      out[(size_t)k * nx + j] = interp(p->x, c, nx, p->x[j] + mu), tot += out[(size_t)k * nx + j];
+    /* keep the unit integral (a shift loses what moves past an end) */
+    for (int j = 0; j < nx && tot > 0; j++)
+      out[(size_t)k * nx + j] *= s / tot;
+    (void)dx;
+  }
+}

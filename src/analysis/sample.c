@@ -1,0 +1,237 @@
+/* In-situ bed measurements (SPEC §3). The free surface is taken as a chord of the drum's cross
+ * section: a bed whose surface is flat is a circular segment of central angle th, whose centroid
+ * lies at d(th) = 4 R sin^3(th/2) / (3 (th - sin th)) from the axis, perpendicular to the chord.
+ * Solving d(th) = |com_yz| gives th, the chord's distance a = R cos(th/2) from the axis and the
+ * segment area R^2 (th - sin th)/2. A grain's depth below the surface is r_yz . n - a, with n the
+ * unit vector from the axis to the centre of mass. The dynamic angle is atan2(y_c, -z_c) from
+ * tb_measure_bed (measure.c). */
+#include "tumble/analysis/sample.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tumble/analysis/bedstate.h"
+
+#define TB_PI 3.14159265358979323846
+
+int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err) {
+  memset(a, 0, sizeof *a);
+  const tb_grains *g = &s->g;
+  const size_t n = g->n;
+  a->n = n;
+  a->radius = s->radius;
+  a->half_len = s->half_len;
+  a->period = s->p.rotation_rate > 0 ? 1.0 / s->p.rotation_rate : 1.0;
+  const double w = s->p.d_small;
+  a->nslices = (int)ceil(2 * s->half_len / w - 1e-9);
+  if (a->nslices < 1) a->nslices = 1;
+  a->d_small = w;
+  a->shadow_nx = 4 * a->nslices;
+  a->shadow_nt = (int)ceil(2 * s->radius / (0.25 * w));
+  int ok = (a->edges = malloc((size_t)(a->nslices + 1) * sizeof(double))) != NULL;
+  ok &= (a->species = malloc(n)) != NULL && (a->tracked = malloc(n)) != NULL;
+  double **f[] = {&a->rad, &a->inv_mass, &a->inv_inertia, &a->x0, &a->y0, &a->z0, &a->x, &a->y,
+                  &a->z,   &a->vx,       &a->vy,          &a->vz, &a->wx, &a->wy, &a->wz};
+  for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
+    ok &= (*f[k] = malloc((n ? n : 1) * sizeof(double))) != NULL;
+  if (!ok) {
+    tb_analysis_free(a);
+    tb_err_add(err, TB_EXIT_INPUT, "out of memory for the analysis of %zu grains", n);
+    return -1;
+  }
+  for (int k = 0; k <= a->nslices; k++) {
+    const double e = -s->half_len + k * w;
+    a->edges[k] = k == a->nslices || e > s->half_len ? s->half_len : e;
+  }
+  for (size_t i = 0; i < n; i++) {
+    const uint32_t id = g->id[i];
+    a->species[id] = g->species[i];
+    a->rad[id] = g->rad[i];
+    a->inv_mass[id] = g->inv_mass[i];
+    a->inv_inertia[id] = g->inv_inertia[i];
+    a->x0[id] = g->x0[i], a->y0[id] = g->y0[i], a->z0[id] = g->z0[i];
+  }
+  for (size_t id = 0; id < n; id++) /* in id order: the same sum after any re-sort or restart */
+    a->grain_volume += 4.0 / 3.0 * TB_PI * a->rad[id] * a->rad[id] * a->rad[id];
+  for (size_t id = 0; id < n; id++) {
+    a->tracked[id] = s->p.scene_kind == TB_SCENE_PULSE ? a->species[id] == TB_SMALL
+                                                       : fabs(a->x0[id]) < s->p.track_halfwidth;
+    if (a->tracked[id]) a->ntracked[a->species[id]]++;
+  }
+  tb_grains *v = &a->view;
+  v->n = v->cap = n;
+  v->x = a->x, v->y = a->y, v->z = a->z, v->vx = a->vx, v->vy = a->vy, v->vz = a->vz;
+  v->wx = a->wx, v->wy = a->wy, v->wz = a->wz, v->rad = a->rad, v->inv_mass = a->inv_mass;
+  v->inv_inertia = a->inv_inertia, v->species = a->species;
+  v->x0 = a->x0, v->y0 = a->y0, v->z0 = a->z0;
+  return 0;
+}
+
+void tb_analysis_free(tb_analysis *a) {
+  free(a->edges), free(a->species), free(a->tracked), free(a->rad), free(a->inv_mass);
+  free(a->inv_inertia), free(a->x0), free(a->y0), free(a->z0), free(a->x), free(a->y), free(a->z);
+  free(a->vx), free(a->vy), free(a->vz), free(a->wx), free(a->wy), free(a->wz);
+  memset(a, 0, sizeof *a);
+}
+
+int tb_sample_alloc(const tb_analysis *a, tb_sample *q, tb_err *err) {
+  memset(q, 0, sizeof *q);
+  const size_t ns = (size_t)a->nslices;
+  int ok = 1;
+  for (int sp = 0; sp < TB_NSPECIES; sp++) {
+    ok &= (q->count[sp] = calloc(ns, sizeof(int32_t))) != NULL;
+    ok &= (q->surface[sp] = calloc(ns, sizeof(int32_t))) != NULL;
+    ok &= (q->wall[sp] = calloc(ns, sizeof(int32_t))) != NULL;
+    ok &= (q->dsum[sp] = calloc(ns, sizeof(double))) != NULL;
+  }
+  ok &= (q->shadow = calloc(ns, sizeof(double))) != NULL;
+  ok &= (q->grid = calloc((size_t)a->shadow_nx * (size_t)a->shadow_nt, 1)) != NULL;
+  if (!ok) {
+    tb_sample_free(q);
+    return tb_err_add(err, TB_EXIT_INPUT, "out of memory for the profiles"), -1;
+  }
+  return 0;
+}
+
+void tb_sample_free(tb_sample *q) {
+  for (int sp = 0; sp < TB_NSPECIES; sp++)
+    free(q->count[sp]), free(q->surface[sp]), free(q->wall[sp]), free(q->dsum[sp]);
+  free(q->shadow), free(q->grid);
+  memset(q, 0, sizeof *q);
+}
+
+/* Mark the cells of the shadow grid that grain (x, t) of radius r covers: bit 1 any grain, bit 2
+ * a small one. Cell (i, j) has its centre at x = -L/2 + (i + 1/2) c, t = -R + (j + 1/2) c. */
+static void shadow_mark(const tb_analysis *a, uint8_t *grid, double x, double t, double r,
+                        uint8_t bits) {
+  const double c = 0.25 * a->d_small;
+  const double u = (x + a->half_len) / c - 0.5, v = (t + a->radius) / c - 0.5, rr = r / c;
+  int i0 = (int)ceil(u - rr), i1 = (int)floor(u + rr), j0 = (int)ceil(v - rr),
+      j1 = (int)floor(v + rr);
+  if (i0 < 0) i0 = 0;
+  if (j0 < 0) j0 = 0;
+  if (i1 >= a->shadow_nx) i1 = a->shadow_nx - 1;
+  if (j1 >= a->shadow_nt) j1 = a->shadow_nt - 1;
+  for (int i = i0; i <= i1; i++)
+    for (int j = j0; j <= j1; j++) {
+      const double du = i - u, dv = j - v;
+      if (du * du + dv * dv <= rr * rr) grid[(size_t)i * (size_t)a->shadow_nt + (size_t)j] |= bits;
+    }
+}
+
+void tb_analysis_load(tb_analysis *a, const tb_snapshot *q) {
+  for (size_t i = 0; i < q->n; i++) {
+    const uint32_t id = q->id[i];
+    a->x[id] = q->x[i], a->y[id] = q->y[i], a->z[id] = q->z[i];
+    a->vx[id] = q->vx[i], a->vy[id] = q->vy[i], a->vz[id] = q->vz[i];
+    a->wx[id] = q->wx[i], a->wy[id] = q->wy[i], a->wz[id] = q->wz[i];
+  }
+}
+
+/* Central angle th of the circular segment whose centroid is at distance d from the centre. */
+static double segment_angle(double d, double R) {
+  if (d >= R) return 0.0;
+  if (d <= 0) return 2 * TB_PI;
+  double lo = 1e-9, hi = 2 * TB_PI; /* centroid distance falls from R (th -> 0) to 0 (th = 2 pi) */
+  for (int it = 0; it < 100; it++) {
+    const double th = 0.5 * (lo + hi), s = sin(0.5 * th);
+    const double dc = 4 * R * s * s * s / (3 * (th - sin(th)));
+    if (dc > d)
+      lo = th;
+    else
+      hi = th;
+  }
+  return 0.5 * (lo + hi);
+}
+
+void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *out) {
+  tb_bed_state bed;
+  tb_measure_bed(&a->view, a->radius, a->half_len, &bed);
+  out->step = q->step;
+  out->time = q->time;
+  out->rotations = q->time / a->period;
+  out->ke_trans = bed.ke_trans, out->ke_rot = bed.ke_rot;
+  out->angle_deg = bed.angle_deg;
+  out->omega_orbit = bed.omega_orbit;
+  memcpy(out->com, bed.com, sizeof out->com);
+  out->inside = (long)bed.inside;
+  out->max_overlap = q->max_overlap;
+  out->contacts = (long)q->contacts;
+  out->builds = q->builds;
+  out->wait_s = q->wait_s;
+  out->tracked[0] = (long)a->ntracked[0], out->tracked[1] = (long)a->ntracked[1];
+  /* free surface */
+  const double R = a->radius, L = 2 * a->half_len;
+  const double dc = hypot(bed.com[1], bed.com[2]);
+  const double th = segment_angle(dc, R);
+  const double seg_area = 0.5 * R * R * (th - sin(th));
+  out->surface_dist = R * cos(0.5 * th);
+  out->fill_area = seg_area / (TB_PI * R * R);
+  out->volume_fraction = a->grain_volume / (TB_PI * R * R * L);
+  out->packing_fraction = seg_area > 0 ? a->grain_volume / (seg_area * L) : NAN;
+  const double ny = dc > 0 ? bed.com[1] / dc : 0, nz = dc > 0 ? bed.com[2] / dc : -1;
+  double depth[TB_NSPECIES] = {0, 0}, sdx[TB_NSPECIES] = {0, 0}, sdx2[TB_NSPECIES] = {0, 0};
+  size_t cnt[TB_NSPECIES] = {0, 0};
+  const size_t ns = (size_t)a->nslices;
+  for (int sp = 0; sp < TB_NSPECIES; sp++) {
+    memset(out->count[sp], 0, ns * sizeof(int32_t));
+    memset(out->surface[sp], 0, ns * sizeof(int32_t));
+    memset(out->wall[sp], 0, ns * sizeof(int32_t));
+    memset(out->dsum[sp], 0, ns * sizeof(double));
+  }
+  memset(out->grid, 0, (size_t)a->shadow_nx * (size_t)a->shadow_nt);
+  const double w = a->nslices > 1 ? a->edges[1] - a->edges[0] : L;
+  const double half_ds = 0.5 * a->d_small;
+  for (size_t id = 0; id < a->n; id++) {
+    const int sp = a->species[id];
+    const double dep = a->y[id] * ny + a->z[id] * nz - out->surface_dist;
+    depth[sp] += dep;
+    cnt[sp]++;
+    long k = (long)floor((a->x[id] + a->half_len) / w);
+    if (k < 0) k = 0;
+    if (k >= a->nslices) k = a->nslices - 1;
+    out->count[sp][k]++;
+    out->dsum[sp][k] += dep;
+    /* the camera's layers and the projection perpendicular to the free surface */
+    const double r = a->rad[id];
+    if (dep < r + half_ds) out->surface[sp][k]++;
+    if (dep > 0 && hypot(a->y[id], a->z[id]) >= R - r - half_ds) out->wall[sp][k]++;
+    if (dep > -r) {
+      const double t = -a->y[id] * nz + a->z[id] * ny;
+      shadow_mark(a, out->grid, a->x[id], t, r, (uint8_t)(sp == TB_SMALL ? 3 : 1));
+    }
+    if (a->tracked[id]) {
+      const double dx = a->x[id] - a->x0[id];
+      sdx[sp] += dx, sdx2[sp] += dx * dx;
+    }
+  }
+  double all = 0;
+  size_t nall = 0;
+  for (int sp = 0; sp < TB_NSPECIES; sp++) {
+    all += depth[sp], nall += cnt[sp];
+    out->depth[sp] = cnt[sp] ? depth[sp] / (double)cnt[sp] : NAN;
+    out->mean_dx[sp] = a->ntracked[sp] ? sdx[sp] / (double)a->ntracked[sp] : NAN;
+    out->msd[sp] = a->ntracked[sp] ? sdx2[sp] / (double)a->ntracked[sp] : NAN;
+  }
+  for (int k = 0; k < a->nslices; k++) {
+    size_t bed = 0, dark = 0;
+    for (size_t c = (size_t)k * 4 * (size_t)a->shadow_nt; c < (size_t)(k + 1) * 4 * (size_t)a->shadow_nt;
+         c++)
+      bed += out->grid[c] & 1, dark += (out->grid[c] >> 1) & 1;
+    out->shadow[k] = bed ? (double)dark / (double)bed : 0;
+  }
+  {
+    double ds = 0, da = 0;
+    long ns_ = 0, na = 0;
+    for (int k = 0; k < a->nslices; k++) {
+      const long cs = out->count[TB_SMALL][k], cl = out->count[TB_LARGE][k], ct = cs + cl;
+      if (ct == 0 || 10 * cs < ct || 10 * cl < ct) continue;
+      ds += out->dsum[TB_SMALL][k], ns_ += cs;
+      da += out->dsum[TB_SMALL][k] + out->dsum[TB_LARGE][k], na += ct;
+    }
+    out->segregation_mixed = ns_ && na && da != 0 ? (ds / (double)ns_) / (da / (double)na) : NAN;
+  }
+  out->segregation =
+      cnt[TB_SMALL] && nall && all != 0 ? out->depth[TB_SMALL] / (all / (double)nall) : NAN;
+}

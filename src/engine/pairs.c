@@ -1,0 +1,458 @@
+/* Pair forces over the half neighbour list, in parallel without atomics.
+ * Grains are sorted by cell layer along the drum axis (x), then in Morton order inside the layer
+ * (cells.h), and the half list keeps a pair once with j > i, so the partner j of a grain in layer b
+ * lies in layer b or b + 1. A pair is handled by the layer (block) of its first grain, which then
+ * writes only to layers b and b + 1: the even blocks never touch each other, nor do the odd ones.
+ * Two colors (even, odd), called by every thread of the step's team (sim.c); each thread does
+ * the blocks of both colors in its contiguous range (tb_sim_thread_blocks), the even block of two
+ * that share a layer first, and integrates each layer once its forces are final; only the two
+ * blocks at a range boundary are ordered across threads (a flag, not a barrier). The
+ * blocks do not depend on the thread count and a block is done by one thread in a fixed order, so
+ * every grain's force is summed in the same order on any number of threads: results are identical
+ * bit for bit. Inside a block the pairs go through in chunks, read in place from the list (its
+ * per-pair first-grain array nl->i beside nl->j): a vector pass computes the overlaps of the
+ * listed pairs and packs those in contact with what the law needs again (separation, distance^2,
+ * radii; AVX-512: compress in a register), a vector pass evaluates the contact law of SPEC §2 on
+ * them (the same operations as tb_contact_kernel, in the same order: IEEE sqrt and division are
+ * exact in SIMD too, and C11 mode does not contract into FMA), and a scalar pass adds the forces
+ * to both grains in list order. The first grains of 8 consecutive pairs nearly always lie within
+ * 8 consecutive indices (the list is in i order), so their data are one load and a permute, not a
+ * gather (take_first); only the partners j are gathered. docs/architecture.md gives the
+ * measurements behind this.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <omp.h>
+#include <sched.h>
+#include <stdatomic.h>
+#include <stdint.h>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+#include "tumble/contact/laws.h"
+#include "tumble/engine/sim.h"
+
+#define TB_CHUNK 512 /* pairs per chunk: the scratch (80 KiB) stays in L2; 256: 4 % slower */
+
+typedef struct chunk {
+  double ov[TB_CHUNK];                        /* (R_i + R_j)^2 - r^2 > 0 in contact */
+  int32_t ki[TB_CHUNK + 8], kj[TB_CHUNK + 8]; /* pairs in contact (+8: vector stores) */
+  int32_t kt[TB_CHUNK + 8];                   /* their law: 2 species_i + species_j */
+  int32_t kk[TB_CHUNK + 8];                   /* their list index (general laws with state) */
+  double kdx[TB_CHUNK + 8], kdy[TB_CHUNK + 8], kdz[TB_CHUNK + 8]; /* their x_i - x_j */
+  double kr2[TB_CHUNK + 8], kri[TB_CHUNK + 8], krj[TB_CHUNK + 8]; /* |x_i - x_j|^2, R_i, R_j */
+  double fx[TB_CHUNK], fy[TB_CHUNK], fz[TB_CHUNK];
+  double tix[TB_CHUNK], tiy[TB_CHUNK], tiz[TB_CHUNK];
+  double tjx[TB_CHUNK], tjy[TB_CHUNK], tjz[TB_CHUNK];
+  double ratio[TB_CHUNK];
+} chunk;
+
+typedef struct law_table { /* per species pair, index 2 s_i + s_j */
+  double k[4], gn[4], mu[4], gt[4];
+} law_table;
+
+#if defined(__AVX512F__)
+/* The first grains of a chunk's pairs are non-decreasing (list order): when 8 consecutive ones
+ * span fewer than 8 indices, a[i] for the 8 lanes is one load and a permute instead of a gather.
+ * win: 1 when the span allows it; off: the lanes' offsets from base (64-bit lanes). */
+static inline __m512d take_first(const double *restrict a, uint32_t base, int win, __m512i off,
+                                 __m256i vi, __mmask8 live) {
+  return win ? _mm512_permutexvar_pd(off, _mm512_loadu_pd(a + base))
+             : _mm512_mask_i32gather_pd(_mm512_setzero_pd(), live, vi, a, 8);
+}
+#endif
+
+/* The pairs ci[0..n), cj[0..n) (slices of the list: ci non-decreasing). */
+/* Steps 1 and 2 of a chunk: the overlaps of the listed pairs ci[0..n), cj[0..n) (slices of the
+ * list from index kbase: ci non-decreasing) and the packing of those in contact; returns how many.
+ * With st (the tangential spring's state), the contacts' list indices go to c->kk and a listed
+ * pair out of contact has its displacement cleared: that contact has ended. Inlined into both
+ * callers, so the paper's law (st = NULL) compiles without the state code. */
+static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uint32_t *restrict ci,
+                             const uint32_t *restrict cj, int n, uint32_t kbase,
+                             double *restrict st) {
+  const double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z, *restrict rad = g->rad;
+  const uint8_t *restrict sp = g->species;
+  int m = 0;
+#if defined(__AVX512F__)
+  /* 1+2. overlaps of the listed pairs and packing of those in contact, 8 pairs per vector:
+   * gathers, a compare, and a compress in a register (a compressing store to memory is slow on
+   * some cores); the stores may write up to 8 lanes past m, which the chunk leaves room for */
+  const __m512d zero = _mm512_setzero_pd();
+  for (int q = 0; q < n; q += 8) {
+    const __mmask8 live = n - q >= 8 ? 0xff : (__mmask8)((1u << (n - q)) - 1);
+    const __m256i vi = _mm256_maskz_loadu_epi32(live, ci + q);
+    const __m256i vj = _mm256_maskz_loadu_epi32(live, cj + q);
+    const uint32_t base = ci[q], last = ci[q + (n - q >= 8 ? 7 : n - q - 1)];
+    const int win = last - base < 8;
+    const __m512i off = _mm512_cvtepu32_epi64(_mm256_sub_epi32(vi, _mm256_set1_epi32((int)base)));
+    const __m512d dx = _mm512_sub_pd(take_first(x, base, win, off, vi, live),
+                                     _mm512_mask_i32gather_pd(zero, live, vj, x, 8));
+    const __m512d dy = _mm512_sub_pd(take_first(y, base, win, off, vi, live),
+                                     _mm512_mask_i32gather_pd(zero, live, vj, y, 8));
+    const __m512d dz = _mm512_sub_pd(take_first(z, base, win, off, vi, live),
+                                     _mm512_mask_i32gather_pd(zero, live, vj, z, 8));
+    const __m512d ri = take_first(rad, base, win, off, vi, live);
+    const __m512d rj = _mm512_mask_i32gather_pd(zero, live, vj, rad, 8);
+    const __m512d rs = _mm512_add_pd(ri, rj);
+    const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                     _mm512_mul_pd(dz, dz));
+    const __m512d ov = _mm512_sub_pd(_mm512_mul_pd(rs, rs), r2);
+    const __mmask8 hit = _mm512_mask_cmp_pd_mask(live, ov, zero, _CMP_GT_OQ);
+    if (st) {
+      for (unsigned miss = (unsigned)(live & ~hit); miss; miss &= miss - 1) {
+        double *x = st + 3 * (size_t)(kbase + (uint32_t)q + (uint32_t)__builtin_ctz(miss));
+        x[0] = x[1] = x[2] = 0.0;
+      }
+      const __m256i kv = _mm256_add_epi32(_mm256_set1_epi32((int)(kbase + (uint32_t)q)),
+                                          _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+      _mm256_storeu_si256((__m256i *)(c->kk + m), _mm256_maskz_compress_epi32(hit, kv));
+    }
+    if (!hit) continue;
+    /* species are bytes: gather 32-bit words at byte offsets and keep the low byte (grains.c
+     * pads the species array so the last word stays inside it) */
+    const __m256i sel = _mm256_set1_epi32(0xff);
+    const __m256i si =
+        _mm256_and_si256(_mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), hit, vi, sp, 1), sel);
+    const __m256i sj =
+        _mm256_and_si256(_mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), hit, vj, sp, 1), sel);
+    const __m256i kt = _mm256_add_epi32(_mm256_add_epi32(si, si), sj);
+    _mm256_storeu_si256((__m256i *)(c->ki + m), _mm256_maskz_compress_epi32(hit, vi));
+    _mm256_storeu_si256((__m256i *)(c->kj + m), _mm256_maskz_compress_epi32(hit, vj));
+    _mm256_storeu_si256((__m256i *)(c->kt + m), _mm256_maskz_compress_epi32(hit, kt));
+    /* what the contact law needs again, so that it gathers only the velocities */
+    _mm512_storeu_pd(c->kdx + m, _mm512_maskz_compress_pd(hit, dx));
+    _mm512_storeu_pd(c->kdy + m, _mm512_maskz_compress_pd(hit, dy));
+    _mm512_storeu_pd(c->kdz + m, _mm512_maskz_compress_pd(hit, dz));
+    _mm512_storeu_pd(c->kr2 + m, _mm512_maskz_compress_pd(hit, r2));
+    _mm512_storeu_pd(c->kri + m, _mm512_maskz_compress_pd(hit, ri));
+    _mm512_storeu_pd(c->krj + m, _mm512_maskz_compress_pd(hit, rj));
+    m += __builtin_popcount(hit);
+  }
+#else
+  /* 1. overlaps of the listed pairs (vector, gathers) */
+#pragma omp simd
+  for (int q = 0; q < n; q++) {
+    const uint32_t i = ci[q], j = cj[q];
+    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+    const double rs = rad[i] + rad[j];
+    c->ov[q] = rs * rs - (dx * dx + dy * dy + dz * dz);
+  }
+  /* 2. pack the pairs in contact (branch-free) */
+  for (int q = 0; q < n; q++) {
+    const uint32_t i = ci[q], j = cj[q];
+    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+    c->ki[m] = (int32_t)i, c->kj[m] = (int32_t)j, c->kt[m] = 2 * sp[i] + sp[j];
+    c->kdx[m] = dx, c->kdy[m] = dy, c->kdz[m] = dz, c->kr2[m] = dx * dx + dy * dy + dz * dz;
+    c->kri[m] = rad[i], c->krj[m] = rad[j];
+    if (st) {
+      c->kk[m] = (int32_t)(kbase + (uint32_t)q);
+      if (!(c->ov[q] > 0.0)) {
+        double *x = st + 3 * (size_t)(kbase + (uint32_t)q);
+        x[0] = x[1] = x[2] = 0.0;
+      }
+    }
+    m += c->ov[q] > 0.0;
+  }
+#endif
+  return m;
+}
+
+/* Step 4 of a chunk: the m contacts' forces and torques added to both grains in list order
+ * (scalar: i and j repeat inside a chunk), the largest overlap and the contact count. */
+static inline void chunk_add(tb_grains *restrict g, const chunk *restrict c, int m,
+                             tb_block_diag *d) {
+  /* 4. accumulate in list order (scalar: i and j repeat inside a chunk) */
+  double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
+  double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
+  for (int q = 0; q < m; q++) {
+    const int32_t i = c->ki[q], j = c->kj[q];
+    fx[i] += c->fx[q], fy[i] += c->fy[q], fz[i] += c->fz[q];
+    tx[i] += c->tix[q], ty[i] += c->tiy[q], tz[i] += c->tiz[q];
+    fx[j] -= c->fx[q], fy[j] -= c->fy[q], fz[j] -= c->fz[q];
+    tx[j] += c->tjx[q], ty[j] += c->tjy[q], tz[j] += c->tjz[q];
+    if (c->ratio[q] > d->max_ratio)
+      d->max_ratio = c->ratio[q], d->i = (uint32_t)i, d->j = (uint32_t)j;
+  }
+  d->contacts += (uint32_t)m;
+}
+
+static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk *restrict c,
+                      const uint32_t *restrict ci, const uint32_t *restrict cj, int n,
+                      tb_block_diag *d) {
+  const int m = chunk_pack(g, c, ci, cj, n, 0, NULL);
+  if (m == 0) return;
+#if defined(__AVX512F__)
+  const __m512d zero = _mm512_setzero_pd();
+#endif
+  /* 3. the contact law (vector); see tb_contact_kernel for the equations */
+  const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
+  const double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
+#if defined(__AVX512F__)
+  /* 8 contacts per vector, the operations of the portable loop below in the same order; the law
+   * of each lane picked from the 4-entry tables by a permute; the first grain's velocities by
+   * take_first (the contacts keep the list order) */
+  const __m512d Lk = _mm512_castpd256_pd512(_mm256_loadu_pd(L->k)),
+                Lgn = _mm512_castpd256_pd512(_mm256_loadu_pd(L->gn)),
+                Lmu = _mm512_castpd256_pd512(_mm256_loadu_pd(L->mu)),
+                Lgt = _mm512_castpd256_pd512(_mm256_loadu_pd(L->gt));
+  const __m512d one = _mm512_set1_pd(1.0);
+  for (int q = 0; q < m; q += 8) {
+    const int nl = m - q >= 8 ? 8 : m - q;
+    const __mmask8 live = (__mmask8)((1u << nl) - 1);
+    const __m256i vi = _mm256_maskz_loadu_epi32(live, c->ki + q);
+    const __m256i vj = _mm256_maskz_loadu_epi32(live, c->kj + q);
+    const uint32_t base = (uint32_t)c->ki[q], last = (uint32_t)c->ki[q + nl - 1];
+    const int win = last - base < 8;
+    const __m512i off = _mm512_cvtepu32_epi64(_mm256_sub_epi32(vi, _mm256_set1_epi32((int)base)));
+    const __m512i t = _mm512_cvtepi32_epi64(_mm256_maskz_loadu_epi32(live, c->kt + q));
+#define LD(a) _mm512_maskz_loadu_pd(live, (a) + q)
+#define GJ(a) _mm512_mask_i32gather_pd(zero, live, vj, (a), 8)
+#define GI(a) take_first((a), base, win, off, vi, live)
+#define MUL   _mm512_mul_pd
+#define ADD   _mm512_add_pd
+#define SUB   _mm512_sub_pd
+    const __m512d ri = LD(c->kri), rj = LD(c->krj), rs = ADD(ri, rj);
+    const __m512d dx = LD(c->kdx), dy = LD(c->kdy), dz = LD(c->kdz);
+    const __m512d dist = _mm512_sqrt_pd(LD(c->kr2)), inv = _mm512_div_pd(one, dist),
+                  delta = SUB(rs, dist);
+    const __m512d nx = MUL(dx, inv), ny = MUL(dy, inv), nz = MUL(dz, inv);
+    const __m512d vrx = SUB(GI(px), GJ(px)), vry = SUB(GI(py), GJ(py)), vrz = SUB(GI(pz), GJ(pz));
+    const __m512d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, GJ(qx))),
+                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, GJ(qy))),
+                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, GJ(qz)));
+    const __m512d sx = SUB(vrx, SUB(MUL(cwy, nz), MUL(cwz, ny)));
+    const __m512d sy = SUB(vry, SUB(MUL(cwz, nx), MUL(cwx, nz)));
+    const __m512d sz = SUB(vrz, SUB(MUL(cwx, ny), MUL(cwy, nx)));
+    const __m512d vn = ADD(ADD(MUL(sx, nx), MUL(sy, ny)), MUL(sz, nz));
+    /* max(a, 0) returns 0 for a NaN or -0 like fn > 0 ? fn : 0 */
+    const __m512d fn = _mm512_max_pd(
+        SUB(MUL(_mm512_permutexvar_pd(t, Lk), delta), MUL(_mm512_permutexvar_pd(t, Lgn), vn)),
+        zero);
+    const __m512d vsx = SUB(sx, MUL(vn, nx)), vsy = SUB(sy, MUL(vn, ny)),
+                  vsz = SUB(sz, MUL(vn, nz));
+    const __m512d vs = _mm512_sqrt_pd(ADD(ADD(MUL(vsx, vsx), MUL(vsy, vsy)), MUL(vsz, vsz)));
+    const __m512d cap = MUL(_mm512_permutexvar_pd(t, Lmu), fn),
+                  visc = MUL(_mm512_permutexvar_pd(t, Lgt), vs);
+    const __mmask8 moving = _mm512_cmp_pd_mask(vs, zero, _CMP_GT_OQ);
+    /* min(a, b) is a < b ? a : b */
+    const __m512d fovs = _mm512_maskz_div_pd(moving, _mm512_min_pd(visc, cap),
+                                             _mm512_mask_blend_pd(moving, one, vs));
+    _mm512_storeu_pd(c->fx + q, SUB(MUL(fn, nx), MUL(fovs, vsx)));
+    _mm512_storeu_pd(c->fy + q, SUB(MUL(fn, ny), MUL(fovs, vsy)));
+    _mm512_storeu_pd(c->fz + q, SUB(MUL(fn, nz), MUL(fovs, vsz)));
+    const __m512d tx = MUL(fovs, SUB(MUL(ny, vsz), MUL(nz, vsy)));
+    const __m512d ty = MUL(fovs, SUB(MUL(nz, vsx), MUL(nx, vsz)));
+    const __m512d tz = MUL(fovs, SUB(MUL(nx, vsy), MUL(ny, vsx)));
+    _mm512_storeu_pd(c->tix + q, MUL(ri, tx));
+    _mm512_storeu_pd(c->tiy + q, MUL(ri, ty));
+    _mm512_storeu_pd(c->tiz + q, MUL(ri, tz));
+    _mm512_storeu_pd(c->tjx + q, MUL(rj, tx));
+    _mm512_storeu_pd(c->tjy + q, MUL(rj, ty));
+    _mm512_storeu_pd(c->tjz + q, MUL(rj, tz));
+    _mm512_storeu_pd(c->ratio + q, _mm512_div_pd(delta, rs));
+#undef LD
+#undef GJ
+#undef GI
+#undef MUL
+#undef ADD
+#undef SUB
+  }
+#else
+#pragma omp simd
+  for (int q = 0; q < m; q++) {
+    const int32_t i = c->ki[q], j = c->kj[q];
+    const double ri = c->kri[q], rj = c->krj[q], rs = ri + rj;
+    const double dx = c->kdx[q], dy = c->kdy[q], dz = c->kdz[q];
+    const double dist = sqrt(c->kr2[q]), inv = 1.0 / dist, delta = rs - dist;
+    const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+    const double vrx = px[i] - px[j], vry = py[i] - py[j], vrz = pz[i] - pz[j];
+    const double cwx = ri * qx[i] + rj * qx[j], cwy = ri * qy[i] + rj * qy[j],
+                 cwz = ri * qz[i] + rj * qz[j];
+    const int32_t t = c->kt[q];
+    const double sx = vrx - (cwy * nz - cwz * ny);
+    const double sy = vry - (cwz * nx - cwx * nz);
+    const double sz = vrz - (cwx * ny - cwy * nx);
+    const double vn = sx * nx + sy * ny + sz * nz;
+    double fn = L->k[t] * delta - L->gn[t] * vn;
+    fn = fn > 0.0 ? fn : 0.0;
+    const double vsx = sx - vn * nx, vsy = sy - vn * ny, vsz = sz - vn * nz;
+    const double vs = sqrt(vsx * vsx + vsy * vsy + vsz * vsz);
+    const double cap = L->mu[t] * fn, visc = L->gt[t] * vs;
+    const double ft_over_vs = vs > 0.0 ? (visc < cap ? visc : cap) / (vs > 0.0 ? vs : 1.0) : 0.0;
+    c->fx[q] = fn * nx - ft_over_vs * vsx;
+    c->fy[q] = fn * ny - ft_over_vs * vsy;
+    c->fz[q] = fn * nz - ft_over_vs * vsz;
+    const double tx = ft_over_vs * (ny * vsz - nz * vsy);
+    const double ty = ft_over_vs * (nz * vsx - nx * vsz);
+    const double tz = ft_over_vs * (nx * vsy - ny * vsx);
+    c->tix[q] = ri * tx, c->tiy[q] = ri * ty, c->tiz[q] = ri * tz;
+    c->tjx[q] = rj * tx, c->tjy[q] = rj * ty, c->tjz[q] = rj * tz;
+    c->ratio[q] = delta / rs; /* overlap over the pair's mean diameter */
+  }
+#endif
+  chunk_add(g, c, m, d);
+}
+
+/* A chunk of the general laws (Hertz, the tangential spring: tb_contact_general): the same packing
+ * and accumulation as chunk_run, with the law evaluated contact by contact (scalar) on the packed
+ * contacts; the spring's displacement of contact q lives at st + 3 kk[q]. */
+__attribute__((noinline)) static void chunk_general(const tb_sim *s, chunk *restrict c,
+                                                    const uint32_t *restrict ci,
+                                                    const uint32_t *restrict cj, int n,
+                                                    uint32_t kbase, tb_block_diag *d) {
+  tb_grains *restrict g = (tb_grains *)&s->g;
+  double *restrict st = s->model.history ? s->nl.state : NULL;
+  const int m = chunk_pack(g, c, ci, cj, n, kbase, st);
+  if (m == 0) return;
+  const double dt = s->dt;
+  /* the four pair laws as small arrays indexed by 2 s_i + s_j (vector gathers) */
+  double Lk[4], Lkh[4], Lgn[4], Lch[4], Lmu[4], Lgt[4], Lkt[4], Lkth[4], Lgts[4], Lgth[4];
+  for (int a = 0; a < 4; a++) {
+    const tb_pair_law *l = &s->model.pair[a >> 1][a & 1];
+    Lk[a] = l->k, Lkh[a] = l->kh, Lgn[a] = l->gamma_n, Lch[a] = l->ch, Lmu[a] = l->mu;
+    Lgt[a] = l->g_t, Lkt[a] = l->kt, Lkth[a] = l->kth, Lgts[a] = l->gts, Lgth[a] = l->gth;
+  }
+  /* one contact per lane (the law is branch-free); the spring's or the dashpot's loop */
+#define GENERAL_CONTACT(SPRING)                                                                    \
+  for (int q = 0; q < m; q++) {                                                                    \
+    const int32_t i = c->ki[q], j = c->kj[q];                                                      \
+    const double ri = c->kri[q], rj = c->krj[q], rs = ri + rj;                                     \
+    const double dist = sqrt(c->kr2[q]), inv = 1.0 / dist, delta = rs - dist;                      \
+    const double nx = c->kdx[q] * inv, ny = c->kdy[q] * inv, nz = c->kdz[q] * inv;                 \
+    const tb_v3 vr = {g->px[i] - g->px[j], g->py[i] - g->py[j], g->pz[i] - g->pz[j]};              \
+    const tb_v3 cw = {ri * g->qx[i] + rj * g->qx[j], ri * g->qy[i] + rj * g->qy[j],                \
+                      ri * g->qz[i] + rj * g->qz[j]};                                              \
+    const tb_v3 ur = {g->vx[i] - g->vx[j], g->vy[i] - g->vy[j], g->vz[i] - g->vz[j]};              \
+    const tb_v3 uw = {ri * g->wx[i] + rj * g->wx[j], ri * g->wy[i] + rj * g->wy[j],                \
+                      ri * g->wz[i] + rj * g->wz[j]};                                              \
+    const int32_t a = c->kt[q];                                                                    \
+    const tb_law_coef law = {Lk[a],  Lkh[a], Lgn[a],  Lch[a],  Lmu[a],                             \
+                             Lgt[a], Lkt[a], Lkth[a], Lgts[a], Lgth[a]};                           \
+    const size_t k3 = 3 * (size_t)c->kk[q];                                                        \
+    const tb_v3 xi = SPRING ? (tb_v3){st[k3], st[k3 + 1], st[k3 + 2]} : (tb_v3){0, 0, 0};          \
+    const tb_ft r = tb_contact_general(law, SPRING, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);    \
+    if (SPRING) st[k3] = r.xx, st[k3 + 1] = r.xy, st[k3 + 2] = r.xz;                               \
+    c->fx[q] = r.fx, c->fy[q] = r.fy, c->fz[q] = r.fz;                                             \
+    c->tix[q] = ri * r.tx, c->tiy[q] = ri * r.ty, c->tiz[q] = ri * r.tz;                           \
+    c->tjx[q] = rj * r.tx, c->tjy[q] = rj * r.ty, c->tjz[q] = rj * r.tz;                           \
+    c->ratio[q] = delta / rs;                                                                      \
+  }
+  if (st) {
+#pragma omp simd
+    GENERAL_CONTACT(1)
+  } else {
+#pragma omp simd
+    GENERAL_CONTACT(0)
+  }
+#undef GENERAL_CONTACT
+  chunk_add(g, c, m, d);
+}
+
+static void block_pairs(tb_sim *s, const law_table *L, int b) {
+  tb_grains *g = &s->g;
+  const tb_nlist *nl = &s->nl;
+  tb_block_diag d = {0};
+  chunk c;
+  const uint32_t i0 = tb_cells_layer_begin(&s->cells, b),
+                 i1 = tb_cells_layer_begin(&s->cells, b + 1);
+  const uint32_t k1 = nl->start[i1];
+  const int general = s->model.general; /* decided once per block, outside the pair loops */
+  for (uint32_t k = nl->start[i0]; k < k1; k += TB_CHUNK) {
+    const int n = k1 - k < TB_CHUNK ? (int)(k1 - k) : TB_CHUNK;
+    if (general)
+      chunk_general(s, &c, nl->i + k, nl->j + k, n, k, &d);
+    else
+      chunk_run(g, L, &c, nl->i + k, nl->j + k, n, &d);
+  }
+  s->blocks[b] = d;
+}
+
+/* Thread t has done the even blocks at the ends of its range in this pass. */
+static void signal_even(tb_sim *s, int t) {
+  atomic_store_explicit(&s->pass_flag[t].even_done, s->pass, memory_order_release);
+}
+
+/* Wait until the owner of block c (not this thread's) has done its even range-end blocks. */
+static void wait_even_owner(tb_sim *s, int c, int nt, tb_thread_diag *slot) {
+  for (int u = 0; u < nt; u++) {
+    int u0, u1;
+    tb_sim_thread_blocks(s, u, nt, &u0, &u1);
+    if (c >= u0 && c < u1) {
+      if (atomic_load_explicit(&s->pass_flag[u].even_done, memory_order_acquire) >= s->pass) return;
+      const double t0 = omp_get_wtime();
+      for (long spin = 0;
+           atomic_load_explicit(&s->pass_flag[u].even_done, memory_order_acquire) < s->pass; spin++)
+        if (spin > 4096) sched_yield(); /* more threads than free cores: let the owner run */
+      slot->wait += omp_get_wtime() - t0;
+      return;
+    }
+  }
+}
+
+/* Layer L's forces are final: integrate its grains (mode TB_SWEEP_*), timed into slot->integ. */
+static void integrate_layer(tb_sim *s, int L, int mode, tb_thread_diag *slot) {
+  if (mode == TB_SWEEP_NONE || L >= s->nblocks) return;
+  const double t0 = omp_get_wtime();
+  tb_integrate_range(s, tb_cells_layer_begin(&s->cells, L), tb_cells_layer_begin(&s->cells, L + 1),
+                     mode, slot);
+  slot->integ += omp_get_wtime() - t0;
+}
+
+void tb_forces_pairs_team(tb_sim *s, int mode, tb_thread_diag *out) {
+  const double t_start = omp_get_wtime();
+  tb_thread_diag mine = *out, *slot = &mine; /* kept local, written back once */
+  law_table L;
+  for (int a = 0; a < 2; a++)
+    for (int b = 0; b < 2; b++) {
+      const tb_pair_law *law = &s->model.pair[a][b];
+      L.k[2 * a + b] = law->k, L.gn[2 * a + b] = law->gamma_n;
+      L.mu[2 * a + b] = law->mu, L.gt[2 * a + b] = law->g_t;
+    }
+  const int t = omp_get_thread_num(), nt = omp_get_num_threads(), nb = s->nblocks;
+  int b0, b1;
+  tb_sim_thread_blocks(s, t, nt, &b0, &b1);
+  /* Blocks b and b + 1 (different colors) both write layer b + 1; blocks further apart never
+   * share a grain. Of two blocks that share a layer the even one goes first (the order of a
+   * two-phase even/odd loop, so every grain's force is summed in the same order on any thread
+   * count). Across a range boundary B only blocks B - 1 and B conflict. Instead of a barrier
+   * between the colors: each thread does its even blocks at the ends of its range first and then
+   * raises its flag; an odd block at an end of a range waits for the flag of the neighbour that
+   * owns the even block next to it. A thread's even and odd work are then balanced together.
+   * Integration: layer L is read and written by blocks L - 1 and L only, so it is final after
+   * the odd one of them: odd block o integrates layers o and o + 1 right after its pairs (the
+   * even block o + 1 is done: its own thread's even work comes first, or the flag was awaited),
+   * and layer 0 follows block 0. Every layer is integrated once, by one thread. */
+  const int lo_even = b0 < b1 && (b0 & 1) == 0, hi_even = b1 - 1 > b0 && ((b1 - 1) & 1) == 0;
+  const int lo_odd = b0 < b1 && (b0 & 1) == 1, hi_odd = b1 - 1 > b0 && ((b1 - 1) & 1) == 1;
+  if (lo_even) block_pairs(s, &L, b0);
+  if (hi_even) block_pairs(s, &L, b1 - 1);
+  if (nt > 1) signal_even(s, t);
+  if (b0 == 0 && b1 > 0) integrate_layer(s, 0, mode, slot);
+  /* The interior as a wavefront: even block b, then odd block b - 1 (its two even neighbours
+   * are done), then layers b - 1 and b are final and integrated. The working set is three
+   * layers, which stay in the core's cache from the pairs to the integration; the order of
+   * the contributions to every grain (even block first) is the same as in two separate phases. */
+  for (int b = b0; b < b1; b++) {
+    if ((b & 1) == 0 && !(b == b0 && lo_even) && !(b == b1 - 1 && hi_even)) block_pairs(s, &L, b);
+    const int o = b - 1;
+    if (o >= b0 && (o & 1) == 1 && !(o == b0 && lo_odd) && !(o == b1 - 1 && hi_odd)) {
+      block_pairs(s, &L, o);
+      integrate_layer(s, o, mode, slot);
+      integrate_layer(s, o + 1, mode, slot);
+    }
+  }
+  for (int e = 0; e < 2; e++) {
+    const int b = e == 0 ? (lo_odd ? b0 : -1) : (hi_odd ? b1 - 1 : -1);
+    if (b < 0) continue;
+    for (int d = -1; d <= 1; d += 2) { /* wait for the owners of the even blocks b - 1, b + 1 */
+      const int c = b + d;
+      if (c >= 0 && c < nb && (c < b0 || c >= b1)) wait_even_owner(s, c, nt, slot);
+    }
+    block_pairs(s, &L, b);
+    integrate_layer(s, b, mode, slot);
+    integrate_layer(s, b + 1, mode, slot);
+  }
+  slot->busy = omp_get_wtime() - t_start;
+  *out = mine;
+}

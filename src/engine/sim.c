@@ -1,0 +1,415 @@
+/* The simulation object and its step loop (see sim.h for the data flow of one step). */
+#define _POSIX_C_SOURCE 200809L
+#include "tumble/engine/sim.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tumble/model/scene.h"
+
+#define TB_PI 3.14159265358979323846
+
+static int ensure_thread_diag(tb_sim *s, tb_err *err);
+static void partition(tb_sim *s, int nt);
+
+double tb_sim_time(const tb_sim *s) {
+  return (double)s->step * s->dt;
+}
+
+/* Everything but the grains: contact table, dt, drum, storage for n grains, cells, list. */
+int tb_sim_init_custom(tb_sim *s, const tb_params *p, size_t n, const int present[TB_NSPECIES],
+                       tb_err *err) {
+  memset(s, 0, sizeof *s);
+  s->p = *p;
+  tb_contact_model_init(&s->model, p, present);
+  s->dt = s->model.dt;
+  s->omega = 2.0 * TB_PI * p->rotation_rate;
+  s->omega_plates = p->plates == TB_PLATES_FIXED ? 0.0 : s->omega;
+  s->half_len = 0.5 * p->drum_length;
+  s->radius = p->drum_radius;
+  s->gz = -p->gravity;
+  if (n == 0) {
+    tb_err_add(err, TB_EXIT_INPUT, "the scene holds no grain (check scene.fill_height)");
+    return -1;
+  }
+  if (n >= UINT32_MAX / 2) {
+    tb_err_add(err, TB_EXIT_INPUT, "%zu grains: more than this build supports (2^31)", n);
+    return -1;
+  }
+  if (tb_grains_alloc(&s->g, n, err)) return -1;
+  if (s->model.history && tb_grains_alloc_history(&s->g, err)) return -1;
+  double rmax = 0;
+  for (int sp = 0; sp < TB_NSPECIES; sp++)
+    if (present[sp] && s->model.radius[sp] > rmax) rmax = s->model.radius[sp];
+  rmax *= 1.0 + s->model.poly; /* the largest grain of a polydisperse scene */
+  if (tb_cells_init(&s->cells, s->half_len, s->radius, 2 * rmax + p->skin, n, err)) return -1;
+  /* the tangential spring keeps its displacement (3 doubles) per listed pair */
+  if (tb_nlist_init(&s->nl, n, p->skin, p->max_neighbors, s->model.history ? 3 : 0, err)) return -1;
+  s->block_width = 1; /* one cell layer per block: the half list only reaches forward (forces.c) */
+  s->nblocks = (s->cells.n[0] + s->block_width - 1) / s->block_width;
+  s->blocks = calloc((size_t)s->nblocks, sizeof *s->blocks);
+  if (!s->blocks) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  return 0;
+}
+
+void tb_sim_set_grain(tb_sim *s, size_t i, int species, double x, double y, double z, double vx,
+                      double vy, double vz) {
+  tb_grains *g = &s->g;
+  g->x[i] = g->x0[i] = g->xb[i] = x;
+  g->y[i] = g->y0[i] = g->yb[i] = y;
+  g->z[i] = g->z0[i] = g->zb[i] = z;
+  g->vx[i] = vx, g->vy[i] = vy, g->vz[i] = vz;
+  g->wx[i] = g->wy[i] = g->wz[i] = 0.0;
+  g->rad[i] = s->model.radius[species];
+  g->inv_mass[i] = 1.0 / s->model.mass[species];
+  g->inv_inertia[i] = 1.0 / s->model.inertia[species];
+  g->species[i] = (uint8_t)species;
+  g->id[i] = (uint32_t)i;
+  if (i + 1 > g->n) g->n = i + 1;
+}
+
+void tb_sim_set_grain_size(tb_sim *s, size_t i, double diameter) {
+  tb_grains *g = &s->g;
+  const double m = s->p.density * 0.5235987755982988 * diameter * diameter * diameter; /* pi/6 */
+  g->rad[i] = 0.5 * diameter;
+  g->inv_mass[i] = 1.0 / m;
+  g->inv_inertia[i] = 1.0 / (0.1 * m * diameter * diameter);
+}
+
+/* A polydisperse scene's grains: each radius within its species' bounds, its mass and inertia
+ * those of its own diameter (to rounding). */
+static int check_poly(const tb_sim *s, tb_err *err) {
+  const tb_grains *g = &s->g;
+  const double pd = s->model.poly;
+  for (size_t i = 0; i < g->n; i++) {
+    const int sp = g->species[i];
+    const double R = sp < TB_NSPECIES ? s->model.radius[sp] : 0, r = g->rad[i], d = 2 * r;
+    const double m = s->p.density * 0.5235987755982988 * d * d * d;
+    if (sp >= TB_NSPECIES || !(r >= R * (1 - pd) * (1 - 1e-12) && r <= R * (1 + pd) * (1 + 1e-12)) ||
+        fabs(g->inv_mass[i] * m - 1) > 1e-12 || fabs(g->inv_inertia[i] * 0.1 * m * d * d - 1) > 1e-12)
+      return tb_err_add(err, TB_EXIT_INPUT,
+                        "grain %u: species %d, radius %g m (allowed %g to %g m by "
+                        "grains.polydispersity = %g), 1/m %g 1/kg (its own diameter's: %g)",
+                        g->id[i], sp, r, R * (1 - pd), R * (1 + pd), pd, g->inv_mass[i], 1 / m),
+             -1;
+  }
+  return 0;
+}
+
+int tb_sim_start(tb_sim *s, tb_err *err) {
+  /* the integrator takes 1/m, 1/I and R from the species (integrate.c): every grain must agree */
+  if (s->model.poly > 0 && check_poly(s, err)) return -1;
+  for (size_t i = 0; i < s->g.n && !(s->model.poly > 0); i++) {
+    const int sp = s->g.species[i];
+    if (sp >= TB_NSPECIES || s->g.rad[i] != s->model.radius[sp] ||
+        s->g.inv_mass[i] != 1.0 / s->model.mass[sp] ||
+        s->g.inv_inertia[i] != 1.0 / s->model.inertia[sp]) {
+      tb_err_add(err, TB_EXIT_INPUT,
+                 "grain %u: species %d with radius %g m and 1/m %g 1/kg, not the species' %g m "
+                 "and %g 1/kg (grains of one species must be identical in this version)",
+                 s->g.id[i], sp, s->g.rad[i], s->g.inv_mass[i],
+                 sp < TB_NSPECIES ? s->model.radius[sp] : 0.0,
+                 sp < TB_NSPECIES ? 1.0 / s->model.mass[sp] : 0.0);
+      return -1;
+    }
+  }
+  if (tb_nlist_build(&s->nl, &s->cells, &s->g, s->step, err)) return -1;
+  if (ensure_thread_diag(s, err)) return -1;
+  partition(s, omp_get_max_threads());
+  tb_grains *g = &s->g; /* predicted velocities at the start are the velocities */
+  for (size_t i = 0; i < g->n; i++) {
+    g->px[i] = g->vx[i], g->py[i] = g->vy[i], g->pz[i] = g->vz[i];
+    g->qx[i] = g->wx[i], g->qy[i] = g->wy[i], g->qz[i] = g->wz[i];
+  }
+  return tb_sim_forces(s, err);
+}
+
+int tb_sim_init(tb_sim *s, const tb_params *p, tb_err *err) {
+  size_t count[TB_NSPECIES];
+  if (tb_scene_count(p, count, err)) return -1;
+  const int present[TB_NSPECIES] = {count[0] > 0, count[1] > 0};
+  if (tb_sim_init_custom(s, p, count[0] + count[1], present, err)) return -1;
+  if (tb_scene_build(p, &s->model, &s->g, err) || tb_sim_start(s, err)) {
+    tb_sim_free(s); /* nothing left for the caller to free */
+    return -1;
+  }
+  return 0;
+}
+
+void tb_sim_free(tb_sim *s) {
+  tb_grains_free(&s->g);
+  tb_cells_free(&s->cells);
+  tb_nlist_free(&s->nl);
+  free(s->blocks);
+  free(s->thread_diag);
+  free(s->pass_flag);
+  free(s->part);
+  free(s->tstat);
+  memset(s, 0, sizeof *s);
+}
+
+/* Work of block b for the thread partition: its listed pairs, plus the grains it integrates in
+ * a pass (forces.c: odd block o integrates layers o and o + 1, block 0 layer 0, other even blocks
+ * none), weighted by their measured costs (1 thread, pulse-L60: 7.2 ns per listed pair, 9.7 ns
+ * per integrated grain, so 3 : 4). Fixed between list builds, so each thread keeps its part of
+ * the drum from step to step. */
+static uint64_t block_work(const tb_sim *s, int b) {
+  const tb_cells *c = &s->cells;
+  const uint64_t pairs =
+      s->nl.start[tb_cells_layer_begin(c, b + 1)] - s->nl.start[tb_cells_layer_begin(c, b)];
+  const int l0 = b & 1 ? b : (b == 0 ? 0 : -1), l1 = b & 1 ? b + 2 : (b == 0 ? 1 : -1);
+  uint64_t grains = 0;
+  if (l0 >= 0) {
+    const int end = l1 < s->nblocks ? l1 : s->nblocks;
+    grains = tb_cells_layer_begin(c, end) - tb_cells_layer_begin(c, l0);
+  }
+  return 3 * pairs + 4 * grains;
+}
+
+void tb_sim_thread_blocks(const tb_sim *s, int t, int nt, int *b0, int *b1) {
+  if (nt == s->part_nt) {
+    *b0 = s->part[t], *b1 = s->part[t + 1];
+    return;
+  }
+  /* a team of another size than the partition's (tb_sim's own regions never are: they call
+   * ensure_partition first): thread 0 does everything, which is correct on any team */
+  *b0 = 0, *b1 = t == 0 ? s->nblocks : 0;
+}
+
+/* The partition for nt threads after a list build: the speeds measured since the last one
+ * (work over busy time, relative, smoothed: half old, half new, within 1/4..4) set each
+ * thread's share of the total work; boundaries at the block start nearest to each cumulative
+ * share. */
+static void partition(tb_sim *s, int nt) {
+  if (nt > s->nthread_diag || nt < 1) return;
+  int measured = s->part_nt == nt && nt > 1;
+  for (int t = 0; t < nt && measured; t++)
+    measured = s->tstat[t].acc_busy > 0 && s->tstat[t].acc_work > 0;
+  if (measured) {
+    double mean = 0;
+    for (int t = 0; t < nt; t++)
+      mean += s->tstat[t].acc_work / s->tstat[t].acc_busy / nt;
+    for (int t = 0; t < nt; t++) {
+      double v =
+          0.5 * s->tstat[t].speed + 0.5 * (s->tstat[t].acc_work / s->tstat[t].acc_busy) / mean;
+      s->tstat[t].speed = v < 0.25 ? 0.25 : (v > 4.0 ? 4.0 : v);
+    }
+  } else if (s->part_nt != nt) {
+    for (int t = 0; t < nt; t++)
+      s->tstat[t].speed = 1.0;
+  }
+  double vsum = 0;
+  for (int t = 0; t < nt; t++)
+    vsum += s->tstat[t].speed, s->tstat[t].acc_busy = s->tstat[t].acc_work = 0;
+  const int nb = s->nblocks;
+  double total = 0;
+  for (int b = 0; b < nb; b++)
+    total += (double)block_work(s, b);
+  s->part[0] = 0;
+  double share = 0, cum = 0;
+  int b = 0;
+  for (int k = 1; k < nt; k++) {
+    share += s->tstat[k - 1].speed / vsum;
+    const double target = share * total;
+    while (b < nb && cum + (double)block_work(s, b) <= target)
+      cum += (double)block_work(s, b), b++;
+    /* b: the last start at or before the target; b + 1 if that one is nearer */
+    int cut = b;
+    if (b < nb && target - cum > cum + (double)block_work(s, b) - target)
+      cut = b + 1, cum += (double)block_work(s, b), b++;
+    s->part[k] = cut < s->part[k - 1] ? s->part[k - 1] : cut;
+  }
+  s->part[nt] = nb;
+  for (int t = 0; t < nt; t++) {
+    s->tstat[t].work = 0;
+    for (int q = s->part[t]; q < s->part[t + 1]; q++)
+      s->tstat[t].work += block_work(s, q);
+  }
+  s->part_nt = nt;
+}
+
+/* Per-thread slots and a partition for the team size of the next parallel region. */
+static int ensure_partition(tb_sim *s, tb_err *err) {
+  if (ensure_thread_diag(s, err)) return -1;
+  if (s->part_nt != omp_get_max_threads()) partition(s, omp_get_max_threads());
+  return 0;
+}
+
+static int ensure_thread_diag(tb_sim *s, tb_err *err) {
+  const int nt = omp_get_max_threads();
+  if (nt <= s->nthread_diag) return 0;
+  /* one cache line per slot (64-byte aligned): threads write their slots during the pass */
+  tb_thread_diag *d = aligned_alloc(64, (size_t)nt * sizeof *d);
+  if (!d) return tb_err_add(err, TB_EXIT_GUARD, "out of memory"), -1;
+  if (s->thread_diag) memcpy(d, s->thread_diag, (size_t)s->nthread_diag * sizeof *d);
+  free(s->thread_diag);
+  s->thread_diag = d;
+  tb_pass_flag *f = aligned_alloc(64, (size_t)nt * sizeof *f); /* one cache line each */
+  int *part = realloc(s->part, (size_t)(nt + 1) * sizeof *part);
+  if (part) s->part = part;
+  tb_thread_stat *ts = realloc(s->tstat, (size_t)nt * sizeof *ts);
+  if (ts) s->tstat = ts;
+  if (!f || !part || !ts) {
+    free(f);
+    return tb_err_add(err, TB_EXIT_GUARD, "out of memory"), -1;
+  }
+  for (int t = 0; t < nt; t++)
+    atomic_init(&f[t].even_done, s->pass);
+  memset(ts + s->nthread_diag, 0, (size_t)(nt - s->nthread_diag) * sizeof *ts);
+  free(s->pass_flag);
+  s->pass_flag = f;
+  s->part_nt = 0; /* recomputed for the new size */
+  memset(d + s->nthread_diag, 0, (size_t)(nt - s->nthread_diag) * sizeof *d);
+  s->thread_diag = d, s->nthread_diag = nt;
+  return 0;
+}
+
+/* The per-thread results of a sweep combined in a way that does not depend on the thread count:
+ * max, min index, and for the wall the largest ratio with the smallest grain index on a tie. */
+static tb_thread_diag reduce_threads(const tb_thread_diag *d, int nt) {
+  tb_thread_diag r = d[0];
+  for (int t = 1; t < nt; t++) {
+    /* the two largest of the union of both pairs (the same on any partition) */
+    tb_top2_add(d[t].md2, &r.md2, &r.md2b);
+    tb_top2_add(d[t].md2b, &r.md2, &r.md2b);
+    if (d[t].bad < r.bad) r.bad = d[t].bad;
+    if (d[t].wall_ratio > r.wall_ratio ||
+        (d[t].wall_ratio == r.wall_ratio && d[t].wall_i < r.wall_i))
+      r.wall_ratio = d[t].wall_ratio, r.wall_i = d[t].wall_i;
+  }
+  return r;
+}
+
+/* Reduce the per-block diagnostics in block order (deterministic), take the wall's worst (grain
+ * with permanent id wall_id), and apply the overlap guard. */
+static int overlap_guard(tb_sim *s, double wall_ratio, uint32_t wall_id, tb_err *err) {
+  const tb_grains *g = &s->g;
+  s->max_overlap_ratio = 0.0;
+  s->max_overlap_id[0] = s->max_overlap_id[1] = UINT32_MAX;
+  s->contacts = 0;
+  for (int b = 0; b < s->nblocks; b++) {
+    s->contacts += s->blocks[b].contacts;
+    if (s->blocks[b].max_ratio > s->max_overlap_ratio) {
+      s->max_overlap_ratio = s->blocks[b].max_ratio;
+      s->max_overlap_id[0] = g->id[s->blocks[b].i];
+      s->max_overlap_id[1] = g->id[s->blocks[b].j];
+    }
+  }
+  if (wall_ratio > s->max_overlap_ratio) {
+    s->max_overlap_ratio = wall_ratio;
+    s->max_overlap_id[0] = wall_id;
+    s->max_overlap_id[1] = UINT32_MAX;
+  }
+  if (s->max_overlap_ratio > s->run_max_overlap) s->run_max_overlap = s->max_overlap_ratio;
+  if (s->max_overlap_ratio > s->p.max_overlap) {
+    char with[64];
+    if (s->max_overlap_id[1] == UINT32_MAX)
+      snprintf(with, sizeof with, "the drum wall");
+    else
+      snprintf(with, sizeof with, "grain %u", s->max_overlap_id[1]);
+    tb_err_add(
+        err, TB_EXIT_GUARD,
+        "step %ld (t = %.6g s): grain %u overlaps %s by %.1f%% of their mean diameter, above "
+        "run.max_overlap = %.1f%%: the contacts are too soft for the impact speeds or dt is "
+        "too large; raise contact.k0 or time.steps_per_contact",
+        s->step, tb_sim_time(s), s->max_overlap_id[0], with, 100 * s->max_overlap_ratio,
+        100 * s->p.max_overlap);
+    return -1;
+  }
+  return 0;
+}
+
+/* Forces at the current state in the order of a step: zero, walls, then pairs. */
+int tb_sim_forces(tb_sim *s, tb_err *err) {
+  if (ensure_partition(s, err)) return -1;
+  const double t0 = omp_get_wtime();
+  int nt = 1;
+  s->pass++;
+#pragma omp parallel
+  {
+    tb_thread_diag *slot = &s->thread_diag[omp_get_thread_num()];
+    tb_walls_zero_add(s, slot);
+#pragma omp barrier
+    tb_forces_pairs_team(s, TB_SWEEP_NONE, slot);
+#pragma omp master
+    nt = omp_get_num_threads();
+  }
+  const tb_thread_diag r = reduce_threads(s->thread_diag, nt);
+  s->timer[TB_TIMER_PAIRS] += omp_get_wtime() - t0;
+  return overlap_guard(s, r.wall_ratio, r.wall_i == SIZE_MAX ? 0 : s->g.id[r.wall_i], err);
+}
+
+/* One pass of pair forces with the integration of mode (sim.h); returns the reduced results of
+ * the integration and splits the pass's wall time into pairs and integration (by thread 0's
+ * share of its own busy time). */
+static tb_thread_diag pass_run(tb_sim *s, int mode) {
+  const double t0 = omp_get_wtime();
+  int nt = 1;
+  s->pass++;
+#pragma omp parallel
+  {
+    tb_thread_diag *slot = &s->thread_diag[omp_get_thread_num()];
+    *slot = tb_thread_diag_empty();
+    tb_forces_pairs_team(s, mode, slot);
+#pragma omp master
+    nt = omp_get_num_threads();
+  }
+  const double el = omp_get_wtime() - t0;
+  for (int t = 0; t < nt; t++)
+    s->tstat[t].busy += s->thread_diag[t].busy - s->thread_diag[t].wait,
+        s->tstat[t].wait += s->thread_diag[t].wait;
+  if (nt == s->part_nt)
+    for (int t = 0; t < nt; t++) {
+      s->tstat[t].acc_busy += s->thread_diag[t].busy - s->thread_diag[t].wait;
+      s->tstat[t].acc_work += (double)s->tstat[t].work;
+    }
+  const tb_thread_diag *d0 = &s->thread_diag[0];
+  const double share = d0->busy > 0 ? d0->integ / d0->busy : 0.0;
+  s->timer[TB_TIMER_INTEGRATE] += el * share;
+  s->timer[TB_TIMER_PAIRS] += el * (1.0 - share);
+  return reduce_threads(s->thread_diag, nt);
+}
+
+int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
+  if (nsteps <= 0) return 0;
+  if (ensure_partition(s, err)) return -1;
+  const double skin = s->p.skin;
+  /* the first kick and drift from the full-step state the caller holds */
+  const double t0 = omp_get_wtime();
+  int nt = 1;
+#pragma omp parallel
+  {
+    tb_integrate_kick_drift(s, 0, &s->thread_diag[omp_get_thread_num()]);
+#pragma omp master
+    nt = omp_get_num_threads();
+  }
+  tb_thread_diag r = reduce_threads(s->thread_diag, nt);
+  s->timer[TB_TIMER_INTEGRATE] += omp_get_wtime() - t0;
+  for (long k = 0; k < nsteps; k++) {
+    /* r: the sweep that moved the grains to this step's positions (guards, walls, displacement) */
+    if (r.bad != SIZE_MAX) {
+      tb_integrate_report(s, r.bad, err);
+      s->step++;
+      return -1;
+    }
+    s->step++;
+    const double wall_ratio = r.wall_ratio;
+    const uint32_t wall_id = r.wall_i == SIZE_MAX ? 0 : s->g.id[r.wall_i];
+    if (tb_nlist_needs_rebuild(r.md2, r.md2b, skin)) {
+      const double t1 = omp_get_wtime();
+      if (tb_nlist_build(&s->nl, &s->cells, &s->g, s->step, err)) return -1;
+      partition(s, omp_get_max_threads());
+      s->timer[TB_TIMER_NEIGHBOR] += omp_get_wtime() - t1;
+    }
+    /* the pairs of this step; each layer then gets this step's second kick and, but on the last
+     * step, the next step's first kick and drift */
+    r = pass_run(s, k + 1 < nsteps ? TB_SWEEP_FUSED : TB_SWEEP_SECOND);
+    if (overlap_guard(s, wall_ratio, wall_id, err)) {
+      if (k + 1 < nsteps) s->step++; /* the grains have moved on: keep step and positions paired */
+      return -1;
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,867 @@
+/* HDF5 output of a run (see output.h and docs/output.md) and its XDMF companion. Flush discipline:
+ * SWMR. Each append extends the datasets by one row and calls H5Fflush, after which a SWMR reader
+ * sees the new row; the library orders its metadata writes so that the file on disk is always a
+ * consistent (if possibly slightly older) view, which is what lets a file survive SIGKILL. */
+#define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE /* gethostname */
+#include "tumble/io/output.h"
+#include "tumble/sys/topology.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <math.h>
+#include <signal.h>
+#include <sys/types.h>
+#include <time.h>
+#include <unistd.h>
+
+#ifndef TUMBLE_VERSION
+#define TUMBLE_VERSION "0.1.0"
+#endif
+
+typedef struct series_def {
+  const char *name;
+  int width, is_int;
+  const char *unit, *help;
+} series_def;
+
+static const struct {
+  const char *name, *help;
+} PROF[TB_OUT_NPROF] = {
+    {"small", "small grains per slice, one row per /series sample"},
+    {"large", "large grains per slice, one row per /series sample"},
+    {"surface_small", "small grains in the free surface's top layer (centre < r + d_S/2 below the "
+                      "surface chord), per slice: what a camera sees of the surface"},
+    {"surface_large", "large grains in the free surface's top layer, per slice"},
+    {"wall_small", "small grains of the bed within d_S/2 of the cylinder, per slice: what a camera "
+                   "sees through the wall"},
+    {"wall_large", "large grains of the bed within d_S/2 of the cylinder, per slice"},
+    {"shadow",
+     "fraction of the bed's projection perpendicular to the free surface covered by small "
+     "grains, per slice (cells of d_S/4): Khan et al.'s back-lit projection"},
+};
+
+static const series_def SERIES[TB_OUT_NSERIES] = {
+    {"step", 1, 1, "", "steps done"},
+    {"time", 1, 0, "s", "simulated time"},
+    {"rotations", 1, 0, "", "drum rotations"},
+    {"ke_trans", 1, 0, "J", "translational kinetic energy"},
+    {"ke_rot", 1, 0, "J", "rotational kinetic energy"},
+    {"angle_deg", 1, 0, "degree", "dynamic angle of the free surface, atan2(y_c, -z_c)"},
+    {"com", 3, 0, "m", "bed centre of mass (x, y, z)"},
+    {"surface_dist", 1, 0, "m", "distance of the free surface chord from the axis"},
+    {"fill_area", 1, 0, "", "bed segment area / drum cross-section"},
+    {"volume_fraction", 1, 0, "", "grain volume / drum volume"},
+    {"packing_fraction", 1, 0, "", "grain volume / bed segment volume"},
+    {"depth", 2, 0, "m", "mean depth below the free surface (small, large)"},
+    {"segregation", 1, 0, "", "mean depth of small grains / mean depth of all grains"},
+    {"mean_dx", 2, 0, "m", "<x - x0> of the tracked grains (small, large)"},
+    {"msd", 2, 0, "m^2", "<(x - x0)^2> of the tracked grains (small, large)"},
+    {"inside", 1, 1, "", "grains whose centre is inside the drum"},
+    {"max_overlap", 1, 0, "", "largest overlap / mean pair diameter, last force evaluation"},
+    {"contacts", 1, 1, "", "grain-grain contacts"},
+    {"neighbor_builds", 1, 1, "", "neighbour-list builds so far"},
+    {"wait_s", 1, 0, "s", "integrator time spent waiting for a free snapshot buffer, so far"},
+    {"tracked_count", 2, 1, "", "tracked grains (small, large)"},
+    {"omega_orbit", 1, 0, "rad/s",
+     "mean over grains of (y v_z - z v_y) / (y^2 + z^2), about the axis"},
+    {"segregation_mixed", 1, 0, "",
+     "segregation over the slices holding both species (each >= 10 % of the slice's grains)"},
+};
+
+static int h5fail(tb_err *err, const char *what, const char *path) {
+  tb_err_add(err, TB_EXIT_INPUT, "%s: HDF5 error while %s", path, what);
+  return -1;
+}
+
+char *tb_output_attr_get_str(hid_t obj, const char *name) {
+  if (H5Aexists(obj, name) <= 0) return NULL;
+  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  if (a < 0) return NULL;
+  hid_t ft = H5Aget_type(a);
+  char *out = NULL;
+  if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0) {
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    H5Tset_cset(t, H5Tget_cset(ft));
+    char *v = NULL;
+    if (H5Aread(a, t, &v) >= 0 && v) {
+      out = strdup(v);
+      H5free_memory(v);
+    }
+    H5Tclose(t);
+  } else if (ft >= 0 && H5Tget_class(ft) == H5T_STRING) {
+    /* a fixed-length string (as other tools write them, e.g. numpy's bytes_ from h5py) */
+    const size_t len = H5Tget_size(ft);
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, len + 1);
+    H5Tset_cset(t, H5Tget_cset(ft));
+    char *v = len < (1u << 28) ? calloc(len + 2, 1) : NULL;
+    if (v && H5Aread(a, t, v) >= 0)
+      out = v;
+    else
+      free(v);
+    H5Tclose(t);
+  }
+  if (ft >= 0) H5Tclose(ft);
+  H5Aclose(a);
+  return out;
+}
+
+hid_t tb_output_open_read(const char *path) {
+  hid_t f;
+  H5E_BEGIN_TRY {
+    f = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+    if (f < 0) f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  }
+  H5E_END_TRY;
+  return f;
+}
+
+int tb_output_attr_get_num(hid_t obj, const char *name, hid_t type, void *v) {
+  if (H5Aexists(obj, name) <= 0) return -1;
+  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  herr_t rc = H5Aread(a, type, v);
+  H5Aclose(a);
+  return rc < 0 ? -1 : 0;
+}
+
+int tb_output_read_array(hid_t g, const char *name, hid_t mtype, size_t n, void *d) {
+  hid_t ds = H5Dopen2(g, name, H5P_DEFAULT);
+  if (ds < 0) return -1;
+  hid_t sp = H5Dget_space(ds);
+  hssize_t np = H5Sget_simple_extent_npoints(sp);
+  herr_t rc = np == (hssize_t)n ? H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, d) : -1;
+  H5Sclose(sp), H5Dclose(ds);
+  return rc < 0 ? -1 : 0;
+}
+
+void tb_output_attr_str(hid_t obj, const char *name, const char *value) {
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+  const char *v = value ? value : "";
+  H5Awrite(a, t, &v);
+  H5Aclose(a), H5Sclose(sp), H5Tclose(t);
+}
+
+static void attr_num(hid_t obj, const char *name, hid_t type, const void *v) {
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, type, v);
+  H5Aclose(a), H5Sclose(sp);
+}
+
+/* A growing dataset: (0, w...) now, unlimited along the first axis. */
+static hid_t make_growing(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *inner,
+                          hsize_t chunk_rows, int level) {
+  hsize_t dims[3] = {0}, maxd[3] = {H5S_UNLIMITED}, chunk[3] = {chunk_rows};
+  for (int r = 1; r < rank; r++)
+    dims[r] = maxd[r] = chunk[r] = inner[r - 1];
+  hid_t sp = H5Screate_simple(rank, dims, maxd);
+  hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(dcpl, rank, chunk);
+  H5Pset_shuffle(dcpl);
+  H5Pset_deflate(dcpl, (unsigned)level);
+  hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  H5Pclose(dcpl), H5Sclose(sp);
+  return d;
+}
+
+static hid_t make_fixed(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims,
+                        const void *data) {
+  hid_t sp = H5Screate_simple(rank, dims, NULL);
+  hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (d >= 0) H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  H5Sclose(sp);
+  return d;
+}
+
+/* Write one row at index row of a growing dataset (extending it). */
+static int append_row(hid_t d, hsize_t row, hid_t memtype, const void *data) {
+  hid_t fs = H5Dget_space(d);
+  int rank = H5Sget_simple_extent_ndims(fs);
+  hsize_t dims[3], start[3] = {0}, count[3];
+  H5Sget_simple_extent_dims(fs, dims, NULL);
+  H5Sclose(fs);
+  dims[0] = row + 1;
+  if (H5Dset_extent(d, dims) < 0) return -1;
+  fs = H5Dget_space(d);
+  start[0] = row;
+  count[0] = 1;
+  for (int r = 1; r < rank; r++)
+    count[r] = dims[r];
+  H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
+  hid_t ms = H5Screate_simple(rank, count, NULL);
+  herr_t rc = H5Dwrite(d, memtype, ms, fs, H5P_DEFAULT, data);
+  H5Sclose(ms), H5Sclose(fs);
+  return rc < 0 ? -1 : 0;
+}
+
+/* H5Aiterate2 callback: copy attribute name of loc to the dataset *(hid_t *)to. */
+static herr_t copy_attr(hid_t loc, const char *name, const H5A_info_t *info, void *to) {
+  (void)info;
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT), t = H5Aget_type(a), sp = H5Aget_space(a);
+  const size_t n = (size_t)H5Sget_simple_extent_npoints(sp) * H5Tget_size(t);
+  void *buf = malloc(n + 1);
+  herr_t rc = -1;
+  if (buf && H5Aread(a, t, buf) >= 0) {
+    hid_t b = H5Acreate2(*(hid_t *)to, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    rc = b >= 0 && H5Awrite(b, t, buf) >= 0 ? 0 : -1;
+    if (b >= 0) H5Aclose(b);
+  }
+  free(buf);
+  H5Sclose(sp), H5Tclose(t), H5Aclose(a);
+  return rc;
+}
+
+/* Cut dataset *d back to its first rows. Shrinking rewrites the chunk that holds the new last row,
+ * which HDF5 must read first; after a SIGKILL the chunks written after the checkpoint can lie past
+ * the end of the file (the chunk index reached the disk, the data did not: seen once on a fresh
+ * machine, "addr overflow ... eoa"), and the shrink fails. Then the dataset is rebuilt from its
+ * kept rows: created beside it with the same type, creation properties and attributes, filled, and
+ * moved to its name over the old one; *d is the new handle. TUMBLE_FAULT_CUT=1 takes that path
+ * always (tests/cli_kill.sh). */
+static int cut_rows(hid_t *d, hsize_t rows) {
+  hid_t fs = H5Dget_space(*d);
+  hsize_t dims[3], maxd[3];
+  const int rank = H5Sget_simple_extent_ndims(fs);
+  H5Sget_simple_extent_dims(fs, dims, maxd);
+  H5Sclose(fs);
+  if (dims[0] < rows) return -1; /* the file has fewer rows than the checkpoint says */
+  dims[0] = rows;
+  const char *fault = getenv("TUMBLE_FAULT_CUT");
+  if (!(fault && *fault == '1')) {
+    herr_t rc;
+    H5E_BEGIN_TRY {
+      rc = H5Dset_extent(*d, dims);
+    }
+    H5E_END_TRY;
+    if (rc >= 0) return 0;
+  }
+  hid_t type = H5Dget_type(*d), dcpl = H5Dget_create_plist(*d), file = H5Iget_file_id(*d);
+  char name[256], tmp[270];
+  size_t row = H5Tget_size(type);
+  for (int r = 1; r < rank; r++)
+    row *= (size_t)dims[r];
+  void *buf = malloc(rows * row + 1);
+  int rc = buf && H5Iget_name(*d, name, sizeof name) > 0 ? 0 : -1;
+  snprintf(tmp, sizeof tmp, "%s~cut", name);
+  if (!rc && rows > 0) {
+    hid_t src = H5Dget_space(*d), ms = H5Screate_simple(rank, dims, NULL);
+    const hsize_t start[3] = {0, 0, 0};
+    H5Sselect_hyperslab(src, H5S_SELECT_SET, start, NULL, dims, NULL);
+    rc = H5Dread(*d, type, ms, src, H5P_DEFAULT, buf) < 0 ? -1 : 0;
+    H5Sclose(ms), H5Sclose(src);
+  }
+  hid_t nd = -1;
+  if (!rc) {
+    hid_t sp = H5Screate_simple(rank, dims, maxd);
+    nd = H5Dcreate2(file, tmp, type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    H5Sclose(sp);
+    rc = nd < 0 || (rows > 0 && H5Dwrite(nd, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) ||
+                 H5Aiterate2(*d, H5_INDEX_NAME, H5_ITER_NATIVE, NULL, copy_attr, &nd) < 0
+             ? -1
+             : 0;
+  }
+  if (!rc) {
+    H5Dclose(*d);
+    *d = nd;
+    rc = H5Ldelete(file, name, H5P_DEFAULT) < 0 ||
+                 H5Lmove(file, tmp, file, name, H5P_DEFAULT, H5P_DEFAULT) < 0
+             ? -1
+             : 0;
+  } else if (nd >= 0) {
+    H5Dclose(nd);
+  }
+  free(buf);
+  H5Tclose(type), H5Pclose(dcpl), H5Fclose(file);
+  return rc;
+}
+
+static void topology_text(char *buf, size_t len) {
+  tb_topology_summary t;
+  const char *bind = getenv("OMP_PROC_BIND"), *places = getenv("OMP_PLACES");
+  if (tb_topology_summary_get(&t)) {
+    snprintf(buf, len, "unknown (hwloc failed)");
+    return;
+  }
+  snprintf(buf, len,
+           "%d package(s), %d NUMA node(s), %d core(s), %d PU(s); L3 %ld KiB x %d; CPU %s; "
+           "OMP_PROC_BIND=%s OMP_PLACES=%s",
+           t.packages, t.numa_nodes, t.cores, t.pus, t.l3_kib, t.l3_count, t.cpu_model,
+           bind ? bind : "(unset)", places ? places : "(unset)");
+}
+
+static hid_t fapl_latest(int clear_flags) {
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  if (clear_flags) { /* what h5clear -s does: the flags a killed SWMR writer leaves behind */
+    hbool_t clear = 1;
+    H5Pset(fapl, "clear_status_flags", &clear);
+  }
+  return fapl;
+}
+
+/* "host pid" of the process writing the file, for tb_output_repair's liveness check */
+static void write_writer(hid_t f) {
+  char host[256] = "", w[300];
+  gethostname(host, sizeof host - 1);
+  snprintf(w, sizeof w, "%s %ld", host, (long)getpid());
+  if (H5Aexists(f, "writer") > 0) H5Adelete(f, "writer");
+  tb_output_attr_str(f, "writer", w);
+}
+
+/* 1 if the file's writer is a live tumble process on this host */
+static int writer_alive(const char *path) {
+  hid_t f;
+  H5E_BEGIN_TRY {
+    f = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  }
+  H5E_END_TRY;
+  if (f < 0) return 0;
+  char *w = tb_output_attr_get_str(f, "writer");
+  H5Fclose(f);
+  if (!w) return 0;
+  char host[256] = "", whost[256] = "";
+  long pid = 0;
+  gethostname(host, sizeof host - 1);
+  int alive = 0;
+  if (sscanf(w, "%255s %ld", whost, &pid) == 2 && strcmp(host, whost) == 0 && pid > 0 &&
+      kill((pid_t)pid, 0) == 0) {
+    char proc[64], cmd[256] = "";
+    snprintf(proc, sizeof proc, "/proc/%ld/cmdline", pid);
+    FILE *c = fopen(proc, "r");
+    if (c) {
+      size_t n = fread(cmd, 1, sizeof cmd - 1, c);
+      cmd[n] = 0;
+      fclose(c);
+      alive = strstr(cmd, "tumble") != NULL;
+    } else {
+      alive = 1; /* no /proc: a live process of that pid, assume it is the writer */
+    }
+  }
+  free(w);
+  return alive;
+}
+
+/* A write that failed for lack of space leaves the superblock's end-of-file beyond the file's
+ * end: HDF5 then refuses the file as truncated. Extend it with zeros to that end (the rows whose
+ * data never reached the disk read as zeros; a restart cuts them off). Superblock version 2/3:
+ * signature (8), version, sizes of offsets and lengths, flags, base, extension, EOF, root. */
+static int extend_to_stored_eof(const char *path) {
+  FILE *f = fopen(path, "r+b");
+  if (!f) return -1;
+  unsigned char sb[48];
+  int rc = 0;
+  if (fread(sb, 1, sizeof sb, f) == sizeof sb && memcmp(sb, "\x89HDF\r\n\x1a\n", 8) == 0 &&
+      (sb[8] == 2 || sb[8] == 3) && sb[9] == 8) {
+    unsigned long long eof = 0;
+    for (int i = 7; i >= 0; i--)
+      eof = eof << 8 | sb[28 + i];
+    fseek(f, 0, SEEK_END);
+    const long size = ftell(f);
+    if (size >= 0 && (unsigned long long)size < eof && eof < (1ULL << 50))
+      rc = ftruncate(fileno(f), (off_t)eof) == 0 ? 1 : -1;
+  }
+  fclose(f);
+  return rc;
+}
+
+int tb_output_repair(const char *path, tb_err *err) {
+  if (writer_alive(path))
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: a running tumble is still writing it (its writer attribute names a live "
+                      "process): read it with h5py (swmr=True) or tumble analyze, or stop the run "
+                      "(SIGTERM checkpoints and closes it cleanly)",
+                      path),
+           -1;
+  hid_t f;
+  H5E_BEGIN_TRY {
+    f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+  }
+  H5E_END_TRY;
+  if (f >= 0) {
+    H5Fclose(f);
+    return 0;
+  }
+  const int extended = extend_to_stored_eof(path);
+  hid_t fapl = fapl_latest(1);
+  H5E_BEGIN_TRY {
+    f = H5Fopen(path, H5F_ACC_RDWR, fapl);
+  }
+  H5E_END_TRY;
+  H5Pclose(fapl);
+  if (f < 0)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: cannot be opened for writing (not HDF5, not writable, or still held by "
+                      "a running tumble: its file lock)",
+                      path),
+           -1;
+  H5Fclose(f);
+  return extended > 0 ? 2 : 1;
+}
+
+static int extend_to_stored_eof(const char *path);
+
+static void set_paths(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a) {
+  memset(o, 0, sizeof *o);
+  o->file = -1;
+  snprintf(o->path, sizeof o->path, "%s", path);
+  snprintf(o->xmf_path, sizeof o->xmf_path, "%s", path);
+  char *dot = strrchr(o->xmf_path, '.'), *slash = strrchr(o->xmf_path, '/');
+  if (dot && (!slash || dot > slash)) *dot = '\0';
+  strncat(o->xmf_path, ".xmf", sizeof o->xmf_path - strlen(o->xmf_path) - 1);
+  o->n = s->g.n;
+  o->nslices = a->nslices;
+  o->radius = s->radius;
+  o->half_len = s->half_len;
+}
+
+static int alloc_scratch(tb_output *o, tb_err *err) {
+  /* one row of a snapshot (3 per grain) or the slice centres (fewer grains than slices: a bed of
+   * one grain overflowed it, found by tests/cli_hard.sh under AddressSanitizer) */
+  size_t nb = 3 * o->n;
+  if (nb < (size_t)o->nslices + 1) nb = (size_t)o->nslices + 1;
+  o->buf = malloc(nb * sizeof(double));
+  if (!o->buf) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  return 0;
+}
+
+int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a,
+                     const tb_output_meta *meta, tb_err *err) {
+  set_paths(o, path, s, a);
+  if (alloc_scratch(o, err)) return -1;
+  hid_t fapl = fapl_latest(0);
+  o->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
+  if (o->file < 0) {
+    free(o->buf), o->buf = NULL;
+    return h5fail(err, "creating the output file (does the folder exist?)", path);
+  }
+  hid_t f = o->file;
+  /* attributes of the run */
+  tb_output_attr_str(f, "code", "tumble " TUMBLE_VERSION);
+  tb_output_attr_str(f, "compiler",
+#ifdef __VERSION__
+                     "cc " __VERSION__
+#else
+                     "unknown"
+#endif
+  );
+  attr_num(f, "threads", H5T_NATIVE_INT, &meta->threads);
+  char topo[512];
+  topology_text(topo, sizeof topo);
+  tb_output_attr_str(f, "topology", topo);
+  tb_output_attr_str(f, "profile_path", meta->profile_path);
+  tb_output_attr_str(f, "initial_bed", meta->bed_path ? meta->bed_path : "the profile's scene");
+  tb_output_attr_str(f, "profile", meta->profile_text);
+  tb_output_attr_str(f, "derived", meta->derived_text);
+  char when[64];
+  time_t now = time(NULL);
+  strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S%z", localtime(&now));
+  tb_output_attr_str(f, "created", when);
+  attr_num(f, "dt", H5T_NATIVE_DOUBLE, &s->dt);
+  const long long n = (long long)s->g.n;
+  attr_num(f, "grains", H5T_NATIVE_LLONG, &n);
+  tb_output_attr_str(f, "layout",
+                     "see docs/output.md; grains of /snapshots are in id order (row k = id k)");
+  /* time series */
+  hid_t gs = H5Gcreate2(f, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  for (int k = 0; k < TB_OUT_NSERIES; k++) {
+    hsize_t inner[1] = {(hsize_t)SERIES[k].width};
+    o->series[k] =
+        make_growing(gs, SERIES[k].name, SERIES[k].is_int ? H5T_STD_I64LE : H5T_IEEE_F64LE,
+                     SERIES[k].width > 1 ? 2 : 1, inner, 256, 4);
+    tb_output_attr_str(o->series[k], "unit", SERIES[k].unit);
+    tb_output_attr_str(o->series[k], "description", SERIES[k].help);
+  }
+  H5Gclose(gs);
+  /* profiles */
+  hid_t gp = H5Gcreate2(f, "profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hsize_t ne = (hsize_t)a->nslices + 1, nsl = (hsize_t)a->nslices;
+  hid_t d = make_fixed(gp, "edges", H5T_IEEE_F64LE, 1, &ne, a->edges);
+  tb_output_attr_str(d, "unit", "m");
+  H5Dclose(d);
+  for (int k = 0; k < a->nslices; k++)
+    o->buf[k] = 0.5 * (a->edges[k] + a->edges[k + 1]);
+  d = make_fixed(gp, "centers", H5T_IEEE_F64LE, 1, &nsl, o->buf);
+  tb_output_attr_str(d, "unit", "m");
+  H5Dclose(d);
+  for (int k = 0; k < TB_OUT_NPROF; k++) {
+    o->prof[k] = make_growing(
+        gp, PROF[k].name, k == TB_OUT_NPROF - 1 ? H5T_IEEE_F64LE : H5T_STD_I32LE, 2, &nsl, 64, 4);
+    tb_output_attr_str(o->prof[k], "description", PROF[k].help);
+  }
+  H5Gclose(gp);
+  /* snapshots */
+  hid_t gn = H5Gcreate2(f, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hsize_t nn = (hsize_t)s->g.n, n3[2] = {nn, 3};
+  uint32_t *ids = malloc(nn * sizeof *ids);
+  if (!ids) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  for (hsize_t i = 0; i < nn; i++)
+    ids[i] = (uint32_t)i;
+  H5Dclose(make_fixed(gn, "id", H5T_STD_U32LE, 1, &nn, ids));
+  free(ids);
+  H5Dclose(make_fixed(gn, "species", H5T_STD_U8LE, 1, &nn, a->species));
+  d = make_fixed(gn, "radius", H5T_IEEE_F64LE, 1, &nn, a->rad);
+  tb_output_attr_str(d, "unit", "m");
+  H5Dclose(d);
+  for (size_t i = 0; i < o->n; i++)
+    o->buf[3 * i] = a->x0[i], o->buf[3 * i + 1] = a->y0[i], o->buf[3 * i + 2] = a->z0[i];
+  d = make_fixed(gn, "initial_position", H5T_IEEE_F64LE, 2, n3, o->buf);
+  tb_output_attr_str(d, "unit", "m");
+  H5Dclose(d);
+  hsize_t one[1] = {1};
+  o->snap_step = make_growing(gn, "step", H5T_STD_I64LE, 1, one, 256, 4);
+  o->snap_time = make_growing(gn, "time", H5T_IEEE_F64LE, 1, one, 256, 4);
+  tb_output_attr_str(o->snap_time, "unit", "s");
+  /* one chunk per snapshot (up to 65536 grains per chunk) */
+  hsize_t inner[2] = {nn, 3};
+  o->snap_pos = make_growing(gn, "position", H5T_IEEE_F64LE, 3, inner, 1, 3);
+  o->snap_vel = make_growing(gn, "velocity", H5T_IEEE_F64LE, 3, inner, 1, 3);
+  o->snap_omega = make_growing(gn, "angular_velocity", H5T_IEEE_F64LE, 3, inner, 1, 3);
+  tb_output_attr_str(o->snap_pos, "unit", "m");
+  tb_output_attr_str(o->snap_vel, "unit", "m/s");
+  tb_output_attr_str(o->snap_omega, "unit", "rad/s");
+  H5Gclose(gn);
+  hid_t gd = H5Gcreate2(f, "drum", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  attr_num(gd, "radius", H5T_NATIVE_DOUBLE, &s->radius);
+  const double len = 2 * s->half_len;
+  attr_num(gd, "length", H5T_NATIVE_DOUBLE, &len);
+  attr_num(gd, "omega", H5T_NATIVE_DOUBLE, &s->omega);
+  H5Gclose(gd);
+  if (o->snap_pos < 0 || o->prof[1] < 0 || o->series[TB_OUT_NSERIES - 1] < 0)
+    return h5fail(err, "creating the datasets", path);
+  o->snap_cap = 64;
+  o->snap_times = malloc(o->snap_cap * sizeof(double));
+  if (!o->snap_times) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  write_writer(f);
+  if (H5Fstart_swmr_write(f) < 0) return h5fail(err, "starting SWMR writing", path);
+  return 0;
+}
+
+int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a,
+                          long nsamples, long nsnaps, tb_err *err) {
+  set_paths(o, path, s, a);
+  if (alloc_scratch(o, err)) return -1;
+  hid_t fapl = fapl_latest(0);
+  H5E_BEGIN_TRY {
+    o->file = H5Fopen(path, H5F_ACC_RDWR, fapl);
+  }
+  H5E_END_TRY;
+  H5Pclose(fapl);
+  if (o->file < 0) { /* left by a killed writer: clear its status flags, as h5clear -s does,
+                      * after extending it to the end its last flush recorded (a full disk) */
+    extend_to_stored_eof(path);
+    fapl = fapl_latest(1);
+    o->file = H5Fopen(path, H5F_ACC_RDWR, fapl);
+    H5Pclose(fapl);
+  }
+  if (o->file < 0) return h5fail(err, "opening the output to continue it", path);
+  hid_t f = o->file;
+  char name[64];
+  for (int k = 0; k < TB_OUT_NSERIES; k++) {
+    snprintf(name, sizeof name, "series/%s", SERIES[k].name);
+    o->series[k] = H5Dopen2(f, name, H5P_DEFAULT);
+  }
+  int missing = 0;
+  for (int k = 0; k < TB_OUT_NPROF; k++) {
+    snprintf(name, sizeof name, "profiles/%s", PROF[k].name);
+    H5E_BEGIN_TRY {
+      o->prof[k] = H5Dopen2(f, name, H5P_DEFAULT);
+    }
+    H5E_END_TRY;
+    if (o->prof[k] < 0 && !missing) {
+      missing = 1;
+      tb_err_add(err, TB_EXIT_INPUT,
+                 "%s has no /%s: written by an older tumble, it cannot be continued (start the run "
+                 "again, or continue it into a new file with run --from CHECKPOINT)",
+                 path, name);
+    }
+  }
+  if (missing) return -1;
+  o->snap_step = H5Dopen2(f, "snapshots/step", H5P_DEFAULT);
+  o->snap_time = H5Dopen2(f, "snapshots/time", H5P_DEFAULT);
+  o->snap_pos = H5Dopen2(f, "snapshots/position", H5P_DEFAULT);
+  o->snap_vel = H5Dopen2(f, "snapshots/velocity", H5P_DEFAULT);
+  o->snap_omega = H5Dopen2(f, "snapshots/angular_velocity", H5P_DEFAULT);
+  int bad = o->snap_omega < 0;
+  for (int k = 0; k < TB_OUT_NSERIES; k++)
+    bad |= o->series[k] < 0;
+  if (bad) return h5fail(err, "opening its datasets (is it a tumble output?)", path);
+  /* the rows past the checkpoint were written by the run that stopped; they are recomputed */
+  int cut = 0;
+  for (int k = 0; k < TB_OUT_NSERIES; k++)
+    cut |= cut_rows(&o->series[k], (hsize_t)nsamples);
+  for (int k = 0; k < TB_OUT_NPROF; k++)
+    cut |= cut_rows(&o->prof[k], (hsize_t)nsamples);
+  cut |= cut_rows(&o->snap_step, (hsize_t)nsnaps) | cut_rows(&o->snap_time, (hsize_t)nsnaps);
+  cut |= cut_rows(&o->snap_pos, (hsize_t)nsnaps) | cut_rows(&o->snap_vel, (hsize_t)nsnaps);
+  cut |= cut_rows(&o->snap_omega, (hsize_t)nsnaps);
+  if (cut) {
+    tb_err_add(err, TB_EXIT_INPUT,
+               "%s holds fewer samples or snapshots than the checkpoint (%ld, %ld): not the "
+               "output of this checkpoint's run",
+               path, nsamples, nsnaps);
+    return -1;
+  }
+  o->nsamples = (hsize_t)nsamples;
+  o->nsnaps = (hsize_t)nsnaps;
+  o->snap_cap = (size_t)nsnaps + 64;
+  o->snap_times = malloc(o->snap_cap * sizeof(double));
+  if (!o->snap_times) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  if (nsnaps > 0 &&
+      H5Dread(o->snap_time, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, o->snap_times) < 0)
+    return h5fail(err, "reading the snapshot times", path);
+  long restarts = 0;
+  if (H5Aexists(f, "restarts") > 0) {
+    hid_t at = H5Aopen(f, "restarts", H5P_DEFAULT);
+    H5Aread(at, H5T_NATIVE_LONG, &restarts);
+    H5Aclose(at);
+    H5Adelete(f, "restarts");
+  }
+  restarts++;
+  attr_num(f, "restarts", H5T_NATIVE_LONG, &restarts);
+  write_writer(f);
+  if (H5Fstart_swmr_write(f) < 0) return h5fail(err, "starting SWMR writing", path);
+  return 0;
+}
+
+/* rows [0, n) of dataset name in src into dst (same inner shape) */
+static int seed_rows(hid_t src, const char *name, hid_t dst, hsize_t n, hid_t mtype, size_t esize) {
+  hid_t d = H5Dopen2(src, name, H5P_DEFAULT);
+  if (d < 0) return -1;
+  hid_t fs = H5Dget_space(d);
+  hsize_t dims[3] = {0, 1, 1};
+  const int rank = H5Sget_simple_extent_ndims(fs);
+  H5Sget_simple_extent_dims(fs, dims, NULL);
+  hid_t ts = H5Dget_space(dst);
+  hsize_t tdims[3] = {0, 1, 1};
+  const int trank = H5Sget_simple_extent_ndims(ts);
+  H5Sget_simple_extent_dims(ts, tdims, NULL);
+  H5Sclose(ts);
+  int rc = -1;
+  if (rank == trank && dims[0] >= n && (rank < 2 || dims[1] == tdims[1])) {
+    hsize_t inner = rank > 1 ? dims[1] : 1, start[3] = {0, 0, 0}, count[3] = {n, inner, 1};
+    void *buf = malloc((n ? n : 1) * inner * esize);
+    H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
+    hid_t ms = H5Screate_simple(rank, count, NULL);
+    if (buf && H5Dread(d, mtype, ms, fs, H5P_DEFAULT, buf) >= 0) {
+      tdims[0] = n;
+      if (H5Dset_extent(dst, tdims) >= 0 &&
+          (n == 0 || H5Dwrite(dst, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0))
+        rc = 0;
+    }
+    H5Sclose(ms);
+    free(buf);
+  }
+  H5Sclose(fs), H5Dclose(d);
+  return rc;
+}
+
+int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err) {
+  hid_t f = tb_output_open_read(record);
+  if (f < 0) return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot be opened as HDF5", record), -1;
+  char name[96];
+  int bad = 0;
+  H5E_BEGIN_TRY {
+    for (int k = 0; k < TB_OUT_NSERIES && !bad; k++) {
+      snprintf(name, sizeof name, "series/%s", SERIES[k].name);
+      if (H5Lexists(f, name, H5P_DEFAULT) <= 0 && !SERIES[k].is_int) {
+        /* a series that a later tumble added: NaN for the record's rows */
+        const size_t w = (size_t)SERIES[k].width, m = (size_t)nsamples * w;
+        double *nan = malloc((m ? m : 1) * sizeof *nan);
+        for (size_t i = 0; i < m; i++)
+          nan[i] = NAN;
+        hsize_t dims[2] = {(hsize_t)nsamples, (hsize_t)w};
+        bad = !nan || H5Dset_extent(o->series[k], dims) < 0 ||
+              (m &&
+               H5Dwrite(o->series[k], H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, nan) < 0);
+        free(nan);
+        continue;
+      }
+      bad = seed_rows(f, name, o->series[k], (hsize_t)nsamples,
+                      SERIES[k].is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, 8);
+      if (bad) break;
+    }
+    for (int k = 0; k < TB_OUT_NPROF && !bad; k++) {
+      snprintf(name, sizeof name, "profiles/%s", PROF[k].name);
+      bad = seed_rows(f, name, o->prof[k], (hsize_t)nsamples,
+                      k == TB_OUT_NPROF - 1 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT32, 8);
+    }
+  }
+  H5E_END_TRY;
+  H5Fclose(f);
+  if (bad)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: /%s is missing or holds fewer than the checkpoint's %ld samples: not "
+                      "the record of this checkpoint's run",
+                      record, name, nsamples),
+           -1;
+  o->nsamples = (hsize_t)nsamples;
+  return 0;
+}
+
+int tb_output_append_sample(tb_output *o, const tb_sample *q, tb_err *err) {
+  double v[TB_OUT_NSERIES][3];
+  long long iv[TB_OUT_NSERIES][3];
+  memset(v, 0, sizeof v);
+  memset(iv, 0, sizeof iv);
+  iv[0][0] = q->step;
+  v[1][0] = q->time, v[2][0] = q->rotations, v[3][0] = q->ke_trans, v[4][0] = q->ke_rot;
+  v[5][0] = q->angle_deg;
+  memcpy(v[6], q->com, 3 * sizeof(double));
+  v[7][0] = q->surface_dist, v[8][0] = q->fill_area, v[9][0] = q->volume_fraction;
+  v[10][0] = q->packing_fraction;
+  v[11][0] = q->depth[0], v[11][1] = q->depth[1], v[12][0] = q->segregation;
+  v[13][0] = q->mean_dx[0], v[13][1] = q->mean_dx[1], v[14][0] = q->msd[0], v[14][1] = q->msd[1];
+  iv[15][0] = q->inside;
+  v[16][0] = q->max_overlap;
+  iv[17][0] = q->contacts, iv[18][0] = q->builds;
+  v[19][0] = q->wait_s;
+  iv[20][0] = q->tracked[0], iv[20][1] = q->tracked[1];
+  v[21][0] = q->omega_orbit;
+  v[22][0] = q->segregation_mixed;
+  int rc = 0;
+  for (int k = 0; k < TB_OUT_NSERIES; k++)
+    rc |= SERIES[k].is_int ? append_row(o->series[k], o->nsamples, H5T_NATIVE_LLONG, iv[k])
+                           : append_row(o->series[k], o->nsamples, H5T_NATIVE_DOUBLE, v[k]);
+  const int32_t *rows[TB_OUT_NPROF - 1] = {q->count[0],   q->count[1], q->surface[0],
+                                           q->surface[1], q->wall[0],  q->wall[1]};
+  for (int k = 0; k < TB_OUT_NPROF - 1; k++)
+    rc |= append_row(o->prof[k], o->nsamples, H5T_NATIVE_INT32, rows[k]);
+  rc |= append_row(o->prof[TB_OUT_NPROF - 1], o->nsamples, H5T_NATIVE_DOUBLE, q->shadow);
+  if (rc) return h5fail(err, "appending a sample", o->path);
+  o->nsamples++;
+  return 0;
+}
+
+static void write_xdmf(const tb_output *o) {
+  char tmp[1100];
+  snprintf(tmp, sizeof tmp, "%s.tmp", o->xmf_path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) return;
+  const char *h5 = strrchr(o->path, '/');
+  h5 = h5 ? h5 + 1 : o->path;
+  const size_t n = o->n;
+  fprintf(f, "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+             "<Xdmf Version=\"3.0\">\n <Domain>\n"
+             "  <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+  for (hsize_t k = 0; k < o->nsnaps; k++) {
+    fprintf(f,
+            "   <Grid Name=\"snapshot %llu\" GridType=\"Uniform\">\n"
+            "    <Time Value=\"%.9g\"/>\n"
+            "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
+            "NodesPerElement=\"1\"/>\n",
+            (unsigned long long)k, o->snap_times[k], n);
+    static const char *VEC[3][2] = {
+        {"position", NULL}, {"velocity", "velocity"}, {"angular_velocity", "angular_velocity"}};
+    for (int v = 0; v < 3; v++) {
+      if (v == 0)
+        fprintf(f, "    <Geometry GeometryType=\"XYZ\">\n");
+      else
+        fprintf(f, "    <Attribute Name=\"%s\" AttributeType=\"Vector\" Center=\"Node\">\n",
+                VEC[v][1]);
+      fprintf(
+          f,
+          "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"%zu 3\" Type=\"HyperSlab\">\n"
+          "      <DataItem Dimensions=\"3 3\" Format=\"XML\">%llu 0 0 1 1 1 1 %zu 3</DataItem>\n"
+          "      <DataItem Dimensions=\"%llu %zu 3\" NumberType=\"Float\" Precision=\"8\" "
+          "Format=\"HDF\">%s:/snapshots/%s</DataItem>\n     </DataItem>\n",
+          n, (unsigned long long)k, n, (unsigned long long)o->nsnaps, n, h5, VEC[v][0]);
+      fprintf(f, v == 0 ? "    </Geometry>\n" : "    </Attribute>\n");
+    }
+    fprintf(f,
+            "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+            "     <DataItem Dimensions=\"%zu\" NumberType=\"Float\" Precision=\"8\" "
+            "Format=\"HDF\">%s:/snapshots/radius</DataItem>\n"
+            "    </Attribute>\n"
+            "    <Attribute Name=\"species\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+            "     <DataItem Dimensions=\"%zu\" NumberType=\"UChar\" Precision=\"1\" "
+            "Format=\"HDF\">%s:/snapshots/species</DataItem>\n"
+            "    </Attribute>\n"
+            "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+            "     <DataItem Dimensions=\"%zu\" NumberType=\"UInt\" Precision=\"4\" "
+            "Format=\"HDF\">%s:/snapshots/id</DataItem>\n"
+            "    </Attribute>\n   </Grid>\n",
+            n, h5, n, h5, n, h5);
+  }
+  fprintf(f, "  </Grid>\n");
+  /* the drum outline: the two end circles and four generators, inline */
+  enum { NC = 64 };
+  fprintf(f,
+          "  <Grid Name=\"drum\" GridType=\"Uniform\">\n"
+          "   <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"%d\">\n"
+          "    <DataItem Dimensions=\"%d 2\" NumberType=\"Int\" Format=\"XML\">\n",
+          2 * NC + 4, 2 * NC + 4);
+  for (int e = 0; e < 2; e++)
+    for (int k = 0; k < NC; k++)
+      fprintf(f, "%d %d\n", e * NC + k, e * NC + (k + 1) % NC);
+  for (int k = 0; k < 4; k++)
+    fprintf(f, "%d %d\n", k * NC / 4, NC + k * NC / 4);
+  fprintf(
+      f,
+      "    </DataItem>\n   </Topology>\n   <Geometry GeometryType=\"XYZ\">\n"
+      "    <DataItem Dimensions=\"%d 3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">\n",
+      2 * NC);
+  for (int e = 0; e < 2; e++)
+    for (int k = 0; k < NC; k++) {
+      const double a = 2 * 3.14159265358979323846 * k / NC;
+      fprintf(f, "%.6g %.6g %.6g\n", e ? o->half_len : -o->half_len, o->radius * cos(a),
+              o->radius * sin(a));
+    }
+  fprintf(f, "    </DataItem>\n   </Geometry>\n  </Grid>\n </Domain>\n</Xdmf>\n");
+  if (fclose(f) == 0) rename(tmp, o->xmf_path);
+}
+
+int tb_output_append_snapshot(tb_output *o, const tb_analysis *a, long step, double time,
+                              tb_err *err) {
+  const size_t n = o->n;
+  int rc = 0;
+  const long long st = step;
+  rc |= append_row(o->snap_step, o->nsnaps, H5T_NATIVE_LLONG, &st);
+  rc |= append_row(o->snap_time, o->nsnaps, H5T_NATIVE_DOUBLE, &time);
+  const double *const F[3][3] = {{a->x, a->y, a->z}, {a->vx, a->vy, a->vz}, {a->wx, a->wy, a->wz}};
+  const hid_t D[3] = {o->snap_pos, o->snap_vel, o->snap_omega};
+  for (int v = 0; v < 3; v++) {
+    for (size_t i = 0; i < n; i++)
+      o->buf[3 * i] = F[v][0][i], o->buf[3 * i + 1] = F[v][1][i], o->buf[3 * i + 2] = F[v][2][i];
+    rc |= append_row(D[v], o->nsnaps, H5T_NATIVE_DOUBLE, o->buf);
+  }
+  if (rc) return h5fail(err, "appending a snapshot", o->path);
+  if ((size_t)o->nsnaps + 1 > o->snap_cap) {
+    size_t cap = 2 * o->snap_cap + 16;
+    double *t = realloc(o->snap_times, cap * sizeof(double));
+    if (!t) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+    o->snap_times = t, o->snap_cap = cap;
+  }
+  o->snap_times[o->nsnaps++] = time;
+  write_xdmf(o);
+  return 0;
+}
+
+int tb_output_flush(tb_output *o, tb_err *err) {
+  if (H5Fflush(o->file, H5F_SCOPE_LOCAL) < 0) return h5fail(err, "flushing", o->path);
+  return 0;
+}
+
+int tb_output_close(tb_output *o, tb_err *err) {
+  if (o->file < 0) return 0;
+  for (int k = 0; k < TB_OUT_NSERIES; k++)
+    H5Dclose(o->series[k]);
+  for (int k = 0; k < TB_OUT_NPROF; k++)
+    H5Dclose(o->prof[k]);
+  H5Dclose(o->snap_step), H5Dclose(o->snap_time);
+  H5Dclose(o->snap_pos), H5Dclose(o->snap_vel), H5Dclose(o->snap_omega);
+  write_xdmf(o);
+  herr_t rc = H5Fclose(o->file);
+  o->file = -1;
+  free(o->buf), free(o->snap_times);
+  o->buf = o->snap_times = NULL;
+  if (rc < 0) return h5fail(err, "closing", o->path);
+  return 0;
+}

@@ -1,0 +1,280 @@
+/* Scene builder (see scene.h). */
+#include "tumble/model/scene.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+typedef struct placer {
+  const tb_params *p;
+  const tb_contact_model *m;
+  tb_grains *g; /* NULL while counting */
+  size_t count[TB_NSPECIES];
+} placer;
+
+static uint64_t splitmix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+static double uniform(uint64_t seed, uint64_t a, uint64_t b) {
+  return (double)(splitmix(splitmix(seed ^ splitmix(a)) + b) >> 11) * 0x1.0p-53;
+}
+
+static void put(placer *pl, int s, double x, double y, double z) {
+  size_t id = pl->count[0] + pl->count[1];
+  pl->count[s]++;
+  tb_grains *g = pl->g;
+  if (!g) return;
+  const tb_params *p = pl->p;
+  const double d = s == TB_SMALL ? p->d_small : p->d_large; /* nominal */
+  if (p->jitter > 0) { /* offsets within the enlarged grid cell: never an initial overlap */
+    x += p->jitter * d * (uniform((uint64_t)p->seed, id, 1) - 0.5);
+    y += p->jitter * d * (uniform((uint64_t)p->seed, id, 2) - 0.5);
+    z += p->jitter * d * (uniform((uint64_t)p->seed, id, 3) - 0.5);
+  }
+  if (p->seed > 0 && p->agitation > 0) {
+    /* a realisation: the same site, a random velocity (uniform per component, rms agitation) */
+    const double a = p->agitation * 1.7320508075688772; /* sqrt(3): rms of U(-a, a) is a/sqrt(3) */
+    g->vx[id] = a * (2 * uniform((uint64_t)p->seed, id, 4) - 1);
+    g->vy[id] = a * (2 * uniform((uint64_t)p->seed, id, 5) - 1);
+    g->vz[id] = a * (2 * uniform((uint64_t)p->seed, id, 6) - 1);
+  }
+  g->x[id] = g->x0[id] = g->xb[id] = x;
+  g->y[id] = g->y0[id] = g->yb[id] = y;
+  g->z[id] = g->z0[id] = g->zb[id] = z;
+  g->rad[id] = pl->m->radius[s];
+  g->inv_mass[id] = 1.0 / pl->m->mass[s];
+  g->inv_inertia[id] = 1.0 / pl->m->inertia[s];
+  if (p->polydispersity > 0) { /* its own diameter, and the mass and inertia of it */
+    const double di = d * (1 + p->polydispersity * (2 * uniform((uint64_t)p->seed, id, 9) - 1));
+    const double mi = p->density * 0.5235987755982988 * di * di * di; /* pi/6 */
+    g->rad[id] = 0.5 * di, g->inv_mass[id] = 1.0 / mi, g->inv_inertia[id] = 1.0 / (0.1 * mi * di * di);
+  }
+  g->species[id] = (uint8_t)s;
+  g->id[id] = (uint32_t)id;
+  g->n = id + 1;
+}
+
+static int build(placer *pl, tb_err *err);
+
+/* Sites of one cross-section, bottom row first and, within a row, from the middle outwards, so
+ * that a partly filled top row stays symmetric. Returns the number of sites written to yz (pairs);
+ * with yz NULL only counts. top: the highest allowed grain top above the drum bottom. */
+static size_t layer_sites(double R, double d, double spacing, double top, double *yz) {
+  const double r = 0.5 * d, lim2 = (R - r) * (R - r) * (1 + 1e-12);
+  size_t n = 0;
+  for (int k = 0;; k++) {
+    const double z = -R + r + k * spacing;
+    if (z + r > -R + top + 1e-9 * R || z > R - r) break;
+    const int jmax = (int)(R / spacing) + 1;
+    for (int j = 0; j < jmax; j++)
+      for (int side = -1; side <= 1; side += 2) {
+        const double y = side * (j + 0.5) * spacing;
+        if (y * y + z * z <= lim2) {
+          if (yz) yz[2 * n] = y, yz[2 * n + 1] = z;
+          n++;
+        }
+      }
+  }
+  return n;
+}
+
+/* Layer centres of a species in [a, b] (grain fully inside), spacing s. */
+static int layer_count(double a, double b, double d, double s) {
+  const double len = b - a - d;
+  return len < -1e-12 ? 0 : (int)floor(len / s + 1e-9) + 1;
+}
+
+/* Place (or count, when pl->g is NULL) one species over the layers in [a, b]. per_layer < 0: fill
+ * every site below fill_height; otherwise per_layer[l] grains in layer l, bottom row first. */
+static int fill_region(placer *pl, int s, double a, double b, int from_b, const long *per_layer,
+                       tb_err *err) {
+  const tb_params *p = pl->p;
+  /* the largest diameter of the species (polydispersity): sites keep every grain inside */
+  const double d = (s == TB_SMALL ? p->d_small : p->d_large) * (1.0 + p->polydispersity);
+  const double spacing = d * (1.0 + p->jitter), R = p->drum_radius;
+  const int nl = layer_count(a, b, d, spacing);
+  const double top = per_layer ? 2 * R : p->fill_height;
+  const size_t nsite = layer_sites(R, d, spacing, top, NULL);
+  double *yz = malloc((nsite ? nsite : 1) * 2 * sizeof(double));
+  if (!yz) {
+    tb_err_add(err, TB_EXIT_INPUT, "out of memory building the scene");
+    return -1;
+  }
+  layer_sites(R, d, spacing, top, yz);
+  for (int l = 0; l < nl; l++) {
+    /* layers start at the pulse side (from_b: at b, going to -x) so both sides mirror */
+    const double x = from_b ? b - 0.5 * d - l * spacing : a + 0.5 * d + l * spacing;
+    const size_t want = per_layer ? (size_t)per_layer[l] : nsite;
+    if (want > nsite) {
+      tb_err_add(err, TB_EXIT_INPUT,
+                 "scene.pulse_count = %d does not fit: the pulse slab has %d layers of at most %zu "
+                 "small grains (%zu in all); lower scene.pulse_count or lengthen "
+                 "scene.pulse_length",
+                 p->pulse_count, nl, nsite, (size_t)nl * nsite);
+      free(yz);
+      return -1;
+    }
+    for (size_t k = 0; k < want; k++)
+      put(pl, s, x, yz[2 * k], yz[2 * k + 1]);
+  }
+  free(yz);
+  return 0;
+}
+
+typedef struct site {
+  double x, y, z;
+  size_t order; /* creation order, for a stable sort by height */
+} site;
+static int site_lower(const void *a, const void *b) {
+  const site *u = a, *v = b;
+  if (u->z != v->z) return u->z < v->z ? -1 : 1;
+  return u->order < v->order ? -1 : u->order > v->order;
+}
+
+/* kind = mixture: the grains of this profile's pulse scene (the same counts per species) mixed at
+ * random over the whole drum. The sites of the large grid (every layer along the drum, every site
+ * of each cross-section), lowest first, each take one large grain or a block of q^3 small ones
+ * (q = d_L / d_S rounded down: 8 for the paper's 2:1) at the small grid's offsets inside it, chosen
+ * by draws from scene.seed with the exact counts left (so the mixture is uniform in expectation);
+ * a site where a small block would stick out of the drum takes a large grain. */
+static int build_mixture(placer *pl, tb_err *err) {
+  const tb_params *p = pl->p;
+  tb_params pp = *p;
+  pp.scene_kind = TB_SCENE_PULSE, pp.jitter = 0;
+  placer probe = {&pp, pl->m, NULL, {0, 0}};
+  if (build(&probe, err)) return -1;
+  const size_t want_s = probe.count[TB_SMALL], want_l = probe.count[TB_LARGE];
+  const double R = p->drum_radius, hl = 0.5 * p->drum_length, dS = p->d_small, dL = p->d_large;
+  int q = (int)floor(dL / dS + 1e-9);
+  if (q < 1) q = 1;
+  const int nl = layer_count(-hl, hl, dL, dL);
+  const size_t per = layer_sites(R, dL, dL, 2 * R, NULL);
+  const size_t nsite = (size_t)nl * per;
+  site *st = malloc((nsite ? nsite : 1) * sizeof *st);
+  double *yz = malloc((per ? per : 1) * 2 * sizeof *yz);
+  if (!st || !yz) {
+    free(st), free(yz);
+    return tb_err_add(err, TB_EXIT_INPUT, "out of memory building the scene"), -1;
+  }
+  layer_sites(R, dL, dL, 2 * R, yz);
+  for (int l = 0; l < nl; l++)
+    for (size_t k = 0; k < per; k++) {
+      const size_t i = (size_t)l * per + k;
+      st[i] = (site){-hl + 0.5 * dL + l * dL, yz[2 * k], yz[2 * k + 1], i};
+    }
+  free(yz);
+  qsort(st, nsite, sizeof *st, site_lower);
+  const double lim2 = (R - 0.5 * dS) * (R - 0.5 * dS) * (1 + 1e-12), o = 0.5 * (dL - dS) / (q > 1 ? q - 1 : 1);
+  size_t left_s = want_s, left_l = want_l, used = 0;
+  const size_t qs = (size_t)q * q * q;
+  for (size_t i = 0; i < nsite && (left_s || left_l); i++) {
+    const site *c = &st[i];
+    int fits = 1; /* every small grain of a block at c inside the drum */
+    for (int a = 0; a < q && fits; a++)
+      for (int b = 0; b < q && fits; b++) {
+        const double y = c->y + (q > 1 ? -0.5 * (dL - dS) + a * 2 * o : 0);
+        const double z = c->z + (q > 1 ? -0.5 * (dL - dS) + b * 2 * o : 0);
+        fits = y * y + z * z <= lim2;
+      }
+    const size_t blocks_s = (left_s + qs - 1) / qs;
+    int large = left_l > 0 && (!fits || !blocks_s ||
+                               uniform((uint64_t)p->seed, i, 11) * (double)(left_l + blocks_s) <
+                                   (double)left_l);
+    if (!large && !fits) continue; /* no large grain left to put here */
+    used++;
+    if (large) {
+      put(pl, TB_LARGE, c->x, c->y, c->z);
+      left_l--;
+      continue;
+    }
+    for (int a = 0; a < q && left_s; a++)
+      for (int b = 0; b < q && left_s; b++)
+        for (int e = 0; e < q && left_s; e++) {
+          const double off = q > 1 ? -0.5 * (dL - dS) : 0, step = 2 * o;
+          put(pl, TB_SMALL, c->x + off + e * step, c->y + off + a * step, c->z + off + b * step);
+          left_s--;
+        }
+  }
+  free(st);
+  if (left_s || left_l)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "scene.kind = mixture: the drum's %zu sites of the large grid hold %zu small "
+                      "and %zu large grains less than the pulse scene's %zu and %zu",
+                      nsite, left_s, left_l, want_s, want_l),
+           -1;
+  (void)used;
+  return 0;
+}
+
+static int build(placer *pl, tb_err *err) {
+  const tb_params *p = pl->p;
+  const double hl = 0.5 * p->drum_length;
+  if (p->scene_kind == TB_SCENE_MIXTURE) return build_mixture(pl, err);
+  if (p->scene_kind == TB_SCENE_MONO)
+    return fill_region(pl, p->mono_species, -hl, hl, 0, NULL, err);
+  if (p->scene_kind == TB_SCENE_MIXED) {
+    /* sites of the large grid; each is small with probability small_fraction */
+    placer probe = {p, pl->m, NULL, {0, 0}};
+    if (fill_region(&probe, TB_LARGE, -hl, hl, 0, NULL, err)) return -1;
+    const size_t nsite = probe.count[TB_LARGE];
+    tb_grains *g = pl->g;
+    if (fill_region(pl, TB_LARGE, -hl, hl, 0, NULL, err)) return -1;
+    pl->count[TB_LARGE] = 0;
+    for (size_t i = 0; i < nsite; i++) {
+      const int s = uniform((uint64_t)p->seed, i, 7) < p->small_fraction ? TB_SMALL : TB_LARGE;
+      pl->count[s]++;
+      if (g) {
+        g->species[i] = (uint8_t)s;
+        g->rad[i] = pl->m->radius[s];
+        g->inv_mass[i] = 1.0 / pl->m->mass[s];
+        g->inv_inertia[i] = 1.0 / pl->m->inertia[s];
+      }
+    }
+    return 0;
+  }
+  /* pulse: small grains in |x| < l/2, large grains beyond it on both sides */
+  const double hp = 0.5 * p->pulse_length;
+  const double spacing = p->d_small * (1.0 + p->jitter) * (1.0 + p->polydispersity);
+  const int nl = layer_count(-hp, hp, p->d_small * (1.0 + p->polydispersity), spacing);
+  if (nl < 1) {
+    tb_err_add(err, TB_EXIT_INPUT, "scene.pulse_length = %g m holds no layer of small grains",
+               p->pulse_length);
+    return -1;
+  }
+  long *per = malloc((size_t)nl * sizeof(long));
+  if (!per) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  if (p->pulse_count > 0) {
+    for (int l = 0; l < nl; l++)
+      per[l] = p->pulse_count / nl + (l < p->pulse_count % nl);
+  } else {
+    const long full = (long)layer_sites(p->drum_radius, p->d_small * (1.0 + p->polydispersity),
+                                        spacing, p->fill_height, NULL);
+    for (int l = 0; l < nl; l++)
+      per[l] = full;
+  }
+  int rc = fill_region(pl, TB_SMALL, -hp, hp, 0, per, err);
+  free(per);
+  if (rc) return -1;
+  if (fill_region(pl, TB_LARGE, -hl, -hp, 1, NULL, err)) return -1;
+  return fill_region(pl, TB_LARGE, hp, hl, 0, NULL, err);
+}
+
+int tb_scene_count(const tb_params *p, size_t count[TB_NSPECIES], tb_err *err) {
+  tb_contact_model m;
+  const int present[TB_NSPECIES] = {1, 1};
+  tb_contact_model_init(&m, p, present);
+  placer pl = {p, &m, NULL, {0, 0}};
+  if (build(&pl, err)) return -1;
+  count[0] = pl.count[0];
+  count[1] = pl.count[1];
+  return 0;
+}
+
+int tb_scene_build(const tb_params *p, const tb_contact_model *m, tb_grains *g, tb_err *err) {
+  placer pl = {p, m, g, {0, 0}};
+  g->n = 0;
+  return build(&pl, err);
+}

@@ -37,7 +37,8 @@ add_library(tumble_core STATIC
   src/engine/sweep.c src/engine/walls.c src/engine/sim.c
   src/io/output.c src/io/checkpoint.c src/io/bed.c
   src/analysis/sample.c src/analysis/insitu.c src/analysis/snapring.c src/analysis/bedstate.c
-  src/analysis/analyze.c src/analysis/diffusion.c src/analysis/theory.c)
+  src/analysis/analyze.c src/analysis/diffusion.c src/analysis/theory.c
+  src/run/drive.c)
 target_include_directories(tumble_core PUBLIC include)
 # No fused multiply-add unless written: every vector path (AVX-512, AVX2, baseline) then computes
 # each pair with the same IEEE operations, so a run continues bit for bit on another host

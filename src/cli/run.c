@@ -1,17 +1,15 @@
 /* tumble run: build the scene (or continue a checkpoint), integrate, hand snapshots to the analysis
  * thread that writes OUTPUT.h5 (+ OUTPUT.xmf), write checkpoints, and stop cleanly on SIGINT or
- * SIGTERM (finish the current chunk of steps, checkpoint, flush and close the output). */
+ * SIGTERM (finish the current chunk of steps, checkpoint, flush and close the output). The loop
+ * itself is the driver's (tumble/run/drive.h); this file parses, sets up and says what happened. */
 #define _POSIX_C_SOURCE 200809L
-#include <errno.h>
 #include <limits.h>
-#include <math.h>
 #include <omp.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -24,21 +22,27 @@
 #include "tumble/model/scene.h"
 #include "tumble/engine/sim.h"
 #include "tumble/io/checkpoint.h"
+#include "tumble/run/drive.h"
 #include "tumble/sys/topology.h"
 
-enum { TB_RING_BUFFERS = 3, TB_MAX_CHUNK = 500 };
+enum { TB_RING_BUFFERS = 3 };
 
-/* The one piece of state a signal handler can reach; the loop reads it through a pointer. */
+/* The one piece of state a signal handler can reach; the driver reads it through a pointer. */
 static volatile sig_atomic_t stop_signal = 0;
 static void on_signal(int sig) {
   stop_signal = sig;
 }
 
-static double now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+/* What the command line and the files it names ask for, before the simulation exists. */
+typedef struct run_setup {
+  cli c;
+  tb_profile prof;
+  tb_state_run resume; /* the checkpoint's run (--restart) */
+  char out_path[1024], ckpt_path[1100];
+  char pinning[1024];
+  int analysis_core;
+  size_t count[TB_NSPECIES]; /* grains per species */
+} run_setup;
 
 static void fmt_hms(double s, char *buf, size_t len) {
   if (!(s >= 0) || s > 1e8) {
@@ -55,103 +59,6 @@ static void fmt_hms(double s, char *buf, size_t len) {
 static int exists(const char *path) {
   struct stat st;
   return stat(path, &st) == 0;
-}
-
-static long every(double rotations, double period, double dt) {
-  if (!(rotations > 0)) return LONG_MAX;
-  long e = (long)llround(rotations * period / dt);
-  return e < 1 ? 1 : e;
-}
-
-/* Drain the analysis (so the output holds every sample handed over), then write the state with
- * the rows the output has. */
-static int checkpoint(const tb_sim *s, tb_insitu *ins, tb_state_run *run, long next_sample,
-                      long next_snap, const char *path, tb_err *err) {
-  if (tb_insitu_drain(ins, err)) return -1;
-  run->samples = ins->samples;
-  run->snapshots = ins->snapshots;
-  run->next_sample = next_sample;
-  run->next_snapshot = next_snap;
-  return tb_state_write_run(s, run, path, err);
-}
-
-typedef struct run_loop {
-  long total, sample_every, snap_every, ckpt_every;
-  long next_sample, next_snap, next_ckpt;
-  long last_sample, last_snap; /* steps of the last regular sample and snapshot, -1 none */
-  double ckpt_wall;
-  const char *ckpt_path;
-  int analysis;
-} run_loop;
-
-/* Step to L->total or until *stop is set; samples, snapshots and checkpoints on the way. */
-static int run_steps(tb_sim *s, tb_insitu *ins, tb_state_run *run, run_loop *L,
-                     volatile sig_atomic_t *stop, double period, tb_err *err) {
-  const int tty = isatty(fileno(stderr));
-  const double t_start = now_s();
-  const long step_start = s->step;
-  double t_last = t_start, t_ckpt = t_start;
-  tb_bed_state bed;
-  /* fault injection for the tests (tests/cli_faults.sh): TUMBLE_FAULT_NAN=STEP:ID sets grain ID's
-   * velocity to NaN once the run reaches STEP; the guards must catch it within a step */
-  long fault_step = -1, fault_id = -1;
-  const char *fault = getenv("TUMBLE_FAULT_NAN");
-  if (fault && sscanf(fault, "%ld:%ld", &fault_step, &fault_id) != 2) fault_step = -1;
-  while (1) {
-    int what = 0;
-    if (s->step >= L->next_sample) {
-      what |= TB_SNAP_SAMPLE;
-      L->last_sample = s->step;
-      L->next_sample += L->sample_every;
-    }
-    if (s->step >= L->next_snap) {
-      what |= TB_SNAP_GRAINS;
-      L->last_snap = s->step;
-      L->next_snap = L->snap_every == LONG_MAX ? LONG_MAX : L->next_snap + L->snap_every;
-    }
-    if (what && L->analysis) tb_insitu_push(ins, s, what);
-    if (s->step >= L->total || *stop) break;
-    const double t = now_s();
-    if (s->step >= L->next_ckpt || (L->ckpt_wall > 0 && t - t_ckpt >= L->ckpt_wall)) {
-      if (checkpoint(s, ins, run, L->next_sample, L->next_snap, L->ckpt_path, err)) return -1;
-      t_ckpt = now_s();
-      while (L->next_ckpt <= s->step)
-        L->next_ckpt += L->ckpt_every;
-    }
-    long stop_at = L->total;
-    if (L->analysis && L->next_sample < stop_at) stop_at = L->next_sample;
-    if (L->analysis && L->next_snap < stop_at) stop_at = L->next_snap;
-    if (L->next_ckpt < stop_at) stop_at = L->next_ckpt;
-    if (fault_step >= s->step && fault_step < stop_at) stop_at = fault_step;
-    if (fault_step >= 0 && s->step == fault_step) {
-      for (size_t i = 0; i < s->g.n; i++)
-        if ((long)s->g.id[i] == fault_id) s->g.vx[i] = NAN;
-      fprintf(stderr, "tumble run: TUMBLE_FAULT_NAN: grain %ld's velocity set to NaN at step %ld\n",
-              fault_id, fault_step);
-      fault_step = -1;
-      if (stop_at == s->step) stop_at = s->step + 1;
-    }
-    long chunk = stop_at - s->step;
-    if (chunk > TB_MAX_CHUNK) chunk = TB_MAX_CHUNK;
-    if (chunk < 1) chunk = 1;
-    if (tb_sim_run(s, chunk, err)) return -1;
-    const double t2 = now_s();
-    if (t2 - t_last >= (tty ? 0.5 : s->p.progress_interval)) {
-      t_last = t2;
-      const double sps = (double)(s->step - step_start) / (t2 - t_start);
-      char eta[32];
-      fmt_hms((double)(L->total - s->step) / sps, eta, sizeof eta);
-      tb_measure_bed(&s->g, s->radius, s->half_len, &bed);
-      fprintf(stderr,
-              "%srotation %.2f/%.2f  %.0f steps/s  %.3g particle-steps/s  ETA %s  "
-              "overlap %.2f%%  KE %.3g J%s",
-              tty ? "\r" : "", tb_sim_time(s) / period, L->total * s->dt / period, sps,
-              sps * (double)s->g.n, eta, 100 * s->max_overlap_ratio, bed.ke_trans + bed.ke_rot,
-              tty ? "   " : "\n");
-    }
-  }
-  if (tty) fprintf(stderr, "\n");
-  return 0;
 }
 
 static char *text_of_params(const tb_params *p) {
@@ -175,239 +82,257 @@ static char *text_of_report(const tb_params *p, const tb_contact_model *model,
   return t;
 }
 
-int tb_cmd_run(int argc, char **argv) {
-  tb_err err;
-  tb_err_clear(&err);
-  cli c;
-  tb_profile prof;
-  tb_state_run run;
-  memset(&run, 0, sizeof run);
-  if (tb_cli_parse(argc, argv, 1, &c, &err)) return tb_cli_fail(&err, "run");
-  if (c.restart) {
-    tb_cli_watchdog(TB_CLI_READ_LIMIT_S, c.restart);
-    if (tb_state_read_params(c.restart, &prof, &err) || tb_state_read_run(c.restart, &run, &err))
-      return tb_cli_fail(&err, "run");
+/* The options, then the profile: a checkpoint's own (--restart, with its run's position) or the
+ * profile file with the --set assignments. */
+static int read_inputs(run_setup *r, int argc, char **argv, tb_err *err) {
+  if (tb_cli_parse(argc, argv, 1, &r->c, err)) return -1;
+  if (r->c.restart) {
+    tb_cli_watchdog(TB_CLI_READ_LIMIT_S, r->c.restart);
+    if (tb_state_read_params(r->c.restart, &r->prof, err) ||
+        tb_state_read_run(r->c.restart, &r->resume, err))
+      return -1;
     tb_cli_watchdog(0, NULL);
-  } else if (tb_cli_load_profile(&c, &prof, &err)) {
-    return tb_cli_fail(&err, "run");
+    return 0;
   }
-  const tb_params *p = &prof.p;
-  /* output OUTPUT.h5 (default: the profile's stem + .h5 here), OUTPUT.xmf, OUTPUT.ckpt */
-  char out_path[1024], ckpt_path[1100];
-  if (c.out)
-    snprintf(out_path, sizeof out_path, "%s", c.out);
-  else if (c.restart)
-    snprintf(out_path, sizeof out_path, "%s", run.output);
+  return tb_cli_load_profile(&r->c, &r->prof, err);
+}
+
+/* OUTPUT.h5 (default: the profile's stem + .h5 here; a restart's: its run's), OUTPUT.ckpt */
+static void name_outputs(run_setup *r) {
+  const cli *c = &r->c;
+  char *out = r->out_path, *ckpt = r->ckpt_path;
+  const size_t nout = sizeof r->out_path, nckpt = sizeof r->ckpt_path;
+  if (c->out)
+    snprintf(out, nout, "%s", c->out);
+  else if (c->restart)
+    snprintf(out, nout, "%s", r->resume.output);
   else {
-    const char *b = strrchr(c.profile, '/');
-    b = b ? b + 1 : c.profile;
-    snprintf(out_path, sizeof out_path, "%s", b);
-    char *dot = strrchr(out_path, '.');
-    if (dot && dot != out_path) *dot = '\0';
-    strncat(out_path, ".h5", sizeof out_path - strlen(out_path) - 1);
+    const char *b = strrchr(c->profile, '/');
+    b = b ? b + 1 : c->profile;
+    snprintf(out, nout, "%s", b);
+    char *dot = strrchr(out, '.');
+    if (dot && dot != out) *dot = '\0';
+    strncat(out, ".h5", nout - strlen(out) - 1);
   }
-  snprintf(ckpt_path, sizeof ckpt_path, "%s", out_path);
-  {
-    char *dot = strrchr(ckpt_path, '.'), *slash = strrchr(ckpt_path, '/');
-    if (dot && (!slash || dot > slash) && strcmp(dot, ".h5") == 0) *dot = '\0';
-    strncat(ckpt_path, ".ckpt", sizeof ckpt_path - strlen(ckpt_path) - 1);
+  snprintf(ckpt, nckpt, "%s", out);
+  char *dot = strrchr(ckpt, '.'), *slash = strrchr(ckpt, '/');
+  if (dot && (!slash || dot > slash) && strcmp(dot, ".h5") == 0) *dot = '\0';
+  strncat(ckpt, ".ckpt", nckpt - strlen(ckpt) - 1);
+}
+
+/* An output that would be overwritten, a record that is missing or is the output, a restart
+ * whose output is gone: refused before anything is set up. */
+static int refuse_paths(const run_setup *r, tb_err *err) {
+  const cli *c = &r->c;
+  const char *out_path = r->out_path;
+  if ((!c->restart || c->record) && !c->force && exists(out_path))
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s exists: refusing to overwrite it; give --force, another "
+                      "-o, or continue it with --restart %s",
+                      out_path, r->ckpt_path),
+           -1;
+  if (c->record && !exists(c->record))
+    return tb_err_add(err, TB_EXIT_INPUT, "%s: no such record (--record)", c->record), -1;
+  if (c->record && strcmp(c->record, out_path) == 0)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "-o %s is the record itself: give the continued run a new output", out_path),
+           -1;
+  if (c->restart && !c->record && !exists(out_path))
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: the output of the checkpoint's run is missing (give -o if it moved, or "
+                      "--record RECORD.h5 -o NEW.h5 to continue from its compact record)",
+                      out_path),
+           -1;
+  return 0;
+}
+
+/* The grains of --from or of the checkpoint into bed (a restart sets up from its checkpoint's
+ * grains too: the bed of a --from run need not be the profile's scene), or the profile's scene's
+ * counts; either way r->count. */
+static int read_bed(run_setup *r, tb_bed *bed, tb_err *err) {
+  const char *bed_path = r->c.from ? r->c.from : r->c.restart;
+  if (!bed_path) return tb_scene_count(&r->prof.p, r->count, err);
+  tb_cli_watchdog(TB_CLI_READ_LIMIT_S, bed_path);
+  if (tb_bed_read(bed, bed_path, r->c.snapshot, err)) return -1;
+  tb_cli_watchdog(0, NULL);
+  for (size_t i = 0; i < bed->n; i++)
+    r->count[bed->species[i] < TB_NSPECIES ? bed->species[i] : 0]++;
+  return 0;
+}
+
+/* The simulation from the bed (a new run from it: the profile's settings, the bed's grains;
+ * bed.h) or the profile's scene, then the checkpoint's state over it; the bed is freed. On
+ * failure nothing is left to free in s. */
+static int set_up_sim(const run_setup *r, tb_sim *s, tb_bed *bed, tb_err *err) {
+  const tb_params *p = &r->prof.p;
+  const int init =
+      r->c.from || r->c.restart ? tb_sim_init_bed(s, p, bed, err) : tb_sim_init(s, p, err);
+  tb_bed_free(bed);
+  if (init) return -1;
+  if ((r->c.restart && tb_state_read(s, r->c.restart, err)) ||
+      tb_report_check_dt(p, &s->model, err)) {
+    tb_sim_free(s);
+    return -1;
   }
-  if ((!c.restart || c.record) && !c.force && exists(out_path)) {
-    tb_err_add(&err, TB_EXIT_INPUT,
-               "%s exists: refusing to overwrite it; give --force, another "
-               "-o, or continue it with --restart %s",
-               out_path, ckpt_path);
-    return tb_cli_fail(&err, "run");
-  }
-  if (c.record && !exists(c.record)) {
-    tb_err_add(&err, TB_EXIT_INPUT, "%s: no such record (--record)", c.record);
-    return tb_cli_fail(&err, "run");
-  }
-  if (c.record && strcmp(c.record, out_path) == 0) {
-    tb_err_add(&err, TB_EXIT_INPUT,
-               "-o %s is the record itself: give the continued run a new output", out_path);
-    return tb_cli_fail(&err, "run");
-  }
-  if (c.restart && !c.record && !exists(out_path)) {
-    tb_err_add(&err, TB_EXIT_INPUT,
-               "%s: the output of the checkpoint's run is missing (give -o if it moved, or "
-               "--record RECORD.h5 -o NEW.h5 to continue from its compact record)",
-               out_path);
-    return tb_cli_fail(&err, "run");
-  }
-  if (c.threads > 0) omp_set_num_threads(c.threads);
-  char pinning[1024];
-  int analysis_core = -1;
-  tb_topology_bind_threads(omp_get_max_threads(), c.bind, pinning, sizeof pinning, &analysis_core);
-  size_t count[TB_NSPECIES] = {0, 0};
-  tb_bed bed0; /* the grains of --from or of the checkpoint */
-  memset(&bed0, 0, sizeof bed0);
-  /* a new run from a bed: the profile's settings, the bed's grains (bed.h); a restart sets up
-   * from its checkpoint's grains too (the bed of a --from run need not be the profile's scene) */
-  const char *bed_path = c.from ? c.from : c.restart;
-  if (bed_path) {
-    tb_cli_watchdog(TB_CLI_READ_LIMIT_S, bed_path);
-    if (tb_bed_read(&bed0, bed_path, c.snapshot, &err)) return tb_cli_fail(&err, "run");
-    tb_cli_watchdog(0, NULL);
-    for (size_t i = 0; i < bed0.n; i++)
-      count[bed0.species[i] < TB_NSPECIES ? bed0.species[i] : 0]++;
-  } else if (tb_scene_count(p, count, &err)) {
-    return tb_cli_fail(&err, "run");
-  }
-  tb_sim *s = malloc(sizeof *s);
-  tb_insitu *ins = malloc(sizeof *ins);
-  tb_output *out = malloc(sizeof *out);
-  if (!s || !ins || !out) return fprintf(stderr, "tumble run: out of memory\n"), TB_EXIT_INPUT;
-  fprintf(stderr, "tumble run: %s%s\n", c.restart ? "continuing " : "",
-          c.restart ? c.restart : c.profile);
-  if (c.from)
-    fprintf(stderr, "tumble run: starting from the bed in %s (%s, %zu grains, its t = %.6g s; time "
-            "and x0 start anew)\n", c.from, bed0.kind, bed0.n, bed0.time);
-  int rc = 0;
-  const int init = bed_path ? tb_sim_init_bed(s, p, &bed0, &err) : tb_sim_init(s, p, &err);
-  tb_bed_free(&bed0);
-  if (init || (c.restart && tb_state_read(s, c.restart, &err)) ||
-      tb_report_check_dt(p, &s->model, &err)) {
-    rc = tb_cli_fail(&err, "run");
-    if (!init) tb_sim_free(s);
-    free(s), free(ins), free(out);
-    return rc;
-  }
-  tb_report_print(p, &s->model, count, stderr);
-  const double period = p->rotation_rate > 0 ? 1.0 / p->rotation_rate : 1.0; /* s per rotation */
-  run_loop L = {0};
-  if (c.steps > 0)
-    L.total = c.steps;
-  else if (c.rotations > 0)
-    L.total = (long)llround(c.rotations * period / s->dt);
-  else if (c.restart)
-    L.total = run.total_steps;
-  else
-    L.total = (long)llround(p->rotations * period / s->dt);
-  L.sample_every = every(p->sample_interval, period, s->dt);
-  L.snap_every = every(p->snapshot_interval, period, s->dt);
-  L.ckpt_every = every(p->checkpoint_interval, period, s->dt);
-  L.ckpt_wall = p->checkpoint_wall;
-  L.ckpt_path = ckpt_path;
-  L.analysis = c.restart ? run.analysis : p->analysis;
-  if (c.restart) {
-    L.next_sample = run.next_sample;
-    L.next_snap = run.next_snapshot;
-  } else {
-    L.next_sample = 0;
-    L.next_snap = L.snap_every == LONG_MAX ? LONG_MAX : 0;
-  }
-  L.last_sample = L.next_sample - L.sample_every;
-  L.last_snap = L.snap_every == LONG_MAX ? -1 : L.next_snap - L.snap_every;
-  L.next_ckpt = L.ckpt_every == LONG_MAX ? LONG_MAX : (s->step / L.ckpt_every + 1) * L.ckpt_every;
-  run.total_steps = L.total;
-  run.analysis = L.analysis;
-  snprintf(run.output, sizeof run.output, "%s", out_path);
+  return 0;
+}
+
+/* The driver's schedule: the profile's (or the checkpoint's run's), to --steps, --rotations, the
+ * checkpoint's end or the profile's rotations. */
+static void plan_drive(run_setup *r, tb_sim *s, tb_insitu *ins, tb_drive *d) {
+  const cli *c = &r->c;
+  memset(d, 0, sizeof *d);
+  tb_drive_schedule(d, s, c->restart ? &r->resume : NULL);
+  if (c->steps > 0)
+    d->total = c->steps;
+  else if (c->rotations > 0)
+    d->total = tb_drive_rotation_steps(s, c->rotations);
+  d->sim = s;
+  d->insitu = ins;
+  d->output_path = r->out_path;
+  d->ckpt_path = r->ckpt_path;
+  d->stop = &stop_signal;
+}
+
+static void print_plan(const run_setup *r, const tb_drive *d, double period) {
+  const tb_sim *s = d->sim;
   fprintf(stderr,
           "run:     steps %ld to %ld (%.3g rotations), %d threads, output %s (analysis %s, "
           "sample every %ld steps, snapshot every %ld), checkpoints %s\n",
-          s->step, L.total, L.total * s->dt / period, omp_get_max_threads(), out_path,
-          L.analysis ? "on its own thread" : "off", L.sample_every,
-          L.snap_every == LONG_MAX ? 0 : L.snap_every, ckpt_path);
-  fprintf(stderr, "pinning: %s\n", pinning);
+          s->step, d->total, d->total * s->dt / period, omp_get_max_threads(), r->out_path,
+          d->analysis ? "on its own thread" : "off", d->sample_every,
+          d->snap_every == LONG_MAX ? 0 : d->snap_every, r->ckpt_path);
+  fprintf(stderr, "pinning: %s\n", r->pinning);
   fprintf(stderr, "waiting: OMP_WAIT_POLICY=%s GOMP_SPINCOUNT=%s%s\n",
           getenv("OMP_WAIT_POLICY") ? getenv("OMP_WAIT_POLICY") : "unset",
           getenv("GOMP_SPINCOUNT") ? getenv("GOMP_SPINCOUNT") : "unset (libgomp: 300000)",
           getenv("TUMBLE_OMP_WAIT") ? "" : " (tumble sets 1000 unless you choose: main.c)");
-  /* output and analysis thread */
-  if (tb_insitu_init(ins, s, TB_RING_BUFFERS, &err)) {
-    rc = tb_cli_fail(&err, "run");
-    goto done_sim;
+}
+
+/* A new output with the profile and the derived table as attributes (meta's paths: where the
+ * profile and the bed came from). */
+static int create_output(const run_setup *r, const tb_sim *s, tb_insitu *ins, tb_output *out,
+                         const char *profile_path, const char *bed_path, tb_err *err) {
+  const tb_params *p = &r->prof.p;
+  char *ptext = text_of_params(p), *dtext = text_of_report(p, &s->model, r->count);
+  tb_output_meta meta = {profile_path, ptext, dtext, omp_get_max_threads(), bed_path};
+  const int rc = tb_output_create(out, r->out_path, s, &ins->an, &meta, err);
+  free(ptext), free(dtext);
+  return rc;
+}
+
+/* The output the analysis thread writes: a new one; for --restart the run's own, cut back to the
+ * checkpoint's rows; for --restart --record a new one holding the record's rows up to the
+ * checkpoint, no snapshots. Sets the rows the analysis starts from. */
+static int open_output(const run_setup *r, const tb_sim *s, tb_insitu *ins, tb_output *out,
+                       tb_err *err) {
+  const cli *c = &r->c;
+  const tb_state_run *run = &r->resume;
+  if (c->record) {
+    if (create_output(r, s, ins, out, c->restart, c->restart, err) ||
+        tb_output_seed(out, c->record, run->samples, err))
+      return -1;
+    ins->samples = run->samples, ins->snapshots = 0;
+  } else if (c->restart) {
+    ins->samples = run->samples, ins->snapshots = run->snapshots;
+    if (tb_output_open_append(out, r->out_path, s, &ins->an, run->samples, run->snapshots, err))
+      return -1;
+  } else if (create_output(r, s, ins, out, c->profile, c->from, err)) {
+    return -1;
   }
-  if (c.record) { /* a new output holding the record's rows up to the checkpoint, no snapshots */
-    char *ptext = text_of_params(p), *dtext = text_of_report(p, &s->model, count);
-    tb_output_meta meta = {c.restart, ptext, dtext, omp_get_max_threads(), c.restart};
-    int orc = tb_output_create(out, out_path, s, &ins->an, &meta, &err) ||
-              tb_output_seed(out, c.record, run.samples, &err);
-    free(ptext), free(dtext);
-    if (orc) {
-      rc = tb_cli_fail(&err, "run");
-      goto done_ins;
-    }
-    ins->samples = run.samples, ins->snapshots = 0;
-    run.snapshots = 0;
-  } else if (c.restart) {
-    ins->samples = run.samples, ins->snapshots = run.snapshots;
-    if (tb_output_open_append(out, out_path, s, &ins->an, run.samples, run.snapshots, &err)) {
-      rc = tb_cli_fail(&err, "run");
-      goto done_ins;
-    }
-  } else {
-    char *ptext = text_of_params(p), *dtext = text_of_report(p, &s->model, count);
-    tb_output_meta meta = {c.profile, ptext, dtext, omp_get_max_threads(), c.from};
-    int orc = tb_output_create(out, out_path, s, &ins->an, &meta, &err);
-    free(ptext), free(dtext);
-    if (orc) {
-      rc = tb_cli_fail(&err, "run");
-      goto done_ins;
-    }
-  }
-  ins->core = analysis_core;
-  if (L.analysis && tb_insitu_start(ins, out, &err)) {
-    rc = tb_cli_fail(&err, "run");
-    tb_output_close(out, &err);
-    goto done_ins;
-  }
+  return 0;
+}
+
+/* The progress line: on a terminal rewritten in place twice a second, otherwise one line every
+ * run.progress_interval seconds. */
+typedef struct progress {
+  int tty;
+  double interval, last; /* s, between lines and of the last one (since the drive's start) */
+  double period;         /* s per rotation */
+} progress;
+
+static void progress_line(const tb_drive_progress *pr, void *ctx) {
+  progress *g = ctx;
+  const tb_sim *s = pr->sim;
+  if (!(pr->elapsed - g->last >= g->interval)) return;
+  g->last = pr->elapsed;
+  const double sps = (double)(s->step - pr->step_start) / pr->elapsed;
+  char eta[32];
+  fmt_hms((double)(pr->total - s->step) / sps, eta, sizeof eta);
+  tb_bed_state bed;
+  tb_measure_bed(&s->g, s->radius, s->half_len, &bed);
+  fprintf(stderr,
+          "%srotation %.2f/%.2f  %.0f steps/s  %.3g particle-steps/s  ETA %s  "
+          "overlap %.2f%%  KE %.3g J%s",
+          g->tty ? "\r" : "", tb_sim_time(s) / g->period, pr->total * s->dt / g->period, sps,
+          sps * (double)s->g.n, eta, 100 * s->max_overlap_ratio, bed.ke_trans + bed.ke_rot,
+          g->tty ? "   " : "\n");
+}
+
+/* The drive under SIGINT and SIGTERM handlers that raise its stop flag; then the analysis
+ * thread stopped and the output closed (their errors into sum->end_err). */
+static int drive(tb_drive *d, tb_insitu *ins, tb_output *out, double period, tb_drive_summary *sum,
+                 tb_err *err) {
+  progress g = {isatty(fileno(stderr)), 0, 0, period};
+  g.interval = g.tty ? 0.5 : d->sim->p.progress_interval;
+  d->progress = progress_line;
+  d->progress_ctx = &g;
   struct sigaction sa, old_int, old_term;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
-  const double t_start = now_s();
-  const long step_start = s->step;
-  const int run_rc = run_steps(s, ins, &run, &L, &stop_signal, period, &err);
-  const double el = now_s() - t_start;
-  /* the end: checkpoint (with the rows the output holds), then the last state as an extra sample
-   * and snapshot, which a restart cuts off again */
-  tb_err cerr;
-  tb_err_clear(&cerr);
-  int ckpt_ok = 0;
-  if (run_rc == 0)
-    ckpt_ok = checkpoint(s, ins, &run, L.next_sample, L.next_snap, ckpt_path, &cerr) == 0;
-  if (L.analysis) {
-    int what = (L.last_sample != s->step ? TB_SNAP_SAMPLE : 0) |
-               (L.last_snap != s->step ? TB_SNAP_GRAINS : 0);
-    if (what) tb_insitu_push(ins, s, what);
-  }
-  tb_insitu_stop(ins, &cerr);
-  tb_output_close(out, &cerr);
+  const int rc = tb_run_drive(d, sum, err);
+  if (g.tty && rc == 0) fprintf(stderr, "\n");
+  tb_insitu_stop(ins, &sum->end_err);
+  tb_output_close(out, &sum->end_err);
   sigaction(SIGINT, &old_int, NULL);
   sigaction(SIGTERM, &old_term, NULL);
-  if (cerr.count) fprintf(stderr, "tumble run: %s\n", cerr.msg);
-  if (run_rc) {
-    rc = err.code ? err.code : TB_EXIT_GUARD;
-    fprintf(stderr, "tumble run: stopped: %s\n", err.msg);
-    if (strstr(err.msg, "HDF5 error") || cerr.count) {
-      struct stat st;
-      const int have_ckpt = stat(ckpt_path, &st) == 0;
+  return rc;
+}
+
+/* Why the run stopped, if it did, and what to do next; returns the exit code. */
+static int report_stop(const run_setup *r, const tb_sim *s, int drive_rc,
+                       const tb_drive_summary *sum, const tb_err *err) {
+  const tb_err *cerr = &sum->end_err;
+  int rc = 0;
+  if (cerr->count) fprintf(stderr, "tumble run: %s\n", cerr->msg);
+  if (drive_rc) {
+    rc = err->code ? err->code : TB_EXIT_GUARD;
+    fprintf(stderr, "tumble run: stopped: %s\n", err->msg);
+    if (strstr(err->msg, "HDF5 error") || cerr->count) {
       fprintf(stderr,
               "tumble run: the output could not be written (a full disk or a file-size limit?): "
               "%s holds the samples up to its last flush; %s. Once there is space: tumble run "
               "--restart %s (it repairs the output and continues; tumble repair %s makes it "
               "readable by h5dump meanwhile)\n",
-              out_path,
-              have_ckpt ? "the last checkpoint is intact" : "no checkpoint was written yet",
-              ckpt_path, out_path);
+              r->out_path,
+              exists(r->ckpt_path) ? "the last checkpoint is intact"
+                                   : "no checkpoint was written yet",
+              r->ckpt_path, r->out_path);
     } else {
       fprintf(stderr, "tumble run: the time series and the state at the stop are in %s\n",
-              out_path);
+              r->out_path);
     }
   } else if (stop_signal) {
     fprintf(stderr,
             "tumble run: stopped by signal %d at step %ld; %s; continue with: tumble run "
             "--restart %s\n",
-            (int)stop_signal, s->step, ckpt_ok ? "checkpoint written" : "NO CHECKPOINT", ckpt_path);
+            (int)stop_signal, s->step,
+            sum->checkpoint_written ? "checkpoint written" : "NO CHECKPOINT", r->ckpt_path);
   }
-  if (cerr.count && !rc) rc = TB_EXIT_INPUT;
+  if (cerr->count && !rc) rc = TB_EXIT_INPUT;
+  return rc;
+}
+
+static void print_summary(const run_setup *r, const tb_sim *s, const tb_insitu *ins,
+                          const tb_output *out, int analysis, double period,
+                          const tb_drive_summary *sum) {
   tb_bed_state bed;
   tb_measure_bed(&s->g, s->radius, s->half_len, &bed);
-  const double steps_done = (double)(s->step - step_start);
+  const double el = sum->wall_s;
+  const double steps_done = (double)(s->step - sum->step_start);
   fprintf(stderr,
           "summary: %ld steps, t = %.4g s (%.3g rotations) in %.1f s: %.4g steps/s, %.4g "
           "particle-steps/s (%.4g per thread on %d threads)\n",
@@ -438,13 +363,91 @@ int tb_cmd_run(int argc, char **argv) {
           "spent %.3g s (%.2f%% of the run) copying snapshots, waited %.3g s for a free "
           "buffer (%ld times) and %.3g s for checkpoints; analysis thread CPU %.3g s; "
           "checkpoint %s\n",
-          out_path, (long long)out->nsamples, (long long)out->nsnaps, L.analysis ? "thread" : "off",
-          ins->ring.copy_s, 100 * ins->ring.copy_s / el, ins->ring.wait_s, ins->ring.waits,
-          ins->drain_s, ins->cpu_s, ckpt_ok ? ckpt_path : "not written");
-done_ins:
+          r->out_path, (long long)out->nsamples, (long long)out->nsnaps,
+          analysis ? "thread" : "off", ins->ring.copy_s, 100 * ins->ring.copy_s / el,
+          ins->ring.wait_s, ins->ring.waits, ins->drain_s, ins->cpu_s,
+          sum->checkpoint_written ? r->ckpt_path : "not written");
+}
+
+/* Set up the output and the analysis thread over the simulation, drive the run, say how it went;
+ * returns the exit code. */
+static int run_sim(run_setup *r, tb_sim *s, tb_insitu *ins, tb_output *out) {
+  tb_err err;
+  tb_err_clear(&err);
+  const tb_params *p = &r->prof.p;
+  tb_report_print(p, &s->model, r->count, stderr);
+  const double period = p->rotation_rate > 0 ? 1.0 / p->rotation_rate : 1.0; /* s per rotation */
+  tb_drive d;
+  plan_drive(r, s, ins, &d);
+  print_plan(r, &d, period);
+  if (tb_insitu_init(ins, s, TB_RING_BUFFERS, &err)) return tb_cli_fail(&err, "run");
+  int rc = 0;
+  if (open_output(r, s, ins, out, &err)) {
+    rc = tb_cli_fail(&err, "run");
+  } else {
+    ins->core = r->analysis_core;
+    if (d.analysis && tb_insitu_start(ins, out, &err)) {
+      rc = tb_cli_fail(&err, "run");
+      tb_output_close(out, &err);
+    } else {
+      tb_drive_summary sum;
+      const int drive_rc = drive(&d, ins, out, period, &sum, &err);
+      rc = report_stop(r, s, drive_rc, &sum, &err);
+      print_summary(r, s, ins, out, d.analysis, period, &sum);
+    }
+  }
   tb_insitu_free(ins);
-done_sim:
-  tb_sim_free(s);
+  return rc;
+}
+
+/* Everything that can be refused before a simulation is built: the options, the profile, the
+ * paths, the bed; the threads are set and pinned. */
+static int prepare(run_setup *r, tb_bed *bed, int argc, char **argv, tb_err *err) {
+  if (read_inputs(r, argc, argv, err)) return -1;
+  name_outputs(r);
+  if (refuse_paths(r, err)) return -1;
+  if (r->c.threads > 0) omp_set_num_threads(r->c.threads);
+  r->analysis_core = -1;
+  tb_topology_bind_threads(omp_get_max_threads(), r->c.bind, r->pinning, sizeof r->pinning,
+                           &r->analysis_core);
+  return read_bed(r, bed, err);
+}
+
+/* The simulation from the bed or the profile, then the run; returns the exit code. */
+static int simulate(run_setup *r, tb_bed *bed) {
+  tb_err err;
+  tb_err_clear(&err);
+  tb_sim *s = malloc(sizeof *s);
+  tb_insitu *ins = malloc(sizeof *ins);
+  tb_output *out = malloc(sizeof *out);
+  if (!s || !ins || !out) return fprintf(stderr, "tumble run: out of memory\n"), TB_EXIT_INPUT;
+  fprintf(stderr, "tumble run: %s%s\n", r->c.restart ? "continuing " : "",
+          r->c.restart ? r->c.restart : r->c.profile);
+  if (r->c.from)
+    fprintf(stderr,
+            "tumble run: starting from the bed in %s (%s, %zu grains, its t = %.6g s; time "
+            "and x0 start anew)\n",
+            r->c.from, bed->kind, bed->n, bed->time);
+  int rc;
+  if (set_up_sim(r, s, bed, &err)) {
+    rc = tb_cli_fail(&err, "run");
+  } else {
+    rc = run_sim(r, s, ins, out);
+    tb_sim_free(s);
+  }
   free(s), free(ins), free(out);
+  return rc;
+}
+
+int tb_cmd_run(int argc, char **argv) {
+  tb_err err;
+  tb_err_clear(&err);
+  run_setup *r = calloc(1, sizeof *r);
+  if (!r) return fprintf(stderr, "tumble run: out of memory\n"), TB_EXIT_INPUT;
+  tb_bed bed0; /* the grains of --from or of the checkpoint */
+  memset(&bed0, 0, sizeof bed0);
+  const int rc =
+      prepare(r, &bed0, argc, argv, &err) ? tb_cli_fail(&err, "run") : simulate(r, &bed0);
+  free(r);
   return rc;
 }

@@ -25,7 +25,23 @@ typedef struct run_stat {
   double busy[64], wait[64]; /* s per step, per thread: working in the step's pass, waiting */
   double speed[64];          /* per thread: relative speed the partition used at the end */
   int part[65];              /* the thread ranges of x-blocks at the end */
+  long builds;               /* list builds during the run */
 } run_stat;
+
+/* The command line of tumble bench. */
+typedef struct bench_opts {
+  const char *profile, *json, *lammps, *sets[64];
+  int nsets, threads[64], nthr, repeat, bind;
+  long steps;
+  double settle; /* rotations */
+} bench_opts;
+
+/* One thread count's runs summed up: the median run's numbers. */
+typedef struct bench_row {
+  double med, min, max; /* particle-steps/s */
+  double per_core, eff;
+  const run_stat *mid; /* the run closest to the median: its phase times */
+} bench_row;
 
 static int cmp_d(const void *a, const void *b) {
   const double x = *(const double *)a, y = *(const double *)b;
@@ -76,11 +92,27 @@ static void usage_bench(void) {
                   "[--set section.key=value]...\n");
 }
 
-int tb_cmd_bench(int argc, char **argv) {
-  const char *profile = NULL, *json = NULL, *lammps = NULL, *sets[64];
-  int nsets = 0, threads[64], nthr = 0, repeat = 3, bind = TB_BIND_CORES;
-  long steps = 2000;
-  double settle = 1.0;
+/* --threads 1,2,4 into o->threads; 0 or the exit code */
+static int parse_threads(bench_opts *o, const char *v) {
+  char buf[256];
+  snprintf(buf, sizeof buf, "%s", v);
+  for (char *tok = strtok(buf, ","); tok && o->nthr < 64; tok = strtok(NULL, ",")) {
+    char *end;
+    long t = strtol(tok, &end, 10);
+    if (*end || t < 1 || t > 4096) {
+      fprintf(stderr, "tumble bench: --threads '%s': expected a list like 1,2,4\n", v);
+      return TB_EXIT_INPUT;
+    }
+    o->threads[o->nthr++] = (int)t;
+  }
+  return 0;
+}
+
+/* The options (every one takes a value) and the profile; 0 or the exit code. Without --threads:
+ * 1 and every processor. */
+static int parse_bench(int argc, char **argv, bench_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->repeat = 3, o->bind = TB_BIND_CORES, o->steps = 2000, o->settle = 1.0;
   for (int i = 2; i < argc; i++) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
     if (a[0] == '-' && !v) {
@@ -88,237 +120,260 @@ int tb_cmd_bench(int argc, char **argv) {
       return TB_EXIT_INPUT;
     }
     if (strcmp(a, "--threads") == 0) {
-      char buf[256];
-      snprintf(buf, sizeof buf, "%s", v);
-      for (char *tok = strtok(buf, ","); tok && nthr < 64; tok = strtok(NULL, ",")) {
-        char *end;
-        long t = strtol(tok, &end, 10);
-        if (*end || t < 1 || t > 4096) {
-          fprintf(stderr, "tumble bench: --threads '%s': expected a list like 1,2,4\n", v);
-          return TB_EXIT_INPUT;
-        }
-        threads[nthr++] = (int)t;
-      }
+      if (parse_threads(o, v)) return TB_EXIT_INPUT;
       i++;
     } else if (strcmp(a, "--steps") == 0) {
-      steps = strtol(v, NULL, 10), i++;
-      if (steps < 1) return fprintf(stderr, "tumble bench: --steps must be >= 1\n"), TB_EXIT_INPUT;
+      o->steps = strtol(v, NULL, 10), i++;
+      if (o->steps < 1)
+        return fprintf(stderr, "tumble bench: --steps must be >= 1\n"), TB_EXIT_INPUT;
     } else if (strcmp(a, "--repeat") == 0) {
-      repeat = (int)strtol(v, NULL, 10), i++;
-      if (repeat < 1 || repeat > 1000)
+      o->repeat = (int)strtol(v, NULL, 10), i++;
+      if (o->repeat < 1 || o->repeat > 1000)
         return fprintf(stderr, "tumble bench: --repeat must be in [1, 1000]\n"), TB_EXIT_INPUT;
     } else if (strcmp(a, "--settle") == 0) {
-      settle = strtod(v, NULL), i++;
-      if (!(settle >= 0))
+      o->settle = strtod(v, NULL), i++;
+      if (!(o->settle >= 0))
         return fprintf(stderr, "tumble bench: --settle must be >= 0\n"), TB_EXIT_INPUT;
     } else if (strcmp(a, "--json") == 0) {
-      json = v, i++;
+      o->json = v, i++;
     } else if (strcmp(a, "--write-lammps") == 0) {
-      lammps = v, i++;
+      o->lammps = v, i++;
     } else if (strcmp(a, "--bind") == 0) {
-      bind = tb_bind_parse(v), i++;
-      if (bind < 0) return fprintf(stderr, "tumble bench: --bind cores|none\n"), TB_EXIT_INPUT;
+      o->bind = tb_bind_parse(v), i++;
+      if (o->bind < 0) return fprintf(stderr, "tumble bench: --bind cores|none\n"), TB_EXIT_INPUT;
     } else if (strcmp(a, "--set") == 0) {
-      if (nsets < 64) sets[nsets++] = v;
+      if (o->nsets < 64) o->sets[o->nsets++] = v;
       i++;
     } else if (a[0] == '-') {
       fprintf(stderr, "tumble bench: unknown option '%s'\n", a);
       usage_bench();
       return TB_EXIT_INPUT;
     } else {
-      profile = a;
+      o->profile = a;
     }
   }
-  if (!profile) return usage_bench(), TB_EXIT_INPUT;
-  if (nthr == 0) {
-    threads[nthr++] = 1;
-    if (omp_get_num_procs() > 1) threads[nthr++] = omp_get_num_procs();
+  if (!o->profile) return usage_bench(), TB_EXIT_INPUT;
+  if (o->nthr == 0) {
+    o->threads[o->nthr++] = 1;
+    if (omp_get_num_procs() > 1) o->threads[o->nthr++] = omp_get_num_procs();
   }
-  tb_err err;
-  tb_err_clear(&err);
-  cli c;
-  memset(&c, 0, sizeof c);
-  c.profile = profile;
-  c.nsets = nsets;
-  for (int k = 0; k < nsets; k++)
-    c.sets[k] = sets[k];
-  tb_profile prof;
-  if (tb_cli_load_profile(&c, &prof, &err)) return tb_cli_fail(&err, "bench");
-  tb_topology_summary topo;
-  tb_topology_summary_get(&topo);
-  tb_sim *s = malloc(sizeof *s);
-  tb_grains bed;
-  if (!s || tb_sim_init(s, &prof.p, &err)) return tb_cli_fail(&err, "bench");
-  /* settle: on the largest thread count (the bed is the same on any count) */
-  int tmax = 1;
-  for (int k = 0; k < nthr; k++)
-    tmax = threads[k] > tmax ? threads[k] : tmax;
-  char pin[2048];
-  tb_topology_bind_threads(tmax, bind, pin, sizeof pin, NULL);
-  omp_set_num_threads(tmax);
-  const long settle_steps = (long)llround(settle / prof.p.rotation_rate / s->dt);
-  fprintf(stderr,
-          "bench: %s, %zu grains, dt %.4g s; settled bed: %.3g rotations (%ld steps, "
-          "deterministic on any thread count) on %d threads\n",
-          profile, s->g.n, s->dt, settle, settle_steps, tmax);
-  const uint64_t key = bed_key(&prof.p, settle_steps, s->g.n);
-  char cache[600] = "";
+  return 0;
+}
+
+/* ~/.cache/tumble/bed-KEY.state.h5 into cache ("" without a home) */
+static void cache_path(uint64_t key, char *cache, size_t len) {
+  cache[0] = '\0';
   const char *home = getenv("HOME");
-  if (home) {
-    char dir[520];
-    snprintf(dir, sizeof dir, "%s/.cache", home);
-    mkdir(dir, 0755);
-    snprintf(dir, sizeof dir, "%s/.cache/tumble", home);
-    mkdir(dir, 0755);
-    snprintf(cache, sizeof cache, "%s/bed-%016llx.state.h5", dir, (unsigned long long)key);
-  }
-  tb_err cerr;
+  if (!home) return;
+  char dir[520];
+  snprintf(dir, sizeof dir, "%s/.cache", home);
+  mkdir(dir, 0755);
+  snprintf(dir, sizeof dir, "%s/.cache/tumble", home);
+  mkdir(dir, 0755);
+  snprintf(cache, len, "%s/bed-%016llx.state.h5", dir, (unsigned long long)key);
+}
+
+/* s (just set up from the profile) settled for settle_steps, or read from the cache of an earlier
+ * settle (a damaged or foreign file: settled again); the result cached. 0 or the exit code. */
+static int settle_bed(tb_sim *s, const tb_params *p, long settle_steps) {
+  tb_err err, cerr;
+  tb_err_clear(&err);
   tb_err_clear(&cerr);
+  char cache[600];
+  cache_path(bed_key(p, settle_steps, s->g.n), cache, sizeof cache);
   struct stat st_cache;
   const int cached = cache[0] && stat(cache, &st_cache) == 0;
   if (cached && tb_state_read(s, cache, &cerr) == 0 && s->step == settle_steps) {
     fprintf(stderr, "bench: settled bed read from the cache %s\n", cache);
-  } else {
-    if (cached) { /* a damaged or foreign file: start from the profile again */
-      fprintf(stderr, "bench: cache %s not used (%s); settling again\n", cache,
-              cerr.count ? cerr.msg : "another step");
-      tb_sim_free(s);
-      if (tb_sim_init(s, &prof.p, &err)) return tb_cli_fail(&err, "bench");
-    }
-    double t0 = omp_get_wtime();
-    if (tb_sim_run(s, settle_steps, &err)) return tb_cli_fail(&err, "bench");
-    fprintf(stderr, "bench: settled in %.1f s\n", omp_get_wtime() - t0);
-    tb_err_clear(&cerr);
-    if (cache[0] && tb_state_write(s, cache, &cerr) == 0)
-      fprintf(stderr, "bench: cached as %s\n", cache);
-    else if (cache[0])
-      fprintf(stderr, "bench: cannot cache the bed: %s\n", cerr.msg);
+    return 0;
   }
-  if (lammps && write_lammps(s, lammps))
-    return fprintf(stderr, "tumble bench: cannot write %s\n", lammps), TB_EXIT_INPUT;
-  if (tb_grains_alloc(&bed, s->g.n, &err)) return tb_cli_fail(&err, "bench");
-  tb_grains_copy(&bed, &s->g);
+  if (cached) { /* a damaged or foreign file: start from the profile again */
+    fprintf(stderr, "bench: cache %s not used (%s); settling again\n", cache,
+            cerr.count ? cerr.msg : "another step");
+    tb_sim_free(s);
+    if (tb_sim_init(s, p, &err)) return tb_cli_fail(&err, "bench");
+  }
+  double t0 = omp_get_wtime();
+  if (tb_sim_run(s, settle_steps, &err)) return tb_cli_fail(&err, "bench");
+  fprintf(stderr, "bench: settled in %.1f s\n", omp_get_wtime() - t0);
+  tb_err_clear(&cerr);
+  if (cache[0] && tb_state_write(s, cache, &cerr) == 0)
+    fprintf(stderr, "bench: cached as %s\n", cache);
+  else if (cache[0])
+    fprintf(stderr, "bench: cannot cache the bed: %s\n", cerr.msg);
+  return 0;
+}
+
+/* One timed run of steps from the bed on the current thread count into st; the list and the
+ * contacts sampled every 100 steps. 0 or the exit code. */
+static int time_run(tb_sim *s, const tb_grains *bed, long bed_step, long steps, int nt,
+                    run_stat *st) {
+  tb_err err;
+  tb_err_clear(&err);
+  tb_grains_copy(&s->g, bed);
+  s->step = bed_step;
+  if (tb_sim_start(s, &err)) return tb_cli_fail(&err, "bench");
+  memset(s->timer, 0, sizeof s->timer);
+  for (int t = 0; t < s->nthread_diag; t++)
+    s->tstat[t].busy = s->tstat[t].wait = 0;
+  s->nl.time_sort = 0;
+  double npair = 0, ncont = 0;
+  const long builds0 = s->nl.builds;
+  const double a = omp_get_wtime();
+  for (long done = 0; done < steps;) {
+    const long chunk = steps - done < 100 ? steps - done : 100;
+    if (tb_sim_run(s, chunk, &err)) return tb_cli_fail(&err, "bench");
+    npair += (double)s->nl.npairs * chunk, ncont += (double)s->contacts * chunk;
+    done += chunk;
+  }
+  const double el = omp_get_wtime() - a;
+  st->pss = (double)steps * (double)s->g.n / el;
+  st->phase[0] = s->timer[TB_TIMER_PAIRS] / steps;
+  st->phase[1] = s->timer[TB_TIMER_WALLS] / steps;
+  st->phase[2] = (s->timer[TB_TIMER_NEIGHBOR] - s->nl.time_sort) / steps;
+  st->phase[3] = s->nl.time_sort / steps;
+  st->phase[4] = s->timer[TB_TIMER_INTEGRATE] / steps;
+  st->npair = npair / steps / (double)s->g.n;
+  for (int t = 0; t < nt && t < 64; t++) {
+    st->busy[t] = s->tstat[t].busy / steps, st->wait[t] = s->tstat[t].wait / steps;
+    st->speed[t] = s->part_nt == nt ? s->tstat[t].speed : 1.0;
+    st->part[t] = s->part_nt == nt ? s->part[t] : -1;
+    st->part[t + 1] = s->part_nt == nt ? s->part[t + 1] : -1;
+  }
+  st->ncontact = ncont / steps / (double)s->g.n;
+  st->builds = s->nl.builds - builds0;
+  return 0;
+}
+
+/* --repeat runs on every thread count into rs (repeat per count), each count's pinning into
+ * pins; *bpg: bytes per grain. 0 or the exit code. */
+static int time_runs(tb_sim *s, const tb_grains *bed, const bench_opts *o, run_stat *rs,
+                     char pins[][512], double *bpg) {
   const long bed_step = s->step;
-  run_stat *rs = calloc((size_t)nthr * repeat, sizeof *rs);
-  char pins[64][512];
-  double bpg = 0;
-  for (int k = 0; k < nthr; k++) {
-    tb_topology_bind_threads(threads[k], bind, pins[k], sizeof pins[k], NULL);
-    omp_set_num_threads(threads[k]);
-    for (int r = 0; r < repeat; r++) {
-      tb_grains_copy(&s->g, &bed);
-      s->step = bed_step;
-      if (tb_sim_start(s, &err)) return tb_cli_fail(&err, "bench");
-      memset(s->timer, 0, sizeof s->timer);
-      for (int t = 0; t < s->nthread_diag; t++)
-        s->tstat[t].busy = s->tstat[t].wait = 0;
-      s->nl.time_sort = 0;
-      double npair = 0, ncont = 0;
-      const long builds0 = s->nl.builds;
-      const double a = omp_get_wtime();
-      for (long done = 0; done < steps;) { /* sample the list and contacts every 100 steps */
-        const long chunk = steps - done < 100 ? steps - done : 100;
-        if (tb_sim_run(s, chunk, &err)) return tb_cli_fail(&err, "bench");
-        npair += (double)s->nl.npairs * chunk, ncont += (double)s->contacts * chunk;
-        done += chunk;
-      }
-      const double el = omp_get_wtime() - a;
-      run_stat *st = &rs[k * repeat + r];
-      st->pss = (double)steps * (double)s->g.n / el;
-      st->phase[0] = s->timer[TB_TIMER_PAIRS] / steps;
-      st->phase[1] = s->timer[TB_TIMER_WALLS] / steps;
-      st->phase[2] = (s->timer[TB_TIMER_NEIGHBOR] - s->nl.time_sort) / steps;
-      st->phase[3] = s->nl.time_sort / steps;
-      st->phase[4] = s->timer[TB_TIMER_INTEGRATE] / steps;
-      st->npair = npair / steps / (double)s->g.n;
-      for (int t = 0; t < threads[k] && t < 64; t++) {
-        st->busy[t] = s->tstat[t].busy / steps, st->wait[t] = s->tstat[t].wait / steps;
-        st->speed[t] = s->part_nt == threads[k] ? s->tstat[t].speed : 1.0;
-        st->part[t] = s->part_nt == threads[k] ? s->part[t] : -1;
-        st->part[t + 1] = s->part_nt == threads[k] ? s->part[t + 1] : -1;
-      }
-      st->ncontact = ncont / steps / (double)s->g.n;
+  for (int k = 0; k < o->nthr; k++) {
+    tb_topology_bind_threads(o->threads[k], o->bind, pins[k], sizeof pins[k], NULL);
+    omp_set_num_threads(o->threads[k]);
+    for (int r = 0; r < o->repeat; r++) {
+      run_stat *st = &rs[k * o->repeat + r];
+      const int rc = time_run(s, bed, bed_step, o->steps, o->threads[k], st);
+      if (rc) return rc;
       fprintf(stderr,
               "bench: %d threads, run %d/%d: %.4g particle-steps/s, %.1f steps per list build\n",
-              threads[k], r + 1, repeat, st->pss, (double)steps / (double)(s->nl.builds - builds0));
+              o->threads[k], r + 1, o->repeat, st->pss, (double)o->steps / (double)st->builds);
     }
-    bpg = bytes_per_grain(s);
+    *bpg = bytes_per_grain(s);
   }
-  /* summary */
-  double med1 = 0;
-  double *v = malloc((size_t)repeat * sizeof *v);
-  FILE *js = json ? fopen(json, "w") : NULL;
-  if (json && !js) fprintf(stderr, "tumble bench: cannot write %s\n", json);
-  time_t now = time(NULL);
-  char when[64];
-  strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S", localtime(&now));
+  return 0;
+}
+
+/* The median, range and efficiency of one thread count's runs (*med1: the 1-thread median, 0 if
+ * not yet known; set here on 1 thread); v: scratch of repeat values, left sorted. */
+static bench_row summarise(const run_stat *st, int repeat, int threads, int cores, double *med1,
+                           double *v) {
+  for (int r = 0; r < repeat; r++)
+    v[r] = st[r].pss;
+  qsort(v, (size_t)repeat, sizeof *v, cmp_d);
+  bench_row w;
+  w.med = repeat % 2 ? v[repeat / 2] : 0.5 * (v[repeat / 2 - 1] + v[repeat / 2]);
+  w.min = v[0], w.max = v[repeat - 1];
+  int mi = 0; /* the run closest to the median gives the phase times */
+  for (int r = 1; r < repeat; r++)
+    if (fabs(st[r].pss - w.med) < fabs(st[mi].pss - w.med)) mi = r;
+  w.mid = &st[mi];
+  if (threads == 1) *med1 = w.med;
+  const int c = threads < cores || cores <= 0 ? threads : cores;
+  w.per_core = w.med / c;
+  w.eff = *med1 > 0 ? w.med / (*med1 * threads) : NAN;
+  return w;
+}
+
+static void print_header(const bench_opts *o, const tb_sim *s, const tb_params *p, long bed_step,
+                         const tb_topology_summary *topo) {
   printf("# tumble bench %s: %zu grains, %ld steps x %d repeats per thread count, dt %.4g s, skin "
          "%.3g m, bed settled %.3g rotations (step %ld)\n",
-         profile, s->g.n, steps, repeat, s->dt, prof.p.skin, settle, bed_step);
+         o->profile, s->g.n, o->steps, o->repeat, s->dt, p->skin, o->settle, bed_step);
   printf(
       "# machine: %s, %d package(s), %d cores, %d hardware threads, %d NUMA node(s), L2 %ld KiB, "
       "L3 %ld KiB\n",
-      topo.cpu_model, topo.packages, topo.cores, topo.pus, topo.numa_nodes, topo.l2_kib,
-      topo.l3_kib);
+      topo->cpu_model, topo->packages, topo->cores, topo->pus, topo->numa_nodes, topo->l2_kib,
+      topo->l3_kib);
   printf("%7s %12s %12s %12s %12s %6s %8s %8s %8s %8s %8s %6s %6s %6s\n", "threads", "Mps/s med",
          "min", "max", "per core", "eff%", "forces", "walls", "neigh", "sort", "integ", "nb/g",
          "ct/g", "B/g");
-  if (js)
+}
+
+/* One thread count's line, its pinning and, on several threads, where their time went. */
+static void print_row(const bench_row *w, int threads, const char *pins, double bpg) {
+  const run_stat *m = w->mid;
+  const double *ph = m->phase;
+  printf("%7d %12.4g %12.4g %12.4g %12.4g %6.1f %7.2fus %7.2fus %7.2fus %7.2fus %7.2fus %6.2f "
+         "%6.2f %6.0f\n",
+         threads, w->med / 1e6, w->min / 1e6, w->max / 1e6, w->per_core / 1e6, 100 * w->eff,
+         1e6 * ph[0], 1e6 * ph[1], 1e6 * ph[2], 1e6 * ph[3], 1e6 * ph[4], m->npair, m->ncontact,
+         bpg);
+  printf("#   pinning (%d threads): %s; waiting: GOMP_SPINCOUNT=%s OMP_WAIT_POLICY=%s\n", threads,
+         pins, getenv("GOMP_SPINCOUNT") ? getenv("GOMP_SPINCOUNT") : "unset (libgomp: 300000)",
+         getenv("OMP_WAIT_POLICY") ? getenv("OMP_WAIT_POLICY") : "unset");
+  if (threads > 1) { /* where the parallel time goes: each thread's pass, its waits, its part */
+    printf("#   per thread (us/step in the pass: working + waiting for a neighbour; x-blocks; "
+           "relative speed):");
+    for (int t = 0; t < threads && t < 64; t++)
+      printf("%s t%d %.1f + %.1f [%d,%d) %.2f", t ? "," : "", t, 1e6 * m->busy[t], 1e6 * m->wait[t],
+             m->part[t], m->part[t + 1], m->speed[t]);
+    printf("\n");
+  }
+}
+
+static void json_header(FILE *js, const bench_opts *o, const tb_sim *s, const tb_params *p,
+                        const tb_topology_summary *topo, double bpg) {
+  time_t now = time(NULL);
+  char when[64];
+  strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S", localtime(&now));
+  fprintf(js,
+          "{\n  \"profile\": \"%s\", \"grains\": %zu, \"steps\": %ld, \"repeat\": %d, "
+          "\"dt\": %.6g, \"skin\": %.6g, \"settle_rotations\": %.3g, \"date\": \"%s\",\n"
+          "  \"machine\": {\"cpu\": \"%s\", \"packages\": %d, \"cores\": %d, \"pus\": %d, "
+          "\"numa\": %d, \"l2_kib\": %ld, \"l3_kib\": %ld},\n  \"bytes_per_grain\": %.1f,\n"
+          "  \"runs\": [\n",
+          o->profile, s->g.n, o->steps, o->repeat, s->dt, p->skin, o->settle, when, topo->cpu_model,
+          topo->packages, topo->cores, topo->pus, topo->numa_nodes, topo->l2_kib, topo->l3_kib,
+          bpg);
+}
+
+static void json_row(FILE *js, const bench_row *w, int threads, const char *pins, int last) {
+  const run_stat *m = w->mid;
+  const double *ph = m->phase;
+  fprintf(js,
+          "    {\"threads\": %d, \"pss_median\": %.6g, \"pss_min\": %.6g, \"pss_max\": %.6g, "
+          "\"pss_per_core_median\": %.6g, \"efficiency\": %.4f, \"phase_s_per_step\": "
+          "{\"forces\": %.6g, \"walls\": %.6g, \"neighbours\": %.6g, \"sort\": %.6g, "
+          "\"integration\": %.6g}, \"neighbours_per_grain\": %.4g, "
+          "\"contacts_per_grain\": %.4g, \"pinning\": \"%s\", \"per_thread\": [",
+          threads, w->med, w->min, w->max, w->per_core, isnan(w->eff) ? -1.0 : w->eff, ph[0], ph[1],
+          ph[2], ph[3], ph[4], m->npair, m->ncontact, pins);
+  for (int t = 0; t < threads && t < 64; t++) /* the run nearest the median */
     fprintf(js,
-            "{\n  \"profile\": \"%s\", \"grains\": %zu, \"steps\": %ld, \"repeat\": %d, "
-            "\"dt\": %.6g, \"skin\": %.6g, \"settle_rotations\": %.3g, \"date\": \"%s\",\n"
-            "  \"machine\": {\"cpu\": \"%s\", \"packages\": %d, \"cores\": %d, \"pus\": %d, "
-            "\"numa\": %d, \"l2_kib\": %ld, \"l3_kib\": %ld},\n  \"bytes_per_grain\": %.1f,\n"
-            "  \"runs\": [\n",
-            profile, s->g.n, steps, repeat, s->dt, prof.p.skin, settle, when, topo.cpu_model,
-            topo.packages, topo.cores, topo.pus, topo.numa_nodes, topo.l2_kib, topo.l3_kib, bpg);
-  for (int k = 0; k < nthr; k++) {
-    run_stat *st = &rs[k * repeat];
-    for (int r = 0; r < repeat; r++)
-      v[r] = st[r].pss;
-    qsort(v, (size_t)repeat, sizeof *v, cmp_d);
-    const double med = repeat % 2 ? v[repeat / 2] : 0.5 * (v[repeat / 2 - 1] + v[repeat / 2]);
-    int mi = 0; /* the run closest to the median gives the phase times */
-    for (int r = 1; r < repeat; r++)
-      if (fabs(st[r].pss - med) < fabs(st[mi].pss - med)) mi = r;
-    if (threads[k] == 1) med1 = med;
-    const int cores = threads[k] < topo.cores || topo.cores <= 0 ? threads[k] : topo.cores;
-    const double eff = med1 > 0 ? med / (med1 * threads[k]) : NAN;
-    const double *ph = st[mi].phase;
-    printf("%7d %12.4g %12.4g %12.4g %12.4g %6.1f %7.2fus %7.2fus %7.2fus %7.2fus %7.2fus %6.2f "
-           "%6.2f %6.0f\n",
-           threads[k], med / 1e6, v[0] / 1e6, v[repeat - 1] / 1e6, med / cores / 1e6, 100 * eff,
-           1e6 * ph[0], 1e6 * ph[1], 1e6 * ph[2], 1e6 * ph[3], 1e6 * ph[4], st[mi].npair,
-           st[mi].ncontact, bpg);
-    printf("#   pinning (%d threads): %s; waiting: GOMP_SPINCOUNT=%s OMP_WAIT_POLICY=%s\n", threads[k],
-           pins[k], getenv("GOMP_SPINCOUNT") ? getenv("GOMP_SPINCOUNT") : "unset (libgomp: 300000)",
-           getenv("OMP_WAIT_POLICY") ? getenv("OMP_WAIT_POLICY") : "unset");
-    if (threads[k] >
-        1) { /* where the parallel time goes: each thread's pass, its waits, its part */
-      printf("#   per thread (us/step in the pass: working + waiting for a neighbour; x-blocks; "
-             "relative speed):");
-      for (int t = 0; t < threads[k] && t < 64; t++)
-        printf("%s t%d %.1f + %.1f [%d,%d) %.2f", t ? "," : "", t, 1e6 * st[mi].busy[t],
-               1e6 * st[mi].wait[t], st[mi].part[t], st[mi].part[t + 1], st[mi].speed[t]);
-      printf("\n");
-    }
-    if (js) {
-      fprintf(js,
-              "    {\"threads\": %d, \"pss_median\": %.6g, \"pss_min\": %.6g, \"pss_max\": %.6g, "
-              "\"pss_per_core_median\": %.6g, \"efficiency\": %.4f, \"phase_s_per_step\": "
-              "{\"forces\": %.6g, \"walls\": %.6g, \"neighbours\": %.6g, \"sort\": %.6g, "
-              "\"integration\": %.6g}, \"neighbours_per_grain\": %.4g, "
-              "\"contacts_per_grain\": %.4g, \"pinning\": \"%s\", \"per_thread\": [",
-              threads[k], med, v[0], v[repeat - 1], med / cores, isnan(eff) ? -1.0 : eff, ph[0],
-              ph[1], ph[2], ph[3], ph[4], st[mi].npair, st[mi].ncontact, pins[k]);
-      for (int t = 0; t < threads[k] && t < 64; t++) /* the run nearest the median */
-        fprintf(js,
-                "%s{\"busy_s_per_step\": %.6g, \"wait_s_per_step\": %.6g, \"blocks\": [%d, %d], "
-                "\"speed\": %.4f}",
-                t ? ", " : "", st[mi].busy[t], st[mi].wait[t], st[mi].part[t], st[mi].part[t + 1],
-                st[mi].speed[t]);
-      fprintf(js, "]}%s\n", k + 1 < nthr ? "," : "");
-    }
+            "%s{\"busy_s_per_step\": %.6g, \"wait_s_per_step\": %.6g, \"blocks\": [%d, %d], "
+            "\"speed\": %.4f}",
+            t ? ", " : "", m->busy[t], m->wait[t], m->part[t], m->part[t + 1], m->speed[t]);
+  fprintf(js, "]}%s\n", last ? "" : ",");
+}
+
+/* The table on stdout and, with --json, the same numbers in a file. */
+static void report(const bench_opts *o, const tb_sim *s, const tb_params *p, long bed_step,
+                   const tb_topology_summary *topo, const run_stat *rs, char pins[][512],
+                   double bpg) {
+  double med1 = 0;
+  double *v = malloc((size_t)o->repeat * sizeof *v);
+  FILE *js = o->json ? fopen(o->json, "w") : NULL;
+  if (o->json && !js) fprintf(stderr, "tumble bench: cannot write %s\n", o->json);
+  print_header(o, s, p, bed_step, topo);
+  if (js) json_header(js, o, s, p, topo, bpg);
+  for (int k = 0; k < o->nthr; k++) {
+    const bench_row w =
+        summarise(&rs[k * o->repeat], o->repeat, o->threads[k], topo->cores, &med1, v);
+    print_row(&w, o->threads[k], pins[k], bpg);
+    if (js) json_row(js, &w, o->threads[k], pins[k], k + 1 == o->nthr);
   }
   printf(
       "# Mps/s: million particle-steps/s; per core: median / min(threads, cores); eff: median / "
@@ -331,9 +386,61 @@ int tb_cmd_bench(int argc, char **argv) {
     fclose(js);
   }
   free(v);
+}
+
+/* The settled bed (on the largest thread count: the bed is the same on any count), the LAMMPS
+ * file of it, the timed runs from copies of it and the report. 0 or the exit code. */
+static int bench(const bench_opts *o, tb_sim *s, const tb_profile *prof) {
+  tb_err err;
+  tb_err_clear(&err);
+  tb_topology_summary topo;
+  tb_topology_summary_get(&topo);
+  int tmax = 1;
+  for (int k = 0; k < o->nthr; k++)
+    tmax = o->threads[k] > tmax ? o->threads[k] : tmax;
+  char pin[2048];
+  tb_topology_bind_threads(tmax, o->bind, pin, sizeof pin, NULL);
+  omp_set_num_threads(tmax);
+  const long settle_steps = (long)llround(o->settle / prof->p.rotation_rate / s->dt);
+  fprintf(stderr,
+          "bench: %s, %zu grains, dt %.4g s; settled bed: %.3g rotations (%ld steps, "
+          "deterministic on any thread count) on %d threads\n",
+          o->profile, s->g.n, s->dt, o->settle, settle_steps, tmax);
+  int rc = settle_bed(s, &prof->p, settle_steps);
+  if (rc) return rc;
+  if (o->lammps && write_lammps(s, o->lammps))
+    return fprintf(stderr, "tumble bench: cannot write %s\n", o->lammps), TB_EXIT_INPUT;
+  tb_grains bed;
+  if (tb_grains_alloc(&bed, s->g.n, &err)) return tb_cli_fail(&err, "bench");
+  tb_grains_copy(&bed, &s->g);
+  const long bed_step = s->step;
+  run_stat *rs = calloc((size_t)o->nthr * o->repeat, sizeof *rs);
+  char pins[64][512];
+  double bpg = 0;
+  rc = time_runs(s, &bed, o, rs, pins, &bpg);
+  if (rc == 0) report(o, s, &prof->p, bed_step, &topo, rs, pins, bpg);
   free(rs);
   tb_grains_free(&bed);
-  tb_sim_free(s);
-  free(s);
-  return 0;
+  return rc;
+}
+
+int tb_cmd_bench(int argc, char **argv) {
+  bench_opts o;
+  int rc = parse_bench(argc, argv, &o);
+  if (rc) return rc;
+  tb_err err;
+  tb_err_clear(&err);
+  cli c;
+  memset(&c, 0, sizeof c);
+  c.profile = o.profile;
+  c.nsets = o.nsets;
+  for (int k = 0; k < o.nsets; k++)
+    c.sets[k] = o.sets[k];
+  tb_profile prof;
+  if (tb_cli_load_profile(&c, &prof, &err)) return tb_cli_fail(&err, "bench");
+  tb_sim *s = malloc(sizeof *s);
+  if (!s || tb_sim_init(s, &prof.p, &err)) return tb_cli_fail(&err, "bench");
+  rc = bench(&o, s, &prof);
+  if (rc == 0) tb_sim_free(s), free(s);
+  return rc;
 }

@@ -45,11 +45,14 @@ static void jstr(FILE *f, const char *s) {
 
 /* the scene a run belongs to */
 static int same_group(const tb_run *a, const tb_run *b) {
-  return strcmp(a->model, b->model) == 0 && strcmp(a->kind, b->kind) == 0 && a->species == b->species &&
-         fabs(a->length - b->length) < 1e-9 && fabs(a->pulse_length - b->pulse_length) < 1e-9;
+  return strcmp(a->model, b->model) == 0 && strcmp(a->kind, b->kind) == 0 &&
+         a->species == b->species && fabs(a->length - b->length) < 1e-9 &&
+         fabs(a->pulse_length - b->pulse_length) < 1e-9;
 }
 
-static const char *species_name(int s) { return s ? "large" : "small"; }
+static const char *species_name(int s) {
+  return s ? "large" : "small";
+}
 
 /* the quantities pooled over a group: name, offset in tb_run_result, the block SE's offset or -1 */
 #define RES(f) offsetof(tb_run_result, f)
@@ -113,56 +116,72 @@ static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q
   memcpy(&v, (const char *)o + POOLED[q].off, sizeof v);
   if (strncmp(name, "alpha", 5) == 0 && strcmp(name, "alpha_v") != 0 && isfinite(v) &&
       (v <= 0.06 || v >= 1.49)) {
-    snprintf(buf, len, "at the search's bound (%.2f): the profiles do not widen over the window", v);
+    snprintf(buf, len, "at the search's bound (%.2f): the profiles do not widen over the window",
+             v);
     return buf;
   }
   const int variance = strcmp(name, "alpha_v") == 0 || strcmp(name, "alpha_var") == 0;
   if (variance && isfinite(o->var_growth) && o->var_growth < 2) {
-    snprintf(buf, len, "the profile's variance grows only %.2fx over the window (the pulse's "
-             "initial width dominates; 2x at least)", o->var_growth);
+    snprintf(buf, len,
+             "the profile's variance grows only %.2fx over the window (the pulse's "
+             "initial width dominates; 2x at least)",
+             o->var_growth);
     return buf;
   }
   if ((strcmp(name, "beta_c") == 0 && isfinite(v) && (v <= 0.06 || v >= 2.99)) ||
       (strcmp(name, "alpha_v") == 0 && isfinite(v) && (v <= 0.03 || v >= 1.49))) {
-    snprintf(buf, len, "the fit b + A t^beta ends at its search's bound (%.3g): over this window "
-             "the offset takes the growth, and no exponent is determined", v);
+    snprintf(buf, len,
+             "the fit b + A t^beta ends at its search's bound (%.3g): over this window "
+             "the offset takes the growth, and no exponent is determined",
+             v);
     return buf;
   }
   if ((strncmp(name, "alpha", 5) == 0 || strcmp(name, "t0") == 0) && !variance &&
       strcmp(r->kind, "pulse") == 0) {
     if (!isfinite(o->t_s)) {
-      snprintf(buf, len, "the profiles never reach 4x their initial variance within the window: "
+      snprintf(buf, len,
+               "the profiles never reach 4x their initial variance within the window: "
                "not yet self-similar, so no collapse applies");
       return buf;
     }
     if (!(o->collapse_growth >= 2)) {
-      snprintf(buf, len, "once self-similar (from %.1f rotations) the variance grows only %.2fx "
-               "to the window's end (2x at least)", o->t_s / r->period, o->collapse_growth);
+      snprintf(buf, len,
+               "once self-similar (from %.1f rotations) the variance grows only %.2fx "
+               "to the window's end (2x at least)",
+               o->t_s / r->period, o->collapse_growth);
       return buf;
     }
     if ((strcmp(name, "alpha") == 0 || strcmp(name, "alpha_rc") == 0 ||
          strcmp(name, "alpha_camera") == 0 || strcmp(name, "alpha_shadow") == 0) &&
         isfinite(o->t0_rc) && o->t0_rc > 0.1 * o->t_s) {
-      snprintf(buf, len, "timed from the start, a finite pulse's collapse is biased low: its "
+      snprintf(buf, len,
+               "timed from the start, a finite pulse's collapse is biased low: its "
                "virtual origin (%.3g s) is not small against the window's start (%.3g s); "
-               "alpha_rc_t0 holds", o->t0_rc, o->t_s);
+               "alpha_rc_t0 holds",
+               o->t0_rc, o->t_s);
       return buf;
     }
   }
   if ((strcmp(name, "msd_end_over_inf") == 0 || strcmp(name, "end_drop") == 0) &&
       !(o->end_over_relax >= 3)) {
-    snprintf(buf, len, "the run ends at %.2f of the confined law's relaxation time "
-             "L_eff^2/(pi^2 D_c); the steady state needs 3", o->end_over_relax);
+    snprintf(buf, len,
+             "the run ends at %.2f of the confined law's relaxation time "
+             "L_eff^2/(pi^2 D_c); the steady state needs 3",
+             o->end_over_relax);
     return buf;
   }
   if (strcmp(name, "segregation_rotations") == 0 && r->seg_all) {
-    snprintf(buf, len, "this record's segregation index (all small grains) shows only the "
-             "compaction of the grid's pure slab; records with series/segregation_mixed measure it");
+    snprintf(
+        buf, len,
+        "this record's segregation index (all small grains) shows only the "
+        "compaction of the grid's pure slab; records with series/segregation_mixed measure it");
     return buf;
   }
   if (strcmp(name, "Dc_m") == 0 && isfinite(o->dc_gain) && o->dc_gain < 0.01) {
-    snprintf(buf, len, "the exponent explains %.2g %% of the fluxes' variance beyond a constant "
-             "D: no evidence for a concentration dependence", 100 * o->dc_gain);
+    snprintf(buf, len,
+             "the exponent explains %.2g %% of the fluxes' variance beyond a constant "
+             "D: no evidence for a concentration dependence",
+             100 * o->dc_gain);
     return buf;
   }
   if (strncmp(name, "drift", 5) == 0 && !r->mdx) {
@@ -176,345 +195,436 @@ static double pooled_value(const tb_run *r, const tb_run_result *o, int q) {
   if (strcmp(POOLED[q].name, "msd_end_over_inf") == 0) return o->msd_end / o->msd_inf;
   double v; /* the field at its offset (memcpy: no cast between pointer types) */
   memcpy(&v, (const char *)o + POOLED[q].off, sizeof v);
-  if (strstr(POOLED[q].name, "_rotations") && strncmp(POOLED[q].name, "t_", 2) == 0)
-    v /= r->period;
+  if (strstr(POOLED[q].name, "_rotations") && strncmp(POOLED[q].name, "t_", 2) == 0) v /= r->period;
   return v;
 }
 
 static void usage(FILE *f) {
-  fprintf(f,
-          "usage: tumble analyze OUTPUT.h5 [MORE.h5 ...] [--plots DIR] [--json FILE] [--window A:B]\n"
-          "                      [--quiet]\n"
-          "  The paper's analysis of tumble outputs (or their compact records, or a file still\n"
-          "  being written): the collapse exponent alpha of the small grains' profiles, the MSD's\n"
-          "  local and fitted exponents, D with its uncertainty, the confined diffusion law fitted\n"
-          "  to the MSD, D(c) from the fluxes, the steady profile's drop at the end plates and the\n"
-          "  camera's view. Files of one scene (kind, species, length) are realisations: pooled,\n"
-          "  with the standard error between them; a single run's errors come from blocks.\n"
-          "  --json FILE   every number and the theory curves (default DIR/analysis.json)\n"
-          "  --window A:B  fit over rotations A to B instead of the window chosen from the data\n"
-          "  --plots DIR   PNG figures (python3 with matplotlib and h5py: %s/scripts/analyze_plots.py)\n",
-          TUMBLE_SOURCE_DIR);
+  fprintf(
+      f,
+      "usage: tumble analyze OUTPUT.h5 [MORE.h5 ...] [--plots DIR] [--json FILE] [--window A:B]\n"
+      "                      [--quiet]\n"
+      "  The paper's analysis of tumble outputs (or their compact records, or a file still\n"
+      "  being written): the collapse exponent alpha of the small grains' profiles, the MSD's\n"
+      "  local and fitted exponents, D with its uncertainty, the confined diffusion law fitted\n"
+      "  to the MSD, D(c) from the fluxes, the steady profile's drop at the end plates and the\n"
+      "  camera's view. Files of one scene (kind, species, length) are realisations: pooled,\n"
+      "  with the standard error between them; a single run's errors come from blocks.\n"
+      "  --json FILE   every number and the theory curves (default DIR/analysis.json)\n"
+      "  --window A:B  fit over rotations A to B instead of the window chosen from the data\n"
+      "  --plots DIR   PNG figures (python3 with matplotlib and h5py: "
+      "%s/scripts/analyze_plots.py)\n",
+      TUMBLE_SOURCE_DIR);
+}
+
+/* The command line: the files and the options; 0, 1 after --help (exit 0), -1 on an error (in
+ * err). */
+typedef struct analyze_opts {
+  const char *plots, *json;
+  int quiet, nf;
+  tb_analyze_opts window;
+  const char **files; /* argc entries, nf used */
+} analyze_opts;
+
+static int parse_analyze(int argc, char **argv, analyze_opts *o, tb_err *err) {
+  memset(o, 0, sizeof *o);
+  o->window = (tb_analyze_opts){NAN, NAN};
+  o->files = calloc((size_t)argc, sizeof *o->files);
+  for (int i = 2; i < argc; i++) {
+    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      usage(stdout);
+      return 1;
+    } else if (strcmp(argv[i], "--plots") == 0 && i + 1 < argc) {
+      o->plots = argv[++i];
+    } else if (strcmp(argv[i], "--json") == 0 && i + 1 < argc) {
+      o->json = argv[++i];
+    } else if (strcmp(argv[i], "--window") == 0 && i + 1 < argc) {
+      const char *v = argv[++i];
+      char *end = NULL;
+      o->window.window_a = strtod(v, &end);
+      if (end == v || *end != ':' || !(o->window.window_a >= 0) ||
+          !((o->window.window_b = strtod(end + 1, &end)) > o->window.window_a) || *end)
+        tb_err_add(err, TB_EXIT_INPUT, "--window '%s': expected A:B in rotations, 0 <= A < B", v);
+    } else if (strcmp(argv[i], "--quiet") == 0) {
+      o->quiet = 1;
+    } else if (argv[i][0] == '-') {
+      tb_err_add(err, TB_EXIT_INPUT, "unknown or incomplete option %s (see --help)", argv[i]);
+    } else {
+      o->files[o->nf++] = argv[i];
+    }
+  }
+  if (!o->nf && !err->count) tb_err_add(err, TB_EXIT_INPUT, "no output file given (see --help)");
+  return err->count ? -1 : 0;
+}
+
+/* Every file read and analysed, grouped by scene; the JSON file open if asked for. */
+typedef struct analysis {
+  int nf, ng, quiet;
+  tb_run *runs;
+  tb_run_result *res;
+  int *group; /* per file: its group, numbered in order of first appearance */
+  FILE *jf;   /* NULL: no JSON */
+  char jpath[1100];
+} analysis;
+
+static void free_analysis(analysis *A) {
+  for (int i = 0; i < A->nf; i++)
+    tb_run_free(&A->runs[i]), tb_run_result_free(&A->res[i]);
+  free(A->runs), free(A->res), free(A->group);
+}
+
+/* Read and analyse each file (stopping at the first that fails), and give it its group. */
+static int read_runs(analysis *A, const analyze_opts *o, tb_err *err) {
+  A->nf = o->nf, A->quiet = o->quiet;
+  A->runs = calloc((size_t)A->nf, sizeof *A->runs);
+  A->res = calloc((size_t)A->nf, sizeof *A->res);
+  A->group = calloc((size_t)A->nf, sizeof *A->group);
+  for (int i = 0; i < A->nf; i++) {
+    if (tb_run_read(&A->runs[i], o->files[i], err) ||
+        tb_run_analyze(&A->runs[i], &o->window, &A->res[i], err))
+      break;
+    A->group[i] = -1;
+    for (int j = 0; j < i; j++)
+      if (same_group(&A->runs[i], &A->runs[j])) A->group[i] = A->group[j];
+    if (A->group[i] < 0) A->group[i] = A->ng++;
+  }
+  return err->count ? -1 : 0;
+}
+
+/* --json FILE, or DIR/analysis.json with --plots DIR (made here) */
+static int open_json(analysis *A, const analyze_opts *o, tb_err *err) {
+  A->jpath[0] = '\0';
+  if (o->json)
+    snprintf(A->jpath, sizeof A->jpath, "%s", o->json);
+  else if (o->plots) {
+    mkdir(o->plots, 0777);
+    snprintf(A->jpath, sizeof A->jpath, "%s/analysis.json", o->plots);
+  }
+  A->jf = A->jpath[0] ? fopen(A->jpath, "w") : NULL;
+  if (A->jpath[0] && !A->jf)
+    return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot be written", A->jpath), -1;
+  return 0;
+}
+
+/* The group's scene and files: the summary's heading and the JSON's first fields. */
+static void group_head(const analysis *A, int g, int n, int first) {
+  const tb_run *r0 = &A->runs[first];
+  const tb_run_result *o0 = &A->res[first];
+  FILE *jf = A->jf;
+  if (!A->quiet) {
+    printf("\n== %s, %s grains tracked, L = %.4g m (%.0f d_S), %d realisation%s ==\n", r0->kind,
+           species_name(r0->species), r0->length, r0->length / r0->d_small, n, n > 1 ? "s" : "");
+    for (int i = 0; i < A->nf; i++)
+      if (A->group[i] == g)
+        printf("  %s: %.1f rotations, %ld tracked, window %.1f-%.1f rotations\n", A->runs[i].path,
+               A->runs[i].rot[A->runs[i].nt - 1], A->runs[i].tracked,
+               A->res[i].t_a / A->runs[i].period, A->res[i].t_b / A->runs[i].period);
+  }
+  if (!jf) return;
+  fprintf(jf, "%s{\"kind\": ", g ? ",\n" : "");
+  jstr(jf, r0->kind);
+  fprintf(jf,
+          ", \"species\": \"%s\", \"length\": %.9g, \"d_small\": %.9g, \"L_eff\": %.9g, "
+          "\"l\": %.9g, \"msd_inf\": %.9g, \"realisations\": %d, \"uncertainty\": \"%s\",\n",
+          species_name(r0->species), r0->length, r0->d_small, o0->L_eff, o0->l, o0->msd_inf, n,
+          n > 1 ? "realisations" : "blocks");
+  fputs(" \"files\": [", jf);
+  int c = 0;
+  for (int i = 0; i < A->nf; i++)
+    if (A->group[i] == g) fputs(c++ ? ", " : "", jf), jstr(jf, A->runs[i].path);
+  fputs("],\n \"pooled\": {", jf);
+}
+
+static void json_pooled(FILE *jf, int q, const tb_pooled *pl, const char *how, const char *nm,
+                        int m, const double *v) {
+  fprintf(jf, "%s\n  \"%s\": {\"mean\": ", q ? "," : "", POOLED[q].name);
+  jnum(jf, pl->mean);
+  fputs(", \"se\": ", jf), jnum(jf, pl->se);
+  fprintf(jf, ", \"n\": %d, \"dof\": %d, \"t95\": ", pl->n, pl->dof), jnum(jf, pl->t95);
+  fputs(", \"ci95\": [", jf), jnum(jf, pl->lo), fputs(", ", jf), jnum(jf, pl->hi);
+  fprintf(jf, "], \"se_from\": \"%s\", \"unit\": \"%s\", \"measurable\": %s, \"why\": ", how,
+          POOLED[q].unit, nm ? "false" : "true");
+  jstr(jf, nm ? nm : "");
+  fputs(", \"values\": [", jf);
+  for (int i = 0; i < m; i++)
+    fputs(i ? "," : "", jf), jnum(jf, v[i]);
+  fputs("]}", jf);
+}
+
+static void print_pooled(int q, const tb_pooled *pl, const char *nm, int m) {
+  if (nm) {
+    printf("  %-22s not measurable yet: %s\n", POOLED[q].name, nm);
+    return;
+  }
+  if (!isfinite(pl->mean)) return;
+  printf("  %-22s %11.4g", POOLED[q].name, pl->mean);
+  if (m >= 2 && isfinite(pl->se))
+    printf(" +- %-9.2g (%d runs, %d dof; 95 %% [%.4g, %.4g])", pl->se, pl->n, pl->dof, pl->lo,
+           pl->hi);
+  else if (isfinite(pl->se))
+    printf(" +- %-9.2g (blocks of one run: correlated, a lower bound)", pl->se);
+  printf("  %s%s%s\n", POOLED[q].what, POOLED[q].unit[0] ? ", " : "", POOLED[q].unit);
+}
+
+/* Quantity q pooled over group g's realisations (one run: its block SE where it has one), with
+ * the first reason a run gives for it not to be measurable. */
+static void pool_quantity(const analysis *A, int g, int first, int q) {
+  double v[256];
+  int m = 0;
+  char why[300] = "";
+  const char *nm = NULL;
+  for (int i = 0; i < A->nf && m < 256; i++)
+    if (A->group[i] == g) {
+      v[m++] = pooled_value(&A->runs[i], &A->res[i], q);
+      if (!nm) nm = not_measurable(&A->runs[i], &A->res[i], q, why, sizeof why);
+    }
+  tb_pooled pl = tb_pool(m, v);
+  const char *how = "realisations";
+  if (m < 2) {
+    if (POOLED[q].se >= 0)
+      memcpy(&pl.se, (const char *)&A->res[first] + POOLED[q].se, sizeof pl.se);
+    how = POOLED[q].se >= 0 ? "blocks of one run" : "none";
+  }
+  if (A->jf) json_pooled(A->jf, q, &pl, how, nm, m, v);
+  if (!A->quiet) print_pooled(q, &pl, nm, m);
+}
+
+static void json_verdict_drift(FILE *jf, const tb_verdict *verdict, const tb_drift *drift) {
+  static const char *KINDS[] = {"not measurable", "t^1/2", "t^1/3", "neither", "both"};
+  fprintf(jf, "},\n \"verdict\": {\"kind\": \"%s\", \"text\": ", KINDS[verdict->kind]);
+  jstr(jf, verdict->text);
+  fputs("},\n \"drift\": {\"rms\": ", jf), jnum(jf, drift->rms);
+  fputs(", \"diffusive\": ", jf), jnum(jf, drift->diffusive);
+  fputs(", \"share\": ", jf), jnum(jf, drift->share);
+  fprintf(jf,
+          ", \"positive\": %d, \"negative\": %d, \"significant\": %d, \"text\": ", drift->positive,
+          drift->negative, drift->significant);
+  jstr(jf, drift->text);
+  fputs("}", jf);
+}
+
+/* The collapse quality of the first file, and the group's runs too short or tracking too few
+ * grains for the paper's numbers. */
+static void print_cautions(const analysis *A, int g, const tb_run_result *o0) {
+  if (isfinite(o0->q_lin[0]))
+    printf("  collapse quality (0 = perfect): alpha = 1/2 linear %.3g, semilog %.3g; alpha = 1/3 "
+           "linear %.3g, semilog %.3g (first file, about x = 0)\n",
+           o0->q_lin[0], o0->q_log[0], o0->q_lin[1], o0->q_log[1]);
+  for (int i = 0; i < A->nf; i++)
+    if (A->group[i] == g && A->res[i].short_run)
+      printf("  caution: %s ends (%.1f rotations) before its transient does: its window is "
+             "its second half, and its numbers are not the paper's\n",
+             A->runs[i].path, A->runs[i].rot[A->runs[i].nt - 1]);
+  for (int i = 0; i < A->nf; i++)
+    if (A->group[i] == g && A->runs[i].tracked < 100)
+      printf("  caution: %s tracks only %ld grain%s: its MSD and profiles are not statistics "
+             "(D and alpha need hundreds; the paper's pulse has 10 300)\n",
+             A->runs[i].path, A->runs[i].tracked, A->runs[i].tracked == 1 ? "" : "s");
+}
+
+/* The drift across realisations, and the verdict on the spreading law (a pulse's only). */
+static void print_drift_verdict(const tb_run *r0, const tb_verdict *verdict,
+                                const tb_drift *drift) {
+  printf("  drift: %s\n", drift->text);
+  if (isfinite(drift->share) && drift->share > 0.1)
+    printf("  caution: drift^2 is %.0f %% of the MSD at the window's end: the MSD about x0 "
+           "(D, beta) measures the migration as much as the spreading; D_c, beta_c and "
+           "alpha_v are about the pulse's own mean\n",
+           100 * drift->share);
+  if (strcmp(r0->kind, "pulse") == 0) printf("  verdict: %s\n", verdict->text);
+}
+
+/* beta_c pooled, against 1 (normal diffusion) and 2/3 (x ~ t^1/3) */
+static void print_beta_c(const analysis *A, int g) {
+  double bv[256];
+  int nb = 0;
+  for (int i = 0; i < A->nf && nb < 256; i++)
+    if (A->group[i] == g) bv[nb++] = A->res[i].beta_c;
+  const tb_pooled bc = tb_pool(nb, bv);
+  if (bc.n >= 2 && bc.se > 0) {
+    const double t = bc.t95;
+    printf("  MSD_c's exponent: beta_c = %.3f +- %.3f (%d runs, %d dof; 95 %% [%.3f, %.3f]): "
+           "1 (normal) %s, 2/3 (x ~ t^1/3) %s\n",
+           bc.mean, bc.se, bc.n, bc.dof, bc.lo, bc.hi,
+           fabs(bc.mean - 1) <= t * bc.se ? "inside" : "outside",
+           fabs(bc.mean - 2.0 / 3.0) <= t * bc.se ? "inside" : "outside");
+  } else if (bc.n == 1) {
+    printf("  MSD_c's exponent: beta_c = %.3f from one run: its interval needs two "
+           "realisations or more\n",
+           bc.mean);
+  }
+}
+
+/* D(c)'s exponent m pooled, or why there is no evidence for it */
+static void print_dc(const analysis *A, int g) {
+  double mv[256];
+  int nm = 0, weak = 0;
+  for (int i = 0; i < A->nf && nm < 256; i++)
+    if (A->group[i] == g && isfinite(A->res[i].dc_m)) {
+      mv[nm++] = A->res[i].dc_m;
+      weak += A->res[i].dc_gain < 0.01;
+    }
+  const tb_pooled dm = tb_pool(nm, mv);
+  if (nm && weak)
+    printf("  D(c): no evidence for a concentration-dependent D: in %d of %d runs the "
+           "exponent explains under 1 %% of the fluxes' variance beyond a constant D\n",
+           weak, nm);
+  else if (dm.n >= 2 && dm.se > 0)
+    printf("  D(c) = D0 (c L)^m: m = %.2f +- %.2f (%d runs, %d dof; 95 %% [%.2f, %.2f]): "
+           "%s\n",
+           dm.mean, dm.se, dm.n, dm.dof, dm.lo, dm.hi,
+           dm.lo > 0 || dm.hi < 0 ? "a concentration-dependent D (0 outside the interval)"
+                                  : "consistent with a constant D");
+  else if (nm == 1)
+    printf("  D(c): m = %.2f from one run; its significance needs two realisations or more\n",
+           dm.mean);
+}
+
+/* Group g: its heading, every pooled quantity, the verdict, the drift and the notes. */
+static void report_group(const analysis *A, int g) {
+  int n = 0, first = -1;
+  for (int i = 0; i < A->nf; i++)
+    if (A->group[i] == g) n++, first = first < 0 ? i : first;
+  group_head(A, g, n, first);
+  const tb_run_result *gres[256];
+  int ngr = 0;
+  for (int i = 0; i < A->nf && ngr < 256; i++)
+    if (A->group[i] == g) gres[ngr++] = &A->res[i];
+  for (int q = 0; q < NPOOLED; q++)
+    pool_quantity(A, g, first, q);
+  tb_verdict verdict;
+  tb_spreading_verdict(ngr, gres, &verdict);
+  tb_drift drift;
+  tb_drift_summary(ngr, gres, &drift);
+  if (A->jf) json_verdict_drift(A->jf, &verdict, &drift);
+  if (!A->quiet) {
+    print_cautions(A, g, &A->res[first]);
+    print_drift_verdict(&A->runs[first], &verdict, &drift);
+    print_beta_c(A, g);
+    print_dc(A, g);
+  }
+  if (A->jf) fputs("}", A->jf);
+}
+
+/* The confined law's MSD at the run's times, and its profile at six of them (the window's start,
+ * then every fifth of the run), with the fitted D. */
+static void json_theory(FILE *jf, const tb_run *r, const tb_run_result *o) {
+  double *th = malloc((size_t)r->nt * sizeof *th);
+  for (int k = 0; k < r->nt; k++)
+    th[k] = tb_confined_msd(r->t[k], o->D_conf, o->L_eff, o->l) + o->conf_b;
+  jarr(jf, "msd_theory", r->nt, th, 1), fputs(",\n ", jf);
+  free(th);
+  fputs("\"profile_theory\": [", jf);
+  for (int q = 0; q < 6; q++) {
+    const int k = q == 0 ? o->k_a : (int)((r->nt - 1) * (double)q / 5);
+    double *cx = malloc((size_t)r->ns * sizeof *cx);
+    for (int j = 0; j < r->ns; j++)
+      cx[j] = tb_confined_c(r->xc[j], r->t[k], o->D_conf, o->L_eff, o->l);
+    fprintf(jf, "%s{\"k\": %d, ", q ? ", " : "", k);
+    jarr(jf, "c", r->ns, cx, 1);
+    fputs("}", jf);
+    free(cx);
+  }
+  fputs("]", jf);
+}
+
+/* Run i's numbers and the curves the figures need. */
+static void json_run(FILE *jf, int i, int group, const tb_run *r, const tb_run_result *o) {
+  fprintf(jf, "%s{\"path\": ", i ? ",\n" : "");
+  jstr(jf, r->path);
+  fprintf(jf,
+          ", \"group\": %d, \"kind\": \"%s\", \"species\": \"%s\", \"length\": %.9g, "
+          "\"jitter\": %.9g, \"seed\": %lld, \"period\": %.9g, \"rotations\": %.9g, ",
+          group, r->kind, species_name(r->species), r->length, r->jitter, r->seed, r->period,
+          r->rot[r->nt - 1]);
+  fputs("\"wall_s\": ", jf), jnum(jf, r->wall_s);
+  fprintf(jf, ", \"short_run\": %d", o->short_run);
+  fprintf(jf, ", \"k_a\": %d, \"k_b\": %d, \"L_eff\": %.9g, \"l\": %.9g, \"msd_inf\": %.9g,\n ",
+          o->k_a, o->k_b, o->L_eff, o->l, o->msd_inf);
+  for (int q = 0; q < NPOOLED; q++)
+    fprintf(jf, "\"%s\": ", POOLED[q].name), jnum(jf, pooled_value(r, o, q)), fputs(", ", jf);
+  fputs("\"D_se\": ", jf), jnum(jf, o->D_se);
+  fputs(", \"beta_se\": ", jf), jnum(jf, o->beta_se);
+  fputs(", \"alpha_se\": ", jf), jnum(jf, o->alpha_se);
+  fputs(", \"conf_offset\": ", jf), jnum(jf, o->conf_b);
+  fputs(", \"conf_rms\": ", jf), jnum(jf, o->conf_rms);
+  fputs(", \"Dc_D0\": ", jf), jnum(jf, o->dc_D0);
+  fputs(", \"q_lin\": [", jf), jnum(jf, o->q_lin[0]), fputs(", ", jf), jnum(jf, o->q_lin[1]);
+  fputs("], \"q_log\": [", jf), jnum(jf, o->q_log[0]), fputs(", ", jf), jnum(jf, o->q_log[1]);
+  fputs("],\n ", jf);
+  jarr(jf, "dc_edges", TB_DC_BINS + 1, o->dc_edges, 1), fputs(", ", jf);
+  jarr(jf, "dc_bin", TB_DC_BINS, o->dc_bin, 1), fputs(", \"dc_count\": [", jf);
+  for (int b = 0; b < TB_DC_BINS; b++)
+    fprintf(jf, "%s%ld", b ? "," : "", o->dc_count[b]);
+  fputs("],\n ", jf);
+  jarr(jf, "t", r->nt, r->t, 1), fputs(",\n ", jf);
+  jarr(jf, "msd", r->nt, r->msd, 1), fputs(",\n ", jf);
+  jarr(jf, "local_exponent", r->nt, o->local_exp, 1), fputs(",\n ", jf);
+  jarr(jf, "profile_var", r->nt, o->var, 1), fputs(",\n ", jf);
+  jarr(jf, "msd_c", r->nt, o->msd_c, 1), fputs(",\n ", jf);
+  if (r->mdx) jarr(jf, "mean_dx", r->nt, r->mdx, 1), fputs(",\n ", jf);
+  fprintf(jf, "\"k_s\": %d, \"tracked\": %ld, \"var_b\": ", o->k_s, r->tracked);
+  jnum(jf, o->var_b), fputs(", \"beta_c_b\": ", jf), jnum(jf, o->beta_c_b);
+  fputs(",\n ", jf);
+  jarr(jf, "rot", r->nt, r->rot, 1), fputs(",\n ", jf);
+  json_theory(jf, r, o);
+  fputs("}", jf);
+}
+
+/* The figures, by scripts/analyze_plots.py from the JSON; 0, or 1 if they were not drawn. */
+static int draw_plots(const analyze_opts *o, const char *jpath) {
+  const char *py = getenv("TUMBLE_PYTHON");
+  if (!py) py = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+  const char *dir = getenv("TUMBLE_SCRIPTS");
+  char script[1200];
+  snprintf(script, sizeof script, "%s/analyze_plots.py", dir ? dir : TUMBLE_SOURCE_DIR "/scripts");
+  size_t len = strlen(py) + strlen(script) + strlen(jpath) + strlen(o->plots) + 64;
+  for (int i = 0; i < o->nf; i++)
+    len += strlen(o->files[i]) + 4;
+  char *cmd = malloc(len);
+  snprintf(cmd, len, "'%s' '%s' --json '%s' --out '%s'", py, script, jpath, o->plots);
+  fflush(stdout);
+  const int rc = system(cmd);
+  free(cmd);
+  if (rc == 0) return 0;
+  fprintf(stderr,
+          "tumble analyze: the figures were not drawn (%s failed); the numbers above "
+          "and %s stand\n",
+          script, jpath);
+  return 1;
 }
 
 int tb_cmd_analyze(int argc, char **argv) {
   tb_err err;
   tb_err_clear(&err);
-  const char *plots = NULL, *json = NULL;
-  int quiet = 0, nf = 0;
-  tb_analyze_opts opts = {NAN, NAN};
-  const char **files = calloc((size_t)argc, sizeof *files);
-  for (int i = 2; i < argc; i++) {
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      usage(stdout);
-      free(files);
-      return 0;
-    } else if (strcmp(argv[i], "--plots") == 0 && i + 1 < argc) {
-      plots = argv[++i];
-    } else if (strcmp(argv[i], "--json") == 0 && i + 1 < argc) {
-      json = argv[++i];
-    } else if (strcmp(argv[i], "--window") == 0 && i + 1 < argc) {
-      const char *v = argv[++i];
-      char *end = NULL;
-      opts.window_a = strtod(v, &end);
-      if (end == v || *end != ':' || !(opts.window_a >= 0) ||
-          !((opts.window_b = strtod(end + 1, &end)) > opts.window_a) || *end)
-        tb_err_add(&err, TB_EXIT_INPUT, "--window '%s': expected A:B in rotations, 0 <= A < B", v);
-    } else if (strcmp(argv[i], "--quiet") == 0) {
-      quiet = 1;
-    } else if (argv[i][0] == '-') {
-      tb_err_add(&err, TB_EXIT_INPUT, "unknown or incomplete option %s (see --help)", argv[i]);
-    } else {
-      files[nf++] = argv[i];
-    }
+  analyze_opts o;
+  const int parsed = parse_analyze(argc, argv, &o, &err);
+  if (parsed) {
+    free(o.files);
+    return parsed > 0 ? 0 : tb_cli_fail(&err, "analyze");
   }
-  if (!nf && !err.count) tb_err_add(&err, TB_EXIT_INPUT, "no output file given (see --help)");
-  if (err.count) {
-    free(files);
+  analysis A;
+  memset(&A, 0, sizeof A);
+  if (read_runs(&A, &o, &err) || open_json(&A, &o, &err)) {
+    free_analysis(&A), free(o.files);
     return tb_cli_fail(&err, "analyze");
   }
-  tb_run *runs = calloc((size_t)nf, sizeof *runs);
-  tb_run_result *res = calloc((size_t)nf, sizeof *res);
-  int *group = calloc((size_t)nf, sizeof *group), ng = 0;
-  for (int i = 0; i < nf; i++) {
-    if (tb_run_read(&runs[i], files[i], &err) || tb_run_analyze(&runs[i], &opts, &res[i], &err)) break;
-    group[i] = -1;
-    for (int j = 0; j < i; j++)
-      if (same_group(&runs[i], &runs[j])) group[i] = group[j];
-    if (group[i] < 0) group[i] = ng++;
-  }
-  if (err.count) {
-    for (int i = 0; i < nf; i++)
-      tb_run_free(&runs[i]), tb_run_result_free(&res[i]);
-    free(runs), free(res), free(group), free(files);
-    return tb_cli_fail(&err, "analyze");
-  }
-  char jpath[1100] = "";
-  if (json)
-    snprintf(jpath, sizeof jpath, "%s", json);
-  else if (plots) {
-    mkdir(plots, 0777);
-    snprintf(jpath, sizeof jpath, "%s/analysis.json", plots);
-  }
-  FILE *jf = jpath[0] ? fopen(jpath, "w") : NULL;
-  if (jpath[0] && !jf) {
-    tb_err_add(&err, TB_EXIT_INPUT, "%s: cannot be written", jpath);
-    for (int i = 0; i < nf; i++)
-      tb_run_free(&runs[i]), tb_run_result_free(&res[i]);
-    free(runs), free(res), free(group), free(files);
-    return tb_cli_fail(&err, "analyze");
-  }
+  FILE *jf = A.jf;
   /* per group: the pooled values */
   if (jf) fputs("{\n\"groups\": [\n", jf);
-  for (int g = 0; g < ng; g++) {
-    int n = 0, first = -1;
-    for (int i = 0; i < nf; i++)
-      if (group[i] == g) n++, first = first < 0 ? i : first;
-    const tb_run *r0 = &runs[first];
-    const tb_run_result *o0 = &res[first];
-    if (!quiet) {
-      printf("\n== %s, %s grains tracked, L = %.4g m (%.0f d_S), %d realisation%s ==\n", r0->kind,
-             species_name(r0->species), r0->length, r0->length / r0->d_small, n, n > 1 ? "s" : "");
-      for (int i = 0; i < nf; i++)
-        if (group[i] == g)
-          printf("  %s: %.1f rotations, %ld tracked, window %.1f-%.1f rotations\n", runs[i].path,
-                 runs[i].rot[runs[i].nt - 1], runs[i].tracked, res[i].t_a / runs[i].period,
-                 res[i].t_b / runs[i].period);
-    }
-    if (jf) {
-      fprintf(jf, "%s{\"kind\": ", g ? ",\n" : "");
-      jstr(jf, r0->kind);
-      fprintf(jf, ", \"species\": \"%s\", \"length\": %.9g, \"d_small\": %.9g, \"L_eff\": %.9g, "
-                  "\"l\": %.9g, \"msd_inf\": %.9g, \"realisations\": %d, \"uncertainty\": \"%s\",\n",
-              species_name(r0->species), r0->length, r0->d_small, o0->L_eff, o0->l, o0->msd_inf, n,
-              n > 1 ? "realisations" : "blocks");
-      fputs(" \"files\": [", jf);
-      int c = 0;
-      for (int i = 0; i < nf; i++)
-        if (group[i] == g) fputs(c++ ? ", " : "", jf), jstr(jf, runs[i].path);
-      fputs("],\n \"pooled\": {", jf);
-    }
-    const tb_run_result *gres[256];
-    int ngr = 0;
-    for (int i = 0; i < nf && ngr < 256; i++)
-      if (group[i] == g) gres[ngr++] = &res[i];
-    for (int q = 0; q < NPOOLED; q++) {
-      double v[256];
-      int m = 0;
-      char why[300] = "";
-      const char *nm = NULL;
-      for (int i = 0; i < nf && m < 256; i++)
-        if (group[i] == g) {
-          v[m++] = pooled_value(&runs[i], &res[i], q);
-          if (!nm) nm = not_measurable(&runs[i], &res[i], q, why, sizeof why);
-        }
-      tb_pooled pl = tb_pool(m, v);
-      const char *how = "realisations";
-      if (m < 2) {
-        if (POOLED[q].se >= 0) memcpy(&pl.se, (const char *)o0 + POOLED[q].se, sizeof pl.se);
-        how = POOLED[q].se >= 0 ? "blocks of one run" : "none";
-      }
-      if (jf) {
-        fprintf(jf, "%s\n  \"%s\": {\"mean\": ", q ? "," : "", POOLED[q].name);
-        jnum(jf, pl.mean);
-        fputs(", \"se\": ", jf), jnum(jf, pl.se);
-        fprintf(jf, ", \"n\": %d, \"dof\": %d, \"t95\": ", pl.n, pl.dof), jnum(jf, pl.t95);
-        fputs(", \"ci95\": [", jf), jnum(jf, pl.lo), fputs(", ", jf), jnum(jf, pl.hi);
-        fprintf(jf, "], \"se_from\": \"%s\", \"unit\": \"%s\", \"measurable\": %s, \"why\": ",
-                how, POOLED[q].unit, nm ? "false" : "true");
-        jstr(jf, nm ? nm : "");
-        fputs(", \"values\": [", jf);
-        for (int i = 0; i < m; i++)
-          fputs(i ? "," : "", jf), jnum(jf, v[i]);
-        fputs("]}", jf);
-      }
-      if (quiet) continue;
-      if (nm) {
-        printf("  %-22s not measurable yet: %s\n", POOLED[q].name, nm);
-        continue;
-      }
-      if (!isfinite(pl.mean)) continue;
-      printf("  %-22s %11.4g", POOLED[q].name, pl.mean);
-      if (m >= 2 && isfinite(pl.se))
-        printf(" +- %-9.2g (%d runs, %d dof; 95 %% [%.4g, %.4g])", pl.se, pl.n, pl.dof, pl.lo,
-               pl.hi);
-      else if (isfinite(pl.se))
-        printf(" +- %-9.2g (blocks of one run: correlated, a lower bound)", pl.se);
-      printf("  %s%s%s\n", POOLED[q].what, POOLED[q].unit[0] ? ", " : "", POOLED[q].unit);
-    }
-    tb_verdict verdict;
-    tb_spreading_verdict(ngr, gres, &verdict);
-    tb_drift drift;
-    tb_drift_summary(ngr, gres, &drift);
-    if (jf) {
-      static const char *KINDS[] = {"not measurable", "t^1/2", "t^1/3", "neither", "both"};
-      fprintf(jf, "},\n \"verdict\": {\"kind\": \"%s\", \"text\": ", KINDS[verdict.kind]);
-      jstr(jf, verdict.text);
-      fputs("},\n \"drift\": {\"rms\": ", jf), jnum(jf, drift.rms);
-      fputs(", \"diffusive\": ", jf), jnum(jf, drift.diffusive);
-      fputs(", \"share\": ", jf), jnum(jf, drift.share);
-      fprintf(jf, ", \"positive\": %d, \"negative\": %d, \"significant\": %d, \"text\": ",
-              drift.positive, drift.negative, drift.significant);
-      jstr(jf, drift.text);
-      fputs("}", jf);
-    }
-    if (!quiet) {
-      if (isfinite(o0->q_lin[0]))
-        printf("  collapse quality (0 = perfect): alpha = 1/2 linear %.3g, semilog %.3g; alpha = 1/3 "
-             "linear %.3g, semilog %.3g (first file, about x = 0)\n",
-             o0->q_lin[0], o0->q_log[0], o0->q_lin[1], o0->q_log[1]);
-      for (int i = 0; i < nf; i++)
-        if (group[i] == g && res[i].short_run)
-          printf("  caution: %s ends (%.1f rotations) before its transient does: its window is "
-                 "its second half, and its numbers are not the paper's\n",
-                 runs[i].path, runs[i].rot[runs[i].nt - 1]);
-      for (int i = 0; i < nf; i++)
-        if (group[i] == g && runs[i].tracked < 100)
-          printf("  caution: %s tracks only %ld grain%s: its MSD and profiles are not statistics "
-                 "(D and alpha need hundreds; the paper's pulse has 10 300)\n",
-                 runs[i].path, runs[i].tracked, runs[i].tracked == 1 ? "" : "s");
-      printf("  drift: %s\n", drift.text);
-      if (isfinite(drift.share) && drift.share > 0.1)
-        printf("  caution: drift^2 is %.0f %% of the MSD at the window's end: the MSD about x0 "
-               "(D, beta) measures the migration as much as the spreading; D_c, beta_c and "
-               "alpha_v are about the pulse's own mean\n",
-               100 * drift.share);
-      if (strcmp(r0->kind, "pulse") == 0) printf("  verdict: %s\n", verdict.text);
-      {
-        tb_pooled bc;
-        double bv[256];
-        int nb = 0;
-        for (int i = 0; i < nf && nb < 256; i++)
-          if (group[i] == g) bv[nb++] = res[i].beta_c;
-        bc = tb_pool(nb, bv);
-        if (bc.n >= 2 && bc.se > 0) {
-          const double t = bc.t95;
-          printf("  MSD_c's exponent: beta_c = %.3f +- %.3f (%d runs, %d dof; 95 %% [%.3f, %.3f]): "
-                 "1 (normal) %s, 2/3 (x ~ t^1/3) %s\n",
-                 bc.mean, bc.se, bc.n, bc.dof, bc.lo, bc.hi,
-                 fabs(bc.mean - 1) <= t * bc.se ? "inside" : "outside",
-                 fabs(bc.mean - 2.0 / 3.0) <= t * bc.se ? "inside" : "outside");
-        } else if (bc.n == 1) {
-          printf("  MSD_c's exponent: beta_c = %.3f from one run: its interval needs two "
-                 "realisations or more\n", bc.mean);
-        }
-      }
-      {
-        double mv[256];
-        int nm = 0, weak = 0;
-        for (int i = 0; i < nf && nm < 256; i++)
-          if (group[i] == g && isfinite(res[i].dc_m)) {
-            mv[nm++] = res[i].dc_m;
-            weak += res[i].dc_gain < 0.01;
-          }
-        tb_pooled dm = tb_pool(nm, mv);
-        if (nm && weak)
-          printf("  D(c): no evidence for a concentration-dependent D: in %d of %d runs the "
-                 "exponent explains under 1 %% of the fluxes' variance beyond a constant D\n",
-                 weak, nm);
-        else if (dm.n >= 2 && dm.se > 0)
-          printf("  D(c) = D0 (c L)^m: m = %.2f +- %.2f (%d runs, %d dof; 95 %% [%.2f, %.2f]): "
-                 "%s\n",
-                 dm.mean, dm.se, dm.n, dm.dof, dm.lo, dm.hi,
-                 dm.lo > 0 || dm.hi < 0 ? "a concentration-dependent D (0 outside the interval)"
-                                        : "consistent with a constant D");
-        else if (nm == 1)
-          printf("  D(c): m = %.2f from one run; its significance needs two realisations or more\n",
-                 dm.mean);
-      }
-    }
-    if (jf) fputs("}", jf);
-  }
+  for (int g = 0; g < A.ng; g++)
+    report_group(&A, g);
   /* per run: its numbers and the curves the figures need */
-  if (jf) fputs("\n],\n\"runs\": [\n", jf);
-  for (int i = 0; i < nf && jf; i++) {
-    const tb_run *r = &runs[i];
-    const tb_run_result *o = &res[i];
-    fprintf(jf, "%s{\"path\": ", i ? ",\n" : "");
-    jstr(jf, r->path);
-    fprintf(jf, ", \"group\": %d, \"kind\": \"%s\", \"species\": \"%s\", \"length\": %.9g, "
-                "\"jitter\": %.9g, \"seed\": %lld, \"period\": %.9g, \"rotations\": %.9g, ",
-            group[i], r->kind, species_name(r->species), r->length, r->jitter, r->seed, r->period,
-            r->rot[r->nt - 1]);
-    fputs("\"wall_s\": ", jf), jnum(jf, r->wall_s);
-    fprintf(jf, ", \"short_run\": %d", o->short_run);
-    fprintf(jf, ", \"k_a\": %d, \"k_b\": %d, \"L_eff\": %.9g, \"l\": %.9g, \"msd_inf\": %.9g,\n ",
-            o->k_a, o->k_b, o->L_eff, o->l, o->msd_inf);
-    for (int q = 0; q < NPOOLED; q++)
-      fprintf(jf, "\"%s\": ", POOLED[q].name), jnum(jf, pooled_value(r, o, q)), fputs(", ", jf);
-    fputs("\"D_se\": ", jf), jnum(jf, o->D_se);
-    fputs(", \"beta_se\": ", jf), jnum(jf, o->beta_se);
-    fputs(", \"alpha_se\": ", jf), jnum(jf, o->alpha_se);
-    fputs(", \"conf_offset\": ", jf), jnum(jf, o->conf_b);
-    fputs(", \"conf_rms\": ", jf), jnum(jf, o->conf_rms);
-    fputs(", \"Dc_D0\": ", jf), jnum(jf, o->dc_D0);
-    fputs(", \"q_lin\": [", jf), jnum(jf, o->q_lin[0]), fputs(", ", jf), jnum(jf, o->q_lin[1]);
-    fputs("], \"q_log\": [", jf), jnum(jf, o->q_log[0]), fputs(", ", jf), jnum(jf, o->q_log[1]);
-    fputs("],\n ", jf);
-    jarr(jf, "dc_edges", TB_DC_BINS + 1, o->dc_edges, 1), fputs(", ", jf);
-    jarr(jf, "dc_bin", TB_DC_BINS, o->dc_bin, 1), fputs(", \"dc_count\": [", jf);
-    for (int b = 0; b < TB_DC_BINS; b++)
-      fprintf(jf, "%s%ld", b ? "," : "", o->dc_count[b]);
-    fputs("],\n ", jf);
-    jarr(jf, "t", r->nt, r->t, 1), fputs(",\n ", jf);
-    jarr(jf, "msd", r->nt, r->msd, 1), fputs(",\n ", jf);
-    jarr(jf, "local_exponent", r->nt, o->local_exp, 1), fputs(",\n ", jf);
-    jarr(jf, "profile_var", r->nt, o->var, 1), fputs(",\n ", jf);
-    jarr(jf, "msd_c", r->nt, o->msd_c, 1), fputs(",\n ", jf);
-    if (r->mdx) jarr(jf, "mean_dx", r->nt, r->mdx, 1), fputs(",\n ", jf);
-    fprintf(jf, "\"k_s\": %d, \"tracked\": %ld, \"var_b\": ", o->k_s, r->tracked);
-    jnum(jf, o->var_b), fputs(", \"beta_c_b\": ", jf), jnum(jf, o->beta_c_b);
-    fputs(",\n ", jf);
-    jarr(jf, "rot", r->nt, r->rot, 1), fputs(",\n ", jf);
-    double *th = malloc((size_t)r->nt * sizeof *th);
-    for (int k = 0; k < r->nt; k++)
-      th[k] = tb_confined_msd(r->t[k], o->D_conf, o->L_eff, o->l) + o->conf_b;
-    jarr(jf, "msd_theory", r->nt, th, 1), fputs(",\n ", jf);
-    free(th);
-    /* the confined profile at six times of the run, with the fitted D */
-    fputs("\"profile_theory\": [", jf);
-    for (int q = 0; q < 6; q++) {
-      const int k = q == 0 ? o->k_a : (int)((r->nt - 1) * (double)q / 5);
-      double *cx = malloc((size_t)r->ns * sizeof *cx);
-      for (int j = 0; j < r->ns; j++)
-        cx[j] = tb_confined_c(r->xc[j], r->t[k], o->D_conf, o->L_eff, o->l);
-      fprintf(jf, "%s{\"k\": %d, ", q ? ", " : "", k);
-      jarr(jf, "c", r->ns, cx, 1);
-      fputs("}", jf);
-      free(cx);
-    }
-    fputs("]}", jf);
-  }
   if (jf) {
+    fputs("\n],\n\"runs\": [\n", jf);
+    for (int i = 0; i < A.nf; i++)
+      json_run(jf, i, A.group[i], &A.runs[i], &A.res[i]);
     fputs("\n]\n}\n", jf);
     fclose(jf);
-    if (!quiet) printf("\njson: %s\n", jpath);
+    if (!o.quiet) printf("\njson: %s\n", A.jpath);
   }
-  for (int i = 0; i < nf; i++)
-    tb_run_free(&runs[i]), tb_run_result_free(&res[i]);
-  free(runs), free(res), free(group);
-  int rc = 0;
-  if (plots) {
-    const char *py = getenv("TUMBLE_PYTHON");
-    if (!py) py = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
-    const char *dir = getenv("TUMBLE_SCRIPTS");
-    char script[1200];
-    snprintf(script, sizeof script, "%s/analyze_plots.py", dir ? dir : TUMBLE_SOURCE_DIR "/scripts");
-    size_t len = strlen(py) + strlen(script) + strlen(jpath) + strlen(plots) + 64;
-    for (int i = 0; i < nf; i++)
-      len += strlen(files[i]) + 4;
-    char *cmd = malloc(len);
-    snprintf(cmd, len, "'%s' '%s' --json '%s' --out '%s'", py, script, jpath, plots);
-    fflush(stdout);
-    rc = system(cmd);
-    free(cmd);
-    if (rc != 0) {
-      fprintf(stderr, "tumble analyze: the figures were not drawn (%s failed); the numbers above "
-                      "and %s stand\n",
-              script, jpath);
-      rc = 1;
-    }
-  }
-  free(files);
+  free_analysis(&A);
+  const int rc = o.plots ? draw_plots(&o, A.jpath) : 0;
+  free(o.files);
   return rc;
 }

@@ -12,8 +12,7 @@
 #include <string.h>
 
 #include "tumble/analysis/bedstate.h"
-
-#define TB_PI 3.14159265358979323846
+#include "tumble/sys/consts.h"
 
 int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err) {
   memset(a, 0, sizeof *a);
@@ -216,8 +215,8 @@ void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *
   }
   for (int k = 0; k < a->nslices; k++) {
     size_t bed = 0, dark = 0;
-    for (size_t c = (size_t)k * 4 * (size_t)a->shadow_nt; c < (size_t)(k + 1) * 4 * (size_t)a->shadow_nt;
-         c++)
+    for (size_t c = (size_t)k * 4 * (size_t)a->shadow_nt;
+         c < (size_t)(k + 1) * 4 * (size_t)a->shadow_nt; c++)
       bed += out->grid[c] & 1, dark += (out->grid[c] >> 1) & 1;
     out->shadow[k] = bed ? (double)dark / (double)bed : 0;
   }

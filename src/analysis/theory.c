@@ -18,7 +18,7 @@
 
 #include <math.h>
 
-#define TB_PI 3.14159265358979323846
+#include "tumble/sys/consts.h"
 
 static double box_gauss(double y, double t, double D, double l) {
   if (t <= 0 || D <= 0) return fabs(y) < 0.5 * l ? 1.0 / l : (fabs(y) == 0.5 * l ? 0.5 / l : 0.0);

@@ -17,6 +17,7 @@
 #include "tumble/model/derived.h"
 #include "tumble/model/scene.h"
 #include "tumble/engine/sim.h"
+#include "tumble/sys/fault.h"
 
 int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err) {
   memset(c, 0, sizeof *c);
@@ -182,6 +183,7 @@ void tb_cli_watchdog(unsigned seconds, const char *path) {
   alarm(seconds);
   /* fault injection for the test of the watchdog itself (tests/cli_checkpoint.sh): a read that
    * never returns, as libhdf5's on tests/fuzz/known/hdf5-vlen-hang.h5 */
-  if (getenv("TUMBLE_FAULT_READ_HANG"))
-    for (;;) pause();
+  if (tb_fault_on("TUMBLE_FAULT_READ_HANG"))
+    for (;;)
+      pause();
 }

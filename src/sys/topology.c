@@ -10,9 +10,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#ifndef TUMBLE_VERSION
-#define TUMBLE_VERSION "0.1.0"
-#endif
+#include "tumble/sys/consts.h"
+
 #ifndef TUMBLE_C_FLAGS
 #define TUMBLE_C_FLAGS "(not recorded)"
 #endif

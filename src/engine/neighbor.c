@@ -224,13 +224,12 @@ static uint32_t scan_grain(const cand_buf *cb, const tb_grains *g, double skin, 
   return count;
 }
 
-/* Find the pair (a, b) of the previous list, in either orientation; returns its index or -1, and
- * sets *swapped when it was stored as (b, a). */
-static long find_old(const tb_nlist *nl, uint32_t a, uint32_t b, int *swapped) {
-  for (uint32_t k = nl->old_start[a]; k < nl->old_start[a + 1]; k++)
-    if (nl->old_j[k] == b) return (*swapped = 0, (long)k);
-  for (uint32_t k = nl->old_start[b]; k < nl->old_start[b + 1]; k++)
-    if (nl->old_j[k] == a) return (*swapped = 1, (long)k);
+long tb_nlist_find(const tb_nlist *nl, int old, uint32_t a, uint32_t b, int *swapped) {
+  const uint32_t *start = old ? nl->old_start : nl->start, *j = old ? nl->old_j : nl->j;
+  for (uint32_t k = start[a]; k < start[a + 1]; k++)
+    if (j[k] == b) return (*swapped = 0, (long)k);
+  for (uint32_t k = start[b]; k < start[b + 1]; k++)
+    if (j[k] == a) return (*swapped = 1, (long)k);
   return -1;
 }
 
@@ -392,7 +391,7 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
       for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++) {
         double *s = nl->state + (size_t)k * w;
         int swapped = 0;
-        long o = keep ? find_old(nl, perm[i], perm[nl->j[k]], &swapped) : -1;
+        long o = keep ? tb_nlist_find(nl, 1, perm[i], perm[nl->j[k]], &swapped) : -1;
         if (o < 0) {
           memset(s, 0, (size_t)w * sizeof(double));
         } else {

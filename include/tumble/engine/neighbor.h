@@ -49,6 +49,11 @@ void tb_nlist_free(tb_nlist *nl);
 /* Sort the grains by cell (permuting every grain array), then rebuild the list. On a capacity
  * problem the error names the grain and what to change. */
 int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *err);
+/* The pair of grains a and b (indices in the list's order) in either orientation: its index, with
+ * *swapped = 1 when it is stored as (b, a) (a vector state then changes sign), or -1 if it is not
+ * listed. old: in the previous list (kept while a build carries the state; its indices are the
+ * order before that build's sort), else in the current one (a restart restoring state by id). */
+long tb_nlist_find(const tb_nlist *nl, int old, uint32_t a, uint32_t b, int *swapped);
 /* Add a squared displacement to a running top two (*m1 >= *m2, both 0 to start), branch-free;
  * the top two of a union is the top two of its parts' top twos added one by one. */
 static inline void tb_top2_add(double d2, double *m1, double *m2) {

@@ -9,10 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tumble/io/output.h"
 #include "tumble/io/checkpoint.h"
-
-#define TB_PI 3.14159265358979323846
+#include "tumble/io/h5.h"
+#include "tumble/sys/consts.h"
 
 int tb_bed_alloc(tb_bed *b, size_t n, tb_err *err) {
   memset(b, 0, sizeof *b);
@@ -38,11 +37,12 @@ void tb_bed_free(tb_bed *b) {
   memset(b, 0, sizeof *b);
 }
 
-int tb_bed_from_sim(tb_bed *b, const tb_sim *s, tb_err *err) {
-  const tb_grains *g = &s->g;
+/* A bed of the grains g (in any order), of the given kind and instant. */
+static int bed_from_grains(tb_bed *b, const tb_grains *g, const char *kind, double time,
+                           tb_err *err) {
   if (tb_bed_alloc(b, g->n, err)) return -1;
-  snprintf(b->kind, sizeof b->kind, "simulation");
-  b->time = tb_sim_time(s);
+  snprintf(b->kind, sizeof b->kind, "%s", kind);
+  b->time = time;
   for (size_t i = 0; i < g->n; i++) {
     const size_t k = g->id[i];
     b->species[k] = g->species[i];
@@ -55,90 +55,22 @@ int tb_bed_from_sim(tb_bed *b, const tb_sim *s, tb_err *err) {
   return 0;
 }
 
+int tb_bed_from_sim(tb_bed *b, const tb_sim *s, tb_err *err) {
+  return bed_from_grains(b, &s->g, "simulation", tb_sim_time(s), err);
+}
+
+int tb_bed_from_state(tb_bed *b, const tb_state *st, tb_err *err) {
+  return bed_from_grains(b, &st->g, "state", (double)st->step * st->dt, err);
+}
+
 /* ---- HDF5: tumble state (checkpoint) and output files ---- */
-
-static long long ds_len(hid_t loc, const char *name, int dim) {
-  hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
-  if (ds < 0) return -1;
-  hid_t sp = H5Dget_space(ds);
-  hsize_t d[3] = {0, 0, 0};
-  const int nd = H5Sget_simple_extent_ndims(sp);
-  H5Sget_simple_extent_dims(sp, d, NULL);
-  H5Sclose(sp), H5Dclose(ds);
-  return dim < nd ? (long long)d[dim] : -1;
-}
-
-/* Row `row` of a (F, N, 3) dataset into out (N x 3). */
-static int read_row3(hid_t loc, const char *name, hsize_t row, size_t n, double *out) {
-  hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
-  if (ds < 0) return -1;
-  hid_t fs = H5Dget_space(ds);
-  hsize_t start[3] = {row, 0, 0}, count[3] = {1, n, 3}, mdim[2] = {n, 3};
-  H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
-  hid_t ms = H5Screate_simple(2, mdim, NULL);
-  herr_t rc = H5Dread(ds, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out);
-  H5Sclose(ms), H5Sclose(fs), H5Dclose(ds);
-  return rc < 0 ? -1 : 0;
-}
-
-static int read_state(tb_bed *b, hid_t f, const char *path, tb_err *err) {
-  long long n = -1, step = 0;
-  double dt = 0;
-  tb_output_attr_get_num(f, "grains", H5T_NATIVE_LLONG, &n);
-  tb_output_attr_get_num(f, "step", H5T_NATIVE_LLONG, &step);
-  tb_output_attr_get_num(f, "dt", H5T_NATIVE_DOUBLE, &dt);
-  hid_t g = H5Gopen2(f, "grains", H5P_DEFAULT);
-  if (g >= 0 && tb_state_array_len(f, "grains/x") != n) {
-    H5Gclose(g);
-    return tb_err_add(err, TB_EXIT_INPUT, "%s: damaged state: its header says %lld grains", path,
-                      n),
-           -1;
-  }
-  if (n < 1 || g < 0) {
-    if (g >= 0) H5Gclose(g);
-    return tb_err_add(err, TB_EXIT_INPUT, "%s: a state file without grains", path), -1;
-  }
-  if (tb_bed_alloc(b, (size_t)n, err)) return H5Gclose(g), -1;
-  snprintf(b->kind, sizeof b->kind, "state");
-  b->time = (double)step * dt;
-  const size_t nn = (size_t)n;
-  double *tmp = malloc(nn * sizeof(double));
-  uint32_t *id = malloc(nn * sizeof(uint32_t));
-  uint8_t *sp = malloc(nn);
-  int rc = !tmp || !id || !sp;
-  rc |= rc ? 0
-           : tb_output_read_array(g, "id", H5T_NATIVE_UINT32, nn, id) |
-                 tb_output_read_array(g, "species", H5T_NATIVE_UINT8, nn, sp);
-  for (size_t i = 0; !rc && i < nn; i++)
-    rc |= id[i] >= nn;
-  static const char *const F[9] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"};
-  for (int k = 0; k < 9 && !rc; k++) {
-    rc |= tb_output_read_array(g, F[k], H5T_NATIVE_DOUBLE, nn, tmp);
-    double *dst = k < 3 ? b->pos : k < 6 ? b->vel : b->omega;
-    for (size_t i = 0; !rc && i < nn; i++)
-      dst[3 * id[i] + k % 3] = tmp[i];
-  }
-  if (!rc) rc |= tb_output_read_array(g, "rad", H5T_NATIVE_DOUBLE, nn, tmp);
-  for (size_t i = 0; !rc && i < nn; i++)
-    b->diam[id[i]] = 2 * tmp[i], b->species[id[i]] = sp[i];
-  if (!rc) rc |= tb_output_read_array(g, "inv_mass", H5T_NATIVE_DOUBLE, nn, tmp);
-  for (size_t i = 0; !rc && i < nn; i++) {
-    const double d = b->diam[id[i]];
-    b->density[id[i]] = 1.0 / (tmp[i] * TB_PI / 6.0 * d * d * d);
-  }
-  free(tmp), free(id), free(sp);
-  H5Gclose(g);
-  if (rc) {
-    tb_bed_free(b);
-    return tb_err_add(err, TB_EXIT_INPUT, "%s: incomplete or damaged state", path), -1;
-  }
-  return 0;
-}
 
 static int read_output(tb_bed *b, hid_t f, const char *path, long snapshot, tb_err *err) {
   hid_t g = H5Gopen2(f, "snapshots", H5P_DEFAULT);
-  const long long frames = g < 0 ? -1 : ds_len(g, "position", 0);
-  const long long n = g < 0 ? -1 : ds_len(g, "position", 1);
+  hsize_t dims[TB_H5_MAX_RANK] = {0};
+  const int rank = g < 0 ? -1 : tb_h5_shape(g, "position", dims);
+  const long long frames = rank >= 1 ? (long long)dims[0] : -1;
+  const long long n = rank >= 2 ? (long long)dims[1] : -1;
   if (frames < 1 || n < 1) {
     if (g >= 0) H5Gclose(g);
     return tb_err_add(err, TB_EXIT_INPUT, "%s: an output file without snapshots", path), -1;
@@ -156,12 +88,16 @@ static int read_output(tb_bed *b, hid_t f, const char *path, long snapshot, tb_e
   double *rad = malloc((size_t)n * sizeof(double)),
          *times = malloc((size_t)frames * sizeof(double));
   int rc = !rad || !times;
-  rc |= rc ? 0 : read_row3(g, "position", (hsize_t)row, (size_t)n, b->pos);
-  rc |= rc ? 0 : read_row3(g, "velocity", (hsize_t)row, (size_t)n, b->vel);
-  rc |= rc ? 0 : read_row3(g, "angular_velocity", (hsize_t)row, (size_t)n, b->omega);
-  rc |= rc ? 0 : tb_output_read_array(g, "radius", H5T_NATIVE_DOUBLE, (size_t)n, rad);
-  rc |= rc ? 0 : tb_output_read_array(g, "species", H5T_NATIVE_UINT8, (size_t)n, b->species);
-  rc |= rc ? 0 : tb_output_read_array(g, "time", H5T_NATIVE_DOUBLE, (size_t)frames, times);
+  /* row `row` of each (F, n, 3) dataset */
+  static const char *const VEC[3] = {"position", "velocity", "angular_velocity"};
+  double *const into[3] = {b->pos, b->vel, b->omega};
+  const hsize_t inner[2] = {(hsize_t)n, 3};
+  for (int v = 0; v < 3; v++)
+    rc |=
+        rc ? 0 : tb_h5_read_rows(g, VEC[v], (hsize_t)row, 1, 3, inner, H5T_NATIVE_DOUBLE, into[v]);
+  rc |= rc ? 0 : tb_h5_read_array(g, "radius", H5T_NATIVE_DOUBLE, (size_t)n, rad);
+  rc |= rc ? 0 : tb_h5_read_array(g, "species", H5T_NATIVE_UINT8, (size_t)n, b->species);
+  rc |= rc ? 0 : tb_h5_read_array(g, "time", H5T_NATIVE_DOUBLE, (size_t)frames, times);
   for (long long i = 0; !rc && i < n; i++)
     b->diam[i] = 2 * rad[i];
   if (!rc) b->time = times[row];
@@ -386,17 +322,19 @@ int tb_bed_read(tb_bed *b, const char *path, long snapshot, tb_err *err) {
     return rc;
   }
   fclose(f);
-  hid_t h = tb_output_open_read(path);
+  hid_t h = tb_h5_open_read(path, TB_H5_SWMR | TB_H5_PLAIN);
   if (h < 0)
     return tb_err_add(err, TB_EXIT_INPUT,
                       "%s: cannot open the HDF5 file (killed while writing? h5clear -s %s)", path,
                       path),
            -1;
-  char *fmt = tb_output_attr_get_str(h, "format");
+  char *fmt = tb_h5_attr_str(h, "format");
   int rc;
-  if (fmt && strcmp(fmt, "tumble-state") == 0)
-    rc = tb_state_verify(path, err) ? -1 : read_state(b, h, path, err);
-  else if (H5Lexists(h, "snapshots", H5P_DEFAULT) > 0)
+  if (fmt && strcmp(fmt, "tumble-state") == 0) { /* read once, with every check of a restart's */
+    tb_state st;
+    rc = tb_state_load(&st, path, err) ? -1 : tb_bed_from_state(b, &st, err);
+    tb_state_free(&st);
+  } else if (H5Lexists(h, "snapshots", H5P_DEFAULT) > 0)
     rc = read_output(b, h, path, snapshot, err);
   else {
     tb_err_add(err, TB_EXIT_INPUT,
@@ -409,9 +347,9 @@ int tb_bed_read(tb_bed *b, const char *path, long snapshot, tb_err *err) {
 }
 
 int tb_bed_read_profile(const char *path, tb_profile *prof, tb_err *err) {
-  hid_t h = tb_output_open_read(path);
+  hid_t h = tb_h5_open_read(path, TB_H5_SWMR | TB_H5_PLAIN);
   if (h < 0) return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot open the HDF5 file", path), -1;
-  char *text = tb_output_attr_get_str(h, "profile");
+  char *text = tb_h5_attr_str(h, "profile");
   H5Fclose(h);
   tb_params_defaults(prof);
   snprintf(prof->path, sizeof prof->path, "%s", path);

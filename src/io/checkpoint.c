@@ -7,7 +7,9 @@
 #define _POSIX_C_SOURCE 200809L
 #include "tumble/io/checkpoint.h"
 
-#include "tumble/io/output.h"
+#include "tumble/engine/neighbor.h"
+#include "tumble/io/h5.h"
+#include "tumble/sys/consts.h"
 
 #include <fcntl.h>
 #include <hdf5.h>
@@ -19,10 +21,6 @@
 #include <string.h>
 #include <unistd.h>
 
-#ifndef TUMBLE_VERSION
-#define TUMBLE_VERSION "0.1.0"
-#endif
-
 #define TB_STATE_FORMAT "tumble-state"
 /* 1: the first format; 2: adds "checksum" (state_checksum below); 3: adds the group "history"
  * when the tangential spring is on (its wall displacements per grain, and the displacement of
@@ -31,52 +29,41 @@
 #define TB_STATE_VERSION     3
 #define TB_STATE_VERSION_MIN 1
 
-/* 64-bit checksum of the grain count, the step and every grain array in the order written
- * (FNV-1a over 64-bit values, so the same on any byte order), then the stored profile's
- * characters: a damaged checkpoint is refused instead of being read as garbage. */
+/* FNV-1a over 64-bit values (so the same on any byte order): the checksums of a state and of its
+ * contact history. */
+#define FNV_BASIS 14695981039346656037ull
+static inline uint64_t fnv(uint64_t h, uint64_t v) {
+  return (h ^ v) * 1099511628211ull;
+}
+/* a double by its bits */
+static inline uint64_t fnv_d(uint64_t h, double v) {
+  uint64_t u;
+  memcpy(&u, &v, sizeof u);
+  return fnv(h, u);
+}
+
+/* 64-bit checksum of the grain count, the step and every grain array in the order written, then
+ * the stored profile's characters: a damaged checkpoint is refused instead of being read as
+ * garbage. */
 static uint64_t state_checksum(const tb_grains *g, long long step, const char *profile) {
-  const uint64_t prime = 1099511628211ull;
-  uint64_t h = 14695981039346656037ull;
-#define MIX(v)                                                                                     \
-  do {                                                                                             \
-    h ^= (v);                                                                                      \
-    h *= prime;                                                                                    \
-  } while (0)
-  MIX((uint64_t)g->n);
-  MIX((uint64_t)step);
+  uint64_t h = fnv(fnv(FNV_BASIS, (uint64_t)g->n), (uint64_t)step);
 #define HASH(name)                                                                                 \
-  for (size_t i = 0; i < g->n; i++) {                                                              \
-    uint64_t u;                                                                                    \
-    memcpy(&u, &g->name[i], sizeof u);                                                             \
-    MIX(u);                                                                                        \
-  }
+  for (size_t i = 0; i < g->n; i++)                                                                \
+    h = fnv_d(h, g->name[i]);
   TB_GRAINS_DOUBLE_FIELDS(HASH)
 #undef HASH
   for (size_t i = 0; i < g->n; i++)
-    MIX(((uint64_t)g->id[i] << 8) | g->species[i]);
+    h = fnv(h, ((uint64_t)g->id[i] << 8) | g->species[i]);
   /* and the stored profile, which sets the physics of a restart */
   for (const char *c = profile ? profile : ""; *c; c++)
-    MIX((uint64_t)(unsigned char)*c);
-#undef MIX
+    h = fnv(h, (uint64_t)(unsigned char)*c);
   return h;
 }
 
-static void put_num(hid_t obj, const char *name, hid_t type, int len, const void *v) {
-  hsize_t d = (hsize_t)len;
-  hid_t sp = len == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &d, NULL);
-  hid_t a = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(a, type, v);
-  H5Aclose(a), H5Sclose(sp);
-}
-
+/* every array of a state is one-dimensional */
 static int put_array(hid_t g, const char *name, hid_t ftype, hid_t mtype, size_t n, const void *d) {
-  hsize_t dims = (hsize_t)n;
-  hid_t sp = H5Screate_simple(1, &dims, NULL);
-  hid_t ds = H5Dcreate2(g, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  herr_t rc = ds < 0 ? -1 : H5Dwrite(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, d);
-  if (ds >= 0) H5Dclose(ds);
-  H5Sclose(sp);
-  return rc < 0 ? -1 : 0;
+  const hsize_t dims = (hsize_t)n;
+  return tb_h5_put_array(g, name, ftype, mtype, 1, &dims, d, NULL);
 }
 
 static int fsync_path(const char *path, int dir) {
@@ -87,23 +74,20 @@ static int fsync_path(const char *path, int dir) {
   return rc;
 }
 
-/* FNV-1a over the history group's arrays (64-bit words), as state_checksum. */
+/* The history group's checksum: its wall arrays, the pair count, the ids, the displacements. */
 static uint64_t history_checksum(const tb_grains *g, const uint32_t *pid, const double *xi,
                                  size_t m) {
-  const uint64_t prime = 1099511628211ull;
-  uint64_t h = 14695981039346656037ull, u;
-#define MIXD(v) (memcpy(&u, &(v), sizeof u), h ^= u, h *= prime)
+  uint64_t h = FNV_BASIS;
 #define HASH(name)                                                                                 \
   for (size_t i = 0; i < g->n; i++)                                                                \
-    MIXD(g->name[i]);
+    h = fnv_d(h, g->name[i]);
   TB_GRAINS_HISTORY_FIELDS(HASH)
 #undef HASH
-  h ^= (uint64_t)m, h *= prime;
+  h = fnv(h, (uint64_t)m);
   for (size_t k = 0; k < 2 * m; k++)
-    h ^= pid[k], h *= prime;
+    h = fnv(h, pid[k]);
   for (size_t k = 0; k < 3 * m; k++)
-    MIXD(xi[k]);
-#undef MIXD
+    h = fnv_d(h, xi[k]);
   return h;
 }
 
@@ -143,9 +127,9 @@ static int write_history(hid_t f, const tb_sim *s) {
     rc |= put_array(gh, "pair_ids", H5T_STD_U32LE, H5T_NATIVE_UINT32, 2 * m, pid);
     rc |= put_array(gh, "pair_xi", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 3 * m, xi);
     const long long mm = (long long)m;
-    put_num(gh, "pairs", H5T_NATIVE_LLONG, 1, &mm);
+    tb_h5_put_num(gh, "pairs", H5T_NATIVE_LLONG, 1, &mm);
     const unsigned long long sum = history_checksum(g, pid, xi, m);
-    put_num(gh, "checksum", H5T_NATIVE_ULLONG, 1, &sum);
+    tb_h5_put_num(gh, "checksum", H5T_NATIVE_ULLONG, 1, &sum);
     H5Gclose(gh);
   }
   free(pid), free(xi);
@@ -163,9 +147,9 @@ static int read_history(hid_t f, const char *path, tb_grains *g, uint32_t **pid,
   unsigned long long stored = 0;
   int rc = gh < 0 ? -1 : 0;
   if (!rc)
-    rc |= tb_output_attr_get_num(gh, "pairs", H5T_NATIVE_LLONG, &mm) |
-          tb_output_attr_get_num(gh, "checksum", H5T_NATIVE_ULLONG, &stored);
-  const long long held = gh < 0 ? -1 : tb_state_array_len(gh, "pair_xi");
+    rc |= tb_h5_attr_num(gh, "pairs", H5T_NATIVE_LLONG, &mm) |
+          tb_h5_attr_num(gh, "checksum", H5T_NATIVE_ULLONG, &stored);
+  const long long held = gh < 0 ? -1 : tb_h5_len(gh, "pair_xi");
   if (!rc && (mm < 0 || held != 3 * mm || mm > 64LL * (long long)g->n)) rc = -1;
   if (!rc) {
     *pid = malloc((2 * (size_t)mm + 1) * sizeof **pid);
@@ -180,12 +164,12 @@ static int read_history(hid_t f, const char *path, tb_grains *g, uint32_t **pid,
     rc = tb_grains_alloc_history(&tmp, err);
     h = &tmp;
   }
-#define GET(name) rc |= rc ? -1 : tb_output_read_array(gh, #name, H5T_NATIVE_DOUBLE, g->n, h->name);
+#define GET(name) rc |= rc ? -1 : tb_h5_read_array(gh, #name, H5T_NATIVE_DOUBLE, g->n, h->name);
   TB_GRAINS_HISTORY_FIELDS(GET)
 #undef GET
   if (!rc) {
-    rc |= tb_output_read_array(gh, "pair_ids", H5T_NATIVE_UINT32, 2 * (size_t)mm, *pid);
-    rc |= tb_output_read_array(gh, "pair_xi", H5T_NATIVE_DOUBLE, 3 * (size_t)mm, *xi);
+    rc |= tb_h5_read_array(gh, "pair_ids", H5T_NATIVE_UINT32, 2 * (size_t)mm, *pid);
+    rc |= tb_h5_read_array(gh, "pair_xi", H5T_NATIVE_DOUBLE, 3 * (size_t)mm, *xi);
   }
   if (gh >= 0) H5Gclose(gh);
   const char *bad = rc ? "incomplete" : NULL;
@@ -228,19 +212,19 @@ int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *pat
   const long long n = (long long)g->n, step = s->step, builds = s->nl.builds;
   const long long contacts = (long long)s->contacts;
   const int version = TB_STATE_VERSION;
-  tb_output_attr_str(f, "format", TB_STATE_FORMAT);
-  put_num(f, "format_version", H5T_NATIVE_INT, 1, &version);
-  tb_output_attr_str(f, "code", "tumble " TUMBLE_VERSION);
-  put_num(f, "grains", H5T_NATIVE_LLONG, 1, &n);
-  put_num(f, "step", H5T_NATIVE_LLONG, 1, &step);
-  put_num(f, "neighbor_builds", H5T_NATIVE_LLONG, 1, &builds);
-  put_num(f, "dt", H5T_NATIVE_DOUBLE, 1, &s->dt);
-  put_num(f, "time", H5T_NATIVE_DOUBLE, 1, &(double){tb_sim_time(s)});
-  put_num(f, "max_overlap_ratio", H5T_NATIVE_DOUBLE, 1, &s->max_overlap_ratio);
-  put_num(f, "run_max_overlap", H5T_NATIVE_DOUBLE, 1, &s->run_max_overlap);
-  put_num(f, "max_overlap_id", H5T_NATIVE_UINT32, 2, s->max_overlap_id);
-  put_num(f, "contacts", H5T_NATIVE_LLONG, 1, &contacts);
-  put_num(f, "timer", H5T_NATIVE_DOUBLE, TB_NTIMERS, s->timer);
+  tb_h5_put_str(f, "format", TB_STATE_FORMAT);
+  tb_h5_put_num(f, "format_version", H5T_NATIVE_INT, 1, &version);
+  tb_h5_put_str(f, "code", "tumble " TUMBLE_VERSION);
+  tb_h5_put_num(f, "grains", H5T_NATIVE_LLONG, 1, &n);
+  tb_h5_put_num(f, "step", H5T_NATIVE_LLONG, 1, &step);
+  tb_h5_put_num(f, "neighbor_builds", H5T_NATIVE_LLONG, 1, &builds);
+  tb_h5_put_num(f, "dt", H5T_NATIVE_DOUBLE, 1, &s->dt);
+  tb_h5_put_num(f, "time", H5T_NATIVE_DOUBLE, 1, &(double){tb_sim_time(s)});
+  tb_h5_put_num(f, "max_overlap_ratio", H5T_NATIVE_DOUBLE, 1, &s->max_overlap_ratio);
+  tb_h5_put_num(f, "run_max_overlap", H5T_NATIVE_DOUBLE, 1, &s->run_max_overlap);
+  tb_h5_put_num(f, "max_overlap_id", H5T_NATIVE_UINT32, 2, s->max_overlap_id);
+  tb_h5_put_num(f, "contacts", H5T_NATIVE_LLONG, 1, &contacts);
+  tb_h5_put_num(f, "timer", H5T_NATIVE_DOUBLE, TB_NTIMERS, s->timer);
   /* the fully resolved profile: a restart needs only this file */
   char *text = NULL;
   size_t len = 0;
@@ -249,10 +233,10 @@ int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *pat
     tb_params_write(&s->p, mem);
     fclose(mem);
   }
-  tb_output_attr_str(f, "profile", text ? text : "");
+  tb_h5_put_str(f, "profile", text ? text : "");
   const unsigned long long sum = state_checksum(g, step, text);
   free(text);
-  put_num(f, "checksum", H5T_NATIVE_ULLONG, 1, &sum);
+  tb_h5_put_num(f, "checksum", H5T_NATIVE_ULLONG, 1, &sum);
   hid_t gg = H5Gcreate2(f, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   int rc = 0;
 #define PUT(name) rc |= put_array(gg, #name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, g->n, g->name);
@@ -266,13 +250,13 @@ int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *pat
     hid_t gr = H5Gcreate2(f, "run", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const long long v[5] = {run->total_steps, run->samples, run->snapshots, run->next_sample,
                             run->next_snapshot};
-    put_num(gr, "total_steps", H5T_NATIVE_LLONG, 1, &v[0]);
-    put_num(gr, "samples", H5T_NATIVE_LLONG, 1, &v[1]);
-    put_num(gr, "snapshots", H5T_NATIVE_LLONG, 1, &v[2]);
-    put_num(gr, "next_sample", H5T_NATIVE_LLONG, 1, &v[3]);
-    put_num(gr, "next_snapshot", H5T_NATIVE_LLONG, 1, &v[4]);
-    put_num(gr, "analysis", H5T_NATIVE_INT, 1, &run->analysis);
-    tb_output_attr_str(gr, "output", run->output);
+    tb_h5_put_num(gr, "total_steps", H5T_NATIVE_LLONG, 1, &v[0]);
+    tb_h5_put_num(gr, "samples", H5T_NATIVE_LLONG, 1, &v[1]);
+    tb_h5_put_num(gr, "snapshots", H5T_NATIVE_LLONG, 1, &v[2]);
+    tb_h5_put_num(gr, "next_sample", H5T_NATIVE_LLONG, 1, &v[3]);
+    tb_h5_put_num(gr, "next_snapshot", H5T_NATIVE_LLONG, 1, &v[4]);
+    tb_h5_put_num(gr, "analysis", H5T_NATIVE_INT, 1, &run->analysis);
+    tb_h5_put_str(gr, "output", run->output);
     H5Gclose(gr);
   }
   if (H5Fclose(f) < 0) rc = -1;
@@ -293,16 +277,12 @@ int tb_state_write(const tb_sim *s, const char *path, tb_err *err) {
 }
 
 static hid_t open_state(const char *path, tb_err *err) {
-  hid_t f;
-  H5E_BEGIN_TRY {
-    f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-  }
-  H5E_END_TRY;
+  hid_t f = tb_h5_open_read(path, TB_H5_PLAIN);
   if (f < 0) {
     tb_err_add(err, TB_EXIT_INPUT, "%s: cannot open (not an HDF5 file?)", path);
     return -1;
   }
-  char *fmt = tb_output_attr_get_str(f, "format");
+  char *fmt = tb_h5_attr_str(f, "format");
   const int ok = fmt && strcmp(fmt, TB_STATE_FORMAT) == 0;
   free(fmt);
   if (!ok) {
@@ -312,9 +292,9 @@ static hid_t open_state(const char *path, tb_err *err) {
     return -1;
   }
   int version = -1;
-  if (tb_output_attr_get_num(f, "format_version", H5T_NATIVE_INT, &version) ||
+  if (tb_h5_attr_num(f, "format_version", H5T_NATIVE_INT, &version) ||
       version < TB_STATE_VERSION_MIN || version > TB_STATE_VERSION) {
-    char *code = tb_output_attr_get_str(f, "code");
+    char *code = tb_h5_attr_str(f, "code");
     H5Fclose(f);
     if (version < 0)
       tb_err_add(err, TB_EXIT_INPUT, "%s: a tumble state without a format version (damaged?)",
@@ -379,26 +359,25 @@ static int validate_state(const tb_grains *g, double radius, double half_len, co
  * the checksum, verified. */
 static int load_grains(hid_t f, const char *path, tb_grains *g, long long *step, long long *builds,
                        tb_err *err) {
-  int rc = tb_output_attr_get_num(f, "step", H5T_NATIVE_LLONG, step) |
-           tb_output_attr_get_num(f, "neighbor_builds", H5T_NATIVE_LLONG, builds);
+  int rc = tb_h5_attr_num(f, "step", H5T_NATIVE_LLONG, step) |
+           tb_h5_attr_num(f, "neighbor_builds", H5T_NATIVE_LLONG, builds);
   hid_t gg = H5Gopen2(f, "grains", H5P_DEFAULT);
   if (gg < 0) rc = -1;
-#define GET(name)                                                                                  \
-  rc |= gg < 0 ? -1 : tb_output_read_array(gg, #name, H5T_NATIVE_DOUBLE, g->n, g->name);
+#define GET(name) rc |= gg < 0 ? -1 : tb_h5_read_array(gg, #name, H5T_NATIVE_DOUBLE, g->n, g->name);
   TB_GRAINS_DOUBLE_FIELDS(GET)
 #undef GET
   if (gg >= 0) {
-    rc |= tb_output_read_array(gg, "id", H5T_NATIVE_UINT32, g->n, g->id);
-    rc |= tb_output_read_array(gg, "species", H5T_NATIVE_UINT8, g->n, g->species);
+    rc |= tb_h5_read_array(gg, "id", H5T_NATIVE_UINT32, g->n, g->id);
+    rc |= tb_h5_read_array(gg, "species", H5T_NATIVE_UINT8, g->n, g->species);
     H5Gclose(gg);
   }
   if (rc) return tb_err_add(err, TB_EXIT_INPUT, "%s: incomplete or damaged state", path), -1;
   int version = 1;
   unsigned long long stored = 0;
-  tb_output_attr_get_num(f, "format_version", H5T_NATIVE_INT, &version);
+  tb_h5_attr_num(f, "format_version", H5T_NATIVE_INT, &version);
   if (version >= 2) {
-    const int have_sum = tb_output_attr_get_num(f, "checksum", H5T_NATIVE_ULLONG, &stored) == 0;
-    char *profile = tb_output_attr_get_str(f, "profile");
+    const int have_sum = tb_h5_attr_num(f, "checksum", H5T_NATIVE_ULLONG, &stored) == 0;
+    char *profile = tb_h5_attr_str(f, "profile");
     const unsigned long long sum = state_checksum(g, *step, profile);
     free(profile);
     if (!have_sum || sum != stored)
@@ -412,60 +391,76 @@ static int load_grains(hid_t f, const char *path, tb_grains *g, long long *step,
   return 0;
 }
 
-long long tb_state_array_len(hid_t f, const char *name) {
-  long long len = -1;
-  H5E_BEGIN_TRY {
-    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
-    if (d >= 0) {
-      hid_t sp = H5Dget_space(d);
-      if (sp >= 0) len = (long long)H5Sget_simple_extent_npoints(sp), H5Sclose(sp);
-      H5Dclose(d);
-    }
+/* The header's grain count (and dt, 0 if absent), checked against the arrays before anything is
+ * allocated: a header may claim any count (found by tests/fuzz/fuzz_state). */
+static int read_head(hid_t f, const char *path, long long *n, double *dt, tb_err *err) {
+  *n = -1, *dt = 0;
+  tb_h5_attr_num(f, "grains", H5T_NATIVE_LLONG, n);
+  tb_h5_attr_num(f, "dt", H5T_NATIVE_DOUBLE, dt);
+  const long long held = tb_h5_len(f, "grains/x");
+  if (*n < 1 || *n > (long long)UINT32_MAX || held != *n)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: damaged state: its header says %lld grains, its arrays hold %lld", path,
+                      *n, held),
+           -1;
+  return 0;
+}
+
+/* The one reader of a state's grains (see tb_state): every grain array of g (g->n grains: the
+ * header's count) with the checksum, the contact history (into g's wall arrays where it has them)
+ * and the attributes of a run, into st (st->g is not touched). The values are checked after,
+ * by validate_state. */
+static int read_grains(hid_t f, const char *path, tb_grains *g, tb_state *st, tb_err *err) {
+  if (load_grains(f, path, g, &st->step, &st->builds, err)) return -1;
+  const int h = read_history(f, path, g, &st->pair_ids, &st->pair_xi, &st->npairs, err);
+  if (h < 0) return -1;
+  st->history = h == 0;
+  st->have_run_attrs =
+      !(tb_h5_attr_num(f, "max_overlap_ratio", H5T_NATIVE_DOUBLE, &st->max_overlap_ratio) |
+        tb_h5_attr_num(f, "run_max_overlap", H5T_NATIVE_DOUBLE, &st->run_max_overlap) |
+        tb_h5_attr_num(f, "max_overlap_id", H5T_NATIVE_UINT32, st->max_overlap_id) |
+        tb_h5_attr_num(f, "contacts", H5T_NATIVE_LLONG, &st->contacts) |
+        tb_h5_attr_num(f, "timer", H5T_NATIVE_DOUBLE, st->timer));
+  return 0;
+}
+
+void tb_state_free(tb_state *st) {
+  tb_grains_free(&st->g);
+  free(st->pair_ids), free(st->pair_xi);
+  memset(st, 0, sizeof *st);
+}
+
+int tb_state_load(tb_state *st, const char *path, tb_err *err) {
+  memset(st, 0, sizeof *st);
+  hid_t f = open_state(path, err);
+  if (f < 0) return -1;
+  long long n;
+  int rc = read_head(f, path, &n, &st->dt, err);
+  if (!rc) rc = tb_grains_alloc(&st->g, (size_t)n, err);
+  /* the wall arrays too where the file has them, so that a restart finds them here */
+  if (!rc && H5Lexists(f, "history", H5P_DEFAULT) > 0) rc = tb_grains_alloc_history(&st->g, err);
+  if (!rc) {
+    st->g.n = (size_t)n;
+    rc = read_grains(f, path, &st->g, st, err);
   }
-  H5E_END_TRY;
-  return len;
+  H5Fclose(f);
+  if (!rc) rc = validate_state(&st->g, 0, 0, path, st->step, st->builds, err);
+  if (rc) tb_state_free(st);
+  return rc ? -1 : 0;
 }
 
 int tb_state_verify(const char *path, tb_err *err) {
-  hid_t f = open_state(path, err);
-  if (f < 0) return -1;
-  long long n = -1, step = 0, builds = 0;
-  tb_output_attr_get_num(f, "grains", H5T_NATIVE_LLONG, &n);
-  const long long held = tb_state_array_len(f, "grains/x");
-  if (n < 1 || n > (long long)UINT32_MAX || held != n) {
-    H5Fclose(f);
-    /* checked before allocating: a header may claim any count (found by tests/fuzz/fuzz_state) */
-    return tb_err_add(err, TB_EXIT_INPUT,
-                      "%s: damaged state: its header says %lld grains, its arrays hold %lld", path,
-                      n, held),
-           -1;
-  }
-  tb_grains g;
-  memset(&g, 0, sizeof g);
-  if (tb_grains_alloc(&g, (size_t)n, err)) {
-    H5Fclose(f);
-    return -1;
-  }
-  g.n = (size_t)n;
-  int rc = load_grains(f, path, &g, &step, &builds, err);
-  if (!rc) {
-    uint32_t *pid;
-    double *xi;
-    size_t m;
-    rc = read_history(f, path, &g, &pid, &xi, &m, err) < 0 ? -1 : 0;
-    free(pid), free(xi);
-  }
-  H5Fclose(f);
-  if (!rc) rc = validate_state(&g, 0, 0, path, step, builds, err);
-  tb_grains_free(&g);
+  tb_state st;
+  const int rc = tb_state_load(&st, path, err);
+  tb_state_free(&st);
   return rc;
 }
 
 int tb_state_read_params(const char *path, tb_profile *prof, tb_err *err) {
   hid_t f = open_state(path, err);
   if (f < 0) return -1;
-  char *text = tb_output_attr_get_str(f, "profile");
-  char *code = tb_output_attr_get_str(f, "code");
+  char *text = tb_h5_attr_str(f, "profile");
+  char *code = tb_h5_attr_str(f, "code");
   H5Fclose(f);
   tb_params_defaults(prof);
   snprintf(prof->path, sizeof prof->path, "%s", path);
@@ -514,15 +509,15 @@ int tb_state_read_run(const char *path, tb_state_run *run, tb_err *err) {
   if (H5Lexists(f, "run", H5P_DEFAULT) > 0) {
     hid_t gr = H5Gopen2(f, "run", H5P_DEFAULT);
     long long v[5];
-    rc = tb_output_attr_get_num(gr, "total_steps", H5T_NATIVE_LLONG, &v[0]) |
-         tb_output_attr_get_num(gr, "samples", H5T_NATIVE_LLONG, &v[1]) |
-         tb_output_attr_get_num(gr, "snapshots", H5T_NATIVE_LLONG, &v[2]) |
-         tb_output_attr_get_num(gr, "next_sample", H5T_NATIVE_LLONG, &v[3]) |
-         tb_output_attr_get_num(gr, "next_snapshot", H5T_NATIVE_LLONG, &v[4]) |
-         tb_output_attr_get_num(gr, "analysis", H5T_NATIVE_INT, &run->analysis);
+    rc = tb_h5_attr_num(gr, "total_steps", H5T_NATIVE_LLONG, &v[0]) |
+         tb_h5_attr_num(gr, "samples", H5T_NATIVE_LLONG, &v[1]) |
+         tb_h5_attr_num(gr, "snapshots", H5T_NATIVE_LLONG, &v[2]) |
+         tb_h5_attr_num(gr, "next_sample", H5T_NATIVE_LLONG, &v[3]) |
+         tb_h5_attr_num(gr, "next_snapshot", H5T_NATIVE_LLONG, &v[4]) |
+         tb_h5_attr_num(gr, "analysis", H5T_NATIVE_INT, &run->analysis);
     run->total_steps = (long)v[0], run->samples = (long)v[1], run->snapshots = (long)v[2];
     run->next_sample = (long)v[3], run->next_snapshot = (long)v[4];
-    char *o = tb_output_attr_get_str(gr, "output");
+    char *o = tb_h5_attr_str(gr, "output");
     if (o)
       snprintf(run->output, sizeof run->output, "%s", o);
     else
@@ -552,15 +547,9 @@ static int restore_pairs(tb_sim *s, const uint32_t *pid, const double *xi, size_
   memset(nl->state, 0, nl->npairs * 3 * sizeof(double));
   int rc = 0;
   for (size_t q = 0; q < m && !rc; q++) {
-    uint32_t a = at[pid[2 * q]], b = at[pid[2 * q + 1]];
-    double sign = 1.0;
-    if (a > b) {
-      const uint32_t t = a;
-      a = b, b = t, sign = -1.0;
-    }
-    long k = -1;
-    for (uint32_t p = nl->start[a]; p < nl->start[a + 1]; p++)
-      if (nl->j[p] == b) k = (long)p;
+    int swapped = 0;
+    const long k = tb_nlist_find(nl, 0, at[pid[2 * q]], at[pid[2 * q + 1]], &swapped);
+    const double sign = swapped ? -1.0 : 1.0;
     if (k < 0) {
       tb_err_add(err, TB_EXIT_INPUT,
                  "%s: damaged state: a contact between grains %u and %u is not a neighbour "
@@ -576,53 +565,24 @@ static int restore_pairs(tb_sim *s, const uint32_t *pid, const double *xi, size_
   return rc ? -1 : 0;
 }
 
-int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
-  hid_t f = open_state(path, err);
-  if (f < 0) return -1;
+/* s continued from st (its grains already in s->g, in the saved order): the attributes of the
+ * run, the values inside s's drum, the list of the last build, the contacts' displacements. */
+static int continue_from(tb_sim *s, const tb_state *st, const char *path, tb_err *err) {
   tb_grains *g = &s->g;
-  long long n = -1, step = 0, builds = 0, contacts = 0;
-  double dt = 0;
-  tb_output_attr_get_num(f, "grains", H5T_NATIVE_LLONG, &n);
-  tb_output_attr_get_num(f, "dt", H5T_NATIVE_DOUBLE, &dt);
-  if (n != (long long)g->n || dt != s->dt) {
-    H5Fclose(f);
-    tb_err_add(err, TB_EXIT_INPUT,
-               "%s: holds %lld grains at dt = %.17g s; this simulation has %zu "
-               "at dt = %.17g s (another profile?)",
-               path, n, dt, g->n, s->dt);
-    return -1;
-  }
-  int rc =
-      tb_output_attr_get_num(f, "max_overlap_ratio", H5T_NATIVE_DOUBLE, &s->max_overlap_ratio) |
-      tb_output_attr_get_num(f, "run_max_overlap", H5T_NATIVE_DOUBLE, &s->run_max_overlap) |
-      tb_output_attr_get_num(f, "max_overlap_id", H5T_NATIVE_UINT32, s->max_overlap_id) |
-      tb_output_attr_get_num(f, "contacts", H5T_NATIVE_LLONG, &contacts) |
-      tb_output_attr_get_num(f, "timer", H5T_NATIVE_DOUBLE, s->timer);
-  if (rc) {
-    H5Fclose(f);
+  if (!st->have_run_attrs)
     return tb_err_add(err, TB_EXIT_INPUT, "%s: incomplete or damaged state", path), -1;
-  }
-  rc = load_grains(f, path, g, &step, &builds, err);
-  uint32_t *pid = NULL;
-  double *xi = NULL;
-  size_t npid = 0;
-  if (!rc) {
-    const int h = read_history(f, path, g, &pid, &xi, &npid, err);
-    if (h < 0) rc = -1;
-    if (h == 1 && s->model.history) { /* cannot happen with the profile stored beside it */
-      tb_err_add(err, TB_EXIT_INPUT,
-                 "%s: holds no contact history, but its profile has the tangential spring", path);
-      rc = -1;
-    }
-  }
-  H5Fclose(f);
-  if (!rc && validate_state(g, s->radius, s->half_len, path, step, builds, err)) rc = -1;
-  if (rc) {
-    free(pid), free(xi);
-    return -1;
-  }
-  s->step = (long)step;
-  s->contacts = (size_t)contacts;
+  if (!st->history && s->model.history) /* cannot happen with the profile stored beside it */
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: holds no contact history, but its profile has the tangential spring",
+                      path),
+           -1;
+  if (validate_state(g, s->radius, s->half_len, path, st->step, st->builds, err)) return -1;
+  s->max_overlap_ratio = st->max_overlap_ratio;
+  s->run_max_overlap = st->run_max_overlap;
+  s->max_overlap_id[0] = st->max_overlap_id[0], s->max_overlap_id[1] = st->max_overlap_id[1];
+  memcpy(s->timer, st->timer, sizeof s->timer);
+  s->step = (long)st->step;
+  s->contacts = (size_t)st->contacts;
   /* the list of the last build: from the positions then (xb), in the saved order */
   const size_t nn = g->n;
   double *cur = malloc(3 * nn * sizeof(double));
@@ -633,16 +593,12 @@ int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
   memcpy(g->x, g->xb, nn * sizeof(double));
   memcpy(g->y, g->yb, nn * sizeof(double));
   memcpy(g->z, g->zb, nn * sizeof(double));
-  s->nl.builds = (long)builds - 1;
-  if (tb_nlist_build(&s->nl, &s->cells, g, s->step, err)) {
-    free(cur), free(pid), free(xi);
+  s->nl.builds = (long)st->builds - 1;
+  if (tb_nlist_build(&s->nl, &s->cells, g, s->step, err) ||
+      (s->model.history && restore_pairs(s, st->pair_ids, st->pair_xi, st->npairs, path, err))) {
+    free(cur);
     return -1;
   }
-  if (s->model.history && restore_pairs(s, pid, xi, npid, path, err)) {
-    free(cur), free(pid), free(xi);
-    return -1;
-  }
-  free(pid), free(xi);
   size_t moved = 0;
   for (size_t k = 0; k < nn; k++) {
     const uint32_t o = s->cells.perm[k];
@@ -656,4 +612,36 @@ int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
             "will not be bit-identical\n",
             moved);
   return 0;
+}
+
+/* a state of this simulation: the same grain count and dt */
+static int same_sim(const tb_sim *s, long long n, double dt, const char *path, tb_err *err) {
+  if (n == (long long)s->g.n && dt == s->dt) return 0;
+  return tb_err_add(err, TB_EXIT_INPUT,
+                    "%s: holds %lld grains at dt = %.17g s; this simulation has %zu "
+                    "at dt = %.17g s (another profile?)",
+                    path, n, dt, s->g.n, s->dt),
+         -1;
+}
+
+int tb_state_apply(tb_sim *s, const tb_state *st, const char *path, tb_err *err) {
+  if (same_sim(s, (long long)st->g.n, st->dt, path, err)) return -1;
+  tb_grains_copy(&s->g, &st->g); /* the wall arrays where both have them */
+  return continue_from(s, st, path, err);
+}
+
+int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
+  hid_t f = open_state(path, err);
+  if (f < 0) return -1;
+  long long n;
+  tb_state st; /* all but st.g: the grains go straight into s's */
+  memset(&st, 0, sizeof st);
+  int rc = read_head(f, path, &n, &st.dt, err) || same_sim(s, n, st.dt, path, err) ||
+                   read_grains(f, path, &s->g, &st, err)
+               ? -1
+               : 0;
+  H5Fclose(f);
+  if (!rc) rc = continue_from(s, &st, path, err);
+  tb_state_free(&st);
+  return rc;
 }

@@ -5,6 +5,8 @@
 #define _POSIX_C_SOURCE 200809L
 #define _DEFAULT_SOURCE /* gethostname */
 #include "tumble/io/output.h"
+#include "tumble/sys/consts.h"
+#include "tumble/sys/fault.h"
 #include "tumble/sys/topology.h"
 
 #include <stdio.h>
@@ -15,10 +17,6 @@
 #include <sys/types.h>
 #include <time.h>
 #include <unistd.h>
-
-#ifndef TUMBLE_VERSION
-#define TUMBLE_VERSION "0.1.0"
-#endif
 
 typedef struct series_def {
   const char *name;
@@ -75,86 +73,6 @@ static int h5fail(tb_err *err, const char *what, const char *path) {
   return -1;
 }
 
-char *tb_output_attr_get_str(hid_t obj, const char *name) {
-  if (H5Aexists(obj, name) <= 0) return NULL;
-  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-  if (a < 0) return NULL;
-  hid_t ft = H5Aget_type(a);
-  char *out = NULL;
-  if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0) {
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, H5T_VARIABLE);
-    H5Tset_cset(t, H5Tget_cset(ft));
-    char *v = NULL;
-    if (H5Aread(a, t, &v) >= 0 && v) {
-      out = strdup(v);
-      H5free_memory(v);
-    }
-    H5Tclose(t);
-  } else if (ft >= 0 && H5Tget_class(ft) == H5T_STRING) {
-    /* a fixed-length string (as other tools write them, e.g. numpy's bytes_ from h5py) */
-    const size_t len = H5Tget_size(ft);
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, len + 1);
-    H5Tset_cset(t, H5Tget_cset(ft));
-    char *v = len < (1u << 28) ? calloc(len + 2, 1) : NULL;
-    if (v && H5Aread(a, t, v) >= 0)
-      out = v;
-    else
-      free(v);
-    H5Tclose(t);
-  }
-  if (ft >= 0) H5Tclose(ft);
-  H5Aclose(a);
-  return out;
-}
-
-hid_t tb_output_open_read(const char *path) {
-  hid_t f;
-  H5E_BEGIN_TRY {
-    f = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
-    if (f < 0) f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-  }
-  H5E_END_TRY;
-  return f;
-}
-
-int tb_output_attr_get_num(hid_t obj, const char *name, hid_t type, void *v) {
-  if (H5Aexists(obj, name) <= 0) return -1;
-  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-  herr_t rc = H5Aread(a, type, v);
-  H5Aclose(a);
-  return rc < 0 ? -1 : 0;
-}
-
-int tb_output_read_array(hid_t g, const char *name, hid_t mtype, size_t n, void *d) {
-  hid_t ds = H5Dopen2(g, name, H5P_DEFAULT);
-  if (ds < 0) return -1;
-  hid_t sp = H5Dget_space(ds);
-  hssize_t np = H5Sget_simple_extent_npoints(sp);
-  herr_t rc = np == (hssize_t)n ? H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, d) : -1;
-  H5Sclose(sp), H5Dclose(ds);
-  return rc < 0 ? -1 : 0;
-}
-
-void tb_output_attr_str(hid_t obj, const char *name, const char *value) {
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  hid_t sp = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-  const char *v = value ? value : "";
-  H5Awrite(a, t, &v);
-  H5Aclose(a), H5Sclose(sp), H5Tclose(t);
-}
-
-static void attr_num(hid_t obj, const char *name, hid_t type, const void *v) {
-  hid_t sp = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(a, type, v);
-  H5Aclose(a), H5Sclose(sp);
-}
-
 /* A growing dataset: (0, w...) now, unlimited along the first axis. */
 static hid_t make_growing(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *inner,
                           hsize_t chunk_rows, int level) {
@@ -169,36 +87,6 @@ static hid_t make_growing(hid_t loc, const char *name, hid_t type, int rank, con
   hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
   H5Pclose(dcpl), H5Sclose(sp);
   return d;
-}
-
-static hid_t make_fixed(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims,
-                        const void *data) {
-  hid_t sp = H5Screate_simple(rank, dims, NULL);
-  hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (d >= 0) H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-  H5Sclose(sp);
-  return d;
-}
-
-/* Write one row at index row of a growing dataset (extending it). */
-static int append_row(hid_t d, hsize_t row, hid_t memtype, const void *data) {
-  hid_t fs = H5Dget_space(d);
-  int rank = H5Sget_simple_extent_ndims(fs);
-  hsize_t dims[3], start[3] = {0}, count[3];
-  H5Sget_simple_extent_dims(fs, dims, NULL);
-  H5Sclose(fs);
-  dims[0] = row + 1;
-  if (H5Dset_extent(d, dims) < 0) return -1;
-  fs = H5Dget_space(d);
-  start[0] = row;
-  count[0] = 1;
-  for (int r = 1; r < rank; r++)
-    count[r] = dims[r];
-  H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
-  hid_t ms = H5Screate_simple(rank, count, NULL);
-  herr_t rc = H5Dwrite(d, memtype, ms, fs, H5P_DEFAULT, data);
-  H5Sclose(ms), H5Sclose(fs);
-  return rc < 0 ? -1 : 0;
 }
 
 /* H5Aiterate2 callback: copy attribute name of loc to the dataset *(hid_t *)to. */
@@ -233,8 +121,7 @@ static int cut_rows(hid_t *d, hsize_t rows) {
   H5Sclose(fs);
   if (dims[0] < rows) return -1; /* the file has fewer rows than the checkpoint says */
   dims[0] = rows;
-  const char *fault = getenv("TUMBLE_FAULT_CUT");
-  if (!(fault && *fault == '1')) {
+  if (!tb_fault_on("TUMBLE_FAULT_CUT")) {
     herr_t rc;
     H5E_BEGIN_TRY {
       rc = H5Dset_extent(*d, dims);
@@ -312,18 +199,14 @@ static void write_writer(hid_t f) {
   gethostname(host, sizeof host - 1);
   snprintf(w, sizeof w, "%s %ld", host, (long)getpid());
   if (H5Aexists(f, "writer") > 0) H5Adelete(f, "writer");
-  tb_output_attr_str(f, "writer", w);
+  tb_h5_put_str(f, "writer", w);
 }
 
 /* 1 if the file's writer is a live tumble process on this host */
 static int writer_alive(const char *path) {
-  hid_t f;
-  H5E_BEGIN_TRY {
-    f = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
-  }
-  H5E_END_TRY;
+  hid_t f = tb_h5_open_read(path, TB_H5_SWMR);
   if (f < 0) return 0;
-  char *w = tb_output_attr_get_str(f, "writer");
+  char *w = tb_h5_attr_str(f, "writer");
   H5Fclose(f);
   if (!w) return 0;
   char host[256] = "", whost[256] = "";
@@ -444,31 +327,31 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   }
   hid_t f = o->file;
   /* attributes of the run */
-  tb_output_attr_str(f, "code", "tumble " TUMBLE_VERSION);
-  tb_output_attr_str(f, "compiler",
+  tb_h5_put_str(f, "code", "tumble " TUMBLE_VERSION);
+  tb_h5_put_str(f, "compiler",
 #ifdef __VERSION__
-                     "cc " __VERSION__
+                "cc " __VERSION__
 #else
-                     "unknown"
+                "unknown"
 #endif
   );
-  attr_num(f, "threads", H5T_NATIVE_INT, &meta->threads);
+  tb_h5_put_num(f, "threads", H5T_NATIVE_INT, 1, &meta->threads);
   char topo[512];
   topology_text(topo, sizeof topo);
-  tb_output_attr_str(f, "topology", topo);
-  tb_output_attr_str(f, "profile_path", meta->profile_path);
-  tb_output_attr_str(f, "initial_bed", meta->bed_path ? meta->bed_path : "the profile's scene");
-  tb_output_attr_str(f, "profile", meta->profile_text);
-  tb_output_attr_str(f, "derived", meta->derived_text);
+  tb_h5_put_str(f, "topology", topo);
+  tb_h5_put_str(f, "profile_path", meta->profile_path);
+  tb_h5_put_str(f, "initial_bed", meta->bed_path ? meta->bed_path : "the profile's scene");
+  tb_h5_put_str(f, "profile", meta->profile_text);
+  tb_h5_put_str(f, "derived", meta->derived_text);
   char when[64];
   time_t now = time(NULL);
   strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S%z", localtime(&now));
-  tb_output_attr_str(f, "created", when);
-  attr_num(f, "dt", H5T_NATIVE_DOUBLE, &s->dt);
+  tb_h5_put_str(f, "created", when);
+  tb_h5_put_num(f, "dt", H5T_NATIVE_DOUBLE, 1, &s->dt);
   const long long n = (long long)s->g.n;
-  attr_num(f, "grains", H5T_NATIVE_LLONG, &n);
-  tb_output_attr_str(f, "layout",
-                     "see docs/output.md; grains of /snapshots are in id order (row k = id k)");
+  tb_h5_put_num(f, "grains", H5T_NATIVE_LLONG, 1, &n);
+  tb_h5_put_str(f, "layout",
+                "see docs/output.md; grains of /snapshots are in id order (row k = id k)");
   /* time series */
   hid_t gs = H5Gcreate2(f, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   for (int k = 0; k < TB_OUT_NSERIES; k++) {
@@ -476,25 +359,26 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
     o->series[k] =
         make_growing(gs, SERIES[k].name, SERIES[k].is_int ? H5T_STD_I64LE : H5T_IEEE_F64LE,
                      SERIES[k].width > 1 ? 2 : 1, inner, 256, 4);
-    tb_output_attr_str(o->series[k], "unit", SERIES[k].unit);
-    tb_output_attr_str(o->series[k], "description", SERIES[k].help);
+    tb_h5_put_str(o->series[k], "unit", SERIES[k].unit);
+    tb_h5_put_str(o->series[k], "description", SERIES[k].help);
   }
   H5Gclose(gs);
   /* profiles */
   hid_t gp = H5Gcreate2(f, "profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   hsize_t ne = (hsize_t)a->nslices + 1, nsl = (hsize_t)a->nslices;
-  hid_t d = make_fixed(gp, "edges", H5T_IEEE_F64LE, 1, &ne, a->edges);
-  tb_output_attr_str(d, "unit", "m");
+  hid_t d;
+  tb_h5_put_array(gp, "edges", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 1, &ne, a->edges, &d);
+  tb_h5_put_str(d, "unit", "m");
   H5Dclose(d);
   for (int k = 0; k < a->nslices; k++)
     o->buf[k] = 0.5 * (a->edges[k] + a->edges[k + 1]);
-  d = make_fixed(gp, "centers", H5T_IEEE_F64LE, 1, &nsl, o->buf);
-  tb_output_attr_str(d, "unit", "m");
+  tb_h5_put_array(gp, "centers", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 1, &nsl, o->buf, &d);
+  tb_h5_put_str(d, "unit", "m");
   H5Dclose(d);
   for (int k = 0; k < TB_OUT_NPROF; k++) {
     o->prof[k] = make_growing(
         gp, PROF[k].name, k == TB_OUT_NPROF - 1 ? H5T_IEEE_F64LE : H5T_STD_I32LE, 2, &nsl, 64, 4);
-    tb_output_attr_str(o->prof[k], "description", PROF[k].help);
+    tb_h5_put_str(o->prof[k], "description", PROF[k].help);
   }
   H5Gclose(gp);
   /* snapshots */
@@ -504,35 +388,35 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   if (!ids) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
   for (hsize_t i = 0; i < nn; i++)
     ids[i] = (uint32_t)i;
-  H5Dclose(make_fixed(gn, "id", H5T_STD_U32LE, 1, &nn, ids));
+  tb_h5_put_array(gn, "id", H5T_STD_U32LE, H5T_STD_U32LE, 1, &nn, ids, NULL);
   free(ids);
-  H5Dclose(make_fixed(gn, "species", H5T_STD_U8LE, 1, &nn, a->species));
-  d = make_fixed(gn, "radius", H5T_IEEE_F64LE, 1, &nn, a->rad);
-  tb_output_attr_str(d, "unit", "m");
+  tb_h5_put_array(gn, "species", H5T_STD_U8LE, H5T_STD_U8LE, 1, &nn, a->species, NULL);
+  tb_h5_put_array(gn, "radius", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 1, &nn, a->rad, &d);
+  tb_h5_put_str(d, "unit", "m");
   H5Dclose(d);
   for (size_t i = 0; i < o->n; i++)
     o->buf[3 * i] = a->x0[i], o->buf[3 * i + 1] = a->y0[i], o->buf[3 * i + 2] = a->z0[i];
-  d = make_fixed(gn, "initial_position", H5T_IEEE_F64LE, 2, n3, o->buf);
-  tb_output_attr_str(d, "unit", "m");
+  tb_h5_put_array(gn, "initial_position", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 2, n3, o->buf, &d);
+  tb_h5_put_str(d, "unit", "m");
   H5Dclose(d);
   hsize_t one[1] = {1};
   o->snap_step = make_growing(gn, "step", H5T_STD_I64LE, 1, one, 256, 4);
   o->snap_time = make_growing(gn, "time", H5T_IEEE_F64LE, 1, one, 256, 4);
-  tb_output_attr_str(o->snap_time, "unit", "s");
+  tb_h5_put_str(o->snap_time, "unit", "s");
   /* one chunk per snapshot (up to 65536 grains per chunk) */
   hsize_t inner[2] = {nn, 3};
   o->snap_pos = make_growing(gn, "position", H5T_IEEE_F64LE, 3, inner, 1, 3);
   o->snap_vel = make_growing(gn, "velocity", H5T_IEEE_F64LE, 3, inner, 1, 3);
   o->snap_omega = make_growing(gn, "angular_velocity", H5T_IEEE_F64LE, 3, inner, 1, 3);
-  tb_output_attr_str(o->snap_pos, "unit", "m");
-  tb_output_attr_str(o->snap_vel, "unit", "m/s");
-  tb_output_attr_str(o->snap_omega, "unit", "rad/s");
+  tb_h5_put_str(o->snap_pos, "unit", "m");
+  tb_h5_put_str(o->snap_vel, "unit", "m/s");
+  tb_h5_put_str(o->snap_omega, "unit", "rad/s");
   H5Gclose(gn);
   hid_t gd = H5Gcreate2(f, "drum", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  attr_num(gd, "radius", H5T_NATIVE_DOUBLE, &s->radius);
+  tb_h5_put_num(gd, "radius", H5T_NATIVE_DOUBLE, 1, &s->radius);
   const double len = 2 * s->half_len;
-  attr_num(gd, "length", H5T_NATIVE_DOUBLE, &len);
-  attr_num(gd, "omega", H5T_NATIVE_DOUBLE, &s->omega);
+  tb_h5_put_num(gd, "length", H5T_NATIVE_DOUBLE, 1, &len);
+  tb_h5_put_num(gd, "omega", H5T_NATIVE_DOUBLE, 1, &s->omega);
   H5Gclose(gd);
   if (o->snap_pos < 0 || o->prof[1] < 0 || o->series[TB_OUT_NSERIES - 1] < 0)
     return h5fail(err, "creating the datasets", path);
@@ -618,53 +502,38 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
       H5Dread(o->snap_time, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, o->snap_times) < 0)
     return h5fail(err, "reading the snapshot times", path);
   long restarts = 0;
-  if (H5Aexists(f, "restarts") > 0) {
-    hid_t at = H5Aopen(f, "restarts", H5P_DEFAULT);
-    H5Aread(at, H5T_NATIVE_LONG, &restarts);
-    H5Aclose(at);
-    H5Adelete(f, "restarts");
-  }
+  tb_h5_attr_num(f, "restarts", H5T_NATIVE_LONG, &restarts);
+  if (H5Aexists(f, "restarts") > 0) H5Adelete(f, "restarts");
   restarts++;
-  attr_num(f, "restarts", H5T_NATIVE_LONG, &restarts);
+  tb_h5_put_num(f, "restarts", H5T_NATIVE_LONG, 1, &restarts);
   write_writer(f);
   if (H5Fstart_swmr_write(f) < 0) return h5fail(err, "starting SWMR writing", path);
   return 0;
 }
 
-/* rows [0, n) of dataset name in src into dst (same inner shape) */
+/* rows [0, n) of dataset name in src into dst (of the same inner shape) */
 static int seed_rows(hid_t src, const char *name, hid_t dst, hsize_t n, hid_t mtype, size_t esize) {
-  hid_t d = H5Dopen2(src, name, H5P_DEFAULT);
-  if (d < 0) return -1;
-  hid_t fs = H5Dget_space(d);
-  hsize_t dims[3] = {0, 1, 1};
-  const int rank = H5Sget_simple_extent_ndims(fs);
-  H5Sget_simple_extent_dims(fs, dims, NULL);
   hid_t ts = H5Dget_space(dst);
-  hsize_t tdims[3] = {0, 1, 1};
-  const int trank = H5Sget_simple_extent_ndims(ts);
-  H5Sget_simple_extent_dims(ts, tdims, NULL);
+  hsize_t tdims[TB_H5_MAX_RANK] = {0, 1, 1};
+  const int rank = H5Sget_simple_extent_ndims(ts);
+  if (rank >= 1 && rank <= TB_H5_MAX_RANK) H5Sget_simple_extent_dims(ts, tdims, NULL);
   H5Sclose(ts);
-  int rc = -1;
-  if (rank == trank && dims[0] >= n && (rank < 2 || dims[1] == tdims[1])) {
-    hsize_t inner = rank > 1 ? dims[1] : 1, start[3] = {0, 0, 0}, count[3] = {n, inner, 1};
-    void *buf = malloc((n ? n : 1) * inner * esize);
-    H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
-    hid_t ms = H5Screate_simple(rank, count, NULL);
-    if (buf && H5Dread(d, mtype, ms, fs, H5P_DEFAULT, buf) >= 0) {
-      tdims[0] = n;
-      if (H5Dset_extent(dst, tdims) >= 0 &&
-          (n == 0 || H5Dwrite(dst, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0))
-        rc = 0;
-    }
-    H5Sclose(ms);
-    free(buf);
-  }
-  H5Sclose(fs), H5Dclose(d);
+  if (rank < 1 || rank > TB_H5_MAX_RANK) return -1;
+  size_t inner = 1;
+  for (int r = 1; r < rank; r++)
+    inner *= (size_t)tdims[r];
+  void *buf = malloc((n ? n : 1) * inner * esize);
+  int rc = buf && tb_h5_read_rows(src, name, 0, n, rank, tdims + 1, mtype, buf) == 0 ? 0 : -1;
+  tdims[0] = n;
+  if (!rc && (H5Dset_extent(dst, tdims) < 0 ||
+              (n > 0 && H5Dwrite(dst, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)))
+    rc = -1;
+  free(buf);
   return rc;
 }
 
 int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err) {
-  hid_t f = tb_output_open_read(record);
+  hid_t f = tb_h5_open_read(record, TB_H5_SWMR | TB_H5_PLAIN);
   if (f < 0) return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot be opened as HDF5", record), -1;
   char name[96];
   int bad = 0;
@@ -728,13 +597,13 @@ int tb_output_append_sample(tb_output *o, const tb_sample *q, tb_err *err) {
   v[22][0] = q->segregation_mixed;
   int rc = 0;
   for (int k = 0; k < TB_OUT_NSERIES; k++)
-    rc |= SERIES[k].is_int ? append_row(o->series[k], o->nsamples, H5T_NATIVE_LLONG, iv[k])
-                           : append_row(o->series[k], o->nsamples, H5T_NATIVE_DOUBLE, v[k]);
+    rc |= SERIES[k].is_int ? tb_h5_append_row(o->series[k], o->nsamples, H5T_NATIVE_LLONG, iv[k])
+                           : tb_h5_append_row(o->series[k], o->nsamples, H5T_NATIVE_DOUBLE, v[k]);
   const int32_t *rows[TB_OUT_NPROF - 1] = {q->count[0],   q->count[1], q->surface[0],
                                            q->surface[1], q->wall[0],  q->wall[1]};
   for (int k = 0; k < TB_OUT_NPROF - 1; k++)
-    rc |= append_row(o->prof[k], o->nsamples, H5T_NATIVE_INT32, rows[k]);
-  rc |= append_row(o->prof[TB_OUT_NPROF - 1], o->nsamples, H5T_NATIVE_DOUBLE, q->shadow);
+    rc |= tb_h5_append_row(o->prof[k], o->nsamples, H5T_NATIVE_INT32, rows[k]);
+  rc |= tb_h5_append_row(o->prof[TB_OUT_NPROF - 1], o->nsamples, H5T_NATIVE_DOUBLE, q->shadow);
   if (rc) return h5fail(err, "appending a sample", o->path);
   o->nsamples++;
   return 0;
@@ -810,7 +679,7 @@ static void write_xdmf(const tb_output *o) {
       2 * NC);
   for (int e = 0; e < 2; e++)
     for (int k = 0; k < NC; k++) {
-      const double a = 2 * 3.14159265358979323846 * k / NC;
+      const double a = 2 * TB_PI * k / NC;
       fprintf(f, "%.6g %.6g %.6g\n", e ? o->half_len : -o->half_len, o->radius * cos(a),
               o->radius * sin(a));
     }
@@ -823,14 +692,14 @@ int tb_output_append_snapshot(tb_output *o, const tb_analysis *a, long step, dou
   const size_t n = o->n;
   int rc = 0;
   const long long st = step;
-  rc |= append_row(o->snap_step, o->nsnaps, H5T_NATIVE_LLONG, &st);
-  rc |= append_row(o->snap_time, o->nsnaps, H5T_NATIVE_DOUBLE, &time);
+  rc |= tb_h5_append_row(o->snap_step, o->nsnaps, H5T_NATIVE_LLONG, &st);
+  rc |= tb_h5_append_row(o->snap_time, o->nsnaps, H5T_NATIVE_DOUBLE, &time);
   const double *const F[3][3] = {{a->x, a->y, a->z}, {a->vx, a->vy, a->vz}, {a->wx, a->wy, a->wz}};
   const hid_t D[3] = {o->snap_pos, o->snap_vel, o->snap_omega};
   for (int v = 0; v < 3; v++) {
     for (size_t i = 0; i < n; i++)
       o->buf[3 * i] = F[v][0][i], o->buf[3 * i + 1] = F[v][1][i], o->buf[3 * i + 2] = F[v][2][i];
-    rc |= append_row(D[v], o->nsnaps, H5T_NATIVE_DOUBLE, o->buf);
+    rc |= tb_h5_append_row(D[v], o->nsnaps, H5T_NATIVE_DOUBLE, o->buf);
   }
   if (rc) return h5fail(err, "appending a snapshot", o->path);
   if ((size_t)o->nsnaps + 1 > o->snap_cap) {
@@ -865,3 +734,7 @@ int tb_output_close(tb_output *o, tb_err *err) {
   if (rc < 0) return h5fail(err, "closing", o->path);
   return 0;
 }
+
+/* The h5 module (h5.h) is compiled with this file until CMakeLists.txt lists src/io/h5.c in
+ * tumble_core (the build file is not this change's to edit); then this line goes. */
+#include "h5.c"

@@ -16,23 +16,27 @@
 #include "tumble/sys/error.h"
 #include "tumble/model/params.h"
 #include "tumble/engine/sim.h"
+#include "tumble/io/checkpoint.h"
 
 typedef struct tb_bed {
   size_t n;
-  uint8_t *species;                /* TB_SMALL or TB_LARGE */
-  double *diam;                    /* m */
-  double *density;                 /* kg/m^3 (from the file, or the profile's) */
-  double *pos, *vel, *omega;       /* n x 3 each: m, m/s, rad/s */
-  double time;                     /* s, the instant of the bed (0 if the file has none) */
-  char kind[32];                   /* "state", "output", "lammps" or "simulation" */
+  uint8_t *species;          /* TB_SMALL or TB_LARGE */
+  double *diam;              /* m */
+  double *density;           /* kg/m^3 (from the file, or the profile's) */
+  double *pos, *vel, *omega; /* n x 3 each: m, m/s, rad/s */
+  double time;               /* s, the instant of the bed (0 if the file has none) */
+  char kind[32];             /* "state", "output", "lammps" or "simulation" */
 } tb_bed;
 
 int tb_bed_alloc(tb_bed *b, size_t n, tb_err *err);
 void tb_bed_free(tb_bed *b);
 /* The grains of a simulation, in id order. */
 int tb_bed_from_sim(tb_bed *b, const tb_sim *s, tb_err *err);
+/* The grains of a state file read by tb_state_load, in id order (kind "state", its t = step dt). */
+int tb_bed_from_state(tb_bed *b, const tb_state *st, tb_err *err);
 /* Read a bed from path (kind detected from the file: HDF5 state, HDF5 output, or LAMMPS text).
- * snapshot: row of /snapshots of an output file, -1 for the last; ignored for other kinds. */
+ * snapshot: row of /snapshots of an output file, -1 for the last; ignored for other kinds. A state
+ * is read once, by tb_state_load, with all its checks. */
 int tb_bed_read(tb_bed *b, const char *path, long snapshot, tb_err *err);
 /* The profile a tumble HDF5 file (state or output) was made with (-1 if it holds none). */
 int tb_bed_read_profile(const char *path, tb_profile *prof, tb_err *err);

@@ -9,16 +9,48 @@
 
 #include "tumble/sys/error.h"
 #include "tumble/engine/sim.h"
+#include "tumble/io/h5.h"
 
-/* Check a state file without a simulation: its format version, its checksum (format 2) and its
- * values (ids a permutation, known species, finite arrays, positive radii and masses). */
+/* A state file read once and verified (tb_state_load): the one reader of a state's grains, for
+ * the checks (tb_state_verify), the beds (tb_bed_from_state, tb_bed_read), and the restarts
+ * (tb_state_apply, tb_state_read). Read in the saved order, with the attributes a restart sets. */
+typedef struct tb_state {
+  tb_grains g;            /* g.n grains, every array; with the wall arrays where the file holds
+                           * a contact history */
+  long long step, builds; /* steps done, list builds */
+  double dt;              /* s, 0 if the file has none */
+  int have_run_attrs;     /* 1 if the attributes below were all there (a restart needs them) */
+  long long contacts;     /* the simulation's running values at the checkpoint */
+  double max_overlap_ratio, run_max_overlap, timer[TB_NTIMERS];
+  uint32_t max_overlap_id[2];
+  int history;        /* 1 if the file holds a contact history (format 3, the spring) */
+  size_t npairs;      /* contacts with a spring displacement */
+  uint32_t *pair_ids; /* 2 npairs: the ids of each one's grains */
+  double *pair_xi;    /* 3 npairs: its displacement (m), for pair_ids' order */
+} tb_state;
+
+/* Read and check path: its format and version, its checksum (format 2 and later; the stored
+ * profile is part of it) and its values (ids a permutation, known species, finite arrays,
+ * positive radii and masses; the contact history's own checksum, ids and values). Every refusal
+ * is one message naming path; st holds nothing then. */
+int tb_state_load(tb_state *st, const char *path, tb_err *err);
+void tb_state_free(tb_state *st);
+/* Continue s (set up from the state's profile and grains, tb_sim_init_bed, or from the same
+ * profile, tb_sim_init) from st, read from path: the same grain count and dt, every centre inside
+ * s's drum; the grains in their saved order, the list of the last build and the contacts'
+ * displacements by id. */
+int tb_state_apply(tb_sim *s, const tb_state *st, const char *path, tb_err *err);
+/* Check a state file without a simulation (tb_state_load, then free). */
 int tb_state_verify(const char *path, tb_err *err);
-/* Elements of dataset name in the open HDF5 file f, -1 if it has none. */
-long long tb_state_array_len(hid_t f, const char *name);
+/* Elements of dataset name in the open HDF5 file f, -1 if it has none (the h5 module's). */
+static inline long long tb_state_array_len(hid_t f, const char *name) {
+  return tb_h5_len(f, name);
+}
 /* Write s to path (atomically). */
 int tb_state_write(const tb_sim *s, const char *path, tb_err *err);
-/* Replace the state of s (initialised from the same profile with tb_sim_init) by the one in path.
- * Fails with a clear message if the file is not a tumble state or holds another grain count. */
+/* Replace the state of s (initialised from the same profile with tb_sim_init) by the one in path,
+ * read straight into s's grains (tb_state_load's checks, then tb_state_apply's). Fails with a
+ * clear message if the file is not a tumble state or holds another grain count. */
 int tb_state_read(tb_sim *s, const char *path, tb_err *err);
 
 /* Where a run stood at a checkpoint, beside the simulation state (for tumble run --restart). */

@@ -12,6 +12,7 @@
 #include <stddef.h>
 
 #include "tumble/analysis/sample.h"
+#include "tumble/io/h5.h"
 #include "tumble/sys/error.h"
 #include "tumble/engine/sim.h"
 
@@ -68,16 +69,28 @@ int tb_output_close(tb_output *o, tb_err *err);
  * if the file was already closed cleanly, -1 if it cannot be opened for writing (a live writer
  * holds its lock). */
 int tb_output_repair(const char *path, tb_err *err);
+/* The readers and writers that other files knew by these names, now the h5 module's (h5.h). */
 /* Open an HDF5 file for reading: SWMR (a file a run still writes) where it can, plain otherwise
  * (a compact record, a state file); quiet, < 0 if it cannot be opened. */
-hid_t tb_output_open_read(const char *path);
-/* Write a UTF-8 string attribute (NULL writes ""); shared with the checkpoint writer. */
-void tb_output_attr_str(hid_t obj, const char *name, const char *value);
+static inline hid_t tb_output_open_read(const char *path) {
+  return tb_h5_open_read(path, TB_H5_SWMR | TB_H5_PLAIN);
+}
+/* Write a UTF-8 string attribute (NULL writes ""). */
+static inline void tb_output_attr_str(hid_t obj, const char *name, const char *value) {
+  tb_h5_put_str(obj, name, value);
+}
 /* A string attribute (malloc'd copy), NULL if absent. */
-char *tb_output_attr_get_str(hid_t obj, const char *name);
+static inline char *tb_output_attr_get_str(hid_t obj, const char *name) {
+  return tb_h5_attr_str(obj, name);
+}
 /* A numeric attribute into v (-1 if absent or unreadable). */
-int tb_output_attr_get_num(hid_t obj, const char *name, hid_t type, void *v);
+static inline int tb_output_attr_get_num(hid_t obj, const char *name, hid_t type, void *v) {
+  return tb_h5_attr_num(obj, name, type, v);
+}
 /* A whole dataset of exactly n elements into d (-1 if absent, of another size or unreadable). */
-int tb_output_read_array(hid_t loc, const char *name, hid_t mtype, size_t n, void *d);
+static inline int tb_output_read_array(hid_t loc, const char *name, hid_t mtype, size_t n,
+                                       void *d) {
+  return tb_h5_read_array(loc, name, mtype, n, d);
+}
 
 #endif

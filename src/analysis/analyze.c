@@ -1,85 +1,46 @@
 /* tumble analyze: one run read and measured (see analyze.h). */
 #include "tumble/analysis/analyze.h"
 
-#include <hdf5.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "tumble/analysis/diffusion.h"
-#include "tumble/io/output.h"
-#include "tumble/model/params.h"
-#include "tumble/io/checkpoint.h"
 #include "tumble/analysis/theory.h"
+#include "tumble/io/checkpoint.h"
+#include "tumble/io/h5.h"
+#include "tumble/model/params.h"
+#include "tumble/sys/consts.h"
 
-/* Rows of a dataset (rank 1 or 2) as doubles; *rows its first dimension. NULL if absent. */
-static double *read_rows(hid_t f, const char *name, int cols, int *rows) {
-  *rows = 0;
-  if (H5Lexists(f, name, H5P_DEFAULT) <= 0) return NULL;
-  hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
-  if (d < 0) return NULL;
-  hid_t sp = H5Dget_space(d);
-  hsize_t dims[2] = {0, 1};
-  const int rank = H5Sget_simple_extent_ndims(sp);
-  H5Sget_simple_extent_dims(sp, dims, NULL);
-  double *v = NULL;
-  if ((rank == 1 && cols == 1) || (rank == 2 && (int)dims[1] == cols)) {
-    v = malloc((dims[0] ? dims[0] : 1) * (size_t)cols * sizeof *v);
-    if (v && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0) {
-      free(v);
-      v = NULL;
-    }
+/* ---- reading ---- */
+
+/* The model signature of a profile (tb_run.model): every line but the realisation's keys (seed
+ * and agitation choose the microstate, rotations the run's length) and the output and run
+ * sections, without comments and the padding before them, joined by '|'. Jitter is kept: it
+ * changes the grid (another scene). */
+static void model_signature(const char *text, char *model, size_t size) {
+  size_t m = 0;
+  int skip = 0;
+  for (const char *line = text, *next; line && *line; line = next) {
+    next = strchr(line, '\n');
+    const size_t len = next ? (size_t)(next - line) : strlen(line);
+    if (next) next++;
+    if (line[0] == '[') skip = strncmp(line, "[output]", 8) == 0 || strncmp(line, "[run]", 5) == 0;
+    if (skip || strncmp(line, "agitation", 9) == 0 || strncmp(line, "seed", 4) == 0 ||
+        strncmp(line, "rotations", 9) == 0 || line[0] == ';' || line[0] == '#')
+      continue;
+    size_t keep = len; /* without the comment and the padding before it */
+    const char *semi = memchr(line, ';', len);
+    if (semi) keep = (size_t)(semi - line);
+    while (keep > 0 && line[keep - 1] == ' ')
+      keep--;
+    if (m + keep + 1 < size) memcpy(model + m, line, keep), m += keep, model[m++] = '|';
   }
-  H5Sclose(sp), H5Dclose(d);
-  if (v) *rows = (int)dims[0];
-  return v;
+  model[m] = 0;
 }
 
-int tb_run_read(tb_run *r, const char *path, tb_err *err) {
-  memset(r, 0, sizeof *r);
-  snprintf(r->path, sizeof r->path, "%s", path);
-  hid_t f = tb_output_open_read(path);
-  if (f < 0)
-    return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot be opened as HDF5 (not a tumble output?)",
-                      path),
-           -1;
-  char *text = tb_output_attr_get_str(f, "profile");
-  tb_profile prof;
-  tb_params_defaults(&prof);
-  if (text) { /* before the parse, which cuts text into pieces */
-  /* the model signature: every line but the realisation's keys and the output/run sections */
-    {
-      size_t m = 0;
-      int skip = 0;
-      for (const char *line = text, *next; line && *line; line = next) {
-        next = strchr(line, '\n');
-        const size_t len = next ? (size_t)(next - line) : strlen(line);
-        if (next) next++;
-        if (line[0] == '[') skip = strncmp(line, "[output]", 8) == 0 || strncmp(line, "[run]", 5) == 0;
-        /* seed and agitation choose the microstate; jitter changes the grid (another scene) */
-        if (skip || strncmp(line, "agitation", 9) == 0 || strncmp(line, "seed", 4) == 0 ||
-            strncmp(line, "rotations", 9) == 0 || line[0] == ';' || line[0] == '#')
-          continue;
-        size_t keep = len; /* without the comment and the padding before it */
-        const char *semi = memchr(line, ';', len);
-        if (semi) keep = (size_t)(semi - line);
-        while (keep > 0 && line[keep - 1] == ' ')
-          keep--;
-        if (m + keep + 1 < sizeof r->model)
-          memcpy(r->model + m, line, keep), m += keep, r->model[m++] = '|';
-      }
-      r->model[m] = 0;
-    }
-  }
-  if (!text || tb_state_params_from_text(&prof, text, err)) {
-    free(text);
-    H5Fclose(f);
-    return tb_err_add(err, TB_EXIT_INPUT, "%s: holds no tumble profile (not a tumble output?)",
-                      path),
-           -1;
-  }
-  free(text);
-  const tb_params *p = &prof.p;
+/* The scene of r from its profile. */
+static void scene_from_params(tb_run *r, const tb_params *p) {
   snprintf(r->kind, sizeof r->kind, "%s",
            p->scene_kind == TB_SCENE_PULSE     ? "pulse"
            : p->scene_kind == TB_SCENE_MONO    ? "mono"
@@ -89,75 +50,40 @@ int tb_run_read(tb_run *r, const char *path, tb_err *err) {
   r->d_small = p->d_small, r->d_large = p->d_large;
   r->radius = p->drum_radius;
   r->length = p->drum_length;
-  r->omega = 6.283185307179586 * p->rotation_rate;
+  r->omega = 2 * TB_PI * p->rotation_rate;
   r->period = p->rotation_rate > 0 ? 1 / p->rotation_rate : 1;
   r->pulse_length = p->pulse_length, r->track_halfwidth = p->track_halfwidth;
   r->jitter = p->jitter, r->seed = p->seed;
-  r->wall_s = NAN;
-  tb_output_attr_get_num(f, "record_wall_s", H5T_NATIVE_DOUBLE, &r->wall_s);
-  /* the series and profiles; a file being written may have one more row in some datasets */
-  int n[16], k = 0;
-  double *msd2 = read_rows(f, "series/msd", 2, &n[k++]);
-  r->t = read_rows(f, "series/time", 1, &n[k++]);
-  r->rot = read_rows(f, "series/rotations", 1, &n[k++]);
-  r->seg = read_rows(f, "series/segregation_mixed", 1, &n[k]);
-  if (!r->seg) { /* older outputs */
-    r->seg = read_rows(f, "series/segregation", 1, &n[k]);
-    r->seg_all = 1;
-  }
-  k++;
-  r->fill = read_rows(f, "series/fill_area", 1, &n[k++]);
-  r->packing = read_rows(f, "series/packing_fraction", 1, &n[k++]);
-  r->angle = read_rows(f, "series/angle_deg", 1, &n[k++]);
-  double *tracked = read_rows(f, "series/tracked_count", 2, &n[k++]);
-  int nmdx = 0;
-  double *mdx2 = read_rows(f, "series/mean_dx", 2, &nmdx); /* optional: older files lack it */
-  int ns = 0;
-  r->xc = read_rows(f, "profiles/centers", 1, &ns);
-  r->ns = ns;
-  r->small = ns ? read_rows(f, "profiles/small", ns, &n[k++]) : NULL;
-  r->large = ns ? read_rows(f, "profiles/large", ns, &n[k++]) : NULL;
-  const int ncore = k;
-  int nc[5];
-  double *cam[5] = {NULL, NULL, NULL, NULL, NULL};
-  static const char *CAM[5] = {"profiles/surface_small", "profiles/surface_large",
-                               "profiles/wall_small", "profiles/wall_large", "profiles/shadow"};
-  for (int c = 0; c < 5 && ns; c++)
-    cam[c] = read_rows(f, CAM[c], ns, &nc[c]);
-  H5Fclose(f);
-  int bad = !msd2 || !r->t || !r->rot || !r->seg || !r->fill || !r->packing || !r->angle ||
-            !tracked || !r->xc || !r->small || !r->large;
-  int nt = bad ? 0 : n[0];
-  for (int i = 0; i < ncore; i++)
-    if (n[i] < nt) nt = n[i];
-  r->nt = nt;
-  if (bad || nt < 3) {
-    free(msd2), free(tracked), free(mdx2);
-    for (int c = 0; c < 5; c++)
-      free(cam[c]);
-    tb_run_free(r);
-    return tb_err_add(err, TB_EXIT_INPUT,
-                      "%s: %s", path,
-                      bad ? "lacks the series or profiles of a tumble output"
-                          : "holds fewer than 3 samples: nothing to analyse yet"),
+}
+
+/* The profile stored in f: the model signature and the scene. */
+static int read_profile(tb_run *r, hid_t f, const char *path, tb_err *err) {
+  char *text = tb_h5_attr_str(f, "profile");
+  tb_profile prof;
+  tb_params_defaults(&prof);
+  if (text) model_signature(text, r->model, sizeof r->model); /* before the parse cuts text up */
+  const int bad = !text || tb_state_params_from_text(&prof, text, err);
+  free(text);
+  if (bad)
+    return tb_err_add(err, TB_EXIT_INPUT, "%s: holds no tumble profile (not a tumble output?)",
+                      path),
            -1;
-  }
-  r->msd = malloc((size_t)nt * sizeof *r->msd);
-  for (int i = 0; i < nt; i++)
-    r->msd[i] = msd2[2 * i + r->species];
-  if (mdx2 && nmdx >= nt) {
-    r->mdx = malloc((size_t)nt * sizeof *r->mdx);
-    for (int i = 0; i < nt; i++)
-      r->mdx[i] = mdx2[2 * i + r->species];
-  }
-  free(mdx2);
-  r->tracked = (long)tracked[r->species];
-  free(msd2), free(tracked);
+  scene_from_params(r, &prof.p);
+  return 0;
+}
+
+/* The camera's profiles of the series' nt samples, if the file holds all of them. */
+static const char *const CAM[5] = {"profiles/surface_small", "profiles/surface_large",
+                                   "profiles/wall_small", "profiles/wall_large", "profiles/shadow"};
+
+/* cam (CAM's rows, nc[c] each) into r->cam_small, cam_all and shadow when every one covers nt */
+static void take_camera(tb_run *r, double *cam[5], const int nc[5]) {
+  const int nt = r->nt;
   int have_cam = 1;
   for (int c = 0; c < 5; c++)
     have_cam &= cam[c] != NULL && nc[c] >= nt;
   if (have_cam) {
-    const size_t m = (size_t)nt * (size_t)ns;
+    const size_t m = (size_t)nt * (size_t)r->ns;
     r->cam_small = malloc(m * sizeof(double)), r->cam_all = malloc(m * sizeof(double));
     for (size_t i = 0; i < m; i++) {
       r->cam_small[i] = cam[0][i] + cam[2][i];
@@ -165,15 +91,84 @@ int tb_run_read(tb_run *r, const char *path, tb_err *err) {
     }
     r->shadow = cam[4], cam[4] = NULL;
   }
+}
+
+/* The tracked species' column of a two-column series (nt rows). */
+static double *column(const double *two, int nt, int species) {
+  double *v = malloc((size_t)nt * sizeof *v);
+  for (int i = 0; v && i < nt; i++)
+    v[i] = two[2 * i + species];
+  return v;
+}
+
+int tb_run_read(tb_run *r, const char *path, tb_err *err) {
+  memset(r, 0, sizeof *r);
+  snprintf(r->path, sizeof r->path, "%s", path);
+  hid_t f = tb_h5_open_read(path, TB_H5_SWMR | TB_H5_PLAIN);
+  if (f < 0)
+    return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot be opened as HDF5 (not a tumble output?)",
+                      path),
+           -1;
+  if (read_profile(r, f, path, err)) return H5Fclose(f), -1;
+  r->wall_s = NAN;
+  tb_h5_attr_num(f, "record_wall_s", H5T_NATIVE_DOUBLE, &r->wall_s);
+  /* the series and profiles; a file being written may have one more row in some datasets */
+  int n[16], k = 0;
+  double *msd2 = tb_h5_read_table(f, "series/msd", 2, &n[k++]);
+  r->t = tb_h5_read_table(f, "series/time", 1, &n[k++]);
+  r->rot = tb_h5_read_table(f, "series/rotations", 1, &n[k++]);
+  r->seg = tb_h5_read_table(f, "series/segregation_mixed", 1, &n[k]);
+  if (!r->seg) { /* older outputs */
+    r->seg = tb_h5_read_table(f, "series/segregation", 1, &n[k]);
+    r->seg_all = 1;
+  }
+  k++;
+  r->fill = tb_h5_read_table(f, "series/fill_area", 1, &n[k++]);
+  r->packing = tb_h5_read_table(f, "series/packing_fraction", 1, &n[k++]);
+  r->angle = tb_h5_read_table(f, "series/angle_deg", 1, &n[k++]);
+  double *tracked = tb_h5_read_table(f, "series/tracked_count", 2, &n[k++]);
+  int nmdx = 0;
+  double *mdx2 =
+      tb_h5_read_table(f, "series/mean_dx", 2, &nmdx); /* optional: older files lack it */
+  int ns = 0;
+  r->xc = tb_h5_read_table(f, "profiles/centers", 1, &ns);
+  r->ns = ns;
+  r->small = ns ? tb_h5_read_table(f, "profiles/small", ns, &n[k++]) : NULL;
+  r->large = ns ? tb_h5_read_table(f, "profiles/large", ns, &n[k++]) : NULL;
+  const int ncore = k;
+  int nc[5];
+  double *cam[5] = {NULL, NULL, NULL, NULL, NULL};
+  for (int c = 0; c < 5 && ns; c++)
+    cam[c] = tb_h5_read_table(f, CAM[c], ns, &nc[c]);
+  H5Fclose(f);
+  int bad = !msd2 || !r->t || !r->rot || !r->seg || !r->fill || !r->packing || !r->angle ||
+            !tracked || !r->xc || !r->small || !r->large;
+  int nt = bad ? 0 : n[0];
+  for (int i = 0; i < ncore; i++)
+    if (n[i] < nt) nt = n[i];
+  r->nt = nt;
+  if (!bad && nt >= 3) {
+    r->msd = column(msd2, nt, r->species);
+    if (mdx2 && nmdx >= nt) r->mdx = column(mdx2, nt, r->species);
+    r->tracked = (long)tracked[r->species];
+    take_camera(r, cam, nc);
+  }
+  free(msd2), free(tracked), free(mdx2);
   for (int c = 0; c < 5; c++)
     free(cam[c]);
+  if (bad || nt < 3) {
+    tb_run_free(r);
+    return tb_err_add(err, TB_EXIT_INPUT, "%s: %s", path,
+                      bad ? "lacks the series or profiles of a tumble output"
+                          : "holds fewer than 3 samples: nothing to analyse yet"),
+           -1;
+  }
   return 0;
 }
 
 void tb_run_free(tb_run *r) {
-  double **f[] = {&r->t,     &r->rot,   &r->msd,   &r->seg,       &r->fill,
-                  &r->packing, &r->angle, &r->xc,  &r->small,     &r->large,
-                  &r->cam_small, &r->cam_all, &r->shadow, &r->mdx};
+  double **f[] = {&r->t,  &r->rot,   &r->msd,   &r->seg,       &r->fill,    &r->packing, &r->angle,
+                  &r->xc, &r->small, &r->large, &r->cam_small, &r->cam_all, &r->shadow,  &r->mdx};
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
     free(*f[k]), *f[k] = NULL;
 }
@@ -195,6 +190,8 @@ void tb_mean_se(int n, const double *v, double *mean, double *se) {
   *mean = m;
   *se = k > 1 ? sqrt(s / (k - 1) / k) : NAN;
 }
+
+/* ---- measuring ---- */
 
 /* rows of counts -> normalised profiles (unit integral); rows with no grains stay 0 */
 static double *normalised(const double *counts, const double *denom, int nt, int ns, double w) {
@@ -228,6 +225,20 @@ static void msd_fits(const tb_run *r, int k0, int k1, double *D, double *beta) {
   free(lx), free(ly);
 }
 
+/* The log-log slope of y - y[k0] against t - t[k0] over samples (k0, k1), where y has grown:
+ * the exponent of the growth after any transient. */
+static double growth_exponent(const tb_run *r, const double *y, int k0, int k1) {
+  const int n = k1 - k0;
+  double b, *lx = malloc((size_t)n * sizeof *lx), *ly = malloc((size_t)n * sizeof *ly);
+  const double t0 = r->t[k0], y0 = y[k0];
+  int m = 0;
+  for (int k = k0 + 1; k < k1; k++)
+    if (y[k] > y0) lx[m] = log(r->t[k] - t0), ly[m] = log(y[k] - y0), m++;
+  const double e = tb_fit_line(m, lx, ly, NULL, &b, NULL) == 0 ? b : NAN;
+  free(lx), free(ly);
+  return e;
+}
+
 static int sample_at(const tb_run *r, double t) {
   int k = 0;
   /* sample times are whole steps: allow half a sample interval */
@@ -237,53 +248,57 @@ static int sample_at(const tb_run *r, double t) {
   return k;
 }
 
-int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *o, tb_err *err) {
-  memset(o, 0, sizeof *o);
-  const int nt = r->nt, ns = r->ns;
-  const double d = r->species == TB_SMALL ? r->d_small : r->d_large;
-  const int pulse = strcmp(r->kind, "pulse") == 0;
-  o->L_eff = r->length - d;
-  o->l = pulse ? r->pulse_length : 2 * r->track_halfwidth;
-  o->msd_inf = (o->L_eff * o->L_eff + o->l * o->l) / 12;
-  /* transient: radial segregation of the pulse */
+/* t_a, the end of the transient (analyze.h): 2 rotations, or later where the pulse's segregation
+ * index, averaged over +-1 rotation, has made 90 % of its change from its first finite value to
+ * its median over the run's second half (o->seg_rot, in rotations; NAN if it never does). */
+static double transient_end(const tb_run *r, int pulse, tb_run_result *o) {
+  const int nt = r->nt;
   double t_a = 2 * r->period;
   o->seg_rot = NAN;
-  if (pulse) {
-    const int h = nt / 2;
-    double *tail = malloc((size_t)(nt - h) * sizeof *tail);
-    int m = 0;
-    double *sg = malloc((size_t)nt * sizeof *sg); /* smoothed over +-1 rotation of samples */
-    const int hw = (int)(r->period / (r->t[1] - r->t[0]) + 0.5);
-    for (int k = 0; k < nt; k++) {
-      double a = 0;
-      int q = 0;
-      for (int i = k - hw; i <= k + hw; i++)
-        if (i >= 0 && i < nt && isfinite(r->seg[i])) a += r->seg[i], q++;
-      sg[k] = q ? a / q : NAN;
-    }
-    for (int k = h; k < nt; k++)
-      if (isfinite(sg[k])) tail[m++] = sg[k];
-    if (m > 0) {
-      for (int i = 1; i < m; i++) /* insertion sort for the median */
-        for (int j = i; j > 0 && tail[j - 1] > tail[j]; j--) {
-          const double x = tail[j];
-          tail[j] = tail[j - 1], tail[j - 1] = x;
-        }
-      double s0 = NAN; /* the first finite value: a mixed-zone index has none on the grid */
-      for (int k = 0; k < nt && !isfinite(s0); k++)
-        s0 = r->seg[k];
-      const double plateau = tail[m / 2];
-      for (int k = 0; k < nt && fabs(plateau - s0) > 1e-9; k++)
-        if (isfinite(sg[k]) && (sg[k] - s0) / (plateau - s0) >= 0.9) {
-          o->seg_rot = r->rot[k];
-          break;
-        }
-      if (isfinite(o->seg_rot) && o->seg_rot * r->period > t_a) t_a = o->seg_rot * r->period;
-    }
-    free(tail), free(sg);
+  if (!pulse) return t_a;
+  const int h = nt / 2;
+  double *tail = malloc((size_t)(nt - h) * sizeof *tail);
+  int m = 0;
+  double *sg = malloc((size_t)nt * sizeof *sg); /* smoothed over +-1 rotation of samples */
+  const int hw = (int)(r->period / (r->t[1] - r->t[0]) + 0.5);
+  for (int k = 0; k < nt; k++) {
+    double a = 0;
+    int q = 0;
+    for (int i = k - hw; i <= k + hw; i++)
+      if (i >= 0 && i < nt && isfinite(r->seg[i])) a += r->seg[i], q++;
+    sg[k] = q ? a / q : NAN;
   }
-  o->k_a = sample_at(r, t_a);
-  o->t_a = t_a;
+  for (int k = h; k < nt; k++)
+    if (isfinite(sg[k])) tail[m++] = sg[k];
+  if (m > 0) {
+    for (int i = 1; i < m; i++) /* insertion sort for the median */
+      for (int j = i; j > 0 && tail[j - 1] > tail[j]; j--) {
+        const double x = tail[j];
+        tail[j] = tail[j - 1], tail[j - 1] = x;
+      }
+    double s0 = NAN; /* the first finite value: a mixed-zone index has none on the grid */
+    for (int k = 0; k < nt && !isfinite(s0); k++)
+      s0 = r->seg[k];
+    const double plateau = tail[m / 2];
+    for (int k = 0; k < nt && fabs(plateau - s0) > 1e-9; k++)
+      if (isfinite(sg[k]) && (sg[k] - s0) / (plateau - s0) >= 0.9) {
+        o->seg_rot = r->rot[k];
+        break;
+      }
+    if (isfinite(o->seg_rot) && o->seg_rot * r->period > t_a) t_a = o->seg_rot * r->period;
+  }
+  free(tail), free(sg);
+  return t_a;
+}
+
+/* The window [k_a, k_b) of the measurements (analyze.h), from the data or the user's; D_conf, the
+ * confined law over the whole run after t_a, sets t_b. A run that ends before its transient does
+ * gets its second half (short_run). */
+static int choose_window(const tb_run *r, const tb_analyze_opts *opts, int pulse, tb_run_result *o,
+                         tb_err *err) {
+  const int nt = r->nt;
+  o->t_a = transient_end(r, pulse, o);
+  o->k_a = sample_at(r, o->t_a);
   if (nt - o->k_a < 8) { /* a short run: the window is its second half, and the result says so */
     if (nt < 8)
       return tb_err_add(err, TB_EXIT_INPUT,
@@ -292,9 +307,8 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
              -1;
     o->short_run = 1;
     o->k_a = nt / 2;
-    o->t_a = t_a = r->t[o->k_a];
+    o->t_a = r->t[o->k_a];
   }
-  /* the confined law over the whole run after t_a gives the D that sets the confinement onset */
   const int nfit = nt - o->k_a;
   o->D_conf = tb_fit_confined(nfit, r->t + o->k_a, r->msd + o->k_a, o->L_eff, o->l, 1e-9, 1e-2,
                               &o->conf_b, &o->conf_rms);
@@ -315,58 +329,56 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
   }
   if (opts && isfinite(opts->window_b)) t_b = opts->window_b * r->period;
   if (o->k_a > nt - 8)
-    return tb_err_add(err, TB_EXIT_INPUT, "%s: the window starts at %.1f rotations, too close to "
-                      "the run's end (%.1f rotations)", r->path, r->rot[nt - 1 > o->k_a ? o->k_a : nt - 1],
-                      r->rot[nt - 1]),
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s: the window starts at %.1f rotations, too close to "
+                      "the run's end (%.1f rotations)",
+                      r->path, r->rot[nt - 1 > o->k_a ? o->k_a : nt - 1], r->rot[nt - 1]),
            -1;
   o->t_b = t_b;
   o->k_b = sample_at(r, t_b) + 1;
   if (o->k_b > nt) o->k_b = nt;
   if (o->k_b - o->k_a < 8) o->k_b = o->k_a + 8 <= nt ? o->k_a + 8 : nt;
   o->t_b = r->t[o->k_b - 1];
-  /* MSD slope and exponent, with their block errors */
+  return 0;
+}
+
+/* The MSD over the window: D and beta with their block errors (4 blocks of equal duration),
+ * beta_a; and its local exponent over the run. */
+static void msd_measures(const tb_run *r, tb_run_result *o) {
+  const int nt = r->nt;
   msd_fits(r, o->k_a, o->k_b, &o->D, &o->beta);
-  {
-    double Db[4], bb[4];
-    const double T = r->t[o->k_b - 1] - r->t[o->k_a];
-    for (int b = 0; b < 4; b++) {
-      const int k0 = sample_at(r, r->t[o->k_a] + T * b / 4), k1 = sample_at(r, r->t[o->k_a] + T * (b + 1) / 4);
-      msd_fits(r, k0, k1 > k0 + 3 ? k1 : k0 + 3 < nt ? k0 + 3 : nt, &Db[b], &bb[b]);
-    }
-    double m;
-    tb_mean_se(4, Db, &m, &o->D_se);
-    tb_mean_se(4, bb, &m, &o->beta_se);
+  double Db[4], bb[4];
+  const double T = r->t[o->k_b - 1] - r->t[o->k_a];
+  for (int b = 0; b < 4; b++) {
+    const int k0 = sample_at(r, r->t[o->k_a] + T * b / 4),
+              k1 = sample_at(r, r->t[o->k_a] + T * (b + 1) / 4);
+    msd_fits(r, k0, k1 > k0 + 3 ? k1 : k0 + 3 < nt ? k0 + 3 : nt, &Db[b], &bb[b]);
   }
-  {
-    const int n = o->k_b - o->k_a;
-    double b, *lx = malloc((size_t)n * sizeof *lx), *ly = malloc((size_t)n * sizeof *ly);
-    const double ta = r->t[o->k_a], ma = r->msd[o->k_a];
-    int m = 0;
-    for (int k = o->k_a + 1; k < o->k_b; k++)
-      if (r->msd[k] > ma) lx[m] = log(r->t[k] - ta), ly[m] = log(r->msd[k] - ma), m++;
-    o->beta_a = tb_fit_line(m, lx, ly, NULL, &b, NULL) == 0 ? b : NAN;
-    free(lx), free(ly);
-  }
+  double m;
+  tb_mean_se(4, Db, &m, &o->D_se);
+  tb_mean_se(4, bb, &m, &o->beta_se);
+  o->beta_a = growth_exponent(r, r->msd, o->k_a, o->k_b);
+  /* on the MSD averaged over one rotation (it oscillates with the bed's circulation) */
   o->local_exp = malloc((size_t)nt * sizeof *o->local_exp);
-  { /* on the MSD averaged over one rotation (it oscillates with the bed's circulation) */
-    double *sm = malloc((size_t)nt * sizeof *sm);
-    const int hw = nt > 1 ? (int)(0.5 * r->period / (r->t[1] - r->t[0]) + 0.5) : 0;
-    for (int k = 0; k < nt; k++) {
-      double a = 0;
-      int q = 0;
-      for (int i = k - hw; i <= k + hw; i++)
-        if (i >= 0 && i < nt) a += r->msd[i], q++;
-      sm[k] = a / q;
-    }
-    tb_local_exponent(nt, r->t, sm, 0.2, o->local_exp);
-    free(sm);
+  double *sm = malloc((size_t)nt * sizeof *sm);
+  const int hw = nt > 1 ? (int)(0.5 * r->period / (r->t[1] - r->t[0]) + 0.5) : 0;
+  for (int k = 0; k < nt; k++) {
+    double a = 0;
+    int q = 0;
+    for (int i = k - hw; i <= k + hw; i++)
+      if (i >= 0 && i < nt) a += r->msd[i], q++;
+    sm[k] = a / q;
   }
-  /* the collapse over the window; the virtual origin searched up to the window's start */
-  const double w = ns > 1 ? r->xc[1] - r->xc[0] : r->length;
-  const double *num = r->species == TB_SMALL ? r->small : r->large;
-  double *c = normalised(num, NULL, nt, ns, w);
-  tb_profiles p = {nt, ns, r->t, r->xc, c};
-  /* the profile's variance */
+  tb_local_exponent(nt, r->t, sm, 0.2, o->local_exp);
+  free(sm);
+}
+
+/* The profile's variance at every sample (c: normalised profiles, slices of width w) and the
+ * collapse's window [k_s, k_b): a finite pulse becomes self-similar only once its width
+ * dominates the initial one, so the window starts where the variance has reached 4x the initial
+ * profile's (for the paper's uniform pulse: 4 l^2/12). */
+static void profile_variance(const tb_run *r, const double *c, double w, tb_run_result *o) {
+  const int nt = r->nt, ns = r->ns;
   o->var = malloc((size_t)nt * sizeof *o->var);
   for (int k = 0; k < nt; k++) {
     double m1 = 0, m2 = 0;
@@ -376,9 +388,6 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
     }
     o->var[k] = m2 - m1 * m1;
   }
-  /* the collapse needs self-similar profiles: a finite pulse becomes one only once its width
-   * dominates the initial one, so its window starts where the variance has reached 4x the
-   * initial profile's (for the paper's uniform pulse: 4 l^2/12) */
   o->k_s = o->k_b;
   for (int k = o->k_a; k < o->k_b; k++)
     if (o->var[k] >= 4 * o->var[0]) {
@@ -387,40 +396,44 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
     }
   o->t_s = o->k_s < nt ? r->t[o->k_s] : NAN;
   o->collapse_growth = o->k_b - o->k_s >= 3 ? o->var[o->k_b - 1] / o->var[o->k_s] : NAN;
+}
+
+/* The collapse of the profiles p over [k_s, k_b): alpha with its block error (3 blocks), with a
+ * virtual time origin searched up to the window's end, and the quality at 1/2 and 1/3. */
+static void collapse(const tb_run *r, const tb_profiles *p, tb_run_result *o) {
   const int cs = o->k_s, ce = o->k_b;
   o->alpha = o->alpha_q = o->alpha_t0 = o->t0 = o->alpha_se = NAN;
   o->q_lin[0] = o->q_lin[1] = o->q_log[0] = o->q_log[1] = NAN;
-  if (ce - cs >= 3) {
-  o->alpha = tb_collapse_alpha(&p, cs, ce, 0, 0.05, 1.5, &o->alpha_q);
-  o->alpha_t0 = tb_collapse_alpha_t0(&p, cs, ce, 2 * r->t[ce - 1], &o->t0, NULL);
-  {
-    double ab[3];
-    const int nk = ce - cs;
-    for (int b = 0; b < 3; b++)
-      ab[b] = tb_collapse_alpha(&p, cs + b * nk / 3, cs + (b + 1) * nk / 3, 0, 0.05, 1.5,
-                                NULL);
-    double m;
-    tb_mean_se(3, ab, &m, &o->alpha_se);
-  }
+  if (ce - cs < 3) return;
+  o->alpha = tb_collapse_alpha(p, cs, ce, 0, 0.05, 1.5, &o->alpha_q);
+  o->alpha_t0 = tb_collapse_alpha_t0(p, cs, ce, 2 * r->t[ce - 1], &o->t0, NULL);
+  double ab[3];
+  const int nk = ce - cs;
+  for (int b = 0; b < 3; b++)
+    ab[b] = tb_collapse_alpha(p, cs + b * nk / 3, cs + (b + 1) * nk / 3, 0, 0.05, 1.5, NULL);
+  double m;
+  tb_mean_se(3, ab, &m, &o->alpha_se);
   for (int q = 0; q < 2; q++) {
     const double a = q == 0 ? 0.5 : 1.0 / 3.0;
-    o->q_lin[q] = tb_collapse_quality(&p, cs, ce, a, 0, 0);
-    o->q_log[q] = tb_collapse_quality(&p, cs, ce, a, 0, 1);
+    o->q_lin[q] = tb_collapse_quality(p, cs, ce, a, 0, 0);
+    o->q_log[q] = tb_collapse_quality(p, cs, ce, a, 0, 1);
   }
-  }
-  {
-    const int n = o->k_b - o->k_a;
-    double b, *lx = malloc((size_t)n * sizeof *lx), *ly = malloc((size_t)n * sizeof *ly);
-    o->D_var = tb_fit_line(n, r->t + o->k_a, o->var + o->k_a, NULL, &b, NULL) == 0 ? 0.5 * b : NAN;
-    int m = 0;
-    const double ta = r->t[o->k_a], va = o->var[o->k_a];
-    for (int k = o->k_a + 1; k < o->k_b; k++)
-      if (o->var[k] > va) lx[m] = log(r->t[k] - ta), ly[m] = log(o->var[k] - va), m++;
-    o->alpha_var = tb_fit_line(m, lx, ly, NULL, &b, NULL) == 0 ? 0.5 * b : NAN;
-    o->var_growth = o->var[o->k_b - 1] / o->var[o->k_a];
-    free(lx), free(ly);
-  }
-  /* the drift and the spreading about the pulse's own mean */
+}
+
+/* The profile's variance over the window: var = var0 + 2 D_var t, alpha_var, var_growth. */
+static void variance_fits(const tb_run *r, tb_run_result *o) {
+  const int n = o->k_b - o->k_a;
+  double b;
+  o->D_var = tb_fit_line(n, r->t + o->k_a, o->var + o->k_a, NULL, &b, NULL) == 0 ? 0.5 * b : NAN;
+  o->alpha_var = 0.5 * growth_exponent(r, o->var, o->k_a, o->k_b);
+  o->var_growth = o->var[o->k_b - 1] / o->var[o->k_a];
+}
+
+/* The drift <x - x0> and the spreading about the pulse's own mean (MSD_c = MSD - <x - x0>^2):
+ * the drift at t_b, at the end, its largest, its share of the MSD and the scale of pure noise;
+ * D_c, beta_c over the window, and alpha_v from the profile's variance. */
+static void drift_measures(const tb_run *r, tb_run_result *o) {
+  const int nt = r->nt;
   o->msd_c = malloc((size_t)nt * sizeof *o->msd_c);
   for (int k = 0; k < nt; k++)
     o->msd_c[k] = r->mdx ? r->msd[k] - r->mdx[k] * r->mdx[k] : r->msd[k];
@@ -434,83 +447,119 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
     o->drift_share = r->msd[kb] > 0 ? r->mdx[kb] * r->mdx[kb] / r->msd[kb] : NAN;
     o->drift_diffusive = r->tracked > 0 ? sqrt(fmax(o->msd_c[kb], 0) / (double)r->tracked) : NAN;
   }
-  {
-    const int n = o->k_b - o->k_a;
-    double b;
-    o->D_c = tb_fit_line(n, r->t + o->k_a, o->msd_c + o->k_a, NULL, &b, NULL) == 0 ? 0.5 * b : NAN;
-    o->beta_c = tb_fit_power_offset(n, r->t + o->k_a, o->msd_c + o->k_a, 0.05, 3, &o->beta_c_b,
-                                    NULL, NULL);
-    o->alpha_v = 0.5 * tb_fit_power_offset(n, r->t + o->k_a, o->var + o->k_a, 0.05, 3, &o->var_b,
-                                           NULL, NULL);
-  }
-  {
-    double *crc = malloc((size_t)nt * ns * sizeof *crc);
-    tb_profiles_recentre(&p, crc, NULL);
-    tb_profiles prc = {nt, ns, r->t, r->xc, crc};
-    o->alpha_rc = o->alpha_rc_t0 = o->t0_rc = NAN;
-    if (ce - cs >= 3) {
-      o->alpha_rc = tb_collapse_alpha(&prc, cs, ce, 0, 0.05, 1.5, NULL);
-      o->alpha_rc_t0 = tb_collapse_alpha_t0(&prc, cs, ce, 2 * r->t[ce - 1], &o->t0_rc, NULL);
-    }
-    free(crc);
-  }
-  o->relax_time = o->D_c > 0 ? o->L_eff * o->L_eff / (9.869604401089358 * o->D_c) /* pi^2 */ : NAN;
+  const int n = o->k_b - o->k_a;
+  double b;
+  o->D_c = tb_fit_line(n, r->t + o->k_a, o->msd_c + o->k_a, NULL, &b, NULL) == 0 ? 0.5 * b : NAN;
+  o->beta_c =
+      tb_fit_power_offset(n, r->t + o->k_a, o->msd_c + o->k_a, 0.05, 3, &o->beta_c_b, NULL, NULL);
+  o->alpha_v =
+      0.5 * tb_fit_power_offset(n, r->t + o->k_a, o->var + o->k_a, 0.05, 3, &o->var_b, NULL, NULL);
+  o->relax_time = o->D_c > 0 ? o->L_eff * o->L_eff / (TB_PI * TB_PI * o->D_c) : NAN;
   o->end_over_relax = r->t[nt - 1] / o->relax_time;
-  o->alpha_cam = o->alpha_shadow = NAN;
-  if (r->cam_small && pulse && ce - cs >= 3) {
-    double *cc = normalised(r->cam_small, r->cam_all, nt, ns, w);
-    tb_profiles pc = {nt, ns, r->t, r->xc, cc};
-    o->alpha_cam = tb_collapse_alpha(&pc, cs, ce, 0, 0.05, 1.5, NULL);
-    free(cc);
-    cc = normalised(r->shadow, NULL, nt, ns, w);
-    tb_profiles ps = {nt, ns, r->t, r->xc, cc};
-    o->alpha_shadow = tb_collapse_alpha(&ps, cs, ce, 0, 0.05, 1.5, NULL);
-    free(cc);
+}
+
+/* The collapse of the profiles p recentred on their own mean, over [k_s, k_b). */
+static void collapse_recentred(const tb_run *r, const tb_profiles *p, tb_run_result *o) {
+  const int cs = o->k_s, ce = o->k_b;
+  double *crc = malloc((size_t)p->nt * p->nx * sizeof *crc);
+  tb_profiles_recentre(p, crc, NULL);
+  const tb_profiles prc = {p->nt, p->nx, p->t, p->x, crc};
+  o->alpha_rc = o->alpha_rc_t0 = o->t0_rc = NAN;
+  if (ce - cs >= 3) {
+    o->alpha_rc = tb_collapse_alpha(&prc, cs, ce, 0, 0.05, 1.5, NULL);
+    o->alpha_rc_t0 = tb_collapse_alpha_t0(&prc, cs, ce, 2 * r->t[ce - 1], &o->t0_rc, NULL);
   }
-  /* D(c) from the fluxes: profiles smoothed over +-5 samples, differences over +-10 */
+  free(crc);
+}
+
+/* The collapse of what a camera sees (surface and wall layers) and of the back-lit shadow. */
+static void collapse_camera(const tb_run *r, int pulse, double w, tb_run_result *o) {
+  const int nt = r->nt, ns = r->ns, cs = o->k_s, ce = o->k_b;
+  o->alpha_cam = o->alpha_shadow = NAN;
+  if (!(r->cam_small && pulse && ce - cs >= 3)) return;
+  double *cc = normalised(r->cam_small, r->cam_all, nt, ns, w);
+  const tb_profiles pc = {nt, ns, r->t, r->xc, cc};
+  o->alpha_cam = tb_collapse_alpha(&pc, cs, ce, 0, 0.05, 1.5, NULL);
+  free(cc);
+  cc = normalised(r->shadow, NULL, nt, ns, w);
+  const tb_profiles ps = {nt, ns, r->t, r->xc, cc};
+  o->alpha_shadow = tb_collapse_alpha(&ps, cs, ce, 0, 0.05, 1.5, NULL);
+  free(cc);
+}
+
+/* D(c) = D0 (c L)^m from the fluxes after t_a, and binned in c L (0.05 to 20, geometric), for a
+ * pulse: the profiles p smoothed over +-5 samples, differences over +-10. */
+static void diffusivity_of_c(const tb_profiles *p, int pulse, tb_run_result *o) {
+  const int nt = p->nt, ns = p->nx;
   o->dc_m = o->dc_D0 = o->dc_Dconst = o->dc_gain = NAN;
   for (int b = 0; b < TB_DC_BINS; b++)
     o->dc_bin[b] = NAN, o->dc_count[b] = 0;
-  if (pulse) {
-    double *sm = malloc((size_t)nt * ns * sizeof *sm);
-    for (int k = 0; k < nt; k++)
-      for (int j = 0; j < ns; j++) {
-        double s = 0;
-        int m = 0;
-        for (int q = k - 5; q <= k + 5; q++)
-          if (q >= 0 && q < nt) s += c[(size_t)q * ns + j], m++;
-        sm[(size_t)k * ns + j] = s / m;
-      }
-    tb_profiles psm = {nt, ns, r->t, r->xc, sm};
-    if (tb_flux_diffusivity(&psm, o->k_a, nt, 10, 1 / o->L_eff, 0.05, &o->dc_D0, &o->dc_m,
-                            &o->dc_Dconst, &o->dc_gain))
-      o->dc_m = o->dc_D0 = o->dc_Dconst = o->dc_gain = NAN;
-    for (int b = 0; b <= TB_DC_BINS; b++) /* c L from 0.05 to 20, geometric */
-      o->dc_edges[b] = 0.05 * pow(400.0, (double)b / TB_DC_BINS);
-    tb_flux_binned(&psm, o->k_a, nt, 10, 1 / o->L_eff, TB_DC_BINS, o->dc_edges, o->dc_bin,
-                   o->dc_count);
-    free(sm);
-  }
-  /* the end state: the last 10 % of the run */
+  if (!pulse) return;
+  double *sm = malloc((size_t)nt * ns * sizeof *sm);
+  for (int k = 0; k < nt; k++)
+    for (int j = 0; j < ns; j++) {
+      double s = 0;
+      int m = 0;
+      for (int q = k - 5; q <= k + 5; q++)
+        if (q >= 0 && q < nt) s += p->c[(size_t)q * ns + j], m++;
+      sm[(size_t)k * ns + j] = s / m;
+    }
+  const tb_profiles psm = {nt, ns, p->t, p->x, sm};
+  if (tb_flux_diffusivity(&psm, o->k_a, nt, 10, 1 / o->L_eff, 0.05, &o->dc_D0, &o->dc_m,
+                          &o->dc_Dconst, &o->dc_gain))
+    o->dc_m = o->dc_D0 = o->dc_Dconst = o->dc_gain = NAN;
+  for (int b = 0; b <= TB_DC_BINS; b++)
+    o->dc_edges[b] = 0.05 * pow(400.0, (double)b / TB_DC_BINS);
+  tb_flux_binned(&psm, o->k_a, nt, 10, 1 / o->L_eff, TB_DC_BINS, o->dc_edges, o->dc_bin,
+                 o->dc_count);
+  free(sm);
+}
+
+/* The end state, over the last 10 % of the run: the MSD, the bed, and the profile c near the
+ * plates against the middle half. */
+static void end_state(const tb_run *r, const double *c, tb_run_result *o) {
+  const int nt = r->nt, ns = r->ns;
   const int k_end = nt - (nt / 10 > 1 ? nt / 10 : 1);
   double s = 0;
   for (int k = k_end; k < nt; k++)
     s += r->msd[k];
   o->msd_end = s / (nt - k_end);
   o->fill_end = r->fill[nt - 1], o->packing_end = r->packing[nt - 1];
-  {
-    double mid = 0, end = 0;
-    int nm = 0, ne = 0;
-    for (int j = 0; j < ns; j++) {
-      double v = 0;
-      for (int k = k_end; k < nt; k++)
-        v += c[(size_t)k * ns + j];
-      v /= (nt - k_end);
-      if (fabs(r->xc[j]) < 0.25 * r->length) mid += v, nm++;
-      if (j < 3 || j >= ns - 3) end += v, ne++;
-    }
-    o->drop = o->plate_ratio_end = nm && ne && mid > 0 ? (end / ne) / (mid / nm) : NAN;
+  double mid = 0, end = 0;
+  int nm = 0, ne = 0;
+  for (int j = 0; j < ns; j++) {
+    double v = 0;
+    for (int k = k_end; k < nt; k++)
+      v += c[(size_t)k * ns + j];
+    v /= (nt - k_end);
+    if (fabs(r->xc[j]) < 0.25 * r->length) mid += v, nm++;
+    if (j < 3 || j >= ns - 3) end += v, ne++;
   }
+  o->drop = o->plate_ratio_end = nm && ne && mid > 0 ? (end / ne) / (mid / nm) : NAN;
+}
+
+int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *o, tb_err *err) {
+  memset(o, 0, sizeof *o);
+  const int nt = r->nt, ns = r->ns;
+  const double d = r->species == TB_SMALL ? r->d_small : r->d_large;
+  const int pulse = strcmp(r->kind, "pulse") == 0;
+  o->L_eff = r->length - d;
+  o->l = pulse ? r->pulse_length : 2 * r->track_halfwidth;
+  o->msd_inf = (o->L_eff * o->L_eff + o->l * o->l) / 12;
+  if (choose_window(r, opts, pulse, o, err)) return -1;
+  msd_measures(r, o);
+  /* the tracked species' profiles, normalised */
+  const double w = ns > 1 ? r->xc[1] - r->xc[0] : r->length;
+  double *c = normalised(r->species == TB_SMALL ? r->small : r->large, NULL, nt, ns, w);
+  const tb_profiles p = {nt, ns, r->t, r->xc, c};
+  profile_variance(r, c, w, o);
+  collapse(r, &p, o);
+  variance_fits(r, o);
+  drift_measures(r, o);
+  collapse_recentred(r, &p, o);
+  collapse_camera(r, pulse, w, o);
+  diffusivity_of_c(&p, pulse, o);
+  end_state(r, c, o);
   free(c);
   if (!pulse) /* the profile of a monodisperse drum is uniform: no collapse to test (the paper's
                * self-diffusion is measured by the tracked grains' MSD alone) */

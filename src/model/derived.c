@@ -27,10 +27,10 @@ static void row(FILE *out, const char *name, const tb_pair_law *l, double dt) {
           l->contact_time / dt, l->stiff_ratio, l->g_t);
 }
 
-int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t count[TB_NSPECIES],
-                    FILE *out) {
+/* The scene, its grains, the realisation, the plates when they are not the default, and jitter. */
+static void print_scene(const tb_params *p, const tb_contact_model *m,
+                        const size_t count[TB_NSPECIES], FILE *out) {
   const size_t n = count[0] + count[1];
-  const double dt = m->dt;
   fprintf(out,
           "scene:   %s, drum radius %g m, length %g m (%.4g d_small), %g rev/s, gravity %g "
           "m/s^2, fill height %g m\n",
@@ -55,7 +55,8 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
             p->plate_mu >= 0 ? p->plate_mu : p->mu,
             p->plate_mu == 0 ? " (frictionless: no tangential force)" : "");
   if (p->jitter > 0)
-    fprintf(out, "note:    scene.jitter = %g widens the grid by %g %% of a diameter: another scene "
+    fprintf(out,
+            "note:    scene.jitter = %g widens the grid by %g %% of a diameter: another scene "
             "(other grain counts), not a realisation of the grid; use scene.seed for those\n",
             p->jitter, 100 * p->jitter);
   fprintf(out,
@@ -65,178 +66,231 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
           p->stiffness_law == TB_STIFF_CORRECTED ? "k = k0 Reff/R0, gamma_n from e"
                                                  : "k = k0 R0/Reff, gamma_n = gamma0 Reff^2/R0^2",
           p->restitution, p->mu, p->gamma_t, TANG[p->tangential]);
-  int warnings = 0;
-  if (p->normal == TB_NORMAL_LINEAR) { /* the linear law's table (Hertz has its own below) */
-    fprintf(out, "  %-12s %8s %10s %9s %11s %7s %10s %8s %9s %10s\n", "pair", "Reff(mm)",
-            "m_eff(kg)", "k(N/m)", "gamma_n", "e_eff", "t_c(s)", "steps/tc", "gt*dt/mt",
-            "g_t(kg/s)");
-    fprintf(out,
-            "  (e_eff: the rebound of this law with the clamp F_n >= 0; gamma_n from e by the %s "
-            "rule%s)\n",
-            p->damping == TB_DAMP_LINEAR ? "linear" : "clamped",
-            p->damping == TB_DAMP_LINEAR
-                ? " of SPEC §2, which ignores the clamp; contact.damping = "
-                  "clamped makes e_eff equal the set e"
-                : "");
-    for (int a = 0; a < TB_NSPECIES; a++)
-      for (int b = a; b < TB_NSPECIES; b++)
-        if (m->pair[a][b].present) {
-          char name[32];
-          snprintf(name, sizeof name, "%s-%s", SPECIES[a], SPECIES[b]);
-          row(out, name, &m->pair[a][b], dt);
-        }
-    for (int a = 0; a < TB_NSPECIES; a++)
-      if (m->wall[a].present) {
-        char name[32];
-        snprintf(name, sizeof name, "%s-wall", SPECIES[a]);
-        row(out, name, &m->wall[a], dt);
-      }
-  }
-  if (m->general) { /* Hertz and the tangential spring: their own table */
-    fprintf(out, "laws:    normal %s, tangential %s%s\n",
-            p->normal == TB_NORMAL_HERTZ ? "hertz" : "linear",
-            p->tangential == TB_TANG_SPRING ? "spring (per-contact history)" : "dashpot ",
-            p->tangential == TB_TANG_SPRING ? "" : TANG[p->tangential]);
-    if (p->normal == TB_NORMAL_HERTZ)
-      fprintf(out,
-              "  Hertz: E = %g Pa, nu = %g, damping c = %.5g (gives e = %g exactly with F_n >= 0), "
-              "impact speed %.3g m/s (%s)\n",
-              p->youngs, p->poisson, m->hertz_c, p->restitution, m->pair[0][0].impact_speed,
-              p->impact_speed > 0 ? "contact.impact_speed" : "the drum wall's speed");
-    fprintf(out, "  %-12s %10s %10s %10s %9s %10s %10s %9s\n", "pair", "t_c(s)", "steps/tc",
-            "overlap%", "k_t(N/m)", "T_t(s)", "steps/T_t", "E_match");
-    for (int a = 0; a < TB_NSPECIES; a++)
-      for (int b = a; b < TB_NSPECIES + 1; b++) {
-        const tb_pair_law *l = b < TB_NSPECIES ? &m->pair[a][b] : &m->wall[a];
-        if (!l->present) continue;
-        char name[32];
-        snprintf(name, sizeof name, "%s-%s", SPECIES[a], b < TB_NSPECIES ? SPECIES[b] : "wall");
-        const double dpk = l->kh > 0 ? l->peak_overlap : l->impact_speed * sqrt(l->m_eff / l->k);
-        /* k_t at the impact's peak overlap (Mindlin) or the constant spring; its period with
-         * the tangential mass of solid spheres m_t = 2/7 m_eff */
-        const double kt = l->kt + l->kth * sqrt(dpk);
-        const double Tt = kt > 0 ? 2 * TB_PI * sqrt(l->m_t / kt) : 0;
-        /* t_c of Hertz goes as E*^(-2/5): the E whose t_c at the impact speed is the linear law's
-         */
-        const double em = l->kh > 0 ? p->youngs * pow(l->contact_time / l->linear_time, 2.5) : 0.0;
-        fprintf(out, "  %-12s %10.4g %10.1f %10.3g %9.4g %10.4g %10.1f %9.3g\n", name,
-                l->contact_time, l->contact_time / dt, 100 * dpk / (2 * l->r_eff),
-                p->tangential == TB_TANG_SPRING ? kt : 0.0,
-                p->tangential == TB_TANG_SPRING ? Tt : 0.0,
-                p->tangential == TB_TANG_SPRING ? Tt / dt : 0.0, em);
-        if (p->tangential == TB_TANG_SPRING && Tt > 0 && Tt / dt < 10) {
-          warnings++;
-          fprintf(out,
-                  "WARNING: the tangential spring of %s contacts oscillates in %.1f steps (fewer "
-                  "than 10): lower contact.kt_ratio or raise time.steps_per_contact\n",
-                  name, Tt / dt);
-        }
-      }
-    fprintf(out,
-            "  (t_c, overlap: a head-on impact at the impact speed; overlap%%: of the pair's mean "
-            "diameter%s; k_t at that overlap%s; E_match: the Young's modulus whose Hertz t_c at "
-            "that speed equals the linear law's of contact.k0)\n",
-            p->normal == TB_NORMAL_HERTZ ? "; slower impacts last longer, t_c ~ v^(-1/5)" : "",
-            p->normal == TB_NORMAL_HERTZ ? " (Mindlin: 8 G* sqrt(R* d))" : " (kt_ratio k)");
-  }
+}
 
+/* The linear law's table: one row per pair of species present and per species against the wall. */
+static void print_linear_table(const tb_params *p, const tb_contact_model *m, FILE *out) {
+  fprintf(out, "  %-12s %8s %10s %9s %11s %7s %10s %8s %9s %10s\n", "pair", "Reff(mm)", "m_eff(kg)",
+          "k(N/m)", "gamma_n", "e_eff", "t_c(s)", "steps/tc", "gt*dt/mt", "g_t(kg/s)");
+  fprintf(out,
+          "  (e_eff: the rebound of this law with the clamp F_n >= 0; gamma_n from e by the %s "
+          "rule%s)\n",
+          p->damping == TB_DAMP_LINEAR ? "linear" : "clamped",
+          p->damping == TB_DAMP_LINEAR ? " of SPEC §2, which ignores the clamp; contact.damping = "
+                                         "clamped makes e_eff equal the set e"
+                                       : "");
+  for (int a = 0; a < TB_NSPECIES; a++)
+    for (int b = a; b < TB_NSPECIES; b++)
+      if (m->pair[a][b].present) {
+        char name[32];
+        snprintf(name, sizeof name, "%s-%s", SPECIES[a], SPECIES[b]);
+        row(out, name, &m->pair[a][b], m->dt);
+      }
+  for (int a = 0; a < TB_NSPECIES; a++)
+    if (m->wall[a].present) {
+      char name[32];
+      snprintf(name, sizeof name, "%s-wall", SPECIES[a]);
+      row(out, name, &m->wall[a], m->dt);
+    }
+}
+
+/* One pair's row of the general laws' table; returns 1 if it warned that the tangential spring
+ * oscillates too fast for dt. */
+static int general_row(const tb_params *p, const tb_pair_law *l, const char *name, double dt,
+                       FILE *out) {
+  const double dpk = l->kh > 0 ? l->peak_overlap : l->impact_speed * sqrt(l->m_eff / l->k);
+  /* k_t at the impact's peak overlap (Mindlin) or the constant spring; its period with
+   * the tangential mass of solid spheres m_t = 2/7 m_eff */
+  const double kt = l->kt + l->kth * sqrt(dpk);
+  const double Tt = kt > 0 ? 2 * TB_PI * sqrt(l->m_t / kt) : 0;
+  /* t_c of Hertz goes as E*^(-2/5): the E whose t_c at the impact speed is the linear law's
+   */
+  const double em = l->kh > 0 ? p->youngs * pow(l->contact_time / l->linear_time, 2.5) : 0.0;
+  const int spring = p->tangential == TB_TANG_SPRING;
+  fprintf(out, "  %-12s %10.4g %10.1f %10.3g %9.4g %10.4g %10.1f %9.3g\n", name, l->contact_time,
+          l->contact_time / dt, 100 * dpk / (2 * l->r_eff), spring ? kt : 0.0, spring ? Tt : 0.0,
+          spring ? Tt / dt : 0.0, em);
+  if (!(spring && Tt > 0 && Tt / dt < 10)) return 0;
+  fprintf(out,
+          "WARNING: the tangential spring of %s contacts oscillates in %.1f steps (fewer "
+          "than 10): lower contact.kt_ratio or raise time.steps_per_contact\n",
+          name, Tt / dt);
+  return 1;
+}
+
+/* Hertz and the tangential spring: their own table; returns the number of warnings. */
+static int print_general_table(const tb_params *p, const tb_contact_model *m, FILE *out) {
+  int warnings = 0;
+  fprintf(out, "laws:    normal %s, tangential %s%s\n",
+          p->normal == TB_NORMAL_HERTZ ? "hertz" : "linear",
+          p->tangential == TB_TANG_SPRING ? "spring (per-contact history)" : "dashpot ",
+          p->tangential == TB_TANG_SPRING ? "" : TANG[p->tangential]);
+  if (p->normal == TB_NORMAL_HERTZ)
+    fprintf(out,
+            "  Hertz: E = %g Pa, nu = %g, damping c = %.5g (gives e = %g exactly with F_n >= 0), "
+            "impact speed %.3g m/s (%s)\n",
+            p->youngs, p->poisson, m->hertz_c, p->restitution, m->pair[0][0].impact_speed,
+            p->impact_speed > 0 ? "contact.impact_speed" : "the drum wall's speed");
+  fprintf(out, "  %-12s %10s %10s %10s %9s %10s %10s %9s\n", "pair", "t_c(s)", "steps/tc",
+          "overlap%", "k_t(N/m)", "T_t(s)", "steps/T_t", "E_match");
+  for (int a = 0; a < TB_NSPECIES; a++)
+    for (int b = a; b < TB_NSPECIES + 1; b++) {
+      const tb_pair_law *l = b < TB_NSPECIES ? &m->pair[a][b] : &m->wall[a];
+      if (!l->present) continue;
+      char name[32];
+      snprintf(name, sizeof name, "%s-%s", SPECIES[a], b < TB_NSPECIES ? SPECIES[b] : "wall");
+      warnings += general_row(p, l, name, m->dt, out);
+    }
+  fprintf(out,
+          "  (t_c, overlap: a head-on impact at the impact speed; overlap%%: of the pair's mean "
+          "diameter%s; k_t at that overlap%s; E_match: the Young's modulus whose Hertz t_c at "
+          "that speed equals the linear law's of contact.k0)\n",
+          p->normal == TB_NORMAL_HERTZ ? "; slower impacts last longer, t_c ~ v^(-1/5)" : "",
+          p->normal == TB_NORMAL_HERTZ ? " (Mindlin: 8 G* sqrt(R* d))" : " (kt_ratio k)");
+  return warnings;
+}
+
+static void print_time_memory(const tb_params *p, double dt, size_t n, FILE *out) {
   const double rot_period = p->rotation_rate > 0 ? 1.0 / p->rotation_rate : 0;
   fprintf(out, "time:    dt = %.6g s (%s), %.0f steps per rotation\n", dt,
           p->dt > 0 ? "set by time.dt" : "shortest contact time / time.steps_per_contact",
           rot_period > 0 ? rot_period / dt : 0.0);
   const double bpg = tb_report_bytes_per_grain();
   fprintf(out, "memory:  about %.1f MB (%.0f bytes per grain)\n", bpg * (double)n / 1e6, bpg);
-  /* warnings */
-  const tb_pair_law *all[6];
-  const char *names[6];
-  double dmin[6];
-  int nall = 0;
+}
+
+/* Every law the scene holds (pairs of species present, then each species against the wall), with
+ * its name and the smaller diameter of its pair. */
+typedef struct laws {
+  const tb_pair_law *law[6];
+  const char *name[6];
+  double dmin[6]; /* m */
+  int n;
+} laws;
+
+static void collect_laws(const tb_contact_model *m, laws *L) {
   static const char *PAIRN[2][2] = {{"small-small", "small-large"}, {"small-large", "large-large"}};
+  L->n = 0;
   for (int a = 0; a < TB_NSPECIES; a++)
     for (int b = a; b < TB_NSPECIES; b++)
       if (m->pair[a][b].present)
-        dmin[nall] = 2 * m->radius[a], all[nall] = &m->pair[a][b], names[nall++] = PAIRN[a][b];
+        L->dmin[L->n] = 2 * m->radius[a], L->law[L->n] = &m->pair[a][b],
+        L->name[L->n++] = PAIRN[a][b];
   for (int a = 0; a < TB_NSPECIES; a++)
     if (m->wall[a].present)
-      dmin[nall] = 2 * m->radius[a], all[nall] = &m->wall[a],
-      names[nall++] = a ? "large-wall" : "small-wall";
+      L->dmin[L->n] = 2 * m->radius[a], L->law[L->n] = &m->wall[a],
+      L->name[L->n++] = a ? "large-wall" : "small-wall";
+}
+
+/* The tangential dashpot too stiff for an explicit step (gamma_t dt/m_t > 2 for the stiffest
+ * law): what the chosen treatment does about it; returns the number of warnings. */
+static int warn_dashpot(const tb_params *p, const laws *L, FILE *out) {
   double worst = 0;
   const char *worst_name = "";
-  for (int i = 0; i < nall; i++)
-    if (all[i]->stiff_ratio > worst) worst = all[i]->stiff_ratio, worst_name = names[i];
-  if (worst > 2 && p->gamma_t > 0) {
+  for (int i = 0; i < L->n; i++)
+    if (L->law[i]->stiff_ratio > worst) worst = L->law[i]->stiff_ratio, worst_name = L->name[i];
+  if (!(worst > 2 && p->gamma_t > 0)) return 0;
+  if (p->tangential == TB_TANG_EXPLICIT)
+    fprintf(out,
+            "WARNING: the tangential dashpot is too stiff for the explicit step: gamma_t "
+            "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Near sticking "
+            "the friction force flips sign every step, bounded by mu F_n. This is the paper's "
+            "law as printed and, measured against the law converged in dt, the closest to it "
+            "at this dt: the chatter leaves a bed at rest moving at a few mm/s and creeping "
+            "(a grain 0.85 d in 8 s, 40 times the converged law; tests/test_hard), but the mean "
+            "friction force is right: a scene at rest is better run implicit. The stable "
+            "treatments (contact.tangential = implicit or "
+            "limited) let sticking contacts creep at F/g_t and change the bed's motion "
+            "(docs/accuracy.md).\n",
+            worst, worst_name);
+  else
+    fprintf(out,
+            "WARNING: the tangential dashpot is too stiff for an explicit step: gamma_t "
+            "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Using the "
+            "%s treatment: %s with Z = contact.coordination = %g contacts per grain; see g_t above "
+            "for the viscosity in effect. Stable, but a sticking contact that carries a force F "
+            "creeps at F/g_t: measured, this changes the bed's motion and its D "
+            "(docs/accuracy.md); contact.tangential = explicit is closer to the converged law.\n",
+            worst, worst_name, TANG[p->tangential],
+            p->tangential == TB_TANG_IMPLICIT
+                ? "F_t = min(mu F_n, gamma_t |v_s| / (1 + Z gamma_t dt/m_t))"
+                : "F_t = min(mu F_n, gamma_t |v_s|, m_t |v_s| / (Z dt))",
+            p->coordination);
+  return 1;
+}
+
+/* The corrected law gives every pair the same zeta, hence the same rebound: one warning if the
+ * linear rule's rebound is not the set e. */
+static int warn_restitution(const tb_params *p, const laws *L, FILE *out) {
+  if (!(L->n > 0 && p->stiffness_law == TB_STIFF_CORRECTED && p->damping == TB_DAMP_LINEAR &&
+        fabs(L->law[0]->restitution - p->restitution) > 0.05 * p->restitution))
+    return 0;
+  fprintf(out,
+          "WARNING: the contacts rebound at e = %.3g, not the set %.3g: gamma_n follows from e by "
+          "the linear rule of SPEC §2, which ignores the clamp F_n >= 0 (it matters at low e); "
+          "contact.damping = clamped makes the rebound the set e (for e >= 0.1353)\n",
+          L->law[0]->restitution, p->restitution);
+  return 1;
+}
+
+/* Law i: too few steps per contact, overdamped, or overlapping too much at the wall's speed;
+ * returns the number of warnings. */
+static int warn_law(const tb_params *p, const laws *L, int i, double dt, FILE *out) {
+  const tb_pair_law *l = L->law[i];
+  int warnings = 0;
+  if (l->contact_time / dt < 10) {
     warnings++;
-    if (p->tangential == TB_TANG_EXPLICIT)
-      fprintf(out,
-              "WARNING: the tangential dashpot is too stiff for the explicit step: gamma_t "
-              "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Near sticking "
-              "the friction force flips sign every step, bounded by mu F_n. This is the paper's "
-              "law as printed and, measured against the law converged in dt, the closest to it "
-              "at this dt: the chatter leaves a bed at rest moving at a few mm/s and creeping "
-              "(a grain 0.85 d in 8 s, 40 times the converged law; tests/test_hard), but the mean "
-              "friction force is right: a scene at rest is better run implicit. The stable "
-              "treatments (contact.tangential = implicit or "
-              "limited) let sticking contacts creep at F/g_t and change the bed's motion "
-              "(docs/accuracy.md).\n",
-              worst, worst_name);
-    else
-      fprintf(
-          out,
-          "WARNING: the tangential dashpot is too stiff for an explicit step: gamma_t "
-          "dt/m_t = %.3g for %s (explicit damping is stable only below 2). Using the "
-          "%s treatment: %s with Z = contact.coordination = %g contacts per grain; see g_t above "
-          "for the viscosity in effect. Stable, but a sticking contact that carries a force F "
-          "creeps at F/g_t: measured, this changes the bed's motion and its D "
-          "(docs/accuracy.md); contact.tangential = explicit is closer to the converged law.\n",
-          worst, worst_name, TANG[p->tangential],
-          p->tangential == TB_TANG_IMPLICIT
-              ? "F_t = min(mu F_n, gamma_t |v_s| / (1 + Z gamma_t dt/m_t))"
-              : "F_t = min(mu F_n, gamma_t |v_s|, m_t |v_s| / (Z dt))",
-          p->coordination);
+    fprintf(out,
+            "WARNING: only %.1f steps per %s contact (dt = %.4g s): restitution and "
+            "contact forces will be inaccurate; raise time.steps_per_contact to 30 or more\n",
+            l->contact_time / dt, L->name[i], dt);
   }
-  /* the corrected law gives every pair the same zeta, hence the same rebound: one warning */
-  if (nall > 0 && p->stiffness_law == TB_STIFF_CORRECTED && p->damping == TB_DAMP_LINEAR &&
-      fabs(all[0]->restitution - p->restitution) > 0.05 * p->restitution) {
+  if (l->kh == 0 && l->zeta >= 1) {
     warnings++;
-    fprintf(
-        out,
-        "WARNING: the contacts rebound at e = %.3g, not the set %.3g: gamma_n follows from e by "
-        "the linear rule of SPEC §2, which ignores the clamp F_n >= 0 (it matters at low e); "
-        "contact.damping = clamped makes the rebound the set e (for e >= 0.1353)\n",
-        all[0]->restitution, p->restitution);
+    fprintf(out, "WARNING: %s contacts are overdamped (damping ratio %.3g): no rebound\n",
+            L->name[i], l->zeta);
   }
-  for (int i = 0; i < nall; i++) {
-    if (all[i]->contact_time / dt < 10) {
-      warnings++;
-      fprintf(out,
-              "WARNING: only %.1f steps per %s contact (dt = %.4g s): restitution and "
-              "contact forces will be inaccurate; raise time.steps_per_contact to 30 or more\n",
-              all[i]->contact_time / dt, names[i], dt);
-    }
-    if (all[i]->kh == 0 && all[i]->zeta >= 1) {
-      warnings++;
-      fprintf(out, "WARNING: %s contacts are overdamped (damping ratio %.3g): no rebound\n",
-              names[i], all[i]->zeta);
-    }
-    /* overlap of a head-on impact at the drum's wall speed, undamped estimate v sqrt(m_eff/k),
-     * against the pair's smaller diameter */
-    const double v = 2 * TB_PI * p->rotation_rate * p->drum_radius;
-    const double ov = (all[i]->kh > 0 ? all[i]->peak_overlap * pow(v / all[i]->impact_speed, 0.8)
-                                      : v * sqrt(all[i]->m_eff / all[i]->k)) /
-                      dmin[i];
-    if (ov > 0.5 * p->max_overlap) {
-      warnings++;
-      fprintf(out,
-              "WARNING: %s impacts at the wall speed %.2g m/s would overlap by about %.1f%% of "
-              "a diameter (run.max_overlap = %.0f%% stops the run): stiffen contact.k0\n",
-              names[i], v, 100 * ov, 100 * p->max_overlap);
-    }
+  /* overlap of a head-on impact at the drum's wall speed, undamped estimate v sqrt(m_eff/k),
+   * against the pair's smaller diameter */
+  const double v = 2 * TB_PI * p->rotation_rate * p->drum_radius;
+  const double ov =
+      (l->kh > 0 ? l->peak_overlap * pow(v / l->impact_speed, 0.8) : v * sqrt(l->m_eff / l->k)) /
+      L->dmin[i];
+  if (ov > 0.5 * p->max_overlap) {
+    warnings++;
+    fprintf(out,
+            "WARNING: %s impacts at the wall speed %.2g m/s would overlap by about %.1f%% of "
+            "a diameter (run.max_overlap = %.0f%% stops the run): stiffen contact.k0\n",
+            L->name[i], v, 100 * ov, 100 * p->max_overlap);
   }
+  return warnings;
+}
+
+/* Every stability warning of the scene's laws and of the drum (centrifuging); returns their
+ * number. */
+static int print_warnings(const tb_params *p, const tb_contact_model *m, FILE *out) {
+  laws L;
+  collect_laws(m, &L);
+  int warnings = warn_dashpot(p, &L, out);
+  warnings += warn_restitution(p, &L, out);
+  for (int i = 0; i < L.n; i++)
+    warnings += warn_law(p, &L, i, m->dt, out);
   const double froude = pow(2 * TB_PI * p->rotation_rate, 2) * p->drum_radius / p->gravity;
   if (froude > 1) {
     warnings++;
     fprintf(out, "WARNING: Froude number %.3g > 1: the bed will centrifuge\n", froude);
   }
+  return warnings;
+}
+
+int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t count[TB_NSPECIES],
+                    FILE *out) {
+  print_scene(p, m, count, out);
+  int warnings = 0;
+  if (p->normal == TB_NORMAL_LINEAR) print_linear_table(p, m, out); /* Hertz: its own below */
+  if (m->general) warnings += print_general_table(p, m, out);
+  print_time_memory(p, m->dt, count[0] + count[1], out);
+  warnings += print_warnings(p, m, out);
   if (p->stiffness_law == TB_STIFF_PRINTED)
     fprintf(out,
             "note:    printed law: the restitution differs per pair (column e); the corrected "

@@ -182,7 +182,8 @@ static size_t differing_grains(const tb_sim *a, const tb_sim *b) {
     int same = a->g.id[i] == b->g.id[j] && a->g.species[i] == b->g.species[j];
 #define SAME(f) same = same && memcmp(&a->g.f[i], &b->g.f[j], sizeof a->g.f[i]) == 0;
     SAME(x)
-    SAME(y) SAME(z) SAME(vx) SAME(vy) SAME(vz) SAME(wx) SAME(wy) SAME(wz) SAME(fx) SAME(fy) SAME(fz)
+    SAME(y)
+    SAME(z) SAME(vx) SAME(vy) SAME(vz) SAME(wx) SAME(wy) SAME(wz) SAME(fx) SAME(fy) SAME(fz)
         SAME(tx) SAME(ty) SAME(tz) SAME(x0) SAME(y0) SAME(z0)
 #undef SAME
             bad += !same;
@@ -197,30 +198,30 @@ static long expected_samples(void) {
   return TOTAL / SAMPLE + 1 + (TOTAL % SAMPLE != 0);
 }
 
-int main(void) {
+/* A new run's schedule from the profile: samples from step 0 on the profile's interval, to the
+ * profile's rotations. */
+static void check_schedule(const tb_profile *prof) {
   tb_err err;
   tb_err_clear(&err);
-  tb_profile prof;
-  demo_bed(&prof);
-  char dir[] = "/tmp/test_drive_XXXXXX";
-  CHECK(mkdtemp(dir) != NULL, "temporary folder");
-  run *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b), *c = calloc(1, sizeof *c);
-
-  /* the schedule from the profile: a new run samples from step 0 on the profile's interval */
-  CHECK(tb_sim_init(&a->s, &prof.p, &err) == 0, "init: %s", err.msg);
+  tb_sim *s = malloc(sizeof *s);
+  CHECK(tb_sim_init(s, &prof->p, &err) == 0, "init: %s", err.msg);
   tb_drive d;
   memset(&d, 0, sizeof d);
-  tb_drive_schedule(&d, &a->s, NULL);
-  CHECK(d.next_sample == 0 &&
-            d.sample_every == tb_drive_rotation_steps(&a->s, prof.p.sample_interval),
+  tb_drive_schedule(&d, s, NULL);
+  CHECK(d.next_sample == 0 && d.sample_every == tb_drive_rotation_steps(s, prof->p.sample_interval),
         "schedule: sample every %ld steps from %ld", d.sample_every, d.next_sample);
-  CHECK(d.total == tb_drive_rotation_steps(&a->s, prof.p.rotations), "schedule: %ld steps",
-        d.total);
-  tb_sim_free(&a->s);
+  CHECK(d.total == tb_drive_rotation_steps(s, prof->p.rotations), "schedule: %ld steps", d.total);
+  tb_sim_free(s);
+  free(s);
+}
 
-  /* A: uninterrupted */
+/* A: uninterrupted, to TOTAL: its samples and snapshots at their steps, its end's checkpoint. */
+static void straight(run *a, const tb_profile *prof, const char *dir) {
+  tb_err err;
+  tb_err_clear(&err);
+  tb_drive d;
   tb_drive_summary sum;
-  CHECK(start_new(a, &prof.p, dir, "a", &err) == 0, "start a: %s", err.msg);
+  CHECK(start_new(a, &prof->p, dir, "a", &err) == 0, "start a: %s", err.msg);
   schedule(&d, a, NULL);
   CHECK(tb_run_drive(&d, &sum, &err) == 0, "drive a: %s", err.msg);
   CHECK(finish(a, &sum.end_err) == 0 && sum.end_err.count == 0, "a's end: %s", sum.end_err.msg);
@@ -244,10 +245,17 @@ int main(void) {
             strcmp(ra.output, a->out_path) == 0,
         "a's checkpoint: total %ld, %ld samples (the end's extra one not yet), output %s",
         ra.total_steps, ra.samples, ra.output);
+}
 
-  /* B: stopped after STOP_AFTER steps, at a checkpoint */
+/* B: its stop flag raised after STOP_AFTER steps; it ends there, at a checkpoint. Returns the
+ * step it stopped at. */
+static long stopped(run *b, const tb_profile *prof, const char *dir) {
+  tb_err err;
+  tb_err_clear(&err);
+  tb_drive d;
+  tb_drive_summary sum;
   stopper st = {0, STOP_AFTER, -1, 0};
-  CHECK(start_new(b, &prof.p, dir, "b", &err) == 0, "start b: %s", err.msg);
+  CHECK(start_new(b, &prof->p, dir, "b", &err) == 0, "start b: %s", err.msg);
   schedule(&d, b, NULL);
   d.stop = &st.flag;
   d.progress = stop_later, d.progress_ctx = &st;
@@ -257,9 +265,15 @@ int main(void) {
   CHECK(sum.stopped && b->s.step == st.raised_at && b->s.step < TOTAL,
         "b stopped at %ld (flag raised at %ld)", b->s.step, st.raised_at);
   CHECK(sum.checkpoint_written, "b's checkpoint written");
-  const long stopped_at = b->s.step;
+  return b->s.step;
+}
 
-  /* C: b continued from its checkpoint to the end */
+/* C: b continued from its checkpoint to TOTAL, against a: every grain and every series. */
+static void continued(run *c, const run *b, const run *a, long stopped_at) {
+  tb_err err;
+  tb_err_clear(&err);
+  tb_drive d;
+  tb_drive_summary sum;
   tb_state_run resume;
   CHECK(start_restart(c, b, &resume, &err) == 0, "restart: %s", err.msg);
   CHECK(c->s.step == stopped_at, "the checkpoint holds step %ld, the stop's %ld", c->s.step,
@@ -284,7 +298,18 @@ int main(void) {
   int compared = 0;
   CHECK(same_series(a->out_path, c->out_path, &compared) == 0 && compared > 10,
         "the continued output's %d series are the straight run's, bit for bit", compared);
+}
 
+int main(void) {
+  tb_profile prof;
+  demo_bed(&prof);
+  char dir[] = "/tmp/test_drive_XXXXXX";
+  CHECK(mkdtemp(dir) != NULL, "temporary folder");
+  check_schedule(&prof);
+  run *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b), *c = calloc(1, sizeof *c);
+  straight(a, &prof, dir);
+  const long stopped_at = stopped(b, &prof, dir);
+  continued(c, b, a, stopped_at);
   release(a), release(b), release(c);
   free(a), free(b), free(c);
   static const char *files[] = {"a.h5", "a.xmf", "a.ckpt", "b.h5", "b.xmf", "b.ckpt"};

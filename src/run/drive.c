@@ -7,11 +7,11 @@
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "tumble/analysis/snapring.h"
+#include "tumble/sys/fault.h"
 
 /* At most this many steps between two looks at the stop flag, the wall clock and the progress. */
 enum { TB_MAX_CHUNK = 500 };
@@ -78,9 +78,7 @@ static void loop_init(loop *L, const tb_drive *d) {
   L->next_ckpt = d->ckpt_every == LONG_MAX ? LONG_MAX : (step / d->ckpt_every + 1) * d->ckpt_every;
   /* fault injection for the tests (tests/cli_faults.sh): TUMBLE_FAULT_NAN=STEP:ID sets grain ID's
    * velocity to NaN once the run reaches STEP; the guards must catch it within a step */
-  L->fault_step = -1, L->fault_id = -1;
-  const char *fault = getenv("TUMBLE_FAULT_NAN");
-  if (fault && sscanf(fault, "%ld:%ld", &L->fault_step, &L->fault_id) != 2) L->fault_step = -1;
+  tb_fault_nan(&L->fault_step, &L->fault_id);
 }
 
 /* Drain the analysis (so the output holds every sample handed over), then write the state with

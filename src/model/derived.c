@@ -6,19 +6,24 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "tumble/engine/cells.h"
 #include "tumble/engine/grains.h"
-
-#define TB_PI 3.14159265358979323846
+#include "tumble/sys/consts.h"
 
 static const char *SPECIES[TB_NSPECIES] = {"small", "large"};
 static const char *KIND[] = {"pulse", "mono", "mixed", "mixture"};
 static const char *TANG[] = {"implicit", "explicit", "limited", "spring"};
 
 double tb_report_bytes_per_grain(void) {
-  /* grain storage + half list (about 6 pairs per grain, two copies of the index arrays while
-   * state is carried) + row starts + cell scratch */
-  return (double)tb_grains_bytes_per_grain() + 6 * 4 + 2 * 4 + 3 * 4;
+  /* grain storage (its layout from the engine's field list, counted here rather than asked of
+   * the engine: the model layer calls nothing above it; the same sum as
+   * tb_grains_bytes_per_grain) + half list (about 6 pairs per grain, two copies of the index
+   * arrays while state is carried) + row starts + cell scratch */
+  size_t nd = 0;
+#define COUNT(f) nd++;
+  TB_GRAINS_DOUBLE_FIELDS(COUNT)
+#undef COUNT
+  const size_t grain = nd * sizeof(double) + sizeof(uint32_t) + sizeof(uint8_t);
+  return (double)grain + 6 * 4 + 2 * 4 + 3 * 4;
 }
 
 static void row(FILE *out, const char *name, const tb_pair_law *l, double dt) {

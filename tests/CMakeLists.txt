@@ -55,3 +55,6 @@ set_tests_properties(test_determinism_poly PROPERTIES ENVIRONMENT "OMP_NUM_THREA
 add_test(NAME test_mirror_history COMMAND test_mirror contact.normal=hertz contact.tangential=spring)
 set_tests_properties(test_mirror_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 set_tests_properties(test_determinism_history test_restart_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+# The schedule for 1-64 threads on every shipped scene (their beds built, not run)
+target_compile_definitions(test_schedule PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_tests_properties(test_schedule PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -6,11 +6,12 @@
  * differ by rounding (the mirror bed is sorted and summed in another order), which a granular bed
  * amplifies. So the mirror's difference is compared with the growth of rounding itself: a third
  * run, the original bed loaded in the reverse order (so every cell lists its grains, and every
- * grain sums its forces, in another order: the same kind of difference as the mirror's). Any x-bias of the step (sweep order along
- * x, the wavefront, the wall handling, the list build) shows as a mirror difference far above that
- * reference before chaos makes both macroscopic. The same comparison with a deliberate bias (an
- * x acceleration of 1e-6 g on every grain, run against the unbiased mirror) must fail, which shows
- * the test can see one. Mean x of the bed: <x>_original + <x>_mirror -> 0 within the same bound.
+ * grain sums its forces, in another order: the same kind of difference as the mirror's). Any x-bias
+ * of the step (sweep order along x, the wavefront, the wall handling, the list build) shows as a
+ * mirror difference far above that reference before chaos makes both macroscopic. The same
+ * comparison with a deliberate bias (an x acceleration of 1e-6 g on every grain, run against the
+ * unbiased mirror) must fail, which shows the test can see one. Mean x of the bed: <x>_original +
+ * <x>_mirror -> 0 within the same bound.
  */
 #include <math.h>
 #include <omp.h>
@@ -161,8 +162,10 @@ int main(int argc, char **argv) {
      * steps), while a bias moves every grain. Bound: 100x the reference's median, and 1e-12 d
      * (the rounding of the first steps, where both medians are 0). */
     const double bound = fmax(100 * dr.med, 1e-12 * d);
-    CHECK(dm.med <= bound, "step %ld: the mirror's median grain differs by %.3e d, the rounding "
-          "reference's by %.3e d (bound %.3e d)", done + chunk, dm.med / d, dr.med / d, bound / d);
+    CHECK(dm.med <= bound,
+          "step %ld: the mirror's median grain differs by %.3e d, the rounding "
+          "reference's by %.3e d (bound %.3e d)",
+          done + chunk, dm.med / d, dr.med / d, bound / d);
     biased_seen += db.med > bound;
   }
   CHECK(informative >= 4, "only %d comparisons before rounding grew to 1e-9 d", informative);

@@ -110,8 +110,10 @@ int main(void) {
       tb_sim_set_grain(s, 0, TB_SMALL, 0, 0, -p2.p.drum_radius + 0.5 * p2.p.d_small - delta, 0, 0,
                        0);
       tb_sim_start(s, &err);
-      CHECK(s->g.fy[0] > 0, "%s: the cylinder (contact.mu) lost its friction with frictionless "
-            "plates: F_y %g", name, s->g.fy[0]);
+      CHECK(s->g.fy[0] > 0,
+            "%s: the cylinder (contact.mu) lost its friction with frictionless "
+            "plates: F_y %g",
+            name, s->g.fy[0]);
       tb_sim_free(s);
     }
     free(s);

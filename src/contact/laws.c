@@ -137,6 +137,7 @@ void tb_contact_model_init(tb_contact_model *m, const tb_params *p,
   m->normal = p->normal;
   m->history = p->tangential == TB_TANG_SPRING;
   m->general = m->history || p->normal == TB_NORMAL_HERTZ;
+  m->law = tb_law_of(p->normal == TB_NORMAL_HERTZ, m->history);
   m->hertz_c = p->normal == TB_NORMAL_HERTZ ? tb_hertz_damping_for(p->restitution) : 0.0;
   if (m->hertz_c < 0) m->hertz_c = 100.0; /* refused by tb_params_validate */
   double v_imp = p->impact_speed;

@@ -30,7 +30,7 @@
 #endif
 
 #include "tumble/contact/laws.h"
-#include "tumble/engine/sim.h"
+#include "tumble/engine/kernels.h"
 
 #define TB_CHUNK 512 /* pairs per chunk: the scratch (80 KiB) stays in L2; 256: 4 % slower */
 
@@ -46,10 +46,6 @@ typedef struct chunk {
   double tjx[TB_CHUNK], tjy[TB_CHUNK], tjz[TB_CHUNK];
   double ratio[TB_CHUNK];
 } chunk;
-
-typedef struct law_table { /* per species pair, index 2 s_i + s_j */
-  double k[4], gn[4], mu[4], gt[4];
-} law_table;
 
 #if defined(__AVX512F__)
 /* The first grains of a chunk's pairs are non-decreasing (list order): when 8 consecutive ones
@@ -177,7 +173,7 @@ static inline void chunk_add(tb_grains *restrict g, const chunk *restrict c, int
   d->contacts += (uint32_t)m;
 }
 
-static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk *restrict c,
+static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *restrict c,
                       const uint32_t *restrict ci, const uint32_t *restrict cj, int n,
                       tb_block_diag *d) {
   const int m = chunk_pack(g, c, ci, cj, n, 0, NULL);
@@ -259,62 +255,32 @@ static void chunk_run(tb_grains *restrict g, const law_table *restrict L, chunk 
 #undef SUB
   }
 #else
+  /* the paper's law through its scalar kernel (tb_contact_kernel), one contact per lane */
 #pragma omp simd
   for (int q = 0; q < m; q++) {
     const int32_t i = c->ki[q], j = c->kj[q];
     const double ri = c->kri[q], rj = c->krj[q], rs = ri + rj;
-    const double dx = c->kdx[q], dy = c->kdy[q], dz = c->kdz[q];
     const double dist = sqrt(c->kr2[q]), inv = 1.0 / dist, delta = rs - dist;
-    const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-    const double vrx = px[i] - px[j], vry = py[i] - py[j], vrz = pz[i] - pz[j];
-    const double cwx = ri * qx[i] + rj * qx[j], cwy = ri * qy[i] + rj * qy[j],
-                 cwz = ri * qz[i] + rj * qz[j];
+    const double nx = c->kdx[q] * inv, ny = c->kdy[q] * inv, nz = c->kdz[q] * inv;
     const int32_t t = c->kt[q];
-    const double sx = vrx - (cwy * nz - cwz * ny);
-    const double sy = vry - (cwz * nx - cwx * nz);
-    const double sz = vrz - (cwx * ny - cwy * nx);
-    const double vn = sx * nx + sy * ny + sz * nz;
-    double fn = L->k[t] * delta - L->gn[t] * vn;
-    fn = fn > 0.0 ? fn : 0.0;
-    const double vsx = sx - vn * nx, vsy = sy - vn * ny, vsz = sz - vn * nz;
-    const double vs = sqrt(vsx * vsx + vsy * vsy + vsz * vsz);
-    const double cap = L->mu[t] * fn, visc = L->gt[t] * vs;
-    const double ft_over_vs = vs > 0.0 ? (visc < cap ? visc : cap) / (vs > 0.0 ? vs : 1.0) : 0.0;
-    c->fx[q] = fn * nx - ft_over_vs * vsx;
-    c->fy[q] = fn * ny - ft_over_vs * vsy;
-    c->fz[q] = fn * nz - ft_over_vs * vsz;
-    const double tx = ft_over_vs * (ny * vsz - nz * vsy);
-    const double ty = ft_over_vs * (nz * vsx - nx * vsz);
-    const double tz = ft_over_vs * (nx * vsy - ny * vsx);
-    c->tix[q] = ri * tx, c->tiy[q] = ri * ty, c->tiz[q] = ri * tz;
-    c->tjx[q] = rj * tx, c->tjy[q] = rj * ty, c->tjz[q] = rj * tz;
+    const tb_v3 vr = {px[i] - px[j], py[i] - py[j], pz[i] - pz[j]};
+    const tb_v3 cw = {ri * qx[i] + rj * qx[j], ri * qy[i] + rj * qy[j], ri * qz[i] + rj * qz[j]};
+    const tb_ft r = tb_contact_kernel((tb_paper_law){L->k[t], L->gn[t], L->mu[t], L->gt[t]}, nx, ny,
+                                      nz, delta, vr, cw);
+    c->fx[q] = r.fx, c->fy[q] = r.fy, c->fz[q] = r.fz;
+    c->tix[q] = ri * r.tx, c->tiy[q] = ri * r.ty, c->tiz[q] = ri * r.tz;
+    c->tjx[q] = rj * r.tx, c->tjy[q] = rj * r.ty, c->tjz[q] = rj * r.tz;
     c->ratio[q] = delta / rs; /* overlap over the pair's mean diameter */
   }
 #endif
   chunk_add(g, c, m, d);
 }
 
-/* A chunk of the general laws (Hertz, the tangential spring: tb_contact_general): the same packing
- * and accumulation as chunk_run, with the law evaluated contact by contact (scalar) on the packed
- * contacts; the spring's displacement of contact q lives at st + 3 kk[q]. */
-__attribute__((noinline)) static void chunk_general(const tb_sim *s, chunk *restrict c,
-                                                    const uint32_t *restrict ci,
-                                                    const uint32_t *restrict cj, int n,
-                                                    uint32_t kbase, tb_block_diag *d) {
-  tb_grains *restrict g = (tb_grains *)&s->g;
-  double *restrict st = s->model.history ? s->nl.state : NULL;
-  const int m = chunk_pack(g, c, ci, cj, n, kbase, st);
-  if (m == 0) return;
-  const double dt = s->dt;
-  /* the four pair laws as small arrays indexed by 2 s_i + s_j (vector gathers) */
-  double Lk[4], Lkh[4], Lgn[4], Lch[4], Lmu[4], Lgt[4], Lkt[4], Lkth[4], Lgts[4], Lgth[4];
-  for (int a = 0; a < 4; a++) {
-    const tb_pair_law *l = &s->model.pair[a >> 1][a & 1];
-    Lk[a] = l->k, Lkh[a] = l->kh, Lgn[a] = l->gamma_n, Lch[a] = l->ch, Lmu[a] = l->mu;
-    Lgt[a] = l->g_t, Lkt[a] = l->kt, Lkth[a] = l->kth, Lgts[a] = l->gts, Lgth[a] = l->gth;
-  }
-  /* one contact per lane (the law is branch-free); the spring's or the dashpot's loop */
-#define GENERAL_CONTACT(SPRING)                                                                    \
+/* A chunk of every other law (Hertz, the tangential springs): the same packing and accumulation
+ * as chunk_run, the law's composition (contact/parts.h) evaluated contact by contact on the packed
+ * contacts, one loop per composition (chosen once per chunk, outside the loop); the spring's
+ * displacement of contact q lives at st + 3 kk[q]. */
+#define GENERAL_CONTACT(LAWFN, SPRING)                                                             \
   for (int q = 0; q < m; q++) {                                                                    \
     const int32_t i = c->ki[q], j = c->kj[q];                                                      \
     const double ri = c->kri[q], rj = c->krj[q], rs = ri + rj;                                     \
@@ -326,133 +292,71 @@ __attribute__((noinline)) static void chunk_general(const tb_sim *s, chunk *rest
     const tb_v3 ur = {g->vx[i] - g->vx[j], g->vy[i] - g->vy[j], g->vz[i] - g->vz[j]};              \
     const tb_v3 uw = {ri * g->wx[i] + rj * g->wx[j], ri * g->wy[i] + rj * g->wy[j],                \
                       ri * g->wz[i] + rj * g->wz[j]};                                              \
-    const int32_t a = c->kt[q];                                                                    \
-    const tb_law_coef law = {Lk[a],  Lkh[a], Lgn[a],  Lch[a],  Lmu[a],                             \
-                             Lgt[a], Lkt[a], Lkth[a], Lgts[a], Lgth[a]};                           \
     const size_t k3 = 3 * (size_t)c->kk[q];                                                        \
     const tb_v3 xi = SPRING ? (tb_v3){st[k3], st[k3 + 1], st[k3 + 2]} : (tb_v3){0, 0, 0};          \
-    const tb_ft r = tb_contact_general(law, SPRING, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);    \
+    const tb_ft r = LAWFN(K->coef[c->kt[q]], dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);           \
     if (SPRING) st[k3] = r.xx, st[k3 + 1] = r.xy, st[k3 + 2] = r.xz;                               \
     c->fx[q] = r.fx, c->fy[q] = r.fy, c->fz[q] = r.fz;                                             \
     c->tix[q] = ri * r.tx, c->tiy[q] = ri * r.ty, c->tiz[q] = ri * r.tz;                           \
     c->tjx[q] = rj * r.tx, c->tjy[q] = rj * r.ty, c->tjz[q] = rj * r.tz;                           \
     c->ratio[q] = delta / rs;                                                                      \
   }
-  if (st) {
+__attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
+                                                    tb_grains *restrict g, chunk *restrict c,
+                                                    const uint32_t *restrict ci,
+                                                    const uint32_t *restrict cj, int n,
+                                                    uint32_t kbase, tb_block_diag *d) {
+  double *restrict st = K->state;
+  const int m = chunk_pack(g, c, ci, cj, n, kbase, st);
+  if (m == 0) return;
+  const double dt = K->dt;
+  switch (K->law) {
+  case TB_LAW_LINEAR_SPRING:
 #pragma omp simd
-    GENERAL_CONTACT(1)
-  } else {
+    GENERAL_CONTACT(tb_law_linear_spring, 1)
+    break;
+  case TB_LAW_HERTZ_MINDLIN:
 #pragma omp simd
-    GENERAL_CONTACT(0)
+    GENERAL_CONTACT(tb_law_hertz_mindlin, 1)
+    break;
+  case TB_LAW_HERTZ_DASHPOT:
+#pragma omp simd
+    GENERAL_CONTACT(tb_law_hertz_dashpot, 0)
+    break;
+  default: /* the paper's law in its composed form (its fast path is chunk_run) */
+#pragma omp simd
+    GENERAL_CONTACT(tb_law_linear_dashpot, 0)
+    break;
   }
-#undef GENERAL_CONTACT
   chunk_add(g, c, m, d);
 }
+#undef GENERAL_CONTACT
 
-static void block_pairs(tb_sim *s, const law_table *L, int b) {
-  tb_grains *g = &s->g;
-  const tb_nlist *nl = &s->nl;
+void tb_pairs_tables(tb_pairs *k, const tb_contact_model *m) {
+  for (int a = 0; a < TB_NSPECIES; a++)
+    for (int b = 0; b < TB_NSPECIES; b++) {
+      const tb_pair_law *law = &m->pair[a][b];
+      const int t = TB_NSPECIES * a + b;
+      k->k[t] = law->k, k->gn[t] = law->gamma_n, k->mu[t] = law->mu, k->gt[t] = law->g_t;
+      k->coef[t] = tb_law_coef_of(law);
+    }
+  k->law = m->law;
+  k->general = m->general;
+}
+
+void tb_pairs_block(const tb_pairs *K, tb_grains *g, int b, tb_block_diag *out) {
+  const tb_nlist *nl = K->nl;
   tb_block_diag d = {0};
   chunk c;
-  const uint32_t i0 = tb_cells_layer_begin(&s->cells, b),
-                 i1 = tb_cells_layer_begin(&s->cells, b + 1);
+  const uint32_t i0 = tb_cells_layer_begin(K->cells, b), i1 = tb_cells_layer_begin(K->cells, b + 1);
   const uint32_t k1 = nl->start[i1];
-  const int general = s->model.general; /* decided once per block, outside the pair loops */
+  const int general = K->general; /* decided once per block, outside the pair loops */
   for (uint32_t k = nl->start[i0]; k < k1; k += TB_CHUNK) {
     const int n = k1 - k < TB_CHUNK ? (int)(k1 - k) : TB_CHUNK;
     if (general)
-      chunk_general(s, &c, nl->i + k, nl->j + k, n, k, &d);
+      chunk_general(K, g, &c, nl->i + k, nl->j + k, n, k, &d);
     else
-      chunk_run(g, L, &c, nl->i + k, nl->j + k, n, &d);
+      chunk_run(g, K, &c, nl->i + k, nl->j + k, n, &d);
   }
-  s->blocks[b] = d;
-}
-
-/* Thread t has done the even blocks at the ends of its range in this pass. */
-static void signal_even(tb_sim *s, int t) {
-  atomic_store_explicit(&s->pass_flag[t].even_done, s->pass, memory_order_release);
-}
-
-/* Wait until the owner of block c (not this thread's) has done its even range-end blocks. */
-static void wait_even_owner(tb_sim *s, int c, int nt, tb_thread_diag *slot) {
-  for (int u = 0; u < nt; u++) {
-    int u0, u1;
-    tb_sim_thread_blocks(s, u, nt, &u0, &u1);
-    if (c >= u0 && c < u1) {
-      if (atomic_load_explicit(&s->pass_flag[u].even_done, memory_order_acquire) >= s->pass) return;
-      const double t0 = omp_get_wtime();
-      for (long spin = 0;
-           atomic_load_explicit(&s->pass_flag[u].even_done, memory_order_acquire) < s->pass; spin++)
-        if (spin > 4096) sched_yield(); /* more threads than free cores: let the owner run */
-      slot->wait += omp_get_wtime() - t0;
-      return;
-    }
-  }
-}
-
-/* Layer L's forces are final: integrate its grains (mode TB_SWEEP_*), timed into slot->integ. */
-static void integrate_layer(tb_sim *s, int L, int mode, tb_thread_diag *slot) {
-  if (mode == TB_SWEEP_NONE || L >= s->nblocks) return;
-  const double t0 = omp_get_wtime();
-  tb_integrate_range(s, tb_cells_layer_begin(&s->cells, L), tb_cells_layer_begin(&s->cells, L + 1),
-                     mode, slot);
-  slot->integ += omp_get_wtime() - t0;
-}
-
-void tb_forces_pairs_team(tb_sim *s, int mode, tb_thread_diag *out) {
-  const double t_start = omp_get_wtime();
-  tb_thread_diag mine = *out, *slot = &mine; /* kept local, written back once */
-  law_table L;
-  for (int a = 0; a < 2; a++)
-    for (int b = 0; b < 2; b++) {
-      const tb_pair_law *law = &s->model.pair[a][b];
-      L.k[2 * a + b] = law->k, L.gn[2 * a + b] = law->gamma_n;
-      L.mu[2 * a + b] = law->mu, L.gt[2 * a + b] = law->g_t;
-    }
-  const int t = omp_get_thread_num(), nt = omp_get_num_threads(), nb = s->nblocks;
-  int b0, b1;
-  tb_sim_thread_blocks(s, t, nt, &b0, &b1);
-  /* Blocks b and b + 1 (different colors) both write layer b + 1; blocks further apart never
-   * share a grain. Of two blocks that share a layer the even one goes first (the order of a
-   * two-phase even/odd loop, so every grain's force is summed in the same order on any thread
-   * count). Across a range boundary B only blocks B - 1 and B conflict. Instead of a barrier
-   * between the colors: each thread does its even blocks at the ends of its range first and then
-   * raises its flag; an odd block at an end of a range waits for the flag of the neighbour that
-   * owns the even block next to it. A thread's even and odd work are then balanced together.
-   * Integration: layer L is read and written by blocks L - 1 and L only, so it is final after
-   * the odd one of them: odd block o integrates layers o and o + 1 right after its pairs (the
-   * even block o + 1 is done: its own thread's even work comes first, or the flag was awaited),
-   * and layer 0 follows block 0. Every layer is integrated once, by one thread. */
-  const int lo_even = b0 < b1 && (b0 & 1) == 0, hi_even = b1 - 1 > b0 && ((b1 - 1) & 1) == 0;
-  const int lo_odd = b0 < b1 && (b0 & 1) == 1, hi_odd = b1 - 1 > b0 && ((b1 - 1) & 1) == 1;
-  if (lo_even) block_pairs(s, &L, b0);
-  if (hi_even) block_pairs(s, &L, b1 - 1);
-  if (nt > 1) signal_even(s, t);
-  if (b0 == 0 && b1 > 0) integrate_layer(s, 0, mode, slot);
-  /* The interior as a wavefront: even block b, then odd block b - 1 (its two even neighbours
-   * are done), then layers b - 1 and b are final and integrated. The working set is three
-   * layers, which stay in the core's cache from the pairs to the integration; the order of
-   * the contributions to every grain (even block first) is the same as in two separate phases. */
-  for (int b = b0; b < b1; b++) {
-    if ((b & 1) == 0 && !(b == b0 && lo_even) && !(b == b1 - 1 && hi_even)) block_pairs(s, &L, b);
-    const int o = b - 1;
-    if (o >= b0 && (o & 1) == 1 && !(o == b0 && lo_odd) && !(o == b1 - 1 && hi_odd)) {
-      block_pairs(s, &L, o);
-      integrate_layer(s, o, mode, slot);
-      integrate_layer(s, o + 1, mode, slot);
-    }
-  }
-  for (int e = 0; e < 2; e++) {
-    const int b = e == 0 ? (lo_odd ? b0 : -1) : (hi_odd ? b1 - 1 : -1);
-    if (b < 0) continue;
-    for (int d = -1; d <= 1; d += 2) { /* wait for the owners of the even blocks b - 1, b + 1 */
-      const int c = b + d;
-      if (c >= 0 && c < nb && (c < b0 || c >= b1)) wait_even_owner(s, c, nt, slot);
-    }
-    block_pairs(s, &L, b);
-    integrate_layer(s, b, mode, slot);
-    integrate_layer(s, b + 1, mode, slot);
-  }
-  slot->busy = omp_get_wtime() - t_start;
-  *out = mine;
+  *out = d;
 }

@@ -1,9 +1,13 @@
-/* The simulation object and its step loop (see sim.h for the data flow of one step). */
+/* The simulation object and the step driver (see sim.h for the data flow of one step): it owns
+ * the schedule (schedule.h), made at every list build from the thread partition, and executes
+ * it; the kernels (kernels.h: pair blocks, sweeps, walls) only compute. */
 #define _POSIX_C_SOURCE 200809L
 #include "tumble/engine/sim.h"
 
 #include <math.h>
 #include <omp.h>
+#include <sched.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -87,8 +91,10 @@ static int check_poly(const tb_sim *s, tb_err *err) {
     const int sp = g->species[i];
     const double R = sp < TB_NSPECIES ? s->model.radius[sp] : 0, r = g->rad[i], d = 2 * r;
     const double m = s->p.density * 0.5235987755982988 * d * d * d;
-    if (sp >= TB_NSPECIES || !(r >= R * (1 - pd) * (1 - 1e-12) && r <= R * (1 + pd) * (1 + 1e-12)) ||
-        fabs(g->inv_mass[i] * m - 1) > 1e-12 || fabs(g->inv_inertia[i] * 0.1 * m * d * d - 1) > 1e-12)
+    if (sp >= TB_NSPECIES ||
+        !(r >= R * (1 - pd) * (1 - 1e-12) && r <= R * (1 + pd) * (1 + 1e-12)) ||
+        fabs(g->inv_mass[i] * m - 1) > 1e-12 ||
+        fabs(g->inv_inertia[i] * 0.1 * m * d * d - 1) > 1e-12)
       return tb_err_add(err, TB_EXIT_INPUT,
                         "grain %u: species %d, radius %g m (allowed %g to %g m by "
                         "grains.polydispersity = %g), 1/m %g 1/kg (its own diameter's: %g)",
@@ -117,6 +123,8 @@ int tb_sim_start(tb_sim *s, tb_err *err) {
   }
   if (tb_nlist_build(&s->nl, &s->cells, &s->g, s->step, err)) return -1;
   if (ensure_thread_diag(s, err)) return -1;
+  const int one[2] = {0, s->nblocks}; /* for a team of another size (execute) */
+  if (tb_schedule_build(&s->sched1, s->nblocks, 1, one, err)) return -1;
   partition(s, omp_get_max_threads());
   tb_grains *g = &s->g; /* predicted velocities at the start are the velocities */
   for (size_t i = 0; i < g->n; i++) {
@@ -142,6 +150,8 @@ void tb_sim_free(tb_sim *s) {
   tb_grains_free(&s->g);
   tb_cells_free(&s->cells);
   tb_nlist_free(&s->nl);
+  tb_schedule_free(&s->sched);
+  tb_schedule_free(&s->sched1);
   free(s->blocks);
   free(s->thread_diag);
   free(s->pass_flag);
@@ -200,33 +210,31 @@ static void partition(tb_sim *s, int nt) {
     for (int t = 0; t < nt; t++)
       s->tstat[t].speed = 1.0;
   }
-  double vsum = 0;
   for (int t = 0; t < nt; t++)
-    vsum += s->tstat[t].speed, s->tstat[t].acc_busy = s->tstat[t].acc_work = 0;
+    s->tstat[t].acc_busy = s->tstat[t].acc_work = 0;
   const int nb = s->nblocks;
-  double total = 0;
-  for (int b = 0; b < nb; b++)
-    total += (double)block_work(s, b);
-  s->part[0] = 0;
-  double share = 0, cum = 0;
-  int b = 0;
-  for (int k = 1; k < nt; k++) {
-    share += s->tstat[k - 1].speed / vsum;
-    const double target = share * total;
-    while (b < nb && cum + (double)block_work(s, b) <= target)
-      cum += (double)block_work(s, b), b++;
-    /* b: the last start at or before the target; b + 1 if that one is nearer */
-    int cut = b;
-    if (b < nb && target - cum > cum + (double)block_work(s, b) - target)
-      cut = b + 1, cum += (double)block_work(s, b), b++;
-    s->part[k] = cut < s->part[k - 1] ? s->part[k - 1] : cut;
+  uint64_t *w = malloc((size_t)(nb ? nb : 1) * sizeof *w);
+  double *speed = malloc((size_t)nt * sizeof *speed);
+  if (!w || !speed) { /* keep the last partition; nothing is computed wrongly with it */
+    free(w), free(speed);
+    return;
   }
-  s->part[nt] = nb;
+  for (int b = 0; b < nb; b++)
+    w[b] = block_work(s, b);
+  for (int t = 0; t < nt; t++)
+    speed[t] = s->tstat[t].speed;
+  tb_partition_cut(w, nb, speed, nt, s->part);
   for (int t = 0; t < nt; t++) {
     s->tstat[t].work = 0;
     for (int q = s->part[t]; q < s->part[t + 1]; q++)
-      s->tstat[t].work += block_work(s, q);
+      s->tstat[t].work += w[q];
   }
+  free(w), free(speed);
+  tb_err err;
+  tb_err_clear(&err);
+  if (tb_schedule_build(&s->sched, nb, nt, s->part, &err))
+    return; /* out of memory: part_nt
+             * stays, the next call retries */
   s->part_nt = nt;
 }
 
@@ -321,18 +329,115 @@ static int overlap_guard(tb_sim *s, double wall_ratio, uint32_t wall_id, tb_err 
   return 0;
 }
 
+/* The kernels' data for a region (the step being evaluated is s->step). */
+static void kernels_of(const tb_sim *s, tb_walls *w, tb_sweep *k, tb_pairs *pk) {
+  *w = (tb_walls){.R = s->radius,
+                  .hl = s->half_len,
+                  .omega = s->omega,
+                  .omega_plates = s->omega_plates,
+                  .dt = s->dt,
+                  .step = s->step,
+                  .wall = s->model.wall,
+                  .plate = s->model.plate,
+                  .law = s->model.law,
+                  .general = s->model.general,
+                  .history = s->model.history};
+  *k = (tb_sweep){.dt = s->dt,
+                  .gz = s->gz,
+                  .R = s->radius,
+                  .hl = s->half_len,
+                  .poly = s->model.poly > 0,
+                  .walls = w};
+  for (int sp = 0; sp < TB_NSPECIES; sp++) {
+    k->inv_mass[sp] = 1.0 / s->model.mass[sp];
+    k->inv_inertia[sp] = 1.0 / s->model.inertia[sp];
+    k->radius[sp] = s->model.radius[sp];
+  }
+  if (pk) {
+    *pk = (tb_pairs){.cells = &s->cells,
+                     .nl = &s->nl,
+                     .state = s->model.history ? s->nl.state : NULL,
+                     .dt = s->dt};
+    tb_pairs_tables(pk, &s->model);
+  }
+}
+
+/* Wait until thread u has signalled in this pass (its even range-end blocks are done). */
+static void wait_for(const tb_sim *s, int u, tb_thread_diag *slot) {
+  if (atomic_load_explicit(&s->pass_flag[u].even_done, memory_order_acquire) >= s->pass) return;
+  const double t0 = omp_get_wtime();
+  for (long spin = 0;
+       atomic_load_explicit(&s->pass_flag[u].even_done, memory_order_acquire) < s->pass; spin++)
+    if (spin > 4096) sched_yield(); /* more threads than free cores: let the owner run */
+  slot->wait += omp_get_wtime() - t0;
+}
+
+/* This thread's operations of the schedule, for a pass of mode TB_SWEEP_* (sweeps skipped for
+ * TB_SWEEP_NONE); the sweeps' results accumulate into out, with the thread's busy, integration
+ * and waiting times. A team of another size than the schedule's (never one of tb_sim's own
+ * regions, which make the partition first) runs the one-thread schedule on thread 0. */
+static void execute(tb_sim *s, int mode, const tb_pairs *pk, const tb_sweep *sk,
+                    tb_thread_diag *out) {
+  const double t_start = omp_get_wtime();
+  tb_thread_diag mine = *out, *slot = &mine; /* kept local, written back once */
+  int t = omp_get_thread_num();
+  const tb_schedule *sc = &s->sched;
+  if (omp_get_num_threads() != sc->nthreads) {
+    if (t != 0) return;
+    sc = &s->sched1, t = 0;
+  }
+  tb_grains *g = &s->g;
+  for (int x = sc->start[t]; x < sc->start[t + 1]; x++) {
+    const tb_op o = sc->ops[x];
+    switch (o.kind) {
+    case TB_OP_PAIRS:
+      tb_pairs_block(pk, g, o.arg, &s->blocks[o.arg]);
+      break;
+    case TB_OP_SIGNAL:
+      atomic_store_explicit(&s->pass_flag[t].even_done, s->pass, memory_order_release);
+      break;
+    case TB_OP_WAIT:
+      wait_for(s, o.arg, slot);
+      break;
+    case TB_OP_SWEEP:
+      if (mode != TB_SWEEP_NONE) {
+        const double t0 = omp_get_wtime();
+        tb_sweep_range(sk, g, tb_cells_layer_begin(&s->cells, o.arg),
+                       tb_cells_layer_begin(&s->cells, o.arg + 1), mode, slot);
+        slot->integ += omp_get_wtime() - t0;
+      }
+      break;
+    }
+  }
+  slot->busy = omp_get_wtime() - t_start;
+  *out = mine;
+}
+
+/* The grains of thread t's blocks in the current partition */
+static void thread_grains(const tb_sim *s, size_t *i0, size_t *i1) {
+  int b0, b1;
+  tb_sim_thread_blocks(s, omp_get_thread_num(), omp_get_num_threads(), &b0, &b1);
+  *i0 = tb_cells_layer_begin(&s->cells, b0), *i1 = tb_cells_layer_begin(&s->cells, b1);
+}
+
 /* Forces at the current state in the order of a step: zero, walls, then pairs. */
 int tb_sim_forces(tb_sim *s, tb_err *err) {
   if (ensure_partition(s, err)) return -1;
   const double t0 = omp_get_wtime();
   int nt = 1;
   s->pass++;
+  tb_walls w;
+  tb_sweep k;
+  tb_pairs pk;
+  kernels_of(s, &w, &k, &pk);
 #pragma omp parallel
   {
     tb_thread_diag *slot = &s->thread_diag[omp_get_thread_num()];
-    tb_walls_zero_add(s, slot);
+    size_t i0, i1;
+    thread_grains(s, &i0, &i1);
+    tb_walls_zero_range(&w, &s->g, i0, i1, slot);
 #pragma omp barrier
-    tb_forces_pairs_team(s, TB_SWEEP_NONE, slot);
+    execute(s, TB_SWEEP_NONE, &pk, &k, slot);
 #pragma omp master
     nt = omp_get_num_threads();
   }
@@ -341,18 +446,22 @@ int tb_sim_forces(tb_sim *s, tb_err *err) {
   return overlap_guard(s, r.wall_ratio, r.wall_i == SIZE_MAX ? 0 : s->g.id[r.wall_i], err);
 }
 
-/* One pass of pair forces with the integration of mode (sim.h); returns the reduced results of
- * the integration and splits the pass's wall time into pairs and integration (by thread 0's
+/* One pass of pair forces with the integration of mode (kernels.h); returns the reduced results
+ * of the integration and splits the pass's wall time into pairs and integration (by thread 0's
  * share of its own busy time). */
 static tb_thread_diag pass_run(tb_sim *s, int mode) {
   const double t0 = omp_get_wtime();
   int nt = 1;
   s->pass++;
+  tb_walls w;
+  tb_sweep k;
+  tb_pairs pk;
+  kernels_of(s, &w, &k, &pk);
 #pragma omp parallel
   {
     tb_thread_diag *slot = &s->thread_diag[omp_get_thread_num()];
     *slot = tb_thread_diag_empty();
-    tb_forces_pairs_team(s, mode, slot);
+    execute(s, mode, &pk, &k, slot);
 #pragma omp master
     nt = omp_get_num_threads();
   }
@@ -372,6 +481,38 @@ static tb_thread_diag pass_run(tb_sim *s, int mode) {
   return reduce_threads(s->thread_diag, nt);
 }
 
+/* The error for grain i failing the sweep's guard (NaN, or its centre outside the drum). */
+static int report_bad(tb_sim *s, size_t i, tb_err *err) {
+  const tb_grains *g = &s->g;
+  const int nan = !(isfinite(g->x[i]) && isfinite(g->y[i]) && isfinite(g->z[i]) &&
+                    isfinite(g->vx[i]) && isfinite(g->wx[i]));
+  char cause[512];
+  if (!nan && s->run_max_overlap > 0.3)
+    /* an impact too fast for the contacts, let through by an opened overlap guard */
+    snprintf(cause, sizeof cause,
+             "The largest overlap in this run was %.0f%% of a mean diameter (run.max_overlap = "
+             "%.0f%%): the contacts are too soft for the impact speeds, and an overlap beyond a "
+             "grain's radius carries its centre through the wall; raise contact.k0, or keep "
+             "run.max_overlap at its default (10%%) so that the run stops before",
+             100 * s->run_max_overlap, 100 * s->p.max_overlap);
+  else
+    snprintf(cause, sizeof cause,
+             "The explicit step is unstable here: raise time.steps_per_contact (dt = %.4g s "
+             "now)%s",
+             s->dt,
+             s->p.tangential == TB_TANG_EXPLICIT
+                 ? " (the explicit tangential dashpot chatters at this dt; contact.tangential = "
+                   "implicit is stable but changes the bed's motion, docs/accuracy.md)"
+                 : "");
+  tb_err_add(err, TB_EXIT_GUARD,
+             "step %ld (t = %.6g s): grain %u (species %s) %s at (%.6g, %.6g, %.6g) m, velocity "
+             "(%.4g, %.4g, %.4g) m/s. %s",
+             s->step, s->step * s->dt, g->id[i], g->species[i] ? "large" : "small",
+             nan ? "has a non-finite position or velocity" : "has left the drum", g->x[i], g->y[i],
+             g->z[i], g->vx[i], g->vy[i], g->vz[i], cause);
+  return -1;
+}
+
 int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
   if (nsteps <= 0) return 0;
   if (ensure_partition(s, err)) return -1;
@@ -379,9 +520,16 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
   /* the first kick and drift from the full-step state the caller holds */
   const double t0 = omp_get_wtime();
   int nt = 1;
+  tb_walls w;
+  tb_sweep kk;
+  kernels_of(s, &w, &kk, NULL);
 #pragma omp parallel
   {
-    tb_integrate_kick_drift(s, 0, &s->thread_diag[omp_get_thread_num()]);
+    tb_thread_diag *slot = &s->thread_diag[omp_get_thread_num()];
+    size_t i0, i1;
+    thread_grains(s, &i0, &i1);
+    *slot = tb_thread_diag_empty();
+    tb_sweep_range(&kk, &s->g, i0, i1, TB_SWEEP_FIRST, slot);
 #pragma omp master
     nt = omp_get_num_threads();
   }
@@ -390,7 +538,7 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
   for (long k = 0; k < nsteps; k++) {
     /* r: the sweep that moved the grains to this step's positions (guards, walls, displacement) */
     if (r.bad != SIZE_MAX) {
-      tb_integrate_report(s, r.bad, err);
+      report_bad(s, r.bad, err);
       s->step++;
       return -1;
     }

@@ -16,14 +16,14 @@
 #include <omp.h>
 #include <stdint.h>
 
-#include "tumble/engine/sim.h"
+#include "tumble/engine/kernels.h"
 
 /* The sweep over grains [i0, i1). poly: each grain's own 1/m, 1/I and R (grains.polydispersity),
  * else its species' (a byte per grain instead of 24: the sweep is limited by memory traffic).
  * Always inlined with poly a constant, so the paper's scenes keep their loop. */
-static inline __attribute__((always_inline)) void sweep(tb_sim *s, size_t i0, size_t i1, int mode,
-                                                        tb_thread_diag *acc, const int poly) {
-  tb_grains *g = &s->g;
+static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_grains *g, size_t i0,
+                                                        size_t i1, int mode, tb_thread_diag *acc,
+                                                        const int poly) {
   const double dt = s->dt, h = 0.5 * dt, gz = s->gz;
   double *restrict vx = g->vx, *restrict vy = g->vy, *restrict vz = g->vz;
   double *restrict wx = g->wx, *restrict wy = g->wy, *restrict wz = g->wz;
@@ -33,8 +33,8 @@ static inline __attribute__((always_inline)) void sweep(tb_sim *s, size_t i0, si
    * radius of the species, which tb_sim_start checks, so the bits are the same) */
   const uint8_t *restrict sp = g->species;
   const double *restrict gim = g->inv_mass, *restrict gii = g->inv_inertia, *restrict grad = g->rad;
-  const double im0 = 1.0 / s->model.mass[0], im1 = 1.0 / s->model.mass[1];
-  const double ii0 = 1.0 / s->model.inertia[0], ii1 = 1.0 / s->model.inertia[1];
+  const double im0 = s->inv_mass[0], im1 = s->inv_mass[1];
+  const double ii0 = s->inv_inertia[0], ii1 = s->inv_inertia[1];
   if (mode == TB_SWEEP_SECOND) { /* the second kick alone: the end of a run */
     for (size_t i = i0; i < i1; i++) {
       const double im = poly ? gim[i] : sp[i] ? im1 : im0, ii = poly ? gii[i] : sp[i] ? ii1 : ii0;
@@ -48,13 +48,13 @@ static inline __attribute__((always_inline)) void sweep(tb_sim *s, size_t i0, si
     return;
   }
   const int fused = mode == TB_SWEEP_FUSED;
-  const double R = s->radius, R2 = R * R, hl = s->half_len;
+  const double R = s->R, R2 = R * R, hl = s->hl;
   double md2 = acc->md2, md2b = acc->md2b, wall_worst = acc->wall_ratio;
   size_t bad = acc->bad, wall_i = acc->wall_i;
   double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z;
   double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
   double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
-  const double r0 = s->model.radius[0], r1 = s->model.radius[1];
+  const double r0 = s->radius[0], r1 = s->radius[1];
   const double *restrict xb = g->xb, *restrict yb = g->yb, *restrict zb = g->zb;
   /* in chunks: a vector loop for the kinematics, then a short scalar pass for the displacement's
    * top two, the guard and the walls of the grains that need them */
@@ -101,7 +101,8 @@ static inline __attribute__((always_inline)) void sweep(tb_sim *s, size_t i0, si
       const size_t i = c0 + (size_t)k;
       if ((flag[k] & 1) && i < bad) bad = i;
       if (flag[k] & 2) {
-        const double ratio = tb_walls_grain(s, i); /* ties: the smaller index, on any partition */
+        const double ratio = tb_walls_grain(s->walls, g, i); /* ties: the smaller index, on any
+                                                              * partition */
         if (ratio > wall_worst || (ratio == wall_worst && ratio > 0 && i < wall_i))
           wall_worst = ratio, wall_i = i;
       }
@@ -111,48 +112,10 @@ static inline __attribute__((always_inline)) void sweep(tb_sim *s, size_t i0, si
   acc->wall_i = wall_i;
 }
 
-void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_diag *acc) {
-  if (s->model.poly > 0)
-    sweep(s, i0, i1, mode, acc, 1);
+void tb_sweep_range(const tb_sweep *k, tb_grains *g, size_t i0, size_t i1, int mode,
+                    tb_thread_diag *acc) {
+  if (k->poly)
+    sweep(k, g, i0, i1, mode, acc, 1);
   else
-    sweep(s, i0, i1, mode, acc, 0);
-}
-
-void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot) {
-  int b0, b1; /* the grains of this thread's pair blocks (sim.h) */
-  tb_sim_thread_blocks(s, omp_get_thread_num(), omp_get_num_threads(), &b0, &b1);
-  const size_t i0 = tb_cells_layer_begin(&s->cells, b0), i1 = tb_cells_layer_begin(&s->cells, b1);
-  *slot = tb_thread_diag_empty();
-  tb_integrate_range(s, i0, i1, fused ? TB_SWEEP_FUSED : TB_SWEEP_FIRST, slot);
-}
-
-int tb_integrate_report(tb_sim *s, size_t i, tb_err *err) {
-  const tb_grains *g = &s->g;
-  const int nan = !(isfinite(g->x[i]) && isfinite(g->y[i]) && isfinite(g->z[i]) &&
-                    isfinite(g->vx[i]) && isfinite(g->wx[i]));
-  char cause[512];
-  if (!nan && s->run_max_overlap > 0.3)
-    /* an impact too fast for the contacts, let through by an opened overlap guard */
-    snprintf(cause, sizeof cause,
-             "The largest overlap in this run was %.0f%% of a mean diameter (run.max_overlap = "
-             "%.0f%%): the contacts are too soft for the impact speeds, and an overlap beyond a "
-             "grain's radius carries its centre through the wall; raise contact.k0, or keep "
-             "run.max_overlap at its default (10%%) so that the run stops before",
-             100 * s->run_max_overlap, 100 * s->p.max_overlap);
-  else
-    snprintf(cause, sizeof cause,
-             "The explicit step is unstable here: raise time.steps_per_contact (dt = %.4g s "
-             "now)%s",
-             s->dt,
-             s->p.tangential == TB_TANG_EXPLICIT
-                 ? " (the explicit tangential dashpot chatters at this dt; contact.tangential = "
-                   "implicit is stable but changes the bed's motion, docs/accuracy.md)"
-                 : "");
-  tb_err_add(err, TB_EXIT_GUARD,
-             "step %ld (t = %.6g s): grain %u (species %s) %s at (%.6g, %.6g, %.6g) m, velocity "
-             "(%.4g, %.4g, %.4g) m/s. %s",
-             s->step, s->step * s->dt, g->id[i], g->species[i] ? "large" : "small",
-             nan ? "has a non-finite position or velocity" : "has left the drum", g->x[i], g->y[i],
-             g->z[i], g->vx[i], g->vy[i], g->vz[i], cause);
-  return -1;
+    sweep(k, g, i0, i1, mode, acc, 0);
 }

@@ -19,6 +19,8 @@
 #include <stdint.h>
 
 #include "tumble/engine/cells.h"
+#include "tumble/engine/kernels.h"
+#include "tumble/engine/schedule.h"
 #include "tumble/contact/laws.h"
 #include "tumble/sys/error.h"
 #include "tumble/engine/grains.h"
@@ -26,27 +28,6 @@
 #include "tumble/model/params.h"
 
 enum { TB_TIMER_PAIRS, TB_TIMER_WALLS, TB_TIMER_NEIGHBOR, TB_TIMER_INTEGRATE, TB_NTIMERS };
-
-typedef struct tb_block_diag { /* per x-block results of the pair loop, reduced in block order */
-  double max_ratio;            /* largest overlap / smaller diameter */
-  uint32_t i, j;               /* grain indices of that pair */
-  uint32_t contacts;           /* pairs with overlap > 0 */
-  char pad[44];                /* keep blocks on separate cache lines */
-} tb_block_diag;
-
-typedef struct tb_thread_diag { /* per thread results of the grain sweep, reduced after it */
-  double md2;                   /* m^2, largest squared displacement since the last list build */
-  double md2b;                  /* m^2, second largest (of another grain; 0 if none) */
-  size_t bad;                   /* first grain failing the NaN/escape guard, SIZE_MAX if none */
-  double wall_ratio;            /* largest wall overlap / grain diameter */
-  size_t wall_i;                /* its grain, SIZE_MAX if none */
-  double busy, integ, wait;     /* s, this thread's time in the last pass, in its integration and
-                                   waiting for a neighbour's flag (64 bytes: one cache line) */
-} tb_thread_diag;
-
-static inline tb_thread_diag tb_thread_diag_empty(void) {
-  return (tb_thread_diag){.bad = SIZE_MAX, .wall_i = SIZE_MAX};
-}
 
 typedef struct tb_thread_stat { /* per thread, for the partition and the bench report */
   double speed;                 /* relative speed (mean 1), smoothed over list builds */
@@ -62,28 +43,20 @@ typedef struct tb_pass_flag { /* per thread: the pass whose even range-end block
   char pad[56];
 } tb_pass_flag;
 
-/* What a pass integrates once a layer's forces are final (tb_integrate_range). */
-enum {
-  TB_SWEEP_NONE,  /* forces only */
-  TB_SWEEP_FIRST, /* first kick and drift from full-step velocities (the start of a run) */
-  TB_SWEEP_FUSED, /* second kick of this step, then first kick and drift of the next */
-  TB_SWEEP_SECOND /* second kick only (the end of a run) */
-};
-
 typedef struct tb_sim {
   tb_params p;
   tb_contact_model model;
   tb_grains g;
   tb_cells cells;
   tb_nlist nl;
-  double dt;       /* s */
-  double omega;    /* rad/s, drum rotation about +x */
+  double dt;           /* s */
+  double omega;        /* rad/s, drum rotation about +x */
   double omega_plates; /* rad/s, the end plates' rotation (omega, or 0 with drum.plates = fixed) */
-  double half_len; /* m, end plates at x = +-half_len */
-  double radius;   /* m, drum radius */
-  double gz;       /* m/s^2, gravity along z (negative) */
-  long step;       /* steps done; time = step * dt */
-  int block_width; /* cell layers along x per color block */
+  double half_len;     /* m, end plates at x = +-half_len */
+  double radius;       /* m, drum radius */
+  double gz;           /* m/s^2, gravity along z (negative) */
+  long step;           /* steps done; time = step * dt */
+  int block_width;     /* cell layers along x per color block */
   int nblocks;
   tb_block_diag *blocks;
   int nthread_diag;
@@ -93,7 +66,9 @@ typedef struct tb_sim {
   int part_nt;
   int *part;               /* part_nt + 1 block boundaries */
   tb_thread_stat *tstat;   /* one per thread */
-  tb_pass_flag *pass_flag; /* one per thread (tb_forces_pairs_team) */
+  tb_pass_flag *pass_flag; /* one per thread: the SIGNAL of the schedule */
+  tb_schedule sched;       /* the step's operations per thread for part_nt threads (schedule.h) */
+  tb_schedule sched1;      /* the same for one thread (a team of another size) */
   long pass;               /* passes so far: the value a thread's flag takes in this one */
   /* diagnostics of the last force evaluation */
   double max_overlap_ratio;   /* largest overlap / mean diameter of the pair (R_i + R_j; a grain's
@@ -124,12 +99,6 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err);
 int tb_sim_forces(tb_sim *s, tb_err *err);
 double tb_sim_time(const tb_sim *s);
 
-/* Phases (forces.c, walls.c, integrate.c). The _team and sweep functions are called by every
- * thread of a parallel region (work-shared loops inside); each writes its thread's slot.
- * tb_forces_pairs_team: the pair forces of pass s->pass (set by the caller before the region),
- * and the integration of mode (TB_SWEEP_*) of each layer once its forces are final, accumulated
- * into slot. */
-void tb_forces_pairs_team(tb_sim *s, int mode, tb_thread_diag *slot);
 /* Thread t of nt owns the contiguous x-blocks [*b0, *b1), cut so that each thread needs about the
  * same time: the work of a block (listed pairs + the grains it integrates, weighted by their
  * costs) over the thread's measured speed (a shared machine gives threads unequal speeds: a
@@ -137,18 +106,5 @@ void tb_forces_pairs_team(tb_sim *s, int mode, tb_thread_diag *slot);
  * same part of the drum in every step and its grains stay in its cache. Any partition gives the
  * same result: a block is done by one thread, in a fixed order. */
 void tb_sim_thread_blocks(const tb_sim *s, int t, int nt, int *b0, int *b1);
-/* Wall forces on grain i, added to its force and torque; returns its largest wall overlap over
- * its diameter (0 when it touches no wall). */
-double tb_walls_grain(tb_sim *s, size_t i);
-/* Zero every force and torque and add the wall forces (no barrier at the end). */
-void tb_walls_zero_add(tb_sim *s, tb_thread_diag *slot);
-/* Kick (two half kicks when fused), drift, predicted velocities, guards, zeroed forces and wall
- * forces, in one sweep over this thread's range (no barrier at the end); resets slot. */
-void tb_integrate_kick_drift(tb_sim *s, int fused, tb_thread_diag *slot);
-/* The same on grains [i0, i1) for mode TB_SWEEP_FIRST, _FUSED or _SECOND (kick only), the
- * displacement, guard and wall results merged into acc (independent of how grains are split). */
-void tb_integrate_range(tb_sim *s, size_t i0, size_t i1, int mode, tb_thread_diag *acc);
-/* The error for grain i failing the guard; returns -1. */
-int tb_integrate_report(tb_sim *s, size_t i, tb_err *err);
 
 #endif

@@ -1,0 +1,122 @@
+#!/usr/bin/python3
+"""The house's rules, checked on the built objects and the sources (issue 19):
+
+  1. no call circle among the source files: file A calls file B when A's object file uses a
+     symbol that B's defines (nm); the graph of those calls must have no cycle (Tarjan);
+  2. no include circle among the headers (the #include "tumble/..." lines);
+  3. layers only call downwards: sys < model < contact < engine < {io, analysis} < run < cli
+     (io and analysis may call each other's lower parts but not form a circle, which rule 1
+     checks), so that a kernel of the engine never reaches up into the output or the CLI.
+
+usage: layer_check.py BUILD_DIR [SOURCE_DIR]   (exit 1 with every violation printed)
+"""
+import os
+import re
+import subprocess
+import sys
+
+RANK = {"sys": 0, "model": 1, "contact": 2, "engine": 3, "io": 4, "analysis": 4, "run": 5,
+        "cli": 6}
+
+
+def objects(build):
+    out = []
+    for root, _, files in os.walk(build):
+        for f in files:
+            if f.endswith(".c.o") and "CMakeFiles" in root and "/tests/" not in root + "/":
+                p = os.path.join(root, f)
+                m = re.search(r"/src/(.+)\.c\.o$", p)
+                if m:
+                    out.append((m.group(1), p))
+    return out
+
+
+def symbols(path):
+    txt = subprocess.run(["nm", path], capture_output=True, text=True, check=True).stdout
+    defined, used = set(), set()
+    for line in txt.splitlines():
+        parts = line.split()
+        if len(parts) == 3 and parts[1] in "TDBR":
+            defined.add(parts[2])
+        elif len(parts) == 2 and parts[0] == "U":
+            used.add(parts[1])
+    return defined, used
+
+
+def cycles(graph):
+    """Strongly connected components with more than one node (Tarjan, iterative enough)."""
+    index, low, on, stack, out = {}, {}, set(), [], []
+    counter = [0]
+    sys.setrecursionlimit(10000)
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def main():
+    build = sys.argv[1] if len(sys.argv) > 1 else "build"
+    src = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), "..")
+    objs = objects(build)
+    if not objs:
+        sys.exit(f"layer_check: no object files of src/ under {build}")
+    owner, uses = {}, {}
+    for name, p in objs:
+        d, u = symbols(p)
+        for s in d:
+            owner.setdefault(s, name)
+        uses[name] = u
+    calls = {n: {owner[s] for s in u if s in owner and owner[s] != n} for n, u in uses.items()}
+    bad = []
+    for comp in cycles(calls):
+        bad.append("call circle among " + ", ".join(f"src/{c}.c" for c in comp))
+    for a, bs in sorted(calls.items()):
+        la = a.split("/")[0]
+        for b in sorted(bs):
+            lb = b.split("/")[0]
+            if la in RANK and lb in RANK and RANK[lb] > RANK[la]:
+                bad.append(f"src/{a}.c ({la}) calls up into src/{b}.c ({lb})")
+    inc = {}
+    root = os.path.join(src, "include", "tumble")
+    for dp, _, files in os.walk(root):
+        for f in files:
+            if f.endswith(".h"):
+                p = os.path.join(dp, f)
+                rel = os.path.relpath(p, root)
+                inc[rel] = set(re.findall(r'#include "tumble/([^"]+)"', open(p).read()))
+    for comp in cycles(inc):
+        bad.append("include circle among " + ", ".join(comp))
+    edges = sum(len(v) for v in calls.values())
+    print(f"layer_check: {len(objs)} source files, {edges} file-to-file calls, {len(inc)} headers")
+    for b in bad:
+        print("  " + b)
+    if bad:
+        sys.exit(1)
+    print("layer_check: no call or include circle; every layer calls only the layers below it")
+
+
+if __name__ == "__main__":
+    main()

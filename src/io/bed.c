@@ -63,7 +63,7 @@ int tb_bed_from_state(tb_bed *b, const tb_state *st, tb_err *err) {
   return bed_from_grains(b, &st->g, "state", (double)st->step * st->dt, err);
 }
 
-/* ---- HDF5: tumble state (checkpoint) and output files ---- */
+/* ---- HDF5: tumble output files (a state is read by tb_state_load, checkpoint.c) ---- */
 
 static int read_output(tb_bed *b, hid_t f, const char *path, long snapshot, tb_err *err) {
   hid_t g = H5Gopen2(f, "snapshots", H5P_DEFAULT);

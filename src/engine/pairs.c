@@ -45,6 +45,7 @@ typedef struct chunk {
   double tix[TB_CHUNK], tiy[TB_CHUNK], tiz[TB_CHUNK];
   double tjx[TB_CHUNK], tjy[TB_CHUNK], tjz[TB_CHUNK];
   double ratio[TB_CHUNK];
+  double hx[TB_CHUNK], hy[TB_CHUNK], hz[TB_CHUNK]; /* the springs' displacements, packed */
 } chunk;
 
 #if defined(__AVX512F__)
@@ -279,7 +280,7 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
 /* A chunk of every other law (Hertz, the tangential springs): the same packing and accumulation
  * as chunk_run, the law's composition (contact/parts.h) evaluated contact by contact on the packed
  * contacts, one loop per composition (chosen once per chunk, outside the loop); the spring's
- * displacement of contact q lives at st + 3 kk[q]. */
+ * displacement of contact q lives at st + 3 kk[q], packed into hx, hy, hz around the loop. */
 #define GENERAL_CONTACT(LAWFN, SPRING)                                                             \
   for (int q = 0; q < m; q++) {                                                                    \
     const int32_t i = c->ki[q], j = c->kj[q];                                                      \
@@ -292,10 +293,12 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
     const tb_v3 ur = {g->vx[i] - g->vx[j], g->vy[i] - g->vy[j], g->vz[i] - g->vz[j]};              \
     const tb_v3 uw = {ri * g->wx[i] + rj * g->wx[j], ri * g->wy[i] + rj * g->wy[j],                \
                       ri * g->wz[i] + rj * g->wz[j]};                                              \
-    const size_t k3 = 3 * (size_t)c->kk[q];                                                        \
-    const tb_v3 xi = SPRING ? (tb_v3){st[k3], st[k3 + 1], st[k3 + 2]} : (tb_v3){0, 0, 0};          \
-    const tb_ft r = LAWFN(K->coef[c->kt[q]], dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);           \
-    if (SPRING) st[k3] = r.xx, st[k3 + 1] = r.xy, st[k3 + 2] = r.xz;                               \
+    const tb_v3 xi = SPRING ? (tb_v3){c->hx[q], c->hy[q], c->hz[q]} : (tb_v3){0, 0, 0};            \
+    const int32_t a = c->kt[q];                                                                    \
+    const tb_law_coef law = {Lk[a],  Lkh[a], Lgn[a],  Lch[a],  Lmu[a],                             \
+                             Lgt[a], Lkt[a], Lkth[a], Lgts[a], Lgth[a]};                           \
+    const tb_ft r = LAWFN(law, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);                         \
+    if (SPRING) c->hx[q] = r.xx, c->hy[q] = r.xy, c->hz[q] = r.xz;                                 \
     c->fx[q] = r.fx, c->fy[q] = r.fy, c->fz[q] = r.fz;                                             \
     c->tix[q] = ri * r.tx, c->tiy[q] = ri * r.ty, c->tiz[q] = ri * r.tz;                           \
     c->tjx[q] = rj * r.tx, c->tjy[q] = rj * r.ty, c->tjz[q] = rj * r.tz;                           \
@@ -310,6 +313,20 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
   const int m = chunk_pack(g, c, ci, cj, n, kbase, st);
   if (m == 0) return;
   const double dt = K->dt;
+  /* the laws of the species pairs as small arrays indexed by TB_NSPECIES s_i + s_j: one gather
+   * per coefficient (a struct per lane does not vectorise) */
+  double Lk[4], Lkh[4], Lgn[4], Lch[4], Lmu[4], Lgt[4], Lkt[4], Lkth[4], Lgts[4], Lgth[4];
+  for (int a = 0; a < 4; a++) {
+    const tb_law_coef *l = &K->coef[a];
+    Lk[a] = l->k, Lkh[a] = l->kh, Lgn[a] = l->gamma_n, Lch[a] = l->ch, Lmu[a] = l->mu;
+    Lgt[a] = l->g_t, Lkt[a] = l->kt, Lkth[a] = l->kth, Lgts[a] = l->gts, Lgth[a] = l->gth;
+  }
+  if (st) /* the springs' displacements packed beside the contacts: the law's loop then reads
+           * and writes contiguous arrays only (a strided gather and scatter do not vectorise) */
+    for (int q = 0; q < m; q++) {
+      const double *x = st + 3 * (size_t)c->kk[q];
+      c->hx[q] = x[0], c->hy[q] = x[1], c->hz[q] = x[2];
+    }
   switch (K->law) {
   case TB_LAW_LINEAR_SPRING:
 #pragma omp simd
@@ -328,6 +345,11 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
     GENERAL_CONTACT(tb_law_linear_dashpot, 0)
     break;
   }
+  if (st)
+    for (int q = 0; q < m; q++) {
+      double *x = st + 3 * (size_t)c->kk[q];
+      x[0] = c->hx[q], x[1] = c->hy[q], x[2] = c->hz[q];
+    }
   chunk_add(g, c, m, d);
 }
 #undef GENERAL_CONTACT

@@ -35,7 +35,7 @@ add_library(tumble_core STATIC
   src/contact/laws.c
   src/engine/grains.c src/engine/cells.c src/engine/neighbor.c src/engine/pairs.c
   src/engine/sweep.c src/engine/walls.c src/engine/schedule.c src/engine/sim.c
-  src/io/output.c src/io/checkpoint.c src/io/bed.c
+  src/io/h5.c src/io/output.c src/io/checkpoint.c src/io/bed.c
   src/analysis/sample.c src/analysis/insitu.c src/analysis/snapring.c src/analysis/bedstate.c
   src/analysis/analyze.c src/analysis/diffusion.c src/analysis/theory.c
   src/run/drive.c)

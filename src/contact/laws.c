@@ -4,7 +4,7 @@
 
 #include <string.h>
 
-#define TB_PI 3.14159265358979323846
+#include "tumble/sys/consts.h"
 
 /* u'' of the dimensionless damped Hertz impact (see contact.h) */
 static double hertz_acc(double u, double v, double c) {

@@ -13,7 +13,7 @@
 
 #include "tumble/model/scene.h"
 
-#define TB_PI 3.14159265358979323846
+#include "tumble/sys/consts.h"
 
 static int ensure_thread_diag(tb_sim *s, tb_err *err);
 static void partition(tb_sim *s, int nt);

@@ -735,6 +735,3 @@ int tb_output_close(tb_output *o, tb_err *err) {
   return 0;
 }
 
-/* The h5 module (h5.h) is compiled with this file until CMakeLists.txt lists src/io/h5.c in
- * tumble_core (the build file is not this change's to edit); then this line goes. */
-#include "h5.c"

@@ -26,19 +26,21 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HWLOC REQUIRED IMPORTED_TARGET hwloc)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 
-# The layers (docs/architecture.md): sys (errors, topology), model (the profile, the scene, the
-# derived table), contact (the laws), engine (grains, cells, list, kernels, the step driver), io
-# (HDF5 output, checkpoints, beds), analysis (in-situ sampling and tumble analyze), cli.
+# The layers (docs/architecture.md), each calling only those before it (scripts/layer_check.py):
+# sys (errors, topology, constants, fault hooks), model (the profile's parameters), contact (the
+# laws as parts), engine (grains, the scene, cells, list, kernels, schedule, the step driver), io
+# (HDF5 helpers, output, checkpoints, beds) and analysis (in-situ sampling, tumble analyze), run
+# (one run's driver, the derived table of tumble check), cli.
 add_library(tumble_core STATIC
   src/sys/error.c src/sys/topology.c
-  src/model/params.c src/model/scene.c src/model/derived.c
+  src/model/params.c
   src/contact/laws.c
-  src/engine/grains.c src/engine/cells.c src/engine/neighbor.c src/engine/pairs.c
+  src/engine/grains.c src/engine/scene.c src/engine/cells.c src/engine/neighbor.c src/engine/pairs.c
   src/engine/sweep.c src/engine/walls.c src/engine/schedule.c src/engine/sim.c
   src/io/h5.c src/io/output.c src/io/checkpoint.c src/io/bed.c
   src/analysis/sample.c src/analysis/insitu.c src/analysis/snapring.c src/analysis/bedstate.c
   src/analysis/analyze.c src/analysis/diffusion.c src/analysis/theory.c
-  src/run/drive.c)
+  src/run/drive.c src/run/derived.c)
 target_include_directories(tumble_core PUBLIC include)
 # No fused multiply-add unless written: every vector path (AVX-512, AVX2, baseline) then computes
 # each pair with the same IEEE operations, so a run continues bit for bit on another host

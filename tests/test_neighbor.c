@@ -10,7 +10,7 @@
 #include "beds.h"
 #include "check.h"
 #include "tumble/model/params.h"
-#include "tumble/model/scene.h"
+#include "tumble/engine/scene.h"
 #include "tumble/engine/sim.h"
 
 static int cmp_u64(const void *a, const void *b) {

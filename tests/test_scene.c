@@ -16,7 +16,7 @@
 #include "tumble/contact/laws.h"
 #include "tumble/engine/grains.h"
 #include "tumble/model/params.h"
-#include "tumble/model/scene.h"
+#include "tumble/engine/scene.h"
 #include "tumble/engine/sim.h"
 
 /* Count a scene set up in code (no profile file). */

@@ -12,7 +12,7 @@
 #include "beds.h"
 #include "check.h"
 #include "tumble/model/params.h"
-#include "tumble/model/scene.h"
+#include "tumble/engine/scene.h"
 #include "tumble/engine/sim.h"
 
 #define W 3 /* doubles of per-contact state */

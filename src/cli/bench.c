@@ -13,7 +13,7 @@
 
 #include "cli.h"
 #include "tumble/io/bed.h"
-#include "tumble/model/scene.h"
+#include "tumble/engine/scene.h"
 #include "tumble/engine/sim.h"
 #include "tumble/io/checkpoint.h"
 #include "tumble/sys/topology.h"

@@ -13,8 +13,8 @@
 #include "cli.h"
 #include "tumble/analysis/bedstate.h"
 #include "tumble/model/params.h"
-#include "tumble/model/derived.h"
-#include "tumble/model/scene.h"
+#include "tumble/run/derived.h"
+#include "tumble/engine/scene.h"
 #include "tumble/engine/sim.h"
 
 int tb_cmd_check(int argc, char **argv) {

@@ -18,8 +18,8 @@
 #include "tumble/analysis/bedstate.h"
 #include "tumble/io/output.h"
 #include "tumble/model/params.h"
-#include "tumble/model/derived.h"
-#include "tumble/model/scene.h"
+#include "tumble/run/derived.h"
+#include "tumble/engine/scene.h"
 #include "tumble/engine/sim.h"
 #include "tumble/io/checkpoint.h"
 #include "tumble/run/drive.h"
@@ -38,6 +38,7 @@ typedef struct run_setup {
   cli c;
   tb_profile prof;
   tb_state_run resume; /* the checkpoint's run (--restart) */
+  tb_state st;         /* the checkpoint, read once (--restart): its bed, then its state */
   char out_path[1024], ckpt_path[1100];
   char pinning[1024];
   int analysis_core;
@@ -153,7 +154,15 @@ static int read_bed(run_setup *r, tb_bed *bed, tb_err *err) {
   const char *bed_path = r->c.from ? r->c.from : r->c.restart;
   if (!bed_path) return tb_scene_count(&r->prof.p, r->count, err);
   tb_cli_watchdog(TB_CLI_READ_LIMIT_S, bed_path);
-  if (tb_bed_read(bed, bed_path, r->c.snapshot, err)) return -1;
+  if (r->c.restart) { /* the checkpoint read once, with every check: its bed now, its state later */
+    if (tb_state_load(&r->st, bed_path, err)) return -1;
+    if (tb_bed_from_state(bed, &r->st, err)) {
+      tb_state_free(&r->st);
+      return -1;
+    }
+  } else if (tb_bed_read(bed, bed_path, r->c.snapshot, err)) {
+    return -1;
+  }
   tb_cli_watchdog(0, NULL);
   for (size_t i = 0; i < bed->n; i++)
     r->count[bed->species[i] < TB_NSPECIES ? bed->species[i] : 0]++;
@@ -163,18 +172,17 @@ static int read_bed(run_setup *r, tb_bed *bed, tb_err *err) {
 /* The simulation from the bed (a new run from it: the profile's settings, the bed's grains;
  * bed.h) or the profile's scene, then the checkpoint's state over it; the bed is freed. On
  * failure nothing is left to free in s. */
-static int set_up_sim(const run_setup *r, tb_sim *s, tb_bed *bed, tb_err *err) {
+static int set_up_sim(run_setup *r, tb_sim *s, tb_bed *bed, tb_err *err) {
   const tb_params *p = &r->prof.p;
   const int init =
       r->c.from || r->c.restart ? tb_sim_init_bed(s, p, bed, err) : tb_sim_init(s, p, err);
   tb_bed_free(bed);
-  if (init) return -1;
-  if ((r->c.restart && tb_state_read(s, r->c.restart, err)) ||
-      tb_report_check_dt(p, &s->model, err)) {
-    tb_sim_free(s);
-    return -1;
-  }
-  return 0;
+  int rc = init ? -1 : 0;
+  if (!rc && r->c.restart && tb_state_apply(s, &r->st, r->c.restart, err)) rc = -1;
+  if (r->c.restart) tb_state_free(&r->st);
+  if (!rc && tb_report_check_dt(p, &s->model, err)) rc = -1;
+  if (rc && !init) tb_sim_free(s);
+  return rc;
 }
 
 /* The driver's schedule: the profile's (or the checkpoint's run's), to --steps, --rotations, the

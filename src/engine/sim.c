@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tumble/model/scene.h"
+#include "tumble/engine/scene.h"
 
 #include "tumble/sys/consts.h"
 

@@ -5,7 +5,7 @@
  *                             rebuild path (as after a SIGKILL; tests/cli_kill.sh)
  *   TUMBLE_FAULT_READ_HANG=1  cli/common.c: a read under the watchdog never returns, as libhdf5's
  *                             on some damaged files (tests/cli_checkpoint.sh)
- *   TUMBLE_FAULT_NAN=STEP:ID  cli/run.c: grain ID's velocity set to NaN once the run reaches
+ *   TUMBLE_FAULT_NAN=STEP:ID  run/drive.c: grain ID's velocity set to NaN once the run reaches
  *                             STEP; the guards must catch it within a step (tests/cli_faults.sh)
  * A switch is on when its value begins with 1 (unset, empty or 0: off); a hook with arguments
  * has its own parser here. Nothing else reads TUMBLE_FAULT_*. */

@@ -1,7 +1,7 @@
 /* The derived table and the stability warnings of a profile, printed by `tumble check` and at the
  * start of `tumble run` (SPEC §2: the simulator must say when the tangential dashpot is too stiff
  * for the explicit step). */
-#include "tumble/model/derived.h"
+#include "tumble/run/derived.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -14,16 +14,9 @@ static const char *KIND[] = {"pulse", "mono", "mixed", "mixture"};
 static const char *TANG[] = {"implicit", "explicit", "limited", "spring"};
 
 double tb_report_bytes_per_grain(void) {
-  /* grain storage (its layout from the engine's field list, counted here rather than asked of
-   * the engine: the model layer calls nothing above it; the same sum as
-   * tb_grains_bytes_per_grain) + half list (about 6 pairs per grain, two copies of the index
-   * arrays while state is carried) + row starts + cell scratch */
-  size_t nd = 0;
-#define COUNT(f) nd++;
-  TB_GRAINS_DOUBLE_FIELDS(COUNT)
-#undef COUNT
-  const size_t grain = nd * sizeof(double) + sizeof(uint32_t) + sizeof(uint8_t);
-  return (double)grain + 6 * 4 + 2 * 4 + 3 * 4;
+  /* grain storage + half list (about 6 pairs per grain, two copies of the index arrays while
+   * state is carried) + row starts + cell scratch */
+  return (double)tb_grains_bytes_per_grain() + 6 * 4 + 2 * 4 + 3 * 4;
 }
 
 static void row(FILE *out, const char *name, const tb_pair_law *l, double dt) {

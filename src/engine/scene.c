@@ -1,5 +1,5 @@
 /* Scene builder (see scene.h). */
-#include "tumble/model/scene.h"
+#include "tumble/engine/scene.h"
 
 #include <math.h>
 #include <stdint.h>

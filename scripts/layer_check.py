@@ -19,14 +19,15 @@ RANK = {"sys": 0, "model": 1, "contact": 2, "engine": 3, "io": 4, "analysis": 4,
         "cli": 6}
 
 
-def objects(build):
+def objects(build, src):
+    """The object files of src/'s current sources (a stale object of a moved file is skipped)."""
     out = []
     for root, _, files in os.walk(build):
         for f in files:
             if f.endswith(".c.o") and "CMakeFiles" in root and "/tests/" not in root + "/":
                 p = os.path.join(root, f)
                 m = re.search(r"/src/(.+)\.c\.o$", p)
-                if m:
+                if m and os.path.exists(os.path.join(src, "src", m.group(1) + ".c")):
                     out.append((m.group(1), p))
     return out
 
@@ -80,7 +81,7 @@ def cycles(graph):
 def main():
     build = sys.argv[1] if len(sys.argv) > 1 else "build"
     src = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), "..")
-    objs = objects(build)
+    objs = objects(build, src)
     if not objs:
         sys.exit(f"layer_check: no object files of src/ under {build}")
     owner, uses = {}, {}

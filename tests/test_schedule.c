@@ -21,21 +21,6 @@ static double urand(void) {
   return ((rng >> 11) + 0.5) / 9007199254740992.0;
 }
 
-/* the work of block b as the driver weighs it (sim.c block_work: 3 per listed pair, 4 per grain
- * it integrates) */
-static uint64_t work(const tb_sim *s, int b) {
-  const tb_cells *c = &s->cells;
-  const uint64_t pairs =
-      s->nl.start[tb_cells_layer_begin(c, b + 1)] - s->nl.start[tb_cells_layer_begin(c, b)];
-  const int l0 = b & 1 ? b : (b == 0 ? 0 : -1), l1 = b & 1 ? b + 2 : (b == 0 ? 1 : -1);
-  uint64_t grains = 0;
-  if (l0 >= 0) {
-    const int end = l1 < s->nblocks ? l1 : s->nblocks;
-    grains = tb_cells_layer_begin(c, end) - tb_cells_layer_begin(c, l0);
-  }
-  return 3 * pairs + 4 * grains;
-}
-
 /* A copy of s (f owns its arrays) with operation x deleted (x < 0: none). */
 static void copy_without(const tb_schedule *s, int x, tb_schedule *f) {
   const int n = s->start[s->nthreads], nt = s->nthreads;
@@ -115,7 +100,7 @@ int main(int argc, char **argv) {
     const int nb = s->nblocks;
     uint64_t *w = malloc((size_t)nb * sizeof *w);
     for (int b = 0; b < nb; b++)
-      w[b] = work(s, b);
+      w[b] = tb_sim_block_work(s, b);
     int part[65];
     double speed[64];
     int ok = 0, runs = 0, faults_seen = 0, faults_made = 0;

@@ -165,7 +165,7 @@ void tb_sim_free(tb_sim *s) {
  * none), weighted by their measured costs (1 thread, pulse-L60: 7.2 ns per listed pair, 9.7 ns
  * per integrated grain, so 3 : 4). Fixed between list builds, so each thread keeps its part of
  * the drum from step to step. */
-static uint64_t block_work(const tb_sim *s, int b) {
+uint64_t tb_sim_block_work(const tb_sim *s, int b) {
   const tb_cells *c = &s->cells;
   const uint64_t pairs =
       s->nl.start[tb_cells_layer_begin(c, b + 1)] - s->nl.start[tb_cells_layer_begin(c, b)];
@@ -220,7 +220,7 @@ static void partition(tb_sim *s, int nt) {
     return;
   }
   for (int b = 0; b < nb; b++)
-    w[b] = block_work(s, b);
+    w[b] = tb_sim_block_work(s, b);
   for (int t = 0; t < nt; t++)
     speed[t] = s->tstat[t].speed;
   tb_partition_cut(w, nb, speed, nt, s->part);
@@ -420,10 +420,11 @@ static void thread_grains(const tb_sim *s, size_t *i0, size_t *i1) {
   *i0 = tb_cells_layer_begin(&s->cells, b0), *i1 = tb_cells_layer_begin(&s->cells, b1);
 }
 
-/* Forces at the current state in the order of a step: zero, walls, then pairs. */
-int tb_sim_forces(tb_sim *s, tb_err *err) {
-  if (ensure_partition(s, err)) return -1;
-  const double t0 = omp_get_wtime();
+/* One parallel region of the schedule for mode (kernels.h); with walls_first, each thread first
+ * zeroes its grains' forces and adds their wall forces (the forces at the current state, as a
+ * step orders them: zero, walls, pairs). Returns the team's size; the threads' results are in
+ * s->thread_diag. */
+static int pass_region(tb_sim *s, int mode, int walls_first) {
   int nt = 1;
   s->pass++;
   tb_walls w;
@@ -433,14 +434,26 @@ int tb_sim_forces(tb_sim *s, tb_err *err) {
 #pragma omp parallel
   {
     tb_thread_diag *slot = &s->thread_diag[omp_get_thread_num()];
-    size_t i0, i1;
-    thread_grains(s, &i0, &i1);
-    tb_walls_zero_range(&w, &s->g, i0, i1, slot);
+    if (walls_first) {
+      size_t i0, i1;
+      thread_grains(s, &i0, &i1);
+      tb_walls_zero_range(&w, &s->g, i0, i1, slot);
 #pragma omp barrier
-    execute(s, TB_SWEEP_NONE, &pk, &k, slot);
+    } else {
+      *slot = tb_thread_diag_empty();
+    }
+    execute(s, mode, &pk, &k, slot);
 #pragma omp master
     nt = omp_get_num_threads();
   }
+  return nt;
+}
+
+/* Forces at the current state in the order of a step: zero, walls, then pairs. */
+int tb_sim_forces(tb_sim *s, tb_err *err) {
+  if (ensure_partition(s, err)) return -1;
+  const double t0 = omp_get_wtime();
+  const int nt = pass_region(s, TB_SWEEP_NONE, 1);
   const tb_thread_diag r = reduce_threads(s->thread_diag, nt);
   s->timer[TB_TIMER_PAIRS] += omp_get_wtime() - t0;
   return overlap_guard(s, r.wall_ratio, r.wall_i == SIZE_MAX ? 0 : s->g.id[r.wall_i], err);
@@ -451,20 +464,7 @@ int tb_sim_forces(tb_sim *s, tb_err *err) {
  * share of its own busy time). */
 static tb_thread_diag pass_run(tb_sim *s, int mode) {
   const double t0 = omp_get_wtime();
-  int nt = 1;
-  s->pass++;
-  tb_walls w;
-  tb_sweep k;
-  tb_pairs pk;
-  kernels_of(s, &w, &k, &pk);
-#pragma omp parallel
-  {
-    tb_thread_diag *slot = &s->thread_diag[omp_get_thread_num()];
-    *slot = tb_thread_diag_empty();
-    execute(s, mode, &pk, &k, slot);
-#pragma omp master
-    nt = omp_get_num_threads();
-  }
+  const int nt = pass_region(s, mode, 0);
   const double el = omp_get_wtime() - t0;
   for (int t = 0; t < nt; t++)
     s->tstat[t].busy += s->thread_diag[t].busy - s->thread_diag[t].wait,

@@ -106,5 +106,8 @@ double tb_sim_time(const tb_sim *s);
  * same part of the drum in every step and its grains stay in its cache. Any partition gives the
  * same result: a block is done by one thread, in a fixed order. */
 void tb_sim_thread_blocks(const tb_sim *s, int t, int nt, int *b0, int *b1);
+/* The work of block b that the partition balances: 3 per listed pair + 4 per grain it sweeps
+ * (odd block o sweeps layers o and o + 1, block 0 layer 0), from their measured costs. */
+uint64_t tb_sim_block_work(const tb_sim *s, int b);
 
 #endif

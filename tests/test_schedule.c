@@ -134,6 +134,22 @@ int main(int argc, char **argv) {
           free(f.ops), free(f.start), free(f.part);
         }
       }
+    const char *pr = getenv("TB_SCHEDULE_PRINT"); /* e.g. 2: that schedule, for the docs */
+    if (pr && atoi(pr) > 0 && atoi(pr) <= 64) {
+      const int nt = atoi(pr);
+      for (int t = 0; t < nt; t++)
+        speed[t] = 1.0;
+      tb_partition_cut(w, nb, speed, nt, part);
+      tb_schedule_build(&sc, nb, nt, part, &err);
+      static const char *K[] = {"PAIRS", "SIGNAL", "WAIT", "SWEEP"};
+      for (int t = 0; t < nt; t++) {
+        printf("  t%d [%d, %d):", t, part[t], part[t + 1]);
+        for (int x = sc.start[t]; x < sc.start[t + 1]; x++)
+          sc.ops[x].kind == TB_OP_SIGNAL ? printf(" SIGNAL")
+                                         : printf(" %s %d", K[sc.ops[x].kind], sc.ops[x].arg);
+        printf("\n");
+      }
+    }
     int ops = sc.start[sc.nthreads];
     printf("%s: %d blocks; %d of %d schedules (1-64 threads, equal and random speeds) valid; "
            "%d of %d injected faults refused; 64 threads: %d operations\n",

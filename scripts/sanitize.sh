@@ -5,14 +5,17 @@
 #  2. data races: ThreadSanitizer with LLVM's OpenMP and its Archer tool (clang), on the threaded
 #     tests and on tumble run (OpenMP team + analysis thread + checkpoints + SIGTERM);
 #  3. cppcheck on src/ and tests/ (warning, performance, portability), no finding allowed;
-#  4. the libFuzzer targets, FUZZ_S seconds each (scripts/fuzz.sh).
+#  4. the libFuzzer targets, FUZZ_S seconds each (scripts/fuzz.sh);
+#  5. the portable build (baseline x86-64, no AVX-512 or AVX2: the omp simd and scalar paths)
+#     through the engine's tests, test_golden among them: the same stored checksums as the
+#     native build's, so a run continues bit for bit on another host.
 # usage: scripts/sanitize.sh [FUZZ_S]   (0: no fuzzing; needs scripts/install-deps.sh --dev)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FUZZ_S=${1:-20}
 J=$(nproc)
 t0=$(date +%s)
-STEPS=${SANITIZE_STEPS:-1 2 3 4} # by hand: SANITIZE_STEPS="2 3" scripts/sanitize.sh
+STEPS=${SANITIZE_STEPS:-1 2 3 4 5} # by hand: SANITIZE_STEPS="2 3" scripts/sanitize.sh
 has() { case " $STEPS " in *" $1 "*) return 0 ;; *) return 1 ;; esac; }
 if has 1; then
 echo "== 1. AddressSanitizer + UndefinedBehaviorSanitizer: the whole suite"
@@ -67,5 +70,13 @@ fi
 if has 4 && [ "$FUZZ_S" -gt 0 ]; then
   echo "== 4. fuzzing, ${FUZZ_S} s per target"
   bash scripts/fuzz.sh "$FUZZ_S"
+fi
+if has 5; then
+echo "== 5. the portable build (-DTUMBLE_NATIVE=OFF: baseline x86-64) through the engine's tests"
+cmake -S . -B build-portable -DCMAKE_BUILD_TYPE=Release -DTUMBLE_NATIVE=OFF >/dev/null
+cmake --build build-portable -j"$J" >/dev/null
+grep -q "pair kernel" <(build-portable/tumble info) && build-portable/tumble info | grep "pair kernel"
+ctest --test-dir build-portable --output-on-failure --timeout 900 -R \
+  'test_(golden|contact_parts|determinism|laws|impact|sliding|mirror|schedule|scene|restart|neighbor|sort|rest|energy|plates|drive|wall_carry)'
 fi
 echo "sanitize.sh: all green in $(( $(date +%s) - t0 )) s"

@@ -333,11 +333,27 @@ static void json_header(FILE *js, const bench_opts *o, const tb_sim *s, const tb
           "{\n  \"profile\": \"%s\", \"grains\": %zu, \"steps\": %ld, \"repeat\": %d, "
           "\"dt\": %.6g, \"skin\": %.6g, \"settle_rotations\": %.3g, \"date\": \"%s\",\n"
           "  \"machine\": {\"cpu\": \"%s\", \"packages\": %d, \"cores\": %d, \"pus\": %d, "
-          "\"numa\": %d, \"l2_kib\": %ld, \"l3_kib\": %ld},\n  \"bytes_per_grain\": %.1f,\n"
-          "  \"runs\": [\n",
+          "\"numa\": %d, \"l2_kib\": %ld, \"l3_kib\": %ld},\n  \"bytes_per_grain\": %.1f,\n",
           o->profile, s->g.n, o->steps, o->repeat, s->dt, p->skin, o->settle, when, topo->cpu_model,
           topo->packages, topo->cores, topo->pus, topo->numa_nodes, topo->l2_kib, topo->l3_kib,
           bpg);
+  /* the settled bed's blocks, for the scaling model (bench/scaling_model.py): each block's listed
+   * pairs, the grains it sweeps, and the work the partition balances (tb_sim_block_work) */
+  const tb_cells *c = &s->cells;
+  const char *names[3] = {"pairs", "sweep_grains", "work"};
+  fprintf(js, "  \"blocks\": {");
+  for (int q = 0; q < 3; q++) {
+    fprintf(js, "%s\"%s\": [", q ? ", " : "", names[q]);
+    for (int b = 0; b < s->nblocks; b++) {
+      const unsigned long long pairs =
+          s->nl.start[tb_cells_layer_begin(c, b + 1)] - s->nl.start[tb_cells_layer_begin(c, b)];
+      const unsigned long long work = tb_sim_block_work(s, b);
+      const unsigned long long v = q == 0 ? pairs : q == 1 ? (work - 3 * pairs) / 4 : work;
+      fprintf(js, "%s%llu", b ? "," : "", v);
+    }
+    fprintf(js, "]");
+  }
+  fprintf(js, "},\n  \"runs\": [\n");
 }
 
 static void json_row(FILE *js, const bench_row *w, int threads, const char *pins, int last) {

@@ -21,8 +21,11 @@ Not modelled: memory bandwidth and cache effects (each thread's working set is a
 cache-resident, as the wavefront keeps it: three layers), hyper-threads, NUMA.
 
 usage: scaling_model.py BENCH.json [MORE.json ...] [--threads 1,2,4,8,16,32,64] [--md OUT.md]
+                        [--sync-from OTHER.json]
 Each JSON gives one scene; its 2-thread run (and any other) is predicted from its 1-thread run
-and printed beside the measurement.
+and printed beside the measurement. With --sync-from the synchronisation cost o comes from
+another scene's 2-thread run, so that the 2-thread prediction is a real check (with o from the
+same run it fits that run by construction).
 """
 import argparse
 import json
@@ -65,7 +68,7 @@ def pass_time(r):
     return ph["forces"] + ph["integration"]
 
 
-def model(j):
+def model(j, o_from=None):
     w = j["blocks"]["work"]
     r1, r2 = run_of(j, 1), run_of(j, 2)
     if r1 is None:
@@ -93,6 +96,8 @@ def model(j):
         part = partition_cut(w, speeds)
         share = max(sum(w[part[t]:part[t + 1]]) / speeds[t] for t in range(2))
         o = max(pass_time(r2) - share * c, 0.0)
+    if o_from is not None:
+        o = o_from
     return dict(w=w, W=W, c=c, fit=fit, o=o, r1=r1)
 
 
@@ -116,12 +121,16 @@ def main():
     ap.add_argument("json", nargs="+")
     ap.add_argument("--threads", default="1,2,4,8,16,32,64")
     ap.add_argument("--md")
+    ap.add_argument("--sync-from")
     a = ap.parse_args()
+    o_from = None
+    if a.sync_from:
+        o_from = model(json.load(open(a.sync_from)))["o"]
     ns = [int(x) for x in a.threads.split(",")]
     out = []
     for path in a.json:
         j = json.load(open(path))
-        m = model(j)
+        m = model(j, o_from)
         grains = j["grains"]
         T1 = predict(m, 1)["T"]
         out.append(f"### {j['profile']}: {grains} grains, {len(m['w'])} x-blocks "
@@ -132,8 +141,8 @@ def main():
                    f"{1e6 * m['fit']['neighbours'][0]:.1f} + {1e6 * m['fit']['neighbours'][1]:.1f}/n µs, "
                    f"sort {1e6 * m['fit']['sort'][0]:.1f} + {1e6 * m['fit']['sort'][1]:.1f}/n µs per step "
                    f"(serial + parallel, from 1 and 2 threads); synchronisation o = "
-                   f"{1e6 * m['o']:.1f} µs x log2 n (from the 2-thread run's pass beyond its slower "
-                   f"thread's share). The largest block is {100 * max(m['w']) / m['W']:.1f} % of the "
+                   f"{1e6 * m['o']:.1f} µs x log2 n ({'from ' + a.sync_from if a.sync_from else 'from this'} "
+                   f"2-thread run's pass beyond its slower thread's share). The largest block is {100 * max(m['w']) / m['W']:.1f} % of the "
                    f"work, so no partition beats {m['W'] / max(m['w']):.1f} threads' worth.")
         out.append("")
         out.append("| threads | predicted M particle-steps/s | per core | efficiency | pass | sync | list + sort "

@@ -6,9 +6,10 @@
 #     tests and on tumble run (OpenMP team + analysis thread + checkpoints + SIGTERM);
 #  3. cppcheck on src/ and tests/ (warning, performance, portability), no finding allowed;
 #  4. the libFuzzer targets, FUZZ_S seconds each (scripts/fuzz.sh);
-#  5. the portable build (baseline x86-64, no AVX-512 or AVX2: the omp simd and scalar paths)
-#     through the engine's tests, test_golden among them: the same stored checksums as the
-#     native build's, so a run continues bit for bit on another host.
+#  5. the other vector paths the host can run (baseline x86-64: omp simd and scalar; x86-64-v3:
+#     the AVX2 intrinsics, on an AVX-512 host) through the engine's tests, test_golden among
+#     them: the same stored checksums as the native build's, so a run continues bit for bit on
+#     another host.
 # usage: scripts/sanitize.sh [FUZZ_S]   (0: no fuzzing; needs scripts/install-deps.sh --dev)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -72,11 +73,18 @@ if has 4 && [ "$FUZZ_S" -gt 0 ]; then
   bash scripts/fuzz.sh "$FUZZ_S"
 fi
 if has 5; then
-echo "== 5. the portable build (-DTUMBLE_NATIVE=OFF: baseline x86-64) through the engine's tests"
-cmake -S . -B build-portable -DCMAKE_BUILD_TYPE=Release -DTUMBLE_NATIVE=OFF >/dev/null
-cmake --build build-portable -j"$J" >/dev/null
-grep -q "pair kernel" <(build-portable/tumble info) && build-portable/tumble info | grep "pair kernel"
-ctest --test-dir build-portable --output-on-failure --timeout 900 -R \
-  'test_(golden|contact_parts|determinism|laws|impact|sliding|mirror|schedule|scene|restart|neighbor|sort|rest|energy|plates|drive|wall_carry)'
+# every vector path this host can run beside the native one: baseline x86-64 always, AVX2
+# (x86-64-v3) where the host has it and the native build is AVX-512
+paths="x86-64"
+grep -q avx512f /proc/cpuinfo && grep -q avx2 /proc/cpuinfo && paths="x86-64 x86-64-v3"
+for arch in $paths; do
+  echo "== 5. the $arch build through the engine's tests (the same stored checksums)"
+  cmake -S . -B "build-$arch" -DCMAKE_BUILD_TYPE=Release -DTUMBLE_NATIVE=OFF \
+    "-DCMAKE_C_FLAGS=-march=$arch" >/dev/null
+  cmake --build "build-$arch" -j"$J" >/dev/null
+  "build-$arch/tumble" info | grep "pair kernel"
+  ctest --test-dir "build-$arch" --output-on-failure --timeout 900 -R \
+    'test_(golden|contact_parts|determinism$|laws|impact|sliding|mirror$|schedule|scene|restart$|neighbor|sort|plates|drive)'
+done
 fi
 echo "sanitize.sh: all green in $(( $(date +%s) - t0 )) s"

@@ -5,6 +5,8 @@
 #include <omp.h>
 #if defined(__AVX512F__)
 #include <immintrin.h>
+#elif defined(__AVX2__)
+#include "tumble/engine/avx2.h"
 #endif
 #include <stdlib.h>
 #include <string.h>
@@ -76,6 +78,29 @@ typedef struct cand_buf {
   uint32_t *idx;
   size_t n, cap;
 } cand_buf;
+
+#if !defined(__AVX512F__) && defined(__AVX2__)
+int32_t tb_avx2_left_pd[16][8], tb_avx2_left_pi[16][8];
+void tb_avx2_tables(void) {
+  static int done = 0;
+  if (__atomic_load_n(&done, __ATOMIC_ACQUIRE)) return;
+#pragma omp critical(tb_avx2_tables)
+  if (!done) {
+    for (int m = 0; m < 16; m++) {
+      int k = 0;
+      for (int l = 0; l < 4; l++)
+        if (m >> l & 1)
+          tb_avx2_left_pd[m][2 * k] = 2 * l, tb_avx2_left_pd[m][2 * k + 1] = 2 * l + 1,
+                                 tb_avx2_left_pi[m][k] = l, k++;
+      for (int r = k; r < 4; r++)
+        tb_avx2_left_pd[m][2 * r] = 0, tb_avx2_left_pd[m][2 * r + 1] = 1, tb_avx2_left_pi[m][r] = 0;
+      for (int r = 4; r < 8; r++)
+        tb_avx2_left_pi[m][r] = 0;
+    }
+    __atomic_store_n(&done, 1, __ATOMIC_RELEASE);
+  }
+}
+#endif
 
 static void cand_free(cand_buf *cb) {
   free(cb->x), free(cb->y), free(cb->z), free(cb->r), free(cb->idx);
@@ -163,6 +188,41 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, int ix,
       _mm256_storeu_si256((__m256i *)(cb->idx + m), _mm256_maskz_compress_epi32(keep, idx));
       m += (size_t)__builtin_popcount(keep);
     }
+#elif defined(__AVX2__)
+  tb_avx2_tables();
+  const __m256d zero = _mm256_setzero_pd(), vrmax = _mm256_set1_pd(rmax),
+                vskin = _mm256_set1_pd(skin);
+  const __m256d lox = _mm256_set1_pd(lo[0]), loy = _mm256_set1_pd(lo[1]),
+                loz = _mm256_set1_pd(lo[2]), hix = _mm256_set1_pd(hi[0]),
+                hiy = _mm256_set1_pd(hi[1]), hiz = _mm256_set1_pd(hi[2]);
+  const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
+  for (int k = 0; k < ns; k++)
+    for (uint32_t j = sb[k]; j < se[k]; j += 4) {
+      const int nl = se[k] - j >= 4 ? 4 : (int)(se[k] - j);
+      const __m256d live = tb_live4(nl);
+      const __m256i lm = _mm256_castpd_si256(live);
+      const __m256d xj = _mm256_maskload_pd(g->x + j, lm), yj = _mm256_maskload_pd(g->y + j, lm),
+                    zj = _mm256_maskload_pd(g->z + j, lm), rj = _mm256_maskload_pd(g->rad + j, lm);
+      const __m256d dx =
+          _mm256_max_pd(_mm256_max_pd(_mm256_sub_pd(lox, xj), _mm256_sub_pd(xj, hix)), zero);
+      const __m256d dy =
+          _mm256_max_pd(_mm256_max_pd(_mm256_sub_pd(loy, yj), _mm256_sub_pd(yj, hiy)), zero);
+      const __m256d dz =
+          _mm256_max_pd(_mm256_max_pd(_mm256_sub_pd(loz, zj), _mm256_sub_pd(zj, hiz)), zero);
+      const __m256d cut = _mm256_add_pd(_mm256_add_pd(vrmax, rj), vskin);
+      const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                       _mm256_mul_pd(dz, dz));
+      const int keep = _mm256_movemask_pd(
+          _mm256_and_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(cut, cut), _CMP_LT_OQ), live));
+      if (!keep) continue;
+      _mm256_storeu_pd(cb->x + m, tb_compress4_pd(keep, xj));
+      _mm256_storeu_pd(cb->y + m, tb_compress4_pd(keep, yj));
+      _mm256_storeu_pd(cb->z + m, tb_compress4_pd(keep, zj));
+      _mm256_storeu_pd(cb->r + m, tb_compress4_pd(keep, rj));
+      const __m128i idx = _mm_add_epi32(_mm_set1_epi32((int)j), lane);
+      _mm_storeu_si128((__m128i *)(cb->idx + m), tb_compress4_epi32(keep, idx));
+      m += (size_t)__builtin_popcount((unsigned)keep);
+    }
 #else
   for (int k = 0; k < ns; k++)
     for (uint32_t j = sb[k]; j < se[k]; j++) {
@@ -210,6 +270,25 @@ static uint32_t scan_grain(const cand_buf *cb, const tb_grains *g, double skin, 
     if (count < limit)
       _mm256_storeu_si256((__m256i *)(out + count), _mm256_maskz_compress_epi32(hit, idx));
     count += (uint32_t)__builtin_popcount(hit);
+  }
+#elif defined(__AVX2__)
+  const __m256d vxi = _mm256_set1_pd(xi), vyi = _mm256_set1_pd(yi), vzi = _mm256_set1_pd(zi),
+                vri = _mm256_set1_pd(ri), vskin = _mm256_set1_pd(skin);
+  const __m128i vi = _mm_set1_epi32((int)i); /* indices < 2^31 (sim.c): a signed compare */
+  for (size_t q = 0; q < cb->n; q += 4) {
+    const __m256d ddx = _mm256_sub_pd(vxi, _mm256_loadu_pd(cb->x + q));
+    const __m256d ddy = _mm256_sub_pd(vyi, _mm256_loadu_pd(cb->y + q));
+    const __m256d ddz = _mm256_sub_pd(vzi, _mm256_loadu_pd(cb->z + q));
+    const __m256d cut = _mm256_add_pd(_mm256_add_pd(vri, _mm256_loadu_pd(cb->r + q)), vskin);
+    const __m256d d2 = _mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(ddx, ddx), _mm256_mul_pd(ddy, ddy)), _mm256_mul_pd(ddz, ddz));
+    const __m128i idx = _mm_loadu_si128((const __m128i *)(cb->idx + q));
+    const __m256d after = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm_cmpgt_epi32(idx, vi)));
+    const int hit = _mm256_movemask_pd(
+        _mm256_and_pd(after, _mm256_cmp_pd(d2, _mm256_mul_pd(cut, cut), _CMP_LT_OQ)));
+    if (!hit) continue;
+    if (count < limit) _mm_storeu_si128((__m128i *)(out + count), tb_compress4_epi32(hit, idx));
+    count += (uint32_t)__builtin_popcount((unsigned)hit);
   }
 #else
   for (size_t q = 0; q < cb->n; q++) {

@@ -25,7 +25,7 @@
 #include <sched.h>
 #include <stdatomic.h>
 #include <stdint.h>
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
 #endif
 
@@ -57,6 +57,10 @@ static inline __m512d take_first(const double *restrict a, uint32_t base, int wi
   return win ? _mm512_permutexvar_pd(off, _mm512_loadu_pd(a + base))
              : _mm512_mask_i32gather_pd(_mm512_setzero_pd(), live, vi, a, 8);
 }
+#endif
+
+#if !defined(__AVX512F__) && defined(__AVX2__)
+#include "tumble/engine/avx2.h"
 #endif
 
 /* The pairs ci[0..n), cj[0..n) (slices of the list: ci non-decreasing). */
@@ -125,6 +129,61 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
     _mm512_storeu_pd(c->kri + m, _mm512_maskz_compress_pd(hit, ri));
     _mm512_storeu_pd(c->krj + m, _mm512_maskz_compress_pd(hit, rj));
     m += __builtin_popcount(hit);
+  }
+#elif defined(__AVX2__)
+  /* the same, 4 pairs per vector (gathers, a compare, compress by permutation tables) */
+  tb_avx2_tables();
+  for (int q = 0; q < n; q += 4) {
+    const int nl = n - q >= 4 ? 4 : n - q;
+    const __m256d live = tb_live4(nl);
+    const __m128i lm = tb_live4_epi32(nl);
+    const __m128i vi = _mm_maskload_epi32((const int *)(ci + q), lm);
+    const __m128i vj = _mm_maskload_epi32((const int *)(cj + q), lm);
+    const uint32_t base = ci[q], last = ci[q + nl - 1];
+    const int win = last - base < 4;
+    const __m256i off = tb_word_offsets(vi, base);
+    const __m256d zero = _mm256_setzero_pd();
+#define GJ4(a) _mm256_mask_i32gather_pd(zero, (a), vj, live, 8)
+    const __m256d dx = _mm256_sub_pd(tb_take_first4(x, base, win, off, vi, live), GJ4(x));
+    const __m256d dy = _mm256_sub_pd(tb_take_first4(y, base, win, off, vi, live), GJ4(y));
+    const __m256d dz = _mm256_sub_pd(tb_take_first4(z, base, win, off, vi, live), GJ4(z));
+    const __m256d ri = tb_take_first4(rad, base, win, off, vi, live), rj = GJ4(rad);
+#undef GJ4
+    const __m256d rs = _mm256_add_pd(ri, rj);
+    const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                     _mm256_mul_pd(dz, dz));
+    const __m256d ov = _mm256_sub_pd(_mm256_mul_pd(rs, rs), r2);
+    const int hit = _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(ov, zero, _CMP_GT_OQ), live));
+    const int livem = (1 << nl) - 1;
+    if (st) {
+      for (unsigned miss = (unsigned)(livem & ~hit); miss; miss &= miss - 1) {
+        double *h = st + 3 * (size_t)(kbase + (uint32_t)q + (uint32_t)__builtin_ctz(miss));
+        h[0] = h[1] = h[2] = 0.0;
+      }
+      const __m128i kv =
+          _mm_add_epi32(_mm_set1_epi32((int)(kbase + (uint32_t)q)), _mm_setr_epi32(0, 1, 2, 3));
+      _mm_storeu_si128((__m128i *)(c->kk + m), tb_compress4_epi32(hit, kv));
+    }
+    if (!hit) continue;
+    /* species are bytes: gather 32-bit words at byte offsets, keep the low byte */
+    const __m128i sel = _mm_set1_epi32(0xff);
+    const __m128i hmask = _mm_cmpgt_epi32(
+        _mm_and_si128(_mm_set1_epi32(hit), _mm_setr_epi32(1, 2, 4, 8)), _mm_setzero_si128());
+    const __m128i si = _mm_and_si128(
+        _mm_mask_i32gather_epi32(_mm_setzero_si128(), (const int *)sp, vi, hmask, 1), sel);
+    const __m128i sj = _mm_and_si128(
+        _mm_mask_i32gather_epi32(_mm_setzero_si128(), (const int *)sp, vj, hmask, 1), sel);
+    const __m128i kt = _mm_add_epi32(_mm_add_epi32(si, si), sj);
+    _mm_storeu_si128((__m128i *)(c->ki + m), tb_compress4_epi32(hit, vi));
+    _mm_storeu_si128((__m128i *)(c->kj + m), tb_compress4_epi32(hit, vj));
+    _mm_storeu_si128((__m128i *)(c->kt + m), tb_compress4_epi32(hit, kt));
+    _mm256_storeu_pd(c->kdx + m, tb_compress4_pd(hit, dx));
+    _mm256_storeu_pd(c->kdy + m, tb_compress4_pd(hit, dy));
+    _mm256_storeu_pd(c->kdz + m, tb_compress4_pd(hit, dz));
+    _mm256_storeu_pd(c->kr2 + m, tb_compress4_pd(hit, r2));
+    _mm256_storeu_pd(c->kri + m, tb_compress4_pd(hit, ri));
+    _mm256_storeu_pd(c->krj + m, tb_compress4_pd(hit, rj));
+    m += __builtin_popcount((unsigned)hit);
   }
 #else
   /* 1. overlaps of the listed pairs (vector, gathers) */
@@ -251,6 +310,74 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
 #undef LD
 #undef GJ
 #undef GI
+#undef MUL
+#undef ADD
+#undef SUB
+  }
+#elif defined(__AVX2__)
+  /* 4 contacts per vector, the operations of tb_contact_kernel in the same order; the law of
+   * each lane picked from the 4-entry tables by a permute of 32-bit words */
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+  const __m256d Lk = _mm256_loadu_pd(L->k), Lgn = _mm256_loadu_pd(L->gn),
+                Lmu = _mm256_loadu_pd(L->mu), Lgt = _mm256_loadu_pd(L->gt);
+  for (int q = 0; q < m; q += 4) {
+    const int nl = m - q >= 4 ? 4 : m - q;
+    const __m256d live = tb_live4(nl);
+    const __m128i lm = tb_live4_epi32(nl);
+    const __m128i vi = _mm_maskload_epi32(c->ki + q, lm);
+    const __m128i vj = _mm_maskload_epi32(c->kj + q, lm);
+    const uint32_t base = (uint32_t)c->ki[q], last = (uint32_t)c->ki[q + nl - 1];
+    const int win = last - base < 4;
+    const __m256i off = tb_word_offsets(vi, base);
+    const __m256i tw = tb_word_offsets(_mm_maskload_epi32(c->kt + q, lm), 0); /* table words */
+#define LD(a) _mm256_maskload_pd((a) + q, _mm256_castpd_si256(live))
+#define GJ(a) _mm256_mask_i32gather_pd(zero, (a), vj, live, 8)
+#define GI(a) tb_take_first4((a), base, win, off, vi, live)
+#define TB(v) _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), tw))
+#define MUL   _mm256_mul_pd
+#define ADD   _mm256_add_pd
+#define SUB   _mm256_sub_pd
+    const __m256d ri = LD(c->kri), rj = LD(c->krj), rs = ADD(ri, rj);
+    const __m256d dx = LD(c->kdx), dy = LD(c->kdy), dz = LD(c->kdz);
+    /* dead lanes: distance 1 (no division by zero; their results are never added) */
+    const __m256d dist = _mm256_blendv_pd(one, _mm256_sqrt_pd(LD(c->kr2)), live);
+    const __m256d inv = _mm256_div_pd(one, dist), delta = SUB(rs, dist);
+    const __m256d nx = MUL(dx, inv), ny = MUL(dy, inv), nz = MUL(dz, inv);
+    const __m256d vrx = SUB(GI(px), GJ(px)), vry = SUB(GI(py), GJ(py)), vrz = SUB(GI(pz), GJ(pz));
+    const __m256d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, GJ(qx))),
+                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, GJ(qy))),
+                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, GJ(qz)));
+    const __m256d sx = SUB(vrx, SUB(MUL(cwy, nz), MUL(cwz, ny)));
+    const __m256d sy = SUB(vry, SUB(MUL(cwz, nx), MUL(cwx, nz)));
+    const __m256d sz = SUB(vrz, SUB(MUL(cwx, ny), MUL(cwy, nx)));
+    const __m256d vn = ADD(ADD(MUL(sx, nx), MUL(sy, ny)), MUL(sz, nz));
+    /* max(a, 0) returns 0 for a NaN or -0 like fn > 0 ? fn : 0 */
+    const __m256d fn = _mm256_max_pd(SUB(MUL(TB(Lk), delta), MUL(TB(Lgn), vn)), zero);
+    const __m256d vsx = SUB(sx, MUL(vn, nx)), vsy = SUB(sy, MUL(vn, ny)),
+                  vsz = SUB(sz, MUL(vn, nz));
+    const __m256d vs = _mm256_sqrt_pd(ADD(ADD(MUL(vsx, vsx), MUL(vsy, vsy)), MUL(vsz, vsz)));
+    const __m256d cap = MUL(TB(Lmu), fn), visc = MUL(TB(Lgt), vs);
+    const __m256d moving = _mm256_cmp_pd(vs, zero, _CMP_GT_OQ);
+    /* min(a, b) is a < b ? a : b; the quotient only where moving, else 0 */
+    const __m256d fovs = _mm256_and_pd(
+        moving, _mm256_div_pd(_mm256_min_pd(visc, cap), _mm256_blendv_pd(one, vs, moving)));
+    _mm256_storeu_pd(c->fx + q, SUB(MUL(fn, nx), MUL(fovs, vsx)));
+    _mm256_storeu_pd(c->fy + q, SUB(MUL(fn, ny), MUL(fovs, vsy)));
+    _mm256_storeu_pd(c->fz + q, SUB(MUL(fn, nz), MUL(fovs, vsz)));
+    const __m256d tx = MUL(fovs, SUB(MUL(ny, vsz), MUL(nz, vsy)));
+    const __m256d ty = MUL(fovs, SUB(MUL(nz, vsx), MUL(nx, vsz)));
+    const __m256d tz = MUL(fovs, SUB(MUL(nx, vsy), MUL(ny, vsx)));
+    _mm256_storeu_pd(c->tix + q, MUL(ri, tx));
+    _mm256_storeu_pd(c->tiy + q, MUL(ri, ty));
+    _mm256_storeu_pd(c->tiz + q, MUL(ri, tz));
+    _mm256_storeu_pd(c->tjx + q, MUL(rj, tx));
+    _mm256_storeu_pd(c->tjy + q, MUL(rj, ty));
+    _mm256_storeu_pd(c->tjz + q, MUL(rj, tz));
+    _mm256_storeu_pd(c->ratio + q, _mm256_div_pd(delta, rs));
+#undef LD
+#undef GJ
+#undef GI
+#undef TB
 #undef MUL
 #undef ADD
 #undef SUB

@@ -89,13 +89,14 @@ void tb_build_print(FILE *out) {
           HWLOC_API_VERSION & 0xff);
   fprintf(out, "build: pair kernel %s\n",
 #if defined(__AVX512F__)
-          "AVX-512 (8 doubles per vector, compiler-vectorised contact chunks)"
+          "AVX-512 intrinsics (8 doubles per vector; the list build too); other laws: omp simd"
 #elif defined(__AVX2__)
-          "AVX2 (4 doubles per vector, compiler-vectorised contact chunks)"
+          "AVX2 intrinsics (4 doubles per vector; the list build too); other laws: omp simd"
 #else
-          "portable (whatever the target's vector unit gives)"
+          "portable (omp simd and scalar: whatever the target's vector unit gives)"
 #endif
   );
+  fprintf(out, "build: the same bits on every path (no FMA contraction; tests/test_golden.c)\n");
 }
 
 int tb_bind_parse(const char *s) {

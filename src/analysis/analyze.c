@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L
 /* tumble analyze: one run read and measured (see analyze.h). */
 #include "tumble/analysis/analyze.h"
 
@@ -61,13 +62,23 @@ static int read_profile(tb_run *r, hid_t f, const char *path, tb_err *err) {
   char *text = tb_h5_attr_str(f, "profile");
   tb_profile prof;
   tb_params_defaults(&prof);
-  if (text) model_signature(text, r->model, sizeof r->model); /* before the parse cuts text up */
   const int bad = !text || tb_state_params_from_text(&prof, text, err);
   free(text);
   if (bad)
     return tb_err_add(err, TB_EXIT_INPUT, "%s: holds no tumble profile (not a tumble output?)",
                       path),
            -1;
+  /* the signature of the resolved profile, as this tumble writes it: a key that an older
+   * tumble's file does not hold takes its default, so the file's scene compares by value */
+  char *resolved = NULL;
+  size_t rlen = 0;
+  FILE *ms = open_memstream(&resolved, &rlen);
+  if (ms) {
+    tb_params_write(&prof.p, ms);
+    fclose(ms);
+    model_signature(resolved, r->model, sizeof r->model);
+  }
+  free(resolved);
   scene_from_params(r, &prof.p);
   return 0;
 }

@@ -32,6 +32,9 @@
 #include "tumble/contact/laws.h"
 #include "tumble/engine/kernels.h"
 
+/* The pair laws come from tables indexed by TB_NSPECIES s_i + s_j (tb_pairs_tables); the vector
+ * paths hold such a table in one register (4 doubles) and compute the index as s_i + s_i + s_j */
+_Static_assert(TB_NSPECIES == 2, "the vector paths' law tables are 4 entries: 2 species");
 #define TB_CHUNK 512 /* pairs per chunk: the scratch (80 KiB) stays in L2; 256: 4 % slower */
 
 typedef struct chunk {
@@ -198,7 +201,7 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
   for (int q = 0; q < n; q++) {
     const uint32_t i = ci[q], j = cj[q];
     const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-    c->ki[m] = (int32_t)i, c->kj[m] = (int32_t)j, c->kt[m] = 2 * sp[i] + sp[j];
+    c->ki[m] = (int32_t)i, c->kj[m] = (int32_t)j, c->kt[m] = TB_NSPECIES * sp[i] + sp[j];
     c->kdx[m] = dx, c->kdy[m] = dy, c->kdz[m] = dz, c->kr2[m] = dx * dx + dy * dy + dz * dz;
     c->kri[m] = rad[i], c->krj[m] = rad[j];
     if (st) {

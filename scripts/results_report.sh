@@ -17,18 +17,25 @@ analyze() { # NAME "OPTIONS" FILES...
   sets+=("$name")
 }
 shopt -s nullglob
-analyze L60 "" results/pulse-L60/*.h5
+# pulse-L60: s1 (the grid at rest, 150 rotations) and the realisations seedK (scene.seed = K, 50)
+L60=(results/pulse-L60/s1.h5 results/pulse-L60/seed*.h5)
+analyze L60 "--window 2:50" "${L60[@]}"
 # the two regimes of L = 60 d_S: the grains' normal diffusion, then the band
-analyze L60-early "--window 2:20" results/pulse-L60/*.h5
-analyze L60-late "--window 25:150" results/pulse-L60/*.h5
+analyze L60-early "--window 2:20" "${L60[@]}"
+analyze L60-late "--window 25:50" "${L60[@]}"
 analyze L150 "" results/pulse-L150/*.h5
-analyze L420 "" results/pulse-L420/*.h5
+# pulse-L420: one window that every realisation covers (the shortest run's end)
+L420=(results/pulse-L420/s1.h5 results/pulse-L420/seed*.h5)
+analyze L420 "--window 3:26" "${L420[@]}"
+analyze L420-long "" results/pulse-L420/seed*.h5
 # the same fixed window for every scene, so that D compares like with like
-analyze self "--window 2:20" results/pulse-L60/*.h5 results/self-small-L60/*.h5 results/self-large-L60/*.h5
-analyze lengths "--window 2:20" results/pulse-L60/*.h5 results/pulse-L150/*.h5 results/pulse-L420/*.h5
+analyze self "--window 2:20" "${L60[@]}" results/self-small-L60/*.h5 results/self-large-L60/*.h5
+# the large grains' short-time window: their MSD below 16 % of its confined limit
+analyze self-large-short "--window 2:6" results/self-large-L60/*.h5
+analyze lengths "--window 3:20" "${L60[@]}" results/pulse-L150/*.h5 "${L420[@]}"
 # issue 8's window (rotations 10-30): the explicit and implicit tangential treatments
 analyze treatments "--window 10:30" results/diffusion-L60/*.h5
 for s in "${sets[@]}"; do
   echo "== $s: results/analysis-$s.txt, docs/results/$s/"
-  grep -E '^==|^  (D|beta|alpha|alpha_var|D_profile|Dc_m|end_drop) ' "results/analysis-$s.txt" || true
+  grep -E '^==|^  (D|D_c|beta_c|alpha_v|alpha_rc_t0) |^  (verdict|drift):' "results/analysis-$s.txt" || true
 done

@@ -30,14 +30,25 @@ def load():
 
 
 def v(G, key, digits=3, scale=1.0):
+    """A pooled value as the report states it: "not measurable yet (why)", the value of one run
+    (with its block error, said to be one run's), or the mean ± its SE between realisations with
+    n, the degrees of freedom and the 95 % t interval."""
     q = G["pooled"][key]
+    if q.get("measurable") is False:
+        return f"not measurable yet ({q['why']})"
     m, se = q["mean"], q["se"]
     if m is None:
-        return "n/a"
+        return "not measured"
     s = f"{m * scale:.{digits}g}"
-    if se is not None:
-        s += f" ± {se * scale:.2g}"
-        s += " (r)" if q["se_from"] == "realisations" else " (b)"
+    n = q.get("n", 1)
+    if n >= 2 and se is not None:
+        lo, hi = q["ci95"]
+        s += (f" ± {se * scale:.2g} (SE, n = {n}, {q['dof']} dof; 95 % "
+              f"[{lo * scale:.{digits}g}, {hi * scale:.{digits}g}])")
+    elif se is not None:
+        s += f" (one run; its block SE {se * scale:.2g} is a lower bound)"
+    else:
+        s += " (one run)"
     return s
 
 
@@ -61,48 +72,53 @@ def table(groups):
     rows = []
     main = [G for G in groups if G["set"] in ("L60", "L150", "L420")]
     for G in main:
-        rows.append(("α = 1/2 collapse (Fig. 5)", name(G),
-                     f"α {v(G, 'alpha')} from t = 0; α {v(G, 'alpha_t0')} with origin; "
-                     f"variance exponent α_var {v(G, 'alpha_var')}; variance grows "
-                     f"×{G['pooled']['var_growth']['mean']:.2f} over the window"))
+        verdict = G.get("verdict", {}).get("text", "not measured")
+        rows.append(("α = 1/2 (Fig. 5): the spreading law", name(G),
+                     f"verdict: {verdict}; recentred collapse with a virtual origin "
+                     f"α {v(G, 'alpha_rc_t0')}; about x = 0 from t = 0 (the paper's) "
+                     f"α {v(G, 'alpha')}"))
+    for G in main:
+        rows.append(("the pulse's mean position (the paper's instability)", name(G),
+                     G.get("drift", {}).get("text", "not measured")))
     for G in main:
         rows.append(("MSD slope 1 on log-log (Fig. 6, 7)", name(G),
-                     f"β {v(G, 'beta')}; after the transient's offset β_a {v(G, 'beta_a')}"))
+                     f"about the pulse's mean, MSD_c = b + A t^β: β_c {v(G, 'beta_c')}; "
+                     f"about x0 (the paper's) β {v(G, 'beta')}"))
     for G in pick(groups, "lengths"):
         rows.append(("D independent of L (Fig. 6), rotations 2-20", name(G),
-                     f"D {v(G, 'D', 3, 1e5)} ×1e-5 m²/s (slope, t_a–t_b = "
-                     f"{G['pooled']['t_a_rotations']['mean']:.0f}–{G['pooled']['t_b_rotations']['mean']:.0f} rot); "
-                     f"confined-law fit {v(G, 'D_confined', 3, 1e5)} ×1e-5"))
+                     f"D_c {v(G, 'D_c', 3, 1e5)} ×1e-5 m²/s about the pulse's mean; D about x0 "
+                     f"{v(G, 'D', 3, 1e5)} ×1e-5"))
     for G in pick(groups, "self"):
-        rows.append(("D independent of grain size (Fig. 8), rotations 2-20", name(G),
-                     f"D {v(G, 'D', 3, 1e5)} ×1e-5 m²/s; β_a {v(G, 'beta_a')}"))
+        rows.append(("D independent of grain size (Fig. 8)", name(G),
+                     f"D {v(G, 'D', 3, 1e5)} ×1e-5 m²/s over rotations "
+                     f"{G['pooled']['t_a_rotations']['mean']:.0f}–{G['pooled']['t_b_rotations']['mean']:.0f}"))
     for G in main:
         rows.append(("saturation below L²/12 (Fig. 6b)", name(G),
-                     f"MSD at the end / (L²+l²)/12 = {v(G, 'msd_end_over_inf')}"))
+                     f"MSD at the end / (L²+l²)/12: {v(G, 'msd_end_over_inf')}"))
     for G in main:
         rows.append(("drop of the steady profile at the plates (Fig. 7)", name(G),
-                     f"c near the plates / c in the middle half = {v(G, 'end_drop')}"))
+                     f"{v(G, 'end_drop')}; at the run's end, whatever its state: c plates / c "
+                     f"middle {v(G, 'plate_ratio_end')}"))
     for G in main:
         rows.append(("radial segregation within ~5 rotations", name(G),
-                     f"90 % of the segregation index's change after {v(G, 'segregation_rotations', 2)} rot"))
+                     f"{v(G, 'segregation_rotations', 2)} rotations to 90 % of the index's change"))
     for G in main:
-        rows.append(("37 % filling", name(G),
-                     f"bed segment / section at the end {v(G, 'filling')}"))
+        rows.append(("37 % filling", name(G), f"bed segment / section at the end {v(G, 'filling')}"))
     for G in main:
         rows.append(("beyond: D(c) (Christov & Stone)", name(G),
-                     f"m {v(G, 'Dc_m', 2)} in D0 (cL)^m; flux D at m = 0: {v(G, 'Dc_const', 3, 1e5)} ×1e-5; "
-                     f"profile-variance D {v(G, 'D_profile', 3, 1e5)} ×1e-5"))
+                     f"m {v(G, 'Dc_m', 2)}; the exponent explains {v(G, 'Dc_gain', 2)} of the "
+                     f"fluxes' variance beyond a constant D"))
     for G in main:
         rows.append(("beyond: the camera's view (Khan et al.)", name(G),
-                     f"collapse α of the camera's profile {v(G, 'alpha_camera')}, of the shadow {v(G, 'alpha_shadow')}"))
-    for G in pick(groups, "treatments"):
-        rows.append(("(issue 8) D, rotations 10-30, by tangential treatment", name(G) + " " +
-                     ("implicit Z=6" if "implicit" in " ".join(G["files"]) else "explicit"),
-                     f"D {v(G, 'D', 3, 1e5)} ×1e-5 m²/s; β_a {v(G, 'beta_a')}"))
+                     f"collapse α of the camera's profile {v(G, 'alpha_camera')}, of the shadow "
+                     f"{v(G, 'alpha_shadow')}"))
     out = ["| claim (paper) | run set | tumble measured |", "|---|---|---|"]
     out += [f"| {a} | {b} | {c} |" for a, b, c in rows]
     out.append("")
-    out.append("± : standard error; (r) between realisations, (b) block analysis of one run.")
+    out.append("± : standard error between realisations, with n (realisations), the degrees of "
+               "freedom (n − 1) and the 95 % interval from Student's t; a single run's block "
+               "error is said to be one, and is a lower bound (its blocks are correlated). "
+               "\"Not measurable yet\" gives the reason.")
     return "\n".join(out)
 
 

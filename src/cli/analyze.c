@@ -116,8 +116,10 @@ static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q
   memcpy(&v, (const char *)o + POOLED[q].off, sizeof v);
   if (strncmp(name, "alpha", 5) == 0 && strcmp(name, "alpha_v") != 0 && isfinite(v) &&
       (v <= 0.06 || v >= 1.49)) {
-    snprintf(buf, len, "at the search's bound (%.2f): the profiles do not widen over the window",
-             v);
+    snprintf(buf, len, "at the search's %s bound (%.2f): %s", v <= 0.06 ? "lower" : "upper", v,
+             v <= 0.06 ? "the profiles do not widen over the window"
+                       : "the profiles widen faster than any exponent up to 1.5 collapses "
+                         "(fronts, or a drift the recentring misses)");
     return buf;
   }
   const int variance = strcmp(name, "alpha_v") == 0 || strcmp(name, "alpha_var") == 0;

@@ -224,6 +224,15 @@ static void test_finite_pulses(const char *dir) {
       CHECK(m < 2 || (pc.lo <= want_a && want_a <= pc.hi),
             "%s: alpha_rc_t0 interval [%.3f, %.3f] misses %.4f", NAMES[fam], pc.lo, pc.hi, want_a);
     }
+    { /* the core width: the exact profile's FWHM at t_b (the first run's own D is unknown
+       * here, so: the width grows with the variance, by at least 1.5x over the window) */
+      const double g = res[0].fwhm_b / res[0].fwhm_a;
+      printf("  core width (FWHM) %.3f -> %.3f m (x%.2f) while the variance grows x%.2f\n",
+             res[0].fwhm_a, res[0].fwhm_b, g, res[0].var_growth);
+      CHECK(g > 1.5 && g < sqrt(res[0].var_growth) * 1.3,
+            "%s: the core widens x%.2f for a variance growth x%.2f", NAMES[fam], g,
+            res[0].var_growth);
+    }
     tb_verdict v;
     tb_spreading_verdict(R, pr, &v);
     printf("  verdict: %s\n", v.text);

@@ -470,6 +470,46 @@ static void drift_measures(const tb_run *r, tb_run_result *o) {
 }
 
 /* The collapse of the profiles p recentred on their own mean, over [k_s, k_b). */
+/* The full width at half maximum of the profile rows [k - h, k + h] averaged (c: unit
+ * integral, slices of width w at r->xc), interpolated linearly on both flanks of the peak. */
+static double fwhm_at(const tb_run *r, const double *c, int k, int h) {
+  const int ns = r->ns, nt = r->nt;
+  double *a = calloc((size_t)ns, sizeof *a);
+  if (!a || ns < 3) return free(a), NAN;
+  int q = 0;
+  for (int i = k - h; i <= k + h; i++)
+    if (i >= 0 && i < nt) {
+      for (int j = 0; j < ns; j++)
+        a[j] += c[(size_t)i * ns + j];
+      q++;
+    }
+  int jm = 0;
+  for (int j = 0; j < ns; j++)
+    if (a[j] > a[jm]) jm = j;
+  const double half = 0.5 * a[jm];
+  double lo = NAN, hi = NAN;
+  for (int j = jm; j > 0; j--)
+    if (a[j - 1] < half) {
+      lo = r->xc[j - 1] + (r->xc[j] - r->xc[j - 1]) * (half - a[j - 1]) / (a[j] - a[j - 1]);
+      break;
+    }
+  for (int j = jm; j + 1 < ns; j++)
+    if (a[j + 1] < half) {
+      hi = r->xc[j] + (r->xc[j + 1] - r->xc[j]) * (a[j] - half) / (a[j] - a[j + 1]);
+      break;
+    }
+  free(a);
+  return q ? hi - lo : NAN;
+}
+
+/* The core's width (FWHM) at the window's ends: a diffusing pulse widens its core with its
+ * variance, a band keeps its core and spreads, if at all, in its tails */
+static void core_width(const tb_run *r, const double *c, tb_run_result *o) {
+  const int h = r->nt > 1 ? (int)(0.5 * r->period / (r->t[1] - r->t[0]) + 0.5) : 0;
+  o->fwhm_a = fwhm_at(r, c, o->k_a, h);
+  o->fwhm_b = fwhm_at(r, c, o->k_b - 1, h);
+}
+
 static void collapse_recentred(const tb_run *r, const tb_profiles *p, tb_run_result *o) {
   const int cs = o->k_s, ce = o->k_b;
   double *crc = malloc((size_t)p->nt * p->nx * sizeof *crc);
@@ -567,6 +607,7 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
   collapse(r, &p, o);
   variance_fits(r, o);
   drift_measures(r, o);
+  core_width(r, c, o);
   collapse_recentred(r, &p, o);
   collapse_camera(r, pulse, w, o);
   diffusivity_of_c(&p, pulse, o);
@@ -576,7 +617,8 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
                * self-diffusion is measured by the tracked grains' MSD alone) */
     o->alpha = o->alpha_se = o->alpha_q = o->alpha_t0 = o->t0 = o->alpha_var = o->D_var =
         o->var_growth = o->q_lin[0] = o->q_lin[1] = o->q_log[0] = o->q_log[1] = o->alpha_v =
-            o->var_b = o->alpha_rc = o->alpha_rc_t0 = o->t0_rc = o->plate_ratio_end = NAN;
+            o->var_b = o->alpha_rc = o->alpha_rc_t0 = o->t0_rc = o->plate_ratio_end =
+                o->fwhm_a = o->fwhm_b = NAN;
   return 0;
 }
 

@@ -92,6 +92,8 @@ typedef struct tb_run_result {
                                      * (the profile's variance about its own mean), and that b */
   double alpha_rc, alpha_rc_t0, t0_rc; /* collapse of the profiles recentred on their mean: time
                                         * from the start; with a virtual origin t0_rc (s) */
+  double fwhm_a, fwhm_b;            /* m: the profile's full width at half maximum at t_a and t_b
+                                     * (averaged over a rotation): the core of the pulse */
   double relax_time;                /* s: L_eff^2 / (pi^2 D_c), the confined law's slowest mode */
   double end_over_relax;            /* the run's end / relax_time: the steady state needs >= 3 */
   double plate_ratio_end;           /* c near the plates / c in the middle half over the last 10 %

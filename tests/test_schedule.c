@@ -67,20 +67,22 @@ static int faulty(const tb_schedule *s, int which, tb_schedule *f) {
 #ifndef TUMBLE_SOURCE_DIR
 #define TUMBLE_SOURCE_DIR "."
 #endif
-static const char *SHIPPED[] = {"demo",       "pulse-L60",  "pulse-L120",     "pulse-L150",
-                                "pulse-L280", "pulse-L420", "self-small-L60", "self-large-L60"};
+static const char *SHIPPED[] = {"demo",           "pulse-L60",      "pulse-L120",
+                                "pulse-L150",     "pulse-L280",     "pulse-L420",
+                                "self-small-L60", "self-large-L60", "big-drum"};
+enum { NSHIPPED = sizeof SHIPPED / sizeof SHIPPED[0] };
 
 int main(int argc, char **argv) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   int scenes = 0;
-  char paths[8][1024];
-  char *def[9] = {argv[0]};
+  char paths[NSHIPPED][1024];
+  char *def[NSHIPPED + 1] = {argv[0]};
   if (argc == 1) {
-    for (int k = 0; k < 8; k++) {
+    for (int k = 0; k < NSHIPPED; k++) {
       snprintf(paths[k], sizeof paths[k], "%s/profiles/%s.ini", TUMBLE_SOURCE_DIR, SHIPPED[k]);
       def[k + 1] = paths[k];
     }
-    argc = 9, argv = def;
+    argc = NSHIPPED + 1, argv = def;
   }
   for (int a = 1; a < argc; a++) {
     tb_profile prof;

@@ -94,3 +94,22 @@ for sp, n in (("small", "26 400"), ("large", "3 060")):
           0.3, "mono", 300, "as the pulse run it is compared with",
           f"species = {sp}{pad(sp, 18)}; the one species of this mono scene\n"
           "track_halfwidth = 0.05      ; m, 10 d_S: grains with |x0| < this are tracked (paper)\n")
+
+# A workstation user's big drum (issue 20): R = 60 d_S, L = 240 d_S, filled to the same fraction
+# of its radius (0.24 m of grid), a pulse of 120 d_S filled to that height: 556 920 grains
+# (496 080 small, 60 840 large). For benchmarks of beds larger than the cache, not the paper.
+BIG = """pulse_length = 0.6         ; m, 120 d_S: the pulse occupies |x| < l/2
+pulse_count = 0             ; 0: every site of the pulse's layers below fill_height (4 134 per layer)
+"""
+write("big-drum", "A big drum for benchmarks: R = 60 d_S, L = 240 d_S, 556 920 grains (issue 20).",
+      "Beds larger than the cache against LAMMPS (bench/lammps_compare.sh); not one of the paper's scenes.",
+      1.2, "pulse", 10, "a benchmark, not a study", BIG)
+p = "profiles/big-drum.ini"
+s = open(p).read()
+s = s.replace("radius = 0.1              ; m, 20 d_S (paper)",
+              "radius = 0.3              ; m, 60 d_S (3x the paper's)")
+s = s.replace("fill_height = 0.08          ; m above the drum bottom: 16 rows of small grains (440 per layer),\n"
+              "                            ; 8 rows of large ones (102 per layer); about 37 % filling once compacted",
+              "fill_height = 0.24          ; m above the drum bottom: 48 rows of small grains, 24 of large\n"
+              "                            ; ones (the paper's fill fraction of the radius)")
+open(p, "w").write(s)

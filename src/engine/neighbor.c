@@ -312,44 +312,70 @@ long tb_nlist_find(const tb_nlist *nl, int old, uint32_t a, uint32_t b, int *swa
   return -1;
 }
 
-int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *err) {
-  const size_t n = g->n;
-  /* 1. Morton sort and permutation of every grain array */
-  const double t0 = omp_get_wtime();
-  tb_cells_sort(c, n, g->x, g->y, g->z);
-  tb_grains_permute(g, c->perm);
-  nl->time_sort += omp_get_wtime() - t0;
-  const int keep = nl->state_width > 0 && nl->builds > 0;
-  if (keep) { /* the current list becomes the old one */
-    uint32_t *t = nl->old_start;
-    nl->old_start = nl->start;
-    nl->start = t;
-    uint32_t *tj = nl->old_j;
-    nl->old_j = nl->j;
-    nl->j = tj;
-    double *ts = nl->old_state;
-    nl->old_state = nl->state;
-    nl->state = ts;
-    size_t tc = nl->old_cap;
-    nl->old_cap = nl->cap_pairs;
-    nl->cap_pairs = tc;
+/* The current list becomes the old one (its state to be carried to the new list). */
+static void swap_lists(tb_nlist *nl) {
+  uint32_t *t = nl->old_start;
+  nl->old_start = nl->start;
+  nl->start = t;
+  uint32_t *tj = nl->old_j;
+  nl->old_j = nl->j;
+  nl->j = tj;
+  double *ts = nl->old_state;
+  nl->old_state = nl->state;
+  nl->state = ts;
+  size_t tc = nl->old_cap;
+  nl->old_cap = nl->cap_pairs;
+  nl->cap_pairs = tc;
+}
+
+/* A buffer per thread and a source record per layer for nth threads and nlay layers. */
+static int ensure_buffers(tb_nlist *nl, int nlay, int nth) {
+  if (nth <= nl->nbuf && nlay <= nl->nlayers) return 0;
+  uint32_t **nb = realloc(nl->buf, (size_t)nth * sizeof *nb);
+  size_t *nc = nb ? realloc(nl->buf_cap, (size_t)nth * sizeof *nc) : NULL;
+  size_t *ls = nc ? realloc(nl->layer_src, 3 * (size_t)nlay * sizeof *ls) : NULL;
+  if (nb) nl->buf = nb;
+  if (nc) nl->buf_cap = nc;
+  if (ls) nl->layer_src = ls, nl->nlayers = nlay;
+  if (!ls) return -1;
+  for (int t = nl->nbuf; t < nth; t++)
+    nl->buf[t] = NULL, nl->buf_cap[t] = 0;
+  if (nth > nl->nbuf) nl->nbuf = nth;
+  return 0;
+}
+
+/* The first grain i of a cell, and the end of what one candidate buffer serves from it: its cell,
+ * or its aligned 2 x 2 group of cells in the layer when the group holds few grains (large
+ * grains: ~2 per cell): one candidate buffer then serves the whole group, and filling it, not
+ * scanning it, is what costs there. ix and the cell rows [y0, y1] x [z0, z1] for cand_fill. */
+static uint32_t cell_group(const tb_cells *c, uint32_t i, int *ix, int *y0, int *y1, int *z0,
+                           int *z1) {
+  const uint32_t lin = c->gcell[i];
+  const int nx = c->n[0], ny = c->n[1];
+  *ix = (int)(lin % (uint32_t)nx);
+  const int iy = (int)(lin / (uint32_t)nx % (uint32_t)ny),
+            iz = (int)(lin / ((uint32_t)nx * (uint32_t)ny));
+  *y0 = *y1 = iy, *z0 = *z1 = iz;
+  uint32_t cell_end = c->start[c->rank_of_cell[lin] + 1];
+  const int gy0 = iy & ~1, gz0 = iz & ~1; /* the group: consecutive ranks, lowest first */
+  if (c->start[c->rank_of_cell[*ix + nx * (gy0 + ny * gz0)]] == i) { /* i is its first grain */
+    const int gy1 = gy0 + 1 < ny ? gy0 + 1 : gy0, gz1 = gz0 + 1 < c->n[2] ? gz0 + 1 : gz0;
+    uint32_t gend = cell_end;
+    for (int cz = gz0; cz <= gz1; cz++)
+      for (int cy = gy0; cy <= gy1; cy++) {
+        const uint32_t e = c->start[c->rank_of_cell[*ix + nx * (cy + ny * cz)] + 1];
+        gend = e > gend ? e : gend;
+      }
+    if (gend - i <= TB_GROUP_MAX) *y0 = gy0, *y1 = gy1, *z0 = gz0, *z1 = gz1, cell_end = gend;
   }
-  /* 2. one pass over the cell layers: thread buffers, then the layers copied into j in order */
-  const int nlay = c->n[0], nth = omp_get_max_threads();
-  if (nth > nl->nbuf || nlay > nl->nlayers) {
-    uint32_t **nb = realloc(nl->buf, (size_t)nth * sizeof *nb);
-    size_t *nc = nb ? realloc(nl->buf_cap, (size_t)nth * sizeof *nc) : NULL;
-    size_t *ls = nc ? realloc(nl->layer_src, 3 * (size_t)nlay * sizeof *ls) : NULL;
-    if (nb) nl->buf = nb;
-    if (nc) nl->buf_cap = nc;
-    if (ls) nl->layer_src = ls, nl->nlayers = nlay;
-    if (!ls)
-      return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
-    for (int t = nl->nbuf; t < nth; t++)
-      nl->buf[t] = NULL, nl->buf_cap[t] = 0;
-    if (nth > nl->nbuf) nl->nbuf = nth;
-  }
-  uint32_t *cnt = nl->start + 1;
+  return cell_end;
+}
+
+/* One pass over the cell layers (threads take whole layers): each grain's partners j > i into
+ * the thread's buffer, its count into cnt[i] (counted past the limit, stored up to it), and per
+ * layer where its partners lie. Returns 1 on out of memory. */
+static int scan_layers(tb_nlist *nl, const tb_cells *c, const tb_grains *g, uint32_t *cnt) {
+  const int nlay = c->n[0];
   const uint32_t limit = (uint32_t)nl->max_per_grain;
   int oom = 0;
 #pragma omp parallel reduction(+ : oom)
@@ -362,27 +388,8 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
       const size_t off = used;
       const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
       for (uint32_t i = i0; i < i1 && !oom;) {
-        /* one cell at a time, or its aligned 2 x 2 group of cells in the layer when the group
-         * holds few grains (large grains: ~2 per cell): one candidate buffer then serves the
-         * whole group, and filling it, not scanning it, is what costs there */
-        const uint32_t lin = c->gcell[i];
-        const int ix = (int)(lin % (uint32_t)c->n[0]),
-                  iy = (int)(lin / (uint32_t)c->n[0] % (uint32_t)c->n[1]),
-                  iz = (int)(lin / ((uint32_t)c->n[0] * (uint32_t)c->n[1]));
-        int y0 = iy, y1 = iy, z0 = iz, z1 = iz;
-        uint32_t cell_end = c->start[c->rank_of_cell[lin] + 1];
-        const int gy0 = iy & ~1, gz0 = iz & ~1; /* the group: consecutive ranks, lowest first */
-        const int nx = c->n[0], ny = c->n[1];
-        if (c->start[c->rank_of_cell[ix + nx * (gy0 + ny * gz0)]] == i) { /* i is its first grain */
-          const int gy1 = gy0 + 1 < ny ? gy0 + 1 : gy0, gz1 = gz0 + 1 < c->n[2] ? gz0 + 1 : gz0;
-          uint32_t gend = cell_end;
-          for (int cz = gz0; cz <= gz1; cz++)
-            for (int cy = gy0; cy <= gy1; cy++) {
-              const uint32_t e = c->start[c->rank_of_cell[ix + nx * (cy + ny * cz)] + 1];
-              gend = e > gend ? e : gend;
-            }
-          if (gend - i <= TB_GROUP_MAX) y0 = gy0, y1 = gy1, z0 = gz0, z1 = gz1, cell_end = gend;
-        }
+        int ix, y0, y1, z0, z1;
+        const uint32_t cell_end = cell_group(c, i, &ix, &y0, &y1, &z0, &z1);
         if (cand_fill(c, g, nl->skin, ix, y0, y1, z0, z1, i, cell_end, &cb)) {
           oom = 1;
           break;
@@ -406,21 +413,29 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
     }
     cand_free(&cb);
   }
-  if (oom)
-    return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
+  return oom != 0;
+}
+
+/* The grain with the most partners beyond the limit, named in the error; 0 if none. */
+static int check_capacity(const tb_nlist *nl, const tb_grains *g, const uint32_t *cnt, long step,
+                          tb_err *err) {
+  const uint32_t limit = (uint32_t)nl->max_per_grain;
   long worst = -1;
   uint32_t worst_count = 0;
-  for (size_t i = 0; i < n; i++)
+  for (size_t i = 0; i < g->n; i++)
     if (cnt[i] > limit && cnt[i] > worst_count) worst = (long)i, worst_count = cnt[i];
-  if (worst >= 0) {
-    tb_err_add(
-        err, TB_EXIT_GUARD,
-        "step %ld: grain %u at (%.4g, %.4g, %.4g) m has %u neighbours, more than "
-        "neighbor.max_neighbors = %d: grains are piling into each other (raise "
-        "time.steps_per_contact) or the capacity is too small (raise neighbor.max_neighbors)",
-        step, g->id[worst], g->x[worst], g->y[worst], g->z[worst], worst_count, nl->max_per_grain);
-    return -1;
-  }
+  if (worst < 0) return 0;
+  tb_err_add(err, TB_EXIT_GUARD,
+             "step %ld: grain %u at (%.4g, %.4g, %.4g) m has %u neighbours, more than "
+             "neighbor.max_neighbors = %d: grains are piling into each other (raise "
+             "time.steps_per_contact) or the capacity is too small (raise neighbor.max_neighbors)",
+             step, g->id[worst], g->x[worst], g->y[worst], g->z[worst], worst_count,
+             nl->max_per_grain);
+  return -1;
+}
+
+/* The row starts from the counts, and room for npairs partners, their state and first grains. */
+static int place_rows(tb_nlist *nl, size_t n, long step, tb_err *err) {
   nl->start[0] = 0;
   for (size_t i = 0; i < n; i++)
     nl->start[i + 1] += nl->start[i];
@@ -451,7 +466,12 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
     }
     nl->i = ni, nl->cap_i = cap;
   }
-  /* 3. the layers into place */
+  return 0;
+}
+
+/* Each layer's partners from its thread's buffer into place, and the pairs' first grains. */
+static void copy_layers(tb_nlist *nl, const tb_cells *c) {
+  const int nlay = c->n[0];
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < nlay; b++) {
     const size_t *src = nl->layer_src + 3 * b;
@@ -461,27 +481,47 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
       for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++)
         nl->i[k] = i;
   }
-  /* 4. carry per-contact state: new (i, j) was old (perm[i], perm[j]) */
+}
+
+/* Per-contact state carried from the old list: new (i, j) was old (perm[i], perm[j]); a pair in
+ * the other orientation negates its vector state; a new pair starts at zero. */
+static void carry_state(tb_nlist *nl, const uint32_t *perm, size_t n, int keep) {
   const int w = nl->state_width;
-  if (w > 0) {
-    const uint32_t *perm = c->perm;
+  if (w <= 0) return;
 #pragma omp parallel for schedule(dynamic, 256)
-    for (size_t i = 0; i < n; i++) {
-      for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++) {
-        double *s = nl->state + (size_t)k * w;
-        int swapped = 0;
-        long o = keep ? tb_nlist_find(nl, 1, perm[i], perm[nl->j[k]], &swapped) : -1;
-        if (o < 0) {
-          memset(s, 0, (size_t)w * sizeof(double));
-        } else {
-          const double *os = nl->old_state + (size_t)o * w;
-          const double sign = swapped ? -1.0 : 1.0; /* vector state changes sign with the order */
-          for (int q = 0; q < w; q++)
-            s[q] = sign * os[q];
-        }
+  for (size_t i = 0; i < n; i++) {
+    for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++) {
+      double *s = nl->state + (size_t)k * w;
+      int swapped = 0;
+      long o = keep ? tb_nlist_find(nl, 1, perm[i], perm[nl->j[k]], &swapped) : -1;
+      if (o < 0) {
+        memset(s, 0, (size_t)w * sizeof(double));
+      } else {
+        const double *os = nl->old_state + (size_t)o * w;
+        const double sign = swapped ? -1.0 : 1.0; /* vector state changes sign with the order */
+        for (int q = 0; q < w; q++)
+          s[q] = sign * os[q];
       }
     }
   }
+}
+
+int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *err) {
+  const size_t n = g->n;
+  /* 1. Morton sort and permutation of every grain array */
+  const double t0 = omp_get_wtime();
+  tb_cells_sort(c, n, g->x, g->y, g->z);
+  tb_grains_permute(g, c->perm);
+  nl->time_sort += omp_get_wtime() - t0;
+  const int keep = nl->state_width > 0 && nl->builds > 0;
+  if (keep) swap_lists(nl);
+  /* 2. one pass over the cell layers: thread buffers, then the layers copied into j in order */
+  if (ensure_buffers(nl, c->n[0], omp_get_max_threads()) || scan_layers(nl, c, g, nl->start + 1))
+    return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
+  if (check_capacity(nl, g, nl->start + 1, step, err) || place_rows(nl, n, step, err)) return -1;
+  /* 3. the layers into place; 4. the per-contact state carried */
+  copy_layers(nl, c);
+  carry_state(nl, c->perm, n, keep);
   /* 5. reference positions for the displacement criterion */
 #pragma omp parallel for schedule(static)
   for (size_t i = 0; i < n; i++) {

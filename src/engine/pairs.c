@@ -434,6 +434,151 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
     c->tjx[q] = rj * r.tx, c->tjy[q] = rj * r.ty, c->tjz[q] = rj * r.tz;                           \
     c->ratio[q] = delta / rs;                                                                      \
   }
+#if defined(__AVX512F__)
+/* The compositions of contact/parts.h in AVX-512 intrinsics, 8 contacts per vector: the same
+ * operations in the same order as the scalar parts (tests/test_contact_parts.c compares them bit
+ * for bit), the first grains' data by take_first, the partners' by gathers, the coefficients of
+ * each lane's species pair by permutes of 4-entry tables. HERTZ: the Hertz normal part (else the
+ * linear one); SPRING: the tangential spring (Mindlin's with HERTZ, else the constant one; else
+ * the dashpot). Inlined with constant flags: one loop per law. */
+static inline __attribute__((always_inline)) void
+general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict c, int m, double dt,
+               const int HERTZ, const int SPRING) {
+  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+  const __m512d sign = _mm512_castsi512_pd(_mm512_set1_epi64((long long)0x8000000000000000ULL));
+  const __m512d Lk = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 0)),
+                Lkh = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 4)),
+                Lgn = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 8)),
+                Lch = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 12)),
+                Lmu = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 16)),
+                Lgt = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 20)),
+                Lkt = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 24)),
+                Lkth = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 28)),
+                Lgts = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 32)),
+                Lgth = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 36));
+  const __m512d vdt = _mm512_set1_pd(dt);
+  const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
+  const double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
+  const double *restrict vx = g->vx, *restrict vy = g->vy, *restrict vz = g->vz;
+  const double *restrict wx = g->wx, *restrict wy = g->wy, *restrict wz = g->wz;
+  for (int q = 0; q < m; q += 8) {
+    const int nl = m - q >= 8 ? 8 : m - q;
+    const __mmask8 live = (__mmask8)((1u << nl) - 1);
+    const __m256i vi = _mm256_maskz_loadu_epi32(live, c->ki + q);
+    const __m256i vj = _mm256_maskz_loadu_epi32(live, c->kj + q);
+    const uint32_t base = (uint32_t)c->ki[q], last = (uint32_t)c->ki[q + nl - 1];
+    const int win = last - base < 8;
+    const __m512i off = _mm512_cvtepu32_epi64(_mm256_sub_epi32(vi, _mm256_set1_epi32((int)base)));
+    const __m512i t = _mm512_cvtepi32_epi64(_mm256_maskz_loadu_epi32(live, c->kt + q));
+#define LD(a)    _mm512_maskz_loadu_pd(live, (a) + q)
+#define GJ(a)    _mm512_mask_i32gather_pd(zero, live, vj, (a), 8)
+#define GI(a)    take_first((a), base, win, off, vi, live)
+#define TB(v)    _mm512_permutexvar_pd(t, (v))
+#define MUL      _mm512_mul_pd
+#define ADD      _mm512_add_pd
+#define SUB      _mm512_sub_pd
+#define NEG(v)   _mm512_xor_pd((v), sign)
+#define GT(a, b) _mm512_cmp_pd_mask((a), (b), _CMP_GT_OQ)
+    const __m512d ri = LD(c->kri), rj = LD(c->krj), rs = ADD(ri, rj);
+    const __m512d dist = _mm512_mask_blend_pd(live, one, _mm512_sqrt_pd(LD(c->kr2)));
+    const __m512d inv = _mm512_div_pd(one, dist), delta = SUB(rs, dist);
+    const __m512d nx = MUL(LD(c->kdx), inv), ny = MUL(LD(c->kdy), inv), nz = MUL(LD(c->kdz), inv);
+    const __m512d vrx = SUB(GI(px), GJ(px)), vry = SUB(GI(py), GJ(py)), vrz = SUB(GI(pz), GJ(pz));
+    const __m512d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, GJ(qx))),
+                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, GJ(qy))),
+                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, GJ(qz)));
+    /* the kinematics (tb_contact_kinematics) */
+    const __m512d sd = _mm512_sqrt_pd(delta); /* as the scalar part: dead lanes NaN, unused */
+    const __m512d qd = _mm512_sqrt_pd(sd);
+    const __m512d sx = SUB(vrx, SUB(MUL(cwy, nz), MUL(cwz, ny)));
+    const __m512d sy = SUB(vry, SUB(MUL(cwz, nx), MUL(cwx, nz)));
+    const __m512d sz = SUB(vrz, SUB(MUL(cwx, ny), MUL(cwy, nx)));
+    const __m512d vn = ADD(ADD(MUL(sx, nx), MUL(sy, ny)), MUL(sz, nz));
+    const __m512d vsx = SUB(sx, MUL(vn, nx)), vsy = SUB(sy, MUL(vn, ny)),
+                  vsz = SUB(sz, MUL(vn, nz));
+    /* the normal part, clamped: max(a, 0) is a > 0 ? a : 0 (0 for a NaN or -0) */
+    const __m512d fn =
+        HERTZ ? _mm512_max_pd(SUB(MUL(MUL(TB(Lkh), sd), delta), MUL(MUL(TB(Lch), qd), vn)), zero)
+              : _mm512_max_pd(SUB(MUL(TB(Lk), delta), MUL(TB(Lgn), vn)), zero);
+    const __m512d cap = MUL(TB(Lmu), fn);
+    __m512d ftx, fty, ftz;
+    if (!SPRING) { /* the dashpot */
+      const __m512d vs = _mm512_sqrt_pd(ADD(ADD(MUL(vsx, vsx), MUL(vsy, vsy)), MUL(vsz, vsz)));
+      const __m512d visc = MUL(TB(Lgt), vs);
+      const __mmask8 moving = GT(vs, zero);
+      const __m512d fovs = _mm512_maskz_div_pd(moving, _mm512_min_pd(visc, cap),
+                                               _mm512_mask_blend_pd(moving, one, vs));
+      ftx = MUL(NEG(fovs), vsx), fty = MUL(NEG(fovs), vsy), ftz = MUL(NEG(fovs), vsz);
+    } else { /* the spring: Mindlin's with Hertz, else the constant one */
+      const __m512d kt = HERTZ ? MUL(TB(Lkth), sd) : TB(Lkt);
+      const __m512d gt = HERTZ ? MUL(TB(Lgth), qd) : TB(Lgts);
+      const __m512d hx = LD(c->hx), hy = LD(c->hy), hz = LD(c->hz);
+      const __m512d xn = ADD(ADD(MUL(hx, nx), MUL(hy, ny)), MUL(hz, nz));
+      const __m512d old2 = ADD(ADD(MUL(hx, hx), MUL(hy, hy)), MUL(hz, hz));
+      __m512d ex = SUB(hx, MUL(xn, nx)), ey = SUB(hy, MUL(xn, ny)), ez = SUB(hz, MUL(xn, nz));
+      const __m512d new2 = ADD(ADD(MUL(ex, ex), MUL(ey, ey)), MUL(ez, ez));
+      const __mmask8 turn = GT(new2, zero) & _mm512_cmp_pd_mask(new2, old2, _CMP_NEQ_UQ);
+      const __m512d r = _mm512_mask_blend_pd(
+          turn, one,
+          _mm512_sqrt_pd(_mm512_div_pd(old2, _mm512_mask_blend_pd(GT(new2, zero), one, new2))));
+      ex = MUL(ex, r), ey = MUL(ey, r), ez = MUL(ez, r);
+      const __m512d ur_x = SUB(GI(vx), GJ(vx)), ur_y = SUB(GI(vy), GJ(vy)),
+                    ur_z = SUB(GI(vz), GJ(vz));
+      const __m512d uwx = ADD(MUL(ri, GI(wx)), MUL(rj, GJ(wx))),
+                    uwy = ADD(MUL(ri, GI(wy)), MUL(rj, GJ(wy))),
+                    uwz = ADD(MUL(ri, GI(wz)), MUL(rj, GJ(wz)));
+      const __m512d ux = SUB(ur_x, SUB(MUL(uwy, nz), MUL(uwz, ny)));
+      const __m512d uy = SUB(ur_y, SUB(MUL(uwz, nx), MUL(uwx, nz)));
+      const __m512d uz = SUB(ur_z, SUB(MUL(uwx, ny), MUL(uwy, nx)));
+      const __m512d un = ADD(ADD(MUL(ux, nx), MUL(uy, ny)), MUL(uz, nz));
+      ex = ADD(ex, MUL(vdt, SUB(ux, MUL(un, nx))));
+      ey = ADD(ey, MUL(vdt, SUB(uy, MUL(un, ny))));
+      ez = ADD(ez, MUL(vdt, SUB(uz, MUL(un, nz))));
+      const __m512d nkt = NEG(kt);
+      ftx = SUB(MUL(nkt, ex), MUL(gt, vsx));
+      fty = SUB(MUL(nkt, ey), MUL(gt, vsy));
+      ftz = SUB(MUL(nkt, ez), MUL(gt, vsz));
+      const __m512d f2 = ADD(ADD(MUL(ftx, ftx), MUL(fty, fty)), MUL(ftz, ftz));
+      const __m512d c2 = MUL(cap, cap);
+      const __mmask8 slide = GT(f2, c2);
+      const __m512d qq = _mm512_mask_blend_pd(
+          slide, one, _mm512_div_pd(cap, _mm512_sqrt_pd(_mm512_mask_blend_pd(slide, one, f2))));
+      ftx = MUL(ftx, qq), fty = MUL(fty, qq), ftz = MUL(ftz, qq);
+      const __mmask8 pos = GT(kt, zero);
+      const __m512d ik = _mm512_maskz_div_pd(pos, one, _mm512_mask_blend_pd(pos, one, kt));
+      const __m512d ox = _mm512_mask_blend_pd(slide, ex, MUL(NEG(ADD(ftx, MUL(gt, vsx))), ik));
+      const __m512d oy = _mm512_mask_blend_pd(slide, ey, MUL(NEG(ADD(fty, MUL(gt, vsy))), ik));
+      const __m512d oz = _mm512_mask_blend_pd(slide, ez, MUL(NEG(ADD(ftz, MUL(gt, vsz))), ik));
+      _mm512_mask_storeu_pd(c->hx + q, live, ox);
+      _mm512_mask_storeu_pd(c->hy + q, live, oy);
+      _mm512_mask_storeu_pd(c->hz + q, live, oz);
+    }
+    _mm512_storeu_pd(c->fx + q, ADD(MUL(fn, nx), ftx));
+    _mm512_storeu_pd(c->fy + q, ADD(MUL(fn, ny), fty));
+    _mm512_storeu_pd(c->fz + q, ADD(MUL(fn, nz), ftz));
+    const __m512d tx = SUB(MUL(fty, nz), MUL(ftz, ny));
+    const __m512d ty = SUB(MUL(ftz, nx), MUL(ftx, nz));
+    const __m512d tz = SUB(MUL(ftx, ny), MUL(fty, nx));
+    _mm512_storeu_pd(c->tix + q, MUL(ri, tx));
+    _mm512_storeu_pd(c->tiy + q, MUL(ri, ty));
+    _mm512_storeu_pd(c->tiz + q, MUL(ri, tz));
+    _mm512_storeu_pd(c->tjx + q, MUL(rj, tx));
+    _mm512_storeu_pd(c->tjy + q, MUL(rj, ty));
+    _mm512_storeu_pd(c->tjz + q, MUL(rj, tz));
+    _mm512_storeu_pd(c->ratio + q, _mm512_div_pd(delta, rs));
+#undef LD
+#undef GJ
+#undef GI
+#undef TB
+#undef MUL
+#undef ADD
+#undef SUB
+#undef NEG
+#undef GT
+  }
+}
+#endif
+
 __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
                                                     tb_grains *restrict g, chunk *restrict c,
                                                     const uint32_t *restrict ci,
@@ -457,24 +602,49 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
       const double *x = st + 3 * (size_t)c->kk[q];
       c->hx[q] = x[0], c->hy[q] = x[1], c->hz[q] = x[2];
     }
-  switch (K->law) {
-  case TB_LAW_LINEAR_SPRING:
-#pragma omp simd
-    GENERAL_CONTACT(tb_law_linear_spring, 1)
-    break;
-  case TB_LAW_HERTZ_MINDLIN:
-#pragma omp simd
-    GENERAL_CONTACT(tb_law_hertz_mindlin, 1)
-    break;
-  case TB_LAW_HERTZ_DASHPOT:
-#pragma omp simd
-    GENERAL_CONTACT(tb_law_hertz_dashpot, 0)
-    break;
-  default: /* the paper's law in its composed form (its fast path is chunk_run) */
-#pragma omp simd
-    GENERAL_CONTACT(tb_law_linear_dashpot, 0)
-    break;
+#if defined(__AVX512F__)
+  { /* the coefficient tables, 4 entries each, in the kernel's order */
+    double T[40];
+    for (int a = 0; a < 4; a++)
+      T[a] = Lk[a], T[4 + a] = Lkh[a], T[8 + a] = Lgn[a], T[12 + a] = Lch[a], T[16 + a] = Lmu[a],
+      T[20 + a] = Lgt[a], T[24 + a] = Lkt[a], T[28 + a] = Lkth[a], T[32 + a] = Lgts[a],
+      T[36 + a] = Lgth[a];
+    switch (K->law) {
+    case TB_LAW_LINEAR_SPRING:
+      general_avx512(T, g, c, m, dt, 0, 1);
+      break;
+    case TB_LAW_HERTZ_MINDLIN:
+      general_avx512(T, g, c, m, dt, 1, 1);
+      break;
+    case TB_LAW_HERTZ_DASHPOT:
+      general_avx512(T, g, c, m, dt, 1, 0);
+      break;
+    default:
+      general_avx512(T, g, c, m, dt, 0, 0);
+      break;
+    }
   }
+  (void)dt;
+  if (0)
+#endif
+    switch (K->law) {
+    case TB_LAW_LINEAR_SPRING:
+#pragma omp simd
+      GENERAL_CONTACT(tb_law_linear_spring, 1)
+      break;
+    case TB_LAW_HERTZ_MINDLIN:
+#pragma omp simd
+      GENERAL_CONTACT(tb_law_hertz_mindlin, 1)
+      break;
+    case TB_LAW_HERTZ_DASHPOT:
+#pragma omp simd
+      GENERAL_CONTACT(tb_law_hertz_dashpot, 0)
+      break;
+    default: /* the paper's law in its composed form (its fast path is chunk_run) */
+#pragma omp simd
+      GENERAL_CONTACT(tb_law_linear_dashpot, 0)
+      break;
+    }
   if (st)
     for (int q = 0; q < m; q++) {
       double *x = st + 3 * (size_t)c->kk[q];

@@ -7,7 +7,9 @@
 # the tangential dashpot is explicit in both, tumble's default).
 # With HM=1 both run Hertz-Mindlin instead (tumble: --set contact.normal=hertz
 # --set contact.tangential=spring; LAMMPS: bench/in.drum-hm.lmp, hertz/material + mindlin).
-# usage: [HM=1] bench/lammps_compare.sh [TUMBLE] [PROFILE] [STEPS] [REPEAT]
+# SETTLE=R settles the bed R rotations instead of tumble bench's 1 (a big drum: R = 0.05 is a
+# dense bed still collapsing from the grid, the same for both codes; say so beside its numbers).
+# usage: [HM=1] [SETTLE=R] bench/lammps_compare.sh [TUMBLE] [PROFILE] [STEPS] [REPEAT]
 #   e.g. bench/lammps_compare.sh build-perf/tumble profiles/pulse-L60.ini 2000 5
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
@@ -16,6 +18,7 @@ PROFILE=${2:-profiles/pulse-L60.ini}
 STEPS=${3:-2000}
 REPEAT=${4:-5}
 HM=${HM:-0}
+SETTLE_OPT=""; [ -n "${SETTLE:-}" ] && SETTLE_OPT="--settle $SETTLE"
 LAW=""; LMPIN="$here/in.drum.lmp"
 if [ "$HM" = 1 ]; then
   LAW="--set contact.normal=hertz --set contact.tangential=spring"; LMPIN="$here/in.drum-hm.lmp"
@@ -29,7 +32,7 @@ echo "# LAMMPS: $("$LMP" -h | grep -m1 'Large-scale' | sed 's/.*Simulator - //')
 # 1. the settled bed (tumble settles it, or reads its cache) written for LAMMPS
 echo "# law: $([ "$HM" = 1 ] && echo "Hertz-Mindlin ($LAW; LAMMPS $LMPIN)" || echo "the paper's (LAMMPS $LMPIN)")"
 # shellcheck disable=SC2086
-"$TUMBLE" bench "$PROFILE" $LAW --threads 1 --steps 10 --repeat 1 --write-lammps "$work/bed.data" \
+"$TUMBLE" bench "$PROFILE" $LAW $SETTLE_OPT --threads 1 --steps 10 --repeat 1 --write-lammps "$work/bed.data" \
   > /dev/null 2> "$work/tumble.err"
 # 2. interleaved, so that both codes see the same load on a shared machine: per repeat, tumble on
 #    np threads then LAMMPS on np ranks (processor grid cut along the drum axis: 2x1x1 is the fast one)
@@ -37,7 +40,7 @@ ROOT=""; [ "$(id -u)" = 0 ] && ROOT="--allow-run-as-root"
 for r in $(seq "$REPEAT"); do
   for np in 1 2; do
     # shellcheck disable=SC2086
-    "$TUMBLE" bench "$PROFILE" $LAW --threads "$np" --steps "$STEPS" --repeat 1 --bind cores \
+    "$TUMBLE" bench "$PROFILE" $LAW $SETTLE_OPT --threads "$np" --steps "$STEPS" --repeat 1 --bind cores \
       --json "$work/tumble.$np.$r.json" > "$work/tumble.$np.$r.txt" 2>> "$work/tumble.err"
     mpirun $ROOT --oversubscribe -np "$np" --bind-to core "$LMP" -in "$LMPIN" -var here "$here" \
       -var data "$work/bed.data" -var px "$np" -var warm 100 -var steps "$STEPS" \

@@ -356,7 +356,8 @@ static void json_header(FILE *js, const bench_opts *o, const tb_sim *s, const tb
   fprintf(js, "},\n  \"runs\": [\n");
 }
 
-static void json_row(FILE *js, const bench_row *w, int threads, const char *pins, int last) {
+static void json_row(FILE *js, const bench_row *w, int threads, long steps, const char *pins,
+                     int last) {
   const run_stat *m = w->mid;
   const double *ph = m->phase;
   fprintf(js,
@@ -364,9 +365,11 @@ static void json_row(FILE *js, const bench_row *w, int threads, const char *pins
           "\"pss_per_core_median\": %.6g, \"efficiency\": %.4f, \"phase_s_per_step\": "
           "{\"forces\": %.6g, \"walls\": %.6g, \"neighbours\": %.6g, \"sort\": %.6g, "
           "\"integration\": %.6g}, \"neighbours_per_grain\": %.4g, "
-          "\"contacts_per_grain\": %.4g, \"pinning\": \"%s\", \"per_thread\": [",
+          "\"contacts_per_grain\": %.4g, \"steps_per_build\": %.4g, \"pinning\": \"%s\", "
+          "\"per_thread\": [",
           threads, w->med, w->min, w->max, w->per_core, isnan(w->eff) ? -1.0 : w->eff, ph[0], ph[1],
-          ph[2], ph[3], ph[4], m->npair, m->ncontact, pins);
+          ph[2], ph[3], ph[4], m->npair, m->ncontact,
+          m->builds > 0 ? (double)steps / (double)m->builds : -1.0, pins);
   for (int t = 0; t < threads && t < 64; t++) /* the run nearest the median */
     fprintf(js,
             "%s{\"busy_s_per_step\": %.6g, \"wait_s_per_step\": %.6g, \"blocks\": [%d, %d], "
@@ -389,7 +392,7 @@ static void report(const bench_opts *o, const tb_sim *s, const tb_params *p, lon
     const bench_row w =
         summarise(&rs[k * o->repeat], o->repeat, o->threads[k], topo->cores, &med1, v);
     print_row(&w, o->threads[k], pins[k], bpg);
-    if (js) json_row(js, &w, o->threads[k], pins[k], k + 1 == o->nthr);
+    if (js) json_row(js, &w, o->threads[k], o->steps, pins[k], k + 1 == o->nthr);
   }
   printf(
       "# Mps/s: million particle-steps/s; per core: median / min(threads, cores); eff: median / "

@@ -279,12 +279,10 @@ static void progress_line(const tb_drive_progress *pr, void *ctx) {
 
 /* The drive under SIGINT and SIGTERM handlers that raise its stop flag; then the analysis
  * thread stopped and the output closed (their errors into sum->end_err). */
-static int drive(tb_drive *d, tb_insitu *ins, tb_output *out, double period, tb_drive_summary *sum,
+static int drive(tb_drive *d, progress *g, tb_insitu *ins, tb_output *out, tb_drive_summary *sum,
                  tb_err *err) {
-  progress g = {isatty(fileno(stderr)), 0, 0, period};
-  g.interval = g.tty ? 0.5 : d->sim->p.progress_interval;
   d->progress = progress_line;
-  d->progress_ctx = &g;
+  d->progress_ctx = g;
   struct sigaction sa, old_int, old_term;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_signal;
@@ -292,7 +290,7 @@ static int drive(tb_drive *d, tb_insitu *ins, tb_output *out, double period, tb_
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
   const int rc = tb_run_drive(d, sum, err);
-  if (g.tty && rc == 0) fprintf(stderr, "\n");
+  if (g->tty && rc == 0) fprintf(stderr, "\n");
   tb_insitu_stop(ins, &sum->end_err);
   tb_output_close(out, &sum->end_err);
   sigaction(SIGINT, &old_int, NULL);
@@ -399,7 +397,9 @@ static int run_sim(run_setup *r, tb_sim *s, tb_insitu *ins, tb_output *out) {
       tb_output_close(out, &err);
     } else {
       tb_drive_summary sum;
-      const int drive_rc = drive(&d, ins, out, period, &sum, &err);
+      progress g = {isatty(fileno(stderr)), 0, 0, period}; /* lives as long as d */
+      g.interval = g.tty ? 0.5 : s->p.progress_interval;
+      const int drive_rc = drive(&d, &g, ins, out, &sum, &err);
       rc = report_stop(r, s, drive_rc, &sum, &err);
       print_summary(r, s, ins, out, d.analysis, period, &sum);
     }

@@ -86,10 +86,12 @@ double tb_collapse_quality(const tb_profiles *p, int k0, int k1, double alpha, d
   return den > 0 ? num / den : NAN;
 }
 
-double tb_collapse_alpha(const tb_profiles *p, int k0, int k1, double t0, double lo, double hi,
-                         double *quality) {
+/* The best collapse exponent at a fixed t0: a scan in steps of `step`, then golden section on
+ * [best - step, best + step]. */
+static double collapse_alpha_step(const tb_profiles *p, int k0, int k1, double t0, double lo,
+                                  double hi, double step, double *quality) {
   double best = NAN, qbest = INFINITY;
-  for (double a = lo; a <= hi + 1e-12; a += 0.01) {
+  for (double a = lo; a <= hi + 1e-12; a += step) {
     const double q = tb_collapse_quality(p, k0, k1, a, t0, 0);
     if (q < qbest) qbest = q, best = a;
   }
@@ -97,9 +99,8 @@ double tb_collapse_alpha(const tb_profiles *p, int k0, int k1, double t0, double
     if (quality) *quality = NAN;
     return NAN;
   }
-  /* golden section on [best - 0.01, best + 0.01] */
   const double g = 0.5 * (sqrt(5.0) - 1);
-  double a = best - 0.01, b = best + 0.01;
+  double a = best - step, b = best + step;
   double c = b - g * (b - a), d = a + g * (b - a);
   double fc = tb_collapse_quality(p, k0, k1, c, t0, 0), fd = tb_collapse_quality(p, k0, k1, d, t0, 0);
   for (int it = 0; it < 30; it++) {
@@ -114,25 +115,34 @@ double tb_collapse_alpha(const tb_profiles *p, int k0, int k1, double t0, double
   return best;
 }
 
+double tb_collapse_alpha(const tb_profiles *p, int k0, int k1, double t0, double lo, double hi,
+                         double *quality) {
+  return collapse_alpha_step(p, k0, k1, t0, lo, hi, 0.01, quality);
+}
+
+/* The best alpha at each t0 of the grid (the t0 values in parallel: each is a whole collapse
+ * search; the choice below runs in the grid's order, so the result is the serial one). */
+static void alpha_grid(const tb_profiles *p, int k0, int k1, double lo, double hi, int n,
+                       double *a, double *q) {
+#pragma omp parallel for schedule(dynamic)
+  for (int i = 0; i <= n; i++)
+    a[i] = tb_collapse_alpha(p, k0, k1, lo + (hi - lo) * i / n, 0.05, 1.5, &q[i]);
+}
+
 double tb_collapse_alpha_t0(const tb_profiles *p, int k0, int k1, double t0_max, double *t0,
                             double *quality) {
   double best_a = NAN, best_t = 0, qbest = INFINITY;
-  const int nt0 = 40;
-  for (int i = 0; i <= nt0; i++) {
-    const double tt = t0_max * i / nt0;
-    double q;
-    const double a = tb_collapse_alpha(p, k0, k1, tt, 0.05, 1.5, &q);
-    if (q < qbest) qbest = q, best_a = a, best_t = tt;
-  }
+  enum { nt0 = 40, nref = 20 };
+  double a[nt0 + 1], q[nt0 + 1];
+  alpha_grid(p, k0, k1, 0, t0_max, nt0, a, q);
+  for (int i = 0; i <= nt0; i++)
+    if (q[i] < qbest) qbest = q[i], best_a = a[i], best_t = t0_max * i / nt0;
   /* refine t0 around the best grid value */
   double lo = best_t - t0_max / nt0, hi = best_t + t0_max / nt0;
   if (lo < 0) lo = 0;
-  for (int i = 0; i <= 20; i++) {
-    const double tt = lo + (hi - lo) * i / 20;
-    double q;
-    const double a = tb_collapse_alpha(p, k0, k1, tt, 0.05, 1.5, &q);
-    if (q < qbest) qbest = q, best_a = a, best_t = tt;
-  }
+  alpha_grid(p, k0, k1, lo, hi, nref, a, q);
+  for (int i = 0; i <= nref; i++)
+    if (q[i] < qbest) qbest = q[i], best_a = a[i], best_t = lo + (hi - lo) * i / nref;
   if (t0) *t0 = best_t;
   if (quality) *quality = qbest;
   return best_a;
@@ -280,24 +290,29 @@ int tb_flux_diffusivity(const tb_profiles *p, int k0, int k1, int lag, double cs
   double best_m = 0, best_ss = INFINITY, best_D = NAN, ss0 = NAN, D0c = NAN, sjj = 0;
   for (size_t i = 0; i < np; i++)
     sjj += J[i] * J[i];
+  /* C^m G as exp(m ln C) G, and the residual sum of squares of J + D C^m G from the sums:
+   * sum (J + D g)^2 = sjj + 2 D sjg + D^2 sgg (one pass per exponent) */
+  double *lc = malloc((np ? np : 1) * sizeof *lc);
+  if (!lc) {
+    free(J), free(G), free(C);
+    return -1;
+  }
+  for (size_t i = 0; i < np; i++)
+    lc[i] = log(C[i]);
   for (int im = -100; im <= 300; im++) {
     const double m = im * 0.01;
     double sgg = 0, sjg = 0;
     for (size_t i = 0; i < np; i++) {
-      const double g = pow(C[i], m) * G[i];
+      const double g = exp(m * lc[i]) * G[i];
       sgg += g * g, sjg += J[i] * g;
     }
     if (!(sgg > 0)) continue;
     const double D = -sjg / sgg;
-    double ss = 0;
-    for (size_t i = 0; i < np; i++) {
-      const double r = J[i] + D * pow(C[i], m) * G[i];
-      ss += r * r;
-    }
+    const double ss = fmax(0.0, sjj + 2 * D * sjg + D * D * sgg);
     if (im == 0) ss0 = ss, D0c = D;
     if (ss < best_ss) best_ss = ss, best_m = m, best_D = D;
   }
-  free(J), free(G), free(C);
+  free(J), free(G), free(C), free(lc);
   if (D0) *D0 = best_D;
   if (m_out) *m_out = best_m;
   if (D_const) *D_const = D0c;

@@ -25,6 +25,7 @@ analyze L60-early "--window 2:20" "${L60[@]}"
 analyze L60-late "--window 25:50" "${L60[@]}"
 analyze L150 "" results/pulse-L150/*.h5
 # pulse-L420: one window that every realisation covers (the shortest run's end)
+# (a realisation that has not reached the window's end is left out, and named, by analyze)
 L420=(results/pulse-L420/s1.h5 results/pulse-L420/seed*.h5)
 analyze L420 "--window 3:26" "${L420[@]}"
 analyze L420-long "" results/pulse-L420/seed*.h5

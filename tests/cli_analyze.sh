@@ -31,6 +31,12 @@ grep -Eq '^  drift: <x - x0> at the window.s end' <<< "$out" || fail "drift: $ou
 out2=$("$T" analyze "$D/demo.h5" --window 1:2.5) || fail "--window 1:2.5"
 grep -q "window 1.0-2.5 rotations" <<< "$out2" || fail "--window not applied: $out2"
 "$T" analyze "$D/demo.h5" --window 2:1 2>/dev/null; [ $? -eq 2 ] || fail "--window 2:1 not refused"
+# a run that ends before --window's end is left out of the pool, by name; if all do, exit 2
+"$T" run "$P" --rotations 2 -o "$D/short.h5" --threads 1 --set output.snapshot_interval=0 >/dev/null 2>&1 || fail "short run"
+out3=$("$T" analyze "$D/demo.h5" "$D/short.h5" --window 1:2.5 2>"$D/e5") || fail "--window with a short run: $(cat "$D/e5")"
+grep -q "short.h5 ends at 2.0 rotations, before --window's end (2.5): left out" "$D/e5" || fail "short run not named: $(cat "$D/e5")"
+grep -q "1 realisation ==" <<< "$out3" && ! grep -q "short.h5:" <<< "$out3" || fail "short run pooled: $out3"
+"$T" analyze "$D/short.h5" --window 1:2.5 >/dev/null 2>"$D/e6"; [ $? -eq 2 ] && grep -q "every file ends before" "$D/e6" || fail "all short: $(cat "$D/e6")"
 if /usr/bin/python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); g = j["groups"][0]; assert g["pooled"]["D"]["mean"] > 0 and g["pooled"]["alpha_v"]["measurable"] is False and g["verdict"]["kind"] == "not measurable"' "$D/a.json"; then :; else fail "JSON"; fi
 if /usr/bin/python3 -c 'import matplotlib, h5py' 2>/dev/null; then
   "$T" analyze "$D/demo.h5" --plots "$D/fig" > "$D/p.log" || fail "plots: $(tail -3 "$D/p.log")"

@@ -217,6 +217,7 @@ static void usage(FILE *f) {
       "  with the standard error between them; a single run's errors come from blocks.\n"
       "  --json FILE   every number and the theory curves (default DIR/analysis.json)\n"
       "  --window A:B  fit over rotations A to B instead of the window chosen from the data\n"
+      "                (a run that ends before B is left out of the pool, and named)\n"
       "  --plots DIR   PNG figures (python3 with matplotlib and h5py: "
       "%s/scripts/analyze_plots.py)\n",
       TUMBLE_SOURCE_DIR);
@@ -280,19 +281,40 @@ static void free_analysis(analysis *A) {
 
 /* Read and analyse each file (stopping at the first that fails), and give it its group. */
 static int read_runs(analysis *A, const analyze_opts *o, tb_err *err) {
-  A->nf = o->nf, A->quiet = o->quiet;
-  A->runs = calloc((size_t)A->nf, sizeof *A->runs);
-  A->res = calloc((size_t)A->nf, sizeof *A->res);
-  A->group = calloc((size_t)A->nf, sizeof *A->group);
-  for (int i = 0; i < A->nf; i++) {
-    if (tb_run_read(&A->runs[i], o->files[i], err) ||
+  A->quiet = o->quiet;
+  A->runs = calloc((size_t)o->nf, sizeof *A->runs);
+  A->res = calloc((size_t)o->nf, sizeof *A->res);
+  A->group = calloc((size_t)o->nf, sizeof *A->group);
+  const int want_b = isfinite(o->window.window_b);
+  int left_out = 0;
+  A->nf = 0;
+  for (int f = 0; f < o->nf; f++) {
+    const int i = A->nf++;
+    if (tb_run_read(&A->runs[i], o->files[f], err) ||
         tb_run_analyze(&A->runs[i], &o->window, &A->res[i], err))
       break;
+    /* --window A:B pools like with like: a run that ends before B (by more than a sample) would
+     * pool a shorter window; it is left out, and said so */
+    const tb_run *r = &A->runs[i];
+    const double dts = r->nt > 1 ? r->t[r->nt - 1] - r->t[r->nt - 2] : 0;
+    if (want_b && A->res[i].t_b < o->window.window_b * r->period - 1.01 * dts) {
+      fprintf(stderr,
+              "tumble analyze: %s ends at %.1f rotations, before --window's end (%.4g): left "
+              "out, so that every pooled run covers the same window\n",
+              r->path, r->rot[r->nt - 1], o->window.window_b);
+      tb_run_free(&A->runs[i]), tb_run_result_free(&A->res[i]);
+      memset(&A->runs[i], 0, sizeof A->runs[i]), memset(&A->res[i], 0, sizeof A->res[i]);
+      A->nf--, left_out++;
+      continue;
+    }
     A->group[i] = -1;
     for (int j = 0; j < i; j++)
       if (same_group(&A->runs[i], &A->runs[j])) A->group[i] = A->group[j];
     if (A->group[i] < 0) A->group[i] = A->ng++;
   }
+  if (!err->count && A->nf == 0 && left_out)
+    tb_err_add(err, TB_EXIT_INPUT, "every file ends before --window's end (%.4g rotations)",
+               o->window.window_b);
   return err->count ? -1 : 0;
 }
 

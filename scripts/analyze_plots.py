@@ -7,6 +7,7 @@ with h5py, SWMR, so a file still being written works). Prints the path of every 
 """
 import argparse
 import json
+import math
 import os
 import sys
 
@@ -20,6 +21,13 @@ try:
 except ImportError as e:  # pragma: no cover
     sys.exit(f"analyze_plots.py: {e} (Debian: apt-get install python3-matplotlib python3-h5py)")
 
+
+
+def fmt(v, spec):
+    """v formatted, or 'n/a' where the analysis wrote null (not measurable)."""
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "n/a"
+    return format(v, spec)
 
 def open_h5(path):
     try:
@@ -105,7 +113,7 @@ def pulse_figures(first, prof, save):
         ax.plot(x / first["length"], pt["c"], "-", color=col, lw=1)
     ax.set_xlabel("x / L")
     ax.set_ylabel("c (1/m), small grains")
-    ax.set_title(f"profiles of {label(first)}; lines: confined law, D = {first['D_confined']:.3g}")
+    ax.set_title(f"profiles of {label(first)}; lines: confined law, D = {fmt(first['D_confined'], '.3g')}")
     ax.legend(fontsize=7)
     save(fig, "profiles.png")
     # 2. the collapse at 1/2 and 1/3, linear and semilog (Fig. 5)
@@ -122,12 +130,12 @@ def pulse_figures(first, prof, save):
                 axx.set_yscale("log")
                 axx.set_ylim(bottom=max(1e-3, axx.get_ylim()[0]))
             axx.set_title(f"alpha = {alpha:.3g}, {'semilog' if log else 'linear'}, "
-                          f"q = {first['q_log' if log else 'q_lin'][col]:.3g}", fontsize=9)
+                          f"q = {fmt(first['q_log' if log else 'q_lin'][col], '.3g')}", fontsize=9)
             axx.set_xlabel(f"x / t^{alpha:.2g}")
     axs[0, 0].legend(fontsize=6, title="rotations")
-    fig.suptitle(f"{label(first)}: best alpha {first['alpha']:.3f} (window "
-                 f"{first['t_a_rotations']:.0f}-{first['t_b_rotations']:.0f} rot, variance x"
-                 f"{first['var_growth']:.2f})", fontsize=9)
+    fig.suptitle(f"{label(first)}: best alpha {fmt(first['alpha'], '.3f')} (window "
+                 f"{fmt(first['t_a_rotations'], '.0f')}-{fmt(first['t_b_rotations'], '.0f')} rot, variance x"
+                 f"{fmt(first['var_growth'], '.2f')})", fontsize=9)
     fig.tight_layout()
     save(fig, "collapse.png")
     # 9. the camera's view and the shadow against the true profile
@@ -238,7 +246,7 @@ def mean_figures(runs, groups, P, J, save):
         x, c, *_ = P[i]
         n = len(c)
         ax.plot(x / r["length"], c[n - max(n // 10, 1):].mean(axis=0) * r["L_eff"], "-o", ms=2,
-                lw=1, label=f"{label(r)} ({r['rotations']:.0f} rot)")
+                lw=1, label=f"{label(r)} ({fmt(r['rotations'], '.0f')} rot)")
     ax.axhline(1, color="grey", ls=":")
     ax.set_xlabel("x / L")
     ax.set_ylabel("c L (1 = uniform)")
@@ -252,8 +260,8 @@ def mean_figures(runs, groups, P, J, save):
         n = min(len(r["t"]) for r in rs)
         m = np.mean([np.array(r["msd"][:n], dtype=float) for r in rs], axis=0)
         ax.plot(np.array(rs[0]["rot"][:n]), m, lw=1.2,
-                label=f"{G['kind']} {G['species']} L={G['length']:.3g} m "
-                      f"(D = {G['pooled']['D']['mean']:.3g}, {G['realisations']} runs)")
+                label=f"{G['kind']} {G['species']} L={fmt(G['length'], '.3g')} m "
+                      f"(D = {fmt(G['pooled']['D']['mean'], '.3g')}, {G['realisations']} runs)")
     ax.set_xlabel("rotations")
     ax.set_ylabel("<(x - x0)^2> (m^2)")
     ax.legend(fontsize=6)
@@ -337,10 +345,10 @@ def mean_figures(runs, groups, P, J, save):
         cc = np.logspace(np.log10(lo), np.log10(hi), 50)
         if r.get("Dc_D0") is not None and r.get("Dc_m") is not None:
             ax.plot(cc, r["Dc_D0"] * cc ** r["Dc_m"], "k--", lw=1,
-                    label=f"fit D0 (cL)^m, m = {r['Dc_m']:.2f}")
-        ax.axhline(r["D"], color="C3", ls=":", label=f"MSD slope D = {r['D']:.3g}")
+                    label=f"fit D0 (cL)^m, m = {fmt(r['Dc_m'], '.2f')}")
+        ax.axhline(r["D"], color="C3", ls=":", label=f"MSD slope D = {fmt(r['D'], '.3g')}")
         if r.get("D_profile") is not None:
-            ax.axhline(r["D_profile"], color="C4", ls="-.", label=f"profile variance D = {r['D_profile']:.3g}")
+            ax.axhline(r["D_profile"], color="C4", ls="-.", label=f"profile variance D = {fmt(r['D_profile'], '.3g')}")
         ax.set_xscale("log")
         ax.set_xlabel("c L (1 = uniform)")
         ax.set_ylabel("D (m^2/s)")

@@ -143,7 +143,7 @@ static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q
   }
   if ((strncmp(name, "alpha", 5) == 0 || strcmp(name, "t0") == 0) && !variance &&
       strcmp(r->kind, "pulse") == 0) {
-    if (!isfinite(o->t_s)) {
+    if (!isfinite(o->t_s) || !isfinite(o->collapse_growth)) {
       snprintf(buf, len,
                "the profiles never reach 4x their initial variance within the window: "
                "not yet self-similar, so no collapse applies");

@@ -464,9 +464,19 @@ static void print_drift_verdict(const tb_run *r0, const tb_verdict *verdict,
 /* beta_c pooled, against 1 (normal diffusion) and 2/3 (x ~ t^1/3) */
 static void print_beta_c(const analysis *A, int g) {
   double bv[256];
-  int nb = 0;
+  int nb = 0, q = 0;
+  while (q < NPOOLED && strcmp(POOLED[q].name, "beta_c") != 0)
+    q++;
+  char why[300];
   for (int i = 0; i < A->nf && nb < 256; i++)
-    if (A->group[i] == g) bv[nb++] = A->res[i].beta_c;
+    if (A->group[i] == g) {
+      /* one run's fit at its bound: the pooled exponent would mix a bound with values */
+      if (q < NPOOLED && not_measurable(&A->runs[i], &A->res[i], q, why, sizeof why)) {
+        printf("  MSD_c's exponent: not measurable yet: %s (%s)\n", why, A->runs[i].path);
+        return;
+      }
+      bv[nb++] = A->res[i].beta_c;
+    }
   const tb_pooled bc = tb_pool(nb, bv);
   if (bc.n >= 2 && bc.se > 0) {
     const double t = bc.t95;

@@ -24,9 +24,11 @@ def objects(build, src):
     out = []
     for root, _, files in os.walk(build):
         for f in files:
-            if f.endswith(".c.o") and "CMakeFiles" in root and "/tests/" not in root + "/":
+            rel_root = "/" + os.path.relpath(root, build) + "/"
+            if f.endswith(".c.o") and "CMakeFiles" in rel_root and "/tests/" not in rel_root:
                 p = os.path.join(root, f)
-                m = re.search(r"/src/(.+)\.c\.o$", p)
+                # the path inside the build tree: the source tree itself may sit under a /src/
+                m = re.search(r"^.*(?:^|/)src/(.+)\.c\.o$", os.path.relpath(p, build))
                 if m and os.path.exists(os.path.join(src, "src", m.group(1) + ".c")):
                     out.append((m.group(1), p))
     return out

@@ -297,7 +297,7 @@ static int read_runs(analysis *A, const analyze_opts *o, tb_err *err) {
      * pool a shorter window; it is left out, and said so */
     const tb_run *r = &A->runs[i];
     const double dts = r->nt > 1 ? r->t[r->nt - 1] - r->t[r->nt - 2] : 0;
-    if (want_b && A->res[i].t_b < o->window.window_b * r->period - 1.01 * dts) {
+    if (want_b && r->t[r->nt - 1] < o->window.window_b * r->period - 1.01 * dts) {
       fprintf(stderr,
               "tumble analyze: %s ends at %.1f rotations, before --window's end (%.4g): left "
               "out, so that every pooled run covers the same window\n",

@@ -89,7 +89,7 @@ void tb_build_print(FILE *out) {
           HWLOC_API_VERSION & 0xff);
   fprintf(out, "build: pair kernel %s\n",
 #if defined(__AVX512F__)
-          "AVX-512 intrinsics (8 doubles per vector; the list build too); other laws: omp simd"
+          "AVX-512 intrinsics for every law (8 doubles per vector; the list build too)"
 #elif defined(__AVX2__)
           "AVX2 intrinsics (4 doubles per vector; the list build too); other laws: omp simd"
 #else

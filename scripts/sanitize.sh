@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The checks of .ci/run beyond the test suite (issue 10; docs/robustness.md says what each covers):
-#  1. the whole ctest suite built with AddressSanitizer + UndefinedBehaviorSanitizer (gcc; leaks
+#  1. the ctest suite (but cli_bad_table, see below) built with AddressSanitizer + UndefinedBehaviorSanitizer (gcc; leaks
 #     on, tests/lsan.supp suppresses only libhdf5's own allocations);
 #  2. data races: ThreadSanitizer with LLVM's OpenMP and its Archer tool (clang), on the threaded
 #     tests and on tumble run (OpenMP team + analysis thread + checkpoints + SIGTERM);
@@ -24,7 +24,9 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTUMBLE_SANITIZE=add
 cmake --build build-asan -j"$J" >/dev/null
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
-  ctest --test-dir build-asan --output-on-failure --timeout 900
+  ctest --test-dir build-asan --output-on-failure --timeout 900 -E '^cli_bad_table$'
+# (cli_bad_table's ~360 processes go through the profile parser only, which fuzz_profile and
+# fuzz_set run under ASan + UBSan in step 4; the plain suite runs it)
 fi
 if has 2; then
 echo "== 2. ThreadSanitizer (clang, libomp, Archer)"

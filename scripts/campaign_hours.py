@@ -19,7 +19,7 @@ except ImportError as e:  # pragma: no cover
 def main():
     root = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "results")
     rows, total, unknown = [], 0.0, []
-    for path in sorted(glob.glob(os.path.join(root, "*", "*.h5"))):
+    for path in sorted(glob.glob(os.path.join(root, "**", "*.h5"), recursive=True)):
         with h5py.File(path, "r") as h:
             a = h.attrs
             wall = float(a["record_wall_s"]) if "record_wall_s" in a else float("nan")
@@ -27,6 +27,8 @@ def main():
             rot = float(h["series/rotations"][-1]) if "series/rotations" in h else float("nan")
             # a run continued over segments (other thread counts, pauses) states its core-seconds
             core_s = float(a["record_core_s"]) if "record_core_s" in a else None
+            # a run whose first segment's wall time was lost: the segments that are known
+            known_s = float(a["record_core_known_s"]) if "record_core_known_s" in a else None
         rel = os.path.relpath(path, root)
         if core_s:
             ch = core_s / 3600
@@ -36,6 +38,10 @@ def main():
             ch = wall * threads / 3600
             total += ch
             rows.append((rel, rot, f"{wall:.0f}", threads, f"{ch:.2f}"))
+        elif known_s:
+            unknown.append(rel)
+            total += known_s / 3600
+            rows.append((rel, rot, "partly lost", threads, f">= {known_s / 3600:.2f}"))
         else:
             unknown.append(rel)
             rows.append((rel, rot, "lost", threads, "unknown"))
@@ -44,7 +50,8 @@ def main():
     for r in rows:
         print(f"| `{r[0]}` | {r[1]:.1f} | {r[2]} | {r[3]} | {r[4]} |")
     print(f"\nIn all: {total:.1f} core-hours over {len(rows) - len(unknown)} records with a wall "
-          f"time" + (f", and {len(unknown)} whose wall time was lost ({', '.join(unknown)})"
+          f"time" + (f", and {len(unknown)} whose wall time was lost in whole or in part ({', '.join(unknown)}; "
+                     f"the known segments are counted)"
                      if unknown else "") + ".")
 
 

@@ -28,12 +28,19 @@ analyze L150 "" results/pulse-L150/*.h5
 # (a realisation that has not reached the window's end is left out, and named, by analyze)
 L420=(results/pulse-L420/s1.h5 results/pulse-L420/seed*.h5)
 analyze L420 "--window 3:26" "${L420[@]}"
-analyze L420-long "" results/pulse-L420/seed*.h5
+# the longest realisation alone, to its end (a data-chosen window of its own: not pooled)
+analyze L420-long "" results/pulse-L420/seed2.h5
 # the same fixed window for every scene, so that D compares like with like
 analyze self "--window 2:20" "${L60[@]}" results/self-small-L60/*.h5 results/self-large-L60/*.h5
 # the large grains' short-time window: their MSD below 16 % of its confined limit
 analyze self-large-short "--window 2:6" results/self-large-L60/*.h5
 analyze lengths "--window 3:20" "${L60[@]}" results/pulse-L150/*.h5 "${L420[@]}"
+# issue 18: pulse-L60 with one ingredient changed (results/band-L60/INGREDIENT/sK.h5), the shipped
+# scene's window; the band table itself is scripts/band_report.py's (results/band-L60/COMMANDS)
+for dir in results/band-L60/*/; do
+  ing=$(basename "$dir")
+  analyze "band-$ing" "--window 2:50" "$dir"*.h5
+done
 # issue 8's window (rotations 10-30): the explicit and implicit tangential treatments
 analyze treatments "--window 10:30" results/diffusion-L60/*.h5
 for s in "${sets[@]}"; do

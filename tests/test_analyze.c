@@ -349,6 +349,24 @@ int main(void) {
       WITHIN(o.alpha_var, NAN, 0.5, 0.05, "confined: alpha_var");
       CHECK(o.t_b > 60 && o.t_b < 120, "confined: window end %.0f s, where 2Dt errs by 5 %%",
             o.t_b);
+      CHECK(!tb_window_confined(&o), "confined: its own window ends at the onset of confinement");
+      /* a window fixed beyond that onset (the grains at the plates): no verdict, and why */
+      tb_err err;
+      tb_err_clear(&err);
+      tb_run_result o2;
+      const tb_analyze_opts w = {4 / r.period, 250 / r.period};
+      if (tb_run_analyze(&r, &w, &o2, &err) == 0) {
+        CHECK(tb_window_confined(&o2), "confined: a window to 250 s runs past the onset (%.0f s)",
+              o.t_conf);
+        const tb_run_result *pr2[2] = {&o2, &o2};
+        tb_verdict v;
+        tb_spreading_verdict(2, pr2, &v);
+        CHECK(v.kind == TB_VERDICT_NOT_MEASURABLE && strstr(v.text, "confinement"),
+              "confined: verdict past the onset: %s", v.text);
+        tb_run_result_free(&o2);
+      } else {
+        CHECK(0, "confined, window 4-250 s: %s", err.msg);
+      }
       tb_run_free(&r), tb_run_result_free(&o);
     } else {
       CHECK(0, "analyse %s", path);

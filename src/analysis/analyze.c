@@ -324,12 +324,13 @@ static int choose_window(const tb_run *r, const tb_analyze_opts *opts, int pulse
   o->D_conf = tb_fit_confined(nfit, r->t + o->k_a, r->msd + o->k_a, o->L_eff, o->l, 1e-9, 1e-2,
                               &o->conf_b, &o->conf_rms);
   double t_b = r->t[nt - 1];
+  o->t_conf = NAN;
   for (int k = o->k_a; k < nt; k++) {
     const double tt = r->t[k], Dc = o->D_conf;
     const double fm = tb_confined_msd(tt, Dc, o->L_eff, o->l) / (2 * Dc * tt);
     const double fv = tb_confined_var(tt, Dc, o->L_eff, o->l) / (o->l * o->l / 12 + 2 * Dc * tt);
     if (fm < 0.95 || fv < 0.95) {
-      t_b = tt;
+      t_b = o->t_conf = tt;
       break;
     }
   }
@@ -639,6 +640,10 @@ tb_pooled tb_pool(int n, const double *v) {
   return p;
 }
 
+int tb_window_confined(const tb_run_result *o) {
+  return isfinite(o->t_conf) && o->t_b > o->t_conf + 1e-9 && o->plate_ratio_end >= 0.1;
+}
+
 void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v) {
   memset(v, 0, sizeof *v);
   double a[256] = {0}, growth = INFINITY;
@@ -658,6 +663,15 @@ void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v)
              growth);
     return;
   }
+  for (int i = 0; i < n; i++)
+    if (tb_window_confined(res[i])) {
+      snprintf(v->text, sizeof v->text,
+               "not measurable yet: the window runs past the onset of confinement (%.3g s, "
+               "where the confined law falls 5 %% below free diffusion; the window ends at "
+               "%.3g s): there the plates, not the spreading law, bend the variance's growth",
+               res[i]->t_conf, res[i]->t_b);
+      return;
+    }
   if (v->alpha.n < 2) {
     snprintf(v->text, sizeof v->text,
              "not measurable yet: %s (alpha_v = %.3f); the spread between realisations is not "

@@ -133,6 +133,13 @@ static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q
              o->var_growth);
     return buf;
   }
+  if ((variance || strcmp(name, "beta_c") == 0) && tb_window_confined(o)) {
+    snprintf(buf, len,
+             "the window runs past the onset of confinement (%.1f rotations; it ends at %.1f): "
+             "there the plates, not the spreading law, bend the growth",
+             o->t_conf / r->period, o->t_b / r->period);
+    return buf;
+  }
   if ((strcmp(name, "beta_c") == 0 && isfinite(v) && (v <= 0.06 || v >= 2.99)) ||
       (strcmp(name, "alpha_v") == 0 && isfinite(v) && (v <= 0.03 || v >= 1.49))) {
     snprintf(buf, len,

@@ -53,6 +53,8 @@ typedef struct tb_run_result {
   double t_a, t_b;        /* s: window (see above) */
   int k_a, k_b;           /* its samples [k_a, k_b) */
   int short_run;          /* the run ends before its transient does: the window is its second half */
+  double t_conf;          /* s: where the confined law (its D fitted after t_a) falls 5 % below free
+                           * diffusion, NAN if not within the run: a --window beyond it mixes in the plates */
   double D, D_se;         /* m^2/s: slope of MSD = 2 D t + b over the window; block SE */
   double beta, beta_se;   /* MSD exponent on log-log over the window; block SE */
   double beta_a;          /* log-log slope of MSD - MSD(t_a) against t - t_a over the window: 1 for
@@ -144,6 +146,11 @@ typedef struct tb_verdict {
   double from_half, from_third; /* |alpha - 1/2| / se, |alpha - 1/3| / se */
   char text[512];
 } tb_verdict;
+/* 1 where the window runs past the onset of confinement (t_conf) and the grains have reached the
+ * plates (c near them at least 0.1 of the middle's at the end): there the plates bend the growth
+ * of the variance and of MSD_c, so no spreading exponent can be read. (A band that never reaches
+ * the plates also bends the confined fit; that is not confinement, and is said otherwise.) */
+int tb_window_confined(const tb_run_result *o);
 void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v);
 
 /* The drift of the pulse across realisations: <x - x0> at each run's t_b, pooled (a symmetric

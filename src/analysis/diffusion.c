@@ -86,12 +86,10 @@ double tb_collapse_quality(const tb_profiles *p, int k0, int k1, double alpha, d
   return den > 0 ? num / den : NAN;
 }
 
-/* The best collapse exponent at a fixed t0: a scan in steps of `step`, then golden section on
- * [best - step, best + step]. */
-static double collapse_alpha_step(const tb_profiles *p, int k0, int k1, double t0, double lo,
-                                  double hi, double step, double *quality) {
+double tb_collapse_alpha(const tb_profiles *p, int k0, int k1, double t0, double lo, double hi,
+                         double *quality) {
   double best = NAN, qbest = INFINITY;
-  for (double a = lo; a <= hi + 1e-12; a += step) {
+  for (double a = lo; a <= hi + 1e-12; a += 0.01) {
     const double q = tb_collapse_quality(p, k0, k1, a, t0, 0);
     if (q < qbest) qbest = q, best = a;
   }
@@ -99,8 +97,9 @@ static double collapse_alpha_step(const tb_profiles *p, int k0, int k1, double t
     if (quality) *quality = NAN;
     return NAN;
   }
+  /* golden section on [best - 0.01, best + 0.01] */
   const double g = 0.5 * (sqrt(5.0) - 1);
-  double a = best - step, b = best + step;
+  double a = best - 0.01, b = best + 0.01;
   double c = b - g * (b - a), d = a + g * (b - a);
   double fc = tb_collapse_quality(p, k0, k1, c, t0, 0), fd = tb_collapse_quality(p, k0, k1, d, t0, 0);
   for (int it = 0; it < 30; it++) {
@@ -113,11 +112,6 @@ static double collapse_alpha_step(const tb_profiles *p, int k0, int k1, double t
   if (qm < qbest) qbest = qm, best = am;
   if (quality) *quality = qbest;
   return best;
-}
-
-double tb_collapse_alpha(const tb_profiles *p, int k0, int k1, double t0, double lo, double hi,
-                         double *quality) {
-  return collapse_alpha_step(p, k0, k1, t0, lo, hi, 0.01, quality);
 }
 
 /* The best alpha at each t0 of the grid (the t0 values in parallel: each is a whole collapse

@@ -64,24 +64,32 @@ h5clear -s "$D/copy.h5" && h5dump -H "$D/copy.h5" | grep -q 'DATASET "angle_deg"
 ck=$($PY -c 'import h5py, sys; print(h5py.File(sys.argv[1], "r").attrs["step"])' "$D/k.ckpt")
 end=$((ck + 250))
 mkdir "$D/rebuilt" && cp "$D/k.h5" "$D/k.ckpt" "$D/rebuilt/"
+# a killed SWMR writer can leave the superblock's end-of-allocation before chunks the kept rows
+# need (HDF5: "addr overflow"; seen in CI): made on purpose in a copy, continued below
+mkdir "$D/loweoa" && cp "$D/k.h5" "$D/k.ckpt" "$D/loweoa/"
+$PY "$SRC/tests/h5_lower_eoa.py" "$D/loweoa/k.h5" || fail "could not lower the copy's end-of-file"
 "$T" run --restart "$D/k.ckpt" --steps $end --threads 2 2>"$D/r.log" || { cat "$D/r.log"; fail "restart after kill"; }
 # the same restart when cutting the datasets back must rebuild them from their kept rows (after a
 # SIGKILL the chunks past the checkpoint can lie beyond the file's end: seen once on a fresh
 # machine): the same output, values and attributes
 (cd "$D/rebuilt" && TUMBLE_FAULT_CUT=1 "$T" run --restart k.ckpt -o "$D/rebuilt/k.h5" --steps $end --threads 2 2>r.log) ||
   { cat "$D/rebuilt/r.log"; fail "restart with rebuilt datasets"; }
-$PY - "$D/k.h5" "$D/rebuilt/k.h5" <<'PYEOF' || fail "rebuilt datasets differ"
+(cd "$D/loweoa" && "$T" run --restart k.ckpt -o "$D/loweoa/k.h5" --steps $end --threads 2 2>r.log) ||
+  { grep -v '^ ' "$D/loweoa/r.log" | tail -5; fail "restart of an output whose end-of-file lies before its chunks"; }
+$PY - "$D/k.h5" "$D/rebuilt/k.h5" "$D/loweoa/k.h5" <<'PYEOF' || fail "rebuilt or low-EOF continued datasets differ"
 import h5py, sys, numpy as np
-a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
-bad = []
-def cmp(name, o):
-    if isinstance(o, h5py.Dataset) and (name.startswith("series") or name.startswith("profiles")):
-        p = b[name]
-        if o.shape != p.shape or sorted(o.attrs) != sorted(p.attrs) or not np.array_equal(o[()], p[()], equal_nan=o.dtype.kind == "f"):
-            bad.append(name)
-a.visititems(cmp)
-assert not bad, bad
-print("rebuilt datasets: the same series and profiles, values and attributes")
+a = h5py.File(sys.argv[1], "r")
+for other in sys.argv[2:]:
+    b = h5py.File(other, "r")
+    bad = []
+    def cmp(name, o):
+        if isinstance(o, h5py.Dataset) and (name.startswith("series") or name.startswith("profiles")):
+            p = b[name]
+            if o.shape != p.shape or sorted(o.attrs) != sorted(p.attrs) or not np.array_equal(o[()], p[()], equal_nan=o.dtype.kind == "f"):
+                bad.append(name)
+    a.visititems(cmp)
+    assert not bad, (other, bad)
+print("rebuilt datasets and the low-EOF copy: the same series and profiles, values and attributes")
 PYEOF
 $PY - "$D/k.h5" $end <<'PYEOF' || fail "continued output inconsistent"
 import h5py, sys, numpy as np

@@ -254,6 +254,18 @@ static int extend_to_stored_eof(const char *path) {
   return rc;
 }
 
+/* A SWMR writer does not rewrite the superblock at each flush: after a SIGKILL its stored
+ * end-of-allocation can lie before chunks that the flushed index already points at (rows the
+ * checkpoint counts), and HDF5 then refuses to read them ("addr overflow"). What h5clear
+ * --increment=0 does: the end-of-allocation moved up to the file's end (data written there by the
+ * killed run is read; the rows past the checkpoint are cut off by the restart). */
+static void eoa_to_eof(hid_t f) {
+  H5E_BEGIN_TRY {
+    H5Fincrement_filesize(f, 0);
+  }
+  H5E_END_TRY;
+}
+
 int tb_output_repair(const char *path, tb_err *err) {
   if (writer_alive(path))
     return tb_err_add(err, TB_EXIT_INPUT,
@@ -278,6 +290,7 @@ int tb_output_repair(const char *path, tb_err *err) {
   }
   H5E_END_TRY;
   H5Pclose(fapl);
+  if (f >= 0) eoa_to_eof(f);
   if (f < 0)
     return tb_err_add(err, TB_EXIT_INPUT,
                       "%s: cannot be opened for writing (not HDF5, not writable, or still held by "
@@ -444,6 +457,7 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
     fapl = fapl_latest(1);
     o->file = H5Fopen(path, H5F_ACC_RDWR, fapl);
     H5Pclose(fapl);
+    if (o->file >= 0) eoa_to_eof(o->file);
   }
   if (o->file < 0) return h5fail(err, "opening the output to continue it", path);
   hid_t f = o->file;

@@ -20,7 +20,11 @@ echo junk > "$D/junk.h5"
 "$T" run "$P" --steps 50 -o "$D/tiny.h5" --threads 1 >/dev/null 2>&1 || fail "tiny run"
 "$T" analyze "$D/tiny.ckpt" 2>"$D/e3"; [ $? -eq 2 ] && grep -q "tiny.ckpt" "$D/e3" || fail "a checkpoint is not an output: $(cat "$D/e3")"
 "$T" analyze "$D/tiny.h5" 2>"$D/e4"; [ $? -eq 2 ] && grep -Eq "too few|nothing to analyse" "$D/e4" || fail "too short: $(cat "$D/e4")"
-"$T" run "$P" --rotations 3 -o "$D/demo.h5" --threads 1 --set output.snapshot_interval=1 >/dev/null 2>&1 || fail "demo run"
+# the 2-rotation run of the --window checks below, continued to 3 rotations in a copy (a restart
+# is bit-identical to the run straight through: cli_restart), saves the suite 2 rotations
+"$T" run "$P" --rotations 2 -o "$D/short.h5" --threads 1 --set output.snapshot_interval=1 >/dev/null 2>&1 || fail "short run"
+cp "$D/short.h5" "$D/demo.h5"
+"$T" run --restart "$D/short.ckpt" -o "$D/demo.h5" --rotations 3 --threads 1 >/dev/null 2>&1 || fail "demo run (short.h5 continued)"
 out=$("$T" analyze "$D/demo.h5" --json "$D/a.json") || fail "analyze the demo"
 # 3 rotations: D with its block error (said to be one run's), the collapse not measurable (the
 # pulse barely widens) and said why, the verdict refused, the drift reported
@@ -32,7 +36,6 @@ out2=$("$T" analyze "$D/demo.h5" --window 1:2.5) || fail "--window 1:2.5"
 grep -q "window 1.0-2.5 rotations" <<< "$out2" || fail "--window not applied: $out2"
 "$T" analyze "$D/demo.h5" --window 2:1 2>/dev/null; [ $? -eq 2 ] || fail "--window 2:1 not refused"
 # a run that ends before --window's end is left out of the pool, by name; if all do, exit 2
-"$T" run "$P" --rotations 2 -o "$D/short.h5" --threads 1 --set output.snapshot_interval=0 >/dev/null 2>&1 || fail "short run"
 out3=$("$T" analyze "$D/demo.h5" "$D/short.h5" --window 1:2.5 2>"$D/e5") || fail "--window with a short run: $(cat "$D/e5")"
 grep -q "short.h5 ends at 2.0 rotations, before --window's end (2.5): left out" "$D/e5" || fail "short run not named: $(cat "$D/e5")"
 grep -q "1 realisation ==" <<< "$out3" && ! grep -q "short.h5:" <<< "$out3" || fail "short run pooled: $out3"

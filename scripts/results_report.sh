@@ -28,6 +28,8 @@ analyze L150 "" results/pulse-L150/*.h5
 # (a realisation that has not reached the window's end is left out, and named, by analyze)
 L420=(results/pulse-L420/s1.h5 results/pulse-L420/seed*.h5)
 analyze L420 "--window 3:26" "${L420[@]}"
+# the same scene with frictionless end plates (issue 18's question for the long drum), its window
+analyze L420-plates-frictionless "--window 3:26" results/pulse-L420-plates-frictionless/*.h5
 # the longest realisation alone, to its end (a data-chosen window of its own: not pooled)
 analyze L420-long "" results/pulse-L420/seed2.h5
 # the same fixed window for every scene, so that D compares like with like

@@ -254,16 +254,23 @@ static int extend_to_stored_eof(const char *path) {
   return rc;
 }
 
-/* A SWMR writer does not rewrite the superblock at each flush: after a SIGKILL its stored
- * end-of-allocation can lie before chunks that the flushed index already points at (rows the
- * checkpoint counts), and HDF5 then refuses to read them ("addr overflow"). What h5clear
- * --increment=0 does: the end-of-allocation moved up to the file's end (data written there by the
- * killed run is read; the rows past the checkpoint are cut off by the restart). */
-static void eoa_to_eof(hid_t f) {
+/* Open for writing an output a killed writer left: extended to the end its last flush recorded (a
+ * full disk), its status flags cleared (h5clear -s), and its end-of-allocation moved up to the
+ * file's end (h5clear --increment=0): a SWMR writer does not rewrite the superblock at each flush,
+ * so after a SIGKILL the stored end can lie before chunks the flushed index points at, rows the
+ * checkpoint counts ("addr overflow"); the rows past the checkpoint are cut off by the restart.
+ * *extended: 1 if the file had to be extended. A negative id if it cannot be opened. */
+static hid_t open_killed_rw(const char *path, int *extended) {
+  const int ext = extend_to_stored_eof(path);
+  if (extended) *extended = ext > 0;
+  hid_t fapl = fapl_latest(1), f;
   H5E_BEGIN_TRY {
-    H5Fincrement_filesize(f, 0);
+    f = H5Fopen(path, H5F_ACC_RDWR, fapl);
+    if (f >= 0) H5Fincrement_filesize(f, 0);
   }
   H5E_END_TRY;
+  H5Pclose(fapl);
+  return f;
 }
 
 int tb_output_repair(const char *path, tb_err *err) {
@@ -283,14 +290,8 @@ int tb_output_repair(const char *path, tb_err *err) {
     H5Fclose(f);
     return 0;
   }
-  const int extended = extend_to_stored_eof(path);
-  hid_t fapl = fapl_latest(1);
-  H5E_BEGIN_TRY {
-    f = H5Fopen(path, H5F_ACC_RDWR, fapl);
-  }
-  H5E_END_TRY;
-  H5Pclose(fapl);
-  if (f >= 0) eoa_to_eof(f);
+  int extended = 0;
+  f = open_killed_rw(path, &extended);
   if (f < 0)
     return tb_err_add(err, TB_EXIT_INPUT,
                       "%s: cannot be opened for writing (not HDF5, not writable, or still held by "
@@ -298,10 +299,8 @@ int tb_output_repair(const char *path, tb_err *err) {
                       path),
            -1;
   H5Fclose(f);
-  return extended > 0 ? 2 : 1;
+  return extended ? 2 : 1;
 }
-
-static int extend_to_stored_eof(const char *path);
 
 static void set_paths(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a) {
   memset(o, 0, sizeof *o);
@@ -451,14 +450,7 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
   }
   H5E_END_TRY;
   H5Pclose(fapl);
-  if (o->file < 0) { /* left by a killed writer: clear its status flags, as h5clear -s does,
-                      * after extending it to the end its last flush recorded (a full disk) */
-    extend_to_stored_eof(path);
-    fapl = fapl_latest(1);
-    o->file = H5Fopen(path, H5F_ACC_RDWR, fapl);
-    H5Pclose(fapl);
-    if (o->file >= 0) eoa_to_eof(o->file);
-  }
+  if (o->file < 0) o->file = open_killed_rw(path, NULL); /* left by a killed writer */
   if (o->file < 0) return h5fail(err, "opening the output to continue it", path);
   hid_t f = o->file;
   char name[64];

@@ -2,8 +2,11 @@
  * its grain (checked by id through one build, and the cold fields through many builds of a moving
  * bed), ids stay a permutation of 0..n-1, and grains are in non-decreasing Morton rank of their
  * cell after each build. Also the per-contact state carry of the list: surviving pairs keep their
- * state (sign flipped when the pair's order swapped), new pairs start at 0. */
+ * state (sign flipped when the pair's order swapped), new pairs start at 0. And the sort itself
+ * against brute force on 1, 2, 3 and 7 threads: the permutation and the cell starts of a stable
+ * sort by (rank, index), whatever the team (the parallel sort's two passes, cells.c). */
 #include <math.h>
+#include <omp.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -297,6 +300,66 @@ static void test_many_builds(const tb_params *p) {
   free(s);
 }
 
+typedef struct ranked {
+  uint32_t rank, i;
+} ranked;
+static int by_rank_then_index(const void *a, const void *b) {
+  const ranked *p = a, *q = b;
+  if (p->rank != q->rank) return p->rank < q->rank ? -1 : 1;
+  return p->i < q->i ? -1 : p->i > q->i;
+}
+
+/* 3. tb_cells_sort against a brute-force stable sort, for beds that leave layers empty, crowd one
+ * cell, put grains outside the grid (clamped) and hold fewer grains than threads. */
+static void test_sort_brute(void) {
+  const size_t sizes[] = {0, 1, 5, 3000, 40000};
+  for (size_t si = 0; si < sizeof sizes / sizeof *sizes; si++) {
+    const size_t n = sizes[si];
+    tb_cells c;
+    tb_err err = {0};
+    if (tb_cells_init(&c, 0.3, 0.1, 0.011, n, &err)) {
+      CHECK(0, "tb_cells_init failed");
+      return;
+    }
+    double *x = malloc((n + 1) * sizeof *x), *y = malloc((n + 1) * sizeof *y),
+           *z = malloc((n + 1) * sizeof *z);
+    ranked *want = malloc((n + 1) * sizeof *want);
+    for (size_t i = 0; i < n; i++) {
+      const double u = rnd();
+      /* a third in x < -0.1 only (the rest of the layers sparse), some in one cell, a few outside */
+      x[i] = u < 0.33 ? -0.3 + 0.2 * rnd() : (u < 0.4 ? 0.05 : -0.35 + 0.7 * rnd());
+      y[i] = u < 0.4 && u >= 0.33 ? 0.01 : -0.12 + 0.24 * rnd();
+      z[i] = -0.12 + 0.24 * rnd();
+      want[i].rank = c.rank_of_cell[tb_cells_index(&c, x[i], y[i], z[i])], want[i].i = (uint32_t)i;
+    }
+    qsort(want, n, sizeof *want, by_rank_then_index);
+    c.parallel_sort_min = 2; /* the parallel sort on 2, 3 and 7 threads, the serial one on 1 */
+    const int teams[] = {1, 2, 3, 7};
+    for (int ti = 0; ti < 4; ti++) {
+      omp_set_num_threads(teams[ti]);
+      tb_cells_sort(&c, n, x, y, z);
+      size_t bad_perm = 0, bad_start = 0, bad_gcell = 0;
+      for (size_t k = 0; k < n; k++) {
+        if (c.perm[k] != want[k].i) bad_perm++;
+        if (c.gcell[k] != tb_cells_index(&c, x[want[k].i], y[want[k].i], z[want[k].i])) bad_gcell++;
+      }
+      size_t k = 0; /* start[r] = the first sorted grain of rank >= r */
+      for (size_t r = 0; r <= c.ncell; r++) {
+        while (k < n && want[k].rank < r)
+          k++;
+        if (c.start[r] != k) bad_start++;
+      }
+      CHECK(bad_perm == 0 && bad_start == 0 && bad_gcell == 0,
+            "sort of %zu grains on %d threads: %zu permutation entries, %zu cell starts, %zu cells "
+            "differ from the brute-force stable sort",
+            n, teams[ti], bad_perm, bad_start, bad_gcell);
+    }
+    omp_set_num_threads(1);
+    free(x), free(y), free(z), free(want);
+    tb_cells_free(&c);
+  }
+}
+
 int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   /* The bidisperse bed (beds.h), stirred with random velocities of up to 0.1 m/s: a rebuild every
@@ -307,6 +370,7 @@ int main(void) {
   bidisperse_bed(p);
   test_one_build(p);
   test_many_builds(p);
+  test_sort_brute();
   free(species_of_id);
   TEST_DONE();
 }

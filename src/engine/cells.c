@@ -3,6 +3,7 @@
 #include "tumble/engine/cells.h"
 
 #include <math.h>
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -49,6 +50,7 @@ int tb_cells_init(tb_cells *c, double half_len, double radius, double range, siz
     return -1;
   }
   c->cap = cap;
+  c->parallel_sort_min = TB_CELLS_PARALLEL_SORT_MIN;
   c->rank_of_cell = malloc(c->ncell * sizeof(uint32_t));
   c->start = calloc(c->ncell + 1, sizeof(uint32_t));
   c->gcell = malloc((cap ? cap : 1) * sizeof(uint32_t));
@@ -81,22 +83,19 @@ void tb_cells_free(tb_cells *c) {
   free(c->gcell);
   free(c->perm);
   free(c->scratch);
+  free(c->bucket);
+  free(c->hist);
   memset(c, 0, sizeof *c);
 }
 
 size_t tb_cells_bytes(const tb_cells *c) {
-  return c->ncell * 2 * sizeof(uint32_t) + c->cap * 3 * sizeof(uint32_t);
+  return c->ncell * 2 * sizeof(uint32_t) + c->cap * (c->bucket ? 4 : 3) * sizeof(uint32_t) +
+         c->hist_len * sizeof(uint32_t);
 }
 
-void tb_cells_sort(tb_cells *c, size_t n, const double *x, const double *y, const double *z) {
-  uint32_t *rank = c->scratch;
-#pragma omp parallel for schedule(static)
-  for (size_t i = 0; i < n; i++) {
-    c->gcell[i] = tb_cells_index(c, x[i], y[i], z[i]);
-    rank[i] = c->rank_of_cell[c->gcell[i]];
-  }
-  /* stable counting sort by rank: the order inside a cell is kept, so the result does not depend
-   * on the thread count */
+/* The stable counting sort by rank on one thread (and the fallback when the per-thread tables
+ * cannot be allocated): the order inside a cell is kept. */
+static void sort_serial(tb_cells *c, size_t n, const uint32_t *rank) {
   memset(c->start, 0, (c->ncell + 1) * sizeof(uint32_t));
   for (size_t i = 0; i < n; i++)
     c->start[rank[i] + 1]++;
@@ -108,6 +107,91 @@ void tb_cells_sort(tb_cells *c, size_t n, const double *x, const double *y, cons
   for (size_t r = c->ncell; r > 0; r--)
     c->start[r] = c->start[r - 1];
   c->start[0] = 0;
+}
+
+/* The same permutation and starts in parallel (issue 20: the serial part of the sort limited
+ * the scaling model at 16+ threads). Ranks are layer-major (cells.h), so the sort is done in two
+ * stable passes: each thread's contiguous chunk of grains into per-layer buckets (offsets from
+ * per-thread layer counts, layer-major then thread-minor, so a bucket keeps the original order),
+ * then each layer's bucket counting-sorted by cell on its own. Grains of one cell stay in their
+ * original order in both passes, so the result is sort_serial's for any thread count. */
+static int ensure_hist(tb_cells *c, int nt) {
+  const size_t need = ((size_t)nt + 1) * (size_t)c->n[0];
+  if (need <= c->hist_len && c->bucket) return 0;
+  uint32_t *h = realloc(c->hist, need * sizeof *h);
+  if (!h) return -1;
+  c->hist = h, c->hist_len = need;
+  if (!c->bucket) c->bucket = malloc((c->cap ? c->cap : 1) * sizeof(uint32_t));
+  return c->bucket ? 0 : -1;
+}
+
+static void sort_parallel(tb_cells *c, size_t n, const uint32_t *rank, int nt) {
+  const int nx = c->n[0];
+  const size_t cpl = (size_t)c->n[1] * (size_t)c->n[2]; /* cells per layer */
+  uint32_t *hist = c->hist, *layer_start = c->hist + (size_t)nt * nx;
+#pragma omp parallel num_threads(nt)
+  {
+    /* the team may be smaller than asked (nested, thread limits): chunks of the team's size */
+    const int t = omp_get_thread_num(), tn = omp_get_num_threads();
+    const size_t i0 = n * (size_t)t / (size_t)tn, i1 = n * ((size_t)t + 1) / (size_t)tn;
+    uint32_t *h = hist + (size_t)t * nx;
+    memset(h, 0, (size_t)nx * sizeof *h);
+    for (size_t i = i0; i < i1; i++)
+      h[rank[i] / cpl]++;
+#pragma omp barrier
+#pragma omp single
+    { /* cursors: layer-major, thread-minor */
+      uint32_t sum = 0;
+      for (int l = 0; l < nx; l++) {
+        layer_start[l] = sum;
+        for (int u = 0; u < tn; u++) {
+          const uint32_t k = hist[(size_t)u * nx + l];
+          hist[(size_t)u * nx + l] = sum;
+          sum += k;
+        }
+      }
+    } /* implied barrier */
+    for (size_t i = i0; i < i1; i++)
+      c->bucket[h[rank[i] / cpl]++] = (uint32_t)i;
+#pragma omp barrier
+    /* each thread the layers that begin in its own chunk (the grains come nearly sorted, so those
+     * are the buckets it has just written; the last thread also the empty layers at the end) */
+    for (int l = 0; l < nx; l++) {
+      const uint32_t lo = layer_start[l], hi = l + 1 < nx ? layer_start[l + 1] : (uint32_t)n;
+      if (!(lo >= i0 && (lo < i1 || t == tn - 1))) continue;
+      const size_t r0 = (size_t)l * cpl;
+      uint32_t *st = c->start + r0; /* this layer's cells: st[0 .. cpl) */
+      memset(st, 0, cpl * sizeof *st);
+      for (uint32_t k = lo; k < hi; k++) /* counts, shifted by one cell */
+        if (rank[c->bucket[k]] + 1 - r0 < cpl) st[rank[c->bucket[k]] + 1 - r0]++;
+      st[0] = lo;
+      for (size_t r = 1; r < cpl; r++)
+        st[r] += st[r - 1];
+      /* place with a cursor per cell, then restore the starts */
+      for (uint32_t k = lo; k < hi; k++) {
+        const uint32_t i = c->bucket[k];
+        c->perm[st[rank[i] - r0]++] = i;
+      }
+      for (size_t r = cpl - 1; r > 0; r--)
+        st[r] = st[r - 1];
+      st[0] = lo;
+    }
+  } /* implied barrier */
+  c->start[c->ncell] = (uint32_t)n;
+}
+
+void tb_cells_sort(tb_cells *c, size_t n, const double *x, const double *y, const double *z) {
+  uint32_t *rank = c->scratch;
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < n; i++) {
+    c->gcell[i] = tb_cells_index(c, x[i], y[i], z[i]);
+    rank[i] = c->rank_of_cell[c->gcell[i]];
+  }
+  const int nt = omp_get_max_threads();
+  if (nt >= c->parallel_sort_min && c->n[0] > 1 && ensure_hist(c, nt) == 0)
+    sort_parallel(c, n, rank, nt);
+  else
+    sort_serial(c, n, rank);
   /* gcell in the new order */
 #pragma omp parallel for schedule(static)
   for (size_t k = 0; k < n; k++)

@@ -333,7 +333,7 @@ static int ensure_buffers(tb_nlist *nl, int nlay, int nth) {
   if (nth <= nl->nbuf && nlay <= nl->nlayers) return 0;
   uint32_t **nb = realloc(nl->buf, (size_t)nth * sizeof *nb);
   size_t *nc = nb ? realloc(nl->buf_cap, (size_t)nth * sizeof *nc) : NULL;
-  size_t *ls = nc ? realloc(nl->layer_src, 3 * (size_t)nlay * sizeof *ls) : NULL;
+  size_t *ls = nc ? realloc(nl->layer_src, 4 * (size_t)nlay * sizeof *ls) : NULL;
   if (nb) nl->buf = nb;
   if (nc) nl->buf_cap = nc;
   if (ls) nl->layer_src = ls, nl->nlayers = nlay;
@@ -408,8 +408,8 @@ static int scan_layers(tb_nlist *nl, const tb_cells *c, const tb_grains *g, uint
           used += cnt[i] < limit ? cnt[i] : limit;
         }
       }
-      nl->layer_src[3 * b] = (size_t)t, nl->layer_src[3 * b + 1] = off;
-      nl->layer_src[3 * b + 2] = used - off;
+      nl->layer_src[4 * b] = (size_t)t, nl->layer_src[4 * b + 1] = off;
+      nl->layer_src[4 * b + 2] = used - off;
     }
     cand_free(&cb);
   }
@@ -420,26 +420,45 @@ static int scan_layers(tb_nlist *nl, const tb_cells *c, const tb_grains *g, uint
 static int check_capacity(const tb_nlist *nl, const tb_grains *g, const uint32_t *cnt, long step,
                           tb_err *err) {
   const uint32_t limit = (uint32_t)nl->max_per_grain;
-  long worst = -1;
-  uint32_t worst_count = 0;
-  for (size_t i = 0; i < g->n; i++)
-    if (cnt[i] > limit && cnt[i] > worst_count) worst = (long)i, worst_count = cnt[i];
-  if (worst < 0) return 0;
+  const size_t n = g->n;
+  uint32_t most = 0;
+#pragma omp parallel for schedule(static) reduction(max : most)
+  for (size_t i = 0; i < n; i++)
+    if (cnt[i] > most) most = cnt[i];
+  if (most <= limit) return 0;
+  size_t worst = 0; /* the first grain with the most */
+  while (cnt[worst] != most)
+    worst++;
   tb_err_add(err, TB_EXIT_GUARD,
              "step %ld: grain %u at (%.4g, %.4g, %.4g) m has %u neighbours, more than "
              "neighbor.max_neighbors = %d: grains are piling into each other (raise "
              "time.steps_per_contact) or the capacity is too small (raise neighbor.max_neighbors)",
-             step, g->id[worst], g->x[worst], g->y[worst], g->z[worst], worst_count,
-             nl->max_per_grain);
+             step, g->id[worst], g->x[worst], g->y[worst], g->z[worst], most, nl->max_per_grain);
   return -1;
 }
 
 /* The row starts from the counts, and room for npairs partners, their state and first grains. */
-static int place_rows(tb_nlist *nl, size_t n, long step, tb_err *err) {
+static int place_rows(tb_nlist *nl, const tb_cells *c, size_t n, long step, tb_err *err) {
+  /* the prefix sum by layers: each layer's base from the layers' totals (scan_layers; every count
+   * is within the limit here, check_capacity), then the layers' own sums in parallel */
+  const int nlay = c->n[0];
+  size_t base = 0;
+  for (int b = 0; b < nlay; b++)
+    nl->layer_src[4 * b + 3] = base, base += nl->layer_src[4 * b + 2];
   nl->start[0] = 0;
-  for (size_t i = 0; i < n; i++)
-    nl->start[i + 1] += nl->start[i];
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nlay; b++) {
+    const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
+    uint32_t s = (uint32_t)nl->layer_src[4 * b + 3];
+    for (uint32_t i = i0; i < i1; i++)
+      s += nl->start[i + 1], nl->start[i + 1] = s;
+  }
   nl->npairs = nl->start[n];
+  if (nl->npairs != base) { /* the layers' totals and the counts disagree: a defect, not input */
+    tb_err_add(err, TB_EXIT_GUARD, "step %ld: neighbour rows sum to %zu pairs, layers to %zu",
+               step, nl->npairs, base);
+    return -1;
+  }
   if (nl->npairs > nl->cap_pairs) {
     size_t cap = nl->npairs + nl->npairs / 4 + 64;
     uint32_t *nj = realloc(nl->j, cap * sizeof(uint32_t));
@@ -474,7 +493,7 @@ static void copy_layers(tb_nlist *nl, const tb_cells *c) {
   const int nlay = c->n[0];
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < nlay; b++) {
-    const size_t *src = nl->layer_src + 3 * b;
+    const size_t *src = nl->layer_src + 4 * b;
     const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
     if (src[2]) memcpy(nl->j + nl->start[i0], nl->buf[src[0]] + src[1], src[2] * sizeof(uint32_t));
     for (uint32_t i = i0; i < i1; i++)
@@ -518,7 +537,7 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
   /* 2. one pass over the cell layers: thread buffers, then the layers copied into j in order */
   if (ensure_buffers(nl, c->n[0], omp_get_max_threads()) || scan_layers(nl, c, g, nl->start + 1))
     return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
-  if (check_capacity(nl, g, nl->start + 1, step, err) || place_rows(nl, n, step, err)) return -1;
+  if (check_capacity(nl, g, nl->start + 1, step, err) || place_rows(nl, c, n, step, err)) return -1;
   /* 3. the layers into place; 4. the per-contact state carried */
   copy_layers(nl, c);
   carry_state(nl, c->perm, n, keep);

@@ -13,6 +13,11 @@
 
 #include "tumble/sys/error.h"
 
+/* The counting sort runs in parallel from this many threads on (the same result on any count).
+ * On the 2-core VM of issue 20 the parallel sort measured no faster on 2 threads than the serial
+ * one (cross-core traffic; the sort is ~4 ns per grain there), so it starts where the serial
+ * O(n) passes begin to weigh: a choice for larger machines, not yet measured on one. */
+#define TB_CELLS_PARALLEL_SORT_MIN 4
 typedef struct tb_cells {
   double origin[3]; /* m, lower corner of the grid */
   double h;         /* m, cell edge */
@@ -24,6 +29,10 @@ typedef struct tb_cells {
   uint32_t *gcell;        /* per grain: linear cell index (valid after tb_cells_sort) */
   uint32_t *perm;         /* per grain: old index of new position k (last sort) */
   uint32_t *scratch;      /* per grain */
+  uint32_t *bucket;       /* per grain: the parallel sort's layer buckets (allocated on first use) */
+  uint32_t *hist;         /* the parallel sort's per-thread layer cursors, then layer starts */
+  size_t hist_len;
+  int parallel_sort_min;  /* threads from which the sort runs in parallel (tests lower it) */
   size_t cap;
 } tb_cells;
 

@@ -30,8 +30,10 @@ L420=(results/pulse-L420/s1.h5 results/pulse-L420/seed*.h5)
 analyze L420 "--window 3:26" "${L420[@]}"
 # the same scene with frictionless end plates (issue 18's question for the long drum), its window
 analyze L420-plates-frictionless "--window 3:26" results/pulse-L420-plates-frictionless/*.h5
-# the longest realisation alone, to its end (a data-chosen window of its own: not pooled)
-analyze L420-long "" results/pulse-L420/seed2.h5
+# the realisations that reached 100 rotations, pooled over the whole run and over its second half
+# (where the pulse spreads: docs/results.md); analyze names and leaves out a record that is shorter
+analyze L420-long "--window 3:100" "${L420[@]}"
+analyze L420-late "--window 50:100" "${L420[@]}"
 # the same fixed window for every scene, so that D compares like with like
 analyze self "--window 2:20" "${L60[@]}" results/self-small-L60/*.h5 results/self-large-L60/*.h5
 # the large grains' short-time window: their MSD below 16 % of its confined limit

@@ -55,8 +55,12 @@ def v(G, key, digits=3, scale=1.0):
 def name(G):
     L = G["length"] / G["d_small"]
     what = "pulse" if G["kind"] == "pulse" else f"self-{G['species']}"
+    win = ""
+    P = G.get("pooled", {})
+    if G["set"].startswith("L420-") and "t_a_rotations" in P and "t_b_rotations" in P:
+        win = f", window {P['t_a_rotations']['mean']:.0f}-{P['t_b_rotations']['mean']:.0f} rot"
     return f"{what} L={L:.0f} d_S, {G['realisations']}×{G['rot']:.0f}" + (
-        f"-{G['rot_max']:.0f}" if G["rot_max"] > G["rot"] + 0.5 else "") + " rot"
+        f"-{G['rot_max']:.0f}" if G["rot_max"] > G["rot"] + 0.5 else "") + " rot" + win
 
 
 def pick(groups, setname, kind=None, species=None):
@@ -70,7 +74,9 @@ def pick(groups, setname, kind=None, species=None):
 
 def table(groups):
     rows = []
-    main = [G for G in groups if G["set"] in ("L60", "L150", "L420")]
+    # L420: the window every realisation covers (3-26), then those that reached 100 rotations over
+    # the whole run and over its second half
+    main = [G for G in groups if G["set"] in ("L60", "L150", "L420", "L420-long", "L420-late")]
     for G in main:
         verdict = G.get("verdict", {}).get("text", "not measured")
         rows.append(("α = 1/2 (Fig. 5): the spreading law", name(G),

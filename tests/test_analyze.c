@@ -242,6 +242,18 @@ static void test_finite_pulses(const char *dir) {
     tb_spreading_verdict(1, pr, &v);
     CHECK(v.kind == TB_VERDICT_NOT_MEASURABLE, "%s, one run: the verdict says %s", NAMES[fam],
           v.text);
+    { /* a realisation whose fit ends at its search's bound is refused, not pooled as a value
+       * (seen on pulse-L420 over rotations 30-60: 0.025 and 0.91 pooled to "0.47 +- 0.44") */
+      tb_run_result lo = res[0], hi = res[0];
+      lo.alpha_v = 0.025, hi.alpha_v = 1.5;
+      const tb_run_result *pb[2] = {&lo, pr[1]}, *ph[2] = {pr[0], &hi};
+      for (int k = 0; k < 2; k++) {
+        tb_spreading_verdict(2, k ? ph : pb, &v);
+        CHECK(v.kind == TB_VERDICT_NOT_MEASURABLE && strstr(v.text, "bound"),
+              "%s, one run's alpha_v at the %s bound: the verdict says %s", NAMES[fam],
+              k ? "upper" : "lower", v.text);
+      }
+    }
     tb_drift dr;
     tb_drift_summary(R, pr, &dr);
     printf("  drift: %s\n", dr.text);

@@ -644,6 +644,8 @@ int tb_window_confined(const tb_run_result *o) {
   return isfinite(o->t_conf) && o->t_b > o->t_conf + 1e-9 && o->plate_ratio_end >= 0.1;
 }
 
+int tb_alpha_v_at_bound(double a) { return isfinite(a) && (a <= 0.03 || a >= 1.49); }
+
 void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v) {
   memset(v, 0, sizeof *v);
   double a[256] = {0}, growth = INFINITY;
@@ -672,6 +674,24 @@ void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v)
                res[i]->t_conf, res[i]->t_b);
       return;
     }
+  int bound = 0;
+  char which[160] = "";
+  for (int i = 0; i < n; i++)
+    if (tb_alpha_v_at_bound(res[i]->alpha_v)) {
+      const size_t u = strlen(which);
+      if (u < sizeof which - 40)
+        snprintf(which + u, sizeof which - u, "%s%d: %.3f", bound ? ", " : "", i + 1,
+                 res[i]->alpha_v);
+      bound++;
+    }
+  if (bound) {
+    snprintf(v->text, sizeof v->text,
+             "not measurable yet: in %d of %d realisations (%s) the fit var = b + A t^(2 alpha) "
+             "ends at its search's bound (alpha 0.025 or 1.5): over this window the offset takes "
+             "the growth, and no exponent is determined",
+             bound, n, which);
+    return;
+  }
   if (v->alpha.n < 2) {
     snprintf(v->text, sizeof v->text,
              "not measurable yet: %s (alpha_v = %.3f); the spread between realisations is not "

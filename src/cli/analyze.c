@@ -141,7 +141,7 @@ static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q
     return buf;
   }
   if ((strcmp(name, "beta_c") == 0 && isfinite(v) && (v <= 0.06 || v >= 2.99)) ||
-      (strcmp(name, "alpha_v") == 0 && isfinite(v) && (v <= 0.03 || v >= 1.49))) {
+      (strcmp(name, "alpha_v") == 0 && tb_alpha_v_at_bound(v))) {
     snprintf(buf, len,
              "the fit b + A t^beta ends at its search's bound (%.3g): over this window "
              "the offset takes the growth, and no exponent is determined",

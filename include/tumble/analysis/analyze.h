@@ -131,8 +131,9 @@ tb_pooled tb_pool(int n, const double *v);
  * var = b + A t^(2 alpha) over each run's window (b takes the pulse's initial width). Pooled over
  * the realisations with a t interval; "t^1/2" when 1/2 lies in the 95 % interval and 1/3 does not,
  * "t^1/3" the other way, "neither", or "both" (cannot tell them apart). Not measurable with one
- * realisation (blocks of one smooth run are correlated and far too small) or where the variance
- * grows less than 2x over the window (the initial width dominates). */
+ * realisation (blocks of one smooth run are correlated and far too small), where the variance
+ * grows less than 2x over the window (the initial width dominates), or where a realisation's fit
+ * ends at its search's bound (tb_alpha_v_at_bound). */
 typedef enum {
   TB_VERDICT_NOT_MEASURABLE,
   TB_VERDICT_HALF,
@@ -151,6 +152,10 @@ typedef struct tb_verdict {
  * of the variance and of MSD_c, so no spreading exponent can be read. (A band that never reaches
  * the plates also bends the confined fit; that is not confinement, and is said otherwise.) */
 int tb_window_confined(const tb_run_result *o);
+/* 1 where alpha_v sits at the bound of its fit's search (the exponent 2 alpha in [0.05, 3]):
+ * over that window the offset b takes the growth and no exponent is determined. A verdict
+ * refuses such a run rather than pool the bound as a value. */
+int tb_alpha_v_at_bound(double alpha_v);
 void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v);
 
 /* The drift of the pulse across realisations: <x - x0> at each run's t_b, pooled (a symmetric

@@ -39,6 +39,10 @@ grep -q "window 1.0-2.5 rotations" <<< "$out2" || fail "--window not applied: $o
 out3=$("$T" analyze "$D/demo.h5" "$D/short.h5" --window 1:2.5 2>"$D/e5") || fail "--window with a short run: $(cat "$D/e5")"
 grep -q "short.h5 ends at 2.0 rotations, before --window's end (2.5): left out" "$D/e5" || fail "short run not named: $(cat "$D/e5")"
 grep -q "1 realisation ==" <<< "$out3" && ! grep -q "short.h5:" <<< "$out3" || fail "short run pooled: $out3"
+grep -q "^left out: .*short.h5 ends at 2.0 rotations" <<< "$out3" || fail "the report does not name the short run: $out3"
+# ... also where the window starts after the short run's end (it was refused as an error before)
+out4=$("$T" analyze "$D/demo.h5" "$D/short.h5" --window 2.2:2.5 2>/dev/null) || fail "--window 2.2:2.5 with a short run refused"
+grep -q "^left out: .*short.h5" <<< "$out4" && grep -q "1 realisation ==" <<< "$out4" || fail "window after the short run: $out4"
 "$T" analyze "$D/short.h5" --window 1:2.5 >/dev/null 2>"$D/e6"; [ $? -eq 2 ] && grep -q "every file ends before" "$D/e6" || fail "all short: $(cat "$D/e6")"
 if /usr/bin/python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); g = j["groups"][0]; assert g["pooled"]["D"]["mean"] > 0 and g["pooled"]["alpha_v"]["measurable"] is False and g["verdict"]["kind"] == "not measurable"' "$D/a.json"; then :; else fail "JSON"; fi
 if /usr/bin/python3 -c 'import matplotlib, h5py' 2>/dev/null; then

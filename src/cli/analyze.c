@@ -297,23 +297,25 @@ static int read_runs(analysis *A, const analyze_opts *o, tb_err *err) {
   A->nf = 0;
   for (int f = 0; f < o->nf; f++) {
     const int i = A->nf++;
-    if (tb_run_read(&A->runs[i], o->files[f], err) ||
-        tb_run_analyze(&A->runs[i], &o->window, &A->res[i], err))
-      break;
+    if (tb_run_read(&A->runs[i], o->files[f], err)) break;
     /* --window A:B pools like with like: a run that ends before B (by more than a sample) would
-     * pool a shorter window; it is left out, and said so */
+     * pool a shorter window; it is left out, and said so, on stderr and in the report (checked
+     * before the analysis, which refuses a window that starts past the run's end) */
     const tb_run *r = &A->runs[i];
     const double dts = r->nt > 1 ? r->t[r->nt - 1] - r->t[r->nt - 2] : 0;
     if (want_b && r->t[r->nt - 1] < o->window.window_b * r->period - 1.01 * dts) {
-      fprintf(stderr,
-              "tumble analyze: %s ends at %.1f rotations, before --window's end (%.4g): left "
-              "out, so that every pooled run covers the same window\n",
-              r->path, r->rot[r->nt - 1], o->window.window_b);
-      tb_run_free(&A->runs[i]), tb_run_result_free(&A->res[i]);
+      for (int k = 0; k < 2; k++)
+        fprintf(k ? stdout : stderr,
+                "%s%s ends at %.1f rotations, before --window's end (%.4g): left out, so that "
+                "every pooled run covers the same window\n",
+                k ? "left out: " : "tumble analyze: ", r->path, r->rot[r->nt - 1],
+                o->window.window_b);
+      tb_run_free(&A->runs[i]);
       memset(&A->runs[i], 0, sizeof A->runs[i]), memset(&A->res[i], 0, sizeof A->res[i]);
       A->nf--, left_out++;
       continue;
     }
+    if (tb_run_analyze(&A->runs[i], &o->window, &A->res[i], err)) break;
     A->group[i] = -1;
     for (int j = 0; j < i; j++)
       if (same_group(&A->runs[i], &A->runs[j])) A->group[i] = A->group[j];

@@ -57,7 +57,7 @@ def name(G):
     what = "pulse" if G["kind"] == "pulse" else f"self-{G['species']}"
     win = ""
     P = G.get("pooled", {})
-    if G["set"].startswith("L420-") and "t_a_rotations" in P and "t_b_rotations" in P:
+    if G["set"] in ("L420", "L420-long", "L420-late") and "t_a_rotations" in P and "t_b_rotations" in P:
         win = f", window {P['t_a_rotations']['mean']:.0f}-{P['t_b_rotations']['mean']:.0f} rot"
     return f"{what} L={L:.0f} d_S, {G['realisations']}×{G['rot']:.0f}" + (
         f"-{G['rot_max']:.0f}" if G["rot_max"] > G["rot"] + 0.5 else "") + " rot" + win
@@ -74,19 +74,20 @@ def pick(groups, setname, kind=None, species=None):
 
 def table(groups):
     rows = []
-    # L420: the window every realisation covers (3-26), then those that reached 100 rotations over
-    # the whole run and over its second half
-    main = [G for G in groups if G["set"] in ("L60", "L150", "L420", "L420-long", "L420-late")]
-    for G in main:
+    # L420: the window every realisation covers (3-26), then, for the spreading and the drift, the
+    # realisations that reached 100 rotations over the whole run and over its second half
+    main = [G for G in groups if G["set"] in ("L60", "L150", "L420")]
+    spread = [G for G in groups if G["set"] in ("L60", "L150", "L420", "L420-long", "L420-late")]
+    for G in spread:
         verdict = G.get("verdict", {}).get("text", "not measured")
         rows.append(("α = 1/2 (Fig. 5): the spreading law", name(G),
                      f"verdict: {verdict}; recentred collapse with a virtual origin "
                      f"α {v(G, 'alpha_rc_t0')}; about x = 0 from t = 0 (the paper's) "
                      f"α {v(G, 'alpha')}"))
-    for G in main:
+    for G in spread:
         rows.append(("the pulse's mean position (the paper's instability)", name(G),
                      G.get("drift", {}).get("text", "not measured")))
-    for G in main:
+    for G in spread:
         rows.append(("MSD slope 1 on log-log (Fig. 6, 7)", name(G),
                      f"about the pulse's mean, MSD_c = b + A t^β: β_c {v(G, 'beta_c')}; "
                      f"about x0 (the paper's) β {v(G, 'beta')}"))

@@ -93,20 +93,29 @@ size_t tb_cells_bytes(const tb_cells *c) {
          c->hist_len * sizeof(uint32_t);
 }
 
-/* The stable counting sort by rank on one thread (and the fallback when the per-thread tables
- * cannot be allocated): the order inside a cell is kept. */
-static void sort_serial(tb_cells *c, size_t n, const uint32_t *rank) {
-  memset(c->start, 0, (c->ncell + 1) * sizeof(uint32_t));
-  for (size_t i = 0; i < n; i++)
-    c->start[rank[i] + 1]++;
-  for (size_t r = 0; r < c->ncell; r++)
-    c->start[r + 1] += c->start[r];
-  /* place; use start[r] as a running cursor, then shift back */
-  for (size_t i = 0; i < n; i++)
-    c->perm[c->start[rank[i]]++] = (uint32_t)i;
-  for (size_t r = c->ncell; r > 0; r--)
-    c->start[r] = c->start[r - 1];
-  c->start[0] = 0;
+/* The stable counting sort of items [lo, hi) (grain indices items[k], or k itself when items is
+ * NULL) by rank into c->perm[lo, hi), for the cells of rank [r0, r0 + ncells): their starts into
+ * c->start[r0 ..]. The order inside a cell is kept. Used for all grains at once on one thread,
+ * and per layer by the parallel sort. */
+static void place_by_cell(tb_cells *c, const uint32_t *rank, const uint32_t *items, uint32_t lo,
+                          uint32_t hi, size_t r0, size_t ncells) {
+  uint32_t *st = c->start + r0;
+  memset(st, 0, ncells * sizeof *st);
+  for (uint32_t k = lo; k < hi; k++) { /* counts, shifted by one cell */
+    const size_t r = rank[items ? items[k] : k] + 1 - r0;
+    if (r < ncells) st[r]++;
+  }
+  st[0] = lo;
+  for (size_t r = 1; r < ncells; r++)
+    st[r] += st[r - 1];
+  /* place with a cursor per cell, then restore the starts */
+  for (uint32_t k = lo; k < hi; k++) {
+    const uint32_t i = items ? items[k] : k;
+    c->perm[st[rank[i] - r0]++] = i;
+  }
+  for (size_t r = ncells - 1; r > 0; r--)
+    st[r] = st[r - 1];
+  st[0] = lo;
 }
 
 /* The same permutation and starts in parallel (issue 20: the serial part of the sort limited
@@ -114,7 +123,7 @@ static void sort_serial(tb_cells *c, size_t n, const uint32_t *rank) {
  * stable passes: each thread's contiguous chunk of grains into per-layer buckets (offsets from
  * per-thread layer counts, layer-major then thread-minor, so a bucket keeps the original order),
  * then each layer's bucket counting-sorted by cell on its own. Grains of one cell stay in their
- * original order in both passes, so the result is sort_serial's for any thread count. */
+ * original order in both passes, so the result is the one-thread sort's for any thread count. */
 static int ensure_hist(tb_cells *c, int nt) {
   const size_t need = ((size_t)nt + 1) * (size_t)c->n[0];
   if (need <= c->hist_len && c->bucket) return 0;
@@ -159,22 +168,7 @@ static void sort_parallel(tb_cells *c, size_t n, const uint32_t *rank, int nt) {
     for (int l = 0; l < nx; l++) {
       const uint32_t lo = layer_start[l], hi = l + 1 < nx ? layer_start[l + 1] : (uint32_t)n;
       if (!(lo >= i0 && (lo < i1 || t == tn - 1))) continue;
-      const size_t r0 = (size_t)l * cpl;
-      uint32_t *st = c->start + r0; /* this layer's cells: st[0 .. cpl) */
-      memset(st, 0, cpl * sizeof *st);
-      for (uint32_t k = lo; k < hi; k++) /* counts, shifted by one cell */
-        if (rank[c->bucket[k]] + 1 - r0 < cpl) st[rank[c->bucket[k]] + 1 - r0]++;
-      st[0] = lo;
-      for (size_t r = 1; r < cpl; r++)
-        st[r] += st[r - 1];
-      /* place with a cursor per cell, then restore the starts */
-      for (uint32_t k = lo; k < hi; k++) {
-        const uint32_t i = c->bucket[k];
-        c->perm[st[rank[i] - r0]++] = i;
-      }
-      for (size_t r = cpl - 1; r > 0; r--)
-        st[r] = st[r - 1];
-      st[0] = lo;
+      place_by_cell(c, rank, c->bucket, lo, hi, (size_t)l * cpl, cpl);
     }
   } /* implied barrier */
   c->start[c->ncell] = (uint32_t)n;
@@ -191,7 +185,7 @@ void tb_cells_sort(tb_cells *c, size_t n, const double *x, const double *y, cons
   if (nt >= c->parallel_sort_min && c->n[0] > 1 && ensure_hist(c, nt) == 0)
     sort_parallel(c, n, rank, nt);
   else
-    sort_serial(c, n, rank);
+    place_by_cell(c, rank, NULL, 0, (uint32_t)n, 0, c->ncell), c->start[c->ncell] = (uint32_t)n;
   /* gcell in the new order */
 #pragma omp parallel for schedule(static)
   for (size_t k = 0; k < n; k++)

@@ -63,7 +63,12 @@ def main():
         d = g["series/step"]
         eoa = d.id.get_chunk_info(d.id.get_num_chunks() - 1).byte_offset
     old = int.from_bytes(sb[28:36], "little")
-    assert eoa < old, (eoa, old)
+    if old <= eoa:
+        # the kill itself left the state this script makes (stop 24's CI: the traceback of an
+        # assert here): the stored end-of-file already lies at or before the last chunk
+        print("stored end-of-file %d already at or before the series/step chunk at %d: left as it is"
+              % (old, eoa))
+        return
     sb[28:36] = eoa.to_bytes(8, "little")
     sb[44:48] = lookup3(bytes(sb[:44])).to_bytes(4, "little")
     with open(path, "r+b") as f:

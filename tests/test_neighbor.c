@@ -1,7 +1,10 @@
 /* The half Verlet list of a dense moving bed against an all-pairs brute force, at many checkpoints
  * (every 100 steps and every step close to a rebuild): the list is exactly the set of pairs within
  * R_i + R_j + skin at the last build (no missed, extra or repeated pair), every pair in contact now
- * is in the list, and the contact count of the force loop equals the brute-force count. */
+ * is in the list, and the contact count of the force loop equals the brute-force count; the force
+ * loop's largest overlap ratio (R_i + R_j - r) / (R_i + R_j) and its pair are brute force's bit for
+ * bit (the vector paths divide only where a lane may exceed the largest so far). The same checks on
+ * the general laws' path (Hertz-Mindlin with its tangential spring). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -25,6 +28,7 @@ static uint64_t key_of(uint32_t a, uint32_t b) {
 typedef struct stats {
   int checks, near_rebuild;
   size_t max_pairs, max_contacts;
+  double max_top;
 } stats;
 
 /* One checkpoint: compare the list with brute force. */
@@ -65,6 +69,8 @@ static void check_list(const tb_sim *s, uint64_t *keys, stats *st) {
    * force loop may round it differently from this loop if the compiler contracts to FMA. */
   const double amb = 1e-12;
   size_t in_range_b = 0, missed_b = 0, extra_b = 0, contacts = 0, missed_contact = 0, edge = 0;
+  double top = 0.0; /* the largest overlap ratio, as the force loop computes it, and its pair */
+  uint32_t top_i = UINT32_MAX, top_j = UINT32_MAX;
   for (size_t i = 0; i < n; i++) {
     const double xi = g->x[i], yi = g->y[i], zi = g->z[i], ri = g->rad[i];
     const double xbi = g->xb[i], ybi = g->yb[i], zbi = g->zb[i];
@@ -82,6 +88,10 @@ static void check_list(const tb_sim *s, uint64_t *keys, stats *st) {
         in_range_b += listed;
         if (!listed && b2 < c2 * (1 - amb)) missed_b++;
       }
+      if (r2 - d2 > 0.0) { /* the force loop's test, expression and operation order */
+        const double ratio = (rs - sqrt(d2)) / rs;
+        if (ratio > top) top = ratio, top_i = g->id[i], top_j = g->id[j];
+      }
       if (touch) {
         const int sure = d2 < r2 * (1 - amb);
         contacts += sure, edge += !sure;
@@ -95,6 +105,18 @@ static void check_list(const tb_sim *s, uint64_t *keys, stats *st) {
     }
   }
   extra_b = np - in_range_b; /* listed pairs not within range at the build */
+  double loop_top = 0.0;
+  uint32_t loop_i = UINT32_MAX, loop_j = UINT32_MAX;
+  for (int b = 0; b < s->nblocks; b++)
+    if (s->blocks[b].max_ratio > loop_top)
+      loop_top = s->blocks[b].max_ratio, loop_i = g->id[s->blocks[b].i],
+      loop_j = g->id[s->blocks[b].j];
+  const int same_pair = (loop_i == top_i && loop_j == top_j) || (loop_i == top_j && loop_j == top_i);
+  CHECK(loop_top == top && (top == 0.0 || same_pair),
+        "step %ld: the force loop's largest overlap ratio is %.17g (grains %u, %u), brute force's "
+        "%.17g (grains %u, %u)",
+        s->step, loop_top, loop_i, loop_j, top, top_i, top_j);
+  if (top > st->max_top) st->max_top = top;
   CHECK(missed_contact == 0, "step %ld: %zu pairs in contact missing from the list", s->step,
         missed_contact);
   CHECK(missed_b == 0, "step %ld: %zu pairs within R_i + R_j + skin at the last build not listed",
@@ -108,8 +130,9 @@ static void check_list(const tb_sim *s, uint64_t *keys, stats *st) {
   if (contacts > st->max_contacts) st->max_contacts = contacts;
 }
 
-int main(void) {
-  setvbuf(stdout, NULL, _IOLBF, 0);
+/* The stirred bed (law: 0 the paper's, 1 Hertz-Mindlin with its spring) for nsteps, checked
+ * every 100 steps and every step close to a rebuild. */
+static void run_bed(int law, long nsteps) {
   /* The bidisperse bed (beds.h), stirred with random velocities of up to 0.3 m/s (impact overlap
    * v sqrt(m_eff/k) ~ 1 % of d_S, far below the 10 % guard), so that grains cross the skin every
    * few tens of steps while the bed stays dense. */
@@ -117,12 +140,14 @@ int main(void) {
   tb_params_defaults(&prof);
   tb_params *p = &prof.p;
   bidisperse_bed(p);
+  if (law == 1) p->normal = TB_NORMAL_HERTZ, p->tangential = TB_TANG_SPRING;
   tb_err err;
   tb_err_clear(&err);
   tb_sim *s = malloc(sizeof *s);
   if (!s || tb_sim_init(s, p, &err)) {
     CHECK(0, "tb_sim_init: %s", err.msg);
-    TEST_DONE();
+    free(s);
+    return;
   }
   const size_t n = s->g.n;
   uint64_t seed = 12345;
@@ -136,7 +161,6 @@ int main(void) {
   }
   uint64_t *keys = malloc((size_t)s->p.max_neighbors * n * sizeof *keys);
   stats st = {0};
-  const long nsteps = 3000;
   const double skin = s->p.skin;
   check_list(s, keys, &st); /* right after the first build */
   for (long k = 1; k <= nsteps && tb_test_failures == 0; k++) {
@@ -159,10 +183,12 @@ int main(void) {
           "beyond the skin",
           s->step, md);
   }
-  printf("%zu grains, %ld steps, %ld builds, %d checkpoints (%d within 0.1 skin of a rebuild), "
-         "up to %zu listed pairs and %zu contacts\n",
-         n, s->step, s->nl.builds, st.checks, st.near_rebuild, st.max_pairs, st.max_contacts);
+  printf("%s: %zu grains, %ld steps, %ld builds, %d checkpoints (%d within 0.1 skin of a "
+         "rebuild), up to %zu listed pairs and %zu contacts, largest overlap %.2f %%\n",
+         law ? "Hertz-Mindlin" : "paper's law", n, s->step, s->nl.builds, st.checks,
+         st.near_rebuild, st.max_pairs, st.max_contacts, 100 * st.max_top);
   /* the test means something only if the bed moved and was checked near rebuilds */
+  CHECK(st.max_top > 0.001, "largest overlap %g: no contact was checked", st.max_top);
   CHECK(s->nl.builds >= 20, "only %ld neighbour builds in %ld steps", s->nl.builds, s->step);
   CHECK(st.near_rebuild >= 20, "only %d checkpoints close to a rebuild", st.near_rebuild);
   CHECK(st.max_contacts > n, "only %zu contacts among %zu grains: not a dense bed", st.max_contacts,
@@ -170,5 +196,11 @@ int main(void) {
   free(keys);
   tb_sim_free(s);
   free(s);
+}
+
+int main(void) {
+  setvbuf(stdout, NULL, _IOLBF, 0);
+  run_bed(0, 3000);
+  run_bed(1, 1000);
   TEST_DONE();
 }

@@ -1,6 +1,7 @@
 /* Half Verlet list from the cell grid, with per-contact state carried across rebuilds. */
 #define _POSIX_C_SOURCE 200809L
 #include "tumble/engine/neighbor.h"
+#include "tumble/model/params.h"
 
 #include <omp.h>
 #if defined(__AVX512F__)
@@ -38,6 +39,7 @@ void tb_nlist_free(tb_nlist *nl) {
   free(nl->start);
   free(nl->j);
   free(nl->i);
+  free(nl->t);
   free(nl->state);
   free(nl->old_start);
   free(nl->old_j);
@@ -50,7 +52,7 @@ size_t tb_nlist_bytes_per_grain(const tb_nlist *nl) {
   size_t per_pair = sizeof(uint32_t) + (size_t)nl->state_width * sizeof(double);
   const size_t lists = nl->state_width > 0 ? 2 : 1; /* the old list is kept only to carry state */
   size_t both = lists * (nl->cap_pairs * per_pair + (nl->n + 1) * sizeof(uint32_t));
-  both += nl->cap_i * sizeof(uint32_t);
+  both += nl->cap_i * (sizeof(uint32_t) + sizeof(uint8_t));
   for (int t = 0; t < nl->nbuf; t++)
     both += nl->buf_cap[t] * sizeof(uint32_t);
   return both / nl->n;
@@ -478,18 +480,22 @@ static int place_rows(tb_nlist *nl, const tb_cells *c, size_t n, long step, tb_e
   if (nl->npairs > nl->cap_i) {
     size_t cap = nl->npairs + nl->npairs / 4 + 64;
     uint32_t *ni = realloc(nl->i, cap * sizeof(uint32_t));
-    if (!ni) {
+    if (ni) nl->i = ni;
+    uint8_t *nt = ni ? realloc(nl->t, cap + 16) : NULL;
+    if (nt) nl->t = nt, memset(nt + nl->npairs, 0, cap + 16 - nl->npairs);
+    if (!ni || !nt) {
       tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory for %zu neighbour pairs", step,
                  nl->npairs);
       return -1;
     }
-    nl->i = ni, nl->cap_i = cap;
+    nl->cap_i = cap;
   }
   return 0;
 }
 
-/* Each layer's partners from its thread's buffer into place, and the pairs' first grains. */
-static void copy_layers(tb_nlist *nl, const tb_cells *c) {
+/* Each layer's partners from its thread's buffer into place, the pairs' first grains and laws. */
+static void copy_layers(tb_nlist *nl, const tb_cells *c, const tb_grains *g) {
+  const uint8_t *sp = g->species;
   const int nlay = c->n[0];
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < nlay; b++) {
@@ -498,7 +504,7 @@ static void copy_layers(tb_nlist *nl, const tb_cells *c) {
     if (src[2]) memcpy(nl->j + nl->start[i0], nl->buf[src[0]] + src[1], src[2] * sizeof(uint32_t));
     for (uint32_t i = i0; i < i1; i++)
       for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++)
-        nl->i[k] = i;
+        nl->i[k] = i, nl->t[k] = (uint8_t)(TB_NSPECIES * sp[i] + sp[nl->j[k]]);
   }
 }
 
@@ -539,7 +545,7 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
     return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
   if (check_capacity(nl, g, nl->start + 1, step, err) || place_rows(nl, c, n, step, err)) return -1;
   /* 3. the layers into place; 4. the per-contact state carried */
-  copy_layers(nl, c);
+  copy_layers(nl, c, g);
   carry_state(nl, c->perm, n, keep);
   /* 5. reference positions for the displacement criterion */
 #pragma omp parallel for schedule(static)

@@ -25,6 +25,7 @@
 #include <sched.h>
 #include <stdatomic.h>
 #include <stdint.h>
+#include <string.h>
 #if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
 #endif
@@ -60,23 +61,50 @@ static inline __m512d take_first(const double *restrict a, uint32_t base, int wi
   return win ? _mm512_permutexvar_pd(off, _mm512_loadu_pd(a + base))
              : _mm512_mask_i32gather_pd(_mm512_setzero_pd(), live, vi, a, 8);
 }
+
+/* The overlap ratios delta / rs of 8 contacts, for the block's largest overlap (chunk_add, which
+ * keeps the first largest in list order): exact (IEEE division) in a vector where a lane may
+ * exceed *top, the largest ratio so far, else 0. A lane whose ratio exceeds *top has
+ * delta > *top rs exactly, so delta >= fl(*top rs): the test misses none, and a lane it leaves
+ * at 0 could not have changed the largest in chunk_add (whose largest is >= *top by then). Once a
+ * block's first contacts are done the division is left out of nearly every vector. */
+static inline __m512d overlap_ratio8(__m512d delta, __m512d rs, __mmask8 live, double *top) {
+  const __mmask8 may =
+      _mm512_mask_cmp_pd_mask(live, delta, _mm512_mul_pd(_mm512_set1_pd(*top), rs), _CMP_GE_OQ);
+  if (!may) return _mm512_setzero_pd();
+  const __m512d r = _mm512_div_pd(delta, rs);
+  const double m = _mm512_mask_reduce_max_pd(may, r);
+  if (m > *top) *top = m;
+  return r;
+}
 #endif
 
 #if !defined(__AVX512F__) && defined(__AVX2__)
 #include "tumble/engine/avx2.h"
+/* overlap_ratio8's 4-lane form (see there) */
+static inline __m256d overlap_ratio4(__m256d delta, __m256d rs, __m256d live, double *top) {
+  const __m256d may =
+      _mm256_and_pd(live, _mm256_cmp_pd(delta, _mm256_mul_pd(_mm256_set1_pd(*top), rs), _CMP_GE_OQ));
+  if (!_mm256_movemask_pd(may)) return _mm256_setzero_pd();
+  const __m256d r = _mm256_div_pd(delta, rs);
+  const __m256d rm = _mm256_and_pd(may, r); /* ratios of contacts are > 0 */
+  const __m128d h = _mm_max_pd(_mm256_castpd256_pd128(rm), _mm256_extractf128_pd(rm, 1));
+  const double m = _mm_cvtsd_f64(_mm_max_sd(h, _mm_unpackhi_pd(h, h)));
+  if (m > *top) *top = m;
+  return r;
+}
 #endif
 
-/* The pairs ci[0..n), cj[0..n) (slices of the list: ci non-decreasing). */
-/* Steps 1 and 2 of a chunk: the overlaps of the listed pairs ci[0..n), cj[0..n) (slices of the
- * list from index kbase: ci non-decreasing) and the packing of those in contact; returns how many.
+/* Steps 1 and 2 of a chunk: the overlaps of the listed pairs ci[0..n), cj[0..n) with their laws
+ * ct[0..n) (slices of the list from index kbase: ci non-decreasing) and the packing of those in
+ * contact; returns how many.
  * With st (the tangential spring's state), the contacts' list indices go to c->kk and a listed
  * pair out of contact has its displacement cleared: that contact has ended. Inlined into both
  * callers, so the paper's law (st = NULL) compiles without the state code. */
 static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uint32_t *restrict ci,
-                             const uint32_t *restrict cj, int n, uint32_t kbase,
-                             double *restrict st) {
+                             const uint32_t *restrict cj, const uint8_t *restrict ct, int n,
+                             uint32_t kbase, double *restrict st) {
   const double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z, *restrict rad = g->rad;
-  const uint8_t *restrict sp = g->species;
   int m = 0;
 #if defined(__AVX512F__)
   /* 1+2. overlaps of the listed pairs and packing of those in contact, 8 pairs per vector:
@@ -113,14 +141,8 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
       _mm256_storeu_si256((__m256i *)(c->kk + m), _mm256_maskz_compress_epi32(hit, kv));
     }
     if (!hit) continue;
-    /* species are bytes: gather 32-bit words at byte offsets and keep the low byte (grains.c
-     * pads the species array so the last word stays inside it) */
-    const __m256i sel = _mm256_set1_epi32(0xff);
-    const __m256i si =
-        _mm256_and_si256(_mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), hit, vi, sp, 1), sel);
-    const __m256i sj =
-        _mm256_and_si256(_mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), hit, vj, sp, 1), sel);
-    const __m256i kt = _mm256_add_epi32(_mm256_add_epi32(si, si), sj);
+    /* the pairs' laws: 8 bytes of the list (padded past its end), widened */
+    const __m256i kt = _mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)(ct + q)));
     _mm256_storeu_si256((__m256i *)(c->ki + m), _mm256_maskz_compress_epi32(hit, vi));
     _mm256_storeu_si256((__m256i *)(c->kj + m), _mm256_maskz_compress_epi32(hit, vj));
     _mm256_storeu_si256((__m256i *)(c->kt + m), _mm256_maskz_compress_epi32(hit, kt));
@@ -168,15 +190,10 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
       _mm_storeu_si128((__m128i *)(c->kk + m), tb_compress4_epi32(hit, kv));
     }
     if (!hit) continue;
-    /* species are bytes: gather 32-bit words at byte offsets, keep the low byte */
-    const __m128i sel = _mm_set1_epi32(0xff);
-    const __m128i hmask = _mm_cmpgt_epi32(
-        _mm_and_si128(_mm_set1_epi32(hit), _mm_setr_epi32(1, 2, 4, 8)), _mm_setzero_si128());
-    const __m128i si = _mm_and_si128(
-        _mm_mask_i32gather_epi32(_mm_setzero_si128(), (const int *)sp, vi, hmask, 1), sel);
-    const __m128i sj = _mm_and_si128(
-        _mm_mask_i32gather_epi32(_mm_setzero_si128(), (const int *)sp, vj, hmask, 1), sel);
-    const __m128i kt = _mm_add_epi32(_mm_add_epi32(si, si), sj);
+    /* the pairs' laws: 4 bytes of the list (padded past its end), widened */
+    int32_t t4;
+    memcpy(&t4, ct + q, sizeof t4);
+    const __m128i kt = _mm_cvtepu8_epi32(_mm_cvtsi32_si128(t4));
     _mm_storeu_si128((__m128i *)(c->ki + m), tb_compress4_epi32(hit, vi));
     _mm_storeu_si128((__m128i *)(c->kj + m), tb_compress4_epi32(hit, vj));
     _mm_storeu_si128((__m128i *)(c->kt + m), tb_compress4_epi32(hit, kt));
@@ -201,7 +218,7 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
   for (int q = 0; q < n; q++) {
     const uint32_t i = ci[q], j = cj[q];
     const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-    c->ki[m] = (int32_t)i, c->kj[m] = (int32_t)j, c->kt[m] = TB_NSPECIES * sp[i] + sp[j];
+    c->ki[m] = (int32_t)i, c->kj[m] = (int32_t)j, c->kt[m] = ct[q];
     c->kdx[m] = dx, c->kdy[m] = dy, c->kdz[m] = dz, c->kr2[m] = dx * dx + dy * dy + dz * dz;
     c->kri[m] = rad[i], c->krj[m] = rad[j];
     if (st) {
@@ -237,10 +254,12 @@ static inline void chunk_add(tb_grains *restrict g, const chunk *restrict c, int
 }
 
 static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *restrict c,
-                      const uint32_t *restrict ci, const uint32_t *restrict cj, int n,
-                      tb_block_diag *d) {
-  const int m = chunk_pack(g, c, ci, cj, n, 0, NULL);
+                      const uint32_t *restrict ci, const uint32_t *restrict cj,
+                      const uint8_t *restrict ct, int n, tb_block_diag *d) {
+  const int m = chunk_pack(g, c, ci, cj, ct, n, 0, NULL);
   if (m == 0) return;
+  double top = d->max_ratio; /* the block's largest overlap ratio so far (overlap_ratio8) */
+  (void)top;
 #if defined(__AVX512F__)
   const __m512d zero = _mm512_setzero_pd();
 #endif
@@ -309,7 +328,7 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
     _mm512_storeu_pd(c->tjx + q, MUL(rj, tx));
     _mm512_storeu_pd(c->tjy + q, MUL(rj, ty));
     _mm512_storeu_pd(c->tjz + q, MUL(rj, tz));
-    _mm512_storeu_pd(c->ratio + q, _mm512_div_pd(delta, rs));
+    _mm512_storeu_pd(c->ratio + q, overlap_ratio8(delta, rs, live, &top));
 #undef LD
 #undef GJ
 #undef GI
@@ -376,7 +395,7 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
     _mm256_storeu_pd(c->tjx + q, MUL(rj, tx));
     _mm256_storeu_pd(c->tjy + q, MUL(rj, ty));
     _mm256_storeu_pd(c->tjz + q, MUL(rj, tz));
-    _mm256_storeu_pd(c->ratio + q, _mm256_div_pd(delta, rs));
+    _mm256_storeu_pd(c->ratio + q, overlap_ratio4(delta, rs, live, &top));
 #undef LD
 #undef GJ
 #undef GI
@@ -443,7 +462,7 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
  * the dashpot). Inlined with constant flags: one loop per law. */
 static inline __attribute__((always_inline)) void
 general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict c, int m, double dt,
-               const int HERTZ, const int SPRING) {
+               double *restrict top, const int HERTZ, const int SPRING) {
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
   const __m512d sign = _mm512_castsi512_pd(_mm512_set1_epi64((long long)0x8000000000000000ULL));
   const __m512d Lk = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 0)),
@@ -565,7 +584,7 @@ general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict 
     _mm512_storeu_pd(c->tjx + q, MUL(rj, tx));
     _mm512_storeu_pd(c->tjy + q, MUL(rj, ty));
     _mm512_storeu_pd(c->tjz + q, MUL(rj, tz));
-    _mm512_storeu_pd(c->ratio + q, _mm512_div_pd(delta, rs));
+    _mm512_storeu_pd(c->ratio + q, overlap_ratio8(delta, rs, live, top));
 #undef LD
 #undef GJ
 #undef GI
@@ -582,10 +601,11 @@ general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict 
 __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
                                                     tb_grains *restrict g, chunk *restrict c,
                                                     const uint32_t *restrict ci,
-                                                    const uint32_t *restrict cj, int n,
+                                                    const uint32_t *restrict cj,
+                                                    const uint8_t *restrict ct, int n,
                                                     uint32_t kbase, tb_block_diag *d) {
   double *restrict st = K->state;
-  const int m = chunk_pack(g, c, ci, cj, n, kbase, st);
+  const int m = chunk_pack(g, c, ci, cj, ct, n, kbase, st);
   if (m == 0) return;
   const double dt = K->dt;
   /* the laws of the species pairs as small arrays indexed by TB_NSPECIES s_i + s_j: one gather
@@ -604,23 +624,23 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
     }
 #if defined(__AVX512F__)
   { /* the coefficient tables, 4 entries each, in the kernel's order */
-    double T[40];
+    double T[40], top = d->max_ratio; /* the block's largest overlap ratio so far */
     for (int a = 0; a < 4; a++)
       T[a] = Lk[a], T[4 + a] = Lkh[a], T[8 + a] = Lgn[a], T[12 + a] = Lch[a], T[16 + a] = Lmu[a],
       T[20 + a] = Lgt[a], T[24 + a] = Lkt[a], T[28 + a] = Lkth[a], T[32 + a] = Lgts[a],
       T[36 + a] = Lgth[a];
     switch (K->law) {
     case TB_LAW_LINEAR_SPRING:
-      general_avx512(T, g, c, m, dt, 0, 1);
+      general_avx512(T, g, c, m, dt, &top, 0, 1);
       break;
     case TB_LAW_HERTZ_MINDLIN:
-      general_avx512(T, g, c, m, dt, 1, 1);
+      general_avx512(T, g, c, m, dt, &top, 1, 1);
       break;
     case TB_LAW_HERTZ_DASHPOT:
-      general_avx512(T, g, c, m, dt, 1, 0);
+      general_avx512(T, g, c, m, dt, &top, 1, 0);
       break;
     default:
-      general_avx512(T, g, c, m, dt, 0, 0);
+      general_avx512(T, g, c, m, dt, &top, 0, 0);
       break;
     }
   }
@@ -676,9 +696,9 @@ void tb_pairs_block(const tb_pairs *K, tb_grains *g, int b, tb_block_diag *out) 
   for (uint32_t k = nl->start[i0]; k < k1; k += TB_CHUNK) {
     const int n = k1 - k < TB_CHUNK ? (int)(k1 - k) : TB_CHUNK;
     if (general)
-      chunk_general(K, g, &c, nl->i + k, nl->j + k, n, k, &d);
+      chunk_general(K, g, &c, nl->i + k, nl->j + k, nl->t + k, n, k, &d);
     else
-      chunk_run(g, K, &c, nl->i + k, nl->j + k, n, &d);
+      chunk_run(g, K, &c, nl->i + k, nl->j + k, nl->t + k, n, &d);
   }
   *out = d;
 }

@@ -22,7 +22,11 @@ typedef struct tb_nlist {
   uint32_t *j;     /* partner index (j > i) */
   uint32_t *i;     /* first grain of each pair (i of pair k: start[i] <= k < start[i+1]), so that
                     * the pair loop reads a block's pairs as two contiguous slices */
-  size_t cap_i;    /* entries of i (its own: j is swapped with old_j while state is carried) */
+  uint8_t *t;      /* law of each pair, TB_NSPECIES species_i + species_j (set at the build, so
+                    * that the pair loop loads it instead of gathering two species per contact;
+                    * cap_i entries and 16 bytes of padding for vector loads) */
+  size_t cap_i;    /* entries of i and t (their own: j is swapped with old_j while state is
+                    * carried) */
   int state_width; /* doubles of per-contact state per pair */
   double *state;   /* npairs * state_width */
   /* previous list, kept while state is transferred */

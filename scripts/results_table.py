@@ -78,15 +78,10 @@ def table(groups):
     # realisations that reached 100 rotations over the whole run and over its second half
     main = [G for G in groups if G["set"] in ("L60", "L150", "L420")]
     spread = [G for G in groups if G["set"] in ("L60", "L150", "L420", "L420-long", "L420-late")]
-    # where a window spans stages of another kind (docs/results.md says which), the row says so:
-    # the verdict's rule applies to one power law, which such a window does not hold
-    stages = {"L420-long": " (this window holds the band stage and the fronts' stage: not one power "
-                           "law, so this rule's answer is an average over stages; docs/results.md, "
-                           "'The verdict')"}
     for G in spread:
         verdict = G.get("verdict", {}).get("text", "not measured")
         rows.append(("α = 1/2 (Fig. 5): the spreading law", name(G),
-                     f"verdict: {verdict}{stages.get(G['set'], '')}; recentred collapse with a "
+                     f"verdict: {verdict}; recentred collapse with a "
                      f"virtual origin α {v(G, 'alpha_rc_t0')}; about x = 0 from t = 0 (the "
                      f"paper's) α {v(G, 'alpha')}"))
     for G in spread:

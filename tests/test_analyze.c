@@ -162,7 +162,13 @@ static void finite_family(const char *dir, const char *name, int fam, int real, 
   for (int k = 0; k < nt; k++) {
     const double t = T * k / (nt - 1);
     const double wob = 1 + 0.02 * sin(6.283185307179586 * t / 60 + ph) * (t > 0);
-    const double s2 = (fam == 1 ? A * pow(t, 2.0 / 3.0) : 2 * Dr * t) * wob;
+    /* fam 3: two stages, 2 D t to tm = 42 s (the window's middle in log time), then growing as
+     * t^1.6 (alpha 0.8) */
+    const double tm = 42;
+    const double s2 = (fam == 1   ? A * pow(t, 2.0 / 3.0)
+                       : fam == 3 ? (t < tm ? 2 * Dr * t : 2 * Dr * tm * pow(t / tm, 1.6))
+                                  : 2 * Dr * t) *
+                      wob;
     const double X = fam == 2 ? 0.1 * L * pow(t / T, 1.5) : 0;
     mdx[k] = X + sqrt(s2 / N) * grand();
     msd[k] = s2 * (1 + 0.005 * grand()) + mdx[k] * mdx[k];
@@ -177,6 +183,38 @@ static void finite_family(const char *dir, const char *name, int fam, int real, 
   snprintf(path, plen, "%s/%s-%d.h5", dir, name, real);
   write_file_dx(path, L, l, nt, T / (nt - 1), ns, cnt, msd, mdx);
   free(cnt), free(msd), free(mdx);
+}
+
+/* A pulse whose variance grows as 2 D t to the window's middle (in log time), then as t^1.6: no
+ * single exponent holds, and the verdict must say that its alpha_v averages two stages (the
+ * L = 420 d_S pulse over rotations 3-100: a band, then fronts). */
+static void test_stages(const char *dir) {
+  enum { R = 4 };
+  tb_run run[R];
+  tb_run_result res[R];
+  const tb_run_result *pr[R];
+  char path[300];
+  for (int i = 0; i < R; i++) {
+    finite_family(dir, "stages", 3, i, path, sizeof path);
+    if (analyse(path, &run[i], &res[i])) {
+      CHECK(0, "stages: analysis failed");
+      return;
+    }
+    pr[i] = &res[i];
+    printf("stages %d: alpha_v %.3f, first half %.3f, second half %.3f (window %.0f-%.0f s)\n", i,
+           res[i].alpha_v, res[i].alpha_v1, res[i].alpha_v2, res[i].t_a, res[i].t_b);
+  }
+  tb_verdict v;
+  tb_spreading_verdict(R, pr, &v);
+  printf("  verdict: %s\n", v.text);
+  CHECK(v.stages && strstr(v.text, "caution: not one power law") &&
+            strstr(v.text, "the exponent changes within it"),
+        "stages: 2 D t then t^1.6, yet the verdict does not say the exponent changes: %s", v.text);
+  CHECK(v.stage.lo > 0.15 && v.stage.hi < 0.45,
+        "stages: the halves' difference %.3f, 95 %% [%.3f, %.3f], should hold 0.3", v.stage.mean,
+        v.stage.lo, v.stage.hi);
+  for (int i = 0; i < R; i++)
+    tb_run_result_free(&res[i]), tb_run_free(&run[i]);
 }
 
 static void test_finite_pulses(const char *dir) {
@@ -238,6 +276,22 @@ static void test_finite_pulses(const char *dir) {
     printf("  verdict: %s\n", v.text);
     CHECK(v.kind == (fam == 1 ? TB_VERDICT_THIRD : TB_VERDICT_HALF), "%s: the verdict says %s",
           NAMES[fam], v.text);
+    for (int i = 0; i < R; i++)
+      printf("  %s %d: alpha_v over the window's halves %.3f, %.3f\n", NAMES[fam], i,
+             res[i].alpha_v1, res[i].alpha_v2);
+    /* one power law over the whole window: its halves agree, so no caution */
+    CHECK(!v.stages && !strstr(v.text, "caution"),
+          "%s: one power law, yet the verdict says its exponent changes: %s", NAMES[fam], v.text);
+    { /* a half of the window whose fit ends at its bound (L = 420 d_S over rotations 3-100: the
+       * band's stage) while the whole window's does not: the caution, the verdict kept */
+      tb_run_result h = res[0];
+      h.alpha_v1 = 0.025;
+      const tb_run_result *ph[R] = {&h, pr[1], pr[2], pr[3]};
+      tb_verdict vb;
+      tb_spreading_verdict(R, ph, &vb);
+      CHECK(vb.stages && vb.kind == v.kind && strstr(vb.text, "ends at its search's bound in 1"),
+            "%s, one run's first half at its bound: the verdict says %s", NAMES[fam], vb.text);
+    }
     /* one realisation is not enough for a verdict */
     tb_spreading_verdict(1, pr, &v);
     CHECK(v.kind == TB_VERDICT_NOT_MEASURABLE, "%s, one run: the verdict says %s", NAMES[fam],
@@ -433,6 +487,7 @@ int main(void) {
   }
   test_t_quantiles();
   test_finite_pulses(dir);
+  test_stages(dir);
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   if (system(cmd)) fprintf(stderr, "could not remove %s\n", dir);

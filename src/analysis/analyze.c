@@ -466,6 +466,16 @@ static void drift_measures(const tb_run *r, tb_run_result *o) {
       tb_fit_power_offset(n, r->t + o->k_a, o->msd_c + o->k_a, 0.05, 3, &o->beta_c_b, NULL, NULL);
   o->alpha_v =
       0.5 * tb_fit_power_offset(n, r->t + o->k_a, o->var + o->k_a, 0.05, 3, &o->var_b, NULL, NULL);
+  /* the same over the window's halves in log time: does one exponent hold across it? */
+  o->alpha_v1 = o->alpha_v2 = NAN;
+  const int km = sample_at(r, sqrt(fmax(r->t[o->k_a], 0) * r->t[o->k_b - 1]));
+  if (km - o->k_a >= 8 && o->k_b - km >= 8) {
+    double b1, b2;
+    o->alpha_v1 = 0.5 * tb_fit_power_offset(km - o->k_a, r->t + o->k_a, o->var + o->k_a, 0.05, 3,
+                                            &b1, NULL, NULL);
+    o->alpha_v2 =
+        0.5 * tb_fit_power_offset(o->k_b - km, r->t + km, o->var + km, 0.05, 3, &b2, NULL, NULL);
+  }
   o->relax_time = o->D_c > 0 ? o->L_eff * o->L_eff / (TB_PI * TB_PI * o->D_c) : NAN;
   o->end_over_relax = r->t[nt - 1] / o->relax_time;
 }
@@ -618,7 +628,8 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
                * self-diffusion is measured by the tracked grains' MSD alone) */
     o->alpha = o->alpha_se = o->alpha_q = o->alpha_t0 = o->t0 = o->alpha_var = o->D_var =
         o->var_growth = o->q_lin[0] = o->q_lin[1] = o->q_log[0] = o->q_log[1] = o->alpha_v =
-            o->var_b = o->alpha_rc = o->alpha_rc_t0 = o->t0_rc = o->plate_ratio_end =
+            o->var_b = o->alpha_v1 = o->alpha_v2 = o->alpha_rc = o->alpha_rc_t0 = o->t0_rc =
+                o->plate_ratio_end =
                 o->fwhm_a = o->fwhm_b = NAN;
   return 0;
 }
@@ -708,11 +719,44 @@ void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v)
                              : TB_VERDICT_NEITHER;
   static const char *NAME[] = {"", "t^1/2 (normal diffusion)", "t^1/3 (Khan et al.)",
                                "neither t^1/2 nor t^1/3", "cannot tell t^1/2 from t^1/3"};
-  snprintf(v->text, sizeof v->text,
-           "%s: alpha_v = %.3f +- %.3f (SE between %d realisations, %d dof; 95 %% interval "
-           "[%.3f, %.3f] with t = %.2f): %.1f SE from 1/2, %.1f SE from 1/3",
-           NAME[v->kind], v->alpha.mean, v->alpha.se, v->alpha.n, v->alpha.dof, v->alpha.lo,
-           v->alpha.hi, v->alpha.t95, v->from_half, v->from_third);
+  const int k = snprintf(v->text, sizeof v->text,
+                         "%s: alpha_v = %.3f +- %.3f (SE between %d realisations, %d dof; 95 %% "
+                         "interval [%.3f, %.3f] with t = %.2f): %.1f SE from 1/2, %.1f SE from 1/3",
+                         NAME[v->kind], v->alpha.mean, v->alpha.se, v->alpha.n, v->alpha.dof,
+                         v->alpha.lo, v->alpha.hi, v->alpha.t95, v->from_half, v->from_third);
+  /* one power law over the window? alpha_v over its second half in log time against its first */
+  /* (a half whose fit ends at its search's bound, where the whole window's does not, has no
+   * power law of its own: that says the same) */
+  double d[256] = {0}, a1 = 0, a2 = 0;
+  int nd = 0, bound1 = 0, bound2 = 0;
+  for (int i = 0; i < n && nd < 256; i++) {
+    const double x1 = res[i]->alpha_v1, x2 = res[i]->alpha_v2;
+    bound1 += tb_alpha_v_at_bound(x1), bound2 += tb_alpha_v_at_bound(x2);
+    if (!isfinite(x1) || !isfinite(x2) || tb_alpha_v_at_bound(x1) || tb_alpha_v_at_bound(x2))
+      continue;
+    d[nd++] = x2 - x1, a1 += x1, a2 += x2;
+  }
+  v->stage = tb_pool(nd, d);
+  const int differ = nd >= 2 && (v->stage.lo > 0 || v->stage.hi < 0);
+  v->stages = differ || bound1 || bound2;
+  size_t u = k > 0 && (size_t)k < sizeof v->text ? (size_t)k : sizeof v->text;
+  if (v->stages && u < sizeof v->text)
+    u += (size_t)snprintf(v->text + u, sizeof v->text - u,
+                          "; caution: not one power law over the window, so alpha_v averages "
+                          "stages:");
+  if (differ && u < sizeof v->text)
+    u += (size_t)snprintf(v->text + u, sizeof v->text - u,
+                          " the exponent changes within it (alpha_v over its first and second "
+                          "half in log time %.2f and %.2f; difference %.2f +- %.2f, %d dof, 95 %% "
+                          "[%.2f, %.2f])",
+                          a1 / nd, a2 / nd, v->stage.mean, v->stage.se, v->stage.dof,
+                          v->stage.lo, v->stage.hi);
+  if ((bound1 || bound2) && u < sizeof v->text)
+    snprintf(v->text + u, sizeof v->text - u,
+             "%s the fit over one half in log time ends at its search's bound in %d of %d "
+             "realisations (first half %d, second %d): that half's growth follows no power law "
+             "with an offset",
+             differ ? ";" : "", bound1 + bound2 > n ? n : bound1 + bound2, n, bound1, bound2);
 }
 
 void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d) {

@@ -72,6 +72,10 @@ static const struct {
     {"D_confined", RES(D_conf), -1, "m^2/s", "confined law fitted to the MSD after t_a"},
     {"alpha_v", RES(alpha_v), -1, "",
      "half the exponent of the profile's variance = b + A t^(2 alpha) (the verdict's estimator)"},
+    {"alpha_v1", RES(alpha_v1), -1, "",
+     "alpha_v over the window's first half in log time, [t_a, sqrt(t_a t_b))"},
+    {"alpha_v2", RES(alpha_v2), -1, "",
+     "alpha_v over its second half, [sqrt(t_a t_b), t_b): one power law gives alpha_v1"},
     {"alpha_rc_t0", RES(alpha_rc_t0), -1, "",
      "collapse of the profiles recentred on their mean, virtual time origin"},
     {"alpha_rc", RES(alpha_rc), -1, "", "collapse of the recentred profiles, time from the start"},
@@ -117,7 +121,10 @@ static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q
   const char *name = POOLED[q].name;
   double v;
   memcpy(&v, (const char *)o + POOLED[q].off, sizeof v);
-  if (strncmp(name, "alpha", 5) == 0 && strcmp(name, "alpha_v") != 0 && isfinite(v) &&
+  /* alpha_v and its halves: the variance's fit (its own bound and growth rules) */
+  const int fit_v = strcmp(name, "alpha_v") == 0 || strcmp(name, "alpha_v1") == 0 ||
+                    strcmp(name, "alpha_v2") == 0;
+  if (strncmp(name, "alpha", 5) == 0 && !fit_v && isfinite(v) &&
       (v <= 0.06 || v >= 1.49)) {
     snprintf(buf, len, "at the search's %s bound (%.2f): %s", v <= 0.06 ? "lower" : "upper", v,
              v <= 0.06 ? "the profiles do not widen over the window"
@@ -125,7 +132,7 @@ static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q
                          "(fronts, or a drift the recentring misses)");
     return buf;
   }
-  const int variance = strcmp(name, "alpha_v") == 0 || strcmp(name, "alpha_var") == 0;
+  const int variance = fit_v || strcmp(name, "alpha_var") == 0;
   if (variance && isfinite(o->var_growth) && o->var_growth < 2) {
     snprintf(buf, len,
              "the profile's variance grows only %.2fx over the window (the pulse's "
@@ -141,7 +148,7 @@ static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q
     return buf;
   }
   if ((strcmp(name, "beta_c") == 0 && isfinite(v) && (v <= 0.06 || v >= 2.99)) ||
-      (strcmp(name, "alpha_v") == 0 && tb_alpha_v_at_bound(v))) {
+      (fit_v && tb_alpha_v_at_bound(v))) {
     snprintf(buf, len,
              "the fit b + A t^beta ends at its search's bound (%.3g): over this window "
              "the offset takes the growth, and no exponent is determined",
@@ -429,6 +436,10 @@ static void json_verdict_drift(FILE *jf, const tb_verdict *verdict, const tb_dri
   static const char *KINDS[] = {"not measurable", "t^1/2", "t^1/3", "neither", "both"};
   fprintf(jf, "},\n \"verdict\": {\"kind\": \"%s\", \"text\": ", KINDS[verdict->kind]);
   jstr(jf, verdict->text);
+  fprintf(jf, ", \"stages\": %d, \"stage_difference\": ", verdict->stages);
+  jnum(jf, verdict->stage.mean);
+  fputs(", \"stage_difference_se\": ", jf), jnum(jf, verdict->stage.se);
+  fprintf(jf, ", \"stage_dof\": %d", verdict->stage.dof);
   fputs("},\n \"drift\": {\"rms\": ", jf), jnum(jf, drift->rms);
   fputs(", \"diffusive\": ", jf), jnum(jf, drift->diffusive);
   fputs(", \"share\": ", jf), jnum(jf, drift->share);

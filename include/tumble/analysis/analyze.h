@@ -92,6 +92,9 @@ typedef struct tb_run_result {
                                      * the exponent of MSD_c = b + A t^beta, and that b (m^2) */
   double alpha_v, var_b;            /* half the exponent of var = b + A t^(2 alpha) over the window
                                      * (the profile's variance about its own mean), and that b */
+  double alpha_v1, alpha_v2;        /* the same fit over the window's halves in log time,
+                                     * [t_a, sqrt(t_a t_b)) and [sqrt(t_a t_b), t_b): one power law
+                                     * gives the same twice (NAN with under 8 samples in a half) */
   double alpha_rc, alpha_rc_t0, t0_rc; /* collapse of the profiles recentred on their mean: time
                                         * from the start; with a virtual origin t0_rc (s) */
   double fwhm_a, fwhm_b;            /* m: the profile's full width at half maximum at t_a and t_b
@@ -133,7 +136,10 @@ tb_pooled tb_pool(int n, const double *v);
  * "t^1/3" the other way, "neither", or "both" (cannot tell them apart). Not measurable with one
  * realisation (blocks of one smooth run are correlated and far too small), where the variance
  * grows less than 2x over the window (the initial width dominates), or where a realisation's fit
- * ends at its search's bound (tb_alpha_v_at_bound). */
+ * ends at its search's bound (tb_alpha_v_at_bound). A verdict from a window where the exponent
+ * changes (alpha_v over the window's second half in log time against its first: the 95 % interval
+ * of the difference excludes 0) keeps its kind and adds a caution: one power law does not
+ * describe that window (a band, then fronts), so alpha_v is an average over stages. */
 typedef enum {
   TB_VERDICT_NOT_MEASURABLE,
   TB_VERDICT_HALF,
@@ -145,7 +151,11 @@ typedef struct tb_verdict {
   tb_verdict_kind kind;
   tb_pooled alpha;          /* alpha_v pooled */
   double from_half, from_third; /* |alpha - 1/2| / se, |alpha - 1/3| / se */
-  char text[512];
+  tb_pooled stage;          /* alpha_v2 - alpha_v1 pooled over the runs whose halves' fits are
+                             * inside their bounds */
+  int stages;               /* 1: stage's 95 % interval excludes 0: the exponent changes within the
+                             * window, so alpha_v averages stages (said in text, after the verdict) */
+  char text[768];
 } tb_verdict;
 /* 1 where the window runs past the onset of confinement (t_conf) and the grains have reached the
  * plates (c near them at least 0.1 of the middle's at the end): there the plates bend the growth

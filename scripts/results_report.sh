@@ -23,7 +23,9 @@ analyze L60 "--window 2:50" "${L60[@]}"
 # the two regimes of L = 60 d_S: the grains' normal diffusion, then the band
 analyze L60-early "--window 2:20" "${L60[@]}"
 analyze L60-late "--window 25:50" "${L60[@]}"
-analyze L150 "" results/pulse-L150/*.h5
+# pulse-L150: one window for both realisations (the default window starts where each run's
+# segregation transient ends, which differs between them)
+analyze L150 "--window 3:60" results/pulse-L150/*.h5
 # pulse-L420: one window that every realisation covers (the shortest run's end)
 # (a realisation that has not reached the window's end is left out, and named, by analyze)
 L420=(results/pulse-L420/s1.h5 results/pulse-L420/seed*.h5)

@@ -288,9 +288,16 @@ def mean_figures(runs, groups, P, J, save):
     if dr:
         d = J["groups"][dr[0]["group"]]["d_small"]
         fig, ax = plt.subplots(figsize=(6.5, 3.8))
+        seen = {}  # a run's place in its group (the group's drift lists its files in order)
         for r in dr:
             rot = np.array(r["rot"])
-            ax.plot(rot, np.array(r["mean_dx"], dtype=float) / d, lw=1, label=label(r))
+            line, = ax.plot(rot, np.array(r["mean_dx"], dtype=float) / d, lw=1, label=label(r))
+            g = r["group"]
+            k = seen[g] = seen.get(g, -1) + 1
+            tp = (J["groups"][g].get("drift") or {}).get("turning_points") or []
+            if k < len(tp) and tp[k]:
+                t = np.array(tp[k], dtype=float)
+                ax.plot(t[:, 0], t[:, 1] / d, "o", ms=4, mfc="none", color=line.get_color())
         r = dr[0]
         noise = 3 * np.sqrt(np.maximum(np.array(r["msd_c"], dtype=float), 0) / max(r["tracked"], 1))
         ax.fill_between(np.array(r["rot"]), -noise / d, noise / d, color="grey", alpha=0.3,
@@ -298,7 +305,8 @@ def mean_figures(runs, groups, P, J, save):
         ax.axhline(0, color="k", lw=0.6)
         ax.set_xlabel("rotations")
         ax.set_ylabel("<x - x0> of the pulse (d_S)")
-        ax.set_title("the pulse's mean position, per realisation", fontsize=9)
+        ax.set_title("the pulse's mean position, per realisation (o: its turning points)",
+                     fontsize=9)
         ax.legend(fontsize=6)
         save(fig, "drift_series.png")
         # 13. the spreading about the pulse's own mean, raw: the profile variance and

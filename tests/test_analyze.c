@@ -151,12 +151,15 @@ static void test_t_quantiles(void) {
  *           naive MSD about x0 biased (as the issue measured), and the verdict t^1/2
  *   flat    half again, for D(c): constant D, so no evidence for a concentration dependence
  * Every estimator of the spreading must return the truth within its interval. */
+static double last_period; /* s: the wandering's period of finite_family's last file */
 static void finite_family(const char *dir, const char *name, int fam, int real, char *path,
                           size_t plen) {
   const int ns = 420, nt = 451;
   const double L = 2.1, l = 0.125, D = 1.5e-5, T = 450, N = 10300;
   const double Dr = D * (1 + 0.05 * grand()), ph = 6.283185307179586 * urand();
   const double A = 2 * Dr * pow(60.0, 1.0 / 3.0); /* width^2 = 2 D t at 60 s for 'third' */
+  const double Pw = fam >= 4 ? 150 * (1 + 0.05 * grand()) : 0; /* s: 75 rotations +- 5 % */
+  last_period = Pw;
   double *cnt = malloc((size_t)nt * ns * sizeof *cnt), *msd = malloc(nt * sizeof *msd);
   double *mdx = malloc(nt * sizeof *mdx);
   for (int k = 0; k < nt; k++) {
@@ -169,7 +172,11 @@ static void finite_family(const char *dir, const char *name, int fam, int real, 
                        : fam == 3 ? (t < tm ? 2 * Dr * t : 2 * Dr * tm * pow(t / tm, 1.6))
                                   : 2 * Dr * t) *
                       wob;
-    const double X = fam == 2 ? 0.1 * L * pow(t / T, 1.5) : 0;
+    /* fam 4, 5: the pulse's mean oscillating with a period Pw (the L = 420 d_S wandering), of
+     * 0.03 m (6 d_S) and of 1 mm (about 2x the diffusive scale at 100 s: not a wandering) */
+    const double X = fam == 2   ? 0.1 * L * pow(t / T, 1.5)
+                     : fam >= 4 ? (fam == 4 ? 0.03 : 0.001) * sin(6.283185307179586 * t / Pw)
+                                : 0;
     mdx[k] = X + sqrt(s2 / N) * grand();
     msd[k] = s2 * (1 + 0.005 * grand()) + mdx[k] * mdx[k];
     const double s = sqrt(fmax(s2, 1e-14)) * 1.4142135623730951;
@@ -183,6 +190,73 @@ static void finite_family(const char *dir, const char *name, int fam, int real, 
   snprintf(path, plen, "%s/%s-%d.h5", dir, name, real);
   write_file_dx(path, L, l, nt, T / (nt - 1), ns, cnt, msd, mdx);
   free(cnt), free(msd), free(mdx);
+}
+
+/* The pulse's mean wandering as in L = 420 d_S: <x - x0> = 0.03 m sin(2 pi t / P), P = 75
+ * rotations +- 5 % per realisation, over 225 rotations: six turning points each, half-period
+ * P / 2, excursion 0.03 m, onset (half the largest) at P / 12; the spreading about the pulse's
+ * mean still t^1/2. The same oscillation at 1 mm, about twice the mean's diffusive scale
+ * sqrt(MSD_c / N) at 100 s, is no wandering: no turning points. */
+static void test_wander(const char *dir) {
+  enum { R = 4 };
+  tb_run run[R];
+  tb_run_result res[R];
+  const tb_run_result *pr[R];
+  char path[300];
+  for (int fam = 4; fam <= 5; fam++) {
+    int ok = 1;
+    double want[R], mean_want = 0; /* each run's half-period, rotations (0.5 rev/s) */
+    for (int i = 0; i < R; i++) {
+      finite_family(dir, fam == 4 ? "wander" : "wobble", fam, i, path, sizeof path);
+      want[i] = 0.5 * last_period * 0.5, mean_want += want[i] / R;
+      ok &= analyse(path, &run[i], &res[i]) == 0;
+      pr[i] = &res[i];
+      if (ok)
+        printf("%s %d: %d turning points, half-period %.2f rotations, excursion %.4f m, onset "
+               "%.2f rotations\n",
+               fam == 4 ? "wander" : "wobble", i, res[i].drift_nturn, res[i].drift_half_period,
+               res[i].drift_excursion, res[i].drift_onset);
+    }
+    if (!ok) {
+      CHECK(0, "wander: analysis failed");
+      return;
+    }
+    tb_drift d;
+    tb_drift_summary(R, pr, &d);
+    printf("  drift: %s\n", d.text);
+    if (fam == 4) {
+      /* a turning point is the extreme of a noisy, flat-topped sine: the noise of the mean
+       * (~3e-4 m after the rotation's average) moves it by ~1.7 rotations, so the half-period,
+       * the mean of 5 intervals, is within 1 rotation of the run's own (3 %); the onset, on a
+       * steep part, within two samples (1 rotation) of P / 12 (its threshold, half the largest
+       * |X|, is raised by the noise at the top) */
+      for (int i = 0; i < R; i++) {
+        CHECK(res[i].drift_nturn == 6, "wander %d: %d turning points, want 6", i,
+              res[i].drift_nturn);
+        WITHIN(res[i].drift_half_period, NAN, want[i], 1.0, "wander: a run's half-period");
+        WITHIN(res[i].drift_onset, NAN, want[i] / 6, 1.0, "wander: a run's onset");
+      }
+      CHECK(d.half_period.n == R && d.half_period.dof == R - 1 &&
+                d.half_period.lo <= mean_want && mean_want <= d.half_period.hi,
+            "wander: half-period %.2f +- %.2f rotations (n %d), 95 %% [%.2f, %.2f], want %.2f",
+            d.half_period.mean, d.half_period.se, d.half_period.n, d.half_period.lo,
+            d.half_period.hi, mean_want);
+      WITHIN(d.excursion.mean, NAN, 0.03, 0.02 * 0.03, "wander: excursion at the turning points");
+      CHECK(strstr(d.text, "wanders: 24 turning points in 4 of 4 runs") != NULL,
+            "wander: the drift's text says %s", d.text);
+      tb_verdict v;
+      tb_spreading_verdict(R, pr, &v);
+      CHECK(v.kind == TB_VERDICT_HALF, "wander: the spreading about the mean is t^1/2: %s",
+            v.text);
+    } else {
+      CHECK(d.turns == 0 && !isfinite(d.half_period.mean) && d.onset.n == 0 &&
+                strstr(d.text, "never turns back"),
+            "wobble: a 1 mm oscillation (2x the diffusive scale) gave %d turning points: %s",
+            d.turns, d.text);
+    }
+    for (int i = 0; i < R; i++)
+      tb_run_result_free(&res[i]), tb_run_free(&run[i]);
+  }
 }
 
 /* A pulse whose variance grows as 2 D t to the window's middle (in log time), then as t^1.6: no
@@ -324,8 +398,10 @@ static void test_finite_pulses(const char *dir) {
             "drift: the MSD about x0 should be biased by the drift (D %.3g, beta %.3f)", res[0].D,
             res[0].beta);
       CHECK(dr.share > 0.2, "drift: its share of the MSD %.3f", dr.share);
+      CHECK(dr.turns == 0, "drift: a drift one way, yet %d turning points", dr.turns);
     } else {
       CHECK(dr.significant == 0, "%s: %d runs seen drifting", NAMES[fam], dr.significant);
+      CHECK(dr.turns == 0, "%s: no drift, yet %d turning points", NAMES[fam], dr.turns);
       CHECK(dr.at_b.lo <= 0 && dr.at_b.hi >= 0, "%s: mean drift interval [%g, %g] excludes 0",
             NAMES[fam], dr.at_b.lo, dr.at_b.hi);
     }
@@ -488,6 +564,7 @@ int main(void) {
   test_t_quantiles();
   test_finite_pulses(dir);
   test_stages(dir);
+  test_wander(dir);
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   if (system(cmd)) fprintf(stderr, "could not remove %s\n", dir);

@@ -441,6 +441,49 @@ static void variance_fits(const tb_run *r, tb_run_result *o) {
   o->var_growth = o->var[o->k_b - 1] / o->var[o->k_a];
 }
 
+int tb_drift_turns(int nt, const double *mdx, const double *msd_c, double tracked,
+                   int smooth_half, int max, int *turn_k, double *turn_x, int *onset) {
+  *onset = -1;
+  if (nt < 2 || !(tracked > 0)) return 0;
+  double *s = malloc((size_t)nt * sizeof *s), big = 0;
+  int kbig = 0;
+  for (int k = 0; k < nt; k++) { /* the running mean over +-smooth_half samples */
+    const int a = k - smooth_half < 0 ? 0 : k - smooth_half;
+    const int b = k + smooth_half >= nt ? nt - 1 : k + smooth_half;
+    double sum = 0;
+    for (int j = a; j <= b; j++)
+      sum += mdx[j];
+    s[k] = sum / (b - a + 1);
+    if (fabs(s[k]) > big) big = fabs(s[k]), kbig = k;
+  }
+  /* a mean that never leaves the scale of pure diffusion has no onset and no turning point */
+  if (!(big > 5 * sqrt(fmax(msd_c[kbig], 0) / tracked))) big = 0;
+  const double h = 0.5 * big; /* the hysteresis: half the largest excursion */
+  int n = 0, dir = 0, kext = 0;
+  double ext = 0;
+  for (int k = 0; k < nt && h > 0; k++) {
+    const double x = s[k];
+    if (dir == 0) { /* the first leg, out from x0 */
+      if (fabs(x) >= h) dir = x > 0 ? 1 : -1, ext = x, kext = k, *onset = k;
+      continue;
+    }
+    if (dir * (x - ext) > 0) { /* further out: the extreme moves on */
+      ext = x, kext = k;
+      continue;
+    }
+    if (dir * (ext - x) >= h) { /* back by h: ext was a turning point */
+      const double sigma = sqrt(fmax(msd_c[kext], 0) / tracked);
+      if (fabs(ext) > 5 * sigma) {
+        if (n < max) turn_k[n] = kext, turn_x[n] = ext;
+        n++;
+      }
+      dir = -dir, ext = x, kext = k;
+    }
+  }
+  free(s);
+  return n;
+}
+
 /* The drift <x - x0> and the spreading about the pulse's own mean (MSD_c = MSD - <x - x0>^2):
  * the drift at t_b, at the end, its largest, its share of the MSD and the scale of pure noise;
  * D_c, beta_c over the window, and alpha_v from the profile's variance. */
@@ -450,6 +493,8 @@ static void drift_measures(const tb_run *r, tb_run_result *o) {
   for (int k = 0; k < nt; k++)
     o->msd_c[k] = r->mdx ? r->msd[k] - r->mdx[k] * r->mdx[k] : r->msd[k];
   o->drift_b = o->drift_end = o->drift_max = o->drift_share = o->drift_diffusive = NAN;
+  o->drift_onset = o->drift_turns = o->drift_half_period = o->drift_excursion = NAN;
+  o->drift_nturn = 0;
   if (r->mdx) {
     const int kb = o->k_b - 1;
     o->drift_b = r->mdx[kb], o->drift_end = r->mdx[nt - 1];
@@ -458,6 +503,21 @@ static void drift_measures(const tb_run *r, tb_run_result *o) {
       if (fabs(r->mdx[k]) > o->drift_max) o->drift_max = fabs(r->mdx[k]);
     o->drift_share = r->msd[kb] > 0 ? r->mdx[kb] * r->mdx[kb] / r->msd[kb] : NAN;
     o->drift_diffusive = r->tracked > 0 ? sqrt(fmax(o->msd_c[kb], 0) / (double)r->tracked) : NAN;
+    /* its wandering over the whole run: samples of half a rotation each side for the mean */
+    const double per = nt > 1 ? (r->rot[nt - 1] - r->rot[0]) / (nt - 1) : 1;
+    const int half = per > 0 ? (int)lround(0.5 / per) : 0;
+    int tk[TB_DRIFT_TURNS], onset;
+    o->drift_nturn = tb_drift_turns(nt, r->mdx, o->msd_c, (double)r->tracked, half,
+                                    TB_DRIFT_TURNS, tk, o->drift_turn_x, &onset);
+    const int kept = o->drift_nturn < TB_DRIFT_TURNS ? o->drift_nturn : TB_DRIFT_TURNS;
+    double ex = 0;
+    for (int k = 0; k < kept; k++)
+      o->drift_turn_rot[k] = r->rot[tk[k]], ex += fabs(o->drift_turn_x[k]);
+    o->drift_turns = o->drift_nturn;
+    o->drift_onset = onset >= 0 ? r->rot[onset] : NAN;
+    o->drift_excursion = kept ? ex / kept : NAN;
+    o->drift_half_period =
+        kept >= 2 ? (o->drift_turn_rot[kept - 1] - o->drift_turn_rot[0]) / (kept - 1) : NAN;
   }
   const int n = o->k_b - o->k_a;
   double b;
@@ -786,8 +846,46 @@ void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d) {
                    d->rms, m, m > 1 ? "s" : "", d->positive, d->negative, d->significant,
                    d->diffusive, 100 * d->share);
   if (m >= 2 && k > 0 && (size_t)k < sizeof d->text)
+    k += snprintf(d->text + k, sizeof d->text - (size_t)k,
+                  "; mean %.3g +- %.2g m (%d dof; 95 %% interval [%.3g, %.3g]%s)", d->at_b.mean,
+                  d->at_b.se, d->at_b.dof, d->at_b.lo, d->at_b.hi,
+                  d->at_b.lo <= 0 && d->at_b.hi >= 0 ? ": no preferred side"
+                                                     : ": a preferred side");
+  /* the wandering over the whole runs: each run's mean half-period, excursion and onset */
+  double hp[256], ex[256], on[256];
+  int nh = 0, ne = 0, no = 0;
+  for (int i = 0; i < n && i < 256; i++) {
+    const tb_run_result *o = res[i];
+    if (!isfinite(o->drift_b)) continue;
+    d->turns += o->drift_nturn, d->turning += o->drift_nturn > 0;
+    if (isfinite(o->drift_half_period)) hp[nh++] = o->drift_half_period;
+    if (isfinite(o->drift_excursion)) ex[ne++] = o->drift_excursion;
+    if (isfinite(o->drift_onset)) on[no++] = o->drift_onset;
+  }
+  d->half_period = tb_pool(nh, hp), d->excursion = tb_pool(ne, ex), d->onset = tb_pool(no, on);
+  if (k <= 0 || (size_t)k >= sizeof d->text) return;
+  if (!d->turns) {
     snprintf(d->text + k, sizeof d->text - (size_t)k,
-             "; mean %.3g +- %.2g m (%d dof; 95 %% interval [%.3g, %.3g]%s)", d->at_b.mean,
-             d->at_b.se, d->at_b.dof, d->at_b.lo, d->at_b.hi,
-             d->at_b.lo <= 0 && d->at_b.hi >= 0 ? ": no preferred side" : ": a preferred side");
+             "; over the runs it never turns back beyond 5x that scale (no wandering)");
+    return;
+  }
+  k += snprintf(d->text + k, sizeof d->text - (size_t)k,
+                "; over the runs it wanders: %d turning point%s in %d of %d runs (back by half "
+                "the run's largest excursion, beyond 5x the diffusive scale)",
+                d->turns, d->turns > 1 ? "s" : "", d->turning, m);
+  const tb_pooled *q[3] = {&d->half_period, &d->excursion, &d->onset};
+  static const char *what[3] = {"half-period", "excursion at the turning points", "onset"};
+  static const char *unit[3] = {"rotations", "m", "rotations"};
+  for (int j = 0; j < 3 && k > 0 && (size_t)k < sizeof d->text; j++) {
+    if (q[j]->n >= 2)
+      k += snprintf(d->text + k, sizeof d->text - (size_t)k,
+                    "; %s %.3g +- %.2g %s (n = %d, %d dof; 95 %% [%.3g, %.3g])", what[j],
+                    q[j]->mean, q[j]->se, unit[j], q[j]->n, q[j]->dof, q[j]->lo, q[j]->hi);
+    else if (q[j]->n == 1)
+      k += snprintf(d->text + k, sizeof d->text - (size_t)k, "; %s %.3g %s (one run)", what[j],
+                    q[j]->mean, unit[j]);
+    else if (j == 0)
+      k += snprintf(d->text + k, sizeof d->text - (size_t)k,
+                    "; half-period not measurable yet: no run has two turning points");
+  }
 }

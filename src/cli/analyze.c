@@ -97,6 +97,13 @@ static const struct {
     {"drift_end", RES(drift_end), -1, "m", "<x - x0> at the run's end"},
     {"drift_max", RES(drift_max), -1, "m", "largest |<x - x0>| over the run"},
     {"drift_share", RES(drift_share), -1, "", "<x - x0>^2 / MSD at t_b: the MSD's share of drift"},
+    {"drift_onset", RES(drift_onset), -1, "rotations",
+     "where |<x - x0>| (a rotation's mean) first reaches half its largest over the run"},
+    {"drift_turns", RES(drift_turns), -1, "",
+     "turning points of <x - x0> over the run: back by half its largest, beyond 5 sqrt(MSD_c/N)"},
+    {"drift_half_period", RES(drift_half_period), -1, "rotations",
+     "mean time between successive turning points"},
+    {"drift_excursion", RES(drift_excursion), -1, "m", "mean |<x - x0>| at the turning points"},
     {"alpha_camera", RES(alpha_cam), -1, "", "collapse of the camera's profile"},
     {"alpha_shadow", RES(alpha_shadow), -1, "", "collapse of the projection's shadow"},
     {"Dc_m", RES(dc_m), -1, "", "exponent m of D(c) = D0 (c L)^m from the fluxes"},
@@ -205,6 +212,15 @@ static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q
   }
   if (strncmp(name, "drift", 5) == 0 && !r->mdx) {
     snprintf(buf, len, "the file holds no <x - x0> (series/mean_dx)");
+    return buf;
+  }
+  if ((strcmp(name, "drift_half_period") == 0 && o->drift_nturn < 2) ||
+      (strcmp(name, "drift_excursion") == 0 && o->drift_nturn < 1)) {
+    snprintf(buf, len,
+             "%d turning point%s over the run (<x - x0> back by half its largest excursion, "
+             "beyond 5x the diffusive scale); %s needs %d",
+             o->drift_nturn, o->drift_nturn == 1 ? "" : "s",
+             name[6] == 'h' ? "a half-period" : "an excursion", name[6] == 'h' ? 2 : 1);
     return buf;
   }
   return NULL;
@@ -432,7 +448,8 @@ static void pool_quantity(const analysis *A, int g, int first, int q) {
   if (!A->quiet) print_pooled(q, &pl, nm, m);
 }
 
-static void json_verdict_drift(FILE *jf, const tb_verdict *verdict, const tb_drift *drift) {
+static void json_verdict_drift(FILE *jf, const tb_verdict *verdict, const tb_drift *drift,
+                               int n, const tb_run_result *const *res) {
   static const char *KINDS[] = {"not measurable", "t^1/2", "t^1/3", "neither", "both"};
   fprintf(jf, "},\n \"verdict\": {\"kind\": \"%s\", \"text\": ", KINDS[verdict->kind]);
   jstr(jf, verdict->text);
@@ -447,7 +464,19 @@ static void json_verdict_drift(FILE *jf, const tb_verdict *verdict, const tb_dri
           ", \"positive\": %d, \"negative\": %d, \"significant\": %d, \"text\": ", drift->positive,
           drift->negative, drift->significant);
   jstr(jf, drift->text);
-  fputs("}", jf);
+  /* the turning points of each run, [rotation, <x - x0> in m], in the files' order */
+  fprintf(jf, ", \"turns\": %d, \"turning_runs\": %d, \"turning_points\": [", drift->turns,
+          drift->turning);
+  for (int i = 0; i < n; i++) {
+    const int kept = res[i]->drift_nturn < TB_DRIFT_TURNS ? res[i]->drift_nturn : TB_DRIFT_TURNS;
+    fputs(i ? ", [" : "[", jf);
+    for (int k = 0; k < kept; k++) {
+      fputs(k ? ", [" : "[", jf), jnum(jf, res[i]->drift_turn_rot[k]);
+      fputs(", ", jf), jnum(jf, res[i]->drift_turn_x[k]), fputs("]", jf);
+    }
+    fputs("]", jf);
+  }
+  fputs("]}", jf);
 }
 
 /* The collapse quality of the first file, and the group's runs too short or tracking too few
@@ -553,7 +582,7 @@ static void report_group(const analysis *A, int g) {
   tb_spreading_verdict(ngr, gres, &verdict);
   tb_drift drift;
   tb_drift_summary(ngr, gres, &drift);
-  if (A->jf) json_verdict_drift(A->jf, &verdict, &drift);
+  if (A->jf) json_verdict_drift(A->jf, &verdict, &drift, ngr, gres);
   if (!A->quiet) {
     print_cautions(A, g, &A->res[first]);
     print_drift_verdict(&A->runs[first], &verdict, &drift);

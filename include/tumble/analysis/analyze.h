@@ -47,6 +47,7 @@ int tb_run_read(tb_run *r, const char *path, tb_err *err);
 void tb_run_free(tb_run *r);
 
 #define TB_DC_BINS 12
+#define TB_DRIFT_TURNS 64
 
 typedef struct tb_run_result {
   double L_eff, l;        /* m: lengths of the confined law (the centres' range, the pulse) */
@@ -88,6 +89,16 @@ typedef struct tb_run_result {
   double drift_share;               /* <x - x0>^2 / MSD at t_b: the part of the MSD that is drift */
   double drift_diffusive;           /* m: sqrt(MSD_c / N) at t_b, the drift that N independent
                                      * grains diffusing would show (the scale of pure noise) */
+  /* the wandering of <x - x0> over the whole run (averaged over a rotation, tb_drift_turns):
+   * where it first reaches half its largest excursion, and its turning points */
+  double drift_onset;               /* rotations (NAN without <x - x0>, or where its largest is
+                                     * within 5 sqrt(MSD_c / N): no drift beyond diffusion) */
+  int drift_nturn;                  /* turning points found (the first TB_DRIFT_TURNS kept) */
+  double drift_turn_rot[TB_DRIFT_TURNS], drift_turn_x[TB_DRIFT_TURNS]; /* rotations, m */
+  double drift_turns;               /* drift_nturn as a number (the pooled table's) */
+  double drift_half_period;         /* rotations: mean time between successive turning points
+                                     * (NAN with fewer than two) */
+  double drift_excursion;           /* m: mean |<x - x0>| at the turning points (NAN: none) */
   double D_c, beta_c, beta_c_b;     /* MSD_c = MSD - <x - x0>^2 over the window: D from its slope,
                                      * the exponent of MSD_c = b + A t^beta, and that b (m^2) */
   double alpha_v, var_b;            /* half the exponent of var = b + A t^(2 alpha) over the window
@@ -173,12 +184,29 @@ void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v)
  * not), the rms over realisations, and the scale pure diffusion would give (sqrt(MSD_c / N)). */
 typedef struct tb_drift {
   tb_pooled at_b;      /* m */
+  /* the wandering (tb_drift_turns), each run's value pooled over the realisations: the mean
+   * half-period (rotations) of the runs with two turning points or more, the mean excursion at
+   * the turning points (m) of those with one or more, and the onset (rotations) */
+  tb_pooled half_period, excursion, onset;
+  int turning;         /* runs with at least one turning point */
+  int turns;           /* turning points in all */
   double rms;          /* m, rms over realisations of <x - x0> at t_b */
   double diffusive;    /* m, mean of sqrt(MSD_c / N) at t_b */
   double share;        /* mean share of the MSD at t_b that is drift */
   int positive, negative, significant; /* runs that moved to +x, to -x; beyond 5x the diffusive */
-  char text[512];
+  char text[1024];
 } tb_drift;
 void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d);
+
+/* The turning points of a pulse's mean position X(t) = <x - x0> over a run: X averaged over
+ * +-half a rotation (smooth_half samples each side), then a zigzag with a hysteresis h of half
+ * the largest |X|: a turning point is an extreme of X with a swing of at least h on both sides
+ * (the first one's from x0, where X starts: the zigzag starts once |X| reaches h), kept where
+ * |X| there exceeds 5 sigma, sigma = sqrt(MSD_c / N) (the scale of the mean of
+ * N independently diffusing grains: pure diffusion makes none). The onset is where |X| first
+ * reaches half its largest; where the largest |X| is within 5 sigma there is neither. Writes up to max turning points (index of the sample, X there) and
+ * returns how many were found; *onset: that sample's index (-1 if X is 0 throughout). */
+int tb_drift_turns(int nt, const double *mdx, const double *msd_c, double tracked,
+                   int smooth_half, int max, int *turn_k, double *turn_x, int *onset);
 
 #endif

@@ -32,7 +32,9 @@ for j in (a, b):
             assert pt[0]["blocks"][0] == 0 and all(pt[t]["blocks"][1] == pt[t + 1]["blocks"][0]
                                                    for t in range(len(pt) - 1)), pt
             assert all(p["busy_s_per_step"] > 0 and 0.25 <= p["speed"] <= 4 for p in pt), pt
-    assert 0 < j["bytes_per_grain"] <= 400, j["bytes_per_grain"]
+    # the memory budget: 400 bytes per grain until the pair pass's records (tb_grains xr, pq:
+    # 96 bytes per grain for 6-9 % of a step, docs/performance.md) took it to ~446
+    assert 0 < j["bytes_per_grain"] <= 450, j["bytes_per_grain"]
 for ra, rb in zip(a["runs"], b["runs"]):  # the same bed, the same deterministic runs
     assert ra["neighbours_per_grain"] == rb["neighbours_per_grain"], (ra, rb)
     assert ra["contacts_per_grain"] == rb["contacts_per_grain"], (ra, rb)

@@ -4,6 +4,11 @@
 
 #include <omp.h>
 #include <stdlib.h>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#elif defined(__AVX2__)
+#include "tumble/engine/avx2.h"
+#endif
 #include <string.h>
 
 #define TB_ALIGN 64
@@ -35,7 +40,87 @@ size_t tb_grains_bytes_per_grain(void) {
 #define COUNT(f) nd++;
   TB_GRAINS_DOUBLE_FIELDS(COUNT)
 #undef COUNT
-  return nd * sizeof(double) + sizeof(uint32_t) + sizeof(uint8_t);
+  return (nd + 12) * sizeof(double) + sizeof(uint32_t) + sizeof(uint8_t); /* + xr, pq */
+}
+
+void tb_grains_mirror(tb_grains *g, size_t i0, size_t i1) {
+  const double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z, *restrict r = g->rad;
+  const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
+  const double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
+  double *restrict xr = g->xr, *restrict pq = g->pq;
+  size_t i = i0;
+#if defined(__AVX512F__)
+  /* 8 grains at a time: the fields' rows transposed into the grains' records */
+  const __m512i lo = _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11);
+  const __m512i hi = _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15);
+  const __m512i ra = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
+  const __m512i rb = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+  for (; i + 8 <= i1; i += 8) {
+    /* xr: (x y) and (z r) interleaved, then 128-bit pairs: records of 4 */
+    const __m512d X = _mm512_loadu_pd(x + i), Y = _mm512_loadu_pd(y + i);
+    const __m512d Z = _mm512_loadu_pd(z + i), R = _mm512_loadu_pd(r + i);
+    const __m512d xy0 = _mm512_permutex2var_pd(X, lo, Y), xy1 = _mm512_permutex2var_pd(X, hi, Y);
+    const __m512d zr0 = _mm512_permutex2var_pd(Z, lo, R), zr1 = _mm512_permutex2var_pd(Z, hi, R);
+    /* xy0 = x0 y0 x1 y1 x2 y2 x3 y3, zr0 = z0 r0 z1 r1 ...: grain k's record is the k-th pair
+     * of each, side by side */
+    double *o = xr + 4 * i;
+    _mm512_storeu_pd(o, _mm512_permutex2var_pd(xy0, ra, zr0));      /* grains 0, 1 */
+    _mm512_storeu_pd(o + 8, _mm512_permutex2var_pd(xy0, rb, zr0));  /* grains 2, 3 */
+    _mm512_storeu_pd(o + 16, _mm512_permutex2var_pd(xy1, ra, zr1)); /* grains 4, 5 */
+    _mm512_storeu_pd(o + 24, _mm512_permutex2var_pd(xy1, rb, zr1)); /* grains 6, 7 */
+    /* pq: the 8 x 8 transpose of rows px, py, pz, qx, qy, qz, 0, 0 (pairs of rows interleaved,
+     * then quads, then halves): column k is grain k's record */
+    const __m512d zero = _mm512_setzero_pd();
+    const __m512d PX = _mm512_loadu_pd(px + i), PY = _mm512_loadu_pd(py + i);
+    const __m512d PZ = _mm512_loadu_pd(pz + i), QX = _mm512_loadu_pd(qx + i);
+    const __m512d QY = _mm512_loadu_pd(qy + i), QZ = _mm512_loadu_pd(qz + i);
+    const __m512d a0 = _mm512_unpacklo_pd(PX, PY), a1 = _mm512_unpackhi_pd(PX, PY);
+    const __m512d a2 = _mm512_unpacklo_pd(PZ, QX), a3 = _mm512_unpackhi_pd(PZ, QX);
+    const __m512d a4 = _mm512_unpacklo_pd(QY, QZ), a5 = _mm512_unpackhi_pd(QY, QZ);
+    const __m512i ia = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+    const __m512i ib = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+    const __m512d b0 = _mm512_permutex2var_pd(a0, ia, a2), b1 = _mm512_permutex2var_pd(a0, ib, a2);
+    const __m512d b2 = _mm512_permutex2var_pd(a1, ia, a3), b3 = _mm512_permutex2var_pd(a1, ib, a3);
+    const __m512d c0 = _mm512_permutex2var_pd(a4, ia, zero);
+    const __m512d c1 = _mm512_permutex2var_pd(a4, ib, zero);
+    const __m512d c2 = _mm512_permutex2var_pd(a5, ia, zero);
+    const __m512d c3 = _mm512_permutex2var_pd(a5, ib, zero);
+    double *w = pq + 8 * i;
+    _mm512_storeu_pd(w, _mm512_shuffle_f64x2(b0, c0, 0x44));
+    _mm512_storeu_pd(w + 8, _mm512_shuffle_f64x2(b2, c2, 0x44));
+    _mm512_storeu_pd(w + 16, _mm512_shuffle_f64x2(b1, c1, 0x44));
+    _mm512_storeu_pd(w + 24, _mm512_shuffle_f64x2(b3, c3, 0x44));
+    _mm512_storeu_pd(w + 32, _mm512_shuffle_f64x2(b0, c0, 0xEE));
+    _mm512_storeu_pd(w + 40, _mm512_shuffle_f64x2(b2, c2, 0xEE));
+    _mm512_storeu_pd(w + 48, _mm512_shuffle_f64x2(b1, c1, 0xEE));
+    _mm512_storeu_pd(w + 56, _mm512_shuffle_f64x2(b3, c3, 0xEE));
+  }
+#elif defined(__AVX2__)
+  /* 4 grains at a time: 4 x 4 transposes (xr; pq in two halves) */
+  for (; i + 4 <= i1; i += 4) {
+    __m256d c[4];
+    double *o = xr + 4 * i, *w = pq + 8 * i;
+    tb_transpose4(_mm256_loadu_pd(x + i), _mm256_loadu_pd(y + i), _mm256_loadu_pd(z + i),
+                  _mm256_loadu_pd(r + i), &c[0], &c[1], &c[2], &c[3]);
+    for (int k = 0; k < 4; k++)
+      _mm256_storeu_pd(o + 4 * k, c[k]);
+    tb_transpose4(_mm256_loadu_pd(px + i), _mm256_loadu_pd(py + i), _mm256_loadu_pd(pz + i),
+                  _mm256_loadu_pd(qx + i), &c[0], &c[1], &c[2], &c[3]);
+    for (int k = 0; k < 4; k++)
+      _mm256_storeu_pd(w + 8 * k, c[k]);
+    const __m256d zero = _mm256_setzero_pd();
+    tb_transpose4(_mm256_loadu_pd(qy + i), _mm256_loadu_pd(qz + i), zero, zero, &c[0], &c[1],
+                  &c[2], &c[3]);
+    for (int k = 0; k < 4; k++)
+      _mm256_storeu_pd(w + 8 * k + 4, c[k]);
+  }
+#endif
+  for (; i < i1; i++) {
+    double *o = xr + 4 * i, *w = pq + 8 * i;
+    o[0] = x[i], o[1] = y[i], o[2] = z[i], o[3] = r[i];
+    w[0] = px[i], w[1] = py[i], w[2] = pz[i], w[3] = qx[i], w[4] = qy[i], w[5] = qz[i];
+    w[6] = w[7] = 0.0;
+  }
 }
 
 int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err) {
@@ -47,6 +132,8 @@ int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err) {
   TB_GRAINS_DOUBLE_FIELDS(ALLOC)
 #undef ALLOC
   ok &= (g->species = buffer(g, cap + 8)) != NULL; /* +8: forces.c reads bytes as 32-bit words */
+  ok &= (g->xr = buffer(g, (cap + 8) * 4 * sizeof(double))) != NULL;
+  ok &= (g->pq = buffer(g, (cap + 8) * 8 * sizeof(double))) != NULL;
   ok &= (g->id = buffer(g, cap * sizeof(uint32_t))) != NULL;
   ok &= (g->spare_d = buffer(g, (cap + 8) * sizeof(double))) != NULL; /* swapped with fields */
   ok &= (g->spare_u32 = buffer(g, cap * sizeof(uint32_t))) != NULL;
@@ -89,6 +176,7 @@ void tb_grains_copy(tb_grains *dst, const tb_grains *src) {
 #undef COPYH
   memcpy(dst->id, src->id, n * sizeof(uint32_t));
   memcpy(dst->species, src->species, n);
+  tb_grains_mirror(dst, 0, n);
 }
 
 /* Gather into the spare array, then swap pointers: the old array becomes the next spare. The

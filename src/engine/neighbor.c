@@ -547,12 +547,18 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
   /* 3. the layers into place; 4. the per-contact state carried */
   copy_layers(nl, c, g);
   carry_state(nl, c->perm, n, keep);
-  /* 5. reference positions for the displacement criterion */
-#pragma omp parallel for schedule(static)
-  for (size_t i = 0; i < n; i++) {
-    g->xb[i] = g->x[i];
-    g->yb[i] = g->y[i];
-    g->zb[i] = g->z[i];
+  /* 5. reference positions for the displacement criterion, and the pair pass's copies in the
+   * new order */
+#pragma omp parallel
+  {
+    const size_t nt = (size_t)omp_get_num_threads(), t = (size_t)omp_get_thread_num();
+    const size_t a = n * t / nt, b = n * (t + 1) / nt;
+    for (size_t i = a; i < b; i++) {
+      g->xb[i] = g->x[i];
+      g->yb[i] = g->y[i];
+      g->zb[i] = g->z[i];
+    }
+    tb_grains_mirror(g, a, b);
   }
   nl->builds++;
   return 0;

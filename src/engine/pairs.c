@@ -17,7 +17,8 @@
  * exact in SIMD too, and C11 mode does not contract into FMA), and a scalar pass adds the forces
  * to both grains in list order. The first grains of 8 consecutive pairs nearly always lie within
  * 8 consecutive indices (the list is in i order), so their data are one load and a permute, not a
- * gather (take_first); only the partners j are gathered. docs/architecture.md gives the
+ * gather (take_first); the partners j's come from their records
+ * (tb_grains xr, pq: one load each and a transpose, load_xr8, load_pq8). docs/architecture.md gives the
  * measurements behind this.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -60,6 +61,53 @@ static inline __m512d take_first(const double *restrict a, uint32_t base, int wi
                                  __m256i vi, __mmask8 live) {
   return win ? _mm512_permutexvar_pd(off, _mm512_loadu_pd(a + base))
              : _mm512_mask_i32gather_pd(_mm512_setzero_pd(), live, vi, a, 8);
+}
+
+/* The partners' x, y, z, R in 8 lanes from their records (tb_grains xr: 32 bytes each): 8 loads
+ * and a transpose where the arrays take 4 gathers (3x faster on this machine). Lanes of index 0
+ * (the dead lanes of a masked load) read grain 0's record, a valid one. */
+static inline void load_xr8(const double *restrict xr, __m256i vj, __m512d *x, __m512d *y,
+                            __m512d *z, __m512d *r) {
+  int32_t j[8];
+  _mm256_storeu_si256((__m256i *)j, vj);
+#define REC(k) _mm256_loadu_pd(xr + 4 * (size_t)j[k])
+#define ROWS(a, b) _mm512_insertf64x4(_mm512_castpd256_pd512(REC(a)), REC(b), 1)
+  const __m512d m04 = ROWS(0, 4), m15 = ROWS(1, 5), m26 = ROWS(2, 6), m37 = ROWS(3, 7);
+#undef ROWS
+#undef REC
+  const __m512d t0 = _mm512_unpacklo_pd(m04, m15), t1 = _mm512_unpackhi_pd(m04, m15);
+  const __m512d t2 = _mm512_unpacklo_pd(m26, m37), t3 = _mm512_unpackhi_pd(m26, m37);
+  const __m512i ia = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i ib = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  *x = _mm512_permutex2var_pd(t0, ia, t2), *z = _mm512_permutex2var_pd(t0, ib, t2);
+  *y = _mm512_permutex2var_pd(t1, ia, t3), *r = _mm512_permutex2var_pd(t1, ib, t3);
+}
+
+/* The partners' predicted velocities and spins in 8 lanes from their records (tb_grains pq: one
+ * cache line each): 8 loads and an 8 x 8 transpose of which 6 rows are kept, for 6 gathers. */
+static inline void load_pq8(const double *restrict pq, __m256i vj, __m512d *px, __m512d *py,
+                            __m512d *pz, __m512d *qx, __m512d *qy, __m512d *qz) {
+  int32_t j[8];
+  _mm256_storeu_si256((__m256i *)j, vj);
+  __m512d r[8];
+  for (int k = 0; k < 8; k++)
+    r[k] = _mm512_loadu_pd(pq + 8 * (size_t)j[k]);
+  /* pairs of rows interleaved, then quads, then halves: column c of the 8 records */
+  const __m512d a0 = _mm512_unpacklo_pd(r[0], r[1]), a1 = _mm512_unpackhi_pd(r[0], r[1]);
+  const __m512d a2 = _mm512_unpacklo_pd(r[2], r[3]), a3 = _mm512_unpackhi_pd(r[2], r[3]);
+  const __m512d a4 = _mm512_unpacklo_pd(r[4], r[5]), a5 = _mm512_unpackhi_pd(r[4], r[5]);
+  const __m512d a6 = _mm512_unpacklo_pd(r[6], r[7]), a7 = _mm512_unpackhi_pd(r[6], r[7]);
+  const __m512i ia = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i ib = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  /* b0: columns 0 (low half) and 4 (high half) of records 0-3; b1: 2 and 6; b2: 1 and 5; b3: 3 */
+  const __m512d b0 = _mm512_permutex2var_pd(a0, ia, a2), b1 = _mm512_permutex2var_pd(a0, ib, a2);
+  const __m512d b2 = _mm512_permutex2var_pd(a1, ia, a3), b3 = _mm512_permutex2var_pd(a1, ib, a3);
+  const __m512d c0 = _mm512_permutex2var_pd(a4, ia, a6), c1 = _mm512_permutex2var_pd(a4, ib, a6);
+  const __m512d c2 = _mm512_permutex2var_pd(a5, ia, a7), c3 = _mm512_permutex2var_pd(a5, ib, a7);
+  *px = _mm512_shuffle_f64x2(b0, c0, 0x44), *qy = _mm512_shuffle_f64x2(b0, c0, 0xEE);
+  *pz = _mm512_shuffle_f64x2(b1, c1, 0x44);
+  *py = _mm512_shuffle_f64x2(b2, c2, 0x44), *qz = _mm512_shuffle_f64x2(b2, c2, 0xEE);
+  *qx = _mm512_shuffle_f64x2(b3, c3, 0x44);
 }
 
 /* The overlap ratios delta / rs of 8 contacts, for the block's largest overlap (chunk_add, which
@@ -118,14 +166,12 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
     const uint32_t base = ci[q], last = ci[q + (n - q >= 8 ? 7 : n - q - 1)];
     const int win = last - base < 8;
     const __m512i off = _mm512_cvtepu32_epi64(_mm256_sub_epi32(vi, _mm256_set1_epi32((int)base)));
-    const __m512d dx = _mm512_sub_pd(take_first(x, base, win, off, vi, live),
-                                     _mm512_mask_i32gather_pd(zero, live, vj, x, 8));
-    const __m512d dy = _mm512_sub_pd(take_first(y, base, win, off, vi, live),
-                                     _mm512_mask_i32gather_pd(zero, live, vj, y, 8));
-    const __m512d dz = _mm512_sub_pd(take_first(z, base, win, off, vi, live),
-                                     _mm512_mask_i32gather_pd(zero, live, vj, z, 8));
+    __m512d xj, yj, zj, rj;
+    load_xr8(g->xr, vj, &xj, &yj, &zj, &rj);
+    const __m512d dx = _mm512_sub_pd(take_first(x, base, win, off, vi, live), xj);
+    const __m512d dy = _mm512_sub_pd(take_first(y, base, win, off, vi, live), yj);
+    const __m512d dz = _mm512_sub_pd(take_first(z, base, win, off, vi, live), zj);
     const __m512d ri = take_first(rad, base, win, off, vi, live);
-    const __m512d rj = _mm512_mask_i32gather_pd(zero, live, vj, rad, 8);
     const __m512d rs = _mm512_add_pd(ri, rj);
     const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
                                      _mm512_mul_pd(dz, dz));
@@ -146,7 +192,7 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
     _mm256_storeu_si256((__m256i *)(c->ki + m), _mm256_maskz_compress_epi32(hit, vi));
     _mm256_storeu_si256((__m256i *)(c->kj + m), _mm256_maskz_compress_epi32(hit, vj));
     _mm256_storeu_si256((__m256i *)(c->kt + m), _mm256_maskz_compress_epi32(hit, kt));
-    /* what the contact law needs again, so that it gathers only the velocities */
+    /* what the contact law needs again, so that it reads only the velocities */
     _mm512_storeu_pd(c->kdx + m, _mm512_maskz_compress_pd(hit, dx));
     _mm512_storeu_pd(c->kdy + m, _mm512_maskz_compress_pd(hit, dy));
     _mm512_storeu_pd(c->kdz + m, _mm512_maskz_compress_pd(hit, dz));
@@ -168,12 +214,12 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
     const int win = last - base < 4;
     const __m256i off = tb_word_offsets(vi, base);
     const __m256d zero = _mm256_setzero_pd();
-#define GJ4(a) _mm256_mask_i32gather_pd(zero, (a), vj, live, 8)
-    const __m256d dx = _mm256_sub_pd(tb_take_first4(x, base, win, off, vi, live), GJ4(x));
-    const __m256d dy = _mm256_sub_pd(tb_take_first4(y, base, win, off, vi, live), GJ4(y));
-    const __m256d dz = _mm256_sub_pd(tb_take_first4(z, base, win, off, vi, live), GJ4(z));
-    const __m256d ri = tb_take_first4(rad, base, win, off, vi, live), rj = GJ4(rad);
-#undef GJ4
+    __m256d xj, yj, zj, rj;
+    tb_load_xr4(g->xr, vj, &xj, &yj, &zj, &rj);
+    const __m256d dx = _mm256_sub_pd(tb_take_first4(x, base, win, off, vi, live), xj);
+    const __m256d dy = _mm256_sub_pd(tb_take_first4(y, base, win, off, vi, live), yj);
+    const __m256d dz = _mm256_sub_pd(tb_take_first4(z, base, win, off, vi, live), zj);
+    const __m256d ri = tb_take_first4(rad, base, win, off, vi, live);
     const __m256d rs = _mm256_add_pd(ri, rj);
     const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
                                      _mm256_mul_pd(dz, dz));
@@ -295,10 +341,12 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
     const __m512d dist = _mm512_sqrt_pd(LD(c->kr2)), inv = _mm512_div_pd(one, dist),
                   delta = SUB(rs, dist);
     const __m512d nx = MUL(dx, inv), ny = MUL(dy, inv), nz = MUL(dz, inv);
-    const __m512d vrx = SUB(GI(px), GJ(px)), vry = SUB(GI(py), GJ(py)), vrz = SUB(GI(pz), GJ(pz));
-    const __m512d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, GJ(qx))),
-                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, GJ(qy))),
-                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, GJ(qz)));
+    __m512d jpx, jpy, jpz, jqx, jqy, jqz; /* the partners' predicted velocities and spins */
+    load_pq8(g->pq, vj, &jpx, &jpy, &jpz, &jqx, &jqy, &jqz);
+    const __m512d vrx = SUB(GI(px), jpx), vry = SUB(GI(py), jpy), vrz = SUB(GI(pz), jpz);
+    const __m512d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, jqx)),
+                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, jqy)),
+                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, jqz));
     const __m512d sx = SUB(vrx, SUB(MUL(cwy, nz), MUL(cwz, ny)));
     const __m512d sy = SUB(vry, SUB(MUL(cwz, nx), MUL(cwx, nz)));
     const __m512d sz = SUB(vrz, SUB(MUL(cwx, ny), MUL(cwy, nx)));
@@ -365,10 +413,12 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
     const __m256d dist = _mm256_blendv_pd(one, _mm256_sqrt_pd(LD(c->kr2)), live);
     const __m256d inv = _mm256_div_pd(one, dist), delta = SUB(rs, dist);
     const __m256d nx = MUL(dx, inv), ny = MUL(dy, inv), nz = MUL(dz, inv);
-    const __m256d vrx = SUB(GI(px), GJ(px)), vry = SUB(GI(py), GJ(py)), vrz = SUB(GI(pz), GJ(pz));
-    const __m256d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, GJ(qx))),
-                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, GJ(qy))),
-                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, GJ(qz)));
+    __m256d jpx, jpy, jpz, jqx, jqy, jqz; /* the partners' predicted velocities and spins */
+    tb_load_pq4(g->pq, vj, &jpx, &jpy, &jpz, &jqx, &jqy, &jqz);
+    const __m256d vrx = SUB(GI(px), jpx), vry = SUB(GI(py), jpy), vrz = SUB(GI(pz), jpz);
+    const __m256d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, jqx)),
+                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, jqy)),
+                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, jqz));
     const __m256d sx = SUB(vrx, SUB(MUL(cwy, nz), MUL(cwz, ny)));
     const __m256d sy = SUB(vry, SUB(MUL(cwz, nx), MUL(cwx, nz)));
     const __m256d sz = SUB(vrz, SUB(MUL(cwx, ny), MUL(cwy, nx)));
@@ -502,10 +552,12 @@ general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict 
     const __m512d dist = _mm512_mask_blend_pd(live, one, _mm512_sqrt_pd(LD(c->kr2)));
     const __m512d inv = _mm512_div_pd(one, dist), delta = SUB(rs, dist);
     const __m512d nx = MUL(LD(c->kdx), inv), ny = MUL(LD(c->kdy), inv), nz = MUL(LD(c->kdz), inv);
-    const __m512d vrx = SUB(GI(px), GJ(px)), vry = SUB(GI(py), GJ(py)), vrz = SUB(GI(pz), GJ(pz));
-    const __m512d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, GJ(qx))),
-                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, GJ(qy))),
-                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, GJ(qz)));
+    __m512d jpx, jpy, jpz, jqx, jqy, jqz; /* the partners' predicted velocities and spins */
+    load_pq8(g->pq, vj, &jpx, &jpy, &jpz, &jqx, &jqy, &jqz);
+    const __m512d vrx = SUB(GI(px), jpx), vry = SUB(GI(py), jpy), vrz = SUB(GI(pz), jpz);
+    const __m512d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, jqx)),
+                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, jqy)),
+                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, jqz));
     /* the kinematics (tb_contact_kinematics) */
     const __m512d sd = _mm512_sqrt_pd(delta); /* as the scalar part: dead lanes NaN, unused */
     const __m512d qd = _mm512_sqrt_pd(sd);

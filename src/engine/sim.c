@@ -438,6 +438,7 @@ static int pass_region(tb_sim *s, int mode, int walls_first) {
       size_t i0, i1;
       thread_grains(s, &i0, &i1);
       tb_walls_zero_range(&w, &s->g, i0, i1, slot);
+      tb_grains_mirror(&s->g, i0, i1); /* the state as the caller left it */
 #pragma omp barrier
     } else {
       *slot = tb_thread_diag_empty();

@@ -95,6 +95,7 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
       const int wall = rho2 > (R - ri) * (R - ri) || xi + ri > hl || xi - ri < -hl;
       fo[k] = (unsigned char)((inside ? 0 : 1) | (wall ? 2 : 0));
     }
+    tb_grains_mirror(g, c0, c0 + (size_t)n); /* the pair pass's copies of what just moved */
     for (int k = 0; k < n; k++) {
       tb_top2_add(d2c[k], &md2, &md2b);
       if (!flag[k]) continue;

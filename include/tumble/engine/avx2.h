@@ -45,4 +45,38 @@ static inline __m128i tb_live4_epi32(int nl) {
   return _mm_cmpgt_epi32(_mm_set1_epi32(nl), _mm_setr_epi32(0, 1, 2, 3));
 }
 
+/* The 4 x 4 transpose: rows a, b, c, d to columns (a0 b0 c0 d0), ... */
+static inline void tb_transpose4(__m256d a, __m256d b, __m256d c, __m256d d, __m256d *c0,
+                                 __m256d *c1, __m256d *c2, __m256d *c3) {
+  const __m256d t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b);
+  const __m256d t2 = _mm256_unpacklo_pd(c, d), t3 = _mm256_unpackhi_pd(c, d);
+  *c0 = _mm256_permute2f128_pd(t0, t2, 0x20), *c2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+  *c1 = _mm256_permute2f128_pd(t1, t3, 0x20), *c3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+/* 4 partners' x, y, z, R from their records (tb_grains xr: 32 bytes each), for 4 gathers; lanes
+ * of index 0 (dead lanes of a masked load) read grain 0's, a valid record */
+static inline void tb_load_xr4(const double *restrict xr, __m128i vj, __m256d *x, __m256d *y,
+                               __m256d *z, __m256d *r) {
+  int32_t j[4];
+  _mm_storeu_si128((__m128i *)j, vj);
+  tb_transpose4(_mm256_loadu_pd(xr + 4 * (size_t)j[0]), _mm256_loadu_pd(xr + 4 * (size_t)j[1]),
+                _mm256_loadu_pd(xr + 4 * (size_t)j[2]), _mm256_loadu_pd(xr + 4 * (size_t)j[3]),
+                x, y, z, r);
+}
+/* 4 partners' predicted velocities and spins from their records (tb_grains pq: 64 bytes each,
+ * px py pz qx | qy qz 0 0), for 6 gathers */
+static inline void tb_load_pq4(const double *restrict pq, __m128i vj, __m256d *px, __m256d *py,
+                               __m256d *pz, __m256d *qx, __m256d *qy, __m256d *qz) {
+  int32_t j[4];
+  _mm_storeu_si128((__m128i *)j, vj);
+  const double *r0 = pq + 8 * (size_t)j[0], *r1 = pq + 8 * (size_t)j[1];
+  const double *r2 = pq + 8 * (size_t)j[2], *r3 = pq + 8 * (size_t)j[3];
+  tb_transpose4(_mm256_loadu_pd(r0), _mm256_loadu_pd(r1), _mm256_loadu_pd(r2),
+                _mm256_loadu_pd(r3), px, py, pz, qx);
+  __m256d z0, z1;
+  tb_transpose4(_mm256_loadu_pd(r0 + 4), _mm256_loadu_pd(r1 + 4), _mm256_loadu_pd(r2 + 4),
+                _mm256_loadu_pd(r3 + 4), qy, qz, &z0, &z1);
+  (void)z0, (void)z1;
+}
+
 #endif

@@ -23,6 +23,12 @@ typedef struct tb_grains {
   double *inv_mass;     /* 1/kg */
   double *inv_inertia;  /* 1/(kg m^2) */
   uint8_t *species;     /* tb_species */
+  /* the pair pass's copies, derived from the fields above and rewritten wherever they change
+   * (tb_grains_mirror: the sweep, the list build, the forces at a run's start): per grain
+   * x, y, z, rad (xr, 4 doubles) and px, py, pz, qx, qy, qz, 0, 0 (pq, 8 doubles: one cache
+   * line), so that the pass reads a partner's data with one or two vector loads where the
+   * arrays would take a gather each (4 and 6 per vector of pairs); not permuted, not saved */
+  double *xr, *pq;
   /* cold */
   uint32_t *id;         /* permanent id: index at creation */
   double *x0, *y0, *z0; /* m, initial position */
@@ -59,6 +65,8 @@ int tb_grains_alloc_history(tb_grains *g, tb_err *err);
 void tb_grains_free(tb_grains *g);
 /* Reorder every per-grain array: new index k takes old index perm[k]. */
 void tb_grains_permute(tb_grains *g, const uint32_t *perm);
+/* Rewrite the pair pass's copies xr and pq of grains [i0, i1) from the fields. */
+void tb_grains_mirror(tb_grains *g, size_t i0, size_t i1);
 /* Copy every per-grain array of src into dst (allocated for at least src->n grains). */
 void tb_grains_copy(tb_grains *dst, const tb_grains *src);
 /* Bytes held per grain by this storage (for the memory estimate). */

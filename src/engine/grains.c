@@ -5,7 +5,7 @@
 #include <omp.h>
 #include <stdlib.h>
 #if defined(__AVX512F__)
-#include <immintrin.h>
+#include "tumble/engine/avx512.h"
 #elif defined(__AVX2__)
 #include "tumble/engine/avx2.h"
 #endif
@@ -68,32 +68,15 @@ void tb_grains_mirror(tb_grains *g, size_t i0, size_t i1) {
     _mm512_storeu_pd(o + 8, _mm512_permutex2var_pd(xy0, rb, zr0));  /* grains 2, 3 */
     _mm512_storeu_pd(o + 16, _mm512_permutex2var_pd(xy1, ra, zr1)); /* grains 4, 5 */
     _mm512_storeu_pd(o + 24, _mm512_permutex2var_pd(xy1, rb, zr1)); /* grains 6, 7 */
-    /* pq: the 8 x 8 transpose of rows px, py, pz, qx, qy, qz, 0, 0 (pairs of rows interleaved,
-     * then quads, then halves): column k is grain k's record */
+    /* pq: the transpose of rows px, py, pz, qx, qy, qz, 0, 0: column k is grain k's record */
     const __m512d zero = _mm512_setzero_pd();
-    const __m512d PX = _mm512_loadu_pd(px + i), PY = _mm512_loadu_pd(py + i);
-    const __m512d PZ = _mm512_loadu_pd(pz + i), QX = _mm512_loadu_pd(qx + i);
-    const __m512d QY = _mm512_loadu_pd(qy + i), QZ = _mm512_loadu_pd(qz + i);
-    const __m512d a0 = _mm512_unpacklo_pd(PX, PY), a1 = _mm512_unpackhi_pd(PX, PY);
-    const __m512d a2 = _mm512_unpacklo_pd(PZ, QX), a3 = _mm512_unpackhi_pd(PZ, QX);
-    const __m512d a4 = _mm512_unpacklo_pd(QY, QZ), a5 = _mm512_unpackhi_pd(QY, QZ);
-    const __m512i ia = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
-    const __m512i ib = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-    const __m512d b0 = _mm512_permutex2var_pd(a0, ia, a2), b1 = _mm512_permutex2var_pd(a0, ib, a2);
-    const __m512d b2 = _mm512_permutex2var_pd(a1, ia, a3), b3 = _mm512_permutex2var_pd(a1, ib, a3);
-    const __m512d c0 = _mm512_permutex2var_pd(a4, ia, zero);
-    const __m512d c1 = _mm512_permutex2var_pd(a4, ib, zero);
-    const __m512d c2 = _mm512_permutex2var_pd(a5, ia, zero);
-    const __m512d c3 = _mm512_permutex2var_pd(a5, ib, zero);
-    double *w = pq + 8 * i;
-    _mm512_storeu_pd(w, _mm512_shuffle_f64x2(b0, c0, 0x44));
-    _mm512_storeu_pd(w + 8, _mm512_shuffle_f64x2(b2, c2, 0x44));
-    _mm512_storeu_pd(w + 16, _mm512_shuffle_f64x2(b1, c1, 0x44));
-    _mm512_storeu_pd(w + 24, _mm512_shuffle_f64x2(b3, c3, 0x44));
-    _mm512_storeu_pd(w + 32, _mm512_shuffle_f64x2(b0, c0, 0xEE));
-    _mm512_storeu_pd(w + 40, _mm512_shuffle_f64x2(b2, c2, 0xEE));
-    _mm512_storeu_pd(w + 48, _mm512_shuffle_f64x2(b1, c1, 0xEE));
-    _mm512_storeu_pd(w + 56, _mm512_shuffle_f64x2(b3, c3, 0xEE));
+    const __m512d rows[8] = {_mm512_loadu_pd(px + i), _mm512_loadu_pd(py + i),
+                             _mm512_loadu_pd(pz + i), _mm512_loadu_pd(qx + i),
+                             _mm512_loadu_pd(qy + i), _mm512_loadu_pd(qz + i), zero, zero};
+    __m512d rec[8];
+    tb_transpose8_pd(rows, rec);
+    for (int k = 0; k < 8; k++)
+      _mm512_storeu_pd(pq + 8 * (i + (size_t)k), rec[k]);
   }
 #elif defined(__AVX2__)
   /* 4 grains at a time: 4 x 4 transposes (xr; pq in two halves) */

@@ -33,6 +33,9 @@
 
 #include "tumble/contact/laws.h"
 #include "tumble/engine/kernels.h"
+#if defined(__AVX512F__)
+#include "tumble/engine/avx512.h"
+#endif
 
 /* The pair laws come from tables indexed by TB_NSPECIES s_i + s_j (tb_pairs_tables); the vector
  * paths hold such a table in one register (4 doubles) and compute the index as s_i + s_i + s_j */
@@ -92,22 +95,9 @@ static inline void load_pq8(const double *restrict pq, __m256i vj, __m512d *px, 
   __m512d r[8];
   for (int k = 0; k < 8; k++)
     r[k] = _mm512_loadu_pd(pq + 8 * (size_t)j[k]);
-  /* pairs of rows interleaved, then quads, then halves: column c of the 8 records */
-  const __m512d a0 = _mm512_unpacklo_pd(r[0], r[1]), a1 = _mm512_unpackhi_pd(r[0], r[1]);
-  const __m512d a2 = _mm512_unpacklo_pd(r[2], r[3]), a3 = _mm512_unpackhi_pd(r[2], r[3]);
-  const __m512d a4 = _mm512_unpacklo_pd(r[4], r[5]), a5 = _mm512_unpackhi_pd(r[4], r[5]);
-  const __m512d a6 = _mm512_unpacklo_pd(r[6], r[7]), a7 = _mm512_unpackhi_pd(r[6], r[7]);
-  const __m512i ia = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
-  const __m512i ib = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  /* b0: columns 0 (low half) and 4 (high half) of records 0-3; b1: 2 and 6; b2: 1 and 5; b3: 3 */
-  const __m512d b0 = _mm512_permutex2var_pd(a0, ia, a2), b1 = _mm512_permutex2var_pd(a0, ib, a2);
-  const __m512d b2 = _mm512_permutex2var_pd(a1, ia, a3), b3 = _mm512_permutex2var_pd(a1, ib, a3);
-  const __m512d c0 = _mm512_permutex2var_pd(a4, ia, a6), c1 = _mm512_permutex2var_pd(a4, ib, a6);
-  const __m512d c2 = _mm512_permutex2var_pd(a5, ia, a7), c3 = _mm512_permutex2var_pd(a5, ib, a7);
-  *px = _mm512_shuffle_f64x2(b0, c0, 0x44), *qy = _mm512_shuffle_f64x2(b0, c0, 0xEE);
-  *pz = _mm512_shuffle_f64x2(b1, c1, 0x44);
-  *py = _mm512_shuffle_f64x2(b2, c2, 0x44), *qz = _mm512_shuffle_f64x2(b2, c2, 0xEE);
-  *qx = _mm512_shuffle_f64x2(b3, c3, 0x44);
+  __m512d c[8]; /* column c of the 8 records */
+  tb_transpose8_pd(r, c);
+  *px = c[0], *py = c[1], *pz = c[2], *qx = c[3], *qy = c[4], *qz = c[5];
 }
 
 /* The overlap ratios delta / rs of 8 contacts, for the block's largest overlap (chunk_add, which

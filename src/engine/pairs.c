@@ -18,8 +18,8 @@
  * to both grains in list order. The first grains of 8 consecutive pairs nearly always lie within
  * 8 consecutive indices (the list is in i order), so their data are one load and a permute, not a
  * gather (take_first); the partners j's come from their records
- * (tb_grains xr, pq: one load each and a transpose, load_xr8, load_pq8). docs/architecture.md gives the
- * measurements behind this.
+ * (tb_grains xr, pq: one load each and a transpose, load_xr8, load_pq8), prefetched from the list
+ * TB_PREFETCH_AHEAD pairs ahead. docs/architecture.md gives the measurements behind this.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <omp.h>
@@ -41,6 +41,13 @@
  * paths hold such a table in one register (4 doubles) and compute the index as s_i + s_i + s_j */
 _Static_assert(TB_NSPECIES == 2, "the vector paths' law tables are 4 entries: 2 species");
 #define TB_CHUNK 512 /* pairs per chunk: the scratch (80 KiB) stays in L2; 256: 4 % slower */
+/* Listed pairs ahead of the overlap test whose partners' records (xr, pq) are prefetched: the
+ * partners of a pair block are scattered over two layers, so in a bed larger than the cache each
+ * record is a miss that the hardware prefetchers cannot foresee; the list can. Measured
+ * (docs/performance.md, 1 thread, medians of interleaved rounds): big drum +37 %, pulse-L420
+ * +10 %, pulse-L60 +7 %; 32 ahead the same, 128 less; the partners' force lines prefetched as well
+ * cost 10-15 % (too many prefetches). A prefetch changes no value: the same bits (test_golden). */
+#define TB_PREFETCH_AHEAD 64
 
 typedef struct chunk {
   double ov[TB_CHUNK];                        /* (R_i + R_j)^2 - r^2 > 0 in contact */
@@ -141,7 +148,7 @@ static inline __m256d overlap_ratio4(__m256d delta, __m256d rs, __m256d live, do
  * callers, so the paper's law (st = NULL) compiles without the state code. */
 static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uint32_t *restrict ci,
                              const uint32_t *restrict cj, const uint8_t *restrict ct, int n,
-                             uint32_t kbase, double *restrict st) {
+                             uint32_t kbase, double *restrict st, uint32_t ahead) {
   const double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z, *restrict rad = g->rad;
   int m = 0;
 #if defined(__AVX512F__)
@@ -156,6 +163,12 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
     const uint32_t base = ci[q], last = ci[q + (n - q >= 8 ? 7 : n - q - 1)];
     const int win = last - base < 8;
     const __m512i off = _mm512_cvtepu32_epi64(_mm256_sub_epi32(vi, _mm256_set1_epi32((int)base)));
+    if ((uint32_t)q + TB_PREFETCH_AHEAD + 8 <= ahead) /* into the next chunk too, not the block's */
+      for (int e = 0; e < 8; e++) {
+        const size_t jp = cj[q + TB_PREFETCH_AHEAD + e];
+        _mm_prefetch((const char *)(g->xr + 4 * jp), _MM_HINT_T0);
+        _mm_prefetch((const char *)(g->pq + 8 * jp), _MM_HINT_T0);
+      }
     __m512d xj, yj, zj, rj;
     load_xr8(g->xr, vj, &xj, &yj, &zj, &rj);
     const __m512d dx = _mm512_sub_pd(take_first(x, base, win, off, vi, live), xj);
@@ -204,6 +217,12 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
     const int win = last - base < 4;
     const __m256i off = tb_word_offsets(vi, base);
     const __m256d zero = _mm256_setzero_pd();
+    if ((uint32_t)q + TB_PREFETCH_AHEAD + 4 <= ahead) /* as in the AVX-512 loop */
+      for (int e = 0; e < 4; e++) {
+        const size_t jp = cj[q + TB_PREFETCH_AHEAD + e];
+        _mm_prefetch((const char *)(g->xr + 4 * jp), _MM_HINT_T0);
+        _mm_prefetch((const char *)(g->pq + 8 * jp), _MM_HINT_T0);
+      }
     __m256d xj, yj, zj, rj;
     tb_load_xr4(g->xr, vj, &xj, &yj, &zj, &rj);
     const __m256d dx = _mm256_sub_pd(tb_take_first4(x, base, win, off, vi, live), xj);
@@ -242,6 +261,7 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
     m += __builtin_popcount((unsigned)hit);
   }
 #else
+  (void)ahead; /* no records read here: the partners' arrays, 10 lines each, not prefetched */
   /* 1. overlaps of the listed pairs (vector, gathers) */
 #pragma omp simd
   for (int q = 0; q < n; q++) {
@@ -291,8 +311,8 @@ static inline void chunk_add(tb_grains *restrict g, const chunk *restrict c, int
 
 static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *restrict c,
                       const uint32_t *restrict ci, const uint32_t *restrict cj,
-                      const uint8_t *restrict ct, int n, tb_block_diag *d) {
-  const int m = chunk_pack(g, c, ci, cj, ct, n, 0, NULL);
+                      const uint8_t *restrict ct, int n, uint32_t ahead, tb_block_diag *d) {
+  const int m = chunk_pack(g, c, ci, cj, ct, n, 0, NULL, ahead);
   if (m == 0) return;
   double top = d->max_ratio; /* the block's largest overlap ratio so far (overlap_ratio8) */
   (void)top;
@@ -645,9 +665,10 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
                                                     const uint32_t *restrict ci,
                                                     const uint32_t *restrict cj,
                                                     const uint8_t *restrict ct, int n,
-                                                    uint32_t kbase, tb_block_diag *d) {
+                                                    uint32_t kbase, uint32_t ahead,
+                                                    tb_block_diag *d) {
   double *restrict st = K->state;
-  const int m = chunk_pack(g, c, ci, cj, ct, n, kbase, st);
+  const int m = chunk_pack(g, c, ci, cj, ct, n, kbase, st, ahead);
   if (m == 0) return;
   const double dt = K->dt;
   /* the laws of the species pairs as small arrays indexed by TB_NSPECIES s_i + s_j: one gather
@@ -737,10 +758,10 @@ void tb_pairs_block(const tb_pairs *K, tb_grains *g, int b, tb_block_diag *out) 
   const int general = K->general; /* decided once per block, outside the pair loops */
   for (uint32_t k = nl->start[i0]; k < k1; k += TB_CHUNK) {
     const int n = k1 - k < TB_CHUNK ? (int)(k1 - k) : TB_CHUNK;
-    if (general)
-      chunk_general(K, g, &c, nl->i + k, nl->j + k, nl->t + k, n, k, &d);
+    if (general) /* k1 - k: the block's pairs from this chunk on, for the prefetch */
+      chunk_general(K, g, &c, nl->i + k, nl->j + k, nl->t + k, n, k, k1 - k, &d);
     else
-      chunk_run(g, K, &c, nl->i + k, nl->j + k, nl->t + k, n, &d);
+      chunk_run(g, K, &c, nl->i + k, nl->j + k, nl->t + k, n, k1 - k, &d);
   }
   *out = d;
 }

@@ -36,6 +36,10 @@ analyze L420-plates-frictionless "--window 3:26" results/pulse-L420-plates-frict
 # (where the pulse spreads: docs/results.md); analyze names and leaves out a record that is shorter
 analyze L420-long "--window 3:100" "${L420[@]}"
 analyze L420-late "--window 50:100" "${L420[@]}"
+# s1, the one realisation continued to the paper's 225 rotations: its whole run and its last
+# 125 rotations (one run: its own numbers, no interval between realisations)
+analyze L420-s1-225 "--window 3:225" results/pulse-L420/s1.h5
+analyze L420-s1-late "--window 100:225" results/pulse-L420/s1.h5
 # the same fixed window for every scene, so that D compares like with like
 analyze self "--window 2:20" "${L60[@]}" results/self-small-L60/*.h5 results/self-large-L60/*.h5
 # the large grains' short-time window: their MSD below 16 % of its confined limit

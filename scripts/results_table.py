@@ -52,12 +52,17 @@ def v(G, key, digits=3, scale=1.0):
     return s
 
 
+# the L = 420 d_S sets, named with their windows: all four realisations (3-26, 3-100, 50-100) and
+# s1, the one run at the paper's 225 rotations (3-225, 100-225)
+LONG = ("L420", "L420-long", "L420-late", "L420-s1-225", "L420-s1-late")
+
+
 def name(G):
     L = G["length"] / G["d_small"]
     what = "pulse" if G["kind"] == "pulse" else f"self-{G['species']}"
     win = ""
     P = G.get("pooled", {})
-    if G["set"] in ("L420", "L420-long", "L420-late") and "t_a_rotations" in P and "t_b_rotations" in P:
+    if G["set"] in LONG and "t_a_rotations" in P and "t_b_rotations" in P:
         win = f", window {P['t_a_rotations']['mean']:.0f}-{P['t_b_rotations']['mean']:.0f} rot"
     return f"{what} L={L:.0f} d_S, {G['realisations']}×{G['rot']:.0f}" + (
         f"-{G['rot_max']:.0f}" if G["rot_max"] > G["rot"] + 0.5 else "") + " rot" + win
@@ -75,9 +80,10 @@ def pick(groups, setname, kind=None, species=None):
 def table(groups):
     rows = []
     # L420: the window every realisation covers (3-26), then, for the spreading and the drift, the
-    # realisations that reached 100 rotations over the whole run and over its second half
-    main = [G for G in groups if G["set"] in ("L60", "L150", "L420")]
-    spread = [G for G in groups if G["set"] in ("L60", "L150", "L420", "L420-long", "L420-late")]
+    # realisations that reached 100 rotations over the whole run and over its second half, and s1
+    # to 225 (its whole run and its last 125 rotations; one run: its own numbers)
+    main = [G for G in groups if G["set"] in ("L60", "L150", "L420", "L420-s1-225")]
+    spread = [G for G in groups if G["set"] in ("L60", "L150") + LONG]
     for G in spread:
         verdict = G.get("verdict", {}).get("text", "not measured")
         rows.append(("α = 1/2 (Fig. 5): the spreading law", name(G),

@@ -90,9 +90,10 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
       d2o[k] = dx * dx + dy * dy + dz * dz;
       /* NaN fails every comparison, so test for "inside" rather than "outside" */
       const double rho2 = yi * yi + zi * zi, ri = poly ? grad[i] : sp[i] ? r1 : r0;
-      const int inside = rho2 <= R2 && xi <= hl && xi >= -hl && ox1 == ox1 && oy1 == oy1 &&
-                         oz1 == oz1 && ux1 == ux1 && uy1 == uy1 && uz1 == uz1;
-      const int wall = rho2 > (R - ri) * (R - ri) || xi + ri > hl || xi - ri < -hl;
+      /* & and |, not && and ||: no branch in the loop, so that it vectorises without masks */
+      const int inside = (rho2 <= R2) & (xi <= hl) & (xi >= -hl) & (ox1 == ox1) & (oy1 == oy1) &
+                         (oz1 == oz1) & (ux1 == ux1) & (uy1 == uy1) & (uz1 == uz1);
+      const int wall = (rho2 > (R - ri) * (R - ri)) | (xi + ri > hl) | (xi - ri < -hl);
       fo[k] = (unsigned char)((inside ? 0 : 1) | (wall ? 2 : 0));
     }
     tb_grains_mirror(g, c0, c0 + (size_t)n); /* the pair pass's copies of what just moved */
@@ -115,7 +116,13 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
 
 void tb_sweep_range(const tb_sweep *k, tb_grains *g, size_t i0, size_t i1, int mode,
                     tb_thread_diag *acc) {
-  if (k->poly)
+  /* mode and poly constants in each copy: no branch inside the vector loop */
+  if (mode == TB_SWEEP_FUSED) {
+    if (k->poly)
+      sweep(k, g, i0, i1, TB_SWEEP_FUSED, acc, 1);
+    else
+      sweep(k, g, i0, i1, TB_SWEEP_FUSED, acc, 0);
+  } else if (k->poly)
     sweep(k, g, i0, i1, mode, acc, 1);
   else
     sweep(k, g, i0, i1, mode, acc, 0);

@@ -91,7 +91,7 @@ void tb_build_print(FILE *out) {
 #if defined(__AVX512F__)
           "AVX-512 intrinsics for every law (8 doubles per vector; the list build too)"
 #elif defined(__AVX2__)
-          "AVX2 intrinsics (4 doubles per vector; the list build too); other laws: omp simd"
+          "AVX2 intrinsics for every law (4 doubles per vector; the list build too)"
 #else
           "portable (omp simd and scalar: whatever the target's vector unit gives)"
 #endif

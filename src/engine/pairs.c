@@ -513,28 +513,24 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
     c->tjx[q] = rj * r.tx, c->tjy[q] = rj * r.ty, c->tjz[q] = rj * r.tz;                           \
     c->ratio[q] = delta / rs;                                                                      \
   }
+/* The compositions of contact/parts.h in vector intrinsics: the same operations in the same order
+ * as the scalar parts (tests/test_contact_parts.c compares them bit for bit), the first grains'
+ * data by take_first, the partners' by records and gathers, the coefficients of each lane's
+ * species pair by permutes of 4-entry tables. HERTZ: the Hertz normal part (else the linear one);
+ * SPRING: the tangential spring (Mindlin's with HERTZ, else the constant one; else the dashpot).
+ * Inlined with constant flags: one loop per law. The loop's body is pairs_general.inc, written
+ * once over the vector width; general_avx512 (8 contacts per vector) and general_avx2 (4; masks
+ * as all-ones lanes) give it their operations. */
 #if defined(__AVX512F__)
-/* The compositions of contact/parts.h in AVX-512 intrinsics, 8 contacts per vector: the same
- * operations in the same order as the scalar parts (tests/test_contact_parts.c compares them bit
- * for bit), the first grains' data by take_first, the partners' by gathers, the coefficients of
- * each lane's species pair by permutes of 4-entry tables. HERTZ: the Hertz normal part (else the
- * linear one); SPRING: the tangential spring (Mindlin's with HERTZ, else the constant one; else
- * the dashpot). Inlined with constant flags: one loop per law. */
 static inline __attribute__((always_inline)) void
 general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict c, int m, double dt,
                double *restrict top, const int HERTZ, const int SPRING) {
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
   const __m512d sign = _mm512_castsi512_pd(_mm512_set1_epi64((long long)0x8000000000000000ULL));
-  const __m512d Lk = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 0)),
-                Lkh = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 4)),
-                Lgn = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 8)),
-                Lch = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 12)),
-                Lmu = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 16)),
-                Lgt = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 20)),
-                Lkt = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 24)),
-                Lkth = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 28)),
-                Lgts = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 32)),
-                Lgth = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 36));
+#define TABLE(k) _mm512_castpd256_pd512(_mm256_loadu_pd(L + 4 * (k)))
+  const __m512d Lk = TABLE(0), Lkh = TABLE(1), Lgn = TABLE(2), Lch = TABLE(3), Lmu = TABLE(4),
+                Lgt = TABLE(5), Lkt = TABLE(6), Lkth = TABLE(7), Lgts = TABLE(8), Lgth = TABLE(9);
+#undef TABLE
   const __m512d vdt = _mm512_set1_pd(dt);
   const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
   const double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
@@ -549,104 +545,32 @@ general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict 
     const int win = last - base < 8;
     const __m512i off = _mm512_cvtepu32_epi64(_mm256_sub_epi32(vi, _mm256_set1_epi32((int)base)));
     const __m512i t = _mm512_cvtepi32_epi64(_mm256_maskz_loadu_epi32(live, c->kt + q));
-#define LD(a)    _mm512_maskz_loadu_pd(live, (a) + q)
-#define GJ(a)    _mm512_mask_i32gather_pd(zero, live, vj, (a), 8)
-#define GI(a)    take_first((a), base, win, off, vi, live)
-#define TB(v)    _mm512_permutexvar_pd(t, (v))
-#define MUL      _mm512_mul_pd
-#define ADD      _mm512_add_pd
-#define SUB      _mm512_sub_pd
-#define NEG(v)   _mm512_xor_pd((v), sign)
-#define GT(a, b) _mm512_cmp_pd_mask((a), (b), _CMP_GT_OQ)
-    const __m512d ri = LD(c->kri), rj = LD(c->krj), rs = ADD(ri, rj);
-    const __m512d dist = _mm512_mask_blend_pd(live, one, _mm512_sqrt_pd(LD(c->kr2)));
-    const __m512d inv = _mm512_div_pd(one, dist), delta = SUB(rs, dist);
-    const __m512d nx = MUL(LD(c->kdx), inv), ny = MUL(LD(c->kdy), inv), nz = MUL(LD(c->kdz), inv);
-    __m512d jpx, jpy, jpz, jqx, jqy, jqz; /* the partners' predicted velocities and spins */
-    load_pq8(g->pq, vj, &jpx, &jpy, &jpz, &jqx, &jqy, &jqz);
-    const __m512d vrx = SUB(GI(px), jpx), vry = SUB(GI(py), jpy), vrz = SUB(GI(pz), jpz);
-    const __m512d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, jqx)),
-                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, jqy)),
-                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, jqz));
-    /* the kinematics (tb_contact_kinematics) */
-    const __m512d sd = _mm512_sqrt_pd(delta); /* as the scalar part: dead lanes NaN, unused */
-    const __m512d qd = _mm512_sqrt_pd(sd);
-    const __m512d sx = SUB(vrx, SUB(MUL(cwy, nz), MUL(cwz, ny)));
-    const __m512d sy = SUB(vry, SUB(MUL(cwz, nx), MUL(cwx, nz)));
-    const __m512d sz = SUB(vrz, SUB(MUL(cwx, ny), MUL(cwy, nx)));
-    const __m512d vn = ADD(ADD(MUL(sx, nx), MUL(sy, ny)), MUL(sz, nz));
-    const __m512d vsx = SUB(sx, MUL(vn, nx)), vsy = SUB(sy, MUL(vn, ny)),
-                  vsz = SUB(sz, MUL(vn, nz));
-    /* the normal part, clamped: max(a, 0) is a > 0 ? a : 0 (0 for a NaN or -0) */
-    const __m512d fn =
-        HERTZ ? _mm512_max_pd(SUB(MUL(MUL(TB(Lkh), sd), delta), MUL(MUL(TB(Lch), qd), vn)), zero)
-              : _mm512_max_pd(SUB(MUL(TB(Lk), delta), MUL(TB(Lgn), vn)), zero);
-    const __m512d cap = MUL(TB(Lmu), fn);
-    __m512d ftx, fty, ftz;
-    if (!SPRING) { /* the dashpot */
-      const __m512d vs = _mm512_sqrt_pd(ADD(ADD(MUL(vsx, vsx), MUL(vsy, vsy)), MUL(vsz, vsz)));
-      const __m512d visc = MUL(TB(Lgt), vs);
-      const __mmask8 moving = GT(vs, zero);
-      const __m512d fovs = _mm512_maskz_div_pd(moving, _mm512_min_pd(visc, cap),
-                                               _mm512_mask_blend_pd(moving, one, vs));
-      ftx = MUL(NEG(fovs), vsx), fty = MUL(NEG(fovs), vsy), ftz = MUL(NEG(fovs), vsz);
-    } else { /* the spring: Mindlin's with Hertz, else the constant one */
-      const __m512d kt = HERTZ ? MUL(TB(Lkth), sd) : TB(Lkt);
-      const __m512d gt = HERTZ ? MUL(TB(Lgth), qd) : TB(Lgts);
-      const __m512d hx = LD(c->hx), hy = LD(c->hy), hz = LD(c->hz);
-      const __m512d xn = ADD(ADD(MUL(hx, nx), MUL(hy, ny)), MUL(hz, nz));
-      const __m512d old2 = ADD(ADD(MUL(hx, hx), MUL(hy, hy)), MUL(hz, hz));
-      __m512d ex = SUB(hx, MUL(xn, nx)), ey = SUB(hy, MUL(xn, ny)), ez = SUB(hz, MUL(xn, nz));
-      const __m512d new2 = ADD(ADD(MUL(ex, ex), MUL(ey, ey)), MUL(ez, ez));
-      const __mmask8 turn = GT(new2, zero) & _mm512_cmp_pd_mask(new2, old2, _CMP_NEQ_UQ);
-      const __m512d r = _mm512_mask_blend_pd(
-          turn, one,
-          _mm512_sqrt_pd(_mm512_div_pd(old2, _mm512_mask_blend_pd(GT(new2, zero), one, new2))));
-      ex = MUL(ex, r), ey = MUL(ey, r), ez = MUL(ez, r);
-      const __m512d ur_x = SUB(GI(vx), GJ(vx)), ur_y = SUB(GI(vy), GJ(vy)),
-                    ur_z = SUB(GI(vz), GJ(vz));
-      const __m512d uwx = ADD(MUL(ri, GI(wx)), MUL(rj, GJ(wx))),
-                    uwy = ADD(MUL(ri, GI(wy)), MUL(rj, GJ(wy))),
-                    uwz = ADD(MUL(ri, GI(wz)), MUL(rj, GJ(wz)));
-      const __m512d ux = SUB(ur_x, SUB(MUL(uwy, nz), MUL(uwz, ny)));
-      const __m512d uy = SUB(ur_y, SUB(MUL(uwz, nx), MUL(uwx, nz)));
-      const __m512d uz = SUB(ur_z, SUB(MUL(uwx, ny), MUL(uwy, nx)));
-      const __m512d un = ADD(ADD(MUL(ux, nx), MUL(uy, ny)), MUL(uz, nz));
-      ex = ADD(ex, MUL(vdt, SUB(ux, MUL(un, nx))));
-      ey = ADD(ey, MUL(vdt, SUB(uy, MUL(un, ny))));
-      ez = ADD(ez, MUL(vdt, SUB(uz, MUL(un, nz))));
-      const __m512d nkt = NEG(kt);
-      ftx = SUB(MUL(nkt, ex), MUL(gt, vsx));
-      fty = SUB(MUL(nkt, ey), MUL(gt, vsy));
-      ftz = SUB(MUL(nkt, ez), MUL(gt, vsz));
-      const __m512d f2 = ADD(ADD(MUL(ftx, ftx), MUL(fty, fty)), MUL(ftz, ftz));
-      const __m512d c2 = MUL(cap, cap);
-      const __mmask8 slide = GT(f2, c2);
-      const __m512d qq = _mm512_mask_blend_pd(
-          slide, one, _mm512_div_pd(cap, _mm512_sqrt_pd(_mm512_mask_blend_pd(slide, one, f2))));
-      ftx = MUL(ftx, qq), fty = MUL(fty, qq), ftz = MUL(ftz, qq);
-      const __mmask8 pos = GT(kt, zero);
-      const __m512d ik = _mm512_maskz_div_pd(pos, one, _mm512_mask_blend_pd(pos, one, kt));
-      const __m512d ox = _mm512_mask_blend_pd(slide, ex, MUL(NEG(ADD(ftx, MUL(gt, vsx))), ik));
-      const __m512d oy = _mm512_mask_blend_pd(slide, ey, MUL(NEG(ADD(fty, MUL(gt, vsy))), ik));
-      const __m512d oz = _mm512_mask_blend_pd(slide, ez, MUL(NEG(ADD(ftz, MUL(gt, vsz))), ik));
-      _mm512_mask_storeu_pd(c->hx + q, live, ox);
-      _mm512_mask_storeu_pd(c->hy + q, live, oy);
-      _mm512_mask_storeu_pd(c->hz + q, live, oz);
-    }
-    _mm512_storeu_pd(c->fx + q, ADD(MUL(fn, nx), ftx));
-    _mm512_storeu_pd(c->fy + q, ADD(MUL(fn, ny), fty));
-    _mm512_storeu_pd(c->fz + q, ADD(MUL(fn, nz), ftz));
-    const __m512d tx = SUB(MUL(fty, nz), MUL(ftz, ny));
-    const __m512d ty = SUB(MUL(ftz, nx), MUL(ftx, nz));
-    const __m512d tz = SUB(MUL(ftx, ny), MUL(fty, nx));
-    _mm512_storeu_pd(c->tix + q, MUL(ri, tx));
-    _mm512_storeu_pd(c->tiy + q, MUL(ri, ty));
-    _mm512_storeu_pd(c->tiz + q, MUL(ri, tz));
-    _mm512_storeu_pd(c->tjx + q, MUL(rj, tx));
-    _mm512_storeu_pd(c->tjy + q, MUL(rj, ty));
-    _mm512_storeu_pd(c->tjz + q, MUL(rj, tz));
-    _mm512_storeu_pd(c->ratio + q, overlap_ratio8(delta, rs, live, top));
+#define VD                 __m512d
+#define VM                 __mmask8
+#define LD(a)              _mm512_maskz_loadu_pd(live, (a) + q)
+#define GJ(a)              _mm512_mask_i32gather_pd(zero, live, vj, (a), 8)
+#define GI(a)              take_first((a), base, win, off, vi, live)
+#define TB(v)              _mm512_permutexvar_pd(t, (v))
+#define MUL                _mm512_mul_pd
+#define ADD                _mm512_add_pd
+#define SUB                _mm512_sub_pd
+#define DIV                _mm512_div_pd
+#define SQRT               _mm512_sqrt_pd
+#define MAX                _mm512_max_pd
+#define MIN                _mm512_min_pd
+#define NEG(v)             _mm512_xor_pd((v), sign)
+#define GT(a, b)           _mm512_cmp_pd_mask((a), (b), _CMP_GT_OQ)
+#define NEQ(a, b)          _mm512_cmp_pd_mask((a), (b), _CMP_NEQ_UQ)
+#define MAND(a, b)         ((a) & (b))
+#define BLEND(k, a, b)     _mm512_mask_blend_pd((k), (a), (b))
+#define MASKZ_DIV(k, a, b) _mm512_maskz_div_pd((k), (a), (b))
+#define STORE              _mm512_storeu_pd
+#define MSTORE(p, k, v)    _mm512_mask_storeu_pd((p), (k), (v))
+#define LOAD_PQ            load_pq8
+#define RATIO              overlap_ratio8
+#include "pairs_general.inc"
+#undef VD
+#undef VM
 #undef LD
 #undef GJ
 #undef GI
@@ -654,28 +578,34 @@ general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict 
 #undef MUL
 #undef ADD
 #undef SUB
+#undef DIV
+#undef SQRT
+#undef MAX
+#undef MIN
 #undef NEG
 #undef GT
+#undef NEQ
+#undef MAND
+#undef BLEND
+#undef MASKZ_DIV
+#undef STORE
+#undef MSTORE
+#undef LOAD_PQ
+#undef RATIO
   }
 }
 #endif
 
 #if !defined(__AVX512F__) && defined(__AVX2__)
-/* general_avx512's AVX2 form, 4 contacts per vector: the same operations in the same order
- * (masks as all-ones lanes: a mask blend b-where-set is blendv(a, b, mask), a zeroing masked
- * division an AND after the division by a safe denominator), the coefficient of each lane's
- * species pair by a permute of 32-bit words (the paper's AVX2 loop's TB), the partners' data by
- * records and gathers. tests/test_golden holds it to the scalar parts' bits. */
 static inline __attribute__((always_inline)) void
 general_avx2(const double *restrict L, tb_grains *restrict g, chunk *restrict c, int m, double dt,
              double *restrict top, const int HERTZ, const int SPRING) {
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
   const __m256d sign = _mm256_castsi256_pd(_mm256_set1_epi64x((long long)0x8000000000000000ULL));
-  const __m256d Lk = _mm256_loadu_pd(L + 0), Lkh = _mm256_loadu_pd(L + 4),
-                Lgn = _mm256_loadu_pd(L + 8), Lch = _mm256_loadu_pd(L + 12),
-                Lmu = _mm256_loadu_pd(L + 16), Lgt = _mm256_loadu_pd(L + 20),
-                Lkt = _mm256_loadu_pd(L + 24), Lkth = _mm256_loadu_pd(L + 28),
-                Lgts = _mm256_loadu_pd(L + 32), Lgth = _mm256_loadu_pd(L + 36);
+#define TABLE(k) _mm256_loadu_pd(L + 4 * (k))
+  const __m256d Lk = TABLE(0), Lkh = TABLE(1), Lgn = TABLE(2), Lch = TABLE(3), Lmu = TABLE(4),
+                Lgt = TABLE(5), Lkt = TABLE(6), Lkth = TABLE(7), Lgts = TABLE(8), Lgth = TABLE(9);
+#undef TABLE
   const __m256d vdt = _mm256_set1_pd(dt);
   const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
   const double *restrict qx = g->qx, *restrict qy = g->qy, *restrict qz = g->qz;
@@ -691,104 +621,32 @@ general_avx2(const double *restrict L, tb_grains *restrict g, chunk *restrict c,
     const int win = last - base < 4;
     const __m256i off = tb_word_offsets(vi, base);
     const __m256i tw = tb_word_offsets(_mm_maskload_epi32(c->kt + q, lm), 0); /* table words */
-#define LD(a)       _mm256_maskload_pd((a) + q, _mm256_castpd_si256(live))
-#define GJ(a)       _mm256_mask_i32gather_pd(zero, (a), vj, live, 8)
-#define GI(a)       tb_take_first4((a), base, win, off, vi, live)
-#define TB(v)       _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), tw))
-#define MUL         _mm256_mul_pd
-#define ADD         _mm256_add_pd
-#define SUB         _mm256_sub_pd
-#define NEG(v)      _mm256_xor_pd((v), sign)
-#define GT(a, b)    _mm256_cmp_pd((a), (b), _CMP_GT_OQ)
-#define BLEND(k, a, b) _mm256_blendv_pd((a), (b), (k)) /* k ? b : a, as _mm512_mask_blend_pd */
-    const __m256d ri = LD(c->kri), rj = LD(c->krj), rs = ADD(ri, rj);
-    const __m256d dist = BLEND(live, one, _mm256_sqrt_pd(LD(c->kr2)));
-    const __m256d inv = _mm256_div_pd(one, dist), delta = SUB(rs, dist);
-    const __m256d nx = MUL(LD(c->kdx), inv), ny = MUL(LD(c->kdy), inv), nz = MUL(LD(c->kdz), inv);
-    __m256d jpx, jpy, jpz, jqx, jqy, jqz; /* the partners' predicted velocities and spins */
-    tb_load_pq4(g->pq, vj, &jpx, &jpy, &jpz, &jqx, &jqy, &jqz);
-    const __m256d vrx = SUB(GI(px), jpx), vry = SUB(GI(py), jpy), vrz = SUB(GI(pz), jpz);
-    const __m256d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, jqx)),
-                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, jqy)),
-                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, jqz));
-    /* the kinematics (tb_contact_kinematics) */
-    const __m256d sd = _mm256_sqrt_pd(delta); /* as the scalar part: dead lanes NaN, unused */
-    const __m256d qd = _mm256_sqrt_pd(sd);
-    const __m256d sx = SUB(vrx, SUB(MUL(cwy, nz), MUL(cwz, ny)));
-    const __m256d sy = SUB(vry, SUB(MUL(cwz, nx), MUL(cwx, nz)));
-    const __m256d sz = SUB(vrz, SUB(MUL(cwx, ny), MUL(cwy, nx)));
-    const __m256d vn = ADD(ADD(MUL(sx, nx), MUL(sy, ny)), MUL(sz, nz));
-    const __m256d vsx = SUB(sx, MUL(vn, nx)), vsy = SUB(sy, MUL(vn, ny)),
-                  vsz = SUB(sz, MUL(vn, nz));
-    /* the normal part, clamped: max(a, 0) is a > 0 ? a : 0 (0 for a NaN or -0) */
-    const __m256d fn =
-        HERTZ ? _mm256_max_pd(SUB(MUL(MUL(TB(Lkh), sd), delta), MUL(MUL(TB(Lch), qd), vn)), zero)
-              : _mm256_max_pd(SUB(MUL(TB(Lk), delta), MUL(TB(Lgn), vn)), zero);
-    const __m256d cap = MUL(TB(Lmu), fn);
-    __m256d ftx, fty, ftz;
-    if (!SPRING) { /* the dashpot */
-      const __m256d vs = _mm256_sqrt_pd(ADD(ADD(MUL(vsx, vsx), MUL(vsy, vsy)), MUL(vsz, vsz)));
-      const __m256d visc = MUL(TB(Lgt), vs);
-      const __m256d moving = GT(vs, zero);
-      const __m256d fovs =
-          _mm256_and_pd(moving, _mm256_div_pd(_mm256_min_pd(visc, cap), BLEND(moving, one, vs)));
-      ftx = MUL(NEG(fovs), vsx), fty = MUL(NEG(fovs), vsy), ftz = MUL(NEG(fovs), vsz);
-    } else { /* the spring: Mindlin's with Hertz, else the constant one */
-      const __m256d kt = HERTZ ? MUL(TB(Lkth), sd) : TB(Lkt);
-      const __m256d gt = HERTZ ? MUL(TB(Lgth), qd) : TB(Lgts);
-      const __m256d hx = LD(c->hx), hy = LD(c->hy), hz = LD(c->hz);
-      const __m256d xn = ADD(ADD(MUL(hx, nx), MUL(hy, ny)), MUL(hz, nz));
-      const __m256d old2 = ADD(ADD(MUL(hx, hx), MUL(hy, hy)), MUL(hz, hz));
-      __m256d ex = SUB(hx, MUL(xn, nx)), ey = SUB(hy, MUL(xn, ny)), ez = SUB(hz, MUL(xn, nz));
-      const __m256d new2 = ADD(ADD(MUL(ex, ex), MUL(ey, ey)), MUL(ez, ez));
-      const __m256d turn = _mm256_and_pd(GT(new2, zero), _mm256_cmp_pd(new2, old2, _CMP_NEQ_UQ));
-      const __m256d r = BLEND(
-          turn, one, _mm256_sqrt_pd(_mm256_div_pd(old2, BLEND(GT(new2, zero), one, new2))));
-      ex = MUL(ex, r), ey = MUL(ey, r), ez = MUL(ez, r);
-      const __m256d ur_x = SUB(GI(vx), GJ(vx)), ur_y = SUB(GI(vy), GJ(vy)),
-                    ur_z = SUB(GI(vz), GJ(vz));
-      const __m256d uwx = ADD(MUL(ri, GI(wx)), MUL(rj, GJ(wx))),
-                    uwy = ADD(MUL(ri, GI(wy)), MUL(rj, GJ(wy))),
-                    uwz = ADD(MUL(ri, GI(wz)), MUL(rj, GJ(wz)));
-      const __m256d ux = SUB(ur_x, SUB(MUL(uwy, nz), MUL(uwz, ny)));
-      const __m256d uy = SUB(ur_y, SUB(MUL(uwz, nx), MUL(uwx, nz)));
-      const __m256d uz = SUB(ur_z, SUB(MUL(uwx, ny), MUL(uwy, nx)));
-      const __m256d un = ADD(ADD(MUL(ux, nx), MUL(uy, ny)), MUL(uz, nz));
-      ex = ADD(ex, MUL(vdt, SUB(ux, MUL(un, nx))));
-      ey = ADD(ey, MUL(vdt, SUB(uy, MUL(un, ny))));
-      ez = ADD(ez, MUL(vdt, SUB(uz, MUL(un, nz))));
-      const __m256d nkt = NEG(kt);
-      ftx = SUB(MUL(nkt, ex), MUL(gt, vsx));
-      fty = SUB(MUL(nkt, ey), MUL(gt, vsy));
-      ftz = SUB(MUL(nkt, ez), MUL(gt, vsz));
-      const __m256d f2 = ADD(ADD(MUL(ftx, ftx), MUL(fty, fty)), MUL(ftz, ftz));
-      const __m256d c2 = MUL(cap, cap);
-      const __m256d slide = GT(f2, c2);
-      const __m256d qq =
-          BLEND(slide, one, _mm256_div_pd(cap, _mm256_sqrt_pd(BLEND(slide, one, f2))));
-      ftx = MUL(ftx, qq), fty = MUL(fty, qq), ftz = MUL(ftz, qq);
-      const __m256d pos = GT(kt, zero);
-      const __m256d ik = _mm256_and_pd(pos, _mm256_div_pd(one, BLEND(pos, one, kt)));
-      const __m256d ox = BLEND(slide, ex, MUL(NEG(ADD(ftx, MUL(gt, vsx))), ik));
-      const __m256d oy = BLEND(slide, ey, MUL(NEG(ADD(fty, MUL(gt, vsy))), ik));
-      const __m256d oz = BLEND(slide, ez, MUL(NEG(ADD(ftz, MUL(gt, vsz))), ik));
-      _mm256_maskstore_pd(c->hx + q, _mm256_castpd_si256(live), ox);
-      _mm256_maskstore_pd(c->hy + q, _mm256_castpd_si256(live), oy);
-      _mm256_maskstore_pd(c->hz + q, _mm256_castpd_si256(live), oz);
-    }
-    _mm256_storeu_pd(c->fx + q, ADD(MUL(fn, nx), ftx));
-    _mm256_storeu_pd(c->fy + q, ADD(MUL(fn, ny), fty));
-    _mm256_storeu_pd(c->fz + q, ADD(MUL(fn, nz), ftz));
-    const __m256d tx = SUB(MUL(fty, nz), MUL(ftz, ny));
-    const __m256d ty = SUB(MUL(ftz, nx), MUL(ftx, nz));
-    const __m256d tz = SUB(MUL(ftx, ny), MUL(fty, nx));
-    _mm256_storeu_pd(c->tix + q, MUL(ri, tx));
-    _mm256_storeu_pd(c->tiy + q, MUL(ri, ty));
-    _mm256_storeu_pd(c->tiz + q, MUL(ri, tz));
-    _mm256_storeu_pd(c->tjx + q, MUL(rj, tx));
-    _mm256_storeu_pd(c->tjy + q, MUL(rj, ty));
-    _mm256_storeu_pd(c->tjz + q, MUL(rj, tz));
-    _mm256_storeu_pd(c->ratio + q, overlap_ratio4(delta, rs, live, top));
+#define VD                 __m256d
+#define VM                 __m256d
+#define LD(a)              _mm256_maskload_pd((a) + q, _mm256_castpd_si256(live))
+#define GJ(a)              _mm256_mask_i32gather_pd(zero, (a), vj, live, 8)
+#define GI(a)              tb_take_first4((a), base, win, off, vi, live)
+#define TB(v)              _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), tw))
+#define MUL                _mm256_mul_pd
+#define ADD                _mm256_add_pd
+#define SUB                _mm256_sub_pd
+#define DIV                _mm256_div_pd
+#define SQRT               _mm256_sqrt_pd
+#define MAX                _mm256_max_pd
+#define MIN                _mm256_min_pd
+#define NEG(v)             _mm256_xor_pd((v), sign)
+#define GT(a, b)           _mm256_cmp_pd((a), (b), _CMP_GT_OQ)
+#define NEQ(a, b)          _mm256_cmp_pd((a), (b), _CMP_NEQ_UQ)
+#define MAND(a, b)         _mm256_and_pd((a), (b))
+#define BLEND(k, a, b)     _mm256_blendv_pd((a), (b), (k)) /* k ? b : a */
+#define MASKZ_DIV(k, a, b) _mm256_and_pd((k), _mm256_div_pd((a), (b)))
+#define STORE              _mm256_storeu_pd
+#define MSTORE(p, k, v)    _mm256_maskstore_pd((p), _mm256_castpd_si256(k), (v))
+#define LOAD_PQ            tb_load_pq4
+#define RATIO              overlap_ratio4
+#include "pairs_general.inc"
+#undef VD
+#undef VM
 #undef LD
 #undef GJ
 #undef GI
@@ -796,9 +654,20 @@ general_avx2(const double *restrict L, tb_grains *restrict g, chunk *restrict c,
 #undef MUL
 #undef ADD
 #undef SUB
+#undef DIV
+#undef SQRT
+#undef MAX
+#undef MIN
 #undef NEG
 #undef GT
+#undef NEQ
+#undef MAND
 #undef BLEND
+#undef MASKZ_DIV
+#undef STORE
+#undef MSTORE
+#undef LOAD_PQ
+#undef RATIO
   }
 }
 #endif

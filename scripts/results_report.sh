@@ -40,6 +40,10 @@ analyze L420-late "--window 50:100" "${L420[@]}"
 # 125 rotations (one run: its own numbers, no interval between realisations)
 analyze L420-s1-225 "--window 3:225" results/pulse-L420/s1.h5
 analyze L420-s1-late "--window 100:225" results/pulse-L420/s1.h5
+# the realisations at 225 rotations (s1 and seed 2), pooled: n = 2, 1 dof (analyze names and
+# leaves out the ones still at 100)
+analyze L420-225 "--window 3:225" "${L420[@]}"
+analyze L420-100-225 "--window 100:225" "${L420[@]}"
 # the same fixed window for every scene, so that D compares like with like
 analyze self "--window 2:20" "${L60[@]}" results/self-small-L60/*.h5 results/self-large-L60/*.h5
 # the large grains' short-time window: their MSD below 16 % of its confined limit

@@ -53,8 +53,9 @@ def v(G, key, digits=3, scale=1.0):
 
 
 # the L = 420 d_S sets, named with their windows: all four realisations (3-26, 3-100, 50-100) and
-# s1, the one run at the paper's 225 rotations (3-225, 100-225)
-LONG = ("L420", "L420-long", "L420-late", "L420-s1-225", "L420-s1-late")
+# the two at the paper's 225 rotations, s1 and seed 2 (3-225, 100-225; n = 2, 1 dof; s1's own
+# analyses, analysis-L420-s1-*.txt, stay in results/ for the page's one-run numbers)
+LONG = ("L420", "L420-long", "L420-late", "L420-225", "L420-100-225")
 
 
 def name(G):
@@ -80,9 +81,9 @@ def pick(groups, setname, kind=None, species=None):
 def table(groups):
     rows = []
     # L420: the window every realisation covers (3-26), then, for the spreading and the drift, the
-    # realisations that reached 100 rotations over the whole run and over its second half, and s1
-    # to 225 (its whole run and its last 125 rotations; one run: its own numbers)
-    main = [G for G in groups if G["set"] in ("L60", "L150", "L420", "L420-s1-225")]
+    # realisations that reached 100 rotations over the whole run and over its second half, and the
+    # two at 225 (their whole runs and their last 125 rotations)
+    main = [G for G in groups if G["set"] in ("L60", "L150", "L420", "L420-225")]
     spread = [G for G in groups if G["set"] in ("L60", "L150") + LONG]
     for G in spread:
         verdict = G.get("verdict", {}).get("text", "not measured")

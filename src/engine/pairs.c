@@ -568,30 +568,7 @@ general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict 
 #define MSTORE(p, k, v)    _mm512_mask_storeu_pd((p), (k), (v))
 #define LOAD_PQ            load_pq8
 #define RATIO              overlap_ratio8
-#include "pairs_general.inc"
-#undef VD
-#undef VM
-#undef LD
-#undef GJ
-#undef GI
-#undef TB
-#undef MUL
-#undef ADD
-#undef SUB
-#undef DIV
-#undef SQRT
-#undef MAX
-#undef MIN
-#undef NEG
-#undef GT
-#undef NEQ
-#undef MAND
-#undef BLEND
-#undef MASKZ_DIV
-#undef STORE
-#undef MSTORE
-#undef LOAD_PQ
-#undef RATIO
+#include "pairs_general.inc" /* and undefines the macros above */
   }
 }
 #endif
@@ -644,30 +621,7 @@ general_avx2(const double *restrict L, tb_grains *restrict g, chunk *restrict c,
 #define MSTORE(p, k, v)    _mm256_maskstore_pd((p), _mm256_castpd_si256(k), (v))
 #define LOAD_PQ            tb_load_pq4
 #define RATIO              overlap_ratio4
-#include "pairs_general.inc"
-#undef VD
-#undef VM
-#undef LD
-#undef GJ
-#undef GI
-#undef TB
-#undef MUL
-#undef ADD
-#undef SUB
-#undef DIV
-#undef SQRT
-#undef MAX
-#undef MIN
-#undef NEG
-#undef GT
-#undef NEQ
-#undef MAND
-#undef BLEND
-#undef MASKZ_DIV
-#undef STORE
-#undef MSTORE
-#undef LOAD_PQ
-#undef RATIO
+#include "pairs_general.inc" /* and undefines the macros above */
   }
 }
 #endif
@@ -697,7 +651,12 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
       const double *x = st + 3 * (size_t)c->kk[q];
       c->hx[q] = x[0], c->hy[q] = x[1], c->hz[q] = x[2];
     }
+#if defined(__AVX512F__) || defined(__AVX2__)
 #if defined(__AVX512F__)
+#define GENERAL_VECTOR general_avx512
+#else
+#define GENERAL_VECTOR general_avx2
+#endif
   { /* the coefficient tables, 4 entries each, in the kernel's order */
     double T[40], top = d->max_ratio; /* the block's largest overlap ratio so far */
     for (int a = 0; a < 4; a++)
@@ -706,43 +665,20 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
       T[36 + a] = Lgth[a];
     switch (K->law) {
     case TB_LAW_LINEAR_SPRING:
-      general_avx512(T, g, c, m, dt, &top, 0, 1);
+      GENERAL_VECTOR(T, g, c, m, dt, &top, 0, 1);
       break;
     case TB_LAW_HERTZ_MINDLIN:
-      general_avx512(T, g, c, m, dt, &top, 1, 1);
+      GENERAL_VECTOR(T, g, c, m, dt, &top, 1, 1);
       break;
     case TB_LAW_HERTZ_DASHPOT:
-      general_avx512(T, g, c, m, dt, &top, 1, 0);
+      GENERAL_VECTOR(T, g, c, m, dt, &top, 1, 0);
       break;
     default:
-      general_avx512(T, g, c, m, dt, &top, 0, 0);
+      GENERAL_VECTOR(T, g, c, m, dt, &top, 0, 0);
       break;
     }
   }
-  (void)dt;
-  if (0)
-#elif defined(__AVX2__)
-  { /* as above, 4 contacts per vector */
-    double T[40], top = d->max_ratio;
-    for (int a = 0; a < 4; a++)
-      T[a] = Lk[a], T[4 + a] = Lkh[a], T[8 + a] = Lgn[a], T[12 + a] = Lch[a], T[16 + a] = Lmu[a],
-      T[20 + a] = Lgt[a], T[24 + a] = Lkt[a], T[28 + a] = Lkth[a], T[32 + a] = Lgts[a],
-      T[36 + a] = Lgth[a];
-    switch (K->law) {
-    case TB_LAW_LINEAR_SPRING:
-      general_avx2(T, g, c, m, dt, &top, 0, 1);
-      break;
-    case TB_LAW_HERTZ_MINDLIN:
-      general_avx2(T, g, c, m, dt, &top, 1, 1);
-      break;
-    case TB_LAW_HERTZ_DASHPOT:
-      general_avx2(T, g, c, m, dt, &top, 1, 0);
-      break;
-    default:
-      general_avx2(T, g, c, m, dt, &top, 0, 0);
-      break;
-    }
-  }
+#undef GENERAL_VECTOR
   (void)dt;
   if (0)
 #endif

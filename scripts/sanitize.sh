@@ -75,7 +75,8 @@ if has 4 && [ "$FUZZ_S" -gt 0 ]; then
   bash scripts/fuzz.sh "$FUZZ_S"
 fi
 if has 5; then
-# every vector path this host can run beside the native one: baseline x86-64 always, AVX2
+# every vector path this host can run beside the native one (every law's determinism tests too:
+# each path has its own kernels for the general laws): baseline x86-64 always, AVX2
 # (x86-64-v3) where the host has it and the native build is AVX-512
 paths="x86-64"
 grep -q avx512f /proc/cpuinfo && grep -q avx2 /proc/cpuinfo && paths="x86-64 x86-64-v3"
@@ -86,7 +87,7 @@ for arch in $paths; do
   cmake --build "build-$arch" -j"$J" >/dev/null
   "build-$arch/tumble" info | grep "pair kernel"
   ctest --test-dir "build-$arch" --output-on-failure --timeout 900 -R \
-    'test_(golden|contact_parts|determinism$|laws|impact|sliding|mirror$|schedule|scene|restart$|neighbor|sort|plates|drive)'
+    'test_(golden|contact_parts|determinism|laws|impact|sliding|mirror$|schedule|scene|restart$|neighbor|sort|plates|drive)'
 done
 fi
 echo "sanitize.sh: all green in $(( $(date +%s) - t0 )) s"

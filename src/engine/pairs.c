@@ -140,6 +140,64 @@ static inline __m256d overlap_ratio4(__m256d delta, __m256d rs, __m256d live, do
 }
 #endif
 
+/* The vector operations of the laws' loops at the build's width, so that each law's body is
+ * written once (pairs_paper.inc, pairs_general.inc) and each width gives it its intrinsics: LD a
+ * masked load of the contacts' arrays at q, GI / GJ the first grains' / the partners' values, TB
+ * the lane's coefficient from a 4-entry table, masks as __mmask8 (AVX-512) or all-ones lanes
+ * (AVX2; BLEND(k, a, b) is k ? b : a in both, MASKZ_DIV(k, a, b) k ? a / b : 0). They name the
+ * loop's own variables (live, q, vi, vj, base, win, off, t or tw, zero, one, sign). */
+#if defined(__AVX512F__)
+#define VD                 __m512d
+#define VM                 __mmask8
+#define LD(a)              _mm512_maskz_loadu_pd(live, (a) + q)
+#define GJ(a)              _mm512_mask_i32gather_pd(zero, live, vj, (a), 8)
+#define GI(a)              take_first((a), base, win, off, vi, live)
+#define TB(v)              _mm512_permutexvar_pd(t, (v))
+#define MUL                _mm512_mul_pd
+#define ADD                _mm512_add_pd
+#define SUB                _mm512_sub_pd
+#define DIV                _mm512_div_pd
+#define SQRT               _mm512_sqrt_pd
+#define MAX                _mm512_max_pd
+#define MIN                _mm512_min_pd
+#define NEG(v)             _mm512_xor_pd((v), sign)
+#define GT(a, b)           _mm512_cmp_pd_mask((a), (b), _CMP_GT_OQ)
+#define NEQ(a, b)          _mm512_cmp_pd_mask((a), (b), _CMP_NEQ_UQ)
+#define MAND(a, b)         ((a) & (b))
+#define BLEND(k, a, b)     _mm512_mask_blend_pd((k), (a), (b))
+#define MASKZ_DIV(k, a, b) _mm512_maskz_div_pd((k), (a), (b))
+#define STORE              _mm512_storeu_pd
+#define MSTORE(p, k, v)    _mm512_mask_storeu_pd((p), (k), (v))
+#define LOAD_PQ            load_pq8
+#define RATIO              overlap_ratio8
+#define PAPER_DIST(d)      (d) /* dead lanes: distance 0, results never added */
+#elif defined(__AVX2__)
+#define VD                 __m256d
+#define VM                 __m256d
+#define LD(a)              _mm256_maskload_pd((a) + q, _mm256_castpd_si256(live))
+#define GJ(a)              _mm256_mask_i32gather_pd(zero, (a), vj, live, 8)
+#define GI(a)              tb_take_first4((a), base, win, off, vi, live)
+#define TB(v)              _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), tw))
+#define MUL                _mm256_mul_pd
+#define ADD                _mm256_add_pd
+#define SUB                _mm256_sub_pd
+#define DIV                _mm256_div_pd
+#define SQRT               _mm256_sqrt_pd
+#define MAX                _mm256_max_pd
+#define MIN                _mm256_min_pd
+#define NEG(v)             _mm256_xor_pd((v), sign)
+#define GT(a, b)           _mm256_cmp_pd((a), (b), _CMP_GT_OQ)
+#define NEQ(a, b)          _mm256_cmp_pd((a), (b), _CMP_NEQ_UQ)
+#define MAND(a, b)         _mm256_and_pd((a), (b))
+#define BLEND(k, a, b)     _mm256_blendv_pd((a), (b), (k)) /* k ? b : a */
+#define MASKZ_DIV(k, a, b) _mm256_and_pd((k), _mm256_div_pd((a), (b)))
+#define STORE              _mm256_storeu_pd
+#define MSTORE(p, k, v)    _mm256_maskstore_pd((p), _mm256_castpd_si256(k), (v))
+#define LOAD_PQ            tb_load_pq4
+#define RATIO              overlap_ratio4
+#define PAPER_DIST(d)      BLEND(live, one, (d)) /* dead lanes: distance 1 */
+#endif
+
 /* Steps 1 and 2 of a chunk: the overlaps of the listed pairs ci[0..n), cj[0..n) with their laws
  * ct[0..n) (slices of the list from index kbase: ci non-decreasing) and the packing of those in
  * contact; returns how many.
@@ -340,59 +398,7 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
     const int win = last - base < 8;
     const __m512i off = _mm512_cvtepu32_epi64(_mm256_sub_epi32(vi, _mm256_set1_epi32((int)base)));
     const __m512i t = _mm512_cvtepi32_epi64(_mm256_maskz_loadu_epi32(live, c->kt + q));
-#define LD(a) _mm512_maskz_loadu_pd(live, (a) + q)
-#define GJ(a) _mm512_mask_i32gather_pd(zero, live, vj, (a), 8)
-#define GI(a) take_first((a), base, win, off, vi, live)
-#define MUL   _mm512_mul_pd
-#define ADD   _mm512_add_pd
-#define SUB   _mm512_sub_pd
-    const __m512d ri = LD(c->kri), rj = LD(c->krj), rs = ADD(ri, rj);
-    const __m512d dx = LD(c->kdx), dy = LD(c->kdy), dz = LD(c->kdz);
-    const __m512d dist = _mm512_sqrt_pd(LD(c->kr2)), inv = _mm512_div_pd(one, dist),
-                  delta = SUB(rs, dist);
-    const __m512d nx = MUL(dx, inv), ny = MUL(dy, inv), nz = MUL(dz, inv);
-    __m512d jpx, jpy, jpz, jqx, jqy, jqz; /* the partners' predicted velocities and spins */
-    load_pq8(g->pq, vj, &jpx, &jpy, &jpz, &jqx, &jqy, &jqz);
-    const __m512d vrx = SUB(GI(px), jpx), vry = SUB(GI(py), jpy), vrz = SUB(GI(pz), jpz);
-    const __m512d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, jqx)),
-                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, jqy)),
-                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, jqz));
-    const __m512d sx = SUB(vrx, SUB(MUL(cwy, nz), MUL(cwz, ny)));
-    const __m512d sy = SUB(vry, SUB(MUL(cwz, nx), MUL(cwx, nz)));
-    const __m512d sz = SUB(vrz, SUB(MUL(cwx, ny), MUL(cwy, nx)));
-    const __m512d vn = ADD(ADD(MUL(sx, nx), MUL(sy, ny)), MUL(sz, nz));
-    /* max(a, 0) returns 0 for a NaN or -0 like fn > 0 ? fn : 0 */
-    const __m512d fn = _mm512_max_pd(
-        SUB(MUL(_mm512_permutexvar_pd(t, Lk), delta), MUL(_mm512_permutexvar_pd(t, Lgn), vn)),
-        zero);
-    const __m512d vsx = SUB(sx, MUL(vn, nx)), vsy = SUB(sy, MUL(vn, ny)),
-                  vsz = SUB(sz, MUL(vn, nz));
-    const __m512d vs = _mm512_sqrt_pd(ADD(ADD(MUL(vsx, vsx), MUL(vsy, vsy)), MUL(vsz, vsz)));
-    const __m512d cap = MUL(_mm512_permutexvar_pd(t, Lmu), fn),
-                  visc = MUL(_mm512_permutexvar_pd(t, Lgt), vs);
-    const __mmask8 moving = _mm512_cmp_pd_mask(vs, zero, _CMP_GT_OQ);
-    /* min(a, b) is a < b ? a : b */
-    const __m512d fovs = _mm512_maskz_div_pd(moving, _mm512_min_pd(visc, cap),
-                                             _mm512_mask_blend_pd(moving, one, vs));
-    _mm512_storeu_pd(c->fx + q, SUB(MUL(fn, nx), MUL(fovs, vsx)));
-    _mm512_storeu_pd(c->fy + q, SUB(MUL(fn, ny), MUL(fovs, vsy)));
-    _mm512_storeu_pd(c->fz + q, SUB(MUL(fn, nz), MUL(fovs, vsz)));
-    const __m512d tx = MUL(fovs, SUB(MUL(ny, vsz), MUL(nz, vsy)));
-    const __m512d ty = MUL(fovs, SUB(MUL(nz, vsx), MUL(nx, vsz)));
-    const __m512d tz = MUL(fovs, SUB(MUL(nx, vsy), MUL(ny, vsx)));
-    _mm512_storeu_pd(c->tix + q, MUL(ri, tx));
-    _mm512_storeu_pd(c->tiy + q, MUL(ri, ty));
-    _mm512_storeu_pd(c->tiz + q, MUL(ri, tz));
-    _mm512_storeu_pd(c->tjx + q, MUL(rj, tx));
-    _mm512_storeu_pd(c->tjy + q, MUL(rj, ty));
-    _mm512_storeu_pd(c->tjz + q, MUL(rj, tz));
-    _mm512_storeu_pd(c->ratio + q, overlap_ratio8(delta, rs, live, &top));
-#undef LD
-#undef GJ
-#undef GI
-#undef MUL
-#undef ADD
-#undef SUB
+#include "pairs_paper.inc"
   }
 #elif defined(__AVX2__)
   /* 4 contacts per vector, the operations of tb_contact_kernel in the same order; the law of
@@ -410,59 +416,7 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
     const int win = last - base < 4;
     const __m256i off = tb_word_offsets(vi, base);
     const __m256i tw = tb_word_offsets(_mm_maskload_epi32(c->kt + q, lm), 0); /* table words */
-#define LD(a) _mm256_maskload_pd((a) + q, _mm256_castpd_si256(live))
-#define GJ(a) _mm256_mask_i32gather_pd(zero, (a), vj, live, 8)
-#define GI(a) tb_take_first4((a), base, win, off, vi, live)
-#define TB(v) _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), tw))
-#define MUL   _mm256_mul_pd
-#define ADD   _mm256_add_pd
-#define SUB   _mm256_sub_pd
-    const __m256d ri = LD(c->kri), rj = LD(c->krj), rs = ADD(ri, rj);
-    const __m256d dx = LD(c->kdx), dy = LD(c->kdy), dz = LD(c->kdz);
-    /* dead lanes: distance 1 (no division by zero; their results are never added) */
-    const __m256d dist = _mm256_blendv_pd(one, _mm256_sqrt_pd(LD(c->kr2)), live);
-    const __m256d inv = _mm256_div_pd(one, dist), delta = SUB(rs, dist);
-    const __m256d nx = MUL(dx, inv), ny = MUL(dy, inv), nz = MUL(dz, inv);
-    __m256d jpx, jpy, jpz, jqx, jqy, jqz; /* the partners' predicted velocities and spins */
-    tb_load_pq4(g->pq, vj, &jpx, &jpy, &jpz, &jqx, &jqy, &jqz);
-    const __m256d vrx = SUB(GI(px), jpx), vry = SUB(GI(py), jpy), vrz = SUB(GI(pz), jpz);
-    const __m256d cwx = ADD(MUL(ri, GI(qx)), MUL(rj, jqx)),
-                  cwy = ADD(MUL(ri, GI(qy)), MUL(rj, jqy)),
-                  cwz = ADD(MUL(ri, GI(qz)), MUL(rj, jqz));
-    const __m256d sx = SUB(vrx, SUB(MUL(cwy, nz), MUL(cwz, ny)));
-    const __m256d sy = SUB(vry, SUB(MUL(cwz, nx), MUL(cwx, nz)));
-    const __m256d sz = SUB(vrz, SUB(MUL(cwx, ny), MUL(cwy, nx)));
-    const __m256d vn = ADD(ADD(MUL(sx, nx), MUL(sy, ny)), MUL(sz, nz));
-    /* max(a, 0) returns 0 for a NaN or -0 like fn > 0 ? fn : 0 */
-    const __m256d fn = _mm256_max_pd(SUB(MUL(TB(Lk), delta), MUL(TB(Lgn), vn)), zero);
-    const __m256d vsx = SUB(sx, MUL(vn, nx)), vsy = SUB(sy, MUL(vn, ny)),
-                  vsz = SUB(sz, MUL(vn, nz));
-    const __m256d vs = _mm256_sqrt_pd(ADD(ADD(MUL(vsx, vsx), MUL(vsy, vsy)), MUL(vsz, vsz)));
-    const __m256d cap = MUL(TB(Lmu), fn), visc = MUL(TB(Lgt), vs);
-    const __m256d moving = _mm256_cmp_pd(vs, zero, _CMP_GT_OQ);
-    /* min(a, b) is a < b ? a : b; the quotient only where moving, else 0 */
-    const __m256d fovs = _mm256_and_pd(
-        moving, _mm256_div_pd(_mm256_min_pd(visc, cap), _mm256_blendv_pd(one, vs, moving)));
-    _mm256_storeu_pd(c->fx + q, SUB(MUL(fn, nx), MUL(fovs, vsx)));
-    _mm256_storeu_pd(c->fy + q, SUB(MUL(fn, ny), MUL(fovs, vsy)));
-    _mm256_storeu_pd(c->fz + q, SUB(MUL(fn, nz), MUL(fovs, vsz)));
-    const __m256d tx = MUL(fovs, SUB(MUL(ny, vsz), MUL(nz, vsy)));
-    const __m256d ty = MUL(fovs, SUB(MUL(nz, vsx), MUL(nx, vsz)));
-    const __m256d tz = MUL(fovs, SUB(MUL(nx, vsy), MUL(ny, vsx)));
-    _mm256_storeu_pd(c->tix + q, MUL(ri, tx));
-    _mm256_storeu_pd(c->tiy + q, MUL(ri, ty));
-    _mm256_storeu_pd(c->tiz + q, MUL(ri, tz));
-    _mm256_storeu_pd(c->tjx + q, MUL(rj, tx));
-    _mm256_storeu_pd(c->tjy + q, MUL(rj, ty));
-    _mm256_storeu_pd(c->tjz + q, MUL(rj, tz));
-    _mm256_storeu_pd(c->ratio + q, overlap_ratio4(delta, rs, live, &top));
-#undef LD
-#undef GJ
-#undef GI
-#undef TB
-#undef MUL
-#undef ADD
-#undef SUB
+#include "pairs_paper.inc"
   }
 #else
   /* the paper's law through its scalar kernel (tb_contact_kernel), one contact per lane */
@@ -545,30 +499,7 @@ general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict 
     const int win = last - base < 8;
     const __m512i off = _mm512_cvtepu32_epi64(_mm256_sub_epi32(vi, _mm256_set1_epi32((int)base)));
     const __m512i t = _mm512_cvtepi32_epi64(_mm256_maskz_loadu_epi32(live, c->kt + q));
-#define VD                 __m512d
-#define VM                 __mmask8
-#define LD(a)              _mm512_maskz_loadu_pd(live, (a) + q)
-#define GJ(a)              _mm512_mask_i32gather_pd(zero, live, vj, (a), 8)
-#define GI(a)              take_first((a), base, win, off, vi, live)
-#define TB(v)              _mm512_permutexvar_pd(t, (v))
-#define MUL                _mm512_mul_pd
-#define ADD                _mm512_add_pd
-#define SUB                _mm512_sub_pd
-#define DIV                _mm512_div_pd
-#define SQRT               _mm512_sqrt_pd
-#define MAX                _mm512_max_pd
-#define MIN                _mm512_min_pd
-#define NEG(v)             _mm512_xor_pd((v), sign)
-#define GT(a, b)           _mm512_cmp_pd_mask((a), (b), _CMP_GT_OQ)
-#define NEQ(a, b)          _mm512_cmp_pd_mask((a), (b), _CMP_NEQ_UQ)
-#define MAND(a, b)         ((a) & (b))
-#define BLEND(k, a, b)     _mm512_mask_blend_pd((k), (a), (b))
-#define MASKZ_DIV(k, a, b) _mm512_maskz_div_pd((k), (a), (b))
-#define STORE              _mm512_storeu_pd
-#define MSTORE(p, k, v)    _mm512_mask_storeu_pd((p), (k), (v))
-#define LOAD_PQ            load_pq8
-#define RATIO              overlap_ratio8
-#include "pairs_general.inc" /* and undefines the macros above */
+#include "pairs_general.inc"
   }
 }
 #endif
@@ -598,30 +529,7 @@ general_avx2(const double *restrict L, tb_grains *restrict g, chunk *restrict c,
     const int win = last - base < 4;
     const __m256i off = tb_word_offsets(vi, base);
     const __m256i tw = tb_word_offsets(_mm_maskload_epi32(c->kt + q, lm), 0); /* table words */
-#define VD                 __m256d
-#define VM                 __m256d
-#define LD(a)              _mm256_maskload_pd((a) + q, _mm256_castpd_si256(live))
-#define GJ(a)              _mm256_mask_i32gather_pd(zero, (a), vj, live, 8)
-#define GI(a)              tb_take_first4((a), base, win, off, vi, live)
-#define TB(v)              _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), tw))
-#define MUL                _mm256_mul_pd
-#define ADD                _mm256_add_pd
-#define SUB                _mm256_sub_pd
-#define DIV                _mm256_div_pd
-#define SQRT               _mm256_sqrt_pd
-#define MAX                _mm256_max_pd
-#define MIN                _mm256_min_pd
-#define NEG(v)             _mm256_xor_pd((v), sign)
-#define GT(a, b)           _mm256_cmp_pd((a), (b), _CMP_GT_OQ)
-#define NEQ(a, b)          _mm256_cmp_pd((a), (b), _CMP_NEQ_UQ)
-#define MAND(a, b)         _mm256_and_pd((a), (b))
-#define BLEND(k, a, b)     _mm256_blendv_pd((a), (b), (k)) /* k ? b : a */
-#define MASKZ_DIV(k, a, b) _mm256_and_pd((k), _mm256_div_pd((a), (b)))
-#define STORE              _mm256_storeu_pd
-#define MSTORE(p, k, v)    _mm256_maskstore_pd((p), _mm256_castpd_si256(k), (v))
-#define LOAD_PQ            tb_load_pq4
-#define RATIO              overlap_ratio4
-#include "pairs_general.inc" /* and undefines the macros above */
+#include "pairs_general.inc"
   }
 }
 #endif

@@ -6,8 +6,8 @@
  * operations LD (masked load at q), GI / GJ (the first grains' / the partners' values), TB (the
  * lane's coefficient), MUL ADD SUB DIV SQRT MAX MIN NEG, GT NEQ MAND (masks), BLEND(k, a, b)
  * (k ? b : a), MASKZ_DIV(k, a, b) (k ? a / b : 0), STORE, MSTORE (masked), LOAD_PQ, RATIO; and
- * HERTZ, SPRING (constants of the inlined copy). Not a header: included inside the loop, and it
- * undefines those operations at its end. */
+ * HERTZ, SPRING (constants of the inlined copy); pairs.c defines them once per width. Not a
+ * header: included inside the loop. */
     const VD ri = LD(c->kri), rj = LD(c->krj), rs = ADD(ri, rj);
     const VD dist = BLEND(live, one, SQRT(LD(c->kr2)));
     const VD inv = DIV(one, dist), delta = SUB(rs, dist);
@@ -97,26 +97,3 @@
     STORE(c->tjy + q, MUL(rj, ty));
     STORE(c->tjz + q, MUL(rj, tz));
     STORE(c->ratio + q, RATIO(delta, rs, live, top));
-#undef VD
-#undef VM
-#undef LD
-#undef GJ
-#undef GI
-#undef TB
-#undef MUL
-#undef ADD
-#undef SUB
-#undef DIV
-#undef SQRT
-#undef MAX
-#undef MIN
-#undef NEG
-#undef GT
-#undef NEQ
-#undef MAND
-#undef BLEND
-#undef MASKZ_DIV
-#undef STORE
-#undef MSTORE
-#undef LOAD_PQ
-#undef RATIO

@@ -24,7 +24,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTUMBLE_SANITIZE=add
 cmake --build build-asan -j"$J" >/dev/null
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
-  ctest --test-dir build-asan --output-on-failure --timeout 900 -E '^cli_bad_table$'
+  ctest --test-dir build-asan --output-on-failure --timeout 900 -E '^cli_bad_table$' -j"$J"
 # (cli_bad_table's ~360 processes go through the profile parser only, which fuzz_profile and
 # fuzz_set run under ASan + UBSan in step 4; the plain suite runs it)
 fi
@@ -86,7 +86,7 @@ for arch in $paths; do
     "-DCMAKE_C_FLAGS=-march=$arch" >/dev/null
   cmake --build "build-$arch" -j"$J" >/dev/null
   "build-$arch/tumble" info | grep "pair kernel"
-  ctest --test-dir "build-$arch" --output-on-failure --timeout 900 -R \
+  ctest --test-dir "build-$arch" --output-on-failure --timeout 900 -j"$J" -R \
     'test_(golden|contact_parts|determinism|laws|impact|sliding|mirror$|schedule|scene|restart$|neighbor|sort|plates|drive)'
 done
 fi

@@ -65,3 +65,21 @@ set_tests_properties(test_schedule PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 # The house's rules on the built objects: no call or include circle, layers call only downwards
 add_test(NAME layer_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/layer_check.py
   ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+# ctest -j N (scripts/test.sh, sanitize.sh): a test that runs two threads or two processes takes
+# two of the N slots, so that a 2-core host runs it alone (the test binaries spin at barriers: two
+# such tests on two cores slow each other many times over) and runs the one-thread tests in pairs.
+set_tests_properties(test_analyze test_bed test_contact_parts test_determinism
+  test_determinism_history test_determinism_poly test_determinism_spring test_determinism_hertz
+  test_drive test_golden test_hard test_neighbor test_rest test_restart test_restart_history
+  test_scene test_sort cli_demo cli_hard cli_kill cli_restart cli_bench cli_ensemble
+  PROPERTIES PROCESSORS 2)
+# Their cost, so that ctest -j starts the longest first on a fresh clone (no timings stored yet):
+# seconds under ASan + UBSan on the 2-core Zen 5 VM (scripts/sanitize.sh step 1), where the two
+# longest, run side by side, set the suite's length.
+foreach(t cli_analyze:130 cli_faults:100 test_hard:60 cli_demo:40 test_analyze:40 cli_ensemble:30
+    cli_hard:28 cli_checkpoint:20 cli_bad_table:20)
+  string(REPLACE ":" ";" tc ${t})
+  list(GET tc 0 name)
+  list(GET tc 1 cost)
+  set_tests_properties(${name} PROPERTIES COST ${cost})
+endforeach()

@@ -291,6 +291,37 @@ static void test_stages(const char *dir) {
     tb_run_result_free(&res[i]), tb_run_free(&run[i]);
 }
 
+/* Three realisations whose halves in log time differ by more than 1/2 - 1/3 (1.10 and 0.41,
+ * the L = 420 d_S runs over rotations 3-225) but too unevenly for 2 dof to call the change: the
+ * verdict keeps its kind and must still say that its alpha_v may average stages; halves that
+ * agree get no such caution. (tb_run_result filled by hand: the verdict reads only these.) */
+static void test_stages_untested(void) {
+  static const double A[3] = {0.46, 0.49, 0.48}, A1[2][3] = {{1.40, 0.80, 1.10}, {0.47, 0.52, 0.45}},
+                      A2[3] = {0.40, 0.42, 0.40};
+  for (int c = 0; c < 2; c++) {
+    tb_run_result r[3];
+    const tb_run_result *pr[3];
+    for (int i = 0; i < 3; i++) {
+      memset(&r[i], 0, sizeof r[i]);
+      r[i].alpha_v = A[i], r[i].alpha_v1 = A1[c][i], r[i].alpha_v2 = c ? A[i] : A2[i];
+      r[i].var_growth = 50, r[i].t_conf = INFINITY, r[i].t_b = 450;
+      pr[i] = &r[i];
+    }
+    tb_verdict v;
+    tb_spreading_verdict(3, pr, &v);
+    printf("stages, untested (%s): %s\n", c ? "halves agree" : "halves apart", v.text);
+    CHECK(v.kind == TB_VERDICT_HALF, "stages untested: the verdict's kind changed: %s", v.text);
+    if (c == 0)
+      CHECK(v.untested && v.stages && v.stage.lo < 0 && v.stage.hi > 0 &&
+                strstr(v.text, "cannot test") &&
+                strstr(v.text, "caution: perhaps not one power law"),
+            "stages untested: halves 1.10 and 0.41 at 2 dof without a caution: %s", v.text);
+    else
+      CHECK(!v.untested && !v.stages && !strstr(v.text, "caution"),
+            "stages untested: halves that agree got a caution: %s", v.text);
+  }
+}
+
 static void test_finite_pulses(const char *dir) {
   static const char *NAMES[] = {"half", "third", "drift"};
   const double D = 1.5e-5, L = 2.1;
@@ -564,6 +595,7 @@ int main(void) {
   test_t_quantiles();
   test_finite_pulses(dir);
   test_stages(dir);
+  test_stages_untested();
   test_wander(dir);
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);

@@ -798,12 +798,19 @@ void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v)
   }
   v->stage = tb_pool(nd, d);
   const int differ = nd >= 2 && (v->stage.lo > 0 || v->stage.hi < 0);
-  v->stages = differ || bound1 || bound2;
+  /* halves farther apart than the two laws the verdict tells apart (1/2 - 1/3), in a change that
+   * these realisations cannot test (its 95 % interval holds 0): said too, since then the
+   * window's alpha_v may be an average of two stages as far apart as the laws themselves */
+  v->untested = nd >= 2 && !differ && fabs(v->stage.mean) > 0.5 - 1.0 / 3.0;
+  v->stages = differ || bound1 || bound2 || v->untested;
   size_t u = k > 0 && (size_t)k < sizeof v->text ? (size_t)k : sizeof v->text;
   if (v->stages && u < sizeof v->text)
     u += (size_t)snprintf(v->text + u, sizeof v->text - u,
-                          "; caution: not one power law over the window, so alpha_v averages "
-                          "stages:");
+                          differ || bound1 || bound2
+                              ? "; caution: not one power law over the window, so alpha_v "
+                                "averages stages:"
+                              : "; caution: perhaps not one power law over the window, so "
+                                "alpha_v may average stages:");
   if (differ && u < sizeof v->text)
     u += (size_t)snprintf(v->text + u, sizeof v->text - u,
                           " the exponent changes within it (alpha_v over its first and second "
@@ -811,12 +818,19 @@ void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v)
                           "[%.2f, %.2f])",
                           a1 / nd, a2 / nd, v->stage.mean, v->stage.se, v->stage.dof,
                           v->stage.lo, v->stage.hi);
+  if (v->untested && u < sizeof v->text)
+    u += (size_t)snprintf(v->text + u, sizeof v->text - u,
+                          " alpha_v over its first and second half in log time %.2f and %.2f, "
+                          "farther apart than 1/2 and 1/3, a change that %d realisations cannot "
+                          "test (difference %.2f +- %.2f, %d dof, 95 %% [%.2f, %.2f])",
+                          a1 / nd, a2 / nd, nd, v->stage.mean, v->stage.se, v->stage.dof,
+                          v->stage.lo, v->stage.hi);
   if ((bound1 || bound2) && u < sizeof v->text)
     snprintf(v->text + u, sizeof v->text - u,
              "%s the fit over one half in log time ends at its search's bound in %d of %d "
              "realisations (first half %d, second %d): that half's growth follows no power law "
              "with an offset",
-             differ ? ";" : "", bound1 + bound2 > n ? n : bound1 + bound2, n, bound1, bound2);
+             differ || v->untested ? ";" : "", bound1 + bound2 > n ? n : bound1 + bound2, n, bound1, bound2);
 }
 
 void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d) {

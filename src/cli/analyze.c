@@ -456,7 +456,8 @@ static void json_verdict_drift(FILE *jf, const tb_verdict *verdict, const tb_dri
   fprintf(jf, ", \"stages\": %d, \"stage_difference\": ", verdict->stages);
   jnum(jf, verdict->stage.mean);
   fputs(", \"stage_difference_se\": ", jf), jnum(jf, verdict->stage.se);
-  fprintf(jf, ", \"stage_dof\": %d", verdict->stage.dof);
+  fprintf(jf, ", \"stage_dof\": %d, \"stages_untested\": %d", verdict->stage.dof,
+          verdict->untested);
   fputs("},\n \"drift\": {\"rms\": ", jf), jnum(jf, drift->rms);
   fputs(", \"diffusive\": ", jf), jnum(jf, drift->diffusive);
   fputs(", \"share\": ", jf), jnum(jf, drift->share);

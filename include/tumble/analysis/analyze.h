@@ -150,7 +150,9 @@ tb_pooled tb_pool(int n, const double *v);
  * ends at its search's bound (tb_alpha_v_at_bound). A verdict from a window where the exponent
  * changes (alpha_v over the window's second half in log time against its first: the 95 % interval
  * of the difference excludes 0) keeps its kind and adds a caution: one power law does not
- * describe that window (a band, then fronts), so alpha_v is an average over stages. */
+ * describe that window (a band, then fronts), so alpha_v is an average over stages. Where the
+ * halves differ by more than 1/2 - 1/3 and the realisations are too few to test the change, the
+ * caution says that too (the L = 420 d_S runs over rotations 3-225, n = 3: 1.10 and 0.41). */
 typedef enum {
   TB_VERDICT_NOT_MEASURABLE,
   TB_VERDICT_HALF,
@@ -165,7 +167,10 @@ typedef struct tb_verdict {
   tb_pooled stage;          /* alpha_v2 - alpha_v1 pooled over the runs whose halves' fits are
                              * inside their bounds */
   int stages;               /* 1: stage's 95 % interval excludes 0: the exponent changes within the
-                             * window, so alpha_v averages stages (said in text, after the verdict) */
+                             * window, so alpha_v averages stages (said in text, after the verdict);
+                             * also where a half's fit is at its bound, or where untested */
+  int untested;             /* 1: the halves differ by more than 1/2 - 1/3, and the realisations
+                             * cannot test it (stage's interval holds 0): said as a caution too */
   char text[768];
 } tb_verdict;
 /* 1 where the window runs past the onset of confinement (t_conf) and the grains have reached the

@@ -830,7 +830,8 @@ void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v)
              "%s the fit over one half in log time ends at its search's bound in %d of %d "
              "realisations (first half %d, second %d): that half's growth follows no power law "
              "with an offset",
-             differ || v->untested ? ";" : "", bound1 + bound2 > n ? n : bound1 + bound2, n, bound1, bound2);
+             differ || v->untested ? ";" : "", bound1 + bound2 > n ? n : bound1 + bound2, n,
+             bound1, bound2);
 }
 
 void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d) {

@@ -491,6 +491,34 @@ int main(void) {
       WITHIN(o.D_var, NAN, D, 0.03 * D, "gauss: D from the profile");
       WITHIN(o.dc_m, NAN, 0, 0.15, "gauss: D(c) exponent");
       CHECK(o.q_lin[0] < o.q_lin[1] || o.alpha_t0 > 0.45, "gauss: 1/2 beats 1/3");
+      /* a window's core widths rest on its own rows: the same on the record that ends at t_b
+       * and on the one that goes on past it, and the Gaussian's 2 sqrt(2 ln 2) sigma there
+       * (less a little: the noisy peak raises the half maximum) */
+      char cut[300];
+      snprintf(cut, sizeof cut, "%s/gauss-cut.h5", dir);
+      write_file(cut, L, 0.125, 1001, 0.2, ns, cnt, msd); /* 0 to 200 s */
+      tb_run rc;
+      tb_run_result ow, oc;
+      tb_err err;
+      tb_err_clear(&err);
+      const tb_analyze_opts w = {60 / r.period, 200 / r.period};
+      if (tb_run_analyze(&r, &w, &ow, &err) == 0) {
+        if (tb_run_read(&rc, cut, &err) == 0 && tb_run_analyze(&rc, &w, &oc, &err) == 0) {
+          printf("  core width over 60-200 s: %.5f -> %.5f m (record to 450 s), %.5f -> %.5f m "
+                 "(to 200 s)\n", ow.fwhm_a, ow.fwhm_b, oc.fwhm_a, oc.fwhm_b);
+          CHECK(ow.fwhm_a == oc.fwhm_a && ow.fwhm_b == oc.fwhm_b,
+                "gauss: the core widths change with the record past the window (%.6f, %.6f "
+                "against %.6f, %.6f)", ow.fwhm_a, ow.fwhm_b, oc.fwhm_a, oc.fwhm_b);
+          const double fb = 2 * sqrt(2 * log(2.0)) * sqrt(sig0 * sig0 + 2 * D * 199);
+          WITHIN(oc.fwhm_b, NAN, fb, 0.05 * fb, "gauss: the core width at 200 s");
+          tb_run_free(&rc), tb_run_result_free(&oc);
+        } else {
+          CHECK(0, "analyse %s: %s", cut, err.msg);
+        }
+        tb_run_result_free(&ow);
+      } else {
+        CHECK(0, "gauss, window 60-200 s: %s", err.msg);
+      }
     } else {
       WITHIN(o.alpha, o.alpha_se, 1.0 / 3.0, 0.03, "third: alpha");
       WITHIN(o.beta, o.beta_se, 2.0 / 3.0, 0.03, "third: beta");

@@ -541,14 +541,14 @@ static void drift_measures(const tb_run *r, tb_run_result *o) {
 }
 
 /* The collapse of the profiles p recentred on their own mean, over [k_s, k_b). */
-/* The full width at half maximum of the profile rows [k - h, k + h] averaged (c: unit
- * integral, slices of width w at r->xc), interpolated linearly on both flanks of the peak. */
-static double fwhm_at(const tb_run *r, const double *c, int k, int h) {
+/* The full width at half maximum of the profile rows [k0, k1] averaged (c: unit integral,
+ * slices of width w at r->xc), interpolated linearly on both flanks of the peak. */
+static double fwhm_rows(const tb_run *r, const double *c, int k0, int k1) {
   const int ns = r->ns, nt = r->nt;
   double *a = calloc((size_t)ns, sizeof *a);
   if (!a || ns < 3) return free(a), NAN;
   int q = 0;
-  for (int i = k - h; i <= k + h; i++)
+  for (int i = k0; i <= k1; i++)
     if (i >= 0 && i < nt) {
       for (int j = 0; j < ns; j++)
         a[j] += c[(size_t)i * ns + j];
@@ -574,11 +574,16 @@ static double fwhm_at(const tb_run *r, const double *c, int k, int h) {
 }
 
 /* The core's width (FWHM) at the window's ends: a diffusing pulse widens its core with its
- * variance, a band keeps its core and spreads, if at all, in its tails */
+ * variance, a band keeps its core and spreads, if at all, in its tails. Each end averages
+ * the profiles of one rotation inside the window (its first rotation, its last), so that a
+ * window's widths do not change when its record is continued past t_b: averaged about t_b
+ * instead, a record that ends at t_b gets half the rows, all before it, and on the flat-topped
+ * profiles of L = 420 d_S that moved one run's width at rotation 100 by 20 d_S. */
 static void core_width(const tb_run *r, const double *c, tb_run_result *o) {
-  const int h = r->nt > 1 ? (int)(0.5 * r->period / (r->t[1] - r->t[0]) + 0.5) : 0;
-  o->fwhm_a = fwhm_at(r, c, o->k_a, h);
-  o->fwhm_b = fwhm_at(r, c, o->k_b - 1, h);
+  const int h = r->nt > 1 ? (int)(r->period / (r->t[1] - r->t[0]) + 0.5) - 1 : 0;
+  const int a0 = o->k_a, b1 = o->k_b - 1;
+  o->fwhm_a = fwhm_rows(r, c, a0, a0 + h < b1 ? a0 + h : b1);
+  o->fwhm_b = fwhm_rows(r, c, b1 - h > a0 ? b1 - h : a0, b1);
 }
 
 static void collapse_recentred(const tb_run *r, const tb_profiles *p, tb_run_result *o) {

@@ -90,7 +90,9 @@ static uint64_t checksum(const tb_sim *s) {
   return h;
 }
 
-static uint64_t run(int law, int threads, size_t *contacts) {
+/* prefetch: 1 forces the pair blocks' bulk prefetch of their force lines (a bed of
+ * TB_PREFETCH_LAYERS_MIN grains turns it on; this one is smaller), which must change no bit */
+static uint64_t run(int law, int threads, int prefetch, size_t *contacts) {
   tb_profile prof;
   demo_bed(&prof);
   prof.p.seed = 3;
@@ -105,7 +107,12 @@ static uint64_t run(int law, int threads, size_t *contacts) {
   omp_set_num_threads(threads);
   tb_sim *s = malloc(sizeof *s);
   uint64_t h = 0;
-  if (err.count || tb_sim_init(s, &prof.p, &err) || tb_sim_run(s, STEPS, &err)) {
+  int bad = err.count || tb_sim_init(s, &prof.p, &err);
+  if (!bad) {
+    s->force_prefetch_layers = prefetch;
+    bad = tb_sim_run(s, STEPS, &err);
+  }
+  if (bad) {
     CHECK(0, "%s, %d threads: %s", LAWS[law].name, threads, err.msg);
   } else {
     h = checksum(s);
@@ -124,12 +131,20 @@ int main(int argc, char **argv) {
     uint64_t h1 = 0;
     for (int t = 1; t <= 3; t++) {
       size_t contacts = 0;
-      const uint64_t h = run(law, t, &contacts);
+      const uint64_t h = run(law, t, 0, &contacts);
       printf("%-14s %d thread%s: %zu contacts, checksum 0x%016llxULL\n", LAWS[law].name, t,
              t > 1 ? "s" : " ", contacts, (unsigned long long)h);
       if (t == 1) h1 = h;
       CHECK(h == h1, "%s: %d threads give 0x%016llx, 1 thread 0x%016llx", LAWS[law].name, t,
             (unsigned long long)h, (unsigned long long)h1);
+    }
+    { /* the big beds' prefetch of the blocks' force lines, forced on: the same bits */
+      size_t contacts = 0;
+      const uint64_t h = run(law, 2, 1, &contacts);
+      printf("%-14s 2 threads, force lines prefetched: checksum 0x%016llxULL\n", LAWS[law].name,
+             (unsigned long long)h);
+      CHECK(h == h1, "%s: the prefetch of the force lines changes the bits (0x%016llx, without "
+            "0x%016llx)", LAWS[law].name, (unsigned long long)h, (unsigned long long)h1);
     }
     if (print)
       printf("    {\"%s\", \"%s\", \"%s\", 0x%016llxULL},\n", LAWS[law].name, LAWS[law].normal,

@@ -636,6 +636,21 @@ void tb_pairs_block(const tb_pairs *K, tb_grains *g, int b, tb_block_diag *out) 
   const uint32_t i0 = tb_cells_layer_begin(K->cells, b), i1 = tb_cells_layer_begin(K->cells, b + 1);
   const uint32_t k1 = nl->start[i1];
   const int general = K->general; /* decided once per block, outside the pair loops */
+  if (K->prefetch_layers) {
+    /* In a bed larger than the cache, the force lines of the block's two layers (b: the first
+     * grains', b + 1: most partners') were last touched by the previous step's sweep and come
+     * from memory; as the pass reaches them they are read-modify-writes that wait. Prefetched
+     * for writing in one sequential sweep of the six arrays before the pairs: big drum (556 920
+     * grains) +6 % on 1 and 2 threads; in beds that fit the cache the prefetches only cost
+     * (pulse-L60, pulse-L420: 0 to -3 %), so tb_sim turns it on from TB_PREFETCH_LAYERS_MIN
+     * grains. Spreading the prefetches over the block's chunks instead gained less (+3.5 %), and
+     * the layer's partner records (xr, pq) as well nothing more. A prefetch changes no value. */
+    const uint32_t p1 = b + 2 <= K->cells->n[0] ? tb_cells_layer_begin(K->cells, b + 2) : i1;
+    double *const F[6] = {g->fx, g->fy, g->fz, g->tx, g->ty, g->tz};
+    for (int a = 0; a < 6; a++)
+      for (uint32_t i = i0 & ~7u; i < p1; i += 8) /* 8 doubles: a line of the aligned arrays */
+        __builtin_prefetch(F[a] + i, 1, 3);
+  }
   for (uint32_t k = nl->start[i0]; k < k1; k += TB_CHUNK) {
     const int n = k1 - k < TB_CHUNK ? (int)(k1 - k) : TB_CHUNK;
     if (general) /* k1 - k: the block's pairs from this chunk on, for the prefetch */

@@ -357,7 +357,9 @@ static void kernels_of(const tb_sim *s, tb_walls *w, tb_sweep *k, tb_pairs *pk) 
     *pk = (tb_pairs){.cells = &s->cells,
                      .nl = &s->nl,
                      .state = s->model.history ? s->nl.state : NULL,
-                     .dt = s->dt};
+                     .dt = s->dt,
+                     .prefetch_layers =
+                         s->force_prefetch_layers || s->g.n >= TB_PREFETCH_LAYERS_MIN};
     tb_pairs_tables(pk, &s->model);
   }
 }

@@ -83,6 +83,9 @@ typedef struct tb_pairs {
   double dt;             /* s */
   tb_law_id law;
   int general; /* 0: the paper's fast path */
+  /* 1: each block first prefetches the force lines of the two layers it writes (a bed larger
+   * than the cache: tb_pairs_block) */
+  int prefetch_layers;
   /* per species pair, index TB_NSPECIES s_i + s_j */
   double k[4], gn[4], mu[4], gt[4]; /* the paper's law (its vector tables) */
   tb_law_coef coef[4];              /* every other law's coefficients */

@@ -77,7 +77,14 @@ typedef struct tb_sim {
   uint32_t max_overlap_id[2]; /* permanent ids of that pair; UINT32_MAX for a wall */
   size_t contacts;            /* grain-grain contacts */
   double timer[TB_NTIMERS];   /* s, accumulated wall time per phase */
+  /* the pair blocks prefetch their layers' force lines (tb_pairs.prefetch_layers): 0 where the
+   * bed has fewer than TB_PREFETCH_LAYERS_MIN grains, 1 from there on; tests set 1 on a small
+   * bed to check that it changes no bit */
+  int force_prefetch_layers;
 } tb_sim;
+/* The bed size from which the pair blocks prefetch their force lines: measured +6 % on 556 920
+ * grains and 0 to -3 % on 11 932 and 30 292 (docs/performance.md); no bed between was measured. */
+#define TB_PREFETCH_LAYERS_MIN 100000
 
 /* Build the scene of the profile, the contact table, the cells and the first neighbour list, and
  * evaluate the forces at t = 0. On failure nothing is left to free (also tb_sim_init_bed). */

@@ -503,7 +503,8 @@ int main(void) {
       tb_err_clear(&err);
       const tb_analyze_opts w = {60 / r.period, 200 / r.period};
       if (tb_run_analyze(&r, &w, &ow, &err) == 0) {
-        if (tb_run_read(&rc, cut, &err) == 0 && tb_run_analyze(&rc, &w, &oc, &err) == 0) {
+        const int rd = tb_run_read(&rc, cut, &err);
+        if (rd == 0 && tb_run_analyze(&rc, &w, &oc, &err) == 0) {
           printf("  core width over 60-200 s: %.5f -> %.5f m (record to 450 s), %.5f -> %.5f m "
                  "(to 200 s)\n", ow.fwhm_a, ow.fwhm_b, oc.fwhm_a, oc.fwhm_b);
           CHECK(ow.fwhm_a == oc.fwhm_a && ow.fwhm_b == oc.fwhm_b,
@@ -511,10 +512,11 @@ int main(void) {
                 "against %.6f, %.6f)", ow.fwhm_a, ow.fwhm_b, oc.fwhm_a, oc.fwhm_b);
           const double fb = 2 * sqrt(2 * log(2.0)) * sqrt(sig0 * sig0 + 2 * D * 199);
           WITHIN(oc.fwhm_b, NAN, fb, 0.05 * fb, "gauss: the core width at 200 s");
-          tb_run_free(&rc), tb_run_result_free(&oc);
+          tb_run_result_free(&oc);
         } else {
           CHECK(0, "analyse %s: %s", cut, err.msg);
         }
+        if (rd == 0) tb_run_free(&rc);
         tb_run_result_free(&ow);
       } else {
         CHECK(0, "gauss, window 60-200 s: %s", err.msg);

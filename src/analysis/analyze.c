@@ -580,7 +580,9 @@ static double fwhm_rows(const tb_run *r, const double *c, int k0, int k1) {
  * instead, a record that ends at t_b gets half the rows, all before it, and on the flat-topped
  * profiles of L = 420 d_S that moved one run's width at rotation 100 by 20 d_S. */
 static void core_width(const tb_run *r, const double *c, tb_run_result *o) {
-  const int h = r->nt > 1 ? (int)(r->period / (r->t[1] - r->t[0]) + 0.5) - 1 : 0;
+  /* rows per rotation - 1; 0 (one row) for a record sampled a rotation apart or more */
+  const int per = r->nt > 1 ? (int)(r->period / (r->t[1] - r->t[0]) + 0.5) : 1;
+  const int h = per > 1 ? per - 1 : 0;
   const int a0 = o->k_a, b1 = o->k_b - 1;
   o->fwhm_a = fwhm_rows(r, c, a0, a0 + h < b1 ? a0 + h : b1);
   o->fwhm_b = fwhm_rows(r, c, b1 - h > a0 ? b1 - h : a0, b1);

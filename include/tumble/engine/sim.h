@@ -77,9 +77,9 @@ typedef struct tb_sim {
   uint32_t max_overlap_id[2]; /* permanent ids of that pair; UINT32_MAX for a wall */
   size_t contacts;            /* grain-grain contacts */
   double timer[TB_NTIMERS];   /* s, accumulated wall time per phase */
-  /* the pair blocks prefetch their layers' force lines (tb_pairs.prefetch_layers): 0 where the
-   * bed has fewer than TB_PREFETCH_LAYERS_MIN grains, 1 from there on; tests set 1 on a small
-   * bed to check that it changes no bit */
+  /* 1: the pair blocks prefetch their layers' force lines whatever the bed's size (tests set it
+   * on a small bed to check that it changes no bit); 0: only in a bed of at least
+   * TB_PREFETCH_LAYERS_MIN grains (tb_pairs.prefetch_layers) */
   int force_prefetch_layers;
 } tb_sim;
 /* The bed size from which the pair blocks prefetch their force lines: measured +6 % on 556 920

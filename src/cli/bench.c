@@ -292,9 +292,8 @@ static void print_header(const bench_opts *o, const tb_sim *s, const tb_params *
   printf("# tumble bench %s: %zu grains, %ld steps x %d repeats per thread count, dt %.4g s, skin "
          "%.3g m, bed settled %.3g rotations (step %ld)\n",
          o->profile, s->g.n, o->steps, o->repeat, s->dt, p->skin, o->settle, bed_step);
-  const int pf = s->force_prefetch_layers || s->g.n >= TB_PREFETCH_LAYERS_MIN;
   printf("# pair blocks prefetch their layers' force lines: %s (on from %d grains)\n",
-         pf ? "yes" : "no", TB_PREFETCH_LAYERS_MIN);
+         tb_sim_prefetch_layers(s) ? "yes" : "no", TB_PREFETCH_LAYERS_MIN);
   printf(
       "# machine: %s, %d package(s), %d cores, %d hardware threads, %d NUMA node(s), L2 %ld KiB, "
       "L3 %ld KiB\n",

@@ -358,8 +358,7 @@ static void kernels_of(const tb_sim *s, tb_walls *w, tb_sweep *k, tb_pairs *pk) 
                      .nl = &s->nl,
                      .state = s->model.history ? s->nl.state : NULL,
                      .dt = s->dt,
-                     .prefetch_layers =
-                         s->force_prefetch_layers || s->g.n >= TB_PREFETCH_LAYERS_MIN};
+                     .prefetch_layers = tb_sim_prefetch_layers(s)};
     tb_pairs_tables(pk, &s->model);
   }
 }

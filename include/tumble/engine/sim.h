@@ -85,6 +85,10 @@ typedef struct tb_sim {
 /* The bed size from which the pair blocks prefetch their force lines: measured +6 % on 556 920
  * grains and 0 to -3 % on 11 932 and 30 292 (docs/performance.md); no bed between was measured. */
 #define TB_PREFETCH_LAYERS_MIN 100000
+/* Whether the pair blocks of s prefetch their layers' force lines (tb_pairs.prefetch_layers). */
+static inline int tb_sim_prefetch_layers(const tb_sim *s) {
+  return s->force_prefetch_layers || s->g.n >= TB_PREFETCH_LAYERS_MIN;
+}
 
 /* Build the scene of the profile, the contact table, the cells and the first neighbour list, and
  * evaluate the forces at t = 0. On failure nothing is left to free (also tb_sim_init_bed). */

@@ -61,6 +61,7 @@ set_tests_properties(test_mirror_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS
 set_tests_properties(test_determinism_history test_restart_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 # The schedule for 1-64 threads on every shipped scene (their beds built, not run)
 target_compile_definitions(test_schedule PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(test_scene PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_tests_properties(test_schedule PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 # The house's rules on the built objects: no call or include circle, layers call only downwards
 add_test(NAME layer_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/layer_check.py

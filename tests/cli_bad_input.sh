@@ -60,6 +60,9 @@ expect_bad "fill beyond the drum" "$f:4|scene.fill_height|0.3|0.2" "$f"
 f=$(mkprof overcount scene 'pulse_count = 10000000')
 expect_bad "more grains than fit" "$f:4|scene.pulse_count|10000000|at most" "$f"
 
+f=$(mkprof overlayer scene 'large_per_layer = 500')
+expect_bad "a large layer overfull" "$f:4|scene.large_per_layer|500|holds 102" "$f"
+
 expect_bad "missing profile" "$prof/nonexistent.ini|No such file" "$prof/nonexistent.ini"
 
 good="$src/profiles/pulse-L60.ini"

@@ -417,6 +417,90 @@ static void test_poly(void) {
   free(s);
 }
 
+#ifndef TUMBLE_SOURCE_DIR
+#define TUMBLE_SOURCE_DIR "."
+#endif
+/* Issue 29's candidate scenes, read from their shipped profiles: the exact grain counts each
+ * profile promises; the same species' sites as a mirror image in x (the pulse centred, as many
+ * grains of each species on each side) and in y (rows filled from the middle outwards, a cut top
+ * row included); the pulse's bounds; no overlap (all pairs) and every grain inside; only the named
+ * ingredient differs from pulse-L60.ini; and the bed's grain volume against the shipped scene's,
+ * which sets the fill after compaction at the same packing (the shipped one compacts to 27.4 %:
+ * the fill itself is measured by bench/fill_check.sh). */
+static void test_candidate(const char *name, size_t n_small, size_t n_large, double pulse_length,
+                           double vol_lo, double vol_hi, int plates) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/profiles/%s.ini", TUMBLE_SOURCE_DIR, name);
+  tb_profile prof, ship;
+  tb_err err;
+  tb_err_clear(&err);
+  tb_params_defaults(&prof), tb_params_defaults(&ship);
+  char spath[1024];
+  snprintf(spath, sizeof spath, "%s/profiles/pulse-L60.ini", TUMBLE_SOURCE_DIR);
+  if (tb_params_read_file(&prof, path, &err) || tb_params_validate(&prof, &err) ||
+      tb_params_read_file(&ship, spath, &err)) {
+    CHECK(0, "%s: %s", name, err.msg);
+    return;
+  }
+  const tb_params *p = &prof.p;
+  CHECK(p->drum_length == ship.p.drum_length && p->drum_radius == ship.p.drum_radius &&
+            p->rotation_rate == ship.p.rotation_rate && p->d_small == ship.p.d_small &&
+            p->d_large == ship.p.d_large && p->k0 == ship.p.k0 && p->mu == ship.p.mu &&
+            p->restitution == ship.p.restitution && p->seed == 0 && p->jitter == 0,
+        "%s: the drum, the grains or the law differ from pulse-L60.ini", name);
+  CHECK(p->plates == plates && p->plate_mu == ship.p.plate_mu, "%s: plates %d (mu %g), want %d",
+        name, p->plates, p->plate_mu, plates);
+  CHECK(fabs(p->pulse_length - pulse_length) < 1e-12, "%s: pulse length %g m, want %g", name,
+        p->pulse_length, pulse_length);
+  tb_grains g;
+  if (build_scene(p, &g)) return;
+  size_t ns[TB_NSPECIES] = {0, 0}, side[TB_NSPECIES][2] = {{0}}, outside = 0, overlaps = 0;
+  double my[TB_NSPECIES] = {0, 0}, lo = 1, hi = -1, vol = 0;
+  const double R = p->drum_radius, hl = 0.5 * p->drum_length, pi = 3.14159265358979323846;
+  for (size_t i = 0; i < g.n; i++) {
+    const int s = g.species[i];
+    const double r = g.rad[i];
+    ns[s]++, my[s] += g.y[i], vol += 4.0 / 3.0 * pi * r * r * r;
+    if (g.x[i] != 0) side[s][g.x[i] > 0]++;
+    if (s == TB_SMALL) lo = fmin(lo, g.x[i] - r), hi = fmax(hi, g.x[i] + r);
+    outside += hypot(g.y[i], g.z[i]) + r > R + 1e-12 || fabs(g.x[i]) + r > hl + 1e-12;
+    for (size_t j = i + 1; j < g.n; j++) {
+      const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], dz = g.z[i] - g.z[j];
+      const double rs = r + g.rad[j];
+      overlaps += dx * dx + dy * dy + dz * dz < rs * rs * (1 - 1e-9);
+    }
+  }
+  CHECK(ns[TB_SMALL] == n_small && ns[TB_LARGE] == n_large, "%s: %zu small, %zu large, want %zu "
+        "and %zu", name, ns[TB_SMALL], ns[TB_LARGE], n_small, n_large);
+  CHECK(side[0][0] == side[0][1] && side[1][0] == side[1][1], "%s: small %zu | %zu, large %zu | "
+        "%zu on x < 0 | x > 0", name, side[0][0], side[0][1], side[1][0], side[1][1]);
+  const size_t xmm = mirror_mismatches(&g);
+  CHECK(xmm == 0, "%s: %zu grains without a mirror image in x", name, xmm);
+  /* mirror in y: swap the roles of x and y for the same comparison */
+  for (size_t i = 0; i < g.n; i++) {
+    const double t = g.x[i];
+    g.x[i] = g.y[i], g.y[i] = t;
+  }
+  size_t ymm = mirror_mismatches(&g);
+  CHECK(ymm == 0, "%s: %zu grains without a mirror image in y", name, ymm);
+  CHECK(fabs(my[0]) < 1e-9 * (double)g.n && fabs(my[1]) < 1e-9 * (double)g.n,
+        "%s: mean y %g (small), %g (large)", name, my[0], my[1]);
+  CHECK(fabs(lo + 0.5 * pulse_length) < 1e-12 && fabs(hi - 0.5 * pulse_length) < 1e-12,
+        "%s: pulse from %.9g to %.9g m, want -+%g", name, lo, hi, 0.5 * pulse_length);
+  CHECK(outside == 0 && overlaps == 0, "%s: %zu outside, %zu overlapping pairs", name, outside,
+        overlaps);
+  tb_grains_free(&g);
+  /* the shipped scene's grain volume: 10 300 small and 1 632 large grains */
+  const double vs = pi / 6 * ship.p.d_small * ship.p.d_small * ship.p.d_small;
+  const double v_ship = 10300 * vs + 1632 * 8 * vs, ratio = vol / v_ship;
+  CHECK(ratio >= vol_lo && ratio <= vol_hi, "%s: grain volume %.4f of the shipped scene's, want "
+        "[%.3f, %.3f]", name, ratio, vol_lo, vol_hi);
+  printf("%s: %zu small (%zu | %zu), %zu large (%zu | %zu), pulse [%.4f, %.4f] m, %zu and %zu "
+         "grains without a mirror image in x and y, grain volume %.4f x the shipped scene's "
+         "(27.4 %% x that = %.1f %%)\n", name, ns[0], side[0][0], side[0][1], ns[1], side[1][0],
+         side[1][1], lo, hi, xmm, ymm, ratio, 27.4 * ratio);
+}
+
 int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   test_counts();
@@ -425,5 +509,10 @@ int main(void) {
   test_realisations("pulse L = 420 d_S", 2.1, 10300, 19992);
   test_mixture();
   test_poly();
+  /* 37 % keeping l: 25 layers of 556 small grains, 16 large layers of 138 */
+  test_candidate("pulse-L60-fill37-l", 13900, 2208, 0.125, 1.345, 1.355, TB_PLATES_TURNING);
+  /* 37 % keeping N: 19 layers of 542 (and 2 of 543), 20 large layers cut to 132 */
+  test_candidate("pulse-L60-fill37-n", 10300, 2640, 0.095, 1.340, 1.350, TB_PLATES_TURNING);
+  test_candidate("pulse-L60-plates-fixed", 10300, 1632, 0.125, 0.9999, 1.0001, TB_PLATES_FIXED);
   TEST_DONE();
 }

@@ -141,9 +141,10 @@ int tb_cli_load_profile(const cli *c, tb_profile *prof, tb_err *err) {
     tb_err scene;
     tb_err_clear(&scene);
     if (tb_scene_count(&prof->p, count, &scene)) {
-      char o[600];
-      tb_err_add(err, scene.code, "%s: %s",
-                 tb_params_origin(prof, "scene", "pulse_count", o, sizeof o), scene.msg);
+      char o[600]; /* the place of the key the builder names */
+      const char *key = strstr(scene.msg, "scene.large_per_layer") ? "large_per_layer" : "pulse_count";
+      tb_err_add(err, scene.code, "%s: %s", tb_params_origin(prof, "scene", key, o, sizeof o),
+                 scene.msg);
     }
   }
   return err->count ? -1 : 0;

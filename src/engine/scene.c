@@ -246,9 +246,26 @@ static int build(placer *pl, tb_err *err) {
   }
   long *per = malloc((size_t)nl * sizeof(long));
   if (!per) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
-  if (p->pulse_count > 0) {
+  if (p->pulse_count > 0 && p->pulse_count % nl == 0) {
     for (int l = 0; l < nl; l++)
-      per[l] = p->pulse_count / nl + (l < p->pulse_count % nl);
+      per[l] = p->pulse_count / nl;
+  } else if (p->pulse_count > 0) {
+    /* a count the layers do not divide: the grains go in +-y pairs (a row fills from the middle
+     * outwards, so an even count per layer keeps it symmetric in y), as evenly as they go, the
+     * extra pairs from the middle layer outwards on both sides (symmetric in x). Only a count
+     * that no such layout holds (odd, or 2 mod 4 over an even number of layers) leaves one
+     * pair or grain without its mirror image, in the middle. */
+    const long pairs = p->pulse_count / 2;
+    long rem = pairs % nl;
+    for (int l = 0; l < nl; l++)
+      per[l] = 2 * (pairs / nl);
+    if (nl % 2 && rem % 2) per[nl / 2] += 2, rem--;
+    for (int k = 0; rem >= 2; k++, rem -= 2) { /* mirrored layers, nearest the middle first */
+      const int a = (nl - 1) / 2 - k - (nl % 2), b = nl - 1 - a;
+      per[a] += 2, per[b] += 2;
+    }
+    if (rem) per[(nl - 1) / 2] += 2;
+    if (p->pulse_count % 2) per[nl / 2] += 1;
   } else {
     const long full = (long)layer_sites(p->drum_radius, p->d_small * (1.0 + p->polydispersity),
                                         spacing, p->fill_height, NULL);
@@ -258,8 +275,28 @@ static int build(placer *pl, tb_err *err) {
   int rc = fill_region(pl, TB_SMALL, -hp, hp, 0, per, err);
   free(per);
   if (rc) return -1;
-  if (fill_region(pl, TB_LARGE, -hl, -hp, 1, NULL, err)) return -1;
-  return fill_region(pl, TB_LARGE, hp, hl, 0, NULL, err);
+  if (p->large_per_layer <= 0) {
+    if (fill_region(pl, TB_LARGE, -hl, -hp, 1, NULL, err)) return -1;
+    return fill_region(pl, TB_LARGE, hp, hl, 0, NULL, err);
+  }
+  /* large_per_layer grains in every large layer: the sites below fill_height, lowest first */
+  const double dl = p->d_large * (1.0 + p->polydispersity), sl = dl * (1.0 + p->jitter);
+  const long nsl = (long)layer_sites(p->drum_radius, dl, sl, p->fill_height, NULL);
+  if (p->large_per_layer > nsl)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "scene.large_per_layer = %d does not fit: a layer holds %ld large grains "
+                      "below scene.fill_height = %g m; lower it or raise scene.fill_height",
+                      p->large_per_layer, nsl, p->fill_height),
+           -1;
+  const int nll = layer_count(hp, hl, dl, sl);
+  long *cap = malloc((size_t)(nll > 0 ? nll : 1) * sizeof(long));
+  if (!cap) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  for (int l = 0; l < nll; l++)
+    cap[l] = p->large_per_layer;
+  rc = fill_region(pl, TB_LARGE, -hl, -hp, 1, cap, err) ||
+       fill_region(pl, TB_LARGE, hp, hl, 0, cap, err);
+  free(cap);
+  return rc ? -1 : 0;
 }
 
 int tb_scene_count(const tb_params *p, size_t count[TB_NSPECIES], tb_err *err) {

@@ -15,8 +15,14 @@ runs x rotations and the core-hours (record_wall_s, or the .log's summary). Writ
 table and a figure of the profile variance against rotations for every set (its realisations'
 mean, the shipped scene beside).
 
+Issue 29 adds each set's fill (the bed segment over the drum's section, averaged over A..B) and
+its end plates (turning or at rest, their friction) read from the records' profiles; --map draws the
+criterion against the fill, one marker per plate condition; --profile-png draws c(x) at rotations
+P-5..P (--profile-at P, default 150: the paper's Fig. 6) of every set whose runs reach P.
+
 usage: band_report.py --set NAME=FILE[,FILE...] [--set ...] [--window A:B] [--md OUT.md]
-                      [--png OUT.png] [--json OUT.json]
+                      [--png OUT.png] [--json OUT.json] [--map OUT.png]
+                      [--profile-at P] [--profile-png OUT.png]
 """
 import argparse
 import json
@@ -69,8 +75,37 @@ def wall_seconds(path, f):
     return math.nan
 
 
-def measure(path, a, b):
+def profile_key(f, key, default=""):
+    """A key of the record's profile (the attribute 'profile', as tumble wrote it)."""
+    text = f.attrs.get("profile", b"")
+    text = text.decode() if isinstance(text, bytes) else str(text)
+    for line in text.splitlines():
+        k, _, val = line.partition("=")
+        if k.strip() == key:
+            return val.split(";")[0].strip()
+    return default
+
+
+class _Attrs:
+    """The attributes profile_key reads, kept after the file is closed."""
+    def __init__(self, f):
+        self.attrs = {"profile": f.attrs.get("profile", b"")}
+
+
+def plates_of(f):
+    """'turning, mu 0.3' and the like: the end plates of this record's scene."""
+    mode = profile_key(f, "plates", "turning")
+    mu = float(profile_key(f, "plate_mu", "-1") or -1)
+    if mu < 0:
+        mu = float(profile_key(f, "mu", "0.3") or 0.3)
+    return mode, mu
+
+
+def measure(path, a, b, p_at=150.0):
     with open_h5(path) as f:
+        plates = plates_of(f)
+        f_attrs = _Attrs(f)
+        fill_all = f["series/fill_area"][:]
         rot = f["series/rotations"][:]
         n = len(rot)
         msd = f["series/msd"][:n, 0]
@@ -82,13 +117,37 @@ def measure(path, a, b):
         wall = wall_seconds(path, f)
     n = min(len(rot), len(c))
     rot, msd, mdx, t, c = rot[:n], msd[:n], mdx[:n], t[:n], c[:n]
+    fill_all = fill_all[:n]
+    kf = (rot >= a) & (rot <= b)
+    fill = float(fill_all[kf].mean()) if kf.any() else float(fill_all[rot >= 1].mean())
+    at = (rot >= p_at - 5) & (rot <= p_at + 1e-6)
+    prof_at = c[at].mean(axis=0) if rot[-1] >= p_at - 0.05 and at.any() else None
+    L0 = float(x[-1] - x[0] + (x[1] - x[0]))
+    at_p = dict(plate_ratio_at=math.nan, middle_share_at=math.nan, msd_over_inf_at=math.nan,
+                msd_growth_25=math.nan)
+    if prof_at is not None and prof_at.sum() > 0:
+        mid0 = prof_at[np.abs(x) < 0.25 * L0].mean()
+        ends0 = np.concatenate([prof_at[:3], prof_at[-3:]]).mean()
+        # the MSD's limit for grains spread uniformly from a uniform slab of length l over the
+        # drum's free length L - d_S: ((L - d_S)^2 + l^2) / 12; and its growth over the 25
+        # rotations before P (saturated: a few per cent)
+        l_p = float(profile_key(f_attrs, "pulse_length", "0.125") or 0.125)
+        d_s = float(profile_key(f_attrs, "d_small", "0.005") or 0.005)
+        inf = ((L0 - d_s) ** 2 + l_p ** 2) / 12
+        before = (rot >= p_at - 30) & (rot <= p_at - 25)
+        m_at = float(msd[at].mean())
+        at_p = dict(plate_ratio_at=ends0 / mid0 if mid0 > 0 else math.nan,
+                    middle_share_at=float(prof_at[np.abs(x) < 0.25 * L0].sum() / prof_at.sum()),
+                    msd_over_inf_at=m_at / inf,
+                    msd_growth_25=m_at / float(msd[before].mean()) - 1 if before.any()
+                    else math.nan)
     w = c / np.maximum(c.sum(axis=1, keepdims=True), 1)
     mu = (w * x).sum(axis=1)
     var = (w * (x - mu[:, None]) ** 2).sum(axis=1)
     msdc = msd - mdx ** 2
     if rot[-1] < b - 0.05:
         return dict(path=path, rot=rot, var=var, rotations=float(rot[-1]), wall=wall,
-                    short=True)
+                    short=True, fill=fill, plates=plates, x=x, prof_at=prof_at, **at_p)
 
     def around(y, r):  # mean over +-0.5 rotation
         k = np.abs(rot - r) <= 0.5
@@ -103,8 +162,8 @@ def measure(path, a, b):
     mid = prof[np.abs(x) < 0.25 * L].mean()
     ends = np.concatenate([prof[:3], prof[-3:]]).mean()
     return dict(path=path, rot=rot, var=var, ratio=dv / dm if dm > 0 else math.nan,
-                plates=ends / mid if mid > 0 else math.nan, D_c=D, rotations=float(rot[-1]),
-                wall=wall, short=False)
+                plate_ratio=ends / mid if mid > 0 else math.nan, D_c=D, rotations=float(rot[-1]),
+                wall=wall, short=False, fill=fill, plates=plates, x=x, prof_at=prof_at, **at_p)
 
 
 def pool(v):
@@ -137,27 +196,41 @@ def main():
     ap.add_argument("--md")
     ap.add_argument("--png")
     ap.add_argument("--json")
+    ap.add_argument("--map", help="the criterion against the fill and the plates (PNG)")
+    ap.add_argument("--profile-at", type=float, default=150.0)
+    ap.add_argument("--profile-png")
     o = ap.parse_args()
     a, b = (float(s) for s in o.window.split(":"))
     sets = []
     for s in o.set:
         name, files = s.split("=", 1)
-        runs = [measure(p, a, b) for p in files.split(",") if p]
+        runs = [measure(p, a, b, o.profile_at) for p in files.split(",") if p]
         full = [r for r in runs if not r["short"]]
+        pl = sorted({r["plates"] for r in runs})
         sets.append(dict(name=name, runs=runs,
                          ratio=pool([r["ratio"] for r in full]),
-                         plates=pool([r["plates"] for r in full]),
+                         plates=pool([r["plate_ratio"] for r in full]),
+                         fill=pool([r["fill"] for r in runs]),
+                         plate_ratio_at=pool([r["plate_ratio_at"] for r in runs]),
+                         middle_share_at=pool([r["middle_share_at"] for r in runs]),
+                         msd_over_inf_at=pool([r["msd_over_inf_at"] for r in runs]),
+                         msd_growth_25=pool([r["msd_growth_25"] for r in runs]),
+                         profile_at=o.profile_at,
+                         plate_mode=pl[0][0] if len(pl) == 1 else "mixed",
+                         plate_mu=pl[0][1] if len(pl) == 1 else math.nan,
                          D_c=pool([r["D_c"] for r in full]),
                          n=len(runs), short=len(runs) - len(full),
                          rotations=[r["rotations"] for r in runs],
                          core_h=float(np.nansum([r["wall"] for r in runs]) / 3600)))
-    lines = [f"| ingredient | Δvar/ΔMSD_c, rotations {a:g}–{b:g} | c plates / c middle, "
-             f"rotations {b - 5:g}–{b:g} | D_c (10⁻⁵ m²/s) | runs × rotations | core-hours |",
-             "|---|---|---|---|---|---|"]
+    lines = [f"| ingredient | fill | plates | Δvar/ΔMSD_c, rotations {a:g}–{b:g} | c plates / c "
+             f"middle, rotations {b - 5:g}–{b:g} | D_c (10⁻⁵ m²/s) | runs × rotations | "
+             "core-hours |",
+             "|---|---|---|---|---|---|---|---|"]
     for s in sets:
         rots = ", ".join(f"{r:.0f}" for r in s["rotations"])
         note = f" ({s['short']} short of {b:g})" if s["short"] else ""
-        lines.append(f"| {s['name']} | {fmt(s['ratio'])} | {fmt(s['plates'])} | "
+        lines.append(f"| {s['name']} | {100 * s['fill']['mean']:.1f} % | {s['plate_mode']}, "
+                     f"mu {s['plate_mu']:g} | {fmt(s['ratio'])} | {fmt(s['plates'])} | "
                      f"{fmt(s['D_c'], 3, 1e5)} | {s['n']} × ({rots}){note} | {s['core_h']:.2f} |")
     lines.append("")
     lines.append("± : standard error between realisations; [ ]: the 95 % interval from Student's t "
@@ -171,7 +244,12 @@ def main():
     if o.json:
         with open(o.json, "w") as fh:
             json.dump([{k: v for k, v in s.items() if k != "runs"} | {
-                "files": [r["path"] for r in s["runs"]]} for s in sets], fh, indent=1)
+                "files": [r["path"] for r in s["runs"]],
+                "per_run": [{k: r.get(k) for k in ("ratio", "plate_ratio", "D_c", "fill",
+                                                    "rotations", "plate_ratio_at",
+                                                    "middle_share_at", "msd_over_inf_at",
+                                                    "msd_growth_25")} for r in s["runs"]]}
+                for s in sets], fh, indent=1)
     if o.png:
         fig, ax = plt.subplots(figsize=(7, 4.2))
         for s, col in zip(sets, plt.cm.tab10(np.arange(len(sets)) % 10)):
@@ -191,6 +269,85 @@ def main():
         fig.tight_layout()
         fig.savefig(o.png, dpi=100)
         print(f"figure: {o.png}")
+    if o.map:
+        draw_map(sets, a, b, o.map)
+    if o.profile_png:
+        draw_profiles(sets, o.profile_at, o.profile_png)
+
+
+def plate_label(mode, mu):
+    if mode == "fixed":
+        return f"plates at rest, mu {mu:g}"
+    return f"plates turning, mu {mu:g}" if mu > 0 else "plates turning, frictionless"
+
+
+def draw_map(sets, a, b, path):
+    """The band criterion (left) and the plates' concentration (right) against the fill, one
+    marker per plate condition: each set's mean with its 95 % t interval (a lone run: its value),
+    its runs as small dots."""
+    marks = {}
+    styles = ["o", "s", "^", "D", "v", "P", "X", "*"]
+    fig, axs = plt.subplots(1, 2, figsize=(10, 4.2))
+    for s in sets:
+        key = (s["plate_mode"], s["plate_mu"])
+        if key not in marks:
+            marks[key] = (styles[len(marks) % len(styles)], plt.cm.tab10(len(marks) % 10))
+        m, col = marks[key]
+        fx = 100 * s["fill"]["mean"]
+        for ax, q, rk in ((axs[0], s["ratio"], "ratio"), (axs[1], s["plates"], "plate_ratio")):
+            if not np.isfinite(q["mean"]):
+                continue
+            err = None
+            if q["n"] >= 2:
+                err = [[q["mean"] - q["lo"]], [q["hi"] - q["mean"]]]
+            ax.errorbar([fx], [q["mean"]], yerr=err, fmt=m, color=col, ms=7, capsize=3,
+                        mfc=col if q["n"] >= 2 else "white")
+            ax.plot([100 * r["fill"] for r in s["runs"] if not r["short"]],
+                    [r[rk] for r in s["runs"] if not r["short"]], ".", color=col, ms=3)
+            ax.annotate(s["name"], (fx, q["mean"]), fontsize=6, xytext=(4, 3),
+                        textcoords="offset points")
+    for key, (m, col) in marks.items():
+        axs[1].plot([], [], m, color=col, label=plate_label(*key))
+    for ax in axs:
+        ax.axhline(1.0, color="grey", lw=0.8, ls="--")
+        ax.set_xlabel("fill after compaction (% of the drum's section)")
+        ax.set_ylim(bottom=0)
+    axs[0].set_ylabel(f"Δvar / ΔMSD_c over rotations {a:g}–{b:g}")
+    axs[0].set_title("band criterion: 1 = the pulse spreads as its grains move", fontsize=9)
+    axs[1].set_ylabel(f"c near the plates / c in the middle, rotations {b - 5:g}–{b:g}")
+    axs[1].set_title("small grains at the plates: 1 = uniform, ≪ 1 = a band", fontsize=9)
+    axs[1].legend(fontsize=7, loc="upper right")
+    fig.suptitle("pulse-L60: filled markers = mean of the realisations with its 95 % t interval; "
+                 "open = one run", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    print(f"figure: {path}")
+
+
+def draw_profiles(sets, p_at, path):
+    """c(x) of the small grains over rotations p_at-5..p_at, normalised by its mean over the drum,
+    for each set with runs that reach p_at (the paper's Fig. 6: L = 60 d_S at 150 rotations)."""
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    drawn = 0
+    for s, col in zip(sets, plt.cm.tab10(np.arange(len(sets)) % 10)):
+        runs = [r for r in s["runs"] if r["prof_at"] is not None]
+        if not runs:
+            continue
+        x = runs[0]["x"] / 0.005
+        cs = [r["prof_at"] / max(r["prof_at"].mean(), 1e-12) for r in runs]
+        ax.plot(x, np.mean(cs, axis=0), color=col, lw=1.4,
+                label=f"{s['name']} ({len(runs)} run{'s' if len(runs) > 1 else ''}, fill "
+                      f"{100 * s['fill']['mean']:.1f} %)")
+        drawn += 1
+    ax.axhline(1.0, color="grey", lw=0.8, ls="--", label="uniform")
+    ax.set_xlabel("x (d_S)")
+    ax.set_ylabel("c(x) / mean c of the small grains")
+    ax.set_title(f"pulse-L60 at rotations {p_at - 5:g}–{p_at:g} (the paper's Fig. 6: nearly "
+                 "uniform, a drop at the plates)", fontsize=8)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    print(f"figure: {path} ({drawn} sets reach rotation {p_at:g})")
 
 
 if __name__ == "__main__":

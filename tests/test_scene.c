@@ -427,8 +427,8 @@ static void test_poly(void) {
  * ingredient differs from pulse-L60.ini; and the bed's grain volume against the shipped scene's,
  * which sets the fill after compaction at the same packing (the shipped one compacts to 27.4 %:
  * the fill itself is measured by bench/fill_check.sh). */
-static void test_candidate(const char *name, size_t n_small, size_t n_large, double pulse_length,
-                           double vol_lo, double vol_hi, int plates) {
+static void test_candidate(const char *name, const char *ref, size_t n_small, size_t n_large,
+                           double pulse_length, double vol_lo, double vol_hi, int plates) {
   char path[1024];
   snprintf(path, sizeof path, "%s/profiles/%s.ini", TUMBLE_SOURCE_DIR, name);
   tb_profile prof, ship;
@@ -436,7 +436,7 @@ static void test_candidate(const char *name, size_t n_small, size_t n_large, dou
   tb_err_clear(&err);
   tb_params_defaults(&prof), tb_params_defaults(&ship);
   char spath[1024];
-  snprintf(spath, sizeof spath, "%s/profiles/pulse-L60.ini", TUMBLE_SOURCE_DIR);
+  snprintf(spath, sizeof spath, "%s/profiles/%s.ini", TUMBLE_SOURCE_DIR, ref);
   if (tb_params_read_file(&prof, path, &err) || tb_params_validate(&prof, &err) ||
       tb_params_read_file(&ship, spath, &err)) {
     CHECK(0, "%s: %s", name, err.msg);
@@ -447,11 +447,14 @@ static void test_candidate(const char *name, size_t n_small, size_t n_large, dou
             p->rotation_rate == ship.p.rotation_rate && p->d_small == ship.p.d_small &&
             p->d_large == ship.p.d_large && p->k0 == ship.p.k0 && p->mu == ship.p.mu &&
             p->restitution == ship.p.restitution && p->seed == 0 && p->jitter == 0,
-        "%s: the drum, the grains or the law differ from pulse-L60.ini", name);
+        "%s: the drum, the grains or the law differ from %s.ini", name, ref);
   CHECK(p->plates == plates && p->plate_mu == ship.p.plate_mu, "%s: plates %d (mu %g), want %d",
         name, p->plates, p->plate_mu, plates);
-  CHECK(fabs(p->pulse_length - pulse_length) < 1e-12, "%s: pulse length %g m, want %g", name,
-        p->pulse_length, pulse_length);
+  const int mono = p->scene_kind == TB_SCENE_MONO;
+  CHECK(mono == (pulse_length == 0) && p->scene_kind == ship.p.scene_kind,
+        "%s: scene kind %d, %s's %d", name, p->scene_kind, ref, ship.p.scene_kind);
+  CHECK(mono || fabs(p->pulse_length - pulse_length) < 1e-12, "%s: pulse length %g m, want %g",
+        name, p->pulse_length, pulse_length);
   tb_grains g;
   if (build_scene(p, &g)) return;
   size_t ns[TB_NSPECIES] = {0, 0}, side[TB_NSPECIES][2] = {{0}}, outside = 0, overlaps = 0;
@@ -485,20 +488,23 @@ static void test_candidate(const char *name, size_t n_small, size_t n_large, dou
   CHECK(ymm == 0, "%s: %zu grains without a mirror image in y", name, ymm);
   CHECK(fabs(my[0]) < 1e-9 * (double)g.n && fabs(my[1]) < 1e-9 * (double)g.n,
         "%s: mean y %g (small), %g (large)", name, my[0], my[1]);
-  CHECK(fabs(lo + 0.5 * pulse_length) < 1e-12 && fabs(hi - 0.5 * pulse_length) < 1e-12,
+  CHECK(mono || (fabs(lo + 0.5 * pulse_length) < 1e-12 && fabs(hi - 0.5 * pulse_length) < 1e-12),
         "%s: pulse from %.9g to %.9g m, want -+%g", name, lo, hi, 0.5 * pulse_length);
   CHECK(outside == 0 && overlaps == 0, "%s: %zu outside, %zu overlapping pairs", name, outside,
         overlaps);
   tb_grains_free(&g);
-  /* the shipped scene's grain volume: 10 300 small and 1 632 large grains */
+  /* the reference scene's grain volume, from its own counts */
+  size_t rc[TB_NSPECIES];
+  count_scene(&ship.p, rc);
   const double vs = pi / 6 * ship.p.d_small * ship.p.d_small * ship.p.d_small;
-  const double v_ship = 10300 * vs + 1632 * 8 * vs, ratio = vol / v_ship;
+  const double v_ship = (double)rc[TB_SMALL] * vs + (double)rc[TB_LARGE] * 8 * vs;
+  const double ratio = vol / v_ship;
   CHECK(ratio >= vol_lo && ratio <= vol_hi, "%s: grain volume %.4f of the shipped scene's, want "
         "[%.3f, %.3f]", name, ratio, vol_lo, vol_hi);
   printf("%s: %zu small (%zu | %zu), %zu large (%zu | %zu), pulse [%.4f, %.4f] m, %zu and %zu "
-         "grains without a mirror image in x and y, grain volume %.4f x the shipped scene's "
-         "(27.4 %% x that = %.1f %%)\n", name, ns[0], side[0][0], side[0][1], ns[1], side[1][0],
-         side[1][1], lo, hi, xmm, ymm, ratio, 27.4 * ratio);
+         "grains without a mirror image in x and y, grain volume %.4f x "
+         "%s.ini's\n", name, ns[0], side[0][0], side[0][1], ns[1], side[1][0], side[1][1], lo, hi,
+         xmm, ymm, ratio, ref);
 }
 
 int main(void) {
@@ -509,10 +515,20 @@ int main(void) {
   test_realisations("pulse L = 420 d_S", 2.1, 10300, 19992);
   test_mixture();
   test_poly();
-  /* 37 % keeping l: 25 layers of 556 small grains, 16 large layers of 138 */
-  test_candidate("pulse-L60-fill37-l", 13900, 2208, 0.125, 1.345, 1.355, TB_PLATES_TURNING);
-  /* 37 % keeping N: 19 layers of 542 (and 2 of 543), 20 large layers cut to 132 */
-  test_candidate("pulse-L60-fill37-n", 10300, 2640, 0.095, 1.340, 1.350, TB_PLATES_TURNING);
-  test_candidate("pulse-L60-plates-fixed", 10300, 1632, 0.125, 0.9999, 1.0001, TB_PLATES_FIXED);
+  /* 37 % keeping l: 25 layers of 556 small grains, 16 large layers of 138 (pulse-L60 compacts to
+   * 27.4 %: 37/27.4 = 1.350) */
+  test_candidate("pulse-L60-fill37-l", "pulse-L60", 13900, 2208, 0.125, 1.345, 1.355,
+                 TB_PLATES_TURNING);
+  /* 37 % keeping N: 17 layers of 542 and the middle one of 544, 20 large layers cut to 132 */
+  test_candidate("pulse-L60-fill37-n", "pulse-L60", 10300, 2640, 0.095, 1.340, 1.350,
+                 TB_PLATES_TURNING);
+  test_candidate("pulse-L60-plates-fixed", "pulse-L60", 10300, 1632, 0.125, 0.9999, 1.0001,
+                 TB_PLATES_FIXED);
+  /* self-diffusion at 37 %: 60 layers of 540 small (self-small-L60: 30.2 %, 37/30.2 = 1.225), 30
+   * layers of 132 large (self-large-L60: 28.6 %, 37/28.6 = 1.294) */
+  test_candidate("self-small-L60-fill37", "self-small-L60", 32400, 0, 0, 1.222, 1.230,
+                 TB_PLATES_TURNING);
+  test_candidate("self-large-L60-fill37", "self-large-L60", 0, 3960, 0, 1.290, 1.298,
+                 TB_PLATES_TURNING);
   TEST_DONE();
 }

@@ -142,7 +142,9 @@ int tb_cli_load_profile(const cli *c, tb_profile *prof, tb_err *err) {
     tb_err_clear(&scene);
     if (tb_scene_count(&prof->p, count, &scene)) {
       char o[600]; /* the place of the key the builder names */
-      const char *key = strstr(scene.msg, "scene.large_per_layer") ? "large_per_layer" : "pulse_count";
+      const char *key = strstr(scene.msg, "scene.large_per_layer")   ? "large_per_layer"
+                        : strstr(scene.msg, "scene.small_per_layer") ? "small_per_layer"
+                                                                     : "pulse_count";
       tb_err_add(err, scene.code, "%s: %s", tb_params_origin(prof, "scene", key, o, sizeof o),
                  scene.msg);
     }

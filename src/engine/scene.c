@@ -209,12 +209,40 @@ static int build_mixture(placer *pl, tb_err *err) {
   return 0;
 }
 
+/* fill_region with every layer cut to cap grains (the lowest sites below fill_height, each row from
+ * the middle outwards); cap <= 0: every site below fill_height. The key that set cap is named in
+ * the error (scene.large_per_layer or scene.small_per_layer). */
+static int capped_region(placer *pl, int s, double a, double b, int from_b, int cap, tb_err *err) {
+  if (cap <= 0) return fill_region(pl, s, a, b, from_b, NULL, err);
+  const tb_params *p = pl->p;
+  const double d = (s == TB_SMALL ? p->d_small : p->d_large) * (1.0 + p->polydispersity);
+  const double sp = d * (1.0 + p->jitter);
+  const long nsl = (long)layer_sites(p->drum_radius, d, sp, p->fill_height, NULL);
+  const char *key = s == TB_SMALL ? "small_per_layer" : "large_per_layer";
+  if (cap > nsl)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "scene.%s = %d does not fit: a layer holds %ld %s grains below "
+                      "scene.fill_height = %g m; lower it or raise scene.fill_height",
+                      key, cap, nsl, s == TB_SMALL ? "small" : "large", p->fill_height),
+           -1;
+  const int nl = layer_count(a, b, d, sp);
+  long *per = malloc((size_t)(nl > 0 ? nl : 1) * sizeof(long));
+  if (!per) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  for (int l = 0; l < nl; l++)
+    per[l] = cap;
+  const int rc = fill_region(pl, s, a, b, from_b, per, err);
+  free(per);
+  return rc;
+}
+
 static int build(placer *pl, tb_err *err) {
   const tb_params *p = pl->p;
   const double hl = 0.5 * p->drum_length;
   if (p->scene_kind == TB_SCENE_MIXTURE) return build_mixture(pl, err);
   if (p->scene_kind == TB_SCENE_MONO)
-    return fill_region(pl, p->mono_species, -hl, hl, 0, NULL, err);
+    return capped_region(pl, p->mono_species, -hl, hl, 0,
+                         p->mono_species == TB_SMALL ? p->small_per_layer : p->large_per_layer,
+                         err);
   if (p->scene_kind == TB_SCENE_MIXED) {
     /* sites of the large grid; each is small with probability small_fraction */
     placer probe = {p, pl->m, NULL, {0, 0}};
@@ -275,28 +303,8 @@ static int build(placer *pl, tb_err *err) {
   int rc = fill_region(pl, TB_SMALL, -hp, hp, 0, per, err);
   free(per);
   if (rc) return -1;
-  if (p->large_per_layer <= 0) {
-    if (fill_region(pl, TB_LARGE, -hl, -hp, 1, NULL, err)) return -1;
-    return fill_region(pl, TB_LARGE, hp, hl, 0, NULL, err);
-  }
-  /* large_per_layer grains in every large layer: the sites below fill_height, lowest first */
-  const double dl = p->d_large * (1.0 + p->polydispersity), sl = dl * (1.0 + p->jitter);
-  const long nsl = (long)layer_sites(p->drum_radius, dl, sl, p->fill_height, NULL);
-  if (p->large_per_layer > nsl)
-    return tb_err_add(err, TB_EXIT_INPUT,
-                      "scene.large_per_layer = %d does not fit: a layer holds %ld large grains "
-                      "below scene.fill_height = %g m; lower it or raise scene.fill_height",
-                      p->large_per_layer, nsl, p->fill_height),
-           -1;
-  const int nll = layer_count(hp, hl, dl, sl);
-  long *cap = malloc((size_t)(nll > 0 ? nll : 1) * sizeof(long));
-  if (!cap) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
-  for (int l = 0; l < nll; l++)
-    cap[l] = p->large_per_layer;
-  rc = fill_region(pl, TB_LARGE, -hl, -hp, 1, cap, err) ||
-       fill_region(pl, TB_LARGE, hp, hl, 0, cap, err);
-  free(cap);
-  return rc ? -1 : 0;
+  if (capped_region(pl, TB_LARGE, -hl, -hp, 1, p->large_per_layer, err)) return -1;
+  return capped_region(pl, TB_LARGE, hp, hl, 0, p->large_per_layer, err);
 }
 
 int tb_scene_count(const tb_params *p, size_t count[TB_NSPECIES], tb_err *err) {

@@ -58,8 +58,12 @@ static const key_def KEYS[] = {
     {"scene", "pulse_count", T_INT, OFF(pulse_count), 10300, 0, 1e8, E4(0, 0, 0, 0), "",
      "small grains in the pulse (0 = fill to fill_height)"},
     {"scene", "large_per_layer", T_INT, OFF(large_per_layer), 0, 0, 1e7, E4(0, 0, 0, 0), "",
-     "large grains in each layer beside a pulse, bottom row first, each row from the middle "
-     "outwards (0 = every site below fill_height; an even count keeps the bed symmetric in y)"},
+     "large grains in each layer (beside a pulse, or of a mono scene of large grains), bottom row "
+     "first, each row from the middle outwards (0 = every site below fill_height; an even count "
+     "keeps the bed symmetric in y)"},
+    {"scene", "small_per_layer", T_INT, OFF(small_per_layer), 0, 0, 1e7, E4(0, 0, 0, 0), "",
+     "small grains in each layer of a mono scene of small grains, as large_per_layer (a pulse's "
+     "small grains: pulse_count)"},
     {"scene", "small_fraction", T_DOUBLE, OFF(small_fraction), 0.5, 0, 1, E4(0, 0, 0, 0), "",
      "number fraction of small grains in a mixed scene"},
     {"scene", "jitter", T_DOUBLE, OFF(jitter), 0.0, 0, 0.2, E4(0, 0, 0, 0), "",

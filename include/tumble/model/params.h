@@ -54,7 +54,8 @@ typedef struct tb_params {
   double fill_height;    /* m, bed height above the lowest point of the drum */
   double pulse_length;   /* m, slab |x| < pulse_length/2 holds the small grains (pulse) */
   int pulse_count;       /* number of small grains in the pulse; 0 = fill the slab to fill_height */
-  int large_per_layer;   /* large grains per layer beside the pulse; 0 = every site below fill_height */
+  int large_per_layer;   /* large grains per layer (beside a pulse, mono large); 0 = every site */
+  int small_per_layer;   /* small grains per layer of a mono scene of small grains; 0 = every site */
   double small_fraction; /* number fraction of small grains (scene = mixed) */
   double jitter;         /* fraction of a diameter, random offset of the initial grid */
   double track_halfwidth; /* m, tracked set of a mono/mixed scene: |x0| < this */

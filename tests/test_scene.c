@@ -524,6 +524,11 @@ int main(void) {
                  TB_PLATES_TURNING);
   test_candidate("pulse-L60-plates-fixed", "pulse-L60", 10300, 1632, 0.125, 0.9999, 1.0001,
                  TB_PLATES_FIXED);
+  /* the same two in L = 420 d_S, large layers cut to 132 (pulse-L420: 28.4 %, 37/28.4 = 1.303) */
+  test_candidate("pulse-L420-fill37-l", "pulse-L420", 13900, 25872, 0.125, 1.293, 1.303,
+                 TB_PLATES_TURNING);
+  test_candidate("pulse-L420-fill37-n", "pulse-L420", 10300, 26400, 0.095, 1.296, 1.306,
+                 TB_PLATES_TURNING);
   /* self-diffusion at 37 %: 60 layers of 540 small (self-small-L60: 30.2 %, 37/30.2 = 1.225), 30
    * layers of 132 large (self-large-L60: 28.6 %, 37/28.6 = 1.294) */
   test_candidate("self-small-L60-fill37", "self-small-L60", 32400, 0, 0, 1.222, 1.230,

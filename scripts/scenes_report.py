@@ -19,7 +19,17 @@ The verdicts follow rules fixed before the new scenes' runs (docs/results.md, §
   6  "after 150 rotations: nearly uniform, with a drop near the plates": the same two numbers at
      rotations 145-150; agree / disagree by the same rule, "uniform without a drop" if the plates
      hold 0.9 of the middle's or more
-  2, 3, 4, 7, 8 need the scene at L = 420 d_S, at a second length, or its self-diffusion runs
+  2  (--l420 NAME=FILES) the small grains' profile's excess kurtosis at rotations 100 and 225
+     (profiles averaged over the 5 rotations about each), beside what diffusion with a constant D
+     from the rotation-100 profile gives at 225 (the fourth cumulant is conserved: kappa_4(100) /
+     var(225)^2); agree if the change 100 -> 225 is positive (towards the Gaussian's 0) with its
+     95 % interval above 0; disagree if the interval lies at or below 0 while the kurtosis stays
+     below -0.3 (a flat top with fronts)
+  7  (--msd NAME=FILE: tumble analyze's JSON of the scene's L = 420 d_S records over rotations
+     10-225) the MSD's log-log exponent beta: agree if 1 lies inside its 95 % interval, disagree
+     if outside; said beside whether 2/3 (x ~ t^1/3) lies inside
+  3, 4, 8 and the L = 420 d_S claims of scenes without such records need the scene at
+     L = 420 d_S, at a second length, or its self-diffusion runs (or are quoted with --fixed)
 
 usage: scenes_report.py --band results/scenes-L60/band.json [--analysis NAME=FILE]...
                         [--fixed FILE] [--scenes NAME,NAME...] [--md OUT.md]
@@ -27,6 +37,8 @@ usage: scenes_report.py --band results/scenes-L60/band.json [--analysis NAME=FIL
 import argparse
 import json
 import math
+
+import numpy as np
 
 CLAIMS = [
     (1, "radial segregation in about 5 rotations"),
@@ -102,6 +114,69 @@ def msd_cell(s, when):
             f"before; c plates/middle {q(plate)}: {verdict}")
 
 
+T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306}
+
+
+def pooled(vals):
+    v = np.array(vals, dtype=float)
+    n = len(v)
+    m = float(v.mean())
+    if n < 2:
+        return dict(mean=m, n=1, dof=0, se=math.nan)
+    se = float(v.std(ddof=1) / math.sqrt(n))
+    t = T975.get(n - 1, 2.3)
+    return dict(mean=m, se=se, n=n, dof=n - 1, lo=m - t * se, hi=m + t * se)
+
+
+def kurtosis_cell(files, ra=100.0, rb=225.0):
+    import h5py
+    k_a, k_b, pred = [], [], []
+    for path in files:
+        with h5py.File(path, "r") as f:
+            rot = f["series/rotations"][:]
+            c = f["profiles/small"][:len(rot)].astype(float)
+            x = f["profiles/centers"][:]
+        if rot[-1] < rb - 0.05:
+            continue
+        mom = []
+        for r in (ra, rb):
+            k = np.abs(rot - r) <= 2.5
+            p = c[k].mean(axis=0)
+            w = p / p.sum()
+            mu = (w * x).sum()
+            m2, m4 = (w * (x - mu) ** 2).sum(), (w * (x - mu) ** 4).sum()
+            mom.append((m2, m4 - 3 * m2 * m2))
+        k_a.append(mom[0][1] / mom[0][0] ** 2)
+        k_b.append(mom[1][1] / mom[1][0] ** 2)
+        pred.append(mom[0][1] / mom[1][0] ** 2)
+    if not k_a:
+        return f"not measurable yet: no record of this scene reaches rotation {rb:g}"
+    a, b, p = pooled(k_a), pooled(k_b), pooled(pred)
+    d = pooled([y - x for x, y in zip(k_a, k_b)])
+    if d["n"] >= 2 and d["lo"] > 0:
+        verdict = "**agree**: it moves towards the Gaussian's 0"
+    elif b["mean"] < -0.3 and (d["n"] < 2 or d["hi"] <= 0 or d["mean"] <= 0):
+        verdict = "**disagree**: the flat top with fronts stays"
+    else:
+        verdict = "not measurable yet: the change's interval holds 0"
+    return (f"excess kurtosis {q(a)} at rotation {ra:g}, {q(b)} at {rb:g}; constant-D diffusion "
+            f"from the {ra:g} profile: {q(p)}: {verdict}")
+
+
+def msd_slope_cell(a):
+    p = a["groups"][0]["pooled"]["beta"]
+    if p.get("measurable") is False:
+        return f"not measurable yet ({p['why']})"
+    g = a["groups"][0]
+    win = f"rotations {g['pooled']['t_a_rotations']['mean']:.0f}-{g['pooled']['t_b_rotations']['mean']:.0f}"
+    if p.get("n", 1) < 2:
+        return f"MSD log-log slope {q(p)} over {win}: not measurable yet (one run, no interval)"
+    lo, hi = p["ci95"]
+    verdict = "**agree**: 1 inside the interval" if lo <= 1 <= hi else "**disagree**: 1 outside"
+    verdict += ", 2/3 " + ("inside" if lo <= 2 / 3 <= hi else "outside")
+    return f"MSD log-log slope {q(p)} over {win}: {verdict}"
+
+
 def seg_cell(a):
     if a is None:
         return "not measured (no analysis of this scene)"
@@ -119,6 +194,10 @@ def main():
     ap.add_argument("--analysis", action="append", default=[])
     ap.add_argument("--fixed")
     ap.add_argument("--scenes", help="the band JSON's sets to show, in order (default: all)")
+    ap.add_argument("--msd", action="append", default=[],
+                    help="NAME=FILE: analyze's JSON of the scene's L = 420 d_S runs (claim 7)")
+    ap.add_argument("--l420", action="append", default=[],
+                    help="NAME=FILE[,FILE...]: the scene's L = 420 d_S records (claim 2)")
     ap.add_argument("--md")
     o = ap.parse_args()
     with open(o.band) as f:
@@ -133,6 +212,15 @@ def main():
         with open(o.fixed) as f:
             fixed = json.load(f)
     names = o.scenes.split(",") if o.scenes else list(band)
+    msd = {}
+    for item in o.msd:
+        name, path = item.split("=", 1)
+        with open(path) as f:
+            msd[name] = json.load(f)
+    l420 = {}
+    for item in o.l420:
+        name, files = item.split("=", 1)
+        l420[name] = [x for x in files.split(",") if x]
     head = "| # | the paper | " + " | ".join(
         f"{n} (fill {100 * band[n]['fill']['mean']:.1f} %, plates {band[n]['plate_mode']}"
         f"{'' if band[n]['plate_mode'] == 'fixed' else ', mu %g' % band[n]['plate_mu']})"
@@ -146,6 +234,10 @@ def main():
                 cells.append(fixed[str(k)][n])
             elif k == 1:
                 cells.append(seg_cell(ana.get(n)))
+            elif k == 2 and n in l420:
+                cells.append(kurtosis_cell(l420[n]))
+            elif k == 7 and n in msd:
+                cells.append(msd_slope_cell(msd[n]))
             elif k == 5:
                 cells.append(msd_cell(s, s.get("profile_at", 150)))
             elif k == 6:

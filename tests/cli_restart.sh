@@ -2,7 +2,9 @@
 # tumble run --restart: a run of 2N steps against N steps + restart + N steps, compared dataset by
 # dataset in the output (every time series, profile and snapshot bit for bit; wait_s is a timing).
 # Also: a run continued from its compact record (--record) after its output is gone equals it too;
-# an existing output is not overwritten without --force.
+# an existing output is not overwritten without --force; a restart into another run's output, or
+# from another run's record, is refused with exit 2, the setting that differs named, and every file
+# byte-identical after (issue 31: it used to cut the other output and mix the runs' rows).
 # usage: cli_restart.sh TUMBLE SOURCE_DIR
 set -u
 T=$1
@@ -48,6 +50,21 @@ print("continued from the record: identical series and profiles, %d samples" % b
 PYEOF
 "$T" run --restart "$D/p2.ckpt" --record "$D/none.h5" -o "$D/p4.h5" 2>/dev/null
 [ $? -eq 2 ] || fail "a missing record is not refused"
+# another run (another realisation: scene.seed = 3) into full.h5, or seeded from part.h5's record
+"$T" run "$SRC/profiles/demo.ini" --steps 350 -o "$D/other.h5" "${OPTS[@]}" --set scene.seed=3 \
+  2>/dev/null || fail "the other run"
+sum_before=$(cd "$D" && md5sum full.h5 full.ckpt other.h5 other.ckpt part.h5)
+"$T" run --restart "$D/other.ckpt" -o "$D/full.h5" --steps 700 --threads 2 2>"$D/o1.log"
+rc=$?
+[ $rc -eq 2 ] || fail "a restart into another run's output: exit $rc, expected 2"
+grep -q "another run's.*seed = 0.*seed = 3" "$D/o1.log" || fail "no named difference: $(cat "$D/o1.log")"
+"$T" run --restart "$D/other.ckpt" --record "$D/part.h5" -o "$D/o2.h5" --steps 700 --threads 2 \
+  2>"$D/o2.log"
+rc=$?
+[ $rc -eq 2 ] && [ ! -e "$D/o2.h5" ] || fail "a restart from another run's record: exit $rc, $(ls "$D")"
+[ "$(cd "$D" && md5sum full.h5 full.ckpt other.h5 other.ckpt part.h5)" = "$sum_before" ] ||
+  fail "a refused restart changed a file"
+echo "another run's output and record refused, files unchanged"
 # refuse to overwrite
 "$T" run "$SRC/profiles/demo.ini" --steps 10 -o "$D/full.h5" --threads 2 2>"$D/d.log"
 rc=$?

@@ -418,7 +418,19 @@ static int prepare(run_setup *r, tb_bed *bed, int argc, char **argv, tb_err *err
   r->analysis_core = -1;
   tb_topology_bind_threads(omp_get_max_threads(), r->c.bind, r->pinning, sizeof r->pinning,
                            &r->analysis_core);
-  return read_bed(r, bed, err);
+  if (read_bed(r, bed, err)) return -1;
+  /* a restart writes into its output, or seeds a new one from its record: either must be this
+   * run's (the same resolved profile and grain count), or another run's data would be cut and
+   * mixed with this one's */
+  if (r->c.restart) {
+    const char *target = r->c.record ? r->c.record : r->out_path;
+    if (tb_output_check_same_run(target, r->c.record ? "--record" : "-o", &r->prof.p,
+                                 r->count[0] + r->count[1], err)) {
+      tb_bed_free(bed);
+      return -1;
+    }
+  }
+  return 0;
 }
 
 /* The simulation from the bed or the profile, then the run; returns the exit code. */

@@ -5,6 +5,8 @@
 #define _POSIX_C_SOURCE 200809L
 #define _DEFAULT_SOURCE /* gethostname */
 #include "tumble/io/output.h"
+#include "tumble/io/checkpoint.h"
+#include "tumble/io/h5.h"
 #include "tumble/sys/consts.h"
 #include "tumble/sys/fault.h"
 #include "tumble/sys/topology.h"
@@ -438,6 +440,87 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   write_writer(f);
   if (H5Fstart_swmr_write(f) < 0) return h5fail(err, "starting SWMR writing", path);
   return 0;
+}
+
+static char *params_text(const tb_params *p) {
+  char *t = NULL;
+  size_t n = 0;
+  FILE *m = open_memstream(&t, &n);
+  if (!m) return NULL;
+  tb_params_write(p, m);
+  fclose(m);
+  return t;
+}
+
+/* The first line where a and b differ, into line (without its comment). */
+static void first_difference(const char *a, const char *b, char *la, char *lb, size_t n) {
+  const char *section = "";
+  while (*a || *b) {
+    const char *ea = strchr(a, '\n'), *eb = strchr(b, '\n');
+    const size_t na = ea ? (size_t)(ea - a) : strlen(a), nb = eb ? (size_t)(eb - b) : strlen(b);
+    if (na > 0 && a[0] == '[') section = a;
+    if (na != nb || memcmp(a, b, na) != 0) {
+      const char *ca = memchr(a, ';', na), *cb = memchr(b, ';', nb);
+      const size_t ka = ca ? (size_t)(ca - a) : na, kb = cb ? (size_t)(cb - b) : nb;
+      const char *se = strchr(section, ']');
+      const int ns = se ? (int)(se - section + 1) : 0;
+      snprintf(la, n, "%.*s %.*s", ns, section, (int)ka, a);
+      snprintf(lb, n, "%.*s %.*s", ns, section, (int)kb, b);
+      for (char *q = la + strlen(la); q > la && q[-1] == ' '; q--) q[-1] = 0;
+      for (char *q = lb + strlen(lb); q > lb && q[-1] == ' '; q--) q[-1] = 0;
+      return;
+    }
+    a += na + (ea != NULL), b += nb + (eb != NULL);
+  }
+  snprintf(la, n, "(none)"), snprintf(lb, n, "(none)");
+}
+
+int tb_output_check_same_run(const char *path, const char *what, const tb_params *p, size_t n,
+                             tb_err *err) {
+  hid_t f = tb_h5_open_read(path, TB_H5_SWMR | TB_H5_PLAIN);
+  if (f < 0)
+    return tb_err_add(err, TB_EXIT_INPUT, "%s %s: not a tumble output or record (HDF5 could not "
+                      "open it); nothing was written", what, path), -1;
+  char *text = tb_h5_attr_str(f, "profile");
+  long long grains = -1;
+  const int have_n = tb_h5_attr_num(f, "grains", H5T_NATIVE_LLONG, &grains) == 0;
+  H5Fclose(f);
+  if (!text || !have_n) {
+    free(text);
+    return tb_err_add(err, TB_EXIT_INPUT, "%s %s: no \"profile\" or \"grains\" attribute, so "
+                      "not a tumble output or record; nothing was written", what, path), -1;
+  }
+  tb_profile theirs;
+  tb_params_defaults(&theirs);
+  tb_err perr;
+  tb_err_clear(&perr);
+  const int bad = tb_state_params_from_text(&theirs, text, &perr);
+  free(text);
+  if (bad)
+    return tb_err_add(err, TB_EXIT_INPUT, "%s %s: its profile attribute does not read (%s); "
+                      "nothing was written", what, path, perr.msg), -1;
+  char *a = params_text(&theirs.p), *b = params_text(p);
+  int rc = 0;
+  if (!a || !b) {
+    tb_err_add(err, TB_EXIT_INPUT, "out of memory comparing %s with the checkpoint", path);
+    rc = -1;
+  } else if (strcmp(a, b) != 0) {
+    char la[300], lb[300];
+    first_difference(a, b, la, lb, sizeof la);
+    tb_err_add(err, TB_EXIT_INPUT,
+               "%s %s is another run's: its profile has %s where the checkpoint's has %s; "
+               "refusing to write into it (nothing was written). Continue a run with its own "
+               "output, or give --record RUN.h5 -o NEW.h5 with RUN.h5 its record",
+               what, path, la, lb);
+    rc = -1;
+  } else if ((size_t)grains != n) {
+    tb_err_add(err, TB_EXIT_INPUT,
+               "%s %s is another run's: %lld grains where the checkpoint has %zu; refusing to "
+               "write into it (nothing was written)", what, path, grains, n);
+    rc = -1;
+  }
+  free(a), free(b);
+  return rc;
 }
 
 int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a,

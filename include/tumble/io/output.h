@@ -57,6 +57,13 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
  * record, tools/compact_record.py) into o, just created: a run continued from its checkpoint
  * after its full output is gone (tumble run --restart CKPT --record RECORD.h5 -o NEW.h5). */
 int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err);
+/* Whether the output or compact record at path is this run's, before a restart writes into it or
+ * seeds a new output from it: its resolved profile (the attribute "profile", read over the
+ * defaults, so a record written before a key existed still matches) must be p, written by the same
+ * writer, and its grain count n. 0 if so; -1 with err (TB_EXIT_INPUT) naming the first setting that
+ * differs, or the counts, if not, or if the file cannot be read. what: "-o" or "--record". */
+int tb_output_check_same_run(const char *path, const char *what, const tb_params *p, size_t n,
+                             tb_err *err);
 int tb_output_append_sample(tb_output *o, const tb_sample *q, tb_err *err);
 /* The analysis' loaded snapshot (id order). Rewrites OUTPUT.xmf (atomically). */
 int tb_output_append_snapshot(tb_output *o, const tb_analysis *a, long step, double time,

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # A run killed with SIGKILL leaves an output readable up to its last flush (SWMR), and continues
-# from its last checkpoint; SIGTERM stops a run cleanly (checkpoint, closed output, exit 0).
+# from its last checkpoint; SIGTERM stops a run cleanly (checkpoint, closed output, exit 0). A run
+# killed within its first second (the default checkpoint interval, 10 rotations) has its start's
+# checkpoint: the hint to rerun names a file that exists, and the continued run equals a run that
+# never stopped.
 # usage: cli_kill.sh TUMBLE SOURCE_DIR
 set -u
 T=$1
@@ -116,4 +119,26 @@ rc=$?
 grep -q "stopped by signal 15" "$D/t.log" || fail "SIGTERM: no stop message"
 [ -f "$D/t.ckpt" ] || fail "SIGTERM: no checkpoint"
 h5dump -H "$D/t.h5" >/dev/null || fail "SIGTERM: output not closed cleanly (h5dump fails)"
+# 4. SIGKILL at about 1 s with the default checkpoint settings: the start's checkpoint exists
+P4=(--threads 2 --set run.sample_interval=0.002 --set run.progress_interval=1000)
+"$T" run "$SRC/profiles/demo.ini" --steps 1500 -o "$D/e.h5" "${P4[@]}" 2>/dev/null || fail "straight run"
+"$T" run "$SRC/profiles/demo.ini" --steps 100000 -o "$D/k1.h5" "${P4[@]}" 2>"$D/k1.log" &
+pid=$!
+for _ in $(seq 1 40); do [ -f "$D/k1.h5" ] && break; sleep 0.05; done
+sleep 1
+kill -9 $pid
+wait $pid 2>/dev/null
+[ -f "$D/k1.ckpt" ] || fail "a run killed at 1 s has no checkpoint"
+"$T" run "$SRC/profiles/demo.ini" --steps 10 -o "$D/k1.h5" --threads 2 2>"$D/k1b.log"
+hint=$(grep -o -- "--restart [^ ]*" "$D/k1b.log" | head -1 | cut -d' ' -f2)
+[ -n "$hint" ] && [ -f "$hint" ] || fail "the hint names no file that exists: $(cat "$D/k1b.log")"
+"$T" run --restart "$hint" --steps 1500 --threads 2 2>"$D/k1r.log" || { cat "$D/k1r.log"; fail "restart of the 1 s run"; }
+$PY - "$D/e.h5" "$D/k1.h5" <<'PYEOF' || fail "the run killed at 1 s and continued differs from the straight run"
+import h5py, sys, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+bad = [f"{g}/{k}" for g in ("series", "profiles") for k in a[g] if k != "wait_s" and not
+       (a[g][k].shape == b[g][k].shape and np.array_equal(a[g][k][()], b[g][k][()], equal_nan=True))]
+assert not bad, "differ: %s" % bad
+print("killed at 1 s, continued from the start's checkpoint: %d samples, the straight run's bits" % b["series/step"].shape[0])
+PYEOF
 echo "all checks passed"

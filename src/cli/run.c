@@ -88,6 +88,13 @@ static char *text_of_report(const tb_params *p, const tb_contact_model *model,
 static int read_inputs(run_setup *r, int argc, char **argv, tb_err *err) {
   if (tb_cli_parse(argc, argv, 1, &r->c, err)) return -1;
   if (r->c.restart) {
+    if (!exists(r->c.restart))
+      return tb_err_add(err, TB_EXIT_INPUT,
+                        "--restart %s: no such checkpoint (a run writes OUTPUT.ckpt beside its "
+                        "output at its start, one rotation in, every output.checkpoint_interval "
+                        "rotations and at its end)",
+                        r->c.restart),
+             -1;
     tb_cli_watchdog(TB_CLI_READ_LIMIT_S, r->c.restart);
     if (tb_state_read_params(r->c.restart, &r->prof, err) ||
         tb_state_read_run(r->c.restart, &r->resume, err))
@@ -126,12 +133,19 @@ static void name_outputs(run_setup *r) {
 static int refuse_paths(const run_setup *r, tb_err *err) {
   const cli *c = &r->c;
   const char *out_path = r->out_path;
-  if ((!c->restart || c->record) && !c->force && exists(out_path))
+  if ((!c->restart || c->record) && !c->force && exists(out_path)) {
+    if (exists(r->ckpt_path))
+      return tb_err_add(err, TB_EXIT_INPUT,
+                        "%s exists: refusing to overwrite it; give --force, another -o, or "
+                        "continue it with --restart %s",
+                        out_path, r->ckpt_path),
+             -1;
     return tb_err_add(err, TB_EXIT_INPUT,
-                      "%s exists: refusing to overwrite it; give --force, another "
-                      "-o, or continue it with --restart %s",
+                      "%s exists: refusing to overwrite it; give --force or another -o (its "
+                      "checkpoint %s does not exist, so it cannot be continued)",
                       out_path, r->ckpt_path),
            -1;
+  }
   if (c->record && !exists(c->record))
     return tb_err_add(err, TB_EXIT_INPUT, "%s: no such record (--record)", c->record), -1;
   if (c->record && strcmp(c->record, out_path) == 0)
@@ -317,8 +331,16 @@ static int report_stop(const run_setup *r, const tb_sim *s, int drive_rc,
               exists(r->ckpt_path) ? "the last checkpoint is intact"
                                    : "no checkpoint was written yet",
               r->ckpt_path, r->out_path);
+    } else if (exists(r->ckpt_path)) {
+      fprintf(stderr,
+              "tumble run: the time series and the state at the stop are in %s; the last "
+              "checkpoint before the stop is %s (tumble run --restart %s goes on from there, "
+              "with the same settings, to the same stop)\n",
+              r->out_path, r->ckpt_path, r->ckpt_path);
     } else {
-      fprintf(stderr, "tumble run: the time series and the state at the stop are in %s\n",
+      fprintf(stderr,
+              "tumble run: the time series and the state at the stop are in %s (no checkpoint "
+              "was written)\n",
               r->out_path);
     }
   } else if (stop_signal) {

@@ -320,8 +320,10 @@ static int overlap_guard(tb_sim *s, double wall_ratio, uint32_t wall_id, tb_err 
     tb_err_add(
         err, TB_EXIT_GUARD,
         "step %ld (t = %.6g s): grain %u overlaps %s by %.1f%% of their mean diameter, above "
-        "run.max_overlap = %.1f%%: the contacts are too soft for the impact speeds or dt is "
-        "too large; raise contact.k0 or time.steps_per_contact",
+        "run.max_overlap = %.1f%% (the guard's setting): the contacts are too soft for the "
+        "impact speeds (contact.k0, which changes the physics) or dt is too large "
+        "(time.steps_per_contact); where such overlaps are the model's own (soft springs: "
+        "the paper's profiles set run.max_overlap = 0.2), raise run.max_overlap",
         s->step, tb_sim_time(s), s->max_overlap_id[0], with, 100 * s->max_overlap_ratio,
         100 * s->p.max_overlap);
     return -1;

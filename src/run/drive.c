@@ -59,6 +59,7 @@ typedef struct loop {
   const tb_drive *d;
   tb_state_run run;
   long next_sample, next_snap, next_ckpt;
+  long early_ckpt;             /* a new run's second checkpoint (one rotation in), 0: none left */
   long last_sample, last_snap; /* steps of the last regular sample and snapshot, -1 none */
   double t_start, t_ckpt;      /* s, wall clock at the start and at the last checkpoint */
   long fault_step, fault_id;   /* TUMBLE_FAULT_NAN, fault_step -1: none (left) */
@@ -76,6 +77,14 @@ static void loop_init(loop *L, const tb_drive *d) {
   L->last_snap = d->snap_every == LONG_MAX ? -1 : d->next_snap - d->snap_every;
   const long step = d->sim->step;
   L->next_ckpt = d->ckpt_every == LONG_MAX ? LONG_MAX : (step / d->ckpt_every + 1) * d->ckpt_every;
+  /* a new run checkpoints at once (its initial state, so a run killed in its first seconds can
+   * be continued, and every hint names a file that exists) and again one rotation in (or at the
+   * interval if that comes first); then at the interval */
+  if (step == 0 && d->ckpt_every != LONG_MAX) {
+    const long rot = tb_drive_rotation_steps(d->sim, 1.0);
+    L->next_ckpt = 0;
+    L->early_ckpt = rot > 0 && rot < d->ckpt_every ? rot : 0;
+  }
   /* fault injection for the tests (tests/cli_faults.sh): TUMBLE_FAULT_NAN=STEP:ID sets grain ID's
    * velocity to NaN once the run reaches STEP; the guards must catch it within a step */
   tb_fault_nan(&L->fault_step, &L->fault_id);
@@ -118,8 +127,13 @@ static int checkpoint_if_due(loop *L, tb_err *err) {
   if (d->sim->step < L->next_ckpt && !(d->ckpt_wall > 0 && t - L->t_ckpt >= d->ckpt_wall)) return 0;
   if (checkpoint(L, err)) return -1;
   L->t_ckpt = now_s();
-  while (L->next_ckpt <= d->sim->step)
-    L->next_ckpt += d->ckpt_every;
+  if (L->early_ckpt > d->sim->step) {
+    L->next_ckpt = L->early_ckpt;
+    L->early_ckpt = 0;
+    return 0;
+  }
+  L->early_ckpt = 0;
+  if (L->next_ckpt <= d->sim->step) L->next_ckpt = (d->sim->step / d->ckpt_every + 1) * d->ckpt_every;
   return 0;
 }
 

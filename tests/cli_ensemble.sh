@@ -51,4 +51,11 @@ PY
 # --only: one realisation of a job array
 "$T" ensemble "$P" -o "$D/arr" --realisations 4 --rotations 0.1 --only 3 > "$D/log5" || fail "--only"
 [ -s "$D/arr/s3.h5" ] && [ ! -e "$D/arr/s1.h5" ] && [ ! -e "$D/arr/s4.h5" ] || fail "--only 3 ran others: $(ls "$D/arr")"
+# the CPUs it was given, not the host's: one CPU in the affinity mask (taskset), or Slurm's share
+if command -v taskset >/dev/null; then
+  taskset -c 0 "$T" ensemble "$P" -o "$D/aff" --realisations 2 --rotations 0.02 > "$D/log6" || fail "taskset"
+  grep -q "1 at a time on 1 thread each (1 cores" "$D/log6" || fail "taskset -c 0: $(head -1 "$D/log6")"
+fi
+SLURM_CPUS_PER_TASK=1 "$T" ensemble "$P" -o "$D/slurm" --realisations 1 --rotations 0.02 > "$D/log7" || fail "slurm"
+grep -q "1 at a time on 1 thread each (1 cores given by SLURM_CPUS_PER_TASK)" "$D/log7" || fail "SLURM_CPUS_PER_TASK: $(head -1 "$D/log7")"
 echo "cli_ensemble: all checks passed"

@@ -20,7 +20,8 @@ density = 600             ; kg/m^3 for both species (paper: 0.6 g/cm^3)
 [scene]
 kind = {kind}{kpad}; pulse: small grains in a central slab, large elsewhere; mono: one species
 {scene_extra}fill_height = 0.08          ; m above the drum bottom: 16 rows of small grains (440 per layer),
-                            ; 8 rows of large ones (102 per layer); about 37 % filling once compacted
+                            ; 8 rows of large ones (102 per layer): 37 % of the drum's section as
+                            ; a grid, which compacts to 27-30 % (pulse-L60 27.4 %, pulse-L420 28.4 %)
 jitter = 0                  ; cubic grid exactly as in the paper (jitter > 0 widens it: another scene)
 seed = 0                    ; realisation: 0 = the grid at rest (the paper's); k >= 1 = the same grid,
                             ; counts and pulse, each grain given a random velocity drawn from k

@@ -8,7 +8,9 @@
  * scheduler's job array spreads the ensemble (README: Slurm). `tumble analyze DIR/s*.h5` pools
  * them. */
 #define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
 #include <errno.h>
+#include <sched.h>
 #include <fcntl.h>
 #include <math.h>
 #include <signal.h>
@@ -290,6 +292,27 @@ static void run_all(const ensemble *e, const char *self, real *rs, progress *g) 
   }
 }
 
+/* The CPUs this process may use: Slurm's SLURM_CPUS_PER_TASK where set (the job's share), else
+ * the affinity mask (taskset, cgroups, a batch system's binding), else the online CPUs; what says
+ * which into from. */
+static long cpus_given(char *from, size_t n) {
+  const char *slurm = getenv("SLURM_CPUS_PER_TASK");
+  if (slurm && atol(slurm) > 0) {
+    snprintf(from, n, "given by SLURM_CPUS_PER_TASK");
+    return atol(slurm);
+  }
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) {
+    const long online = sysconf(_SC_NPROCESSORS_ONLN);
+    snprintf(from, n, CPU_COUNT(&set) < online ? "in this process's affinity mask, of %ld here"
+                                                 : "here", online);
+    return CPU_COUNT(&set);
+  }
+  snprintf(from, n, "here");
+  return sysconf(_SC_NPROCESSORS_ONLN);
+}
+
 int tb_cmd_ensemble(int argc, char **argv) {
   tb_err err;
   tb_err_clear(&err);
@@ -301,7 +324,8 @@ int tb_cmd_ensemble(int argc, char **argv) {
   ensemble e;
   if (parse_ensemble(argc, argv, &e, &err)) return tb_cli_fail(&err, "ensemble");
   const char *dir = e.c.out;
-  const long ncores = sysconf(_SC_NPROCESSORS_ONLN);
+  char given[96];
+  const long ncores = cpus_given(given, sizeof given);
   if (e.J < 1) e.J = (int)(ncores / e.T > 0 ? ncores / e.T : 1);
   char self[1024];
   const ssize_t ls = readlink("/proc/self/exe", self, sizeof self - 1);
@@ -313,9 +337,10 @@ int tb_cmd_ensemble(int argc, char **argv) {
   int waiting;
   real *rs = plan_realisations(&e, &g.ndone, &waiting);
   printf("ensemble: %s, %ld realisation%s (seeds %ld to %ld)%s, %.4g rotations each, %d at a time "
-         "on %d thread%s each (%ld cores here); %d already done, %d to run; files in %s/\n",
+         "on %d thread%s each (%ld cores %s); %d already done, %d to run; files in %s/\n",
          e.c.profile, e.K, e.K > 1 ? "s" : "", e.first, e.first + e.K - 1,
-         e.only ? " [--only]" : "", e.R, e.J, e.T, e.T > 1 ? "s" : "", ncores, g.ndone, waiting,
+         e.only ? " [--only]" : "", e.R, e.J, e.T, e.T > 1 ? "s" : "", ncores, given, g.ndone,
+         waiting,
          dir);
   struct sigaction sa, old_int, old_term;
   memset(&sa, 0, sizeof sa);

@@ -5,7 +5,9 @@
  *   third     a pulse whose width grows as t^1/3 (MSD as t^2/3): alpha = 1/3, beta = 2/3;
  *   confined  the confined solution of a finite pulse in L = 60 d_S (theory.c): D from the
  *             confined fit, the MSD's saturation;
- *   nonlinear a pulse spreading by dc/dt = d/dx (D0 (c L) dc/dx) (finite volumes): D(c) exponent 1.
+ *   nonlinear a pulse spreading by dc/dt = d/dx (D0 (c L) dc/dx) (finite volumes): D(c) exponent 1;
+ *   flat      a flat-topped profile with sharp fronts whose variance grows as gauss's: excess
+ *             kurtosis -1.2 where constant-D diffusion from its first profile predicts nearly 0.
  * Each value must come back within its stated uncertainty (the block standard error, 3 SE) and
  * within a fixed tolerance of the truth.
  * Then (issue 17) finite pulses as the paper's grid starts them (a uniform slab of l = 25 d_S),
@@ -384,7 +386,9 @@ static void test_finite_pulses(const char *dir) {
     for (int i = 0; i < R; i++)
       printf("  %s %d: alpha_v over the window's halves %.3f, %.3f\n", NAMES[fam], i,
              res[i].alpha_v1, res[i].alpha_v2);
-    /* one power law over the whole window: its halves agree, so no caution */
+    /* one power law over the whole window: its halves agree, so no caution (and constant D:
+     * the shape's caution neither, even for the flat-topped slab these pulses start as) */
+    CHECK(!v.flat, "%s: constant D, yet the verdict calls the shape flat: %s", NAMES[fam], v.text);
     CHECK(!v.stages && !strstr(v.text, "caution"),
           "%s: one power law, yet the verdict says its exponent changes: %s", NAMES[fam], v.text);
     { /* a half of the window whose fit ends at its bound (L = 420 d_S over rotations 3-100: the
@@ -491,6 +495,11 @@ int main(void) {
       WITHIN(o.D_var, NAN, D, 0.03 * D, "gauss: D from the profile");
       WITHIN(o.dc_m, NAN, 0, 0.15, "gauss: D(c) exponent");
       CHECK(o.q_lin[0] < o.q_lin[1] || o.alpha_t0 > 0.45, "gauss: 1/2 beats 1/3");
+      /* the profile's shape: a Gaussian's excess kurtosis is 0 at both ends, and constant-D
+       * diffusion from it keeps it 0 (issue 30 (c)) */
+      WITHIN(o.kurt_a, NAN, 0.0, 0.06, "gauss: excess kurtosis at t_a");
+      WITHIN(o.kurt_b, NAN, 0.0, 0.06, "gauss: excess kurtosis at t_b");
+      WITHIN(o.kurt_pred_b, NAN, 0.0, 0.06, "gauss: constant-D kurtosis at t_b");
       /* a window's core widths rest on its own rows: the same on the record that ends at t_b
        * and on the one that goes on past it, and the Gaussian's 2 sqrt(2 ln 2) sigma there
        * (less a little: the noisy peak raises the half maximum) */
@@ -531,6 +540,57 @@ int main(void) {
     tb_run_free(&r), tb_run_result_free(&o);
   }
   free(cnt), free(msd);
+  /* flat: a flat-topped profile with sharp fronts (uniform on |x| < sqrt(3 var), the variance
+   * growing as gauss's), four realisations (their own noise): excess kurtosis -1.2 at both ends,
+   * where constant-D diffusion from the t_a profile would have brought it towards 0 (k4(t_a) /
+   * var(t_b)^2); the verdict keeps its exponent (1/2: the variance grows linearly) and adds the
+   * caution that the shape is not constant-D diffusion's */
+  {
+    const unsigned long long rng_before = rng; /* the later cases keep their own noise */
+    enum { RF = 4 };
+    double *cf = malloc((size_t)nt * ns * sizeof *cf), *mf = malloc(nt * sizeof *mf);
+    tb_run rf[RF];
+    tb_run_result of[RF];
+    const tb_run_result *pf[RF];
+    int ok = 1;
+    for (int i = 0; i < RF; i++) {
+      for (int k = 0; k < nt; k++) {
+        const double t = 0.2 * k, var = sig0 * sig0 + 2 * D * t, a = sqrt(3 * var);
+        mf[k] = 2 * D * t * (1 + 0.01 * grand());
+        for (int j = 0; j < ns; j++) {
+          const double x0 = -0.5 * L + j * L / ns, x1 = x0 + L / ns;
+          const double in = fmax(0, fmin(x1, a) - fmax(x0, -a)); /* the slice's share */
+          const double mean = N * in / (2 * a);
+          const double v = round(mean + sqrt(mean) * grand());
+          cf[(size_t)k * ns + j] = v > 0 ? v : 0;
+        }
+      }
+      snprintf(path, sizeof path, "%s/flat-%d.h5", dir, i);
+      write_file(path, L, 0.125, nt, 0.2, ns, cf, mf);
+      ok &= analyse(path, &rf[i], &of[i]) == 0;
+      pf[i] = &of[i];
+    }
+    if (ok) {
+      const tb_run_result o = of[0];
+      printf("  flat: excess kurtosis %.3f at t_a, %.3f at t_b; constant D from t_a: %.3f "
+             "(variance x%.2f)\n", o.kurt_a, o.kurt_b, o.kurt_pred_b, o.var_growth);
+      WITHIN(o.kurt_a, NAN, -1.2, 0.06, "flat: excess kurtosis at t_a");
+      WITHIN(o.kurt_b, NAN, -1.2, 0.06, "flat: excess kurtosis at t_b");
+      const double want = -1.2 / (o.var_growth * o.var_growth);
+      WITHIN(o.kurt_pred_b, NAN, want, 0.05, "flat: constant-D kurtosis at t_b");
+      tb_verdict v;
+      tb_spreading_verdict(RF, pf, &v);
+      printf("  flat verdict: %s\n", v.text);
+      CHECK(v.flat && strstr(v.text, "not the shape of constant-D diffusion"),
+            "flat: the verdict does not say the shape is not constant-D diffusion's: %s", v.text);
+      for (int i = 0; i < RF; i++)
+        tb_run_free(&rf[i]), tb_run_result_free(&of[i]);
+    } else {
+      CHECK(0, "analyse the flat family");
+    }
+    free(cf), free(mf);
+    rng = rng_before;
+  }
   /* confined: pulse-L60, 300 s every 0.2 s, exact profiles and MSD */
   {
     const int n2 = 1501, s2 = 60;

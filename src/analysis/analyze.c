@@ -588,6 +588,45 @@ static void core_width(const tb_run *r, const double *c, tb_run_result *o) {
   o->fwhm_b = fwhm_rows(r, c, b1 - h > a0 ? b1 - h : a0, b1);
 }
 
+/* The second moment and fourth cumulant of rows [k0, k1] (each about its own mean), averaged. */
+static void moments_rows(const tb_run *r, const double *c, int k0, int k1, double *m2,
+                         double *k4) {
+  const int ns = r->ns, nt = r->nt;
+  double s2 = 0, s4 = 0;
+  int q = 0;
+  for (int i = k0; i <= k1; i++) {
+    if (i < 0 || i >= nt) continue;
+    const double *row = c + (size_t)i * ns;
+    double w = 0, m1 = 0;
+    for (int j = 0; j < ns; j++)
+      w += row[j], m1 += row[j] * r->xc[j];
+    if (!(w > 0)) continue;
+    m1 /= w;
+    double a2 = 0, a4 = 0;
+    for (int j = 0; j < ns; j++) {
+      const double d = r->xc[j] - m1, d2 = d * d;
+      a2 += row[j] * d2, a4 += row[j] * d2 * d2;
+    }
+    s2 += a2 / w, s4 += a4 / w, q++;
+  }
+  *m2 = q ? s2 / q : NAN;
+  *k4 = q ? s4 / q - 3 * (*m2) * (*m2) : NAN;
+}
+
+/* The profile's shape at the window's ends (the rows of core_width): its excess kurtosis, and
+ * what constant-D diffusion from the t_a profile gives at t_b (kurt_pred_b). */
+static void profile_shape(const tb_run *r, const double *c, tb_run_result *o) {
+  const int per = r->nt > 1 ? (int)(r->period / (r->t[1] - r->t[0]) + 0.5) : 1;
+  const int h = per > 1 ? per - 1 : 0;
+  const int a0 = o->k_a, b1 = o->k_b - 1;
+  double m2a, k4a, m2b, k4b;
+  moments_rows(r, c, a0, a0 + h < b1 ? a0 + h : b1, &m2a, &k4a);
+  moments_rows(r, c, b1 - h > a0 ? b1 - h : a0, b1, &m2b, &k4b);
+  o->kurt_a = m2a > 0 ? k4a / (m2a * m2a) : NAN;
+  o->kurt_b = m2b > 0 ? k4b / (m2b * m2b) : NAN;
+  o->kurt_pred_b = m2b > 0 ? k4a / (m2b * m2b) : NAN;
+}
+
 static void collapse_recentred(const tb_run *r, const tb_profiles *p, tb_run_result *o) {
   const int cs = o->k_s, ce = o->k_b;
   double *crc = malloc((size_t)p->nt * p->nx * sizeof *crc);
@@ -690,6 +729,7 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
   collapse_camera(r, pulse, w, o);
   diffusivity_of_c(&p, pulse, o);
   end_state(r, c, o);
+  profile_shape(r, c, o);
   free(c);
   if (!pulse) /* the profile of a monodisperse drum is uniform: no collapse to test (the paper's
                * self-diffusion is measured by the tracked grains' MSD alone) */
@@ -697,7 +737,7 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
         o->var_growth = o->q_lin[0] = o->q_lin[1] = o->q_log[0] = o->q_log[1] = o->alpha_v =
             o->var_b = o->alpha_v1 = o->alpha_v2 = o->alpha_rc = o->alpha_rc_t0 = o->t0_rc =
                 o->plate_ratio_end =
-                o->fwhm_a = o->fwhm_b = NAN;
+                o->fwhm_a = o->fwhm_b = o->kurt_a = o->kurt_b = o->kurt_pred_b = NAN;
   return 0;
 }
 
@@ -723,6 +763,29 @@ int tb_window_confined(const tb_run_result *o) {
 }
 
 int tb_alpha_v_at_bound(double a) { return isfinite(a) && (a <= 0.03 || a >= 1.49); }
+
+/* The shape: diffusion with a constant D conserves the fourth cumulant, so it rounds a flat top
+ * towards the Gaussian as the variance grows; a profile that keeps its flat top with fronts
+ * (kurtosis at t_b well below the constant-D prediction, and below -0.3) spreads by another
+ * process, whatever its exponent. Said after whatever the verdict says. */
+static void append_shape(int n, const tb_run_result *const *res, tb_verdict *v) {
+  double dk[256] = {0}, kb = 0, kp = 0;
+  int nk = 0;
+  for (int i = 0; i < n && nk < 256; i++)
+    if (isfinite(res[i]->kurt_b) && isfinite(res[i]->kurt_pred_b))
+      dk[nk++] = res[i]->kurt_b - res[i]->kurt_pred_b, kb += res[i]->kurt_b,
+      kp += res[i]->kurt_pred_b;
+  v->shape = tb_pool(nk, dk);
+  v->flat = nk >= 2 && v->shape.hi < 0 && kb / nk < -0.3;
+  const size_t u = strlen(v->text);
+  if (v->flat && u < sizeof v->text)
+    snprintf(v->text + u, sizeof v->text - u,
+             "; caution: not the shape of constant-D diffusion: excess kurtosis %.2f at t_b, "
+             "where constant-D diffusion from the t_a profile gives %.2f (difference %.2f +- "
+             "%.2f, %d dof, 95 %% [%.2f, %.2f]): a flat top with fronts",
+             kb / nk, kp / nk, v->shape.mean, v->shape.se, v->shape.dof, v->shape.lo,
+             v->shape.hi);
+}
 
 void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v) {
   memset(v, 0, sizeof *v);
@@ -768,6 +831,7 @@ void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v)
              "ends at its search's bound (alpha 0.025 or 1.5): over this window the offset takes "
              "the growth, and no exponent is determined",
              bound, n, which);
+    append_shape(n, res, v);
     return;
   }
   if (v->alpha.n < 2) {
@@ -839,6 +903,7 @@ void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v)
              "with an offset",
              differ || v->untested ? ";" : "", bound1 + bound2 > n ? n : bound1 + bound2, n,
              bound1, bound2);
+  append_shape(n, res, v);
 }
 
 void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d) {

@@ -110,6 +110,12 @@ typedef struct tb_run_result {
                                         * from the start; with a virtual origin t0_rc (s) */
   double fwhm_a, fwhm_b;            /* m: the profile's full width at half maximum at t_a and t_b
                                      * (averaged over a rotation): the core of the pulse */
+  double kurt_a, kurt_b;   /* the profile's excess kurtosis m4/m2^2 - 3 at t_a and t_b (each row
+                            * about its own mean, averaged over one rotation inside the window,
+                            * as the core widths): 0 Gaussian, -1.2 a flat top with sharp fronts */
+  double kurt_pred_b;      /* what diffusion with a constant D from the t_a profile gives at t_b:
+                            * it conserves the fourth cumulant k4 = m4 - 3 m2^2, so
+                            * k4(t_a) / m2(t_b)^2 with the observed m2(t_b) */
   double relax_time;                /* s: L_eff^2 / (pi^2 D_c), the confined law's slowest mode */
   double end_over_relax;            /* the run's end / relax_time: the steady state needs >= 3 */
   double plate_ratio_end;           /* c near the plates / c in the middle half over the last 10 %
@@ -171,7 +177,10 @@ typedef struct tb_verdict {
                              * also where a half's fit is at its bound, or where untested */
   int untested;             /* 1: the halves differ by more than 1/2 - 1/3, and the realisations
                              * cannot test it (stage's interval holds 0): said as a caution too */
-  char text[768];
+  tb_pooled shape;          /* kurt_b - kurt_pred_b pooled: below 0, a top flatter than constant D
+                             * leaves it */
+  int flat;                 /* 1: shape's 95 % interval below 0 with kurt_b below -0.3 (a caution) */
+  char text[1024];
 } tb_verdict;
 /* 1 where the window runs past the onset of confinement (t_conf) and the grains have reached the
  * plates (c near them at least 0.1 of the middle's at the end): there the plates bend the growth

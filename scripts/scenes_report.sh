@@ -65,3 +65,16 @@ L420=(results/pulse-L420/s1.h5 results/pulse-L420/seed*.h5)
 $PY scripts/scenes_report.py --band "$R/band.json" "${analyses[@]}" --fixed "$R/fixed.json" \
   --l420 "shipped=$(join "${L420[@]}")" --msd shipped=results/analysis-scene-L420-10-225.json \
   --scenes "$(join "${names[@]}")" --md "$R/claims.md"
+# docs/results.md's first section: the claims table and the band table between their markers
+$PY - "$R/claims.md" "$R/band.md" <<'PYEOF'
+import re, sys
+doc = open("docs/results.md").read()
+for name, path in (("scenes-claims", sys.argv[1]), ("scenes-band", sys.argv[2])):
+    block = open(path).read().strip()
+    pat = re.compile(r"(<!-- %s:begin -->\n).*?(\n<!-- %s:end -->)" % (name, name), re.S)
+    if not pat.search(doc):
+        sys.exit(f"docs/results.md has no <!-- {name}:begin/end --> markers")
+    doc = pat.sub(lambda m: m.group(1) + block + m.group(2), doc)
+open("docs/results.md", "w").write(doc)
+print("docs/results.md: the scenes' tables rewritten")
+PYEOF

@@ -237,6 +237,9 @@ static void test_wander(const char *dir) {
               res[i].drift_nturn);
         WITHIN(res[i].drift_half_period, NAN, want[i], 1.0, "wander: a run's half-period");
         WITHIN(res[i].drift_onset, NAN, want[i] / 6, 1.0, "wander: a run's onset");
+        /* as a process: the autocorrelation returns, so a period, the sine's own */
+        WITHIN(res[i].drift_period, NAN, 2 * want[i], 0.08 * 2 * want[i], "wander: its period");
+        WITHIN(res[i].drift_rms, NAN, 0.03 / sqrt(2.0), 0.1 * 0.03 / sqrt(2.0), "wander: its rms");
       }
       CHECK(d.half_period.n == R && d.half_period.dof == R - 1 &&
                 d.half_period.lo <= mean_want && mean_want <= d.half_period.hi,
@@ -259,6 +262,49 @@ static void test_wander(const char *dir) {
     for (int i = 0; i < R; i++)
       tb_run_result_free(&res[i]), tb_run_free(&run[i]);
   }
+}
+
+/* The drift as a process (issue 30 (d)): a mean-reverting random walk (Ornstein-Uhlenbeck, memory
+ * tau = 25 rotations, rms 0.015 m) sampled 10 times a rotation, over 3 000 rotations: the
+ * autocorrelation at lag j rotations is exp(-j / tau) (within its sampling error), the memory
+ * (1/e) is tau, the rms is sigma, and there is no period in 20 such walks of 225 rotations (the
+ * paper's run length) in at least 18 of them, where a sine of the same rms has one. */
+static void test_drift_process(void) {
+  const unsigned long long rng_before = rng;
+  const double tau = 25, sig = 0.015, dt = 0.1;
+  const double a = exp(-dt / tau), q = sig * sqrt(1 - a * a);
+  enum { NL = 30000 };
+  double *x = malloc(NL * sizeof *x), acf[64], rms, mem, per;
+  x[0] = sig * grand();
+  for (int k = 1; k < NL; k++)
+    x[k] = a * x[k - 1] + q * grand();
+  const int nb = tb_drift_process(NL, x, 10, acf, 64, &rms, &mem, &per);
+  printf("OU walk, %d rotations: rms %.4f m (want %.4f), memory %.1f rotations (want %.0f), acf at "
+         "10/20/30: %.3f %.3f %.3f (want %.3f %.3f %.3f), period %.1f\n", nb, rms, sig, mem, tau,
+         acf[10], acf[20], acf[30], exp(-10 / tau), exp(-20 / tau), exp(-30 / tau), per);
+  WITHIN(rms, NAN, sig, 0.15 * sig, "OU: rms");
+  WITHIN(mem, NAN, tau, 0.2 * tau, "OU: memory time");
+  for (int j = 10; j <= 30; j += 10)
+    WITHIN(acf[j], NAN, exp(-j / tau), 0.1, "OU: autocorrelation");
+  int periodic = 0, sine_periodic = 0;
+  for (int w = 0; w < 20; w++) {
+    x[0] = sig * grand();
+    for (int k = 1; k < 2250; k++)
+      x[k] = a * x[k - 1] + q * grand();
+    tb_drift_process(2250, x, 10, NULL, 0, &rms, &mem, &per);
+    periodic += isfinite(per);
+    const double ph = 6.283185307179586 * urand();
+    for (int k = 0; k < 2250; k++) /* a sine of period 60 rotations, the walk's rms, some noise */
+      x[k] = sig * sqrt(2.0) * sin(6.283185307179586 * k * dt / 60 + ph) + 0.1 * sig * grand();
+    tb_drift_process(2250, x, 10, NULL, 0, &rms, &mem, &per);
+    sine_periodic += isfinite(per) && fabs(per - 60) <= 3;
+  }
+  printf("  225-rotation walks with a period: %d of 20; sines with their period found: %d of 20\n",
+         periodic, sine_periodic);
+  CHECK(periodic <= 2, "OU: %d of 20 mean-reverting walks called periodic", periodic);
+  CHECK(sine_periodic == 20, "sine: its period found in %d of 20", sine_periodic);
+  free(x);
+  rng = rng_before;
 }
 
 /* A pulse whose variance grows as 2 D t to the window's middle (in log time), then as t^1.6: no
@@ -687,6 +733,7 @@ int main(void) {
   test_stages(dir);
   test_stages_untested();
   test_wander(dir);
+  test_drift_process();
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   if (system(cmd)) fprintf(stderr, "could not remove %s\n", dir);

@@ -441,6 +441,51 @@ static void variance_fits(const tb_run *r, tb_run_result *o) {
   o->var_growth = o->var[o->k_b - 1] / o->var[o->k_a];
 }
 
+int tb_drift_process(int n, const double *x, int bin, double *acf, int maxacf, double *rms,
+                     double *memory, double *period) {
+  *rms = *memory = *period = NAN;
+  if (bin < 1) bin = 1;
+  const int nb = n / bin;
+  if (nb < 8) return nb;
+  double *b = malloc((size_t)nb * sizeof *b), *rho = malloc((size_t)(nb / 2 + 1) * sizeof *rho);
+  double mean = 0, s2 = 0;
+  for (int i = 0; i < nb; i++) {
+    double a = 0;
+    for (int j = 0; j < bin; j++)
+      a += x[i * bin + j];
+    b[i] = a / bin, mean += b[i], s2 += b[i] * b[i];
+  }
+  mean /= nb;
+  *rms = sqrt(s2 / nb);
+  double c0 = 0;
+  for (int i = 0; i < nb; i++)
+    c0 += (b[i] - mean) * (b[i] - mean);
+  const int maxlag = nb / 2;
+  for (int j = 0; j <= maxlag; j++) {
+    double c = 0;
+    for (int i = 0; i + j < nb; i++)
+      c += (b[i] - mean) * (b[i + j] - mean);
+    rho[j] = c0 > 0 ? c / c0 : NAN;
+    if (acf && j < maxacf) acf[j] = rho[j];
+  }
+  for (int j = 1; j <= maxlag; j++)
+    if (rho[j] < exp(-1.0)) {
+      const double r0 = rho[j - 1], r1 = rho[j];
+      *memory = (j - 1) + (r0 - exp(-1.0)) / (r0 - r1);
+      break;
+    }
+  int jmin = -1;
+  for (int j = 1; j < maxlag; j++) {
+    if (jmin < 0 && rho[j] < -0.3 && rho[j] <= rho[j - 1] && rho[j] <= rho[j + 1]) jmin = j;
+    if (jmin >= 0 && j > jmin && rho[j] > 0.3 && rho[j] >= rho[j - 1] && rho[j] >= rho[j + 1]) {
+      *period = j;
+      break;
+    }
+  }
+  free(b), free(rho);
+  return nb;
+}
+
 int tb_drift_turns(int nt, const double *mdx, const double *msd_c, double tracked,
                    int smooth_half, int max, int *turn_k, double *turn_x, int *onset) {
   *onset = -1;
@@ -494,6 +539,8 @@ static void drift_measures(const tb_run *r, tb_run_result *o) {
     o->msd_c[k] = r->mdx ? r->msd[k] - r->mdx[k] * r->mdx[k] : r->msd[k];
   o->drift_b = o->drift_end = o->drift_max = o->drift_share = o->drift_diffusive = NAN;
   o->drift_onset = o->drift_turns = o->drift_half_period = o->drift_excursion = NAN;
+  o->drift_rms = o->drift_memory = o->drift_period = NAN;
+  o->drift_acf[0] = o->drift_acf[1] = o->drift_acf[2] = NAN;
   o->drift_nturn = 0;
   if (r->mdx) {
     const int kb = o->k_b - 1;
@@ -518,6 +565,17 @@ static void drift_measures(const tb_run *r, tb_run_result *o) {
     o->drift_excursion = kept ? ex / kept : NAN;
     o->drift_half_period =
         kept >= 2 ? (o->drift_turn_rot[kept - 1] - o->drift_turn_rot[0]) / (kept - 1) : NAN;
+    /* as a process over the window, in bins of a rotation */
+    const int bin = per > 0 ? (int)lround(1.0 / per) : 1;
+    const int nw = o->k_b - o->k_a;
+    double acf[64];
+    for (int j = 0; j < 64; j++)
+      acf[j] = NAN;
+    const int nb = tb_drift_process(nw, r->mdx + o->k_a, bin, acf, 64, &o->drift_rms,
+                                    &o->drift_memory, &o->drift_period);
+    for (int q = 0; q < 3; q++)
+      o->drift_acf[q] = 10 * (q + 1) <= nb / 2 && 10 * (q + 1) < 64 ? acf[10 * (q + 1)] : NAN;
+    (void)nb;
   }
   const int n = o->k_b - o->k_a;
   double b;
@@ -938,6 +996,53 @@ void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d) {
                   d->at_b.se, d->at_b.dof, d->at_b.lo, d->at_b.hi,
                   d->at_b.lo <= 0 && d->at_b.hi >= 0 ? ": no preferred side"
                                                      : ": a preferred side");
+  /* the drift as a process over the window: rms, autocorrelation, memory, and a period only
+   * where the autocorrelation returns (issue 30 (d)) */
+  double pr[256], pa[3][256], pm[256], pp[256];
+  int npr = 0, na[3] = {0, 0, 0}, npm = 0, npp = 0;
+  for (int i = 0; i < n && i < 256; i++) {
+    const tb_run_result *o = res[i];
+    if (isfinite(o->drift_rms)) pr[npr++] = o->drift_rms;
+    for (int j = 0; j < 3; j++)
+      if (isfinite(o->drift_acf[j])) pa[j][na[j]++] = o->drift_acf[j];
+    if (isfinite(o->drift_memory)) pm[npm++] = o->drift_memory;
+    if (isfinite(o->drift_period)) pp[npp++] = o->drift_period;
+  }
+  d->rms_process = tb_pool(npr, pr), d->memory = tb_pool(npm, pm), d->period = tb_pool(npp, pp);
+  for (int j = 0; j < 3; j++)
+    d->acf[j] = tb_pool(na[j], pa[j]);
+  d->periodic = npp;
+  if (npr && k > 0 && (size_t)k < sizeof d->text) {
+    k += snprintf(d->text + k, sizeof d->text - (size_t)k,
+                  "; as a process over the window (a rotation's means): rms %.3g m",
+                  d->rms_process.mean);
+    if (d->rms_process.n >= 2 && (size_t)k < sizeof d->text)
+      k += snprintf(d->text + k, sizeof d->text - (size_t)k, " +- %.2g (%d dof)",
+                    d->rms_process.se, d->rms_process.dof);
+    for (int j = 0; j < 3 && (size_t)k < sizeof d->text; j++)
+      if (d->acf[j].n)
+        k += snprintf(d->text + k, sizeof d->text - (size_t)k, "%s %.2f at %d rotations",
+                      j ? "," : ", autocorrelation", d->acf[j].mean, 10 * (j + 1));
+    if ((size_t)k < sizeof d->text)
+      k += d->memory.n >= 2
+               ? snprintf(d->text + k, sizeof d->text - (size_t)k,
+                          ", memory (1/e) %.3g +- %.2g rotations (%d dof; 95 %% [%.3g, %.3g])",
+                          d->memory.mean, d->memory.se, d->memory.dof, d->memory.lo,
+                          d->memory.hi)
+           : d->memory.n == 1 ? snprintf(d->text + k, sizeof d->text - (size_t)k,
+                                         ", memory (1/e) %.3g rotations (one run)",
+                                         d->memory.mean)
+                              : snprintf(d->text + k, sizeof d->text - (size_t)k,
+                                         ", memory not measurable yet (longer than half the "
+                                         "window)");
+    if ((size_t)k < sizeof d->text)
+      k += npp ? snprintf(d->text + k, sizeof d->text - (size_t)k,
+                          "; a period in %d of %d runs' autocorrelation (%.3g rotations)", npp,
+                          npr, d->period.mean)
+               : snprintf(d->text + k, sizeof d->text - (size_t)k,
+                          "; no run's autocorrelation returns (a minimum below -0.3, then a "
+                          "maximum above +0.3): it reverts and forgets, no period");
+  }
   /* the wandering over the whole runs: each run's mean half-period, excursion and onset */
   double hp[256], ex[256], on[256];
   int nh = 0, ne = 0, no = 0;
@@ -958,7 +1063,8 @@ void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d) {
   }
   k += snprintf(d->text + k, sizeof d->text - (size_t)k,
                 "; over the runs it wanders: %d turning point%s in %d of %d runs (back by half "
-                "the run's largest excursion, beyond 5x the diffusive scale)",
+                "the run's largest excursion, beyond 5x the diffusive scale; reversals, not a "
+                "period: a mean-reverting walk makes them too)",
                 d->turns, d->turns > 1 ? "s" : "", d->turning, m);
   const tb_pooled *q[3] = {&d->half_period, &d->excursion, &d->onset};
   static const char *what[3] = {"half-period", "excursion at the turning points", "onset"};

@@ -98,6 +98,14 @@ typedef struct tb_run_result {
   double drift_turns;               /* drift_nturn as a number (the pooled table's) */
   double drift_half_period;         /* rotations: mean time between successive turning points
                                      * (NAN with fewer than two) */
+  /* the drift as a process over the window (issue 30 (d), tb_drift_process): the series of
+   * <x - x0> sampled every rotation, its rms about 0, its autocorrelation at lags of 10, 20 and
+   * 30 rotations, its memory time (where the autocorrelation first falls below 1/e) and a period
+   * only where the autocorrelation says so (a minimum below -0.3, then a maximum above +0.3) */
+  double drift_rms;                 /* m */
+  double drift_acf[3];              /* at 10, 20, 30 rotations (NAN past half the window) */
+  double drift_memory;              /* rotations (NAN: not below 1/e within half the window) */
+  double drift_period;              /* rotations (NAN: no period in the autocorrelation) */
   double drift_excursion;           /* m: mean |<x - x0>| at the turning points (NAN: none) */
   double D_c, beta_c, beta_c_b;     /* MSD_c = MSD - <x - x0>^2 over the window: D from its slope,
                                      * the exponent of MSD_c = b + A t^beta, and that b (m^2) */
@@ -208,7 +216,10 @@ typedef struct tb_drift {
   double diffusive;    /* m, mean of sqrt(MSD_c / N) at t_b */
   double share;        /* mean share of the MSD at t_b that is drift */
   int positive, negative, significant; /* runs that moved to +x, to -x; beyond 5x the diffusive */
-  char text[1024];
+  /* the drift as a process (drift_rms, drift_acf, drift_memory, drift_period pooled) */
+  tb_pooled rms_process, acf[3], memory, period;
+  int periodic;        /* runs whose autocorrelation has a period */
+  char text[2048];
 } tb_drift;
 void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d);
 
@@ -222,5 +233,15 @@ void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d);
  * returns how many were found; *onset: that sample's index (-1 if X is 0 throughout). */
 int tb_drift_turns(int nt, const double *mdx, const double *msd_c, double tracked,
                    int smooth_half, int max, int *turn_k, double *turn_x, int *onset);
+
+/* The drift as a process: x (n samples, dt apart, of <x - x0>) averaged in bins of `bin` samples
+ * (a rotation's), then the autocorrelation of those bins about their own mean, rho(j) at lags of
+ * j bins for j = 0..n_bins/2 (written to acf when it is not NULL, acf[0] = 1; maxacf entries at
+ * most), the memory time (in the bins' unit: the first lag where rho < 1/e, interpolated
+ * linearly; NAN if none within n_bins/2) and a period: the lag of rho's first maximum above +0.3
+ * after its first minimum below -0.3 (NAN if none: a mean-reverting walk forgets, a period
+ * returns). *rms: the bins' rms about 0. Returns the number of bins (< 8: nothing computed). */
+int tb_drift_process(int n, const double *x, int bin, double *acf, int maxacf, double *rms,
+                     double *memory, double *period);
 
 #endif

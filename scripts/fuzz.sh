@@ -18,7 +18,7 @@ CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTUMBLE_FUZ
 cmake --build build-fuzz -j2 --target tumble fuzz_profile fuzz_set fuzz_bed fuzz_state > /dev/null
 mkdir -p "$W"/profile "$W"/set "$W"/bed "$W"/state "$W"/seed
 cp profiles/*.ini "$W/profile/"
-build-fuzz/tumble check --keys | awk -F'\t' '{print $1 "=" $5}' > "$W/set/defaults"
+build-fuzz/tumble check --keys --tsv | awk -F'\t' '{print $1 "=" $5}' > "$W/set/defaults"
 printf 'contact.mu=0.3\ndrum.length=0.2\nscene.kind=mono\ncontact.restitution=0.05\n' > "$W/set/some"
 if [ ! -s "$W/seed/small.ckpt" ]; then
   (cd "$W/seed" && OMP_NUM_THREADS=1 "$B/tumble" run "$OLDPWD/profiles/demo.ini" \

@@ -14,7 +14,7 @@ import tempfile
 
 
 def keys(tumble):
-    out = subprocess.run([tumble, "check", "--keys"], capture_output=True, text=True, check=True)
+    out = subprocess.run([tumble, "check", "--keys", "--tsv"], capture_output=True, text=True, check=True)
     for line in out.stdout.splitlines():
         name, typ, lo, hi, dflt, unit = line.split("\t")
         section, key = name.split(".", 1)

@@ -22,8 +22,12 @@ int tb_cmd_check(int argc, char **argv) {
   tb_err_clear(&err);
   cli c;
   tb_profile prof;
-  if (argc == 3 && strcmp(argv[2], "--keys") == 0) { /* the parameter table, for scripts */
-    tb_params_list(stdout);
+  if (argc == 3 && strcmp(argv[2], "--keys") == 0) { /* the parameter table, for people */
+    tb_params_table(stdout);
+    return 0;
+  }
+  if (argc == 4 && strcmp(argv[2], "--keys") == 0 && strcmp(argv[3], "--tsv") == 0) {
+    tb_params_list(stdout); /* for scripts: key, type, low, high, default, unit (tab-separated) */
     return 0;
   }
   if (tb_cli_parse(argc, argv, 0, &c, &err) || tb_cli_load_profile(&c, &prof, &err))

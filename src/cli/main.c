@@ -49,7 +49,8 @@ static const struct {
   const char *cmd, *text;
 } HELP[] = {
     {"check", "usage: tumble check PROFILE [--set section.key=value]...\n"
-              "       tumble check --keys   (the parameter table: key, type, range, default, unit)\n"
+              "       tumble check --keys [--tsv]   (every key: default, range, unit, what it is; --tsv: key,\n"
+              "                                     type, low, high, default, unit for scripts)\n"
               "  Validates PROFILE and prints the derived table (grains per species; per pair k,\n"
               "  gamma_n, restitution, contact time; dt, steps per rotation, memory) and every\n"
               "  stability warning. Exit 0 if it can run, 2 on bad input.\n"},

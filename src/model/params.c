@@ -185,18 +185,60 @@ static const char *did_you_mean(const char *section, const char *key, char *buf,
   return buf;
 }
 
+/* The shortest decimal that reads back as the same double (0.1, not 0.10000000000000001). */
+static void shortest(double v, char *buf, size_t n) {
+  char t[40];
+  buf[0] = 0;
+  for (int prec = 1; prec <= 17; prec++) { /* the shortest text of any precision that reads back */
+    snprintf(t, sizeof t, "%.*g", prec, v);
+    if (strtod(t, NULL) == v && (!buf[0] || strlen(t) < strlen(buf))) snprintf(buf, n, "%s", t);
+  }
+  if (!buf[0]) snprintf(buf, n, "%.17g", v);
+}
+
 void tb_params_list(FILE *out) {
   static const char *TN[] = {"number", "integer", "integer", "enum"};
   for (int i = 0; i < NKEYS; i++) {
     const key_def *k = &KEYS[i];
-    fprintf(out, "%s.%s\t%s\t%.17g\t%.17g\t", k->section, k->key, TN[k->type], k->lo, k->hi);
+    char lo[32], hi[32], def[32];
+    shortest(k->lo, lo, sizeof lo), shortest(k->hi, hi, sizeof hi), shortest(k->def, def, sizeof def);
+    fprintf(out, "%s.%s\t%s\t%s\t%s\t", k->section, k->key, TN[k->type], lo, hi);
     if (k->type == T_ENUM) {
       for (int j = 0; j < 4 && k->names[j]; j++)
         fprintf(out, "%s%s", j ? "|" : "", k->names[j]);
     } else {
-      fprintf(out, "%.17g", k->def);
+      fprintf(out, "%s", def);
     }
     fprintf(out, "\t%s\n", k->unit);
+  }
+}
+
+void tb_params_table(FILE *out) {
+  fprintf(out, "Every key of a profile ([section] key = value; --set section.key=value overrides "
+               "it). SI units.\n");
+  const char *section = "";
+  for (int i = 0; i < NKEYS; i++) {
+    const key_def *k = &KEYS[i];
+    if (strcmp(section, k->section) != 0) {
+      section = k->section;
+      fprintf(out, "\n[%s]\n  %-22s %-14s %-24s %-10s %s\n", section, "key", "default",
+              "allowed", "unit", "what it is");
+    }
+    char def[64], range[96], lo[32], hi[32];
+    if (k->type == T_ENUM) {
+      snprintf(def, sizeof def, "%s", k->names[(int)k->def]);
+      size_t o = 0;
+      range[0] = 0;
+      for (int j = 0; j < 4 && k->names[j]; j++)
+        o += (size_t)snprintf(range + o, sizeof range - o, "%s%s", j ? " | " : "", k->names[j]);
+    } else {
+      shortest(k->def, def, sizeof def), shortest(k->lo, lo, sizeof lo);
+      shortest(k->hi, hi, sizeof hi);
+      snprintf(range, sizeof range, "%s [%s, %s]", k->type == T_DOUBLE ? "number" : "integer", lo,
+               hi);
+    }
+    fprintf(out, "  %-22s %-14s %-24s %-10s %s\n", k->key, def, range, *k->unit ? k->unit : "-",
+            k->help);
   }
 }
 

@@ -120,6 +120,9 @@ void tb_params_write(const tb_params *p, FILE *out);
  * highest allowed value, default (or the enum's names separated by |), unit; tab-separated
  * (tumble check --keys; the table-driven bad-input test). */
 void tb_params_list(FILE *out);
+/* The same keys as a table for people: by section, a header, the default, the allowed values or
+ * range, the unit and what each key is (tumble check --keys). */
+void tb_params_table(FILE *out);
 /* Print where a key was set, for cross-key messages: "FILE:LINE" or "--set" or "default". */
 const char *tb_params_origin(const tb_profile *prof, const char *section, const char *key,
                              char *buf, size_t len);

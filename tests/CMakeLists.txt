@@ -31,6 +31,8 @@ add_test(NAME cli_bench COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench.sh $<TARGE
 add_test(NAME cli_export COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_export.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
 # tumble analyze on real outputs: refusals, the demo's alpha and D, JSON, figures, a live file.
+add_test(NAME cli_output_schema COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_schema.sh
+  $<TARGET_FILE:tumble> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_slurm.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
 add_test(NAME cli_ensemble COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_ensemble.sh $<TARGET_FILE:tumble>

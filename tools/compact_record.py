@@ -33,7 +33,7 @@ def main():
                     ds.attrs[k] = v
             for k, v in obj.attrs.items():
                 d[name].attrs[k] = v
-        for g in ("drum", "series", "profiles"):
+        for g in ("drum", "series", "profiles", "species"):
             if g in s:
                 d.require_group(g)
                 for k, v in s[g].attrs.items():
@@ -41,13 +41,22 @@ def main():
                 s[g].visititems(lambda n, o, g=g: copy(f"{g}/{n}", o))
         if "snapshots/position" in s and s["snapshots/position"].shape[0] > 0:
             g = d.create_group("snapshots")
+            g.attrs["units"] = "see each dataset"
+            g.attrs["description"] = ("the last snapshot's positions only (float32), the initial "
+                                      "positions and the species, for Fig. 9 and the drift")
             g.attrs["note"] = "the last snapshot's positions only (float32), for Fig. 9"
-            g.create_dataset("species", data=s["snapshots/species"][()], compression="gzip")
-            g.create_dataset("position", data=s["snapshots/position"][-1:].astype("f4"),
-                             compression="gzip")
-            g.create_dataset("time", data=s["snapshots/time"][-1:])
-            g.create_dataset("initial_position", data=s["snapshots/initial_position"][()].astype("f4"),
-                             compression="gzip")
+            kept = (("species", s["snapshots/species"][()]),
+                    ("position", s["snapshots/position"][-1:].astype("f4")),
+                    ("time", s["snapshots/time"][-1:]),
+                    ("initial_position", s["snapshots/initial_position"][()].astype("f4")))
+            for name, data in kept:
+                ds = g.create_dataset(name, data=data, compression="gzip" if data.size > 64 else None)
+                for k, v in s["snapshots/" + name].attrs.items():
+                    ds.attrs[k] = v
+                if name == "position":
+                    ds.attrs["description"] = "grain positions of the last snapshot only (float32)"
+                elif name == "initial_position":
+                    ds.attrs["description"] = "each grain's position at the run's start (float32)"
         d.attrs["record_of"] = a.src
         d.attrs["record_command"] = a.command
         if a.wall_s is not None:

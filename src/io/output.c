@@ -27,46 +27,46 @@ typedef struct series_def {
 } series_def;
 
 static const struct {
-  const char *name, *help;
+  const char *name, *unit, *help;
 } PROF[TB_OUT_NPROF] = {
-    {"small", "small grains per slice, one row per /series sample"},
-    {"large", "large grains per slice, one row per /series sample"},
-    {"surface_small", "small grains in the free surface's top layer (centre < r + d_S/2 below the "
+    {"small", "grains", "small grains per slice, one row per /series sample"},
+    {"large", "grains", "large grains per slice, one row per /series sample"},
+    {"surface_small", "grains", "small grains in the free surface's top layer (centre < r + d_S/2 below the "
                       "surface chord), per slice: what a camera sees of the surface"},
-    {"surface_large", "large grains in the free surface's top layer, per slice"},
-    {"wall_small", "small grains of the bed within d_S/2 of the cylinder, per slice: what a camera "
+    {"surface_large", "grains", "large grains in the free surface's top layer, per slice"},
+    {"wall_small", "grains", "small grains of the bed within d_S/2 of the cylinder, per slice: what a camera "
                    "sees through the wall"},
-    {"wall_large", "large grains of the bed within d_S/2 of the cylinder, per slice"},
-    {"shadow",
+    {"wall_large", "grains", "large grains of the bed within d_S/2 of the cylinder, per slice"},
+    {"shadow", "1",
      "fraction of the bed's projection perpendicular to the free surface covered by small "
      "grains, per slice (cells of d_S/4): Khan et al.'s back-lit projection"},
 };
 
 static const series_def SERIES[TB_OUT_NSERIES] = {
-    {"step", 1, 1, "", "steps done"},
+    {"step", 1, 1, "steps", "steps done"},
     {"time", 1, 0, "s", "simulated time"},
-    {"rotations", 1, 0, "", "drum rotations"},
+    {"rotations", 1, 0, "rotations", "drum rotations"},
     {"ke_trans", 1, 0, "J", "translational kinetic energy"},
     {"ke_rot", 1, 0, "J", "rotational kinetic energy"},
     {"angle_deg", 1, 0, "degree", "dynamic angle of the free surface, atan2(y_c, -z_c)"},
     {"com", 3, 0, "m", "bed centre of mass (x, y, z)"},
     {"surface_dist", 1, 0, "m", "distance of the free surface chord from the axis"},
-    {"fill_area", 1, 0, "", "bed segment area / drum cross-section"},
-    {"volume_fraction", 1, 0, "", "grain volume / drum volume"},
-    {"packing_fraction", 1, 0, "", "grain volume / bed segment volume"},
+    {"fill_area", 1, 0, "1", "bed segment area / drum cross-section"},
+    {"volume_fraction", 1, 0, "1", "grain volume / drum volume"},
+    {"packing_fraction", 1, 0, "1", "grain volume / bed segment volume"},
     {"depth", 2, 0, "m", "mean depth below the free surface (small, large)"},
-    {"segregation", 1, 0, "", "mean depth of small grains / mean depth of all grains"},
+    {"segregation", 1, 0, "1", "mean depth of small grains / mean depth of all grains"},
     {"mean_dx", 2, 0, "m", "<x - x0> of the tracked grains (small, large)"},
     {"msd", 2, 0, "m^2", "<(x - x0)^2> of the tracked grains (small, large)"},
-    {"inside", 1, 1, "", "grains whose centre is inside the drum"},
-    {"max_overlap", 1, 0, "", "largest overlap / mean pair diameter, last force evaluation"},
-    {"contacts", 1, 1, "", "grain-grain contacts"},
-    {"neighbor_builds", 1, 1, "", "neighbour-list builds so far"},
+    {"inside", 1, 1, "grains", "grains whose centre is inside the drum"},
+    {"max_overlap", 1, 0, "1", "largest overlap / mean pair diameter, last force evaluation"},
+    {"contacts", 1, 1, "contacts", "grain-grain contacts"},
+    {"neighbor_builds", 1, 1, "builds", "neighbour-list builds so far"},
     {"wait_s", 1, 0, "s", "integrator time spent waiting for a free snapshot buffer, so far"},
-    {"tracked_count", 2, 1, "", "tracked grains (small, large)"},
+    {"tracked_count", 2, 1, "grains", "tracked grains (small, large)"},
     {"omega_orbit", 1, 0, "rad/s",
      "mean over grains of (y v_z - z v_y) / (y^2 + z^2), about the axis"},
-    {"segregation_mixed", 1, 0, "",
+    {"segregation_mixed", 1, 0, "1",
      "segregation over the slices holding both species (each >= 10 % of the slice's grains)"},
 };
 
@@ -383,15 +383,18 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   hid_t d;
   tb_h5_put_array(gp, "edges", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 1, &ne, a->edges, &d);
   tb_h5_put_str(d, "unit", "m");
+  tb_h5_put_str(d, "description", "the slices' boundaries along the axis x (nslices + 1)");
   H5Dclose(d);
   for (int k = 0; k < a->nslices; k++)
     o->buf[k] = 0.5 * (a->edges[k] + a->edges[k + 1]);
   tb_h5_put_array(gp, "centers", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 1, &nsl, o->buf, &d);
   tb_h5_put_str(d, "unit", "m");
+  tb_h5_put_str(d, "description", "the slices' centres along the axis x");
   H5Dclose(d);
   for (int k = 0; k < TB_OUT_NPROF; k++) {
     o->prof[k] = make_growing(
         gp, PROF[k].name, k == TB_OUT_NPROF - 1 ? H5T_IEEE_F64LE : H5T_STD_I32LE, 2, &nsl, 64, 4);
+    tb_h5_put_str(o->prof[k], "unit", PROF[k].unit);
     tb_h5_put_str(o->prof[k], "description", PROF[k].help);
   }
   H5Gclose(gp);
@@ -402,21 +405,32 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   if (!ids) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
   for (hsize_t i = 0; i < nn; i++)
     ids[i] = (uint32_t)i;
-  tb_h5_put_array(gn, "id", H5T_STD_U32LE, H5T_STD_U32LE, 1, &nn, ids, NULL);
+  tb_h5_put_array(gn, "id", H5T_STD_U32LE, H5T_STD_U32LE, 1, &nn, ids, &d);
   free(ids);
-  tb_h5_put_array(gn, "species", H5T_STD_U8LE, H5T_STD_U8LE, 1, &nn, a->species, NULL);
+  tb_h5_put_str(d, "unit", "1");
+  tb_h5_put_str(d, "description", "grain id: row k of every snapshot dataset is grain k");
+  H5Dclose(d);
+  tb_h5_put_array(gn, "species", H5T_STD_U8LE, H5T_STD_U8LE, 1, &nn, a->species, &d);
+  tb_h5_put_str(d, "unit", "1");
+  tb_h5_put_str(d, "description", "species code of each grain: 0 small, 1 large (/species)");
+  H5Dclose(d);
   tb_h5_put_array(gn, "radius", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 1, &nn, a->rad, &d);
   tb_h5_put_str(d, "unit", "m");
+  tb_h5_put_str(d, "description", "radius of each grain");
   H5Dclose(d);
   for (size_t i = 0; i < o->n; i++)
     o->buf[3 * i] = a->x0[i], o->buf[3 * i + 1] = a->y0[i], o->buf[3 * i + 2] = a->z0[i];
   tb_h5_put_array(gn, "initial_position", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 2, n3, o->buf, &d);
   tb_h5_put_str(d, "unit", "m");
+  tb_h5_put_str(d, "description", "each grain's position at the run's start (x0, y0, z0)");
   H5Dclose(d);
   hsize_t one[1] = {1};
   o->snap_step = make_growing(gn, "step", H5T_STD_I64LE, 1, one, 256, 4);
   o->snap_time = make_growing(gn, "time", H5T_IEEE_F64LE, 1, one, 256, 4);
+  tb_h5_put_str(o->snap_step, "unit", "steps");
+  tb_h5_put_str(o->snap_step, "description", "the step of each snapshot");
   tb_h5_put_str(o->snap_time, "unit", "s");
+  tb_h5_put_str(o->snap_time, "description", "the simulated time of each snapshot");
   /* one chunk per snapshot (up to 65536 grains per chunk) */
   hsize_t inner[2] = {nn, 3};
   o->snap_pos = make_growing(gn, "position", H5T_IEEE_F64LE, 3, inner, 1, 3);
@@ -425,12 +439,48 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   tb_h5_put_str(o->snap_pos, "unit", "m");
   tb_h5_put_str(o->snap_vel, "unit", "m/s");
   tb_h5_put_str(o->snap_omega, "unit", "rad/s");
+  tb_h5_put_str(o->snap_pos, "description", "grain positions (snapshot, grain id, x y z)");
+  tb_h5_put_str(o->snap_vel, "description", "grain velocities (snapshot, grain id, x y z)");
+  tb_h5_put_str(o->snap_omega, "description", "grain angular velocities (snapshot, grain id, x y z)");
   H5Gclose(gn);
+  /* the species table: code (the snapshots' species), name, diameter, density, count */
+  {
+    hid_t gsp = H5Gcreate2(f, "species", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const uint8_t code[2] = {0, 1};
+    const double dia[2] = {s->p.d_small, s->p.d_large}, rho[2] = {s->p.density, s->p.density};
+    long long cnt[2] = {0, 0};
+    for (size_t i = 0; i < o->n; i++)
+      cnt[a->species[i] ? 1 : 0]++;
+    hsize_t two = 2;
+    tb_h5_put_array(gsp, "code", H5T_STD_U8LE, H5T_NATIVE_UINT8, 1, &two, code, &d);
+    tb_h5_put_str(d, "unit", "1");
+    tb_h5_put_str(d, "description", "species code as in /snapshots/species: 0 small, 1 large");
+    tb_h5_put_str(d, "names", "small, large");
+    H5Dclose(d);
+    tb_h5_put_array(gsp, "diameter", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &two, dia, &d);
+    tb_h5_put_str(d, "unit", "m");
+    tb_h5_put_str(d, "description", "nominal diameter of each species (grains.d_small, "
+                                    "grains.d_large; with grains.polydispersity each grain's own "
+                                    "is /snapshots/radius x 2)");
+    H5Dclose(d);
+    tb_h5_put_array(gsp, "density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &two, rho, &d);
+    tb_h5_put_str(d, "unit", "kg/m^3");
+    tb_h5_put_str(d, "description", "grain material density of each species");
+    H5Dclose(d);
+    tb_h5_put_array(gsp, "count", H5T_STD_I64LE, H5T_NATIVE_LLONG, 1, &two, cnt, &d);
+    tb_h5_put_str(d, "unit", "grains");
+    tb_h5_put_str(d, "description", "grains of each species in the run");
+    H5Dclose(d);
+    H5Gclose(gsp);
+  }
   hid_t gd = H5Gcreate2(f, "drum", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   tb_h5_put_num(gd, "radius", H5T_NATIVE_DOUBLE, 1, &s->radius);
   const double len = 2 * s->half_len;
   tb_h5_put_num(gd, "length", H5T_NATIVE_DOUBLE, 1, &len);
   tb_h5_put_num(gd, "omega", H5T_NATIVE_DOUBLE, 1, &s->omega);
+  tb_h5_put_str(gd, "units", "radius: m (inner radius of the cylinder); length: m (between the "
+                             "end plates, at x = +-length/2); omega: rad/s (about +x)");
+  tb_h5_put_str(gd, "description", "the drum's geometry and rotation");
   H5Gclose(gd);
   if (o->snap_pos < 0 || o->prof[1] < 0 || o->series[TB_OUT_NSERIES - 1] < 0)
     return h5fail(err, "creating the datasets", path);

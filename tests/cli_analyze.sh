@@ -51,6 +51,12 @@ if /usr/bin/python3 -c 'import matplotlib, h5py' 2>/dev/null; then
   [ "$n" -ge 8 ] || fail "only $n figures"
   for f in $(sed -n 's/^figure: //p' "$D/p.log"); do [ -s "$f" ] || fail "figure $f missing"; done
 fi
+# a one-rotation run analyses without --window: exit 0, its measurable numbers, and "not
+# measurable yet" (why) for what one rotation cannot give
+"$T" run "$SRC/profiles/demo.ini" --rotations 1 -o "$D/one.h5" --threads 1 2>/dev/null || fail "one-rotation run"
+"$T" analyze "$D/one.h5" > "$D/one.txt" 2>&1 || fail "a one-rotation run: $(tail -2 "$D/one.txt")"
+grep -q "^  D  " "$D/one.txt" && grep -q "kurtosis_a             not measurable yet: the window is" "$D/one.txt" ||
+  fail "a one-rotation run's analysis: $(head -12 "$D/one.txt")"
 # a live file: analyse while the run writes it
 "$T" run "$P" --rotations 40 -o "$D/live.h5" --threads 1 --set output.snapshot_interval=0 >/dev/null 2>&1 &
 pid=$!

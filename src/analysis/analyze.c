@@ -317,7 +317,7 @@ static int choose_window(const tb_run *r, const tb_analyze_opts *opts, int pulse
                         r->path, nt, r->rot[nt - 1]),
              -1;
     o->short_run = 1;
-    o->k_a = nt / 2;
+    o->k_a = nt / 2 < nt - 8 ? nt / 2 : nt - 8; /* at least 8 samples in the window */
     o->t_a = r->t[o->k_a];
   }
   const int nfit = nt - o->k_a;

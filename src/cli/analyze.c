@@ -155,6 +155,28 @@ static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q
                          "(fronts, or a drift the recentring misses)");
     return buf;
   }
+  /* the window's two ends each average one rotation inside it: under two rotations they overlap */
+  if ((strncmp(name, "fwhm_", 5) == 0 || strncmp(name, "kurtosis_", 9) == 0) &&
+      o->t_b - o->t_a < 2 * r->period) {
+    snprintf(buf, len,
+             "the window is %.2f rotations long: its ends' rotations overlap (two at least)",
+             (o->t_b - o->t_a) / r->period);
+    return buf;
+  }
+  if (strncmp(name, "drift_acf_", 10) == 0 && !isfinite(v)) {
+    snprintf(buf, len, "the lag is past half the window (%.0f rotations)",
+             (o->t_b - o->t_a) / r->period);
+    return buf;
+  }
+  if ((strcmp(name, "drift_memory") == 0 || strcmp(name, "drift_rms") == 0) && !isfinite(v)) {
+    const double rot = (o->t_b - o->t_a) / r->period;
+    if (strcmp(name, "drift_rms") == 0 || rot < 16)
+      snprintf(buf, len, "the window holds %.1f rotations: at least 8 needed (16 for a memory)",
+               rot);
+    else
+      snprintf(buf, len, "the autocorrelation stays above 1/e to half the window");
+    return buf;
+  }
   const int variance = fit_v || strcmp(name, "alpha_var") == 0;
   if (variance && isfinite(o->var_growth) && o->var_growth < 2) {
     snprintf(buf, len,

@@ -1,11 +1,15 @@
 # Tests are found by name: every tests/test_*.c is one executable and one ctest.
+# GOMP_SPINCOUNT=1000, as tumble sets for itself (main.c): libgomp's default spins 300 000 times at
+# each barrier, and a 2-thread test sharing its cores with other work (a long run beside the suite)
+# then crawls (test_hard: 18 s alone, past ctest's 600 s beside two runs). The bits do not depend on
+# the wait policy.
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 foreach(src ${TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE tumble_core)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;GOMP_SPINCOUNT=1000")
 endforeach()
 # The analytic single-contact cases have one to a few grains: a second thread only adds barrier
 # waits (and, on a loaded machine, spinning), so they run on one. The parallel paths are covered by
@@ -14,7 +18,7 @@ endforeach()
 # its steps-at-a-time biased run cheap on a loaded machine.
 set_tests_properties(test_impact test_energy test_sliding test_wall_carry test_laws test_mirror
   test_plates PROPERTIES
-  ENVIRONMENT "OMP_NUM_THREADS=1")
+  ENVIRONMENT "OMP_NUM_THREADS=1;GOMP_SPINCOUNT=1000")
 # Command-line tests (bad input, demo scene) run the built program through a shell script.
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
@@ -58,15 +62,15 @@ add_test(NAME test_determinism_poly COMMAND test_determinism grains.polydispersi
 # every law on 1, 2, 3 and 7 threads (the paper's: test_determinism; Hertz-Mindlin: _history)
 add_test(NAME test_determinism_spring COMMAND test_determinism contact.tangential=spring)
 add_test(NAME test_determinism_hertz COMMAND test_determinism contact.normal=hertz)
-set_tests_properties(test_determinism_spring test_determinism_hertz PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
-set_tests_properties(test_determinism_poly PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+set_tests_properties(test_determinism_spring test_determinism_hertz PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;GOMP_SPINCOUNT=1000")
+set_tests_properties(test_determinism_poly PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;GOMP_SPINCOUNT=1000")
 add_test(NAME test_mirror_history COMMAND test_mirror contact.normal=hertz contact.tangential=spring)
-set_tests_properties(test_mirror_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
-set_tests_properties(test_determinism_history test_restart_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+set_tests_properties(test_mirror_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;GOMP_SPINCOUNT=1000")
+set_tests_properties(test_determinism_history test_restart_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;GOMP_SPINCOUNT=1000")
 # The schedule for 1-64 threads on every shipped scene (their beds built, not run)
 target_compile_definitions(test_schedule PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_definitions(test_scene PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-set_tests_properties(test_schedule PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+set_tests_properties(test_schedule PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;GOMP_SPINCOUNT=1000")
 # The house's rules on the built objects: no call or include circle, layers call only downwards
 add_test(NAME layer_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/layer_check.py
   ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

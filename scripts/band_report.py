@@ -342,8 +342,9 @@ def draw_profiles(sets, p_at, path):
     ax.axhline(1.0, color="grey", lw=0.8, ls="--", label="uniform")
     ax.set_xlabel("x (d_S)")
     ax.set_ylabel("c(x) / mean c of the small grains")
-    ax.set_title(f"pulse-L60 at rotations {p_at - 5:g}–{p_at:g} (the paper's Fig. 6: nearly "
-                 "uniform, a drop at the plates)", fontsize=8)
+    ax.set_title(f"pulse-L60 at rotations {p_at - 5:g}–{p_at:g}" +
+                 (" (the paper's Fig. 6: nearly uniform, a drop at the plates)" if p_at == 150
+                  else ""), fontsize=8)
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

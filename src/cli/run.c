@@ -449,6 +449,7 @@ static int prepare(run_setup *r, tb_bed *bed, int argc, char **argv, tb_err *err
     if (tb_output_check_same_run(target, r->c.record ? "--record" : "-o", &r->prof.p,
                                  r->count[0] + r->count[1], err)) {
       tb_bed_free(bed);
+      tb_state_free(&r->st); /* the checkpoint read_bed loaded */
       return -1;
     }
   }

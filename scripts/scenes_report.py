@@ -37,8 +37,13 @@ usage: scenes_report.py --band results/scenes-L60/band.json [--analysis NAME=FIL
 import argparse
 import json
 import math
+import os
+import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from band_report import pool as pooled  # noqa: E402  (mean, SE, n, dof, Student's t interval)
 
 CLAIMS = [
     (1, "radial segregation in about 5 rotations"),
@@ -112,20 +117,6 @@ def msd_cell(s, when):
         verdict += " (one run)"
     return (f"MSD / its uniform limit {q(r)}, grown {q(g, 2, 100)} % over the 25 rotations "
             f"before; c plates/middle {q(plate)}: {verdict}")
-
-
-T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306}
-
-
-def pooled(vals):
-    v = np.array(vals, dtype=float)
-    n = len(v)
-    m = float(v.mean())
-    if n < 2:
-        return dict(mean=m, n=1, dof=0, se=math.nan)
-    se = float(v.std(ddof=1) / math.sqrt(n))
-    t = T975.get(n - 1, 2.3)
-    return dict(mean=m, se=se, n=n, dof=n - 1, lo=m - t * se, hi=m + t * se)
 
 
 def kurtosis_cell(files, ra=100.0, rb=225.0):

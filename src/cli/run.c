@@ -62,16 +62,6 @@ static int exists(const char *path) {
   return stat(path, &st) == 0;
 }
 
-static char *text_of_params(const tb_params *p) {
-  char *t = NULL;
-  size_t n = 0;
-  FILE *m = open_memstream(&t, &n);
-  if (!m) return NULL;
-  tb_params_write(p, m);
-  fclose(m);
-  return t;
-}
-
 static char *text_of_report(const tb_params *p, const tb_contact_model *model,
                             const size_t count[TB_NSPECIES]) {
   char *t = NULL;
@@ -236,7 +226,7 @@ static void print_plan(const run_setup *r, const tb_drive *d, double period) {
 static int create_output(const run_setup *r, const tb_sim *s, tb_insitu *ins, tb_output *out,
                          const char *profile_path, const char *bed_path, tb_err *err) {
   const tb_params *p = &r->prof.p;
-  char *ptext = text_of_params(p), *dtext = text_of_report(p, &s->model, r->count);
+  char *ptext = tb_params_text(p), *dtext = text_of_report(p, &s->model, r->count);
   tb_output_meta meta = {profile_path, ptext, dtext, omp_get_max_threads(), bed_path};
   const int rc = tb_output_create(out, r->out_path, s, &ins->an, &meta, err);
   free(ptext), free(dtext);

@@ -492,16 +492,6 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   return 0;
 }
 
-static char *params_text(const tb_params *p) {
-  char *t = NULL;
-  size_t n = 0;
-  FILE *m = open_memstream(&t, &n);
-  if (!m) return NULL;
-  tb_params_write(p, m);
-  fclose(m);
-  return t;
-}
-
 /* The first line where a and b differ, into line (without its comment). */
 static void first_difference(const char *a, const char *b, char *la, char *lb, size_t n) {
   const char *section = "";
@@ -549,7 +539,7 @@ int tb_output_check_same_run(const char *path, const char *what, const tb_params
   if (bad)
     return tb_err_add(err, TB_EXIT_INPUT, "%s %s: its profile attribute does not read (%s); "
                       "nothing was written", what, path, perr.msg), -1;
-  char *a = params_text(&theirs.p), *b = params_text(p);
+  char *a = tb_params_text(&theirs.p), *b = tb_params_text(p);
   int rc = 0;
   if (!a || !b) {
     tb_err_add(err, TB_EXIT_INPUT, "out of memory comparing %s with the checkpoint", path);

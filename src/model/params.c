@@ -196,6 +196,16 @@ static void shortest(double v, char *buf, size_t n) {
   if (!buf[0]) snprintf(buf, n, "%.17g", v);
 }
 
+char *tb_params_text(const tb_params *p) {
+  char *t = NULL;
+  size_t n = 0;
+  FILE *m = open_memstream(&t, &n);
+  if (!m) return NULL;
+  tb_params_write(p, m);
+  fclose(m);
+  return t;
+}
+
 void tb_params_list(FILE *out) {
   static const char *TN[] = {"number", "integer", "integer", "enum"};
   for (int i = 0; i < NKEYS; i++) {

@@ -28,8 +28,7 @@ pack)
   rm -rf "$B" && mkdir -p "$B/lib" "$B/home/.cache/tumble" "$B/profiles" "$B/bench"
   for level in x86-64-v4 x86-64-v3; do
     d="$B/build-$level"
-    cmake -S "$here" -B "$d" -DCMAKE_BUILD_TYPE=Release -DTUMBLE_NATIVE=OFF \
-      "-DCMAKE_C_FLAGS=-march=$level" > "$d.cmake.log"
+    cmake -S "$here" -B "$d" -DCMAKE_BUILD_TYPE=Release "-DTUMBLE_ARCH=$level" > "$d.cmake.log"
     cmake --build "$d" -j"$(nproc)" --target tumble > "$d.build.log"
     cp "$d/tumble" "$B/tumble-$level"
     rm -rf "$d"

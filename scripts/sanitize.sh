@@ -7,9 +7,9 @@
 #  3. cppcheck on src/ and tests/ (warning, performance, portability), no finding allowed;
 #  4. the libFuzzer targets, FUZZ_S seconds each (scripts/fuzz.sh);
 #  5. the other vector paths the host can run (baseline x86-64: omp simd and scalar; x86-64-v3:
-#     the AVX2 intrinsics, on an AVX-512 host) through the engine's tests, test_golden among
-#     them: the same stored checksums as the native build's, so a run continues bit for bit on
-#     another host.
+#     the AVX2 intrinsics, on an AVX-512 host; chosen by TUMBLE_ISA in the one build) through the
+#     engine's tests, test_golden among them: the same stored checksums as the best path's, so a
+#     run continues bit for bit on another host; and a -DTUMBLE_ARCH=native build's golden sums.
 # usage: scripts/sanitize.sh [FUZZ_S]   (0: no fuzzing; needs scripts/install-deps.sh --dev)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -75,19 +75,24 @@ if has 4 && [ "$FUZZ_S" -gt 0 ]; then
   bash scripts/fuzz.sh "$FUZZ_S"
 fi
 if has 5; then
-# every vector path this host can run beside the native one (every law's determinism tests too:
-# each path has its own kernels for the general laws): baseline x86-64 always, AVX2
-# (x86-64-v3) where the host has it and the native build is AVX-512
-paths="x86-64"
-grep -q avx512f /proc/cpuinfo && grep -q avx2 /proc/cpuinfo && paths="x86-64 x86-64-v3"
-for arch in $paths; do
-  echo "== 5. the $arch build through the engine's tests (the same stored checksums)"
-  cmake -S . -B "build-$arch" -DCMAKE_BUILD_TYPE=Release -DTUMBLE_NATIVE=OFF \
-    "-DCMAKE_C_FLAGS=-march=$arch" >/dev/null
-  cmake --build "build-$arch" -j"$J" >/dev/null
-  "build-$arch/tumble" info | grep "pair kernel"
-  ctest --test-dir "build-$arch" --output-on-failure --timeout 900 -j"$J" -R \
+# every vector path this host can run beside the best (every law's determinism tests too: each
+# path has its own kernels for the general laws), chosen at run time in the one default build
+# (engine/isa.h; test_golden itself runs every path once), and the one-path build of the
+# TUMBLE_ARCH option (-march=native) through the golden checksums
+[ -x build/tumble ] || { cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null; cmake --build build -j"$J" >/dev/null; }
+build/tumble info | grep "^vector paths"
+best=$(build/tumble info | sed -n 's/^vector path: \([^,]*\),.*/\1/p')
+for p in x86-64 x86-64-v3 x86-64-v4; do
+  [ "$p" = "$best" ] && continue
+  TUMBLE_ISA=$p build/tumble info >/dev/null 2>&1 || { echo "== 5. $p: not on this CPU"; continue; }
+  echo "== 5. vector path $p (TUMBLE_ISA) through the engine's tests (the same stored checksums)"
+  TUMBLE_ISA=$p ctest --test-dir build --output-on-failure --timeout 900 -j"$J" -R \
     'test_(golden|contact_parts|determinism|laws|impact|sliding|mirror$|schedule|scene|restart$|neighbor|sort|plates|drive)'
 done
+echo "== 5. the one-path build (-DTUMBLE_ARCH=native) through the golden checksums"
+cmake -S . -B build-native -DCMAKE_BUILD_TYPE=Release -DTUMBLE_ARCH=native >/dev/null
+cmake --build build-native -j"$J" --target test_golden tumble >/dev/null
+build-native/tumble info | grep "^vector path:"
+OMP_NUM_THREADS=2 GOMP_SPINCOUNT=1000 build-native/tests/test_golden | tail -1
 fi
 echo "sanitize.sh: all green in $(( $(date +%s) - t0 )) s"

@@ -56,6 +56,9 @@ add_test(NAME cli_hard COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_hard.sh $<TARGET_
 add_test(NAME cli_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_render.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_render PROPERTIES SKIP_RETURN_CODE 77)
+# The vector path chosen at run time: info names the CPU's best, TUMBLE_ISA each, refusals.
+add_test(NAME cli_isa COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_isa.sh $<TARGET_FILE:tumble>
+  ${CMAKE_SOURCE_DIR})
 # Damaged, foreign and other-version checkpoints refused (format version, checksum, values).
 add_test(NAME cli_checkpoint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_checkpoint.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})

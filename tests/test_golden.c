@@ -13,6 +13,8 @@
  * same bits (checked when the sums were stored, and by CI's portable build, scripts/test.sh).
  * A physics change moves them: the test fails unless the sums are stored anew, on purpose
  * (test_golden --print prints them in this file's format).
+ * The binary's other vector paths (engine/isa.h: x86-64, x86-64-v3, x86-64-v4, chosen at run time)
+ * that this CPU runs go through every law too, on 2 threads: the same sums as the path in use.
  * TUMBLE_GOLDEN_SKIP=1 skips the comparison (a build with other flags, e.g. the sanitizers). */
 #include <omp.h>
 #include <stdint.h>
@@ -23,6 +25,7 @@
 #include "beds.h"
 #include "check.h"
 #include "tumble/model/params.h"
+#include "tumble/engine/isa.h"
 #include "tumble/engine/sim.h"
 
 static const struct {
@@ -127,6 +130,9 @@ int main(int argc, char **argv) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   const int print = argc > 1 && strcmp(argv[1], "--print") == 0;
   const char *skip = getenv("TUMBLE_GOLDEN_SKIP");
+  uint64_t first[NLAWS];
+  const char *path0 = tb_isa_name();
+  printf("vector path %s (%s)\n", path0, tb_isa_what());
   for (int law = 0; law < NLAWS; law++) {
     uint64_t h1 = 0;
     for (int t = 1; t <= 3; t++) {
@@ -146,6 +152,7 @@ int main(int argc, char **argv) {
       CHECK(h == h1, "%s: the prefetch of the force lines changes the bits (0x%016llx, without "
             "0x%016llx)", LAWS[law].name, (unsigned long long)h, (unsigned long long)h1);
     }
+    first[law] = h1;
     if (print)
       printf("    {\"%s\", \"%s\", \"%s\", 0x%016llxULL},\n", LAWS[law].name, LAWS[law].normal,
              LAWS[law].tangential, (unsigned long long)h1);
@@ -156,6 +163,39 @@ int main(int argc, char **argv) {
             "%s: checksum 0x%016llx, stored 0x%016llx: the bits changed (a physics or an order "
             "change; store the new sums with test_golden --print only if that was the intent)",
             LAWS[law].name, (unsigned long long)h1, (unsigned long long)LAWS[law].sum);
+  }
+  /* the other paths this CPU runs: the same bits as the one in use */
+  const char *names[TB_ISA_MAX];
+  int runs[TB_ISA_MAX];
+  const int np = tb_isa_paths(names, runs);
+  int others = 0;
+  for (int k = 0; k < np; k++) {
+    if (strcmp(names[k], path0) == 0) continue;
+    if (!runs[k]) {
+      printf("vector path %s: not on this CPU, not tested here\n", names[k]);
+      continue;
+    }
+    tb_err err;
+    tb_err_clear(&err);
+    CHECK(tb_isa_select(names[k], &err) == 0, "selecting %s: %s", names[k], err.msg);
+    CHECK(strcmp(tb_isa_name(), names[k]) == 0, "selected %s, in use %s", names[k], tb_isa_name());
+    others++;
+    for (int law = 0; law < NLAWS; law++) {
+      size_t contacts = 0;
+      const uint64_t h = run(law, 2, 0, &contacts);
+      printf("%-14s 2 threads, vector path %s: checksum 0x%016llxULL\n", LAWS[law].name,
+             names[k], (unsigned long long)h);
+      CHECK(h == first[law], "%s: path %s gives 0x%016llx, path %s 0x%016llx", LAWS[law].name,
+            names[k], (unsigned long long)h, path0, (unsigned long long)first[law]);
+    }
+  }
+  if (np > 1) {
+    tb_err err;
+    tb_err_clear(&err);
+    CHECK(tb_isa_select(path0, &err) == 0, "back to %s: %s", path0, err.msg);
+    CHECK(tb_isa_select("x86-64-v9", &err) == -1 && err.code == TB_EXIT_INPUT,
+          "an unknown path is refused");
+    printf("%d other vector path%s checked against %s\n", others, others == 1 ? "" : "s", path0);
   }
   TEST_DONE();
 }

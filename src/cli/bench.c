@@ -13,6 +13,7 @@
 
 #include "cli.h"
 #include "tumble/io/bed.h"
+#include "tumble/engine/isa.h"
 #include "tumble/engine/scene.h"
 #include "tumble/engine/sim.h"
 #include "tumble/io/checkpoint.h"
@@ -299,6 +300,8 @@ static void print_header(const bench_opts *o, const tb_sim *s, const tb_params *
       "L3 %ld KiB\n",
       topo->cpu_model, topo->packages, topo->cores, topo->pus, topo->numa_nodes, topo->l2_kib,
       topo->l3_kib);
+  printf("# vector path: %s, %s (TUMBLE_ISA chooses; tumble info lists them)\n", tb_isa_name(),
+         tb_isa_what());
   printf("%7s %12s %12s %12s %12s %6s %8s %8s %8s %8s %8s %6s %6s %6s\n", "threads", "Mps/s med",
          "min", "max", "per core", "eff%", "forces", "walls", "neigh", "sort", "integ", "nb/g",
          "ct/g", "B/g");
@@ -335,10 +338,11 @@ static void json_header(FILE *js, const bench_opts *o, const tb_sim *s, const tb
           "{\n  \"profile\": \"%s\", \"grains\": %zu, \"steps\": %ld, \"repeat\": %d, "
           "\"dt\": %.6g, \"skin\": %.6g, \"settle_rotations\": %.3g, \"date\": \"%s\",\n"
           "  \"machine\": {\"cpu\": \"%s\", \"packages\": %d, \"cores\": %d, \"pus\": %d, "
-          "\"numa\": %d, \"l2_kib\": %ld, \"l3_kib\": %ld},\n  \"bytes_per_grain\": %.1f,\n",
+          "\"numa\": %d, \"l2_kib\": %ld, \"l3_kib\": %ld},\n  \"bytes_per_grain\": %.1f, "
+          "\"vector_path\": \"%s\",\n",
           o->profile, s->g.n, o->steps, o->repeat, s->dt, p->skin, o->settle, when, topo->cpu_model,
           topo->packages, topo->cores, topo->pus, topo->numa_nodes, topo->l2_kib, topo->l3_kib,
-          bpg);
+          bpg, tb_isa_name());
   /* the settled bed's blocks, for the scaling model (bench/scaling_model.py): each block's listed
    * pairs, the grains it sweeps, and the work the partition balances (tb_sim_block_work) */
   const tb_cells *c = &s->cells;

@@ -40,7 +40,9 @@ static void usage(FILE *out) {
       "             [--settle R] [--bind cores|none] [--write-lammps FILE]\n"
       "  tumble version\n"
       "exit codes: 0 ok, 2 bad input (nothing run or written), 3 a run-time guard stopped the "
-      "run\n",
+      "run\n"
+      "environment: TUMBLE_ISA=x86-64|x86-64-v3|x86-64-v4 chooses the engine's vector path (the\n"
+      "  best this CPU runs by default; tumble info says which; the bits are the same on each)\n",
       TUMBLE_VERSION);
 }
 

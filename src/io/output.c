@@ -6,6 +6,7 @@
 #define _DEFAULT_SOURCE /* gethostname */
 #include "tumble/io/output.h"
 #include "tumble/io/checkpoint.h"
+#include "tumble/engine/isa.h"
 #include "tumble/io/h5.h"
 #include "tumble/sys/consts.h"
 #include "tumble/sys/fault.h"
@@ -350,6 +351,7 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
 #endif
   );
   tb_h5_put_num(f, "threads", H5T_NATIVE_INT, 1, &meta->threads);
+  tb_h5_put_str(f, "vector_path", tb_isa_name()); /* engine/isa.h: speed only, the same bits */
   char topo[512];
   topology_text(topo, sizeof topo);
   tb_h5_put_str(f, "topology", topo);

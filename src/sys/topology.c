@@ -87,15 +87,6 @@ void tb_build_print(FILE *out) {
           maj, min, rel, H5_VERS_MAJOR, H5_VERS_MINOR, H5_VERS_RELEASE, hv >> 16, (hv >> 8) & 0xff,
           hv & 0xff, HWLOC_API_VERSION >> 16, (HWLOC_API_VERSION >> 8) & 0xff,
           HWLOC_API_VERSION & 0xff);
-  fprintf(out, "build: pair kernel %s\n",
-#if defined(__AVX512F__)
-          "AVX-512 intrinsics for every law (8 doubles per vector; the list build too)"
-#elif defined(__AVX2__)
-          "AVX2 intrinsics for every law (4 doubles per vector; the list build too)"
-#else
-          "portable (omp simd and scalar: whatever the target's vector unit gives)"
-#endif
-  );
   fprintf(out, "build: the same bits on every path (no FMA contraction; tests/test_golden.c)\n");
 }
 

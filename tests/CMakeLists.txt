@@ -79,6 +79,8 @@ set_tests_properties(test_determinism_history test_restart_history PROPERTIES EN
 target_compile_definitions(test_schedule PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_definitions(test_scene PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_tests_properties(test_schedule PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;GOMP_SPINCOUNT=1000")
+# The repository keeps only the figures its pages embed (results/README.md; skipped outside git)
+add_test(NAME docs_figures COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/docs_figures.py)
 # The house's rules on the built objects: no call or include circle, layers call only downwards
 add_test(NAME layer_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/layer_check.py
   ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

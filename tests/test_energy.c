@@ -94,7 +94,7 @@ static int run_energy(double steps_per_contact, long want_collisions, energy_res
     free(where);
     return -1;
   }
-  const double hl = s.half_len;
+  const double hl = s.drum.hl;
   uint64_t seed = 12345;
   for (int c = 0; c < nchain; c++) {
     const double r = s.model.radius[sp[c]], m = s.model.mass[sp[c]];

@@ -46,11 +46,11 @@ static void check_incline(int mode) {
     return;
   }
   const double r = s.model.radius[TB_SMALL], m = s.model.mass[TB_SMALL], g = prof.p.gravity;
-  const double R = s.radius, Rc = R - r, mu = prof.p.mu, phi0 = 0.25;
+  const double R = s.drum.R, Rc = R - r, mu = prof.p.mu, phi0 = 0.25;
   const tb_pair_law *wl = &s.model.wall[TB_SMALL];
   const double rho = Rc + m * g * cos(phi0) / wl->k; /* static overlap */
   tb_sim_set_grain(&s, 0, TB_SMALL, 0, rho * sin(phi0), -rho * cos(phi0), 0, 0, 0);
-  s.g.wx[0] = s.omega * R / r;
+  s.g.wx[0] = s.drum.omega * R / r;
   if (tb_sim_start(&s, &err)) {
     CHECK(0, "incline %s: start: %s", tang_name[mode], err.msg);
     tb_sim_free(&s);
@@ -161,7 +161,7 @@ static void fast_impact(int onto_large, double v, double guard, impact_out *o) {
     tb_sim_set_grain(&s, 1, TB_LARGE, rl, 0, 0, 0, 0, 0);
     o->e_law = s.model.pair[TB_SMALL][TB_LARGE].restitution;
   } else {
-    tb_sim_set_grain(&s, 0, TB_SMALL, 0, s.radius - rs - gap0, 0, 0, v, 0);
+    tb_sim_set_grain(&s, 0, TB_SMALL, 0, s.drum.R - rs - gap0, 0, 0, v, 0);
     o->e_law = s.model.wall[TB_SMALL].restitution;
   }
   if (tb_sim_start(&s, &err)) {
@@ -190,8 +190,8 @@ static void fast_impact(int onto_large, double v, double guard, impact_out *o) {
       vrel_out = s.g.vx[is] - s.g.vx[il];
     } else {
       const double rho = hypot(s.g.y[0], s.g.z[0]);
-      if (rho >= s.radius) o->through = 1;
-      if (o->peak > 0 && rho < s.radius - rs) o->separated = 1;
+      if (rho >= s.drum.R) o->through = 1;
+      if (o->peak > 0 && rho < s.drum.R - rs) o->separated = 1;
       vrel_out = s.g.vy[0];
     }
     if (o->separated) break;
@@ -270,7 +270,7 @@ static void check_frictionless(void) {
   for (size_t i = 0; i < s->g.n; i++)
     wmax = fmax(wmax, fabs(s->g.wx[i]) + fabs(s->g.wy[i]) + fabs(s->g.wz[i]));
   tb_bed_state b;
-  tb_measure_bed(&s->g, s->radius, s->half_len, &b);
+  tb_measure_bed(&s->g, &s->drum, &b);
   printf("mu = 0: %zu grains after 1 s (half a rotation): largest spin %g rad/s; centre of mass "
          "y = %.3g d; surface angle %.2f deg; %zu inside\n",
          s->g.n, wmax, b.com[1] / d, b.angle_deg, b.inside);
@@ -312,10 +312,10 @@ static void check_no_creep(int mode, double spc, double lo_d, double bound_d) {
     x0[3 * id] = s->g.x[i], x0[3 * id + 1] = s->g.y[i], x0[3 * id + 2] = s->g.z[i];
   }
   tb_bed_state b0, b1;
-  tb_measure_bed(&s->g, s->radius, s->half_len, &b0);
+  tb_measure_bed(&s->g, &s->drum, &b0);
   const long nrest = (long)ceil(100000 * spc / 30.0); /* 8.3 s: 1e5 steps at the default dt */
   if (tb_sim_run(s, nrest, &err)) CHECK(0, "rest %s: run stopped: %s", tang_name[mode], err.msg);
-  tb_measure_bed(&s->g, s->radius, s->half_len, &b1);
+  tb_measure_bed(&s->g, &s->drum, &b1);
   double dmax = 0, d2 = 0;
   for (size_t i = 0; i < n; i++) {
     const uint32_t id = s->g.id[i];

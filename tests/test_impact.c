@@ -39,13 +39,13 @@ static void measure(const tb_sim *s, int kind, double *gap, double *approach) {
     *gap = (g->x[b] - g->x[a]) - g->rad[a] - g->rad[b];
     *approach = g->vx[a] - g->vx[b];
   } else if (kind == CYLINDER) { /* moving radially outward along +y */
-    *gap = s->radius - g->rad[a] - g->y[a];
+    *gap = s->drum.R - g->rad[a] - g->y[a];
     *approach = g->vy[a];
   } else if (kind == PLATE_PLUS) {
-    *gap = s->half_len - g->rad[a] - g->x[a];
+    *gap = s->drum.hl - g->rad[a] - g->x[a];
     *approach = g->vx[a];
   } else {
-    *gap = g->x[a] - g->rad[a] + s->half_len;
+    *gap = g->x[a] - g->rad[a] + s->drum.hl;
     *approach = -g->vx[a];
   }
 }
@@ -98,11 +98,11 @@ static int run_impact(int kind, int a, int b, double e, double dt, double phase,
     tb_sim_set_grain(&s, 0, a, -ra - 0.5 * gap0, 0, 0, 0.5 * v, 0, 0);
     tb_sim_set_grain(&s, 1, b, rb + 0.5 * gap0, 0, 0, -0.5 * v, 0, 0);
   } else if (kind == CYLINDER) {
-    tb_sim_set_grain(&s, 0, a, 0, s.radius - ra - gap0, 0, 0, v, 0);
+    tb_sim_set_grain(&s, 0, a, 0, s.drum.R - ra - gap0, 0, 0, v, 0);
   } else if (kind == PLATE_PLUS) {
-    tb_sim_set_grain(&s, 0, a, s.half_len - ra - gap0, 0, 0, v, 0, 0);
+    tb_sim_set_grain(&s, 0, a, s.drum.hl - ra - gap0, 0, 0, v, 0, 0);
   } else {
-    tb_sim_set_grain(&s, 0, a, -s.half_len + ra + gap0, 0, 0, -v, 0, 0);
+    tb_sim_set_grain(&s, 0, a, -s.drum.hl + ra + gap0, 0, 0, -v, 0, 0);
   }
   int rc = -1;
   if (tb_sim_start(&s, &err)) goto done;

@@ -65,7 +65,7 @@ static int impact(const tb_params *base, int pair, double vn, double vt, result 
     tb_sim_set_grain(&s, 0, 0, -r - 0.5 * gap, 0, 0, 0.5 * vn, 0, 0);
     tb_sim_set_grain(&s, 1, 0, r + 0.5 * gap, 0, 0, -0.5 * vn, 0, 0);
   } else {
-    tb_sim_set_grain(&s, 0, 0, s.half_len - r - gap, 0, 0, vn, vt, 0);
+    tb_sim_set_grain(&s, 0, 0, s.drum.hl - r - gap, 0, 0, vn, vt, 0);
   }
   int rc = -1;
   if (tb_sim_start(&s, &err)) goto done;
@@ -81,7 +81,7 @@ static int impact(const tb_params *base, int pair, double vn, double vt, result 
       delta = 2 * r - (s.g.x[b] - s.g.x[a]);
       f = fabs(s.g.fx[a]);
     } else {
-      delta = s.g.x[0] + r - s.half_len;
+      delta = s.g.x[0] + r - s.drum.hl;
       f = fabs(s.g.fx[0]);
     }
     if (delta > 0) in_overlap++, touched = 1;

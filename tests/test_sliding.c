@@ -58,7 +58,7 @@ static int run_slide(int mode, double v0, double mu, slide *out) {
   const double r = s.model.radius[TB_SMALL], m = s.model.mass[TB_SMALL], g = prof.p.gravity;
   /* resting at the static overlap m g / k: no normal oscillation, N = m g from the start */
   const double z0 =
-      -s.radius + r - (law->kh > 0 ? pow(m * g / law->kh, 2.0 / 3.0) : m * g / law->k);
+      -s.drum.R + r - (law->kh > 0 ? pow(m * g / law->kh, 2.0 / 3.0) : m * g / law->k);
   tb_sim_set_grain(&s, 0, TB_SMALL, -0.12, 0, z0, v0, 0, 0);
   int rc = -1;
   if (tb_sim_start(&s, &err)) goto done;

@@ -32,7 +32,7 @@ static int carry_init(carry_sim *c, double mu) {
     return -1;
   }
   c->r = c->s.model.radius[TB_SMALL], c->m = c->s.model.mass[TB_SMALL];
-  c->omega = c->s.omega, c->R = c->s.radius;
+  c->omega = c->s.drum.omega, c->R = c->s.drum.R;
   const double z0 = -c->R + c->r - c->m * prof.p.gravity / c->s.model.wall[TB_SMALL].k;
   tb_sim_set_grain(&c->s, 0, TB_SMALL, 0, 0, z0, 0, 0, 0);
   if (tb_sim_start(&c->s, &err)) {

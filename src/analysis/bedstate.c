@@ -8,7 +8,7 @@
 #include <math.h>
 #include <string.h>
 
-void tb_measure_bed(const tb_grains *g, double radius, double half_len, tb_bed_state *out) {
+void tb_measure_bed(const tb_grains *g, const tb_drum *d, tb_bed_state *out) {
   memset(out, 0, sizeof *out);
   double mt = 0, cx = 0, cy = 0, cz = 0, ket = 0, ker = 0, vmax = 0, orb = 0;
   size_t inside = 0;
@@ -22,7 +22,7 @@ void tb_measure_bed(const tb_grains *g, double radius, double half_len, tb_bed_s
     mt += m, cx += m * g->x[i], cy += m * g->y[i], cz += m * g->z[i];
     const double r2 = g->y[i] * g->y[i] + g->z[i] * g->z[i];
     if (r2 > 0) orb += (g->y[i] * g->vz[i] - g->z[i] * g->vy[i]) / r2;
-    if (r2 <= radius * radius && fabs(g->x[i]) <= half_len) inside++;
+    if (tb_drum_inside(d, g->x[i], r2)) inside++;
   }
   out->ke_trans = ket;
   out->ke_rot = ker;

@@ -19,15 +19,14 @@ int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err) {
   const tb_grains *g = &s->g;
   const size_t n = g->n;
   a->n = n;
-  a->radius = s->radius;
-  a->half_len = s->half_len;
+  a->drum = s->drum;
   a->period = s->p.rotation_rate > 0 ? 1.0 / s->p.rotation_rate : 1.0;
   const double w = s->p.d_small;
-  a->nslices = (int)ceil(2 * s->half_len / w - 1e-9);
+  a->nslices = (int)ceil(2 * s->drum.hl / w - 1e-9);
   if (a->nslices < 1) a->nslices = 1;
   a->d_small = w;
   a->shadow_nx = 4 * a->nslices;
-  a->shadow_nt = (int)ceil(2 * s->radius / (0.25 * w));
+  a->shadow_nt = (int)ceil(2 * s->drum.R / (0.25 * w));
   int ok = (a->edges = malloc((size_t)(a->nslices + 1) * sizeof(double))) != NULL;
   ok &= (a->species = malloc(n)) != NULL && (a->tracked = malloc(n)) != NULL;
   double **f[] = {&a->rad, &a->inv_mass, &a->inv_inertia, &a->x0, &a->y0, &a->z0, &a->x, &a->y,
@@ -40,8 +39,8 @@ int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err) {
     return -1;
   }
   for (int k = 0; k <= a->nslices; k++) {
-    const double e = -s->half_len + k * w;
-    a->edges[k] = k == a->nslices || e > s->half_len ? s->half_len : e;
+    const double e = -s->drum.hl + k * w;
+    a->edges[k] = k == a->nslices || e > s->drum.hl ? s->drum.hl : e;
   }
   for (size_t i = 0; i < n; i++) {
     const uint32_t id = g->id[i];
@@ -105,7 +104,7 @@ void tb_sample_free(tb_sample *q) {
 static void shadow_mark(const tb_analysis *a, uint8_t *grid, double x, double t, double r,
                         uint8_t bits) {
   const double c = 0.25 * a->d_small;
-  const double u = (x + a->half_len) / c - 0.5, v = (t + a->radius) / c - 0.5, rr = r / c;
+  const double u = (x + a->drum.hl) / c - 0.5, v = (t + a->drum.R) / c - 0.5, rr = r / c;
   int i0 = (int)ceil(u - rr), i1 = (int)floor(u + rr), j0 = (int)ceil(v - rr),
       j1 = (int)floor(v + rr);
   if (i0 < 0) i0 = 0;
@@ -146,7 +145,7 @@ static double segment_angle(double d, double R) {
 
 void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *out) {
   tb_bed_state bed;
-  tb_measure_bed(&a->view, a->radius, a->half_len, &bed);
+  tb_measure_bed(&a->view, &a->drum, &bed);
   out->step = q->step;
   out->time = q->time;
   out->rotations = q->time / a->period;
@@ -161,7 +160,7 @@ void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *
   out->wait_s = q->wait_s;
   out->tracked[0] = (long)a->ntracked[0], out->tracked[1] = (long)a->ntracked[1];
   /* free surface */
-  const double R = a->radius, L = 2 * a->half_len;
+  const double R = a->drum.R, L = 2 * a->drum.hl;
   const double dc = hypot(bed.com[1], bed.com[2]);
   const double th = segment_angle(dc, R);
   const double seg_area = 0.5 * R * R * (th - sin(th));
@@ -187,7 +186,7 @@ void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *
     const double dep = a->y[id] * ny + a->z[id] * nz - out->surface_dist;
     depth[sp] += dep;
     cnt[sp]++;
-    long k = (long)floor((a->x[id] + a->half_len) / w);
+    long k = (long)floor((a->x[id] + a->drum.hl) / w);
     if (k < 0) k = 0;
     if (k >= a->nslices) k = a->nslices - 1;
     out->count[sp][k]++;

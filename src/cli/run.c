@@ -272,7 +272,7 @@ static void progress_line(const tb_drive_progress *pr, void *ctx) {
   char eta[32];
   fmt_hms((double)(pr->total - s->step) / sps, eta, sizeof eta);
   tb_bed_state bed;
-  tb_measure_bed(&s->g, s->radius, s->half_len, &bed);
+  tb_measure_bed(&s->g, &s->drum, &bed);
   fprintf(stderr,
           "%srotation %.2f/%.2f  %.0f steps/s  %.3g particle-steps/s  ETA %s  "
           "overlap %.2f%%  KE %.3g J%s",
@@ -349,7 +349,7 @@ static void print_summary(const run_setup *r, const tb_sim *s, const tb_insitu *
                           const tb_output *out, int analysis, double period,
                           const tb_drive_summary *sum) {
   tb_bed_state bed;
-  tb_measure_bed(&s->g, s->radius, s->half_len, &bed);
+  tb_measure_bed(&s->g, &s->drum, &bed);
   const double el = sum->wall_s;
   const double steps_done = (double)(s->step - sum->step_start);
   fprintf(stdout,

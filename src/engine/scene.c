@@ -1,5 +1,6 @@
 /* Scene builder (see scene.h). */
 #include "tumble/engine/scene.h"
+#include "tumble/engine/drum.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -147,7 +148,8 @@ static int build_mixture(placer *pl, tb_err *err) {
   placer probe = {&pp, pl->m, NULL, {0, 0}};
   if (build(&probe, err)) return -1;
   const size_t want_s = probe.count[TB_SMALL], want_l = probe.count[TB_LARGE];
-  const double R = p->drum_radius, hl = 0.5 * p->drum_length, dS = p->d_small, dL = p->d_large;
+  const tb_drum drum = tb_drum_of(p);
+  const double R = drum.R, hl = drum.hl, dS = p->d_small, dL = p->d_large;
   int q = (int)floor(dL / dS + 1e-9);
   if (q < 1) q = 1;
   const int nl = layer_count(-hl, hl, dL, dL);
@@ -237,7 +239,7 @@ static int capped_region(placer *pl, int s, double a, double b, int from_b, int 
 
 static int build(placer *pl, tb_err *err) {
   const tb_params *p = pl->p;
-  const double hl = 0.5 * p->drum_length;
+  const double hl = tb_drum_of(p).hl;
   if (p->scene_kind == TB_SCENE_MIXTURE) return build_mixture(pl, err);
   if (p->scene_kind == TB_SCENE_MONO)
     return capped_region(pl, p->mono_species, -hl, hl, 0,

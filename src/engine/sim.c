@@ -29,10 +29,7 @@ int tb_sim_init_custom(tb_sim *s, const tb_params *p, size_t n, const int presen
   s->p = *p;
   tb_contact_model_init(&s->model, p, present);
   s->dt = s->model.dt;
-  s->omega = 2.0 * TB_PI * p->rotation_rate;
-  s->omega_plates = p->plates == TB_PLATES_FIXED ? 0.0 : s->omega;
-  s->half_len = 0.5 * p->drum_length;
-  s->radius = p->drum_radius;
+  s->drum = tb_drum_of(p);
   s->gz = -p->gravity;
   if (n == 0) {
     tb_err_add(err, TB_EXIT_INPUT, "the scene holds no grain (check scene.fill_height)");
@@ -48,7 +45,7 @@ int tb_sim_init_custom(tb_sim *s, const tb_params *p, size_t n, const int presen
   for (int sp = 0; sp < TB_NSPECIES; sp++)
     if (present[sp] && s->model.radius[sp] > rmax) rmax = s->model.radius[sp];
   rmax *= 1.0 + s->model.poly; /* the largest grain of a polydisperse scene */
-  if (tb_cells_init(&s->cells, s->half_len, s->radius, 2 * rmax + p->skin, n, err)) return -1;
+  if (tb_cells_init(&s->cells, s->drum.hl, s->drum.R, 2 * rmax + p->skin, n, err)) return -1;
   /* the tangential spring keeps its displacement (3 doubles) per listed pair */
   if (tb_nlist_init(&s->nl, n, p->skin, p->max_neighbors, s->model.history ? 3 : 0, err)) return -1;
   s->block_width = 1; /* one cell layer per block: the half list only reaches forward (forces.c) */
@@ -333,10 +330,7 @@ static int overlap_guard(tb_sim *s, double wall_ratio, uint32_t wall_id, tb_err 
 
 /* The kernels' data for a region (the step being evaluated is s->step). */
 static void kernels_of(const tb_sim *s, tb_walls *w, tb_sweep *k, tb_pairs *pk) {
-  *w = (tb_walls){.R = s->radius,
-                  .hl = s->half_len,
-                  .omega = s->omega,
-                  .omega_plates = s->omega_plates,
+  *w = (tb_walls){.drum = s->drum,
                   .dt = s->dt,
                   .step = s->step,
                   .wall = s->model.wall,
@@ -346,8 +340,7 @@ static void kernels_of(const tb_sim *s, tb_walls *w, tb_sweep *k, tb_pairs *pk) 
                   .history = s->model.history};
   *k = (tb_sweep){.dt = s->dt,
                   .gz = s->gz,
-                  .R = s->radius,
-                  .hl = s->half_len,
+                  .drum = s->drum,
                   .poly = s->model.poly > 0,
                   .walls = w};
   for (int sp = 0; sp < TB_NSPECIES; sp++) {

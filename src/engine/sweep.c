@@ -48,7 +48,7 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
     return;
   }
   const int fused = mode == TB_SWEEP_FUSED;
-  const double R = s->R, R2 = R * R, hl = s->hl;
+  const tb_drum drum = s->drum;
   double md2 = acc->md2, md2b = acc->md2b, wall_worst = acc->wall_ratio;
   size_t bad = acc->bad, wall_i = acc->wall_i;
   double *restrict x = g->x, *restrict y = g->y, *restrict z = g->z;
@@ -91,9 +91,9 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
       /* NaN fails every comparison, so test for "inside" rather than "outside" */
       const double rho2 = yi * yi + zi * zi, ri = poly ? grad[i] : sp[i] ? r1 : r0;
       /* & and |, not && and ||: no branch in the loop, so that it vectorises without masks */
-      const int inside = (rho2 <= R2) & (xi <= hl) & (xi >= -hl) & (ox1 == ox1) & (oy1 == oy1) &
+      const int inside = tb_drum_inside(&drum, xi, rho2) & (ox1 == ox1) & (oy1 == oy1) &
                          (oz1 == oz1) & (ux1 == ux1) & (uy1 == uy1) & (uz1 == uz1);
-      const int wall = (rho2 > (R - ri) * (R - ri)) | (xi + ri > hl) | (xi - ri < -hl);
+      const int wall = tb_drum_near(&drum, xi, rho2, ri);
       fo[k] = (unsigned char)((inside ? 0 : 1) | (wall ? 2 : 0));
     }
     tb_grains_mirror(g, c0, c0 + (size_t)n); /* the pair pass's copies of what just moved */

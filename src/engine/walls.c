@@ -35,27 +35,21 @@ static inline void wall_contact(const tb_walls *w, const tb_pair_law *law, doubl
 }
 
 double tb_walls_grain(const tb_walls *w, tb_grains *g, size_t i) {
-  const double R = w->R, hl = w->hl, om = w->omega, op = w->omega_plates;
   const double ri = g->rad[i], x = g->x[i], y = g->y[i], z = g->z[i];
   const int sp = g->species[i], h = w->history;
   double f[3] = {0, 0, 0}, t[3] = {0, 0, 0}, dmax = 0;
-  const double rho2 = y * y + z * z;
-  if (rho2 > (R - ri) * (R - ri)) { /* the cylinder */
-    const double rho = sqrt(rho2), delta = rho + ri - R;
-    if (delta > 0 && rho > 0) {
-      const double ny = -y / rho, nz = -z / rho, sc = R / rho;
-      wall_contact(w, &w->wall[sp], 0, ny, nz, delta, 0, -om * z * sc, om * y * sc, g, i,
-                   h ? g->hcx : NULL, g->hcy, g->hcz, g->hcs, f, t);
-      dmax = delta;
-    }
+  tb_drum_contact c;
+  if (tb_drum_cylinder(&w->drum, y, z, ri, &c)) { /* the cylinder */
+    wall_contact(w, &w->wall[sp], c.nx, c.ny, c.nz, c.delta, c.vx, c.vy, c.vz, g, i,
+                 h ? g->hcx : NULL, g->hcy, g->hcz, g->hcs, f, t);
+    dmax = c.delta;
   }
-  /* the plates (a grain is shorter than the drum: it touches one at most), normal -side x */
+  /* the plates (a grain is shorter than the drum: it touches one at most) */
   for (int side = 1; side >= -1; side -= 2) {
-    const double delta = side > 0 ? x + ri - hl : -hl - (x - ri);
-    if (!(delta > 0)) continue;
-    wall_contact(w, &w->plate[sp], -side, 0, 0, delta, 0, -op * z, op * y, g, i, h ? g->hpx : NULL,
-                 g->hpy, g->hpz, g->hps, f, t);
-    dmax = delta > dmax ? delta : dmax;
+    if (!tb_drum_plate(&w->drum, side, x, y, z, ri, &c)) continue;
+    wall_contact(w, &w->plate[sp], c.nx, c.ny, c.nz, c.delta, c.vx, c.vy, c.vz, g, i,
+                 h ? g->hpx : NULL, g->hpy, g->hpz, g->hps, f, t);
+    dmax = c.delta > dmax ? c.delta : dmax;
   }
   g->fx[i] += f[0], g->fy[i] += f[1], g->fz[i] += f[2];
   g->tx[i] += ri * t[0], g->ty[i] += ri * t[1], g->tz[i] += ri * t[2];

@@ -364,7 +364,7 @@ int tb_bed_write_lammps(const tb_bed *b, const tb_sim *s, const char *path, tb_e
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "w");
   if (!f) return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot create", tmp), -1;
-  const double R = s->radius, hl = s->half_len, pad = 0.01;
+  const double R = s->drum.R, hl = s->drum.hl, pad = 0.01;
   fprintf(f, "tumble bed: %zu grains, t = %.17g s (source: %s)\n\n%zu atoms\n2 atom types\n\n",
           b->n, b->time, b->kind, b->n);
   fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms # sphere\n\n",
@@ -412,7 +412,7 @@ int tb_bed_write_lammps(const tb_bed *b, const tb_sim *s, const char *path, tb_e
           "variable mu equal %.17g\nvariable dt equal %.17g\nvariable skin equal %.17g\n"
           "variable omega equal %.17g\nvariable radius equal %.17g\nvariable halflen equal %.17g\n"
           "variable gravity equal %.17g\n",
-          s->p.mu, s->dt, s->p.skin, s->omega, s->radius, s->half_len, s->p.gravity);
+          s->p.mu, s->dt, s->p.skin, s->drum.omega, s->drum.R, s->drum.hl, s->p.gravity);
   /* Hertz-Mindlin (bench/in.drum-hm.lmp): pair_style granular hertz/material E e nu with damping
    * tsuji (e given, its coefficient from Tsuji's fit), tangential mindlin NULL x_gammat mu, whose
    * tangential damping is x_gammat times the normal one: tumble's gth / ch = sqrt(8 G* / (2 E*)) */

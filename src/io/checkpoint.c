@@ -312,11 +312,13 @@ static hid_t open_state(const char *path, tb_err *err) {
 }
 
 /* Values a state can hold: ids a permutation of 0..n-1, known species, finite arrays, positive
- * radii and masses, every centre inside the drum (radius > 0; radius 0 skips it), a step and a
- * build count >= 0. */
-static int validate_state(const tb_grains *g, double radius, double half_len, const char *path,
-                          long long step, long long builds, tb_err *err) {
+ * radii and masses, every centre inside the drum (d; NULL skips it), a step and a build count
+ * >= 0. */
+static int validate_state(const tb_grains *g, const tb_drum *d, const char *path, long long step,
+                          long long builds, tb_err *err) {
   const size_t n = g->n;
+  /* where the grains were at the last list build: inside, within a skin of 1 % of the radius */
+  const tb_drum wide = d ? (tb_drum){.R = 1.01 * d->R, .hl = d->hl + 0.01 * d->R} : (tb_drum){0};
   if (step < 0 || builds < 0)
     return tb_err_add(err, TB_EXIT_INPUT, "%s: damaged state: step %lld, %lld list builds", path,
                       step, builds),
@@ -337,12 +339,12 @@ static int validate_state(const tb_grains *g, double radius, double half_len, co
 #undef FIN
     else if (!(g->rad[i] > 0 && g->inv_mass[i] > 0 && g->inv_inertia[i] > 0)) bad =
         "a radius, mass or inertia that is not positive";
-    else if (radius > 0 && (hypot(g->y[i], g->z[i]) > radius || fabs(g->x[i]) > half_len)) bad =
+    else if (d && !tb_drum_inside(d, g->x[i], g->y[i] * g->y[i] + g->z[i] * g->z[i])) bad =
         "its centre outside the drum";
     /* where it was at the last list build: inside too, within a skin (the list is rebuilt from
      * these; found by tests/fuzz/fuzz_state) */
-    else if (radius > 0 && (hypot(g->yb[i], g->zb[i]) > radius + 0.01 * radius ||
-                            fabs(g->xb[i]) > half_len + 0.01 * radius)) bad =
+    else if (d && !tb_drum_inside(&wide, g->xb[i], g->yb[i] * g->yb[i] + g->zb[i] * g->zb[i]))
+      bad =
         "its position at the last list build outside the drum";
     if (bad) {
       tb_err_add(err, TB_EXIT_INPUT,
@@ -444,7 +446,7 @@ int tb_state_load(tb_state *st, const char *path, tb_err *err) {
     rc = read_grains(f, path, &st->g, st, err);
   }
   H5Fclose(f);
-  if (!rc) rc = validate_state(&st->g, 0, 0, path, st->step, st->builds, err);
+  if (!rc) rc = validate_state(&st->g, NULL, path, st->step, st->builds, err);
   if (rc) tb_state_free(st);
   return rc ? -1 : 0;
 }
@@ -576,7 +578,7 @@ static int continue_from(tb_sim *s, const tb_state *st, const char *path, tb_err
                       "%s: holds no contact history, but its profile has the tangential spring",
                       path),
            -1;
-  if (validate_state(g, s->radius, s->half_len, path, st->step, st->builds, err)) return -1;
+  if (validate_state(g, &s->drum, path, st->step, st->builds, err)) return -1;
   s->max_overlap_ratio = st->max_overlap_ratio;
   s->run_max_overlap = st->run_max_overlap;
   s->max_overlap_id[0] = st->max_overlap_id[0], s->max_overlap_id[1] = st->max_overlap_id[1];

@@ -315,8 +315,7 @@ static void set_paths(tb_output *o, const char *path, const tb_sim *s, const tb_
   strncat(o->xmf_path, ".xmf", sizeof o->xmf_path - strlen(o->xmf_path) - 1);
   o->n = s->g.n;
   o->nslices = a->nslices;
-  o->radius = s->radius;
-  o->half_len = s->half_len;
+  o->drum = s->drum;
 }
 
 static int alloc_scratch(tb_output *o, tb_err *err) {
@@ -476,10 +475,10 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
     H5Gclose(gsp);
   }
   hid_t gd = H5Gcreate2(f, "drum", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  tb_h5_put_num(gd, "radius", H5T_NATIVE_DOUBLE, 1, &s->radius);
-  const double len = 2 * s->half_len;
+  tb_h5_put_num(gd, "radius", H5T_NATIVE_DOUBLE, 1, &s->drum.R);
+  const double len = 2 * s->drum.hl;
   tb_h5_put_num(gd, "length", H5T_NATIVE_DOUBLE, 1, &len);
-  tb_h5_put_num(gd, "omega", H5T_NATIVE_DOUBLE, 1, &s->omega);
+  tb_h5_put_num(gd, "omega", H5T_NATIVE_DOUBLE, 1, &s->drum.omega);
   tb_h5_put_str(gd, "units", "radius: m (inner radius of the cylinder); length: m (between the "
                              "end plates, at x = +-length/2); omega: rad/s (about +x)");
   tb_h5_put_str(gd, "description", "the drum's geometry and rotation");
@@ -764,28 +763,24 @@ static void write_drum_xdmf(const tb_output *o) {
   FILE *f = fopen(tmp, "w");
   if (!f) return;
   enum { NC = 64 }; /* points per end circle */
+  double xyz[3 * 2 * NC];
+  unsigned seg[2 * (2 * NC + 4)];
+  const size_t ns = tb_drum_outline(&o->drum, NC, xyz, seg);
   fprintf(f,
           "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
           "  <Grid Name=\"drum\" GridType=\"Uniform\">\n"
           "   <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"%d\">\n"
           "    <DataItem Dimensions=\"%d 2\" NumberType=\"Int\" Format=\"XML\">\n",
-          2 * NC + 4, 2 * NC + 4);
-  for (int e = 0; e < 2; e++)
-    for (int k = 0; k < NC; k++)
-      fprintf(f, "%d %d%c", e * NC + k, e * NC + (k + 1) % NC, k % 8 == 7 ? '\n' : ' ');
-  for (int k = 0; k < 4; k++)
-    fprintf(f, "%d %d%c", k * NC / 4, NC + k * NC / 4, k == 3 ? '\n' : ' ');
+          (int)ns, (int)ns);
+  for (size_t k = 0; k < ns; k++)
+    fprintf(f, "%u %u%c", seg[2 * k], seg[2 * k + 1], k % 8 == 7 || k + 1 == ns ? '\n' : ' ');
   fprintf(
       f,
       "    </DataItem>\n   </Topology>\n   <Geometry GeometryType=\"XYZ\">\n"
       "    <DataItem Dimensions=\"%d 3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">\n",
       2 * NC);
-  for (int e = 0; e < 2; e++)
-    for (int k = 0; k < NC; k++) {
-      const double a = 2 * TB_PI * k / NC;
-      fprintf(f, "%.6g %.6g %.6g\n", e ? o->half_len : -o->half_len, o->radius * cos(a),
-              o->radius * sin(a));
-    }
+  for (int k = 0; k < 2 * NC; k++)
+    fprintf(f, "%.6g %.6g %.6g\n", xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]);
   fprintf(f,
           "    </DataItem>\n   </Geometry>\n"
           "   <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"

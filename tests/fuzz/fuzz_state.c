@@ -139,7 +139,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (tb_state_read(&sim, path, &err) == 0) {
       /* accepted: every grain finite and inside the drum */
       for (size_t i = 0; i < sim.g.n; i++)
-        if (!isfinite(sim.g.x[i]) || !(hypot(sim.g.y[i], sim.g.z[i]) <= sim.radius)) abort();
+        if (!isfinite(sim.g.x[i]) || !(hypot(sim.g.y[i], sim.g.z[i]) <= sim.drum.R)) abort();
     }
   }
   unlink(path);

@@ -5,6 +5,7 @@
 
 #include <stddef.h>
 
+#include "tumble/engine/drum.h"
 #include "tumble/engine/grains.h"
 
 typedef struct tb_bed_state {
@@ -16,6 +17,7 @@ typedef struct tb_bed_state {
   size_t inside;           /* grains whose centre is inside the drum */
 } tb_bed_state;
 
-void tb_measure_bed(const tb_grains *g, double radius, double half_len, tb_bed_state *out);
+/* inside: tb_drum_inside (engine/drum.h) */
+void tb_measure_bed(const tb_grains *g, const tb_drum *d, tb_bed_state *out);
 
 #endif

@@ -17,7 +17,8 @@
 
 typedef struct tb_analysis {
   size_t n;
-  double radius, half_len, period; /* m, m, s per rotation */
+  tb_drum drum;  /* the walls (engine/drum.h) */
+  double period; /* s per rotation */
   int nslices;
   double *edges; /* nslices + 1, m: slice k is [edges[k], edges[k+1]) */
   /* constant per id */

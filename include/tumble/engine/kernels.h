@@ -11,6 +11,7 @@
 
 #include "tumble/contact/laws.h"
 #include "tumble/engine/cells.h"
+#include "tumble/engine/drum.h"
 #include "tumble/engine/grains.h"
 #include "tumble/engine/neighbor.h"
 
@@ -45,8 +46,7 @@ enum {
 
 /* ---- walls (walls.c) ---- */
 typedef struct tb_walls {
-  double R, hl;                    /* m: the cylinder's radius, the plates at x = +-hl */
-  double omega, omega_plates;      /* rad/s about +x: the cylinder's, the plates' */
+  tb_drum drum;                    /* the walls' geometry and rotation (drum.h) */
   double dt;                       /* s (the spring's increment) */
   long step;                       /* the step being evaluated (history stamps) */
   const tb_pair_law *wall, *plate; /* per species: the cylinder's law, the plates' */
@@ -64,7 +64,7 @@ void tb_walls_zero_range(const tb_walls *w, tb_grains *g, size_t i0, size_t i1,
 /* ---- the sweep (sweep.c) ---- */
 typedef struct tb_sweep {
   double dt, gz; /* s, m/s^2 (gravity along z, negative) */
-  double R, hl;  /* the drum (guards and which grains touch a wall) */
+  tb_drum drum;  /* guards (inside) and which grains may touch a wall (near) */
   double inv_mass[TB_NSPECIES], inv_inertia[TB_NSPECIES], radius[TB_NSPECIES]; /* by species */
   int poly; /* 1: each grain's own 1/m, 1/I, R (polydisperse scenes) */
   const tb_walls *walls;

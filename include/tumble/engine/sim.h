@@ -19,6 +19,7 @@
 #include <stdint.h>
 
 #include "tumble/engine/cells.h"
+#include "tumble/engine/drum.h"
 #include "tumble/engine/kernels.h"
 #include "tumble/engine/schedule.h"
 #include "tumble/contact/laws.h"
@@ -50,10 +51,8 @@ typedef struct tb_sim {
   tb_cells cells;
   tb_nlist nl;
   double dt;           /* s */
-  double omega;        /* rad/s, drum rotation about +x */
-  double omega_plates; /* rad/s, the end plates' rotation (omega, or 0 with drum.plates = fixed) */
-  double half_len;     /* m, end plates at x = +-half_len */
-  double radius;       /* m, drum radius */
+  tb_drum drum;        /* the walls: radius, plates at +-hl, the cylinder's and the plates'
+                          rotation (omega_plates 0 with drum.plates = fixed): engine/drum.h */
   double gz;           /* m/s^2, gravity along z (negative) */
   long step;           /* steps done; time = step * dt */
   int block_width;     /* cell layers along x per color block */

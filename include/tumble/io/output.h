@@ -33,7 +33,7 @@ typedef struct tb_output {
   double *buf;        /* 3 n scratch */
   double *snap_times; /* s, per snapshot (for the XDMF file) */
   size_t snap_cap;
-  double radius, half_len; /* m, for the drum outline in the XDMF file */
+  tb_drum drum; /* for the drum outline in the XDMF file */
 } tb_output;
 
 typedef struct tb_output_meta {

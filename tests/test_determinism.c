@@ -99,7 +99,7 @@ int main(int argc, char **argv) {
   CHECK(builds >= 5, "only %ld neighbour builds", builds);
   const char *names[NF] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"};
   /* 7 threads (unpinned only): ranges of one or two layers, so the ordering of the boundary blocks
-   * (forces.c) is exercised between every pair of neighbouring threads */
+   * (pairs.c) is exercised between every pair of neighbouring threads */
   const int threads[] = {1, 2, 3, 7};
   for (int bind = TB_BIND_NONE; bind <= TB_BIND_CORES + 1; bind++) /* last: 2 threads, chunks */
     for (int t = 0; t < 4; t++) {

@@ -4,7 +4,7 @@
  *    contact time t_c = 2.8683 (m*^2 / (R* E*^2 v))^(1/5), peak overlap
  *    d_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5), peak force 4/3 E* sqrt(R*) d_max^(3/2)
  *    (Johnson, Contact Mechanics, 1985, section 11.4); and damped (e = 0.9): the rebound is the set
- * e (the damping c of contact.c is solved for it) and the time with a force equals the table's.
+ * e (the damping c of laws.c is solved for it) and the time with a force equals the table's.
  * 2. Oblique impacts on an end plate (a flat wall), after Chung & Ooi's (Granular Matter 13, 2011)
  *    tests 6-7: a sphere without spin, normal speed v_n, tangential v_t; e_t is the ratio of the
  *    contact point's tangential velocity after and before.

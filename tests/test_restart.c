@@ -1,4 +1,4 @@
-/* Checkpoint and restart (state.c): 2N steps straight against N steps, checkpoint, a fresh
+/* Checkpoint and restart (checkpoint.c): 2N steps straight against N steps, checkpoint, a fresh
  * simulation restored from the file, N steps. Every grain array must agree bit for bit, in the
  * same order, and the neighbour list must have been rebuilt in both halves (so the restore of the
  * list is exercised). Also: the profile stored in the file reads back identical, the write leaves

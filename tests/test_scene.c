@@ -426,7 +426,7 @@ static void test_poly(void) {
  * row included); the pulse's bounds; no overlap (all pairs) and every grain inside; only the named
  * ingredient differs from pulse-L60.ini; and the bed's grain volume against the shipped scene's,
  * which sets the fill after compaction at the same packing (the shipped one compacts to 27.4 %:
- * the fill itself is measured by bench/fill_check.sh). */
+ * the fill itself is measured by bench/fill_check.py). */
 static void test_candidate(const char *name, const char *ref, size_t n_small, size_t n_large,
                            double pulse_length, double vol_lo, double vol_hi, int plates) {
   char path[1024];

@@ -4,7 +4,7 @@
  * Solving d(th) = |com_yz| gives th, the chord's distance a = R cos(th/2) from the axis and the
  * segment area R^2 (th - sin th)/2. A grain's depth below the surface is r_yz . n - a, with n the
  * unit vector from the axis to the centre of mass. The dynamic angle is atan2(y_c, -z_c) from
- * tb_measure_bed (measure.c). */
+ * tb_measure_bed (bedstate.c). */
 #include "tumble/analysis/sample.h"
 
 #include <math.h>

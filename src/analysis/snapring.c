@@ -1,4 +1,4 @@
-/* Ring of grain snapshots between the integrator and the analysis thread (see snapshot.h). */
+/* Ring of grain snapshots between the integrator and the analysis thread (see snapring.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "tumble/analysis/snapring.h"
 

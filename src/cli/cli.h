@@ -14,7 +14,7 @@ typedef struct cli {
   int threads;
   const char *out;
   int force;
-  int bind;            /* tb_bind_mode (tumble/topology.h): --bind cores|none, default none */
+  int bind;            /* tb_bind_mode (tumble/sys/topology.h): --bind cores|none, default none */
   const char *restart; /* checkpoint to continue from (tumble run --restart) */
   const char *from;    /* bed to start a new run from (tumble run --from; bed.h) */
   const char *record;  /* a compact record of the checkpoint's run: restart into a new output */
@@ -27,11 +27,11 @@ int tb_cli_load_profile(const cli *c, tb_profile *prof, tb_err *err);
 int tb_cli_fail(const tb_err *err, const char *cmd);
 int tb_cmd_check(int argc, char **argv);
 int tb_cmd_run(int argc, char **argv);
-int tb_cmd_info(int argc, char **argv);  /* cli_info.c */
-int tb_cmd_bench(int argc, char **argv); /* cli_bench.c */
-int tb_cmd_export(int argc, char **argv); /* cli_export.c */
-int tb_cmd_analyze(int argc, char **argv); /* cli_analyze.c */
-int tb_cmd_ensemble(int argc, char **argv); /* cli_ensemble.c */
+int tb_cmd_info(int argc, char **argv);  /* cli/info.c */
+int tb_cmd_bench(int argc, char **argv); /* cli/bench.c */
+int tb_cmd_export(int argc, char **argv); /* cli/export.c */
+int tb_cmd_analyze(int argc, char **argv); /* cli/analyze.c */
+int tb_cmd_ensemble(int argc, char **argv); /* cli/ensemble.c */
 
 /* A watchdog over reading an input file: if it takes longer than seconds, print why and exit 2.
  * libhdf5 1.10 can loop forever on some damaged files (found by tests/fuzz/fuzz_bed: a corrupt

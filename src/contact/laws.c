@@ -6,7 +6,7 @@
 
 #include "tumble/sys/consts.h"
 
-/* u'' of the dimensionless damped Hertz impact (see contact.h) */
+/* u'' of the dimensionless damped Hertz impact (see laws.h) */
 static double hertz_acc(double u, double v, double c) {
   if (u <= 0.0) return 0.0;
   const double q = sqrt(sqrt(u));
@@ -57,7 +57,7 @@ double tb_hertz_damping_for(double e) {
   return 0.5 * (lo + hi);
 }
 
-/* The general laws' coefficients of one pair (contact.h): Hertz with the damping c that keeps e
+/* The general laws' coefficients of one pair (laws.h): Hertz with the damping c that keeps e
  * (its contact time and peak overlap at the impact speed v), the tangential spring. Grains and
  * walls are one material: E* = E / (2 (1 - nu^2)), G* = G / (2 (2 - nu)), G = E / (2 (1 + nu)). */
 static void derive_general(tb_pair_law *law, const tb_params *p, double c, double v) {

@@ -110,11 +110,11 @@ int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err) {
   memset(g, 0, sizeof *g);
   g->cap = cap;
   int ok = 1;
-  /* + 8: the pair loop (forces.c) loads 8 consecutive entries from any grain's index */
+  /* + 8: the pair loop (pairs.c) loads 8 consecutive entries from any grain's index */
 #define ALLOC(f) ok &= (g->f = buffer(g, (cap + 8) * sizeof(double))) != NULL;
   TB_GRAINS_DOUBLE_FIELDS(ALLOC)
 #undef ALLOC
-  ok &= (g->species = buffer(g, cap + 8)) != NULL; /* +8: forces.c reads bytes as 32-bit words */
+  ok &= (g->species = buffer(g, cap + 8)) != NULL; /* +8: pairs.c reads bytes as 32-bit words */
   ok &= (g->xr = buffer(g, (cap + 8) * 4 * sizeof(double))) != NULL;
   ok &= (g->pq = buffer(g, (cap + 8) * 8 * sizeof(double))) != NULL;
   ok &= (g->id = buffer(g, cap * sizeof(uint32_t))) != NULL;

@@ -48,7 +48,7 @@ int tb_sim_init_custom(tb_sim *s, const tb_params *p, size_t n, const int presen
   if (tb_cells_init(&s->cells, s->drum.hl, s->drum.R, 2 * rmax + p->skin, n, err)) return -1;
   /* the tangential spring keeps its displacement (3 doubles) per listed pair */
   if (tb_nlist_init(&s->nl, n, p->skin, p->max_neighbors, s->model.history ? 3 : 0, err)) return -1;
-  s->block_width = 1; /* one cell layer per block: the half list only reaches forward (forces.c) */
+  s->block_width = 1; /* one cell layer per block: the half list only reaches forward (pairs.c) */
   s->nblocks = (s->cells.n[0] + s->block_width - 1) / s->block_width;
   s->blocks = calloc((size_t)s->nblocks, sizeof *s->blocks);
   if (!s->blocks) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
@@ -102,7 +102,7 @@ static int check_poly(const tb_sim *s, tb_err *err) {
 }
 
 int tb_sim_start(tb_sim *s, tb_err *err) {
-  /* the integrator takes 1/m, 1/I and R from the species (integrate.c): every grain must agree */
+  /* the integrator takes 1/m, 1/I and R from the species (sweep.c): every grain must agree */
   if (s->model.poly > 0 && check_poly(s, err)) return -1;
   for (size_t i = 0; i < s->g.n && !(s->model.poly > 0); i++) {
     const int sp = s->g.species[i];
@@ -158,7 +158,7 @@ void tb_sim_free(tb_sim *s) {
 }
 
 /* Work of block b for the thread partition: its listed pairs, plus the grains it integrates in
- * a pass (forces.c: odd block o integrates layers o and o + 1, block 0 layer 0, other even blocks
+ * a pass (pairs.c: odd block o integrates layers o and o + 1, block 0 layer 0, other even blocks
  * none), weighted by their measured costs (1 thread, pulse-L60: 7.2 ns per listed pair, 9.7 ns
  * per integrated grain, so 3 : 4). Fixed between list builds, so each thread keeps its part of
  * the drum from step to step. */

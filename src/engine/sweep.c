@@ -8,7 +8,7 @@
  * sweep (tb_integrate_range, TB_SWEEP_FUSED), with the same operations in the same order as the two
  * separate kicks, so the result is the same bit for bit; the same sweep zeroes the forces and adds
  * the wall forces (walls need only the grain's own new position and predicted velocities). The
- * pair pass (forces.c) calls it on each cell layer as soon as that layer's forces are final, so a
+ * pair pass (pairs.c) calls it on each cell layer as soon as that layer's forces are final, so a
  * step reads and writes each layer's arrays while they are still in cache.
  * The sweep also checks every grain in release builds: a NaN or a centre outside the drum stops
  * the run with the grain, the step and what to change. */

@@ -1,4 +1,4 @@
-/* Checkpoints: the complete dynamic state in one HDF5 file (see state.h). Bit-identical restart
+/* Checkpoints: the complete dynamic state in one HDF5 file (see checkpoint.h). Bit-identical restart
  * needs the same grain order, the same neighbour list and the forces of the last evaluation (the
  * first half-kick uses them): every grain array is saved in its current order, with xb, yb, zb
  * (positions at the last list build), and on reading the list is rebuilt from those positions:

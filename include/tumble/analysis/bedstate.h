@@ -11,7 +11,7 @@
 typedef struct tb_bed_state {
   double ke_trans, ke_rot; /* J */
   double com[3];           /* m, centre of mass */
-  double angle_deg;        /* free-surface angle to the horizontal, degrees (see measure.c) */
+  double angle_deg;        /* free-surface angle to the horizontal, degrees (see bedstate.c) */
   double max_speed;        /* m/s */
   double omega_orbit;      /* rad/s, mean over grains of (y v_z - z v_y) / (y^2 + z^2) */
   size_t inside;           /* grains whose centre is inside the drum */

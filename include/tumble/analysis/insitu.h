@@ -1,5 +1,5 @@
-/* The in-situ pipeline: a ring of snapshots (snapshot.h) drained by one analysis thread that
- * measures each sample (analysis.h) and appends it, and each grain snapshot, to the output
+/* The in-situ pipeline: a ring of snapshots (snapring.h) drained by one analysis thread that
+ * measures each sample (sample.h) and appends it, and each grain snapshot, to the output
  * (output.h), flushing after each. The integrator's only cost is the copy into the ring. */
 #ifndef TUMBLE_INSITU_H
 #define TUMBLE_INSITU_H

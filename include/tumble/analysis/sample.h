@@ -1,6 +1,6 @@
 /* In-situ measurements of SPEC §3 from one snapshot: concentration profiles of each species in
  * slices of width d_small along x, <x> and <x^2> = (1/N) sum (x_i - x_i0)^2 of the tracked grains
- * per species, the free surface (from the bed's centre of mass, see analysis.c), the small grains'
+ * per species, the free surface (from the bed's centre of mass, see sample.c), the small grains'
  * depth below it (radial segregation), the filling and packing fractions, the dynamic angle
  * (tb_measure_bed) and the kinetic energy. Everything per grain is kept by permanent id, since the
  * integrator re-sorts the grains. */
@@ -38,7 +38,7 @@ typedef struct tb_sample {
   long step;
   double time, rotations;      /* s, drum rotations */
   double ke_trans, ke_rot;     /* J */
-  double angle_deg;            /* free-surface angle (measure.c) */
+  double angle_deg;            /* free-surface angle (bedstate.c) */
   double omega_orbit;          /* rad/s, grains' mean orbital angular velocity about the axis */
   double com[3];               /* m, bed centre of mass */
   double surface_dist;         /* m, distance from the axis to the free surface line */
@@ -60,7 +60,7 @@ typedef struct tb_sample {
   int32_t *count[TB_NSPECIES]; /* nslices each, grains per slice */
   /* what a camera outside the drum sees, per slice (tb_sample_alloc owns these):
    *   surface: grains in the free surface's top layer, centre less than r_i + d_S/2 below the
-   *            surface chord (the chord of analysis.c);
+   *            surface chord (the chord of sample.c);
    *   wall:    grains of the bed (centre below the chord) whose surface is within d_S/2 of the
    *            cylinder, seen through a transparent wall;
    *   shadow:  the fraction of the bed's projection perpendicular to the free surface (x along the

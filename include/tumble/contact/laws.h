@@ -37,7 +37,7 @@ typedef struct tb_pair_law {
   double contact_time; /* s, pi / (omega0 sqrt(1 - zeta^2)) */
   double stiff_ratio;  /* gamma_t dt / m_t: explicit damping is unstable above 2 */
   int present;         /* this pair type can occur in the scene */
-  /* the general laws (contact.normal = hertz, contact.tangential = spring): forces.c's general
+  /* the general laws (contact.normal = hertz, contact.tangential = spring): pairs.c's general
    * kernel evaluates F_n = (k + kh sqrt(d)) d - (gamma_n + ch d^(1/4)) v_n, so the linear law has
    * kh = ch = 0 and Hertz k = gamma_n = 0; the spring's k_t = kt + kth sqrt(d) and its damping
    * gamma_t = gts + gth d^(1/4) likewise */

@@ -4,7 +4,7 @@
  * counting sort (O(n + cells), deterministic), which also yields each cell's slice of the grain
  * arrays. The rank orders the cells by layer along the drum axis (x) first, then in Morton (Z)
  * order of (y, z) inside the layer: each layer is one contiguous slice of the grain arrays (the
- * colored force loop works on layers, forces.c) and neighbours stay close in memory. */
+ * colored force loop works on layers, pairs.c) and neighbours stay close in memory. */
 #ifndef TUMBLE_CELLS_H
 #define TUMBLE_CELLS_H
 

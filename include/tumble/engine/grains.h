@@ -49,7 +49,7 @@ typedef struct tb_grains {
 } tb_grains;
 
 /* Every double array of tb_grains, in one list so that alloc, free, permute and the checkpoint
- * (state.c) cannot miss one. */
+ * (checkpoint.c) cannot miss one. */
 #define TB_GRAINS_DOUBLE_FIELDS(X)                                                                 \
   X(x)                                                                                             \
   X(y)                                                                                             \

@@ -1,5 +1,5 @@
 /* tumble analyze end to end on synthetic files written in tumble's own output layout (the
- * datasets and the profile attribute that tb_run_read reads), each with a known answer:
+ * datasets and the profile attribute that tb_record_read reads), each with a known answer:
  *   gauss     a Gaussian pulse spreading normally in L = 420 d_S, counts with Poisson noise, MSD
  *             2 D t: D, beta = 1, alpha_var = alpha_t0 = 1/2, D(c) exponent 0;
  *   third     a pulse whose width grows as t^1/3 (MSD as t^2/3): alpha = 1/3, beta = 2/3;
@@ -103,10 +103,10 @@ static void write_file(const char *path, double length, double pulse, int nt, do
   write_file_dx(path, length, pulse, nt, dt_s, ns, counts, msd, NULL);
 }
 
-static int analyse(const char *path, tb_run *r, tb_run_result *o) {
+static int analyse(const char *path, tb_record *r, tb_record_result *o) {
   tb_err err;
   tb_err_clear(&err);
-  if (tb_run_read(r, path, &err) || tb_run_analyze(r, NULL, o, &err)) {
+  if (tb_record_read(r, path, &err) || tb_record_analyze(r, NULL, o, &err)) {
     fprintf(stderr, "%s\n", err.msg);
     return -1;
   }
@@ -201,9 +201,9 @@ static void finite_family(const char *dir, const char *name, int fam, int real, 
  * sqrt(MSD_c / N) at 100 s, is no wandering: no turning points. */
 static void test_wander(const char *dir) {
   enum { R = 4 };
-  tb_run run[R];
-  tb_run_result res[R];
-  const tb_run_result *pr[R];
+  tb_record run[R];
+  tb_record_result res[R];
+  const tb_record_result *pr[R];
   char path[300];
   for (int fam = 4; fam <= 5; fam++) {
     int ok = 1;
@@ -260,7 +260,7 @@ static void test_wander(const char *dir) {
             d.turns, d.text);
     }
     for (int i = 0; i < R; i++)
-      tb_run_result_free(&res[i]), tb_run_free(&run[i]);
+      tb_record_result_free(&res[i]), tb_record_free(&run[i]);
   }
 }
 
@@ -312,9 +312,9 @@ static void test_drift_process(void) {
  * L = 420 d_S pulse over rotations 3-100: a band, then fronts). */
 static void test_stages(const char *dir) {
   enum { R = 4 };
-  tb_run run[R];
-  tb_run_result res[R];
-  const tb_run_result *pr[R];
+  tb_record run[R];
+  tb_record_result res[R];
+  const tb_record_result *pr[R];
   char path[300];
   for (int i = 0; i < R; i++) {
     finite_family(dir, "stages", 3, i, path, sizeof path);
@@ -346,19 +346,19 @@ static void test_stages(const char *dir) {
         "stages: the halves' difference %.3f, 95 %% [%.3f, %.3f], should hold 0.3", v.stage.mean,
         v.stage.lo, v.stage.hi);
   for (int i = 0; i < R; i++)
-    tb_run_result_free(&res[i]), tb_run_free(&run[i]);
+    tb_record_result_free(&res[i]), tb_record_free(&run[i]);
 }
 
 /* Three realisations whose halves in log time differ by more than 1/2 - 1/3 (1.10 and 0.41,
  * the L = 420 d_S runs over rotations 3-225) but too unevenly for 2 dof to call the change: the
  * verdict keeps its kind and must still say that its alpha_v may average stages; halves that
- * agree get no such caution. (tb_run_result filled by hand: the verdict reads only these.) */
+ * agree get no such caution. (tb_record_result filled by hand: the verdict reads only these.) */
 static void test_stages_untested(void) {
   static const double A[3] = {0.46, 0.49, 0.48}, A1[2][3] = {{1.40, 0.80, 1.10}, {0.47, 0.52, 0.45}},
                       A2[3] = {0.40, 0.42, 0.40};
   for (int c = 0; c < 2; c++) {
-    tb_run_result r[3];
-    const tb_run_result *pr[3];
+    tb_record_result r[3];
+    const tb_record_result *pr[3];
     for (int i = 0; i < 3; i++) {
       memset(&r[i], 0, sizeof r[i]);
       for (int a = 0; a < TB_WG; a++) /* no window grid: the verdict's halves alone */
@@ -388,9 +388,9 @@ static void test_finite_pulses(const char *dir) {
   const double D = 1.5e-5, L = 2.1;
   enum { R = 4 };
   for (int fam = 0; fam < 3; fam++) {
-    tb_run run[R];
-    tb_run_result res[R];
-    const tb_run_result *pr[R];
+    tb_record run[R];
+    tb_record_result res[R];
+    const tb_record_result *pr[R];
     char path[300];
     int ok = 1;
     double av[R], bc[R], dcv[R];
@@ -467,9 +467,9 @@ static void test_finite_pulses(const char *dir) {
           "%s: one power law, yet the verdict says its exponent changes: %s", NAMES[fam], v.text);
     { /* a half of the window whose fit ends at its bound (L = 420 d_S over rotations 3-100: the
        * band's stage) while the whole window's does not: the caution, the verdict kept */
-      tb_run_result h = res[0];
+      tb_record_result h = res[0];
       h.alpha_v1 = 0.025;
-      const tb_run_result *ph[R] = {&h, pr[1], pr[2], pr[3]};
+      const tb_record_result *ph[R] = {&h, pr[1], pr[2], pr[3]};
       tb_verdict vb;
       tb_spreading_verdict(R, ph, &vb);
       CHECK(vb.stages && vb.kind == v.kind && strstr(vb.text, "ends at its search's bound in 1"),
@@ -481,9 +481,9 @@ static void test_finite_pulses(const char *dir) {
           v.text);
     { /* a realisation whose fit ends at its search's bound is refused, not pooled as a value
        * (seen on pulse-L420 over rotations 30-60: 0.025 and 0.91 pooled to "0.47 +- 0.44") */
-      tb_run_result lo = res[0], hi = res[0];
+      tb_record_result lo = res[0], hi = res[0];
       lo.alpha_v = 0.025, hi.alpha_v = 1.5;
-      const tb_run_result *pb[2] = {&lo, pr[1]}, *ph[2] = {pr[0], &hi};
+      const tb_record_result *pb[2] = {&lo, pr[1]}, *ph[2] = {pr[0], &hi};
       for (int k = 0; k < 2; k++) {
         tb_spreading_verdict(2, k ? ph : pb, &v);
         CHECK(v.kind == TB_VERDICT_NOT_MEASURABLE && strstr(v.text, "bound"),
@@ -540,7 +540,7 @@ static void test_finite_pulses(const char *dir) {
             pm.mean, pm.lo, pm.hi, res[0].dc_gain);
     }
     for (int i = 0; i < R; i++)
-      tb_run_free(&run[i]), tb_run_result_free(&res[i]);
+      tb_record_free(&run[i]), tb_record_result_free(&res[i]);
   }
 }
 
@@ -567,8 +567,8 @@ int main(void) {
     }
     snprintf(path, sizeof path, "%s/%s.h5", dir, fam ? "third" : "gauss");
     write_file(path, L, 0.125, nt, 0.2, ns, cnt, msd);
-    tb_run r;
-    tb_run_result o;
+    tb_record r;
+    tb_record_result o;
     if (analyse(path, &r, &o)) {
       CHECK(0, "analyse %s", path);
       continue;
@@ -602,14 +602,14 @@ int main(void) {
       char cut[300];
       snprintf(cut, sizeof cut, "%s/gauss-cut.h5", dir);
       write_file(cut, L, 0.125, 1001, 0.2, ns, cnt, msd); /* 0 to 200 s */
-      tb_run rc;
-      tb_run_result ow, oc;
+      tb_record rc;
+      tb_record_result ow, oc;
       tb_err err;
       tb_err_clear(&err);
       const tb_analyze_opts w = {60 / r.period, 200 / r.period};
-      if (tb_run_analyze(&r, &w, &ow, &err) == 0) {
-        const int rd = tb_run_read(&rc, cut, &err);
-        if (rd == 0 && tb_run_analyze(&rc, &w, &oc, &err) == 0) {
+      if (tb_record_analyze(&r, &w, &ow, &err) == 0) {
+        const int rd = tb_record_read(&rc, cut, &err);
+        if (rd == 0 && tb_record_analyze(&rc, &w, &oc, &err) == 0) {
           printf("  core width over 60-200 s: %.5f -> %.5f m (record to 450 s), %.5f -> %.5f m "
                  "(to 200 s)\n", ow.fwhm_a, ow.fwhm_b, oc.fwhm_a, oc.fwhm_b);
           CHECK(ow.fwhm_a == oc.fwhm_a && ow.fwhm_b == oc.fwhm_b,
@@ -624,12 +624,12 @@ int main(void) {
           WITHIN(oc.dc_Dconst, NAN, D, 0.1 * D, "gauss: the fluxes' D over 60-200 s");
           const double fb = 2 * sqrt(2 * log(2.0)) * sqrt(sig0 * sig0 + 2 * D * 199);
           WITHIN(oc.fwhm_b, NAN, fb, 0.05 * fb, "gauss: the core width at 200 s");
-          tb_run_result_free(&oc);
+          tb_record_result_free(&oc);
         } else {
           CHECK(0, "analyse %s: %s", cut, err.msg);
         }
-        if (rd == 0) tb_run_free(&rc);
-        tb_run_result_free(&ow);
+        if (rd == 0) tb_record_free(&rc);
+        tb_record_result_free(&ow);
       } else {
         CHECK(0, "gauss, window 60-200 s: %s", err.msg);
       }
@@ -640,7 +640,7 @@ int main(void) {
             "third: 1/3 collapses better than 1/2 (%.3g < %.3g, semilog %.3g < %.3g)", o.q_lin[1],
             o.q_lin[0], o.q_log[1], o.q_log[0]);
     }
-    tb_run_free(&r), tb_run_result_free(&o);
+    tb_record_free(&r), tb_record_result_free(&o);
   }
   free(cnt), free(msd);
   /* flat: a flat-topped profile with sharp fronts (uniform on |x| < sqrt(3 var), the variance
@@ -655,9 +655,9 @@ int main(void) {
     const unsigned long long rng_before = rng; /* the later cases keep their own noise */
     enum { RF = 4 };
     double *cf = malloc((size_t)nt * ns * sizeof *cf), *mf = malloc(nt * sizeof *mf);
-    tb_run rf[RF];
-    tb_run_result of[RF];
-    const tb_run_result *pf[RF];
+    tb_record rf[RF];
+    tb_record_result of[RF];
+    const tb_record_result *pf[RF];
     int ok = 1;
     for (int i = 0; i < RF; i++) {
       for (int k = 0; k < nt; k++) {
@@ -685,9 +685,9 @@ int main(void) {
       CHECK(v.kind == TB_VERDICT_NOT_ONE_LAW && strstr(v.text, "not one power law") && v.flat,
             "fronts: a flat top growing in stages, yet the verdict says %s", v.text);
       for (int i = 0; i < RF; i++)
-        tb_run_free(&rf[i]), tb_run_result_free(&of[i]);
+        tb_record_free(&rf[i]), tb_record_result_free(&of[i]);
     } else if (ok) {
-      const tb_run_result o = of[0];
+      const tb_record_result o = of[0];
       printf("  flat: excess kurtosis %.3f at t_a, %.3f at t_b; constant D from t_a: %.3f "
              "(variance x%.2f)\n", o.kurt_a, o.kurt_b, o.kurt_pred_b, o.var_growth);
       WITHIN(o.kurt_a, NAN, -1.2, 0.06, "flat: excess kurtosis at t_a");
@@ -717,7 +717,7 @@ int main(void) {
       CHECK(v.kind == TB_VERDICT_HALF, "flat: its variance grows as 2 D t, yet the verdict says %s",
             v.text);
       for (int i = 0; i < RF; i++)
-        tb_run_free(&rf[i]), tb_run_result_free(&of[i]);
+        tb_record_free(&rf[i]), tb_record_result_free(&of[i]);
     } else {
       CHECK(0, "analyse the flat family");
     }
@@ -737,8 +737,8 @@ int main(void) {
     }
     snprintf(path, sizeof path, "%s/confined.h5", dir);
     write_file(path, L2, l, n2, 0.2, s2, c2, m2);
-    tb_run r;
-    tb_run_result o;
+    tb_record r;
+    tb_record_result o;
     if (analyse(path, &r, &o) == 0) {
       WITHIN(o.D_conf, NAN, D, 0.01 * D, "confined: D from the confined law");
       WITHIN(o.D, NAN, D, 0.05 * D, "confined: D from the slope before t_b");
@@ -749,21 +749,21 @@ int main(void) {
       /* a window fixed beyond that onset (the grains at the plates): no verdict, and why */
       tb_err err;
       tb_err_clear(&err);
-      tb_run_result o2;
+      tb_record_result o2;
       const tb_analyze_opts w = {4 / r.period, 250 / r.period};
-      if (tb_run_analyze(&r, &w, &o2, &err) == 0) {
+      if (tb_record_analyze(&r, &w, &o2, &err) == 0) {
         CHECK(tb_window_confined(&o2), "confined: a window to 250 s runs past the onset (%.0f s)",
               o.t_conf);
-        const tb_run_result *pr2[2] = {&o2, &o2};
+        const tb_record_result *pr2[2] = {&o2, &o2};
         tb_verdict v;
         tb_spreading_verdict(2, pr2, &v);
         CHECK(v.kind == TB_VERDICT_NOT_MEASURABLE && strstr(v.text, "confinement"),
               "confined: verdict past the onset: %s", v.text);
-        tb_run_result_free(&o2);
+        tb_record_result_free(&o2);
       } else {
         CHECK(0, "confined, window 4-250 s: %s", err.msg);
       }
-      tb_run_free(&r), tb_run_result_free(&o);
+      tb_record_free(&r), tb_record_result_free(&o);
     } else {
       CHECK(0, "analyse %s", path);
     }
@@ -803,13 +803,13 @@ int main(void) {
     }
     snprintf(path, sizeof path, "%s/nonlinear.h5", dir);
     write_file(path, L2, 0.125, n2, 0.2, s2, c2, m2);
-    tb_run r;
-    tb_run_result o;
+    tb_record r;
+    tb_record_result o;
     if (analyse(path, &r, &o) == 0) {
       WITHIN(o.dc_m, NAN, 1.0, 0.15, "nonlinear: D(c) exponent");
       WITHIN(o.dc_D0, NAN, D0, 0.15 * D0, "nonlinear: D0");
       CHECK(o.dc_gain > 0.02, "nonlinear: the exponent explains %.3g of the fluxes", o.dc_gain);
-      tb_run_free(&r), tb_run_result_free(&o);
+      tb_record_free(&r), tb_record_result_free(&o);
     } else {
       CHECK(0, "analyse %s", path);
     }

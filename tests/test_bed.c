@@ -93,7 +93,7 @@ int main(void) {
   CHECK(dt == s->dt, "vars dt %.17g = %.17g", dt, s->dt);
 
   /* a state file read as a bed */
-  CHECK(tb_state_write(s, state, &err) == 0, "state: %s", err.msg);
+  CHECK(tb_checkpoint_write(s, state, &err) == 0, "state: %s", err.msg);
   CHECK(tb_bed_read(&c, state, -1, &err) == 0, "read state: %s", err.msg);
   CHECK(c.n == a.n && strcmp(c.kind, "state") == 0, "state bed: %zu, %s", c.n, c.kind);
   if (c.n == a.n) {

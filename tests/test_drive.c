@@ -46,14 +46,14 @@ static int start_new(run *r, const tb_params *p, const char *dir, const char *na
 
 /* A run continued from the checkpoint of `from` (its profile, its state, its run's position),
  * into from's output cut back to the checkpoint's rows, as tumble run --restart does. */
-static int start_restart(run *r, const run *from, tb_state_run *resume, tb_err *err) {
+static int start_restart(run *r, const run *from, tb_checkpoint_run *resume, tb_err *err) {
   snprintf(r->out_path, sizeof r->out_path, "%s", from->out_path);
   snprintf(r->ckpt_path, sizeof r->ckpt_path, "%s", from->ckpt_path);
   tb_profile prof;
-  if (tb_state_read_params(r->ckpt_path, &prof, err) ||
-      tb_state_read_run(r->ckpt_path, resume, err) || tb_sim_init(&r->s, &prof.p, err))
+  if (tb_checkpoint_read_params(r->ckpt_path, &prof, err) ||
+      tb_checkpoint_read_run(r->ckpt_path, resume, err) || tb_sim_init(&r->s, &prof.p, err))
     return -1;
-  if (tb_state_read(&r->s, r->ckpt_path, err) || tb_insitu_init(&r->ins, &r->s, 3, err)) return -1;
+  if (tb_checkpoint_read(&r->s, r->ckpt_path, err) || tb_insitu_init(&r->ins, &r->s, 3, err)) return -1;
   r->ins.samples = resume->samples, r->ins.snapshots = resume->snapshots;
   if (tb_output_open_append(&r->out, r->out_path, &r->s, &r->ins.an, resume->samples,
                             resume->snapshots, err))
@@ -73,7 +73,7 @@ static void release(run *r) {
 }
 
 /* The test's schedule in steps over the profile's (resume: where its checkpoint stood). */
-static void schedule(tb_drive *d, run *r, const tb_state_run *resume) {
+static void schedule(tb_drive *d, run *r, const tb_checkpoint_run *resume) {
   memset(d, 0, sizeof *d);
   tb_drive_schedule(d, &r->s, resume);
   d->sim = &r->s;
@@ -239,8 +239,8 @@ static void straight(run *a, const tb_profile *prof, const char *dir) {
     CHECK(steps[ns - 1] == TOTAL, "a's last sample at step %g", steps[ns - 1]);
   const long nsnap = rows(a->out_path, "snapshots/step", steps, 64);
   CHECK(nsnap == TOTAL / SNAP + 1 + (TOTAL % SNAP != 0), "a's snapshots: %ld rows", nsnap);
-  tb_state_run ra;
-  CHECK(tb_state_read_run(a->ckpt_path, &ra, &err) == 0, "a's checkpoint run: %s", err.msg);
+  tb_checkpoint_run ra;
+  CHECK(tb_checkpoint_read_run(a->ckpt_path, &ra, &err) == 0, "a's checkpoint run: %s", err.msg);
   CHECK(ra.total_steps == TOTAL && ra.samples == ns - 1 && ra.analysis == 1 &&
             strcmp(ra.output, a->out_path) == 0,
         "a's checkpoint: total %ld, %ld samples (the end's extra one not yet), output %s",
@@ -274,7 +274,7 @@ static void continued(run *c, const run *b, const run *a, long stopped_at) {
   tb_err_clear(&err);
   tb_drive d;
   tb_drive_summary sum;
-  tb_state_run resume;
+  tb_checkpoint_run resume;
   CHECK(start_restart(c, b, &resume, &err) == 0, "restart: %s", err.msg);
   CHECK(c->s.step == stopped_at, "the checkpoint holds step %ld, the stop's %ld", c->s.step,
         stopped_at);

@@ -270,7 +270,7 @@ static void check_frictionless(void) {
   for (size_t i = 0; i < s->g.n; i++)
     wmax = fmax(wmax, fabs(s->g.wx[i]) + fabs(s->g.wy[i]) + fabs(s->g.wz[i]));
   tb_bed_state b;
-  tb_measure_bed(&s->g, &s->drum, &b);
+  tb_bedstate_measure(&s->g, &s->drum, &b);
   printf("mu = 0: %zu grains after 1 s (half a rotation): largest spin %g rad/s; centre of mass "
          "y = %.3g d; surface angle %.2f deg; %zu inside\n",
          s->g.n, wmax, b.com[1] / d, b.angle_deg, b.inside);
@@ -312,10 +312,10 @@ static void check_no_creep(int mode, double spc, double lo_d, double bound_d) {
     x0[3 * id] = s->g.x[i], x0[3 * id + 1] = s->g.y[i], x0[3 * id + 2] = s->g.z[i];
   }
   tb_bed_state b0, b1;
-  tb_measure_bed(&s->g, &s->drum, &b0);
+  tb_bedstate_measure(&s->g, &s->drum, &b0);
   const long nrest = (long)ceil(100000 * spc / 30.0); /* 8.3 s: 1e5 steps at the default dt */
   if (tb_sim_run(s, nrest, &err)) CHECK(0, "rest %s: run stopped: %s", tang_name[mode], err.msg);
-  tb_measure_bed(&s->g, &s->drum, &b1);
+  tb_bedstate_measure(&s->g, &s->drum, &b1);
   double dmax = 0, d2 = 0;
   for (size_t i = 0; i < n; i++) {
     const uint32_t id = s->g.id[i];

@@ -30,10 +30,10 @@ static void settle(const char *name, const tb_params *p, double t_end, double ke
   double ke[2] = {0, 0};
   tb_bed_state b;
   if (tb_sim_run(s, steps_mid, &err)) CHECK(0, "%s: run stopped: %s", name, err.msg);
-  tb_measure_bed(&s->g, &s->drum, &b);
+  tb_bedstate_measure(&s->g, &s->drum, &b);
   ke[0] = (b.ke_trans + b.ke_rot) / (double)n / unit;
   if (tb_sim_run(s, steps_end - steps_mid, &err)) CHECK(0, "%s: run stopped: %s", name, err.msg);
-  tb_measure_bed(&s->g, &s->drum, &b);
+  tb_bedstate_measure(&s->g, &s->drum, &b);
   ke[1] = (b.ke_trans + b.ke_rot) / (double)n / unit;
   const double ke_rot = b.ke_rot / (double)n / unit;
   /* static estimate: in the settled bed, of height H, the lowest contacts carry the weight of about
@@ -80,7 +80,7 @@ static double settle_ke(const tb_params *p, double t_end) {
   double ke = -1;
   if (s && tb_sim_init(s, p, &err) == 0 && tb_sim_run(s, (long)ceil(t_end / s->dt), &err) == 0) {
     tb_bed_state b;
-    tb_measure_bed(&s->g, &s->drum, &b);
+    tb_bedstate_measure(&s->g, &s->drum, &b);
     ke = (b.ke_trans + b.ke_rot) / (double)s->g.n /
          (s->model.mass[TB_LARGE] * p->gravity * 2 * s->model.radius[TB_LARGE]);
     tb_sim_free(s);

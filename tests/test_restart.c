@@ -47,7 +47,7 @@ int main(int argc, char **argv) {
   CHECK(tb_sim_run(b, N, &err) == 0, "first half: %s", err.msg);
   const long builds_half = b->nl.builds;
   CHECK(builds_half > 1, "the first half rebuilt the list (%ld builds)", builds_half);
-  CHECK(tb_state_write(b, path, &err) == 0, "write: %s", err.msg);
+  CHECK(tb_checkpoint_write(b, path, &err) == 0, "write: %s", err.msg);
   char tmp[80];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   CHECK(access(tmp, F_OK) != 0, "no temporary file left after the write");
@@ -55,7 +55,7 @@ int main(int argc, char **argv) {
 
   /* restore into a fresh simulation from the profile stored in the file */
   tb_profile back;
-  CHECK(tb_state_read_params(path, &back, &err) == 0, "read params: %s", err.msg);
+  CHECK(tb_checkpoint_read_params(path, &back, &err) == 0, "read params: %s", err.msg);
   char *t1 = NULL, *t2 = NULL;
   size_t l1 = 0, l2 = 0;
   FILE *m1 = open_memstream(&t1, &l1), *m2 = open_memstream(&t2, &l2);
@@ -64,7 +64,7 @@ int main(int argc, char **argv) {
   CHECK(strcmp(t1, t2) == 0, "the stored profile reads back identical");
   free(t1), free(t2);
   CHECK(tb_sim_init(b, &back.p, &err) == 0, "init: %s", err.msg);
-  CHECK(tb_state_read(b, path, &err) == 0, "read: %s", err.msg);
+  CHECK(tb_checkpoint_read(b, path, &err) == 0, "read: %s", err.msg);
   CHECK(b->step == N, "step restored: %ld", b->step);
   CHECK(b->nl.builds == builds_half, "builds restored: %ld vs %ld", b->nl.builds, builds_half);
   CHECK(tb_sim_run(b, N, &err) == 0, "second half: %s", err.msg);
@@ -110,12 +110,12 @@ int main(int argc, char **argv) {
   CHECK(tb_sim_init(c, &other.p, &err) == 0, "init: %s", err.msg);
   tb_err e2;
   tb_err_clear(&e2);
-  CHECK(tb_state_read(c, path, &e2) != 0 && strstr(e2.msg, "grains"),
+  CHECK(tb_checkpoint_read(c, path, &e2) != 0 && strstr(e2.msg, "grains"),
         "other grain count refused: "
         "'%s'",
         e2.msg);
   tb_err_clear(&e2);
-  CHECK(tb_state_read(c, "/nonexistent/x.ckpt", &e2) != 0 && e2.count == 1, "missing file refused");
+  CHECK(tb_checkpoint_read(c, "/nonexistent/x.ckpt", &e2) != 0 && e2.count == 1, "missing file refused");
   tb_sim_free(c);
   free(c);
 

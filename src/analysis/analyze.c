@@ -15,7 +15,7 @@
 
 /* ---- reading ---- */
 
-/* The model signature of a profile (tb_run.model): every line but the realisation's keys (seed
+/* The model signature of a profile (tb_record.model): every line but the realisation's keys (seed
  * and agitation choose the microstate, rotations the run's length) and the output and run
  * sections, without comments and the padding before them, joined by '|'. Jitter is kept: it
  * changes the grid (another scene). */
@@ -41,7 +41,7 @@ static void model_signature(const char *text, char *model, size_t size) {
 }
 
 /* The scene of r from its profile. */
-static void scene_from_params(tb_run *r, const tb_params *p) {
+static void scene_from_params(tb_record *r, const tb_params *p) {
   snprintf(r->kind, sizeof r->kind, "%s",
            p->scene_kind == TB_SCENE_PULSE     ? "pulse"
            : p->scene_kind == TB_SCENE_MONO    ? "mono"
@@ -58,11 +58,11 @@ static void scene_from_params(tb_run *r, const tb_params *p) {
 }
 
 /* The profile stored in f: the model signature and the scene. */
-static int read_profile(tb_run *r, hid_t f, const char *path, tb_err *err) {
+static int read_profile(tb_record *r, hid_t f, const char *path, tb_err *err) {
   char *text = tb_h5_attr_str(f, "profile");
   tb_profile prof;
   tb_params_defaults(&prof);
-  const int bad = !text || tb_state_params_from_text(&prof, text, err);
+  const int bad = !text || tb_checkpoint_params_from_text(&prof, text, err);
   free(text);
   if (bad)
     return tb_err_add(err, TB_EXIT_INPUT, "%s: holds no tumble profile (not a tumble output?)",
@@ -88,7 +88,7 @@ static const char *const CAM[5] = {"profiles/surface_small", "profiles/surface_l
                                    "profiles/wall_small", "profiles/wall_large", "profiles/shadow"};
 
 /* cam (CAM's rows, nc[c] each) into r->cam_small, cam_all and shadow when every one covers nt */
-static void take_camera(tb_run *r, double *cam[5], const int nc[5]) {
+static void take_camera(tb_record *r, double *cam[5], const int nc[5]) {
   const int nt = r->nt;
   int have_cam = 1;
   for (int c = 0; c < 5; c++)
@@ -112,7 +112,7 @@ static double *column(const double *two, int nt, int species) {
   return v;
 }
 
-int tb_run_read(tb_run *r, const char *path, tb_err *err) {
+int tb_record_read(tb_record *r, const char *path, tb_err *err) {
   memset(r, 0, sizeof *r);
   snprintf(r->path, sizeof r->path, "%s", path);
   hid_t f = tb_h5_open_read(path, TB_H5_SWMR | TB_H5_PLAIN);
@@ -168,7 +168,7 @@ int tb_run_read(tb_run *r, const char *path, tb_err *err) {
   for (int c = 0; c < 5; c++)
     free(cam[c]);
   if (bad || nt < 3) {
-    tb_run_free(r);
+    tb_record_free(r);
     return tb_err_add(err, TB_EXIT_INPUT, "%s: %s", path,
                       bad ? "lacks the series or profiles of a tumble output"
                           : "holds fewer than 3 samples: nothing to analyse yet"),
@@ -177,14 +177,14 @@ int tb_run_read(tb_run *r, const char *path, tb_err *err) {
   return 0;
 }
 
-void tb_run_free(tb_run *r) {
+void tb_record_free(tb_record *r) {
   double **f[] = {&r->t,  &r->rot,   &r->msd,   &r->seg,       &r->fill,    &r->packing, &r->angle,
                   &r->xc, &r->small, &r->large, &r->cam_small, &r->cam_all, &r->shadow,  &r->mdx};
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
     free(*f[k]), *f[k] = NULL;
 }
 
-void tb_run_result_free(tb_run_result *out) {
+void tb_record_result_free(tb_record_result *out) {
   free(out->local_exp), free(out->var), free(out->msd_c), free(out->kurt), free(out->kurt_pred);
   out->local_exp = out->var = out->msd_c = out->kurt = out->kurt_pred = NULL;
 }
@@ -209,7 +209,7 @@ static double *normalised(const double *counts, const double *denom, int nt, int
 }
 
 /* fit MSD = 2 D t + b and ln MSD = beta ln t + c over samples [k0, k1) */
-static void msd_fits(const tb_run *r, int k0, int k1, double *D, double *beta) {
+static void msd_fits(const tb_record *r, int k0, int k1, double *D, double *beta) {
   *D = *beta = NAN;
   const int n = k1 - k0;
   if (n < 3) return;
@@ -225,7 +225,7 @@ static void msd_fits(const tb_run *r, int k0, int k1, double *D, double *beta) {
 
 /* The log-log slope of y - y[k0] against t - t[k0] over samples (k0, k1), where y has grown:
  * the exponent of the growth after any transient. */
-static double growth_exponent(const tb_run *r, const double *y, int k0, int k1) {
+static double growth_exponent(const tb_record *r, const double *y, int k0, int k1) {
   const int n = k1 - k0;
   double b, *lx = malloc((size_t)n * sizeof *lx), *ly = malloc((size_t)n * sizeof *ly);
   const double t0 = r->t[k0], y0 = y[k0];
@@ -241,7 +241,7 @@ static double growth_exponent(const tb_run *r, const double *y, int k0, int k1) 
 /* t_a, the end of the transient (analyze.h): 2 rotations, or later where the pulse's segregation
  * index, averaged over +-1 rotation, has made 90 % of its change from its first finite value to
  * its median over the run's second half (o->seg_rot, in rotations; NAN if it never does). */
-static double transient_end(const tb_run *r, int pulse, tb_run_result *o) {
+static double transient_end(const tb_record *r, int pulse, tb_record_result *o) {
   const int nt = r->nt;
   double t_a = 2 * r->period;
   o->seg_rot = NAN;
@@ -284,7 +284,7 @@ static double transient_end(const tb_run *r, int pulse, tb_run_result *o) {
 /* The window [k_a, k_b) of the measurements (analyze.h), from the data or the user's; D_conf, the
  * confined law over the whole run after t_a, sets t_b. A run that ends before its transient does
  * gets its second half (short_run). */
-static int choose_window(const tb_run *r, const tb_analyze_opts *opts, int pulse, tb_run_result *o,
+static int choose_window(const tb_record *r, const tb_analyze_opts *opts, int pulse, tb_record_result *o,
                          tb_err *err) {
   const int nt = r->nt;
   o->t_a = transient_end(r, pulse, o);
@@ -335,7 +335,7 @@ static int choose_window(const tb_run *r, const tb_analyze_opts *opts, int pulse
 
 /* The MSD over the window: D and beta with their block errors (4 blocks of equal duration),
  * beta_a; and its local exponent over the run. */
-static void msd_measures(const tb_run *r, tb_run_result *o) {
+static void msd_measures(const tb_record *r, tb_record_result *o) {
   const int nt = r->nt;
   msd_fits(r, o->k_a, o->k_b, &o->D, &o->beta);
   double Db[4], bb[4];
@@ -368,7 +368,7 @@ static void msd_measures(const tb_run *r, tb_run_result *o) {
  * collapse's window [k_s, k_b): a finite pulse becomes self-similar only once its width
  * dominates the initial one, so the window starts where the variance has reached 4x the initial
  * profile's (for the paper's uniform pulse: 4 l^2/12). */
-static void profile_variance(const tb_run *r, const double *c, double w, tb_run_result *o) {
+static void profile_variance(const tb_record *r, const double *c, double w, tb_record_result *o) {
   const int nt = r->nt, ns = r->ns;
   o->var = malloc((size_t)nt * sizeof *o->var);
   for (int k = 0; k < nt; k++) {
@@ -391,7 +391,7 @@ static void profile_variance(const tb_run *r, const double *c, double w, tb_run_
 
 /* The collapse of the profiles p over [k_s, k_b): alpha with its block error (3 blocks), with a
  * virtual time origin searched up to the window's end, and the quality at 1/2 and 1/3. */
-static void collapse(const tb_run *r, const tb_profiles *p, tb_run_result *o) {
+static void collapse(const tb_record *r, const tb_profiles *p, tb_record_result *o) {
   const int cs = o->k_s, ce = o->k_b;
   o->alpha = o->alpha_q = o->alpha_t0 = o->t0 = o->alpha_se = NAN;
   o->q_lin[0] = o->q_lin[1] = o->q_log[0] = o->q_log[1] = NAN;
@@ -412,7 +412,7 @@ static void collapse(const tb_run *r, const tb_profiles *p, tb_run_result *o) {
 }
 
 /* The profile's variance over the window: var = var0 + 2 D_var t, alpha_var, var_growth. */
-static void variance_fits(const tb_run *r, tb_run_result *o) {
+static void variance_fits(const tb_record *r, tb_record_result *o) {
   const int n = o->k_b - o->k_a;
   double b;
   o->D_var = tb_fit_line(n, r->t + o->k_a, o->var + o->k_a, NULL, &b, NULL) == 0 ? 0.5 * b : NAN;
@@ -511,7 +511,7 @@ int tb_drift_turns(int nt, const double *mdx, const double *msd_c, double tracke
 /* The drift <x - x0> and the spreading about the pulse's own mean (MSD_c = MSD - <x - x0>^2):
  * the drift at t_b, at the end, its largest, its share of the MSD and the scale of pure noise;
  * D_c, beta_c over the window, and alpha_v from the profile's variance. */
-static void drift_measures(const tb_run *r, tb_run_result *o) {
+static void drift_measures(const tb_record *r, tb_record_result *o) {
   const int nt = r->nt;
   o->msd_c = malloc((size_t)nt * sizeof *o->msd_c);
   for (int k = 0; k < nt; k++)
@@ -580,7 +580,7 @@ static void drift_measures(const tb_run *r, tb_run_result *o) {
 /* The collapse of the profiles p recentred on their own mean, over [k_s, k_b). */
 /* The full width at half maximum of the profile rows [k0, k1] averaged (c: unit integral,
  * slices of width w at r->xc), interpolated linearly on both flanks of the peak. */
-static double fwhm_rows(const tb_run *r, const double *c, int k0, int k1) {
+static double fwhm_rows(const tb_record *r, const double *c, int k0, int k1) {
   const int ns = r->ns, nt = r->nt;
   double *a = calloc((size_t)ns, sizeof *a);
   if (!a || ns < 3) return free(a), NAN;
@@ -616,7 +616,7 @@ static double fwhm_rows(const tb_run *r, const double *c, int k0, int k1) {
  * window's widths do not change when its record is continued past t_b: averaged about t_b
  * instead, a record that ends at t_b gets half the rows, all before it, and on the flat-topped
  * profiles of L = 420 d_S that moved one run's width at rotation 100 by 20 d_S. */
-static void core_width(const tb_run *r, const double *c, tb_run_result *o) {
+static void core_width(const tb_record *r, const double *c, tb_record_result *o) {
   /* rows per rotation - 1; 0 (one row) for a record sampled a rotation apart or more */
   const int per = r->nt > 1 ? (int)(r->period / (r->t[1] - r->t[0]) + 0.5) : 1;
   const int h = per > 1 ? per - 1 : 0;
@@ -626,7 +626,7 @@ static void core_width(const tb_run *r, const double *c, tb_run_result *o) {
 }
 
 /* The second moment and fourth cumulant of rows [k0, k1] (each about its own mean), averaged. */
-static void moments_rows(const tb_run *r, const double *c, int k0, int k1, double *m2,
+static void moments_rows(const tb_record *r, const double *c, int k0, int k1, double *m2,
                          double *k4) {
   const int ns = r->ns, nt = r->nt;
   double s2 = 0, s4 = 0;
@@ -652,7 +652,7 @@ static void moments_rows(const tb_run *r, const double *c, int k0, int k1, doubl
 
 /* The profile's shape at the window's ends (the rows of core_width): its excess kurtosis, and
  * what constant-D diffusion from the t_a profile gives at t_b (kurt_pred_b). */
-static void profile_shape(const tb_run *r, const double *c, tb_run_result *o) {
+static void profile_shape(const tb_record *r, const double *c, tb_record_result *o) {
   const int per = r->nt > 1 ? (int)(r->period / (r->t[1] - r->t[0]) + 0.5) : 1;
   const int h = per > 1 ? per - 1 : 0;
   const int a0 = o->k_a, b1 = o->k_b - 1;
@@ -675,7 +675,7 @@ static void profile_shape(const tb_run *r, const double *c, tb_run_result *o) {
   }
 }
 
-static void collapse_recentred(const tb_run *r, const tb_profiles *p, tb_run_result *o) {
+static void collapse_recentred(const tb_record *r, const tb_profiles *p, tb_record_result *o) {
   const int cs = o->k_s, ce = o->k_b;
   double *crc = malloc((size_t)p->nt * p->nx * sizeof *crc);
   tb_profiles_recentre(p, crc, NULL);
@@ -689,7 +689,7 @@ static void collapse_recentred(const tb_run *r, const tb_profiles *p, tb_run_res
 }
 
 /* The collapse of what a camera sees (surface and wall layers) and of the back-lit shadow. */
-static void collapse_camera(const tb_run *r, int pulse, double w, tb_run_result *o) {
+static void collapse_camera(const tb_record *r, int pulse, double w, tb_record_result *o) {
   const int nt = r->nt, ns = r->ns, cs = o->k_s, ce = o->k_b;
   o->alpha_cam = o->alpha_shadow = NAN;
   if (!(r->cam_small && pulse && ce - cs >= 3)) return;
@@ -706,7 +706,7 @@ static void collapse_camera(const tb_run *r, int pulse, double w, tb_run_result 
 /* D(c) = D0 (c L)^m from the fluxes over the window, and binned in c L (0.05 to 20, geometric),
  * for a pulse: the profiles p smoothed over +-5 samples, differences over +-10, every row used
  * inside [k_a, k_b) (tb_flux_diffusivity: the integral form, the pulse's drift taken out). */
-static void diffusivity_of_c(const tb_profiles *p, int pulse, tb_run_result *o) {
+static void diffusivity_of_c(const tb_profiles *p, int pulse, tb_record_result *o) {
   const int nt = p->nt, ns = p->nx;
   o->dc_m = o->dc_D0 = o->dc_Dconst = o->dc_gain = NAN;
   for (int b = 0; b < TB_DC_BINS; b++)
@@ -737,7 +737,7 @@ static void diffusivity_of_c(const tb_profiles *p, int pulse, tb_run_result *o) 
 
 /* The end state, over the last 10 % of the run: the MSD, the bed, and the profile c near the
  * plates against the middle half. */
-static void end_state(const tb_run *r, const double *c, tb_run_result *o) {
+static void end_state(const tb_record *r, const double *c, tb_record_result *o) {
   const int nt = r->nt, ns = r->ns;
   const int k_end = nt - (nt / 10 > 1 ? nt / 10 : 1);
   double s = 0;
@@ -758,7 +758,7 @@ static void end_state(const tb_run *r, const double *c, tb_run_result *o) {
   o->drop = o->plate_ratio_end = nm && ne && mid > 0 ? (end / ne) / (mid / nm) : NAN;
 }
 
-int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *o, tb_err *err) {
+int tb_record_analyze(const tb_record *r, const tb_analyze_opts *opts, tb_record_result *o, tb_err *err) {
   memset(o, 0, sizeof *o);
   const int nt = r->nt, ns = r->ns;
   const double d = r->species == TB_SMALL ? r->d_small : r->d_large;
@@ -802,7 +802,7 @@ int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *
   return 0;
 }
 
-int tb_window_confined(const tb_run_result *o) {
+int tb_window_confined(const tb_record_result *o) {
   return isfinite(o->t_conf) && o->t_b > o->t_conf + 1e-9 && o->plate_ratio_end >= 0.1;
 }
 
@@ -812,7 +812,7 @@ int tb_alpha_v_at_bound(double a) { return isfinite(a) && (a <= 0.03 || a >= 1.4
  * towards the Gaussian as the variance grows; a profile that keeps its flat top with fronts
  * (kurtosis at t_b well below the constant-D prediction, and below -0.3) spreads by another
  * process, whatever its exponent. Said after whatever the verdict says. */
-static void append_shape(int n, const tb_run_result *const *res, tb_verdict *v) {
+static void append_shape(int n, const tb_record_result *const *res, tb_verdict *v) {
   double dk[256] = {0}, kb = 0, kp = 0;
   int nk = 0;
   for (int i = 0; i < n && nk < 256; i++)
@@ -831,7 +831,7 @@ static void append_shape(int n, const tb_run_result *const *res, tb_verdict *v) 
              v->shape.hi);
 }
 
-void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v) {
+void tb_spreading_verdict(int n, const tb_record_result *const *res, tb_verdict *v) {
   memset(v, 0, sizeof *v);
   double a[256] = {0}, growth = INFINITY;
   int m = 0;
@@ -963,12 +963,12 @@ void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v)
   append_shape(n, res, v);
 }
 
-void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d) {
+void tb_drift_summary(int n, const tb_record_result *const *res, tb_drift *d) {
   memset(d, 0, sizeof *d);
   double x[256] = {0}, s2 = 0, diff = 0, share = 0;
   int m = 0;
   for (int i = 0; i < n && m < 256; i++) {
-    const tb_run_result *o = res[i];
+    const tb_record_result *o = res[i];
     if (!isfinite(o->drift_b)) continue;
     x[m++] = o->drift_b;
     s2 += o->drift_b * o->drift_b, diff += o->drift_diffusive, share += o->drift_share;
@@ -1000,7 +1000,7 @@ void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d) {
   double pr[256], pa[3][256], pm[256], pp[256];
   int npr = 0, na[3] = {0, 0, 0}, npm = 0, npp = 0;
   for (int i = 0; i < n && i < 256; i++) {
-    const tb_run_result *o = res[i];
+    const tb_record_result *o = res[i];
     if (isfinite(o->drift_rms)) pr[npr++] = o->drift_rms;
     for (int j = 0; j < 3; j++)
       if (isfinite(o->drift_acf[j])) pa[j][na[j]++] = o->drift_acf[j];
@@ -1046,7 +1046,7 @@ void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d) {
   double hp[256], ex[256], on[256];
   int nh = 0, ne = 0, no = 0;
   for (int i = 0; i < n && i < 256; i++) {
-    const tb_run_result *o = res[i];
+    const tb_record_result *o = res[i];
     if (!isfinite(o->drift_b)) continue;
     d->turns += o->drift_nturn, d->turning += o->drift_nturn > 0;
     if (isfinite(o->drift_half_period)) hp[nh++] = o->drift_half_period;

@@ -8,7 +8,7 @@
 #include <math.h>
 #include <string.h>
 
-void tb_measure_bed(const tb_grains *g, const tb_drum *d, tb_bed_state *out) {
+void tb_bedstate_measure(const tb_grains *g, const tb_drum *d, tb_bed_state *out) {
   memset(out, 0, sizeof *out);
   double mt = 0, cx = 0, cy = 0, cz = 0, ket = 0, ker = 0, vmax = 0, orb = 0;
   size_t inside = 0;

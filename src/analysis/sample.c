@@ -4,7 +4,7 @@
  * Solving d(th) = |com_yz| gives th, the chord's distance a = R cos(th/2) from the axis and the
  * segment area R^2 (th - sin th)/2. A grain's depth below the surface is r_yz . n - a, with n the
  * unit vector from the axis to the centre of mass. The dynamic angle is atan2(y_c, -z_c) from
- * tb_measure_bed (bedstate.c). */
+ * tb_bedstate_measure (bedstate.c). */
 #include "tumble/analysis/sample.h"
 
 #include <math.h>
@@ -145,7 +145,7 @@ static double segment_angle(double d, double R) {
 
 void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *out) {
   tb_bed_state bed;
-  tb_measure_bed(&a->view, &a->drum, &bed);
+  tb_bedstate_measure(&a->view, &a->drum, &bed);
   out->step = q->step;
   out->time = q->time;
   out->rotations = q->time / a->period;

@@ -53,7 +53,7 @@ static const double WG_F[TB_WG] = {0, 0.1, 0.2, 0.3};
 
 /* the first sample at or after t (half a sample interval allowed: sample times are whole
  * steps); nt if none */
-int tb_sample_at(const tb_run *r, double t) {
+int tb_sample_at(const tb_record *r, double t) {
   const double eps = r->nt > 1 ? 0.5 * (r->t[1] - r->t[0]) : 0;
   int k = 0;
   while (k < r->nt && r->t[k] < t - eps)
@@ -62,7 +62,7 @@ int tb_sample_at(const tb_run *r, double t) {
 }
 
 /* half the least-squares slope of ln(var - var(0)) against ln t over the samples in [s, e] */
-static double secant_alpha(const tb_run *r, const double *var, double s, double e) {
+static double secant_alpha(const tb_record *r, const double *var, double s, double e) {
   double *x = malloc((size_t)r->nt * sizeof *x), *y = malloc((size_t)r->nt * sizeof *y);
   int m = 0;
   for (int k = 0; x && y && k < r->nt; k++) {
@@ -76,7 +76,7 @@ static double secant_alpha(const tb_run *r, const double *var, double s, double 
   return ok ? 0.5 * b : NAN;
 }
 
-void tb_window_measures(const tb_run *r, tb_run_result *o) {
+void tb_window_measures(const tb_record *r, tb_record_result *o) {
   for (int i = 0; i < TB_WG; i++) {
     o->wg_s_rot[i] = o->wg_e_rot[i] = NAN;
     for (int j = 0; j < TB_WG; j++)
@@ -142,7 +142,7 @@ const char *tb_verdict_name(int kind) {
  * other) and every cell's 95 % interval excludes the farther law; the grid then names the law
  * its mean alpha lies within 1/12 of, or "neither" when it lies farther from both, or "cannot
  * tell" where some cells' intervals hold both laws. A spread beyond 1/12: not one power law. */
-void tb_window_grid_pool(int n, const tb_run_result *const *res, tb_window_grid *g) {
+void tb_window_grid_pool(int n, const tb_record_result *const *res, tb_window_grid *g) {
   memset(g, 0, sizeof *g);
   g->kind_all = TB_VERDICT_NOT_MEASURABLE;
   g->amin = INFINITY, g->amax = -INFINITY;
@@ -213,12 +213,12 @@ static double log_miss(double y, double lo, double hi) {
  * sits at its range's edge; ranges that meet get no tolerance), where the other law's range does
  * not: both ranges holding it cannot tell, neither holding it is neither law. The pooled kind is
  * the law every run picks; some runs unable to tell make it "cannot tell". */
-void tb_matched_law_pool(int n, const tb_run_result *const *res, tb_matched_law *m) {
+void tb_matched_law_pool(int n, const tb_record_result *const *res, tb_matched_law *m) {
   memset(m, 0, sizeof *m);
   double v[256], lo[2][256], hi[2][256];
   int k = 0, pick[2] = {0, 0}, overlap = 0, none = 0;
   for (int i = 0; i < n && k < 256; i++) {
-    const tb_run_result *o = res[i];
+    const tb_record_result *o = res[i];
     if (!isfinite(o->ml_obs) || !isfinite(o->ml_lo[0]) || !isfinite(o->ml_lo[1])) continue;
     v[k] = o->ml_obs;
     for (int q = 0; q < 2; q++)

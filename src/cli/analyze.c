@@ -45,7 +45,7 @@ static void jstr(FILE *f, const char *s) {
 }
 
 /* the scene a run belongs to */
-static int same_group(const tb_run *a, const tb_run *b) {
+static int same_group(const tb_record *a, const tb_record *b) {
   return strcmp(a->model, b->model) == 0 && strcmp(a->kind, b->kind) == 0 &&
          a->species == b->species && fabs(a->length - b->length) < 1e-9 &&
          fabs(a->pulse_length - b->pulse_length) < 1e-9;
@@ -55,8 +55,8 @@ static const char *species_name(int s) {
   return s ? "large" : "small";
 }
 
-/* the quantities pooled over a group: name, offset in tb_run_result, the block SE's offset or -1 */
-#define RES(f) offsetof(tb_run_result, f)
+/* the quantities pooled over a group: name, offset in tb_record_result, the block SE's offset or -1 */
+#define RES(f) offsetof(tb_record_result, f)
 static const struct {
   const char *name;
   size_t off;
@@ -140,7 +140,7 @@ static const struct {
 #define NPOOLED ((int)(sizeof POOLED / sizeof POOLED[0]))
 
 /* NULL where quantity q of run r measures what it says; otherwise why not (into buf) */
-static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q, char *buf,
+static const char *not_measurable(const tb_record *r, const tb_record_result *o, int q, char *buf,
                                   size_t len) {
   const char *name = POOLED[q].name;
   double v;
@@ -265,7 +265,7 @@ static const char *not_measurable(const tb_run *r, const tb_run_result *o, int q
   return NULL;
 }
 
-static double pooled_value(const tb_run *r, const tb_run_result *o, int q) {
+static double pooled_value(const tb_record *r, const tb_record_result *o, int q) {
   if (strcmp(POOLED[q].name, "msd_end_over_inf") == 0) return o->msd_end / o->msd_inf;
   double v; /* the field at its offset (memcpy: no cast between pointer types) */
   memcpy(&v, (const char *)o + POOLED[q].off, sizeof v);
@@ -338,8 +338,8 @@ static int parse_analyze(int argc, char **argv, analyze_opts *o, tb_err *err) {
 /* Every file read and analysed, grouped by scene; the JSON file open if asked for. */
 typedef struct analysis {
   int nf, ng, quiet;
-  tb_run *runs;
-  tb_run_result *res;
+  tb_record *runs;
+  tb_record_result *res;
   int *group; /* per file: its group, numbered in order of first appearance */
   FILE *jf;   /* NULL: no JSON */
   char jpath[1100];
@@ -347,7 +347,7 @@ typedef struct analysis {
 
 static void free_analysis(analysis *A) {
   for (int i = 0; i < A->nf; i++)
-    tb_run_free(&A->runs[i]), tb_run_result_free(&A->res[i]);
+    tb_record_free(&A->runs[i]), tb_record_result_free(&A->res[i]);
   free(A->runs), free(A->res), free(A->group);
 }
 
@@ -362,11 +362,11 @@ static int read_runs(analysis *A, const analyze_opts *o, tb_err *err) {
   A->nf = 0;
   for (int f = 0; f < o->nf; f++) {
     const int i = A->nf++;
-    if (tb_run_read(&A->runs[i], o->files[f], err)) break;
+    if (tb_record_read(&A->runs[i], o->files[f], err)) break;
     /* --window A:B pools like with like: a run that ends before B (by more than a sample) would
      * pool a shorter window; it is left out, and said so, on stderr and in the report (checked
      * before the analysis, which refuses a window that starts past the run's end) */
-    const tb_run *r = &A->runs[i];
+    const tb_record *r = &A->runs[i];
     const double dts = r->nt > 1 ? r->t[r->nt - 1] - r->t[r->nt - 2] : 0;
     if (want_b && r->t[r->nt - 1] < o->window.window_b * r->period - 1.01 * dts) {
       for (int k = 0; k < 2; k++)
@@ -375,12 +375,12 @@ static int read_runs(analysis *A, const analyze_opts *o, tb_err *err) {
                 "every pooled run covers the same window\n",
                 k ? "left out: " : "tumble analyze: ", r->path, r->rot[r->nt - 1],
                 o->window.window_b);
-      tb_run_free(&A->runs[i]);
+      tb_record_free(&A->runs[i]);
       memset(&A->runs[i], 0, sizeof A->runs[i]), memset(&A->res[i], 0, sizeof A->res[i]);
       A->nf--, left_out++;
       continue;
     }
-    if (tb_run_analyze(&A->runs[i], &o->window, &A->res[i], err)) break;
+    if (tb_record_analyze(&A->runs[i], &o->window, &A->res[i], err)) break;
     A->group[i] = -1;
     for (int j = 0; j < i; j++)
       if (same_group(&A->runs[i], &A->runs[j])) A->group[i] = A->group[j];
@@ -409,8 +409,8 @@ static int open_json(analysis *A, const analyze_opts *o, tb_err *err) {
 
 /* The group's scene and files: the summary's heading and the JSON's first fields. */
 static void group_head(const analysis *A, int g, int n, int first) {
-  const tb_run *r0 = &A->runs[first];
-  const tb_run_result *o0 = &A->res[first];
+  const tb_record *r0 = &A->runs[first];
+  const tb_record_result *o0 = &A->res[first];
   FILE *jf = A->jf;
   if (!A->quiet) {
     printf("\n== %s, %s grains tracked, L = %.4g m (%.0f d_S), %d realisation%s ==\n", r0->kind,
@@ -491,7 +491,7 @@ static void pool_quantity(const analysis *A, int g, int first, int q) {
 }
 
 static void json_verdict_drift(FILE *jf, const tb_verdict *verdict, const tb_drift *drift,
-                               int n, const tb_run_result *const *res) {
+                               int n, const tb_record_result *const *res) {
   fprintf(jf, "},\n \"verdict\": {\"kind\": \"%s\", \"text\": ",
           tb_verdict_name(verdict->kind));
   jstr(jf, verdict->text);
@@ -524,7 +524,7 @@ static void json_verdict_drift(FILE *jf, const tb_verdict *verdict, const tb_dri
 
 /* The collapse quality of the first file, and the group's runs too short or tracking too few
  * grains for the paper's numbers. */
-static void print_cautions(const analysis *A, int g, const tb_run_result *o0) {
+static void print_cautions(const analysis *A, int g, const tb_record_result *o0) {
   if (isfinite(o0->q_lin[0]))
     printf("  collapse quality (0 = perfect): alpha = 1/2 linear %.3g, semilog %.3g; alpha = 1/3 "
            "linear %.3g, semilog %.3g (first file, about x = 0)\n",
@@ -542,7 +542,7 @@ static void print_cautions(const analysis *A, int g, const tb_run_result *o0) {
 }
 
 /* The drift across realisations, and the verdict on the spreading law (a pulse's only). */
-static void print_drift_verdict(const tb_run *r0, const tb_verdict *verdict,
+static void print_drift_verdict(const tb_record *r0, const tb_verdict *verdict,
                                 const tb_drift *drift) {
   printf("  drift: %s\n", drift->text);
   if (isfinite(drift->share) && drift->share > 0.1)
@@ -646,7 +646,7 @@ static void report_group(const analysis *A, int g) {
   for (int i = 0; i < A->nf; i++)
     if (A->group[i] == g) n++, first = first < 0 ? i : first;
   group_head(A, g, n, first);
-  const tb_run_result *gres[256];
+  const tb_record_result *gres[256];
   int ngr = 0;
   for (int i = 0; i < A->nf && ngr < 256; i++)
     if (A->group[i] == g) gres[ngr++] = &A->res[i];
@@ -675,7 +675,7 @@ static void report_group(const analysis *A, int g) {
 
 /* The confined law's MSD at the run's times, and its profile at six of them (the window's start,
  * then every fifth of the run), with the fitted D. */
-static void json_theory(FILE *jf, const tb_run *r, const tb_run_result *o) {
+static void json_theory(FILE *jf, const tb_record *r, const tb_record_result *o) {
   double *th = malloc((size_t)r->nt * sizeof *th);
   for (int k = 0; k < r->nt; k++)
     th[k] = tb_confined_msd(r->t[k], o->D_conf, o->L_eff, o->l) + o->conf_b;
@@ -696,7 +696,7 @@ static void json_theory(FILE *jf, const tb_run *r, const tb_run_result *o) {
 }
 
 /* Run i's numbers and the curves the figures need. */
-static void json_run(FILE *jf, int i, int group, const tb_run *r, const tb_run_result *o) {
+static void json_run(FILE *jf, int i, int group, const tb_record *r, const tb_record_result *o) {
   fprintf(jf, "%s{\"path\": ", i ? ",\n" : "");
   jstr(jf, r->path);
   fprintf(jf,

@@ -67,7 +67,7 @@ static int write_lammps(const tb_sim *s, const char *path) {
   return rc;
 }
 
-/* Cache of the settled bed: a state file (tb_state_write, the checkpoint format), named by a hash
+/* Cache of the settled bed: a state file (tb_checkpoint_write, the checkpoint format), named by a hash
  * of the resolved profile and the settle length. */
 static uint64_t fnv1a(const char *s, size_t n, uint64_t h) {
   for (size_t i = 0; i < n; i++)
@@ -184,7 +184,7 @@ static int settle_bed(tb_sim *s, const tb_params *p, long settle_steps) {
   cache_path(bed_key(p, settle_steps, s->g.n), cache, sizeof cache);
   struct stat st_cache;
   const int cached = cache[0] && stat(cache, &st_cache) == 0;
-  if (cached && tb_state_read(s, cache, &cerr) == 0 && s->step == settle_steps) {
+  if (cached && tb_checkpoint_read(s, cache, &cerr) == 0 && s->step == settle_steps) {
     fprintf(stderr, "bench: settled bed read from the cache %s\n", cache);
     return 0;
   }
@@ -198,7 +198,7 @@ static int settle_bed(tb_sim *s, const tb_params *p, long settle_steps) {
   if (tb_sim_run(s, settle_steps, &err)) return tb_cli_fail(&err, "bench");
   fprintf(stderr, "bench: settled in %.1f s\n", omp_get_wtime() - t0);
   tb_err_clear(&cerr);
-  if (cache[0] && tb_state_write(s, cache, &cerr) == 0)
+  if (cache[0] && tb_checkpoint_write(s, cache, &cerr) == 0)
     fprintf(stderr, "bench: cached as %s\n", cache);
   else if (cache[0])
     fprintf(stderr, "bench: cannot cache the bed: %s\n", cerr.msg);

@@ -41,9 +41,9 @@ int tb_cmd_check(int argc, char **argv) {
   tb_contact_model m;
   const int present[TB_NSPECIES] = {count[0] > 0, count[1] > 0};
   tb_contact_model_init(&m, &prof.p, present);
-  if (tb_report_check_dt(&prof.p, &m, &err)) return tb_cli_fail(&err, "check");
+  if (tb_derived_check_dt(&prof.p, &m, &err)) return tb_cli_fail(&err, "check");
   printf("profile: %s\n", c.profile);
-  int w = tb_report_print(&prof.p, &m, count, stdout);
+  int w = tb_derived_print(&prof.p, &m, count, stdout);
   printf("check:   can run (%d warning%s)\n", w, w == 1 ? "" : "s");
   return 0;
 }

@@ -37,8 +37,8 @@ static void on_signal(int sig) {
 typedef struct run_setup {
   cli c;
   tb_profile prof;
-  tb_state_run resume; /* the checkpoint's run (--restart) */
-  tb_state st;         /* the checkpoint, read once (--restart): its bed, then its state */
+  tb_checkpoint_run resume; /* the checkpoint's run (--restart) */
+  tb_checkpoint st;         /* the checkpoint, read once (--restart): its bed, then its state */
   char out_path[1024], ckpt_path[1100];
   char pinning[1024];
   int analysis_core;
@@ -68,7 +68,7 @@ static char *text_of_report(const tb_params *p, const tb_contact_model *model,
   size_t n = 0;
   FILE *m = open_memstream(&t, &n);
   if (!m) return NULL;
-  tb_report_print(p, model, count, m);
+  tb_derived_print(p, model, count, m);
   fclose(m);
   return t;
 }
@@ -86,8 +86,8 @@ static int read_inputs(run_setup *r, int argc, char **argv, tb_err *err) {
                         r->c.restart),
              -1;
     tb_cli_watchdog(TB_CLI_READ_LIMIT_S, r->c.restart);
-    if (tb_state_read_params(r->c.restart, &r->prof, err) ||
-        tb_state_read_run(r->c.restart, &r->resume, err))
+    if (tb_checkpoint_read_params(r->c.restart, &r->prof, err) ||
+        tb_checkpoint_read_run(r->c.restart, &r->resume, err))
       return -1;
     tb_cli_watchdog(0, NULL);
     return 0;
@@ -159,9 +159,9 @@ static int read_bed(run_setup *r, tb_bed *bed, tb_err *err) {
   if (!bed_path) return tb_scene_count(&r->prof.p, r->count, err);
   tb_cli_watchdog(TB_CLI_READ_LIMIT_S, bed_path);
   if (r->c.restart) { /* the checkpoint read once, with every check: its bed now, its state later */
-    if (tb_state_load(&r->st, bed_path, err)) return -1;
+    if (tb_checkpoint_load(&r->st, bed_path, err)) return -1;
     if (tb_bed_from_state(bed, &r->st, err)) {
-      tb_state_free(&r->st);
+      tb_checkpoint_free(&r->st);
       return -1;
     }
   } else if (tb_bed_read(bed, bed_path, r->c.snapshot, err)) {
@@ -182,9 +182,9 @@ static int set_up_sim(run_setup *r, tb_sim *s, tb_bed *bed, tb_err *err) {
       r->c.from || r->c.restart ? tb_sim_init_bed(s, p, bed, err) : tb_sim_init(s, p, err);
   tb_bed_free(bed);
   int rc = init ? -1 : 0;
-  if (!rc && r->c.restart && tb_state_apply(s, &r->st, r->c.restart, err)) rc = -1;
-  if (r->c.restart) tb_state_free(&r->st);
-  if (!rc && tb_report_check_dt(p, &s->model, err)) rc = -1;
+  if (!rc && r->c.restart && tb_checkpoint_apply(s, &r->st, r->c.restart, err)) rc = -1;
+  if (r->c.restart) tb_checkpoint_free(&r->st);
+  if (!rc && tb_derived_check_dt(p, &s->model, err)) rc = -1;
   if (rc && !init) tb_sim_free(s);
   return rc;
 }
@@ -239,7 +239,7 @@ static int create_output(const run_setup *r, const tb_sim *s, tb_insitu *ins, tb
 static int open_output(const run_setup *r, const tb_sim *s, tb_insitu *ins, tb_output *out,
                        tb_err *err) {
   const cli *c = &r->c;
-  const tb_state_run *run = &r->resume;
+  const tb_checkpoint_run *run = &r->resume;
   if (c->record) {
     if (create_output(r, s, ins, out, c->restart, c->restart, err) ||
         tb_output_seed(out, c->record, run->samples, err))
@@ -272,7 +272,7 @@ static void progress_line(const tb_drive_progress *pr, void *ctx) {
   char eta[32];
   fmt_hms((double)(pr->total - s->step) / sps, eta, sizeof eta);
   tb_bed_state bed;
-  tb_measure_bed(&s->g, &s->drum, &bed);
+  tb_bedstate_measure(&s->g, &s->drum, &bed);
   fprintf(stderr,
           "%srotation %.2f/%.2f  %.0f steps/s  %.3g particle-steps/s  ETA %s  "
           "overlap %.2f%%  KE %.3g J%s",
@@ -349,7 +349,7 @@ static void print_summary(const run_setup *r, const tb_sim *s, const tb_insitu *
                           const tb_output *out, int analysis, double period,
                           const tb_drive_summary *sum) {
   tb_bed_state bed;
-  tb_measure_bed(&s->g, &s->drum, &bed);
+  tb_bedstate_measure(&s->g, &s->drum, &bed);
   const double el = sum->wall_s;
   const double steps_done = (double)(s->step - sum->step_start);
   fprintf(stdout,
@@ -395,7 +395,7 @@ static int run_sim(run_setup *r, tb_sim *s, tb_insitu *ins, tb_output *out) {
   tb_err err;
   tb_err_clear(&err);
   const tb_params *p = &r->prof.p;
-  tb_report_print(p, &s->model, r->count, stderr);
+  tb_derived_print(p, &s->model, r->count, stderr);
   const double period = p->rotation_rate > 0 ? 1.0 / p->rotation_rate : 1.0; /* s per rotation */
   tb_drive d;
   plan_drive(r, s, ins, &d);
@@ -441,7 +441,7 @@ static int prepare(run_setup *r, tb_bed *bed, int argc, char **argv, tb_err *err
     if (tb_output_check_same_run(target, r->c.record ? "--record" : "-o", &r->prof.p,
                                  r->count[0] + r->count[1], err)) {
       tb_bed_free(bed);
-      tb_state_free(&r->st); /* the checkpoint read_bed loaded */
+      tb_checkpoint_free(&r->st); /* the checkpoint read_bed loaded */
       return -1;
     }
   }

@@ -59,11 +59,11 @@ int tb_bed_from_sim(tb_bed *b, const tb_sim *s, tb_err *err) {
   return bed_from_grains(b, &s->g, "simulation", tb_sim_time(s), err);
 }
 
-int tb_bed_from_state(tb_bed *b, const tb_state *st, tb_err *err) {
+int tb_bed_from_state(tb_bed *b, const tb_checkpoint *st, tb_err *err) {
   return bed_from_grains(b, &st->g, "state", (double)st->step * st->dt, err);
 }
 
-/* ---- HDF5: tumble output files (a state is read by tb_state_load, checkpoint.c) ---- */
+/* ---- HDF5: tumble output files (a state is read by tb_checkpoint_load, checkpoint.c) ---- */
 
 static int read_output(tb_bed *b, hid_t f, const char *path, long snapshot, tb_err *err) {
   hid_t g = H5Gopen2(f, "snapshots", H5P_DEFAULT);
@@ -331,9 +331,9 @@ int tb_bed_read(tb_bed *b, const char *path, long snapshot, tb_err *err) {
   char *fmt = tb_h5_attr_str(h, "format");
   int rc;
   if (fmt && strcmp(fmt, "tumble-state") == 0) { /* read once, with every check of a restart's */
-    tb_state st;
-    rc = tb_state_load(&st, path, err) ? -1 : tb_bed_from_state(b, &st, err);
-    tb_state_free(&st);
+    tb_checkpoint st;
+    rc = tb_checkpoint_load(&st, path, err) ? -1 : tb_bed_from_state(b, &st, err);
+    tb_checkpoint_free(&st);
   } else if (H5Lexists(h, "snapshots", H5P_DEFAULT) > 0)
     rc = read_output(b, h, path, snapshot, err);
   else {
@@ -354,7 +354,7 @@ int tb_bed_read_profile(const char *path, tb_profile *prof, tb_err *err) {
   tb_params_defaults(prof);
   snprintf(prof->path, sizeof prof->path, "%s", path);
   if (!text) return tb_err_add(err, TB_EXIT_INPUT, "%s: holds no profile", path), -1;
-  const int rc = tb_state_params_from_text(prof, text, err);
+  const int rc = tb_checkpoint_params_from_text(prof, text, err);
   free(text);
   return rc;
 }

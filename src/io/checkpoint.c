@@ -159,7 +159,7 @@ static int read_history(hid_t f, const char *path, tb_grains *g, uint32_t **pid,
   tb_grains tmp;
   memset(&tmp, 0, sizeof tmp);
   tb_grains *h = g;
-  if (!rc && !g->hcx) { /* a reader without wall arrays (tb_state_verify): its own */
+  if (!rc && !g->hcx) { /* a reader without wall arrays (tb_checkpoint_verify): its own */
     tmp.cap = g->n, tmp.n = g->n;
     rc = tb_grains_alloc_history(&tmp, err);
     h = &tmp;
@@ -200,7 +200,7 @@ static int read_history(hid_t f, const char *path, tb_grains *g, uint32_t **pid,
   return 0;
 }
 
-int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *path, tb_err *err) {
+int tb_checkpoint_write_run(const tb_sim *s, const tb_checkpoint_run *run, const char *path, tb_err *err) {
   char tmp[1100];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -272,8 +272,8 @@ int tb_state_write_run(const tb_sim *s, const tb_state_run *run, const char *pat
   return 0;
 }
 
-int tb_state_write(const tb_sim *s, const char *path, tb_err *err) {
-  return tb_state_write_run(s, NULL, path, err);
+int tb_checkpoint_write(const tb_sim *s, const char *path, tb_err *err) {
+  return tb_checkpoint_write_run(s, NULL, path, err);
 }
 
 static hid_t open_state(const char *path, tb_err *err) {
@@ -408,11 +408,11 @@ static int read_head(hid_t f, const char *path, long long *n, double *dt, tb_err
   return 0;
 }
 
-/* The one reader of a state's grains (see tb_state): every grain array of g (g->n grains: the
+/* The one reader of a state's grains (see tb_checkpoint): every grain array of g (g->n grains: the
  * header's count) with the checksum, the contact history (into g's wall arrays where it has them)
  * and the attributes of a run, into st (st->g is not touched). The values are checked after,
  * by validate_state. */
-static int read_grains(hid_t f, const char *path, tb_grains *g, tb_state *st, tb_err *err) {
+static int read_grains(hid_t f, const char *path, tb_grains *g, tb_checkpoint *st, tb_err *err) {
   if (load_grains(f, path, g, &st->step, &st->builds, err)) return -1;
   const int h = read_history(f, path, g, &st->pair_ids, &st->pair_xi, &st->npairs, err);
   if (h < 0) return -1;
@@ -426,13 +426,13 @@ static int read_grains(hid_t f, const char *path, tb_grains *g, tb_state *st, tb
   return 0;
 }
 
-void tb_state_free(tb_state *st) {
+void tb_checkpoint_free(tb_checkpoint *st) {
   tb_grains_free(&st->g);
   free(st->pair_ids), free(st->pair_xi);
   memset(st, 0, sizeof *st);
 }
 
-int tb_state_load(tb_state *st, const char *path, tb_err *err) {
+int tb_checkpoint_load(tb_checkpoint *st, const char *path, tb_err *err) {
   memset(st, 0, sizeof *st);
   hid_t f = open_state(path, err);
   if (f < 0) return -1;
@@ -447,18 +447,18 @@ int tb_state_load(tb_state *st, const char *path, tb_err *err) {
   }
   H5Fclose(f);
   if (!rc) rc = validate_state(&st->g, NULL, path, st->step, st->builds, err);
-  if (rc) tb_state_free(st);
+  if (rc) tb_checkpoint_free(st);
   return rc ? -1 : 0;
 }
 
-int tb_state_verify(const char *path, tb_err *err) {
-  tb_state st;
-  const int rc = tb_state_load(&st, path, err);
-  tb_state_free(&st);
+int tb_checkpoint_verify(const char *path, tb_err *err) {
+  tb_checkpoint st;
+  const int rc = tb_checkpoint_load(&st, path, err);
+  tb_checkpoint_free(&st);
   return rc;
 }
 
-int tb_state_read_params(const char *path, tb_profile *prof, tb_err *err) {
+int tb_checkpoint_read_params(const char *path, tb_profile *prof, tb_err *err) {
   hid_t f = open_state(path, err);
   if (f < 0) return -1;
   char *text = tb_h5_attr_str(f, "profile");
@@ -471,7 +471,7 @@ int tb_state_read_params(const char *path, tb_profile *prof, tb_err *err) {
     return tb_err_add(err, TB_EXIT_INPUT, "%s: holds no profile", path), -1;
   }
   /* the stored profile must still be a valid one: each key (tb_params_set) and across keys */
-  int rc = tb_state_params_from_text(prof, text, err);
+  int rc = tb_checkpoint_params_from_text(prof, text, err);
   if (!rc) rc = tb_params_validate(prof, err);
   if (rc)
     tb_err_add(err, TB_EXIT_INPUT,
@@ -483,7 +483,7 @@ int tb_state_read_params(const char *path, tb_profile *prof, tb_err *err) {
   return rc;
 }
 
-int tb_state_params_from_text(tb_profile *prof, char *text, tb_err *err) {
+int tb_checkpoint_params_from_text(tb_profile *prof, char *text, tb_err *err) {
   /* lines of tb_params_write: "[section]" or "key = value   ; unit, help" */
   char section[64] = "";
   int before = err->count;
@@ -503,7 +503,7 @@ int tb_state_params_from_text(tb_profile *prof, char *text, tb_err *err) {
   return err->count > before ? -1 : 0;
 }
 
-int tb_state_read_run(const char *path, tb_state_run *run, tb_err *err) {
+int tb_checkpoint_read_run(const char *path, tb_checkpoint_run *run, tb_err *err) {
   memset(run, 0, sizeof *run);
   hid_t f = open_state(path, err);
   if (f < 0) return -1;
@@ -530,7 +530,7 @@ int tb_state_read_run(const char *path, tb_state_run *run, tb_err *err) {
   H5Fclose(f);
   if (rc)
     tb_err_add(err, TB_EXIT_INPUT,
-               "%s: holds no run position (written by tb_state_write, "
+               "%s: holds no run position (written by tb_checkpoint_write, "
                "not by tumble run)",
                path);
   return rc ? -1 : 0;
@@ -569,7 +569,7 @@ static int restore_pairs(tb_sim *s, const uint32_t *pid, const double *xi, size_
 
 /* s continued from st (its grains already in s->g, in the saved order): the attributes of the
  * run, the values inside s's drum, the list of the last build, the contacts' displacements. */
-static int continue_from(tb_sim *s, const tb_state *st, const char *path, tb_err *err) {
+static int continue_from(tb_sim *s, const tb_checkpoint *st, const char *path, tb_err *err) {
   tb_grains *g = &s->g;
   if (!st->have_run_attrs)
     return tb_err_add(err, TB_EXIT_INPUT, "%s: incomplete or damaged state", path), -1;
@@ -610,7 +610,7 @@ static int continue_from(tb_sim *s, const tb_state *st, const char *path, tb_err
   free(cur);
   if (moved) /* cannot happen with a stable sort; the run goes on, but not bit for bit */
     fprintf(stderr,
-            "tb_state_read: warning: %zu grains reordered on restore: the continued run "
+            "tb_checkpoint_read: warning: %zu grains reordered on restore: the continued run "
             "will not be bit-identical\n",
             moved);
   return 0;
@@ -626,17 +626,17 @@ static int same_sim(const tb_sim *s, long long n, double dt, const char *path, t
          -1;
 }
 
-int tb_state_apply(tb_sim *s, const tb_state *st, const char *path, tb_err *err) {
+int tb_checkpoint_apply(tb_sim *s, const tb_checkpoint *st, const char *path, tb_err *err) {
   if (same_sim(s, (long long)st->g.n, st->dt, path, err)) return -1;
   tb_grains_copy(&s->g, &st->g); /* the wall arrays where both have them */
   return continue_from(s, st, path, err);
 }
 
-int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
+int tb_checkpoint_read(tb_sim *s, const char *path, tb_err *err) {
   hid_t f = open_state(path, err);
   if (f < 0) return -1;
   long long n;
-  tb_state st; /* all but st.g: the grains go straight into s's */
+  tb_checkpoint st; /* all but st.g: the grains go straight into s's */
   memset(&st, 0, sizeof st);
   int rc = read_head(f, path, &n, &st.dt, err) || same_sim(s, n, st.dt, path, err) ||
                    read_grains(f, path, &s->g, &st, err)
@@ -644,6 +644,6 @@ int tb_state_read(tb_sim *s, const char *path, tb_err *err) {
                : 0;
   H5Fclose(f);
   if (!rc) rc = continue_from(s, &st, path, err);
-  tb_state_free(&st);
+  tb_checkpoint_free(&st);
   return rc;
 }

@@ -535,7 +535,7 @@ int tb_output_check_same_run(const char *path, const char *what, const tb_params
   tb_params_defaults(&theirs);
   tb_err perr;
   tb_err_clear(&perr);
-  const int bad = tb_state_params_from_text(&theirs, text, &perr);
+  const int bad = tb_checkpoint_params_from_text(&theirs, text, &perr);
   free(text);
   if (bad)
     return tb_err_add(err, TB_EXIT_INPUT, "%s %s: its profile attribute does not read (%s); "

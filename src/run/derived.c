@@ -13,7 +13,7 @@ static const char *SPECIES[TB_NSPECIES] = {"small", "large"};
 static const char *KIND[] = {"pulse", "mono", "mixed", "mixture"};
 static const char *TANG[] = {"implicit", "explicit", "limited", "spring"};
 
-double tb_report_bytes_per_grain(void) {
+double tb_derived_bytes_per_grain(void) {
   /* grain storage + half list (about 6 pairs per grain, two copies of the index arrays while
    * state is carried) + row starts + cell scratch */
   return (double)tb_grains_bytes_per_grain() + 6 * 4 + 2 * 4 + 3 * 4;
@@ -153,7 +153,7 @@ static void print_time_memory(const tb_params *p, double dt, size_t n, FILE *out
   fprintf(out, "time:    dt = %.6g s (%s), %.0f steps per rotation\n", dt,
           p->dt > 0 ? "set by time.dt" : "shortest contact time / time.steps_per_contact",
           rot_period > 0 ? rot_period / dt : 0.0);
-  const double bpg = tb_report_bytes_per_grain();
+  const double bpg = tb_derived_bytes_per_grain();
   fprintf(out, "memory:  about %.1f MB (%.0f bytes per grain)\n", bpg * (double)n / 1e6, bpg);
 }
 
@@ -281,7 +281,7 @@ static int print_warnings(const tb_params *p, const tb_contact_model *m, FILE *o
   return warnings;
 }
 
-int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t count[TB_NSPECIES],
+int tb_derived_print(const tb_params *p, const tb_contact_model *m, const size_t count[TB_NSPECIES],
                     FILE *out) {
   print_scene(p, m, count, out);
   int warnings = 0;
@@ -297,7 +297,7 @@ int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t 
   return warnings;
 }
 
-int tb_report_check_dt(const tb_params *p, const tb_contact_model *m, tb_err *err) {
+int tb_derived_check_dt(const tb_params *p, const tb_contact_model *m, tb_err *err) {
   static const char *PAIRN[2][2] = {{"small-small", "small-large"}, {"small-large", "large-large"}};
   double worst = INFINITY, tc = 0;
   const char *name = "";

@@ -36,7 +36,7 @@ long tb_drive_rotation_steps(const tb_sim *s, double rotations) {
   return (long)llround(rotations * period_of(s) / s->dt);
 }
 
-void tb_drive_schedule(tb_drive *d, const tb_sim *s, const tb_state_run *resume) {
+void tb_drive_schedule(tb_drive *d, const tb_sim *s, const tb_checkpoint_run *resume) {
   const tb_params *p = &s->p;
   const double period = period_of(s);
   d->total = resume ? resume->total_steps : tb_drive_rotation_steps(s, p->rotations);
@@ -57,7 +57,7 @@ void tb_drive_schedule(tb_drive *d, const tb_sim *s, const tb_state_run *resume)
 /* The loop's own position; what a checkpoint records of it is in run. */
 typedef struct loop {
   const tb_drive *d;
-  tb_state_run run;
+  tb_checkpoint_run run;
   long next_sample, next_snap, next_ckpt;
   long early_ckpt;             /* a new run's second checkpoint (one rotation in), 0: none left */
   long last_sample, last_snap; /* steps of the last regular sample and snapshot, -1 none */
@@ -99,7 +99,7 @@ static int checkpoint(loop *L, tb_err *err) {
   L->run.snapshots = ins->snapshots;
   L->run.next_sample = L->next_sample;
   L->run.next_snapshot = L->next_snap;
-  return tb_state_write_run(L->d->sim, &L->run, L->d->ckpt_path, err);
+  return tb_checkpoint_write_run(L->d->sim, &L->run, L->d->ckpt_path, err);
 }
 
 /* Hand over the sample and the snapshot due at this step, if any. */

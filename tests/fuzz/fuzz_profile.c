@@ -31,7 +31,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     tb_params_defaults(&back);
     tb_err e2;
     tb_err_clear(&e2);
-    if (tb_state_params_from_text(&back, text, &e2) || tb_params_validate(&back, &e2) ||
+    if (tb_checkpoint_params_from_text(&back, text, &e2) || tb_params_validate(&back, &e2) ||
         memcmp(&back.p, &prof.p, sizeof prof.p) != 0) {
       fprintf(stderr, "round trip of an accepted profile failed: %s\n", e2.msg);
       abort();
@@ -46,7 +46,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   tb_profile p2;
   tb_params_defaults(&p2);
   tb_err_clear(&err);
-  tb_state_params_from_text(&p2, copy, &err);
+  tb_checkpoint_params_from_text(&p2, copy, &err);
   free(copy);
   return 0;
 }

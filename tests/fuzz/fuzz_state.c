@@ -6,8 +6,8 @@
  *           checksum, must catch the damage;
  *   then records of 11 bytes: field (1 byte: a grain array, or an attribute), element (2 bytes,
  *   modulo the count), value (8 bytes, raw).
- * The edited file is read by tb_state_verify, tb_state_read_params, tb_state_read_run and, into a
- * simulation of the seed's profile, tb_state_read. Either a refusal with a message or a state that
+ * The edited file is read by tb_checkpoint_verify, tb_checkpoint_read_params, tb_checkpoint_read_run and, into a
+ * simulation of the seed's profile, tb_checkpoint_read. Either a refusal with a message or a state that
  * passes every check; never a crash, a hang or undefined behaviour. */
 #define _GNU_SOURCE
 #include <math.h>
@@ -50,7 +50,7 @@ static int init_once(void) {
   tb_err err;
   tb_err_clear(&err);
   tb_bed bed;
-  if (tb_state_read_params(path, &prof, &err) || tb_bed_read(&bed, path, -1, &err) ||
+  if (tb_checkpoint_read_params(path, &prof, &err) || tb_bed_read(&bed, path, -1, &err) ||
       tb_sim_init_bed(&sim, &prof.p, &bed, &err)) {
     fprintf(stderr, "fuzz_state: the seed does not load: %s\n", err.msg);
     abort();
@@ -126,17 +126,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   H5Fclose(f);
   tb_err err;
   tb_err_clear(&err);
-  const int rv = tb_state_verify(path, &err);
+  const int rv = tb_checkpoint_verify(path, &err);
   if (rv != 0 && err.count == 0) abort(); /* refused without a message */
   tb_profile prof;
   tb_err_clear(&err);
-  tb_state_read_params(path, &prof, &err);
-  tb_state_run run;
+  tb_checkpoint_read_params(path, &prof, &err);
+  tb_checkpoint_run run;
   tb_err_clear(&err);
-  tb_state_read_run(path, &run, &err);
+  tb_checkpoint_read_run(path, &run, &err);
   if (have_sim) {
     tb_err_clear(&err);
-    if (tb_state_read(&sim, path, &err) == 0) {
+    if (tb_checkpoint_read(&sim, path, &err) == 0) {
       /* accepted: every grain finite and inside the drum */
       for (size_t i = 0; i < sim.g.n; i++)
         if (!isfinite(sim.g.x[i]) || !(hypot(sim.g.y[i], sim.g.z[i]) <= sim.drum.R)) abort();

@@ -1,5 +1,5 @@
-/* tumble analyze (SPEC §4, issue 9): one output file (or its compact record) read into a tb_run,
- * measured into a tb_run_result, and several realisations of one scene pooled into a tb_group.
+/* tumble analyze (SPEC §4, issue 9): one output file (or its compact record) read into a tb_record,
+ * measured into a tb_record_result, and several realisations of one scene pooled into a tb_group.
  * The numerics are in diffusion.h, the theory in theory.h; this layer chooses the windows from the
  * data and states how every uncertainty is estimated.
  *
@@ -21,7 +21,7 @@
 
 #include "tumble/sys/error.h"
 
-typedef struct tb_run {
+typedef struct tb_record {
   char path[1024];
   char kind[16]; /* pulse | mono | mixed */
   int species;   /* the tracked species of the MSD: 0 small, 1 large */
@@ -40,17 +40,17 @@ typedef struct tb_run {
                 * on the grid's pure slab it shows only the compaction, not the radial segregation */
   char model[2048]; /* the resolved profile without the realisation's keys (seed, agitation, run
                      * length, output): files with the same model are realisations of one scene */
-} tb_run;
+} tb_record;
 
 /* Read path (an output, possibly still being written, or a compact record). */
-int tb_run_read(tb_run *r, const char *path, tb_err *err);
-void tb_run_free(tb_run *r);
+int tb_record_read(tb_record *r, const char *path, tb_err *err);
+void tb_record_free(tb_record *r);
 
 #define TB_DC_BINS 12
 #define TB_WG 4 /* the window grid's starts and ends (issue 30 (a)) */
 #define TB_DRIFT_TURNS 64
 
-typedef struct tb_run_result {
+typedef struct tb_record_result {
   double L_eff, l;        /* m: lengths of the confined law (the centres' range, the pulse) */
   double t_a, t_b;        /* s: window (see above) */
   int k_a, k_b;           /* its samples [k_a, k_b) */
@@ -144,7 +144,7 @@ typedef struct tb_run_result {
   double *local_exp;                /* nt: d ln MSD / d ln t (MSD averaged over a rotation, +-0.2 in ln t) */
   double *var;                      /* nt: the small grains' profile variance (m^2) */
   double *msd_c;                    /* nt: MSD - <x - x0>^2 (m^2; the MSD where mdx is absent) */
-} tb_run_result;
+} tb_record_result;
 
 /* Choices of the user (tumble analyze --window A:B): the window in rotations instead of the one
  * from the data (NAN: from the data). NULL: all from the data. */
@@ -152,8 +152,8 @@ typedef struct tb_analyze_opts {
   double window_a, window_b;
 } tb_analyze_opts;
 
-int tb_run_analyze(const tb_run *r, const tb_analyze_opts *opts, tb_run_result *out, tb_err *err);
-void tb_run_result_free(tb_run_result *out);
+int tb_record_analyze(const tb_record *r, const tb_analyze_opts *opts, tb_record_result *out, tb_err *err);
+void tb_record_result_free(tb_record_result *out);
 
 /* Mean and standard error of the mean of n values (se NAN for n < 2). */
 void tb_mean_se(int n, const double *v, double *mean, double *se);
@@ -193,7 +193,7 @@ const char *tb_verdict_name(int kind); /* "t^1/2", ..., "not one power law" */
  * does not, t^1/3 the other way, both, neither; not measurable under two realisations. */
 int tb_law_kind(const tb_pooled *alpha);
 /* The first sample of r at or after t (half a sample interval allowed); r->nt if none. */
-int tb_sample_at(const tb_run *r, double t);
+int tb_sample_at(const tb_record *r, double t);
 typedef struct tb_verdict {
   tb_verdict_kind kind;
   tb_pooled alpha;          /* alpha_v pooled */
@@ -214,12 +214,12 @@ typedef struct tb_verdict {
  * plates (c near them at least 0.1 of the middle's at the end): there the plates bend the growth
  * of the variance and of MSD_c, so no spreading exponent can be read. (A band that never reaches
  * the plates also bends the confined fit; that is not confinement, and is said otherwise.) */
-int tb_window_confined(const tb_run_result *o);
+int tb_window_confined(const tb_record_result *o);
 /* 1 where alpha_v sits at the bound of its fit's search (the exponent 2 alpha in [0.05, 3]):
  * over that window the offset b takes the growth and no exponent is determined. A verdict
  * refuses such a run rather than pool the bound as a value. */
 int tb_alpha_v_at_bound(double alpha_v);
-void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v);
+void tb_spreading_verdict(int n, const tb_record_result *const *res, tb_verdict *v);
 
 /* Issue 30 (a), (b), windows.c. tb_window_measures fills a run's wg_* and ml_* (from o->var and
  * the window). tb_window_grid_pool pools each sub-window's alpha over the realisations (a t
@@ -229,7 +229,7 @@ void tb_spreading_verdict(int n, const tb_run_result *const *res, tb_verdict *v)
  * tb_matched_law_pool: the observed ratio pooled, each law's predicted range (the runs' mean
  * ends), each run's pick (the range nearest its ratio in log, within a quarter of the ranges'
  * gap), the kind where every run picks one law. */
-void tb_window_measures(const tb_run *r, tb_run_result *o);
+void tb_window_measures(const tb_record *r, tb_record_result *o);
 typedef struct tb_window_grid {
   int n, cells;                         /* realisations; cells with a pooled value */
   double s_rot[TB_WG], e_rot[TB_WG];    /* the first run's starts and ends, rotations */
@@ -240,14 +240,14 @@ typedef struct tb_window_grid {
   double amin, amax, spread, mean;      /* the pooled alphas' range, max - min, their mean */
   char text[768];
 } tb_window_grid;
-void tb_window_grid_pool(int n, const tb_run_result *const *res, tb_window_grid *g);
+void tb_window_grid_pool(int n, const tb_record_result *const *res, tb_window_grid *g);
 typedef struct tb_matched_law {
   tb_pooled obs;
   double lo[2], hi[2];    /* 0: t^1/2, 1: t^1/3 */
   int inside[2], picks[2], runs, kind; /* runs inside each range; runs that pick each law */
   char text[768];
 } tb_matched_law;
-void tb_matched_law_pool(int n, const tb_run_result *const *res, tb_matched_law *m);
+void tb_matched_law_pool(int n, const tb_record_result *const *res, tb_matched_law *m);
 
 /* The drift of the pulse across realisations: <x - x0> at each run's t_b, pooled (a symmetric
  * instability picks either side, so the mean should be 0 within its interval while the rms is
@@ -269,7 +269,7 @@ typedef struct tb_drift {
   int periodic;        /* runs whose autocorrelation has a period */
   char text[2048];
 } tb_drift;
-void tb_drift_summary(int n, const tb_run_result *const *res, tb_drift *d);
+void tb_drift_summary(int n, const tb_record_result *const *res, tb_drift *d);
 
 /* The turning points of a pulse's mean position X(t) = <x - x0> over a run: X averaged over
  * +-half a rotation (smooth_half samples each side), then a zigzag with a hysteresis h of half

@@ -18,6 +18,6 @@ typedef struct tb_bed_state {
 } tb_bed_state;
 
 /* inside: tb_drum_inside (engine/drum.h) */
-void tb_measure_bed(const tb_grains *g, const tb_drum *d, tb_bed_state *out);
+void tb_bedstate_measure(const tb_grains *g, const tb_drum *d, tb_bed_state *out);
 
 #endif

@@ -2,7 +2,7 @@
  * slices of width d_small along x, <x> and <x^2> = (1/N) sum (x_i - x_i0)^2 of the tracked grains
  * per species, the free surface (from the bed's centre of mass, see sample.c), the small grains'
  * depth below it (radial segregation), the filling and packing fractions, the dynamic angle
- * (tb_measure_bed) and the kinetic energy. Everything per grain is kept by permanent id, since the
+ * (tb_bedstate_measure) and the kinetic energy. Everything per grain is kept by permanent id, since the
  * integrator re-sorts the grains. */
 #ifndef TUMBLE_ANALYSIS_H
 #define TUMBLE_ANALYSIS_H
@@ -31,7 +31,7 @@ typedef struct tb_analysis {
   int shadow_nx, shadow_nt; /* cells of the shadow grid along x and across the chord */
   /* the last snapshot in id order */
   double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
-  tb_grains view; /* points into the arrays above, for tb_measure_bed */
+  tb_grains view; /* points into the arrays above, for tb_bedstate_measure */
 } tb_analysis;
 
 typedef struct tb_sample {

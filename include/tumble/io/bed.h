@@ -32,11 +32,11 @@ int tb_bed_alloc(tb_bed *b, size_t n, tb_err *err);
 void tb_bed_free(tb_bed *b);
 /* The grains of a simulation, in id order. */
 int tb_bed_from_sim(tb_bed *b, const tb_sim *s, tb_err *err);
-/* The grains of a state file read by tb_state_load, in id order (kind "state", its t = step dt). */
-int tb_bed_from_state(tb_bed *b, const tb_state *st, tb_err *err);
+/* The grains of a state file read by tb_checkpoint_load, in id order (kind "state", its t = step dt). */
+int tb_bed_from_state(tb_bed *b, const tb_checkpoint *st, tb_err *err);
 /* Read a bed from path (kind detected from the file: HDF5 state, HDF5 output, or LAMMPS text).
  * snapshot: row of /snapshots of an output file, -1 for the last; ignored for other kinds. A state
- * is read once, by tb_state_load, with all its checks. */
+ * is read once, by tb_checkpoint_load, with all its checks. */
 int tb_bed_read(tb_bed *b, const char *path, long snapshot, tb_err *err);
 /* The profile a tumble HDF5 file (state or output) was made with (-1 if it holds none). */
 int tb_bed_read_profile(const char *path, tb_profile *prof, tb_err *err);

@@ -39,7 +39,7 @@ typedef struct tb_output {
 typedef struct tb_output_meta {
   const char *profile_path; /* where the profile came from */
   const char *profile_text; /* fully resolved profile (tb_params_write) */
-  const char *derived_text; /* derived table and warnings (tb_report_print) */
+  const char *derived_text; /* derived table and warnings (tb_derived_print) */
   int threads;              /* OpenMP threads */
   const char *bed_path;     /* the bed the run started from (run --from), NULL: the profile's */
 } tb_output_meta;

@@ -10,11 +10,11 @@
 #include "tumble/model/params.h"
 
 /* Returns the number of warnings printed. */
-int tb_report_print(const tb_params *p, const tb_contact_model *m, const size_t count[TB_NSPECIES],
+int tb_derived_print(const tb_params *p, const tb_contact_model *m, const size_t count[TB_NSPECIES],
                     FILE *out);
-double tb_report_bytes_per_grain(void);
+double tb_derived_bytes_per_grain(void);
 /* Refuse (exit 2) a dt with fewer steps per contact, for the shortest contact the scene holds,
  * than time.min_steps_per_contact, naming the factor and the largest safe dt. */
-int tb_report_check_dt(const tb_params *p, const tb_contact_model *m, tb_err *err);
+int tb_derived_check_dt(const tb_params *p, const tb_contact_model *m, tb_err *err);
 
 #endif

@@ -57,7 +57,7 @@ typedef struct tb_drive_summary {
  * new run's at step 0 (resume NULL), a continued one's where its checkpoint's run stood. Sets
  * d->total to resume's total (or the profile's rotations for a new run); the caller may change
  * it. Leaves the other fields alone. */
-void tb_drive_schedule(tb_drive *d, const tb_sim *s, const tb_state_run *resume);
+void tb_drive_schedule(tb_drive *d, const tb_sim *s, const tb_checkpoint_run *resume);
 /* Steps of `rotations` turns of s's drum (a drum at rest: rotations seconds). */
 long tb_drive_rotation_steps(const tb_sim *s, double rotations);
 

@@ -12,7 +12,9 @@ already, nothing else:
 The verdicts follow rules fixed before the new scenes' runs (docs/results.md, § Which scene):
   1  radial segregation "in about 5 rotations": agree if the pooled time lies in 3-8 rotations
      (and, with two runs or more, its 95 % interval meets 3-8; disagree where the interval lies
-     outside; not measurable where the mean lies outside but the interval meets it)
+     outside; not measurable where the mean lies outside but the interval meets it). "Agree" is
+     "consistent with": where the interval reaches outside 3-8 the cell says it is too wide to
+     confirm (a qualifier added in the twelfth sitting; the verdicts are unchanged)
   (every threshold below, with two runs or more, is read by the 95 % interval: a side holds
    where the whole interval lies on it, and an interval that holds the threshold is "not
    measurable yet"; this interval reading was added in the eleventh sitting, after the runs)
@@ -212,6 +214,10 @@ def seg_cell(a):
         verdict = ("**agree**" if 3 <= m <= 8 and meets else "**disagree**" if not meets else
                    f"**not measurable yet**: the mean lies outside 3-8 but the 95 % interval "
                    f"[{lo:.2g}, {hi:.2g}] (n = {p['n']}) meets it")
+        if 3 <= m <= 8 and meets and not (3 <= lo and hi <= 8):
+            # the rule's "agree" is "consistent with": say where the interval cannot confirm it
+            verdict += (f" (consistent with it: the 95 % interval [{lo:.2g}, {hi:.2g}] reaches "
+                        f"outside 3-8, too wide to confirm)")
     else:
         verdict = ("**agree**" if 3 <= m <= 8 else "**disagree**") + " (one run)"
     return f"{q(p, 2)} rotations: {verdict}"

@@ -33,7 +33,7 @@ echo "== 2. ThreadSanitizer (clang, libomp, Archer)"
 CC=clang cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTUMBLE_SANITIZE=thread \
   -DOpenMP_C_FLAGS=-fopenmp=libomp -DOpenMP_C_LIB_NAMES=omp \
   -DOpenMP_omp_LIBRARY=/usr/lib/llvm-14/lib/libomp.so >/dev/null
-cmake --build build-tsan -j"$J" --target tumble test_determinism test_neighbor test_sort test_restart >/dev/null
+cmake --build build-tsan -j"$J" --target tumble test_determinism test_neighbor test_sort test_restart test_snapring >/dev/null
 export TSAN_OPTIONS="ignore_noninstrumented_modules=1 halt_on_error=0 exitcode=66"
 export OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so
 D=$(mktemp -d)
@@ -41,7 +41,7 @@ trap 'rm -rf "$D"' EXIT
 tsan_ok=1
 # (test_determinism_history: the same with Hertz and the tangential spring, whose per-contact state
 #  every thread updates in its own blocks)
-for t in test_determinism test_determinism_history test_neighbor test_sort test_restart; do
+for t in test_determinism test_determinism_history test_neighbor test_sort test_restart test_snapring; do
   args=""; exe=$t
   [ $t = test_determinism_history ] && exe=test_determinism && args="contact.normal=hertz contact.tangential=spring"
   # shellcheck disable=SC2086

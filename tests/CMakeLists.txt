@@ -81,6 +81,7 @@ target_compile_definitions(test_scene PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_
 set_tests_properties(test_schedule PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;GOMP_SPINCOUNT=1000")
 # The repository keeps only the figures its pages embed (results/README.md; skipped outside git)
 add_test(NAME docs_figures COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/docs_figures.py)
+set_tests_properties(docs_figures PROPERTIES SKIP_RETURN_CODE 77)
 # No comment or current document names a file the tree no longer has (tools/stale_names.py)
 add_test(NAME stale_names COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/stale_names.py
   ${CMAKE_SOURCE_DIR})

@@ -8,7 +8,8 @@
                                    not tracked; exit 1 if there are any
   tools/docs_figures.py --untrack  git rm --cached the first kind (the files stay on disk)
 
-A page is any tracked .md file; a figure is embedded when the page names its path (relative to the
+Exit 77 (ctest: skipped) where git is missing or this is not a checkout. A page is any tracked .md
+file; a figure is embedded when the page names its path (relative to the
 page, or to the repository root). An embedded figure that is ignored is added with git add -f."""
 import os
 import re
@@ -34,11 +35,14 @@ def embedded(root, files):
 
 
 def main():
-    root = subprocess.run(["git", "rev-parse", "--show-toplevel"], capture_output=True, text=True,
-                          cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
-    if not root:
-        print("docs_figures: not a git checkout, nothing to check")
-        return 0
+    try:
+        root = subprocess.run(["git", "rev-parse", "--show-toplevel"], capture_output=True,
+                              text=True, cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
+    except FileNotFoundError:
+        root = ""
+    if not root:  # exit 77: ctest's "skipped" (SKIP_RETURN_CODE)
+        print("docs_figures: no git here, or not a git checkout: nothing to check (skipped)")
+        return 77
     files = tracked(root)
     figs = [f for f in files if f.startswith("docs/") and f.endswith(".png")]
     ref = embedded(root, files)

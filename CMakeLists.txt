@@ -109,7 +109,8 @@ set_source_files_properties(src/sys/topology.c PROPERTIES COMPILE_DEFINITIONS
   "TUMBLE_C_FLAGS=\"${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${TUMBLE_BT}} $<$<BOOL:${TUMBLE_ARCH}>:-march=${TUMBLE_ARCH}> -fopenmp${TUMBLE_PATH_FLAGS}\"")
 
 add_executable(tumble src/cli/main.c src/cli/common.c src/cli/check.c src/cli/run.c
-  src/cli/info.c src/cli/bench.c src/cli/export.c src/cli/analyze.c src/cli/ensemble.c)
+  src/cli/info.c src/cli/bench.c src/cli/export.c src/cli/analyze.c src/cli/ensemble.c
+  src/cli/init.c)
 target_link_libraries(tumble PRIVATE tumble_core)
 target_compile_definitions(tumble PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

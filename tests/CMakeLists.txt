@@ -56,6 +56,9 @@ add_test(NAME cli_hard COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_hard.sh $<TARGET_
 add_test(NAME cli_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_render.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_render PROPERTIES SKIP_RETURN_CODE 77)
+# tumble init: a commented profile that passes check; long lines in profiles.
+add_test(NAME cli_init COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_init.sh $<TARGET_FILE:tumble>
+  ${CMAKE_SOURCE_DIR})
 # The vector path chosen at run time: info names the CPU's best, TUMBLE_ISA each, refusals.
 add_test(NAME cli_isa COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_isa.sh $<TARGET_FILE:tumble>
   ${CMAKE_SOURCE_DIR})

@@ -32,6 +32,7 @@ int tb_cmd_bench(int argc, char **argv); /* cli/bench.c */
 int tb_cmd_export(int argc, char **argv); /* cli/export.c */
 int tb_cmd_analyze(int argc, char **argv); /* cli/analyze.c */
 int tb_cmd_ensemble(int argc, char **argv); /* cli/ensemble.c */
+int tb_cmd_init(int argc, char **argv);     /* cli/init.c */
 
 /* A watchdog over reading an input file: if it takes longer than seconds, print why and exit 2.
  * libhdf5 1.10 can loop forever on some damaged files (found by tests/fuzz/fuzz_bed: a corrupt

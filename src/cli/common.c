@@ -132,7 +132,7 @@ int tb_cli_parse(int argc, char **argv, int allow_run, cli *c, tb_err *err) {
 /* Profile + overrides + cross-key validation; prints every problem. */
 int tb_cli_load_profile(const cli *c, tb_profile *prof, tb_err *err) {
   tb_params_defaults(prof);
-  tb_params_read_file(prof, c->profile, err);
+  if (c->profile) tb_params_read_file(prof, c->profile, err); /* NULL: the defaults (init) */
   for (int i = 0; i < c->nsets; i++)
     tb_params_set(prof, c->sets[i], err);
   if (err->count == 0) tb_params_validate(prof, err);

@@ -25,6 +25,8 @@ static void usage(FILE *out) {
       out,
       "tumble %s - DEM of grains in a horizontal rotating drum\n"
       "usage:\n"
+      "  tumble init NEW.ini [--from PROFILE] [--set section.key=value]... [--force]\n"
+      "             (a commented profile for a new study: every key, its unit and meaning)\n"
       "  tumble check PROFILE [--set section.key=value]...\n"
       "  tumble run PROFILE [--set section.key=value]... [--rotations R | --steps N]\n"
       "             [--threads N] [--bind cores|none] [-o OUTPUT.h5] [--force]\n"
@@ -50,6 +52,11 @@ static void usage(FILE *out) {
 static const struct {
   const char *cmd, *text;
 } HELP[] = {
+    {"init", "usage: tumble init NEW.ini [--from PROFILE] [--set section.key=value]... [--force]\n"
+             "  Writes a profile for a new study: every key with its value, unit and meaning (the\n"
+             "  defaults, the paper's L = 60 d_S drum, or PROFILE's values, with --set on top),\n"
+             "  checked as tumble check checks it. Refuses an existing file without --force.\n"
+             "  Exit 0, or 2 on bad input (nothing written).\n"},
     {"check", "usage: tumble check PROFILE [--set section.key=value]...\n"
               "       tumble check --keys [--tsv]   (every key: default, range, unit, what it is; --tsv: key,\n"
               "                                     type, low, high, default, unit for scripts)\n"
@@ -112,6 +119,7 @@ int main(int argc, char **argv) {
           return 0;
         }
   if (strcmp(cmd, "check") == 0) return tb_cmd_check(argc, argv);
+  if (strcmp(cmd, "init") == 0) return tb_cmd_init(argc, argv);
   if (strcmp(cmd, "run") == 0) return tb_cmd_run(argc, argv);
   if (strcmp(cmd, "info") == 0) return tb_cmd_info(argc, argv);
   if (strcmp(cmd, "bench") == 0) return tb_cmd_bench(argc, argv);

@@ -372,10 +372,26 @@ typedef struct reader_ctx {
 
 /* inih calls the reader once per line, then the handler for that line: counting here gives the
  * line number of every key (Debian's libinih is built without INI_HANDLER_LINENO). */
+/* One line for libinih, which reads at most num - 1 characters of a line and would take the rest
+ * of a longer one for a line of its own (a key set twice, or a syntax error, on the wrong line
+ * number). The rest of a long line is dropped where it lies in an inline comment (" ;", as
+ * tb_params_write's and tumble check's long help texts), else the line is refused. */
 static char *count_lines(char *str, int num, void *stream) {
   reader_ctx *c = stream;
   char *s = fgets(str, num, c->f);
-  if (s) c->line++;
+  if (!s) return s;
+  c->line++;
+  const size_t len = strlen(s);
+  if (len > 0 && s[len - 1] != '\n' && !feof(c->f)) {
+    int ch;
+    while ((ch = fgetc(c->f)) != EOF && ch != '\n') {
+    }
+    if (!strstr(s, " ;") && !strstr(s, "\t;") && s[strspn(s, " \t")] != ';' &&
+        s[strspn(s, " \t")] != '#')
+      tb_err_add(c->err, TB_EXIT_INPUT,
+                 "%s:%d: line longer than %d characters before any comment: shorten it",
+                 c->prof->path, c->line, num - 1);
+  }
   return s;
 }
 
@@ -497,6 +513,49 @@ int tb_params_validate(const tb_profile *prof, tb_err *err) {
                  tb_params_origin(prof, "drum", "length", o2, sizeof o2));
   }
   return err->count > before ? -1 : 0;
+}
+
+/* Words of text as '# ' comment lines of at most width characters. */
+static void comment_wrapped(FILE *out, const char *text, int width) {
+  const char *t = text;
+  while (*t) {
+    int len = (int)strlen(t), cut = len;
+    if (len > width - 2) {
+      cut = width - 2;
+      while (cut > 0 && t[cut] != ' ') cut--;
+      if (cut == 0) cut = width - 2;
+    }
+    fprintf(out, "# %.*s\n", cut, t);
+    t += cut;
+    while (*t == ' ') t++;
+  }
+}
+
+void tb_params_write_commented(const tb_params *p, FILE *out) {
+  const char *base = (const char *)p;
+  const char *sect = "";
+  for (int i = 0; i < NKEYS; i++) {
+    const key_def *k = &KEYS[i];
+    if (strcmp(sect, k->section) != 0) {
+      fprintf(out, "%s[%s]\n", *sect ? "\n" : "", k->section);
+      sect = k->section;
+    }
+    char val[64], help[1200];
+    if (k->type == T_DOUBLE) {
+      double v;
+      memcpy(&v, base + k->offset, sizeof v);
+      shortest(v, val, sizeof val);
+    } else if (k->type == T_I64)
+      snprintf(val, sizeof val, "%lld", (long long)*(const int64_t *)(base + k->offset));
+    else if (k->type == T_INT)
+      snprintf(val, sizeof val, "%d", *(const int *)(base + k->offset));
+    else
+      snprintf(val, sizeof val, "%s", k->names[*(const int *)(base + k->offset)]);
+    snprintf(help, sizeof help, "%s%s%s", k->help, *k->unit ? " [" : "", *k->unit ? k->unit : "");
+    if (*k->unit) strncat(help, "]", sizeof help - strlen(help) - 1);
+    comment_wrapped(out, help, 96);
+    fprintf(out, "%s = %s\n", k->key, val);
+  }
 }
 
 void tb_params_write(const tb_params *p, FILE *out) {

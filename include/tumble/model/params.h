@@ -116,6 +116,9 @@ int tb_params_set(tb_profile *prof, const char *assignment, tb_err *err);
 int tb_params_validate(const tb_profile *prof, tb_err *err);
 /* Print every key as "section.key = value  # unit" (the fully resolved profile). */
 void tb_params_write(const tb_params *p, FILE *out);
+/* Every key for people to edit (tumble init): by section, each key's meaning and unit as comment
+ * lines above it, its value in the shortest decimal that reads back the same. */
+void tb_params_write_commented(const tb_params *p, FILE *out);
 /* tb_params_write into a malloc'd string (NULL if out of memory). */
 char *tb_params_text(const tb_params *p);
 /* The parameter table, one key per line: section.key, type (number | integer | enum), lowest and

@@ -515,6 +515,24 @@ int tb_params_validate(const tb_profile *prof, tb_err *err) {
   return err->count > before ? -1 : 0;
 }
 
+/* A key's value as text: numbers in full (%.17g) or, short, in the shortest decimal that reads
+ * back the same. */
+static void key_value(const key_def *k, const char *base, int short_form, char *val, size_t n) {
+  if (k->type == T_DOUBLE) {
+    double v;
+    memcpy(&v, base + k->offset, sizeof v);
+    if (short_form)
+      shortest(v, val, n);
+    else
+      snprintf(val, n, "%.17g", v);
+  } else if (k->type == T_I64)
+    snprintf(val, n, "%lld", (long long)*(const int64_t *)(base + k->offset));
+  else if (k->type == T_INT)
+    snprintf(val, n, "%d", *(const int *)(base + k->offset));
+  else
+    snprintf(val, n, "%s", k->names[*(const int *)(base + k->offset)]);
+}
+
 /* Words of text as '# ' comment lines of at most width characters. */
 static void comment_wrapped(FILE *out, const char *text, int width) {
   const char *t = text;
@@ -541,16 +559,7 @@ void tb_params_write_commented(const tb_params *p, FILE *out) {
       sect = k->section;
     }
     char val[64], help[1200];
-    if (k->type == T_DOUBLE) {
-      double v;
-      memcpy(&v, base + k->offset, sizeof v);
-      shortest(v, val, sizeof val);
-    } else if (k->type == T_I64)
-      snprintf(val, sizeof val, "%lld", (long long)*(const int64_t *)(base + k->offset));
-    else if (k->type == T_INT)
-      snprintf(val, sizeof val, "%d", *(const int *)(base + k->offset));
-    else
-      snprintf(val, sizeof val, "%s", k->names[*(const int *)(base + k->offset)]);
+    key_value(k, base, 1, val, sizeof val);
     snprintf(help, sizeof help, "%s%s%s", k->help, *k->unit ? " [" : "", *k->unit ? k->unit : "");
     if (*k->unit) strncat(help, "]", sizeof help - strlen(help) - 1);
     comment_wrapped(out, help, 96);
@@ -565,16 +574,7 @@ void tb_params_write(const tb_params *p, FILE *out) {
     const key_def *k = &KEYS[i];
     if (strcmp(sect, k->section) != 0) fprintf(out, "[%s]\n", sect = k->section);
     char val[64];
-    if (k->type == T_DOUBLE) {
-      double v;
-      memcpy(&v, base + k->offset, sizeof v);
-      snprintf(val, sizeof val, "%.17g", v);
-    } else if (k->type == T_I64)
-      snprintf(val, sizeof val, "%lld", (long long)*(const int64_t *)(base + k->offset));
-    else if (k->type == T_INT)
-      snprintf(val, sizeof val, "%d", *(const int *)(base + k->offset));
-    else
-      snprintf(val, sizeof val, "%s", k->names[*(const int *)(base + k->offset)]);
+    key_value(k, base, 0, val, sizeof val);
     int pad = 24 - (int)strlen(k->key) - (int)strlen(val);
     fprintf(out, "%s = %s%*s; %s%s%s\n", k->key, val, pad < 1 ? 1 : pad, "", k->unit,
             *k->unit ? ", " : "", k->help);

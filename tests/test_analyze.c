@@ -390,6 +390,7 @@ static void test_finite_pulses(const char *dir) {
   for (int fam = 0; fam < 3; fam++) {
     tb_record run[R];
     tb_record_result res[R];
+    memset(res, 0, sizeof res); /* (cppcheck cannot see that the loop below fills every one) */
     const tb_record_result *pr[R];
     char path[300];
     int ok = 1;

@@ -44,7 +44,7 @@ static double brute(const tb_drum *d, double x, double y, double z, double q[3])
 }
 
 int main(void) {
-  /* pulse-L60's drum: R = 10 d_S (d_S = 1.5 mm), L = 60 d_S, omega 2 pi / 5 s; plates at rest */
+  /* a small drum (R = 15 mm, L = 90 mm, a turn in 5 s) whose plates turn at another rate */
   const double dS = 1.5e-3;
   const tb_drum d = {.R = 10 * dS, .hl = 30 * dS, .omega = 2 * TB_PI / 5, .omega_plates = 0.3};
   /* the sampling's resolution: the largest gap between neighbouring samples */

@@ -90,7 +90,7 @@ add_library(tumble_core STATIC
   src/engine/scene.c src/engine/cells.c src/engine/schedule.c src/engine/sim.c src/engine/isa.c
   src/engine/drum.c
   ${TUMBLE_CORE_KERNELS}
-  src/io/h5.c src/io/output.c src/io/checkpoint.c src/io/bed.c
+  src/io/h5.c src/io/schema.c src/io/output.c src/io/checkpoint.c src/io/bed.c
   src/analysis/sample.c src/analysis/insitu.c src/analysis/snapring.c src/analysis/bedstate.c
   src/analysis/analyze.c src/analysis/diffusion.c src/analysis/theory.c
   src/analysis/windows.c

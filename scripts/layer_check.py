@@ -4,9 +4,12 @@
   1. no call circle among the source files: file A calls file B when A's object file uses a
      symbol that B's defines (nm); the graph of those calls must have no cycle (Tarjan);
   2. no include circle among the headers (the #include "tumble/..." lines);
-  3. layers only call downwards: sys < model < contact < engine < {io, analysis} < run < cli
-     (io and analysis may call each other's lower parts but not form a circle, which rule 1
-     checks), so that a kernel of the engine never reaches up into the output or the CLI.
+  3. layers only call and include downwards (nm's symbols, and every #include "tumble/..." of
+     include/ and src/), in a strict order:
+     sys < model < contact < engine < io < analysis < run < cli
+     (io writes what it is given through a schema, io/schema.h, and knows nothing of the
+     measurements; analysis measures and reads records through io), so that a kernel of the
+     engine never reaches up into the output or the CLI.
 
 usage: layer_check.py BUILD_DIR [SOURCE_DIR]   (exit 1 with every violation printed)
 """
@@ -15,8 +18,8 @@ import re
 import subprocess
 import sys
 
-RANK = {"sys": 0, "model": 1, "contact": 2, "engine": 3, "io": 4, "analysis": 4, "run": 5,
-        "cli": 6}
+RANK = {"sys": 0, "model": 1, "contact": 2, "engine": 3, "io": 4, "analysis": 5, "run": 6,
+        "cli": 7}
 
 
 def objects(build, src):
@@ -112,6 +115,21 @@ def main():
                 inc[rel] = set(re.findall(r'#include "tumble/([^"]+)"', open(p).read()))
     for comp in cycles(inc):
         bad.append("include circle among " + ", ".join(comp))
+    # includes go downwards too: a header or a source of layer A names no header of a layer above
+    srcs = {}
+    for dp, _, files in os.walk(os.path.join(src, "src")):
+        for f in files:
+            if f.endswith((".c", ".inc", ".h")):
+                p = os.path.join(dp, f)
+                srcs["src/" + os.path.relpath(p, os.path.join(src, "src"))] = set(
+                    re.findall(r'#include "tumble/([^"]+)"', open(p).read()))
+    for who, names in sorted(list(inc.items()) + list(srcs.items())):
+        la = who.split("/")[1] if who.startswith("src/") else who.split("/")[0]
+        for h in sorted(names):
+            lb = h.split("/")[0]
+            if la in RANK and lb in RANK and RANK[lb] > RANK[la]:
+                shown = who if who.startswith("src/") else "include/tumble/" + who
+                bad.append(f"{shown} ({la}) includes tumble/{h} ({lb}), a layer above")
     edges = sum(len(v) for v in calls.values())
     print(f"layer_check: {len(objs)} source files, {edges} file-to-file calls, {len(inc)} headers")
     for b in bad:

@@ -11,6 +11,8 @@ foreach(src ${TEST_SOURCES})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;GOMP_SPINCOUNT=1000")
 endforeach()
+# test_schema checks that docs/output.md names every field of the output's schema.
+target_compile_definitions(test_schema PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The analytic single-contact cases have one to a few grains: a second thread only adds barrier
 # waits (and, on a loaded machine, spinning), so they run on one. The parallel paths are covered by
 # test_determinism, test_neighbor, test_sort, test_rest and the command-line tests.

@@ -38,9 +38,10 @@ static int start_new(run *r, const tb_params *p, const char *dir, const char *na
   snprintf(r->ckpt_path, sizeof r->ckpt_path, "%s/%s.ckpt", dir, name);
   if (tb_sim_init(&r->s, p, err)) return -1;
   const tb_output_meta meta = {"tests/beds.h: demo_bed", NULL, NULL, omp_get_max_threads(), NULL};
-  if (tb_insitu_init(&r->ins, &r->s, 3, err) ||
-      tb_output_create(&r->out, r->out_path, &r->s, &r->ins.an, &meta, err))
-    return -1;
+  if (tb_insitu_init(&r->ins, &r->s, 3, err)) return -1;
+  tb_output_layout lay;
+  tb_sampler_layout(&r->ins.an, &lay);
+  if (tb_output_create(&r->out, r->out_path, &r->s, &lay, &meta, err)) return -1;
   return tb_insitu_start(&r->ins, &r->out, err);
 }
 
@@ -55,8 +56,10 @@ static int start_restart(run *r, const run *from, tb_checkpoint_run *resume, tb_
     return -1;
   if (tb_checkpoint_read(&r->s, r->ckpt_path, err) || tb_insitu_init(&r->ins, &r->s, 3, err)) return -1;
   r->ins.samples = resume->samples, r->ins.snapshots = resume->snapshots;
-  if (tb_output_open_append(&r->out, r->out_path, &r->s, &r->ins.an, resume->samples,
-                            resume->snapshots, err))
+  tb_output_layout lay;
+  tb_sampler_layout(&r->ins.an, &lay);
+  if (tb_output_open_append(&r->out, r->out_path, &r->s, &lay, resume->samples, resume->snapshots,
+                            err))
     return -1;
   return tb_insitu_start(&r->ins, &r->out, err);
 }

@@ -23,7 +23,7 @@
 
 typedef struct bed {
   tb_sim s;
-  tb_analysis a;
+  tb_sampler a;
   tb_sample q;
   tb_snapshot snap;
   size_t n;
@@ -94,7 +94,7 @@ static int build(bed *B, const tb_params *p, int rule, double tilt_deg) {
    * volume); on a lattice of one grain per site the large grains, 8 times heavier, would move
    * it, so every grain here weighs the same (the species keep their radii) */
   for (size_t q = 0; q < n; q++) B->s.g.inv_mass[q] = 1.0 / B->s.model.mass[TB_SMALL];
-  if (tb_analysis_init(&B->a, &B->s, &err) || tb_sample_alloc(&B->a, &B->q, &err))
+  if (tb_sampler_init(&B->a, &B->s, &err) || tb_sample_alloc(&B->a, &B->q, &err))
     return fprintf(stderr, "%s\n", err.msg), -1;
   tb_grains *g = &B->s.g;
   B->snap = (tb_snapshot){.n = n, .what = TB_SNAP_SAMPLE, .step = 100, .time = 0.5,
@@ -104,13 +104,13 @@ static int build(bed *B, const tb_params *p, int rule, double tilt_deg) {
 }
 
 static void measure(bed *B) {
-  tb_analysis_load(&B->a, &B->snap);
-  tb_analysis_measure(&B->a, &B->snap, &B->q);
+  tb_sampler_load(&B->a, &B->snap);
+  tb_sampler_measure(&B->a, &B->snap, &B->q);
 }
 
 static void drop(bed *B) {
   tb_sample_free(&B->q);
-  tb_analysis_free(&B->a);
+  tb_sampler_free(&B->a);
   tb_sim_free(&B->s);
 }
 

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "tumble/analysis/diffusion.h"
+#include "tumble/analysis/sample.h"
 #include "tumble/analysis/theory.h"
 #include "tumble/io/checkpoint.h"
 #include "tumble/io/h5.h"
@@ -83,9 +84,21 @@ static int read_profile(tb_record *r, hid_t f, const char *path, tb_err *err) {
   return 0;
 }
 
+/* A field of the sample's schema (sample.h: the writer's own declaration, so its group and width
+ * are not restated here) as doubles, rows x (width, or ns per slice); NULL (*rows 0) if the file
+ * lacks it. A name the schema does not declare is a programming error: NULL. */
+static double *read_field(hid_t f, const char *name, int ns, int *rows) {
+  const tb_field *fd = tb_schema_find(&tb_sample_schema, name);
+  *rows = 0;
+  if (!fd) return NULL;
+  char path[96];
+  tb_field_path(fd, path, sizeof path);
+  return tb_h5_read_table(f, path, tb_field_per_slice(fd) ? ns : fd->width, rows);
+}
+
 /* The camera's profiles of the series' nt samples, if the file holds all of them. */
-static const char *const CAM[5] = {"profiles/surface_small", "profiles/surface_large",
-                                   "profiles/wall_small", "profiles/wall_large", "profiles/shadow"};
+static const char *const CAM[5] = {"surface_small", "surface_large", "wall_small", "wall_large",
+                                   "shadow"};
 
 /* cam (CAM's rows, nc[c] each) into r->cam_small, cam_all and shadow when every one covers nt */
 static void take_camera(tb_record *r, double *cam[5], const int nc[5]) {
@@ -125,32 +138,31 @@ int tb_record_read(tb_record *r, const char *path, tb_err *err) {
   tb_h5_attr_num(f, "record_wall_s", H5T_NATIVE_DOUBLE, &r->wall_s);
   /* the series and profiles; a file being written may have one more row in some datasets */
   int n[16], k = 0;
-  double *msd2 = tb_h5_read_table(f, "series/msd", 2, &n[k++]);
-  r->t = tb_h5_read_table(f, "series/time", 1, &n[k++]);
-  r->rot = tb_h5_read_table(f, "series/rotations", 1, &n[k++]);
-  r->seg = tb_h5_read_table(f, "series/segregation_mixed", 1, &n[k]);
+  int ns = 0;
+  r->xc = tb_h5_read_table(f, "profiles/centers", 1, &ns); /* constant, not a sample's field */
+  r->ns = ns;
+  double *msd2 = read_field(f, "msd", ns, &n[k++]);
+  r->t = read_field(f, "time", ns, &n[k++]);
+  r->rot = read_field(f, "rotations", ns, &n[k++]);
+  r->seg = read_field(f, "segregation_mixed", ns, &n[k]);
   if (!r->seg) { /* older outputs */
-    r->seg = tb_h5_read_table(f, "series/segregation", 1, &n[k]);
+    r->seg = read_field(f, "segregation", ns, &n[k]);
     r->seg_all = 1;
   }
   k++;
-  r->fill = tb_h5_read_table(f, "series/fill_area", 1, &n[k++]);
-  r->packing = tb_h5_read_table(f, "series/packing_fraction", 1, &n[k++]);
-  r->angle = tb_h5_read_table(f, "series/angle_deg", 1, &n[k++]);
-  double *tracked = tb_h5_read_table(f, "series/tracked_count", 2, &n[k++]);
+  r->fill = read_field(f, "fill_area", ns, &n[k++]);
+  r->packing = read_field(f, "packing_fraction", ns, &n[k++]);
+  r->angle = read_field(f, "angle_deg", ns, &n[k++]);
+  double *tracked = read_field(f, "tracked_count", ns, &n[k++]);
   int nmdx = 0;
-  double *mdx2 =
-      tb_h5_read_table(f, "series/mean_dx", 2, &nmdx); /* optional: older files lack it */
-  int ns = 0;
-  r->xc = tb_h5_read_table(f, "profiles/centers", 1, &ns);
-  r->ns = ns;
-  r->small = ns ? tb_h5_read_table(f, "profiles/small", ns, &n[k++]) : NULL;
-  r->large = ns ? tb_h5_read_table(f, "profiles/large", ns, &n[k++]) : NULL;
+  double *mdx2 = read_field(f, "mean_dx", ns, &nmdx); /* optional: older files lack it */
+  r->small = ns ? read_field(f, "small", ns, &n[k++]) : NULL;
+  r->large = ns ? read_field(f, "large", ns, &n[k++]) : NULL;
   const int ncore = k;
   int nc[5];
   double *cam[5] = {NULL, NULL, NULL, NULL, NULL};
   for (int c = 0; c < 5 && ns; c++)
-    cam[c] = tb_h5_read_table(f, CAM[c], ns, &nc[c]);
+    cam[c] = read_field(f, CAM[c], ns, &nc[c]);
   H5Fclose(f);
   int bad = !msd2 || !r->t || !r->rot || !r->seg || !r->fill || !r->packing || !r->angle ||
             !tracked || !r->xc || !r->small || !r->large;

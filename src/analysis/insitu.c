@@ -12,7 +12,7 @@
 int tb_insitu_init(tb_insitu *p, const tb_sim *s, int nbuf, tb_err *err) {
   memset(p, 0, sizeof *p);
   p->core = -1;
-  if (tb_analysis_init(&p->an, s, err)) return -1;
+  if (tb_sampler_init(&p->an, s, err)) return -1;
   if (tb_sample_alloc(&p->an, &p->sample, err)) return -1;
   return tb_snap_ring_init(&p->ring, nbuf, s->g.n, err);
 }
@@ -23,14 +23,17 @@ static void *analysis_main(void *arg) {
   if (p->core >= 0) tb_topology_bind_self_to_core(p->core);
   while ((q = tb_snap_ring_take(&p->ring)) != NULL) {
     if (p->err.code == 0) {
-      tb_analysis_load(&p->an, q);
+      tb_sampler_load(&p->an, q);
       int rc = 0;
       if (q->what & TB_SNAP_SAMPLE) {
-        tb_analysis_measure(&p->an, q, &p->sample);
+        tb_sampler_measure(&p->an, q, &p->sample);
         rc = tb_output_append_sample(p->out, &p->sample, &p->err);
       }
-      if (!rc && (q->what & TB_SNAP_GRAINS))
-        rc = tb_output_append_snapshot(p->out, &p->an, q->step, q->time, &p->err);
+      if (!rc && (q->what & TB_SNAP_GRAINS)) {
+        const double *v[9];
+        tb_sampler_snapshot_view(&p->an, v);
+        rc = tb_output_append_snapshot(p->out, v, q->step, q->time, &p->err);
+      }
       if (!rc) tb_output_flush(p->out, &p->err);
     }
     tb_snap_ring_release(&p->ring);
@@ -82,7 +85,7 @@ int tb_insitu_stop(tb_insitu *p, tb_err *err) {
 
 void tb_insitu_free(tb_insitu *p) {
   tb_snap_ring_free(&p->ring);
-  tb_analysis_free(&p->an);
+  tb_sampler_free(&p->an);
   tb_sample_free(&p->sample);
   memset(p, 0, sizeof *p);
 }

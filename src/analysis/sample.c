@@ -8,13 +8,84 @@
 #include "tumble/analysis/sample.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "tumble/analysis/bedstate.h"
 #include "tumble/sys/consts.h"
 
-int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err) {
+#define SER(name, member, w, unit, help) \
+  { name, TB_FIELD_F64, w, offsetof(tb_sample, member), unit, help }
+#define SERL(name, member, w, unit, help) \
+  { name, TB_FIELD_LONG, w, offsetof(tb_sample, member), unit, help }
+#define PROF(name, member, kind, unit, help) \
+  { name, kind, 1, offsetof(tb_sample, member), unit, help }
+
+static const tb_field FIELDS[] = {
+    SERL("step", step, 1, "steps", "steps done"),
+    SER("time", time, 1, "s", "simulated time"),
+    SER("rotations", rotations, 1, "rotations", "drum rotations"),
+    SER("ke_trans", ke_trans, 1, "J", "translational kinetic energy"),
+    SER("ke_rot", ke_rot, 1, "J", "rotational kinetic energy"),
+    SER("angle_deg", angle_deg, 1, "degree", "dynamic angle of the free surface, atan2(y_c, -z_c)"),
+    SER("com", com, 3, "m", "bed centre of mass (x, y, z)"),
+    SER("surface_dist", surface_dist, 1, "m", "distance of the free surface chord from the axis"),
+    SER("fill_area", fill_area, 1, "1", "bed segment area / drum cross-section"),
+    SER("volume_fraction", volume_fraction, 1, "1", "grain volume / drum volume"),
+    SER("packing_fraction", packing_fraction, 1, "1", "grain volume / bed segment volume"),
+    SER("depth", depth, 2, "m", "mean depth below the free surface (small, large)"),
+    SER("segregation", segregation, 1, "1",
+        "mean depth of small grains / mean depth of all grains"),
+    SER("mean_dx", mean_dx, 2, "m", "<x - x0> of the tracked grains (small, large)"),
+    SER("msd", msd, 2, "m^2", "<(x - x0)^2> of the tracked grains (small, large)"),
+    SERL("inside", inside, 1, "grains", "grains whose centre is inside the drum"),
+    SER("max_overlap", max_overlap, 1, "1",
+        "largest overlap / mean pair diameter, last force evaluation"),
+    SERL("contacts", contacts, 1, "contacts", "grain-grain contacts"),
+    SERL("neighbor_builds", builds, 1, "builds", "neighbour-list builds so far"),
+    SER("wait_s", wait_s, 1, "s",
+        "integrator time spent waiting for a free snapshot buffer, so far"),
+    SERL("tracked_count", tracked, 2, "grains", "tracked grains (small, large)"),
+    SER("omega_orbit", omega_orbit, 1, "rad/s",
+        "mean over grains of (y v_z - z v_y) / (y^2 + z^2), about the axis"),
+    SER("segregation_mixed", segregation_mixed, 1, "1",
+        "segregation over the slices holding both species (each >= 10 % of the slice's grains)"),
+    PROF("small", count[0], TB_FIELD_SLICES_I32, "grains",
+         "small grains per slice, one row per /series sample"),
+    PROF("large", count[1], TB_FIELD_SLICES_I32, "grains",
+         "large grains per slice, one row per /series sample"),
+    PROF("surface_small", surface[0], TB_FIELD_SLICES_I32, "grains",
+         "small grains in the free surface's top layer (centre < r + d_S/2 below the surface "
+         "chord), per slice: what a camera sees of the surface"),
+    PROF("surface_large", surface[1], TB_FIELD_SLICES_I32, "grains",
+         "large grains in the free surface's top layer, per slice"),
+    PROF("wall_small", wall[0], TB_FIELD_SLICES_I32, "grains",
+         "small grains of the bed within d_S/2 of the cylinder, per slice: what a camera sees "
+         "through the wall"),
+    PROF("wall_large", wall[1], TB_FIELD_SLICES_I32, "grains",
+         "large grains of the bed within d_S/2 of the cylinder, per slice"),
+    PROF("shadow", shadow, TB_FIELD_SLICES_F64, "1",
+         "fraction of the bed's projection perpendicular to the free surface covered by small "
+         "grains, per slice (cells of d_S/4): Khan et al.'s back-lit projection"),
+};
+
+const tb_schema tb_sample_schema = {FIELDS, (int)(sizeof FIELDS / sizeof FIELDS[0])};
+
+void tb_sampler_layout(const tb_sampler *a, tb_output_layout *lay) {
+  lay->schema = tb_sample_schema;
+  lay->nslices = a->nslices;
+  lay->edges = a->edges;
+  lay->species = a->species;
+  lay->rad = a->rad, lay->x0 = a->x0, lay->y0 = a->y0, lay->z0 = a->z0;
+}
+
+void tb_sampler_snapshot_view(const tb_sampler *a, const double *v[9]) {
+  const double *const f[9] = {a->x, a->y, a->z, a->vx, a->vy, a->vz, a->wx, a->wy, a->wz};
+  memcpy(v, f, sizeof f);
+}
+
+int tb_sampler_init(tb_sampler *a, const tb_sim *s, tb_err *err) {
   memset(a, 0, sizeof *a);
   const tb_grains *g = &s->g;
   const size_t n = g->n;
@@ -34,7 +105,7 @@ int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err) {
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
     ok &= (*f[k] = malloc((n ? n : 1) * sizeof(double))) != NULL;
   if (!ok) {
-    tb_analysis_free(a);
+    tb_sampler_free(a);
     tb_err_add(err, TB_EXIT_INPUT, "out of memory for the analysis of %zu grains", n);
     return -1;
   }
@@ -66,14 +137,14 @@ int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err) {
   return 0;
 }
 
-void tb_analysis_free(tb_analysis *a) {
+void tb_sampler_free(tb_sampler *a) {
   free(a->edges), free(a->species), free(a->tracked), free(a->rad), free(a->inv_mass);
   free(a->inv_inertia), free(a->x0), free(a->y0), free(a->z0), free(a->x), free(a->y), free(a->z);
   free(a->vx), free(a->vy), free(a->vz), free(a->wx), free(a->wy), free(a->wz);
   memset(a, 0, sizeof *a);
 }
 
-int tb_sample_alloc(const tb_analysis *a, tb_sample *q, tb_err *err) {
+int tb_sample_alloc(const tb_sampler *a, tb_sample *q, tb_err *err) {
   memset(q, 0, sizeof *q);
   const size_t ns = (size_t)a->nslices;
   int ok = 1;
@@ -101,7 +172,7 @@ void tb_sample_free(tb_sample *q) {
 
 /* Mark the cells of the shadow grid that grain (x, t) of radius r covers: bit 1 any grain, bit 2
  * a small one. Cell (i, j) has its centre at x = -L/2 + (i + 1/2) c, t = -R + (j + 1/2) c. */
-static void shadow_mark(const tb_analysis *a, uint8_t *grid, double x, double t, double r,
+static void shadow_mark(const tb_sampler *a, uint8_t *grid, double x, double t, double r,
                         uint8_t bits) {
   const double c = 0.25 * a->d_small;
   const double u = (x + a->drum.hl) / c - 0.5, v = (t + a->drum.R) / c - 0.5, rr = r / c;
@@ -118,7 +189,7 @@ static void shadow_mark(const tb_analysis *a, uint8_t *grid, double x, double t,
     }
 }
 
-void tb_analysis_load(tb_analysis *a, const tb_snapshot *q) {
+void tb_sampler_load(tb_sampler *a, const tb_snapshot *q) {
   for (size_t i = 0; i < q->n; i++) {
     const uint32_t id = q->id[i];
     a->x[id] = q->x[i], a->y[id] = q->y[i], a->z[id] = q->z[i];
@@ -143,7 +214,7 @@ static double segment_angle(double d, double R) {
   return 0.5 * (lo + hi);
 }
 
-void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *out) {
+void tb_sampler_measure(const tb_sampler *a, const tb_snapshot *q, tb_sample *out) {
   tb_bed_state bed;
   tb_bedstate_measure(&a->view, &a->drum, &bed);
   out->step = q->step;

@@ -228,7 +228,9 @@ static int create_output(const run_setup *r, const tb_sim *s, tb_insitu *ins, tb
   const tb_params *p = &r->prof.p;
   char *ptext = tb_params_text(p), *dtext = text_of_report(p, &s->model, r->count);
   tb_output_meta meta = {profile_path, ptext, dtext, omp_get_max_threads(), bed_path};
-  const int rc = tb_output_create(out, r->out_path, s, &ins->an, &meta, err);
+  tb_output_layout lay;
+  tb_sampler_layout(&ins->an, &lay);
+  const int rc = tb_output_create(out, r->out_path, s, &lay, &meta, err);
   free(ptext), free(dtext);
   return rc;
 }
@@ -247,7 +249,9 @@ static int open_output(const run_setup *r, const tb_sim *s, tb_insitu *ins, tb_o
     ins->samples = run->samples, ins->snapshots = 0;
   } else if (c->restart) {
     ins->samples = run->samples, ins->snapshots = run->snapshots;
-    if (tb_output_open_append(out, r->out_path, s, &ins->an, run->samples, run->snapshots, err))
+    tb_output_layout lay;
+    tb_sampler_layout(&ins->an, &lay);
+    if (tb_output_open_append(out, r->out_path, s, &lay, run->samples, run->snapshots, err))
       return -1;
   } else if (create_output(r, s, ins, out, c->profile, c->from, err)) {
     return -1;

@@ -21,55 +21,21 @@
 #include <time.h>
 #include <unistd.h>
 
-typedef struct series_def {
-  const char *name;
-  int width, is_int;
-  const char *unit, *help;
-} series_def;
-
-static const struct {
-  const char *name, *unit, *help;
-} PROF[TB_OUT_NPROF] = {
-    {"small", "grains", "small grains per slice, one row per /series sample"},
-    {"large", "grains", "large grains per slice, one row per /series sample"},
-    {"surface_small", "grains", "small grains in the free surface's top layer (centre < r + d_S/2 below the "
-                      "surface chord), per slice: what a camera sees of the surface"},
-    {"surface_large", "grains", "large grains in the free surface's top layer, per slice"},
-    {"wall_small", "grains", "small grains of the bed within d_S/2 of the cylinder, per slice: what a camera "
-                   "sees through the wall"},
-    {"wall_large", "grains", "large grains of the bed within d_S/2 of the cylinder, per slice"},
-    {"shadow", "1",
-     "fraction of the bed's projection perpendicular to the free surface covered by small "
-     "grains, per slice (cells of d_S/4): Khan et al.'s back-lit projection"},
-};
-
-static const series_def SERIES[TB_OUT_NSERIES] = {
-    {"step", 1, 1, "steps", "steps done"},
-    {"time", 1, 0, "s", "simulated time"},
-    {"rotations", 1, 0, "rotations", "drum rotations"},
-    {"ke_trans", 1, 0, "J", "translational kinetic energy"},
-    {"ke_rot", 1, 0, "J", "rotational kinetic energy"},
-    {"angle_deg", 1, 0, "degree", "dynamic angle of the free surface, atan2(y_c, -z_c)"},
-    {"com", 3, 0, "m", "bed centre of mass (x, y, z)"},
-    {"surface_dist", 1, 0, "m", "distance of the free surface chord from the axis"},
-    {"fill_area", 1, 0, "1", "bed segment area / drum cross-section"},
-    {"volume_fraction", 1, 0, "1", "grain volume / drum volume"},
-    {"packing_fraction", 1, 0, "1", "grain volume / bed segment volume"},
-    {"depth", 2, 0, "m", "mean depth below the free surface (small, large)"},
-    {"segregation", 1, 0, "1", "mean depth of small grains / mean depth of all grains"},
-    {"mean_dx", 2, 0, "m", "<x - x0> of the tracked grains (small, large)"},
-    {"msd", 2, 0, "m^2", "<(x - x0)^2> of the tracked grains (small, large)"},
-    {"inside", 1, 1, "grains", "grains whose centre is inside the drum"},
-    {"max_overlap", 1, 0, "1", "largest overlap / mean pair diameter, last force evaluation"},
-    {"contacts", 1, 1, "contacts", "grain-grain contacts"},
-    {"neighbor_builds", 1, 1, "builds", "neighbour-list builds so far"},
-    {"wait_s", 1, 0, "s", "integrator time spent waiting for a free snapshot buffer, so far"},
-    {"tracked_count", 2, 1, "grains", "tracked grains (small, large)"},
-    {"omega_orbit", 1, 0, "rad/s",
-     "mean over grains of (y v_z - z v_y) / (y^2 + z^2), about the axis"},
-    {"segregation_mixed", 1, 0, "1",
-     "segregation over the slices holding both species (each >= 10 % of the slice's grains)"},
-};
+/* A field's type in the file and in memory (schema.h). */
+static hid_t field_ftype(const tb_field *f) {
+  switch (f->kind) {
+  case TB_FIELD_LONG: return H5T_STD_I64LE;
+  case TB_FIELD_SLICES_I32: return H5T_STD_I32LE;
+  default: return H5T_IEEE_F64LE;
+  }
+}
+static hid_t field_mtype(const tb_field *f) {
+  switch (f->kind) {
+  case TB_FIELD_LONG: return H5T_NATIVE_LONG;
+  case TB_FIELD_SLICES_I32: return H5T_NATIVE_INT32;
+  default: return H5T_NATIVE_DOUBLE;
+  }
+}
 
 static int h5fail(tb_err *err, const char *what, const char *path) {
   tb_err_add(err, TB_EXIT_INPUT, "%s: HDF5 error while %s", path, what);
@@ -305,7 +271,8 @@ int tb_output_repair(const char *path, tb_err *err) {
   return extended ? 2 : 1;
 }
 
-static void set_paths(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a) {
+static void set_paths(tb_output *o, const char *path, const tb_sim *s,
+                      const tb_output_layout *lay) {
   memset(o, 0, sizeof *o);
   o->file = -1;
   snprintf(o->path, sizeof o->path, "%s", path);
@@ -314,11 +281,19 @@ static void set_paths(tb_output *o, const char *path, const tb_sim *s, const tb_
   if (dot && (!slash || dot > slash)) *dot = '\0';
   strncat(o->xmf_path, ".xmf", sizeof o->xmf_path - strlen(o->xmf_path) - 1);
   o->n = s->g.n;
-  o->nslices = a->nslices;
+  o->nslices = lay->nslices;
+  o->schema = lay->schema;
   o->drum = s->drum;
 }
 
 static int alloc_scratch(tb_output *o, tb_err *err) {
+  char why[200];
+  if (tb_schema_check(&o->schema, why, sizeof why))
+    return tb_err_add(err, TB_EXIT_INPUT, "the output's schema: %s", why), -1;
+  o->field = malloc((size_t)(o->schema.n > 0 ? o->schema.n : 1) * sizeof *o->field);
+  if (!o->field) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  for (int k = 0; k < o->schema.n; k++)
+    o->field[k] = -1;
   /* one row of a snapshot (3 per grain) or the slice centres (fewer grains than slices: a bed of
    * one grain overflowed it, found by tests/cli_hard.sh under AddressSanitizer) */
   size_t nb = 3 * o->n;
@@ -328,9 +303,9 @@ static int alloc_scratch(tb_output *o, tb_err *err) {
   return 0;
 }
 
-int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a,
-                     const tb_output_meta *meta, tb_err *err) {
-  set_paths(o, path, s, a);
+int tb_output_create(tb_output *o, const char *path, const tb_sim *s,
+                     const tb_output_layout *lay, const tb_output_meta *meta, tb_err *err) {
+  set_paths(o, path, s, lay);
   if (alloc_scratch(o, err)) return -1;
   hid_t fapl = fapl_latest(0);
   o->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
@@ -367,37 +342,36 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   tb_h5_put_num(f, "grains", H5T_NATIVE_LLONG, 1, &n);
   tb_h5_put_str(f, "layout",
                 "see docs/output.md; grains of /snapshots are in id order (row k = id k)");
-  /* time series */
+  /* the schema's fields: time series, then the profiles' constant edges and centres */
   hid_t gs = H5Gcreate2(f, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  for (int k = 0; k < TB_OUT_NSERIES; k++) {
-    hsize_t inner[1] = {(hsize_t)SERIES[k].width};
-    o->series[k] =
-        make_growing(gs, SERIES[k].name, SERIES[k].is_int ? H5T_STD_I64LE : H5T_IEEE_F64LE,
-                     SERIES[k].width > 1 ? 2 : 1, inner, 256, 4);
-    tb_h5_put_str(o->series[k], "unit", SERIES[k].unit);
-    tb_h5_put_str(o->series[k], "description", SERIES[k].help);
+  hid_t gp = H5Gcreate2(f, "profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hsize_t ne = (hsize_t)lay->nslices + 1, nsl = (hsize_t)lay->nslices;
+  for (int k = 0; k < o->schema.n; k++) {
+    const tb_field *fd = &o->schema.fields[k];
+    const hsize_t inner[1] = {tb_field_per_slice(fd) ? nsl : (hsize_t)fd->width};
+    o->field[k] = tb_field_per_slice(fd)
+                      ? make_growing(gp, fd->name, field_ftype(fd), 2, inner, 64, 4)
+                      : make_growing(gs, fd->name, field_ftype(fd), fd->width > 1 ? 2 : 1,
+                                     inner, 256, 4);
+    if (o->field[k] < 0) {
+      H5Gclose(gs), H5Gclose(gp);
+      return h5fail(err, "creating the datasets", path);
+    }
+    tb_h5_put_str(o->field[k], "unit", fd->unit);
+    tb_h5_put_str(o->field[k], "description", fd->description);
   }
   H5Gclose(gs);
-  /* profiles */
-  hid_t gp = H5Gcreate2(f, "profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  hsize_t ne = (hsize_t)a->nslices + 1, nsl = (hsize_t)a->nslices;
   hid_t d;
-  tb_h5_put_array(gp, "edges", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 1, &ne, a->edges, &d);
+  tb_h5_put_array(gp, "edges", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 1, &ne, lay->edges, &d);
   tb_h5_put_str(d, "unit", "m");
   tb_h5_put_str(d, "description", "the slices' boundaries along the axis x (nslices + 1)");
   H5Dclose(d);
-  for (int k = 0; k < a->nslices; k++)
-    o->buf[k] = 0.5 * (a->edges[k] + a->edges[k + 1]);
+  for (int k = 0; k < lay->nslices; k++)
+    o->buf[k] = 0.5 * (lay->edges[k] + lay->edges[k + 1]);
   tb_h5_put_array(gp, "centers", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 1, &nsl, o->buf, &d);
   tb_h5_put_str(d, "unit", "m");
   tb_h5_put_str(d, "description", "the slices' centres along the axis x");
   H5Dclose(d);
-  for (int k = 0; k < TB_OUT_NPROF; k++) {
-    o->prof[k] = make_growing(
-        gp, PROF[k].name, k == TB_OUT_NPROF - 1 ? H5T_IEEE_F64LE : H5T_STD_I32LE, 2, &nsl, 64, 4);
-    tb_h5_put_str(o->prof[k], "unit", PROF[k].unit);
-    tb_h5_put_str(o->prof[k], "description", PROF[k].help);
-  }
   H5Gclose(gp);
   /* snapshots */
   hid_t gn = H5Gcreate2(f, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -411,16 +385,16 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
   tb_h5_put_str(d, "unit", "1");
   tb_h5_put_str(d, "description", "grain id: row k of every snapshot dataset is grain k");
   H5Dclose(d);
-  tb_h5_put_array(gn, "species", H5T_STD_U8LE, H5T_STD_U8LE, 1, &nn, a->species, &d);
+  tb_h5_put_array(gn, "species", H5T_STD_U8LE, H5T_STD_U8LE, 1, &nn, lay->species, &d);
   tb_h5_put_str(d, "unit", "1");
   tb_h5_put_str(d, "description", "species code of each grain: 0 small, 1 large (/species)");
   H5Dclose(d);
-  tb_h5_put_array(gn, "radius", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 1, &nn, a->rad, &d);
+  tb_h5_put_array(gn, "radius", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 1, &nn, lay->rad, &d);
   tb_h5_put_str(d, "unit", "m");
   tb_h5_put_str(d, "description", "radius of each grain");
   H5Dclose(d);
   for (size_t i = 0; i < o->n; i++)
-    o->buf[3 * i] = a->x0[i], o->buf[3 * i + 1] = a->y0[i], o->buf[3 * i + 2] = a->z0[i];
+    o->buf[3 * i] = lay->x0[i], o->buf[3 * i + 1] = lay->y0[i], o->buf[3 * i + 2] = lay->z0[i];
   tb_h5_put_array(gn, "initial_position", H5T_IEEE_F64LE, H5T_IEEE_F64LE, 2, n3, o->buf, &d);
   tb_h5_put_str(d, "unit", "m");
   tb_h5_put_str(d, "description", "each grain's position at the run's start (x0, y0, z0)");
@@ -451,7 +425,7 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
     const double dia[2] = {s->p.d_small, s->p.d_large}, rho[2] = {s->p.density, s->p.density};
     long long cnt[2] = {0, 0};
     for (size_t i = 0; i < o->n; i++)
-      cnt[a->species[i] ? 1 : 0]++;
+      cnt[lay->species[i] ? 1 : 0]++;
     hsize_t two = 2;
     tb_h5_put_array(gsp, "code", H5T_STD_U8LE, H5T_NATIVE_UINT8, 1, &two, code, &d);
     tb_h5_put_str(d, "unit", "1");
@@ -483,7 +457,7 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_a
                              "end plates, at x = +-length/2); omega: rad/s (about +x)");
   tb_h5_put_str(gd, "description", "the drum's geometry and rotation");
   H5Gclose(gd);
-  if (o->snap_pos < 0 || o->prof[1] < 0 || o->series[TB_OUT_NSERIES - 1] < 0)
+  if (o->snap_pos < 0 || o->snap_omega < 0)
     return h5fail(err, "creating the datasets", path);
   o->snap_cap = 64;
   o->snap_times = malloc(o->snap_cap * sizeof(double));
@@ -564,9 +538,9 @@ int tb_output_check_same_run(const char *path, const char *what, const tb_params
   return rc;
 }
 
-int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a,
-                          long nsamples, long nsnaps, tb_err *err) {
-  set_paths(o, path, s, a);
+int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s,
+                          const tb_output_layout *lay, long nsamples, long nsnaps, tb_err *err) {
+  set_paths(o, path, s, lay);
   if (alloc_scratch(o, err)) return -1;
   hid_t fapl = fapl_latest(0);
   H5E_BEGIN_TRY {
@@ -577,24 +551,20 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
   if (o->file < 0) o->file = open_killed_rw(path, NULL); /* left by a killed writer */
   if (o->file < 0) return h5fail(err, "opening the output to continue it", path);
   hid_t f = o->file;
-  char name[64];
-  for (int k = 0; k < TB_OUT_NSERIES; k++) {
-    snprintf(name, sizeof name, "series/%s", SERIES[k].name);
-    o->series[k] = H5Dopen2(f, name, H5P_DEFAULT);
-  }
+  char name[96];
   int missing = 0;
-  for (int k = 0; k < TB_OUT_NPROF; k++) {
-    snprintf(name, sizeof name, "profiles/%s", PROF[k].name);
+  for (int k = 0; k < o->schema.n; k++) {
+    tb_field_path(&o->schema.fields[k], name, sizeof name);
     H5E_BEGIN_TRY {
-      o->prof[k] = H5Dopen2(f, name, H5P_DEFAULT);
+      o->field[k] = H5Dopen2(f, name, H5P_DEFAULT);
     }
     H5E_END_TRY;
-    if (o->prof[k] < 0 && !missing) {
+    if (o->field[k] < 0 && !missing) {
       missing = 1;
       tb_err_add(err, TB_EXIT_INPUT,
                  "%s has no /%s: written by an older tumble, it cannot be continued (start the run "
-                 "again, or continue it into a new file with run --from CHECKPOINT)",
-                 path, name);
+                 "again, or continue it into a new file with --record %s -o NEW.h5)",
+                 path, name, path);
     }
   }
   if (missing) return -1;
@@ -603,16 +573,13 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const
   o->snap_pos = H5Dopen2(f, "snapshots/position", H5P_DEFAULT);
   o->snap_vel = H5Dopen2(f, "snapshots/velocity", H5P_DEFAULT);
   o->snap_omega = H5Dopen2(f, "snapshots/angular_velocity", H5P_DEFAULT);
-  int bad = o->snap_omega < 0;
-  for (int k = 0; k < TB_OUT_NSERIES; k++)
-    bad |= o->series[k] < 0;
+  const int bad = o->snap_step < 0 || o->snap_time < 0 || o->snap_pos < 0 || o->snap_vel < 0 ||
+                  o->snap_omega < 0;
   if (bad) return h5fail(err, "opening its datasets (is it a tumble output?)", path);
   /* the rows past the checkpoint were written by the run that stopped; they are recomputed */
   int cut = 0;
-  for (int k = 0; k < TB_OUT_NSERIES; k++)
-    cut |= cut_rows(&o->series[k], (hsize_t)nsamples);
-  for (int k = 0; k < TB_OUT_NPROF; k++)
-    cut |= cut_rows(&o->prof[k], (hsize_t)nsamples);
+  for (int k = 0; k < o->schema.n; k++)
+    cut |= cut_rows(&o->field[k], (hsize_t)nsamples);
   cut |= cut_rows(&o->snap_step, (hsize_t)nsnaps) | cut_rows(&o->snap_time, (hsize_t)nsnaps);
   cut |= cut_rows(&o->snap_pos, (hsize_t)nsnaps) | cut_rows(&o->snap_vel, (hsize_t)nsnaps);
   cut |= cut_rows(&o->snap_omega, (hsize_t)nsnaps);
@@ -668,29 +635,27 @@ int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err)
   char name[96];
   int bad = 0;
   H5E_BEGIN_TRY {
-    for (int k = 0; k < TB_OUT_NSERIES && !bad; k++) {
-      snprintf(name, sizeof name, "series/%s", SERIES[k].name);
-      if (H5Lexists(f, name, H5P_DEFAULT) <= 0 && !SERIES[k].is_int) {
+    for (int k = 0; k < o->schema.n && !bad; k++) {
+      const tb_field *fd = &o->schema.fields[k];
+      tb_field_path(fd, name, sizeof name);
+      if (H5Lexists(f, name, H5P_DEFAULT) <= 0 && fd->kind == TB_FIELD_F64) {
         /* a series that a later tumble added: NaN for the record's rows */
-        const size_t w = (size_t)SERIES[k].width, m = (size_t)nsamples * w;
+        const size_t w = (size_t)fd->width, m = (size_t)nsamples * w;
         double *nan = malloc((m ? m : 1) * sizeof *nan);
-        for (size_t i = 0; i < m; i++)
+        for (size_t i = 0; nan && i < m; i++)
           nan[i] = NAN;
         hsize_t dims[2] = {(hsize_t)nsamples, (hsize_t)w};
-        bad = !nan || H5Dset_extent(o->series[k], dims) < 0 ||
+        bad = !nan || H5Dset_extent(o->field[k], dims) < 0 ||
               (m &&
-               H5Dwrite(o->series[k], H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, nan) < 0);
+               H5Dwrite(o->field[k], H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, nan) < 0);
         free(nan);
         continue;
       }
-      bad = seed_rows(f, name, o->series[k], (hsize_t)nsamples,
-                      SERIES[k].is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, 8);
-      if (bad) break;
-    }
-    for (int k = 0; k < TB_OUT_NPROF && !bad; k++) {
-      snprintf(name, sizeof name, "profiles/%s", PROF[k].name);
-      bad = seed_rows(f, name, o->prof[k], (hsize_t)nsamples,
-                      k == TB_OUT_NPROF - 1 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT32, 8);
+      bad = seed_rows(f, name, o->field[k], (hsize_t)nsamples,
+                      fd->kind == TB_FIELD_LONG ? H5T_NATIVE_LLONG
+                      : fd->kind == TB_FIELD_SLICES_I32 ? H5T_NATIVE_INT32
+                                                         : H5T_NATIVE_DOUBLE,
+                      8);
     }
   }
   H5E_END_TRY;
@@ -705,35 +670,15 @@ int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err)
   return 0;
 }
 
-int tb_output_append_sample(tb_output *o, const tb_sample *q, tb_err *err) {
-  double v[TB_OUT_NSERIES][3];
-  long long iv[TB_OUT_NSERIES][3];
-  memset(v, 0, sizeof v);
-  memset(iv, 0, sizeof iv);
-  iv[0][0] = q->step;
-  v[1][0] = q->time, v[2][0] = q->rotations, v[3][0] = q->ke_trans, v[4][0] = q->ke_rot;
-  v[5][0] = q->angle_deg;
-  memcpy(v[6], q->com, 3 * sizeof(double));
-  v[7][0] = q->surface_dist, v[8][0] = q->fill_area, v[9][0] = q->volume_fraction;
-  v[10][0] = q->packing_fraction;
-  v[11][0] = q->depth[0], v[11][1] = q->depth[1], v[12][0] = q->segregation;
-  v[13][0] = q->mean_dx[0], v[13][1] = q->mean_dx[1], v[14][0] = q->msd[0], v[14][1] = q->msd[1];
-  iv[15][0] = q->inside;
-  v[16][0] = q->max_overlap;
-  iv[17][0] = q->contacts, iv[18][0] = q->builds;
-  v[19][0] = q->wait_s;
-  iv[20][0] = q->tracked[0], iv[20][1] = q->tracked[1];
-  v[21][0] = q->omega_orbit;
-  v[22][0] = q->segregation_mixed;
+int tb_output_append_sample(tb_output *o, const void *record, tb_err *err) {
+  const char *base = record;
   int rc = 0;
-  for (int k = 0; k < TB_OUT_NSERIES; k++)
-    rc |= SERIES[k].is_int ? tb_h5_append_row(o->series[k], o->nsamples, H5T_NATIVE_LLONG, iv[k])
-                           : tb_h5_append_row(o->series[k], o->nsamples, H5T_NATIVE_DOUBLE, v[k]);
-  const int32_t *rows[TB_OUT_NPROF - 1] = {q->count[0],   q->count[1], q->surface[0],
-                                           q->surface[1], q->wall[0],  q->wall[1]};
-  for (int k = 0; k < TB_OUT_NPROF - 1; k++)
-    rc |= tb_h5_append_row(o->prof[k], o->nsamples, H5T_NATIVE_INT32, rows[k]);
-  rc |= tb_h5_append_row(o->prof[TB_OUT_NPROF - 1], o->nsamples, H5T_NATIVE_DOUBLE, q->shadow);
+  for (int k = 0; k < o->schema.n; k++) {
+    const tb_field *fd = &o->schema.fields[k];
+    const void *row = base + fd->offset;
+    if (tb_field_per_slice(fd)) memcpy(&row, base + fd->offset, sizeof row); /* the pointer */
+    rc |= tb_h5_append_row(o->field[k], o->nsamples, field_mtype(fd), row);
+  }
   if (rc) return h5fail(err, "appending a sample", o->path);
   o->nsamples++;
   return 0;
@@ -840,14 +785,14 @@ static void write_xdmf(const tb_output *o) {
   write_drum_xdmf(o);
 }
 
-int tb_output_append_snapshot(tb_output *o, const tb_analysis *a, long step, double time,
+int tb_output_append_snapshot(tb_output *o, const double *const v9[9], long step, double time,
                               tb_err *err) {
   const size_t n = o->n;
   int rc = 0;
   const long long st = step;
   rc |= tb_h5_append_row(o->snap_step, o->nsnaps, H5T_NATIVE_LLONG, &st);
   rc |= tb_h5_append_row(o->snap_time, o->nsnaps, H5T_NATIVE_DOUBLE, &time);
-  const double *const F[3][3] = {{a->x, a->y, a->z}, {a->vx, a->vy, a->vz}, {a->wx, a->wy, a->wz}};
+  const double *const F[3][3] = {{v9[0], v9[1], v9[2]}, {v9[3], v9[4], v9[5]}, {v9[6], v9[7], v9[8]}};
   const hid_t D[3] = {o->snap_pos, o->snap_vel, o->snap_omega};
   for (int v = 0; v < 3; v++) {
     for (size_t i = 0; i < n; i++)
@@ -873,17 +818,16 @@ int tb_output_flush(tb_output *o, tb_err *err) {
 
 int tb_output_close(tb_output *o, tb_err *err) {
   if (o->file < 0) return 0;
-  for (int k = 0; k < TB_OUT_NSERIES; k++)
-    H5Dclose(o->series[k]);
-  for (int k = 0; k < TB_OUT_NPROF; k++)
-    H5Dclose(o->prof[k]);
+  for (int k = 0; k < o->schema.n; k++)
+    if (o->field[k] >= 0) H5Dclose(o->field[k]);
   H5Dclose(o->snap_step), H5Dclose(o->snap_time);
   H5Dclose(o->snap_pos), H5Dclose(o->snap_vel), H5Dclose(o->snap_omega);
   write_xdmf(o);
   herr_t rc = H5Fclose(o->file);
   o->file = -1;
-  free(o->buf), free(o->snap_times);
+  free(o->buf), free(o->snap_times), free(o->field);
   o->buf = o->snap_times = NULL;
+  o->field = NULL;
   if (rc < 0) return h5fail(err, "closing", o->path);
   return 0;
 }

@@ -11,7 +11,7 @@
 #include "tumble/analysis/snapring.h"
 
 typedef struct tb_insitu {
-  tb_analysis an;
+  tb_sampler an;
   tb_snap_ring ring;
   tb_output *out;
   tb_sample sample;

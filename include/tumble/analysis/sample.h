@@ -4,18 +4,20 @@
  * depth below it (radial segregation), the filling and packing fractions, the dynamic angle
  * (tb_bedstate_measure) and the kinetic energy. Everything per grain is kept by permanent id, since the
  * integrator re-sorts the grains. */
-#ifndef TUMBLE_ANALYSIS_H
-#define TUMBLE_ANALYSIS_H
+#ifndef TUMBLE_ANALYSIS_SAMPLE_H
+#define TUMBLE_ANALYSIS_SAMPLE_H
 
 #include <stddef.h>
 #include <stdint.h>
 
 #include "tumble/sys/error.h"
 #include "tumble/engine/grains.h"
+#include "tumble/io/output.h"
+#include "tumble/io/schema.h"
 #include "tumble/engine/sim.h"
 #include "tumble/analysis/snapring.h"
 
-typedef struct tb_analysis {
+typedef struct tb_sampler {
   size_t n;
   tb_drum drum;  /* the walls (engine/drum.h) */
   double period; /* s per rotation */
@@ -32,7 +34,7 @@ typedef struct tb_analysis {
   /* the last snapshot in id order */
   double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
   tb_grains view; /* points into the arrays above, for tb_bedstate_measure */
-} tb_analysis;
+} tb_sampler;
 
 typedef struct tb_sample {
   long step;
@@ -72,17 +74,27 @@ typedef struct tb_sample {
   double *dsum[TB_NSPECIES]; /* scratch: depth sums per slice */
 } tb_sample;
 
+/* The sample's fields as the output writes them and analyze reads them (io/schema.h): the one
+ * declaration of /series/NAME and /profiles/NAME (docs/output.md lists them). A new measurement
+ * is a member of tb_sample above, a row of this table (sample.c) and its computation in
+ * tb_sampler_measure. */
+extern const tb_schema tb_sample_schema;
+/* What the output writer needs of a: the schema, the slices and the constant arrays by id. */
+void tb_sampler_layout(const tb_sampler *a, tb_output_layout *lay);
+/* The loaded snapshot's nine arrays (x, y, z, vx, ..., wz by id) for tb_output_append_snapshot. */
+void tb_sampler_snapshot_view(const tb_sampler *a, const double *v[9]);
+
 /* Keep x0, species, radius, mass by id from the simulation's current state (x0 is part of the
  * state, so this is the same after a restart). Tracked grains: every small grain of a pulse
  * scene; grains with |x0| < scene.track_halfwidth otherwise. */
-int tb_analysis_init(tb_analysis *a, const tb_sim *s, tb_err *err);
-void tb_analysis_free(tb_analysis *a);
+int tb_sampler_init(tb_sampler *a, const tb_sim *s, tb_err *err);
+void tb_sampler_free(tb_sampler *a);
 /* The per-slice arrays of a sample (count, surface, wall, shadow, the shadow's scratch). */
-int tb_sample_alloc(const tb_analysis *a, tb_sample *q, tb_err *err);
+int tb_sample_alloc(const tb_sampler *a, tb_sample *q, tb_err *err);
 void tb_sample_free(tb_sample *q);
 /* Put the snapshot into id order (a->x ... a->wz). */
-void tb_analysis_load(tb_analysis *a, const tb_snapshot *q);
+void tb_sampler_load(tb_sampler *a, const tb_snapshot *q);
 /* Measure the loaded snapshot into a sample from tb_sample_alloc. */
-void tb_analysis_measure(const tb_analysis *a, const tb_snapshot *q, tb_sample *out);
+void tb_sampler_measure(const tb_sampler *a, const tb_snapshot *q, tb_sample *out);
 
 #endif

@@ -11,16 +11,22 @@
 #include <hdf5.h>
 #include <stddef.h>
 
-#include "tumble/analysis/sample.h"
+#include <stdint.h>
+
 #include "tumble/io/h5.h"
+#include "tumble/io/schema.h"
 #include "tumble/sys/error.h"
 #include "tumble/engine/sim.h"
 
-enum { TB_OUT_NSERIES = 23 };
-
-/* /profiles/NAME, one row per sample: small, large (grains per slice), surface_small,
- * surface_large, wall_small, wall_large (the camera's layers), shadow (fraction, float) */
-#define TB_OUT_NPROF 7
+/* What the writer needs of the measuring side, which it does not otherwise know: the schema of
+ * its samples (/series and /profiles, schema.h) and the constant per-grain arrays by id. */
+typedef struct tb_output_layout {
+  tb_schema schema;
+  int nslices;
+  const double *edges; /* nslices + 1, m */
+  const uint8_t *species;
+  const double *rad, *x0, *y0, *z0; /* by id */
+} tb_output_layout;
 
 typedef struct tb_output {
   hid_t file;
@@ -28,7 +34,8 @@ typedef struct tb_output {
   size_t n;
   int nslices;
   hsize_t nsamples, nsnaps; /* rows written */
-  hid_t series[TB_OUT_NSERIES], prof[TB_OUT_NPROF];
+  tb_schema schema;
+  hid_t *field; /* schema.n datasets, in the schema's order */
   hid_t snap_step, snap_time, snap_pos, snap_vel, snap_omega;
   double *buf;        /* 3 n scratch */
   double *snap_times; /* s, per snapshot (for the XDMF file) */
@@ -46,13 +53,13 @@ typedef struct tb_output_meta {
 
 /* Create path (truncating it), write the attributes and the constant datasets, create every
  * growing dataset, then start SWMR writing. */
-int tb_output_create(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a,
-                     const tb_output_meta *meta, tb_err *err);
+int tb_output_create(tb_output *o, const char *path, const tb_sim *s,
+                     const tb_output_layout *lay, const tb_output_meta *meta, tb_err *err);
 /* Reopen an existing output to continue a run: cut every time series back to nsamples rows and the
  * snapshots to nsnaps (what the checkpoint had), then start SWMR writing. Works on a file left
  * by a killed writer (its status flags are cleared). */
-int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s, const tb_analysis *a,
-                          long nsamples, long nsnaps, tb_err *err);
+int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s,
+                          const tb_output_layout *lay, long nsamples, long nsnaps, tb_err *err);
 /* Copy rows [0, nsamples) of every series and profile of record (an output or its compact
  * record, tools/compact_record.py) into o, just created: a run continued from its checkpoint
  * after its full output is gone (tumble run --restart CKPT --record RECORD.h5 -o NEW.h5). */
@@ -64,9 +71,11 @@ int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err)
  * differs, or the counts, if not, or if the file cannot be read. what: "-o" or "--record". */
 int tb_output_check_same_run(const char *path, const char *what, const tb_params *p, size_t n,
                              tb_err *err);
-int tb_output_append_sample(tb_output *o, const tb_sample *q, tb_err *err);
-/* The analysis' loaded snapshot (id order). Rewrites OUTPUT.xmf (atomically). */
-int tb_output_append_snapshot(tb_output *o, const tb_analysis *a, long step, double time,
+/* One row of every field of the schema, read from record (the struct the schema describes). */
+int tb_output_append_sample(tb_output *o, const void *record, tb_err *err);
+/* A snapshot in id order: v = x, y, z, vx, vy, vz, wx, wy, wz (n each). Rewrites OUTPUT.xmf
+ * (atomically). */
+int tb_output_append_snapshot(tb_output *o, const double *const v[9], long step, double time,
                               tb_err *err);
 int tb_output_flush(tb_output *o, tb_err *err);
 int tb_output_close(tb_output *o, tb_err *err);

@@ -124,9 +124,9 @@ static int check_new_field(const char *dir) {
   snprintf(seeded, sizeof seeded, "%s/seeded.h5", dir);
   const tb_output_meta meta = {"test_schema", "", "", 1, NULL};
   tb_output o;
-  double spin[NS + 1][2], msd[NS + 1];
-  long step[NS + 1];
-  int32_t small0[NS + 1];
+  double spin[NS + 1][2] = {{0}}, msd[NS + 1] = {0};
+  long step[NS + 1] = {0};
+  int32_t small0[NS + 1] = {0};
   int rc = tb_output_create(&o, path, &s, &lay, &meta, &err);
   for (int k = 0; k <= NS && !rc; k++) {
     if (k == NS) { /* a restart at NS - 1 samples: the NS-th row written is cut off */

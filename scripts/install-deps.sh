@@ -4,8 +4,9 @@ set -euo pipefail
 pkgs=(cmake gcc make pkg-config libc6-dev libhdf5-dev hdf5-tools libhwloc-dev libinih-dev
       python3 python3-numpy python3-matplotlib python3-h5py)
 # --dev: also the checkers of .ci/run (scripts/sanitize.sh): clang with libFuzzer and LLVM's OpenMP
-# with its ThreadSanitizer tool (Archer), cppcheck
-if [ "${1:-}" = "--dev" ]; then pkgs+=(clang libclang-rt-14-dev libomp-dev cppcheck); fi
+# with its ThreadSanitizer tool (Archer), cppcheck; and LAMMPS, the peer that ctest lammps_rolling
+# compares the rolling part with (skipped without it)
+if [ "${1:-}" = "--dev" ]; then pkgs+=(clang libclang-rt-14-dev libomp-dev cppcheck lammps); fi
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -24,4 +24,17 @@ static inline void demo_bed(tb_profile *prof) {
   prof->p.pulse_count = 1648;
 }
 
+/* One grain on a flat track (test_sliding, test_rolling): the still drum's cylinder is straight
+ * along x, so its bottom line is flat for a grain moving along x; a 2 cm radius keeps the cell
+ * grid small. mode: a contact.tangential treatment, or TB_TANG_SPRING + 1 for Hertz-Mindlin. */
+static inline void flat_track(tb_profile *prof, int mode) {
+  tb_params_defaults(prof);
+  prof->p.drum_radius = 0.02;
+  prof->p.drum_length = 0.3;
+  prof->p.rotation_rate = 0;
+  prof->p.gravity = 9.81;
+  prof->p.tangential = mode > TB_TANG_SPRING ? TB_TANG_SPRING : mode;
+  if (mode > TB_TANG_SPRING) prof->p.normal = TB_NORMAL_HERTZ;
+}
+
 #endif

@@ -1,7 +1,7 @@
 /* Same bits, one set for every build: a fixed scene (the demo, realisation seed 3: 2 464 grains
  * falling from the grid into a bed, thousands of contacts, list rebuilds and Morton reorders),
  * 1 500 steps, for the paper's law and the three other laws (linear + tangential spring, Hertz +
- * dashpot, Hertz-Mindlin), on 1, 2 and 3 threads. The checksum (FNV-1a over the bits of every
+ * dashpot, Hertz-Mindlin), and two with the rolling part on, on 1, 2 and 3 threads. The checksum (FNV-1a over the bits of every
  * grain's position, velocity and angular velocity in id order, then of every listed pair's
  * spring displacement by the pair's ids) must equal the stored one.
  *
@@ -29,15 +29,19 @@
 #include "tumble/engine/sim.h"
 
 static const struct {
-  const char *name, *normal, *tangential;
+  const char *name, *normal, *tangential, *rolling; /* rolling: contact.rolling_friction */
   uint64_t sum; /* stored: see the header */
 } LAWS[] = {
     /* stored 2026-12-17 from the AVX-512 build (-march=native on an AMD EPYC Zen 5); the same
      * from -march=x86-64-v3 (AVX2) and baseline x86-64 builds on that host */
-    {"paper", "linear", "explicit", 0x9001cb80473268adULL},
-    {"linear+spring", "linear", "spring", 0x862f05938e031ccbULL},
-    {"hertz", "hertz", "explicit", 0x955c34a7a3087761ULL},
-    {"hertz-mindlin", "hertz", "spring", 0xb5487961eff2ed6aULL},
+    {"paper", "linear", "explicit", "0", 0x9001cb80473268adULL},
+    {"linear+spring", "linear", "spring", "0", 0x862f05938e031ccbULL},
+    {"hertz", "hertz", "explicit", "0", 0x955c34a7a3087761ULL},
+    {"hertz-mindlin", "hertz", "spring", "0", 0xb5487961eff2ed6aULL},
+    /* the rolling part (issue 32), stored 2026-12-21 on the same host from the dispatch build's
+     * three paths (x86-64, x86-64-v3, x86-64-v4: the same sums) */
+    {"paper+rolling", "linear", "explicit", "0.05", 0xe19e1f51abb93844ULL},
+    {"mindlin+rolling", "hertz", "spring", "0.05", 0x83c02f0882409b83ULL},
 };
 enum { NLAWS = sizeof LAWS / sizeof LAWS[0], STEPS = 1500 };
 
@@ -106,6 +110,8 @@ static uint64_t run(int law, int threads, int prefetch, size_t *contacts) {
   tb_params_set(&prof, set, &err);
   snprintf(set, sizeof set, "contact.tangential=%s", LAWS[law].tangential);
   tb_params_set(&prof, set, &err);
+  snprintf(set, sizeof set, "contact.rolling_friction=%s", LAWS[law].rolling);
+  tb_params_set(&prof, set, &err);
   tb_params_set(&prof, "run.max_overlap=0.2", &err);
   omp_set_num_threads(threads);
   tb_sim *s = malloc(sizeof *s);
@@ -154,8 +160,8 @@ int main(int argc, char **argv) {
     }
     first[law] = h1;
     if (print)
-      printf("    {\"%s\", \"%s\", \"%s\", 0x%016llxULL},\n", LAWS[law].name, LAWS[law].normal,
-             LAWS[law].tangential, (unsigned long long)h1);
+      printf("    {\"%s\", \"%s\", \"%s\", \"%s\", 0x%016llxULL},\n", LAWS[law].name,
+             LAWS[law].normal, LAWS[law].tangential, LAWS[law].rolling, (unsigned long long)h1);
     else if (skip && strcmp(skip, "1") == 0)
       printf("%s: the stored checksum not compared (TUMBLE_GOLDEN_SKIP=1)\n", LAWS[law].name);
     else

@@ -10,6 +10,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "beds.h"
 #include "check.h"
 #include "tumble/engine/sim.h"
 
@@ -36,16 +37,8 @@ static double fit_slope(const double *t, const double *y, int n, double *interce
 
 static int run_slide(int mode, double v0, double mu, slide *out) {
   tb_profile prof;
-  tb_params_defaults(&prof);
-  /* The cylinder is straight along x, so its bottom line is a flat track for a grain sliding along
-   * x; a 2 cm radius keeps the cell grid small. */
-  prof.p.drum_radius = 0.02;
-  prof.p.drum_length = 0.3;
-  prof.p.rotation_rate = 0;
-  prof.p.gravity = 9.81;
+  flat_track(&prof, mode);
   prof.p.mu = mu;
-  prof.p.tangential = mode > TB_TANG_SPRING ? TB_TANG_SPRING : mode;
-  if (mode > TB_TANG_SPRING) prof.p.normal = TB_NORMAL_HERTZ;
   const int present[TB_NSPECIES] = {1, 0};
   tb_sim s;
   tb_err err;

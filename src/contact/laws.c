@@ -136,7 +136,8 @@ void tb_contact_model_init(tb_contact_model *m, const tb_params *p,
   m->tangential = p->tangential;
   m->normal = p->normal;
   m->history = p->tangential == TB_TANG_SPRING;
-  m->general = m->history || p->normal == TB_NORMAL_HERTZ;
+  m->rolling = p->rolling_friction > 0;
+  m->general = m->history || p->normal == TB_NORMAL_HERTZ || m->rolling;
   m->law = tb_law_of(p->normal == TB_NORMAL_HERTZ, m->history);
   m->hertz_c = p->normal == TB_NORMAL_HERTZ ? tb_hertz_damping_for(p->restitution) : 0.0;
   if (m->hertz_c < 0) m->hertz_c = 100.0; /* refused by tb_params_validate */
@@ -186,6 +187,23 @@ void tb_contact_model_init(tb_contact_model *m, const tb_params *p,
       l->g_t = p->gamma_t / (1.0 + p->coordination * l->stiff_ratio);
     else
       l->g_t = fmin(p->gamma_t, l->m_t / (p->coordination * m->dt));
+  }
+  /* the rolling part: mu_r, and its viscosity limited as the tangential "limited" treatment is,
+   * g_r <= m_r / (coordination dt) with m_r = 1 / (R*^2 (1/I_i + 1/I_j)) the rolling velocity's
+   * effective mass (I_i / R_i^2 against a wall): contact.rolling_gamma's default (6 kg/s) is
+   * g_r dt / m_r ~ 15 for the paper's small grains, where an explicit viscosity diverges */
+  for (int a = 0; a < TB_NSPECIES; a++) {
+    for (int b = 0; b < TB_NSPECIES; b++) {
+      tb_pair_law *l = &m->pair[a][b];
+      const double rs = l->r_eff;
+      l->m_r = 1.0 / (rs * rs * (1.0 / m->inertia[a] + 1.0 / m->inertia[b]));
+    }
+    m->wall[a].m_r = m->inertia[a] / (m->radius[a] * m->radius[a]);
+  }
+  for (int i = 0; i < nl; i++) {
+    tb_pair_law *l = laws[i];
+    l->mu_r = m->rolling ? p->rolling_friction : 0.0;
+    l->g_r = m->rolling ? fmin(p->rolling_gamma, l->m_r / (p->coordination * m->dt)) : 0.0;
   }
   for (int a = 0; a < TB_NSPECIES; a++) { /* the plates: the cylinder's law, their own friction */
     m->plate[a] = m->wall[a];

@@ -444,7 +444,7 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
  * as chunk_run, the law's composition (contact/parts.h) evaluated contact by contact on the packed
  * contacts, one loop per composition (chosen once per chunk, outside the loop); the spring's
  * displacement of contact q lives at st + 3 kk[q], packed into hx, hy, hz around the loop. */
-#define GENERAL_CONTACT(LAWFN, SPRING)                                                             \
+#define GENERAL_CONTACT(LAWFN, SPRING, ROLL)                                                           \
   for (int q = 0; q < m; q++) {                                                                    \
     const int32_t i = c->ki[q], j = c->kj[q];                                                      \
     const double ri = c->kri[q], rj = c->krj[q], rs = ri + rj;                                     \
@@ -458,13 +458,19 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
                       ri * g->wz[i] + rj * g->wz[j]};                                              \
     const tb_v3 xi = SPRING ? (tb_v3){c->hx[q], c->hy[q], c->hz[q]} : (tb_v3){0, 0, 0};            \
     const int32_t a = c->kt[q];                                                                    \
-    const tb_law_coef law = {Lk[a],  Lkh[a], Lgn[a],  Lch[a],  Lmu[a],                             \
-                             Lgt[a], Lkt[a], Lkth[a], Lgts[a], Lgth[a]};                           \
+    const tb_law_coef law = {Lk[a],  Lkh[a],  Lgn[a],  Lch[a], Lmu[a], Lgt[a],                     \
+                             Lkt[a], Lkth[a], Lgts[a], Lgth[a], Lmr[a], Lgr[a]};                   \
     const tb_ft r = LAWFN(law, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);                         \
     if (SPRING) c->hx[q] = r.xx, c->hy[q] = r.xy, c->hz[q] = r.xz;                                 \
     c->fx[q] = r.fx, c->fy[q] = r.fy, c->fz[q] = r.fz;                                             \
     c->tix[q] = ri * r.tx, c->tiy[q] = ri * r.ty, c->tiz[q] = ri * r.tz;                           \
     c->tjx[q] = rj * r.tx, c->tjy[q] = rj * r.ty, c->tjz[q] = rj * r.tz;                           \
+    if (ROLL) { /* the rolling part: +tr on i, -tr on j */                                         \
+      const tb_v3 dw = {g->qx[i] - g->qx[j], g->qy[i] - g->qy[j], g->qz[i] - g->qz[j]};             \
+      const tb_v3 tr = tb_rolling_viscous(&law, r.fn, nx, ny, nz, dw, ri * rj / rs);               \
+      c->tix[q] = ri * r.tx + tr.x, c->tiy[q] = ri * r.ty + tr.y, c->tiz[q] = ri * r.tz + tr.z;    \
+      c->tjx[q] = rj * r.tx - tr.x, c->tjy[q] = rj * r.ty - tr.y, c->tjz[q] = rj * r.tz - tr.z;    \
+    }                                                                                              \
     c->ratio[q] = delta / rs;                                                                      \
   }
 /* The compositions of contact/parts.h in vector intrinsics: the same operations in the same order
@@ -478,12 +484,13 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
 #if defined(__AVX512F__)
 static inline __attribute__((always_inline)) void
 general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict c, int m, double dt,
-               double *restrict top, const int HERTZ, const int SPRING) {
+               double *restrict top, const int HERTZ, const int SPRING, const int ROLL) {
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
   const __m512d sign = _mm512_castsi512_pd(_mm512_set1_epi64((long long)0x8000000000000000ULL));
 #define TABLE(k) _mm512_castpd256_pd512(_mm256_loadu_pd(L + 4 * (k)))
   const __m512d Lk = TABLE(0), Lkh = TABLE(1), Lgn = TABLE(2), Lch = TABLE(3), Lmu = TABLE(4),
-                Lgt = TABLE(5), Lkt = TABLE(6), Lkth = TABLE(7), Lgts = TABLE(8), Lgth = TABLE(9);
+                Lgt = TABLE(5), Lkt = TABLE(6), Lkth = TABLE(7), Lgts = TABLE(8), Lgth = TABLE(9),
+                Lmr = TABLE(10), Lgr = TABLE(11);
 #undef TABLE
   const __m512d vdt = _mm512_set1_pd(dt);
   const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
@@ -507,12 +514,13 @@ general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict 
 #if !defined(__AVX512F__) && defined(__AVX2__)
 static inline __attribute__((always_inline)) void
 general_avx2(const double *restrict L, tb_grains *restrict g, chunk *restrict c, int m, double dt,
-             double *restrict top, const int HERTZ, const int SPRING) {
+             double *restrict top, const int HERTZ, const int SPRING, const int ROLL) {
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
   const __m256d sign = _mm256_castsi256_pd(_mm256_set1_epi64x((long long)0x8000000000000000ULL));
 #define TABLE(k) _mm256_loadu_pd(L + 4 * (k))
   const __m256d Lk = TABLE(0), Lkh = TABLE(1), Lgn = TABLE(2), Lch = TABLE(3), Lmu = TABLE(4),
-                Lgt = TABLE(5), Lkt = TABLE(6), Lkth = TABLE(7), Lgts = TABLE(8), Lgth = TABLE(9);
+                Lgt = TABLE(5), Lkt = TABLE(6), Lkth = TABLE(7), Lgts = TABLE(8), Lgth = TABLE(9),
+                Lmr = TABLE(10), Lgr = TABLE(11);
 #undef TABLE
   const __m256d vdt = _mm256_set1_pd(dt);
   const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
@@ -548,10 +556,12 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
   /* the laws of the species pairs as small arrays indexed by TB_NSPECIES s_i + s_j: one gather
    * per coefficient (a struct per lane does not vectorise) */
   double Lk[4], Lkh[4], Lgn[4], Lch[4], Lmu[4], Lgt[4], Lkt[4], Lkth[4], Lgts[4], Lgth[4];
+  double Lmr[4], Lgr[4];
   for (int a = 0; a < 4; a++) {
     const tb_law_coef *l = &K->coef[a];
     Lk[a] = l->k, Lkh[a] = l->kh, Lgn[a] = l->gamma_n, Lch[a] = l->ch, Lmu[a] = l->mu;
     Lgt[a] = l->g_t, Lkt[a] = l->kt, Lkth[a] = l->kth, Lgts[a] = l->gts, Lgth[a] = l->gth;
+    Lmr[a] = l->mu_r, Lgr[a] = l->g_r;
   }
   if (st) /* the springs' displacements packed beside the contacts: the law's loop then reads
            * and writes contiguous arrays only (a strided gather and scatter do not vectorise) */
@@ -566,48 +576,54 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
 #define GENERAL_VECTOR general_avx2
 #endif
   { /* the coefficient tables, 4 entries each, in the kernel's order */
-    double T[40], top = d->max_ratio; /* the block's largest overlap ratio so far */
+    double T[48], top = d->max_ratio; /* the block's largest overlap ratio so far */
     for (int a = 0; a < 4; a++)
       T[a] = Lk[a], T[4 + a] = Lkh[a], T[8 + a] = Lgn[a], T[12 + a] = Lch[a], T[16 + a] = Lmu[a],
       T[20 + a] = Lgt[a], T[24 + a] = Lkt[a], T[28 + a] = Lkth[a], T[32 + a] = Lgts[a],
-      T[36 + a] = Lgth[a];
-    switch (K->law) {
-    case TB_LAW_LINEAR_SPRING:
-      GENERAL_VECTOR(T, g, c, m, dt, &top, 0, 1);
-      break;
-    case TB_LAW_HERTZ_MINDLIN:
-      GENERAL_VECTOR(T, g, c, m, dt, &top, 1, 1);
-      break;
-    case TB_LAW_HERTZ_DASHPOT:
-      GENERAL_VECTOR(T, g, c, m, dt, &top, 1, 0);
-      break;
-    default:
-      GENERAL_VECTOR(T, g, c, m, dt, &top, 0, 0);
-      break;
-    }
+      T[36 + a] = Lgth[a], T[40 + a] = Lmr[a], T[44 + a] = Lgr[a];
+#define LAW_LOOPS(ROLL)                                                                            \
+  switch (K->law) {                                                                                \
+  case TB_LAW_LINEAR_SPRING:                                                                       \
+    GENERAL_VECTOR(T, g, c, m, dt, &top, 0, 1, ROLL);                                              \
+    break;                                                                                         \
+  case TB_LAW_HERTZ_MINDLIN:                                                                       \
+    GENERAL_VECTOR(T, g, c, m, dt, &top, 1, 1, ROLL);                                              \
+    break;                                                                                         \
+  case TB_LAW_HERTZ_DASHPOT:                                                                       \
+    GENERAL_VECTOR(T, g, c, m, dt, &top, 1, 0, ROLL);                                              \
+    break;                                                                                         \
+  default:                                                                                         \
+    GENERAL_VECTOR(T, g, c, m, dt, &top, 0, 0, ROLL);                                              \
+    break;                                                                                         \
+  }
+    if (K->rolling)
+      LAW_LOOPS(1)
+    else
+      LAW_LOOPS(0)
+#undef LAW_LOOPS
   }
 #undef GENERAL_VECTOR
   (void)dt;
   if (0)
 #endif
-    switch (K->law) {
-    case TB_LAW_LINEAR_SPRING:
-#pragma omp simd
-      GENERAL_CONTACT(tb_law_linear_spring, 1)
-      break;
-    case TB_LAW_HERTZ_MINDLIN:
-#pragma omp simd
-      GENERAL_CONTACT(tb_law_hertz_mindlin, 1)
-      break;
-    case TB_LAW_HERTZ_DASHPOT:
-#pragma omp simd
-      GENERAL_CONTACT(tb_law_hertz_dashpot, 0)
-      break;
-    default: /* the paper's law in its composed form (its fast path is chunk_run) */
-#pragma omp simd
-      GENERAL_CONTACT(tb_law_linear_dashpot, 0)
-      break;
+#define LAW_CONTACTS(ROLL)                                                                         \
+  switch (K->law) {                                                                                \
+  case TB_LAW_LINEAR_SPRING:                                                                       \
+    _Pragma("omp simd") GENERAL_CONTACT(tb_law_linear_spring, 1, ROLL) break;                      \
+  case TB_LAW_HERTZ_MINDLIN:                                                                       \
+    _Pragma("omp simd") GENERAL_CONTACT(tb_law_hertz_mindlin, 1, ROLL) break;                      \
+  case TB_LAW_HERTZ_DASHPOT:                                                                       \
+    _Pragma("omp simd") GENERAL_CONTACT(tb_law_hertz_dashpot, 0, ROLL) break;                      \
+  default: /* the paper's law in its composed form (its fast path is chunk_run) */                 \
+    _Pragma("omp simd") GENERAL_CONTACT(tb_law_linear_dashpot, 0, ROLL) break;                     \
+  }
+    {
+      if (K->rolling)
+        LAW_CONTACTS(1)
+      else
+        LAW_CONTACTS(0)
     }
+#undef LAW_CONTACTS
   if (st)
     for (int q = 0; q < m; q++) {
       double *x = st + 3 * (size_t)c->kk[q];
@@ -627,6 +643,7 @@ void tb_pairs_tables(tb_pairs *k, const tb_contact_model *m) {
     }
   k->law = m->law;
   k->general = m->general;
+  k->rolling = m->rolling;
 }
 
 void tb_pairs_block(const tb_pairs *K, tb_grains *g, int b, tb_block_diag *out) {

@@ -6,8 +6,9 @@
  * operations LD (masked load at q), GI / GJ (the first grains' / the partners' values), TB (the
  * lane's coefficient), MUL ADD SUB DIV SQRT MAX MIN NEG, GT NEQ MAND (masks), BLEND(k, a, b)
  * (k ? b : a), MASKZ_DIV(k, a, b) (k ? a / b : 0), STORE, MSTORE (masked), LOAD_PQ, RATIO; and
- * HERTZ, SPRING (constants of the inlined copy); pairs.c defines them once per width. Not a
- * header: included inside the loop. */
+ * HERTZ, SPRING, ROLL (constants of the inlined copy); pairs.c defines them once per width. The
+ * rolling part's body is contact/rolling.inc, the scalar part's own. Not a header: included
+ * inside the loop. */
     const VD ri = LD(c->kri), rj = LD(c->krj), rs = ADD(ri, rj);
     const VD dist = BLEND(live, one, SQRT(LD(c->kr2)));
     const VD inv = DIV(one, dist), delta = SUB(rs, dist);
@@ -90,10 +91,23 @@
     const VD tx = SUB(MUL(fty, nz), MUL(ftz, ny));
     const VD ty = SUB(MUL(ftz, nx), MUL(ftx, nz));
     const VD tz = SUB(MUL(ftx, ny), MUL(fty, nx));
-    STORE(c->tix + q, MUL(ri, tx));
-    STORE(c->tiy + q, MUL(ri, ty));
-    STORE(c->tiz + q, MUL(ri, tz));
-    STORE(c->tjx + q, MUL(rj, tx));
-    STORE(c->tjy + q, MUL(rj, ty));
-    STORE(c->tjz + q, MUL(rj, tz));
+    if (!ROLL) {
+      STORE(c->tix + q, MUL(ri, tx));
+      STORE(c->tiy + q, MUL(ri, ty));
+      STORE(c->tiz + q, MUL(ri, tz));
+      STORE(c->tjx + q, MUL(rj, tx));
+      STORE(c->tjy + q, MUL(rj, ty));
+      STORE(c->tjz + q, MUL(rj, tz));
+    } else { /* the rolling part, the scalar one's body (contact/rolling.inc): +tr on i, -tr on j */
+      const VD rstar = DIV(MUL(ri, rj), rs);
+      const VD dwx = SUB(GI(qx), jqx), dwy = SUB(GI(qy), jqy), dwz = SUB(GI(qz), jqz);
+      const VD RMU = TB(Lmr), RGR = TB(Lgr);
+#include "tumble/contact/rolling.inc"
+      STORE(c->tix + q, ADD(MUL(ri, tx), trx));
+      STORE(c->tiy + q, ADD(MUL(ri, ty), try_));
+      STORE(c->tiz + q, ADD(MUL(ri, tz), trz));
+      STORE(c->tjx + q, SUB(MUL(rj, tx), trx));
+      STORE(c->tjy + q, SUB(MUL(rj, ty), try_));
+      STORE(c->tjz + q, SUB(MUL(rj, tz), trz));
+    }
     STORE(c->ratio + q, RATIO(delta, rs, live, top));

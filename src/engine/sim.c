@@ -337,7 +337,8 @@ static void kernels_of(const tb_sim *s, tb_walls *w, tb_sweep *k, tb_pairs *pk) 
                   .plate = s->model.plate,
                   .law = s->model.law,
                   .general = s->model.general,
-                  .history = s->model.history};
+                  .history = s->model.history,
+                  .rolling = s->model.rolling};
   *k = (tb_sweep){.dt = s->dt,
                   .gz = s->gz,
                   .drum = s->drum,

@@ -6,17 +6,19 @@
  * independently of all others, so the wall forces are added grain by grain inside the sweep of
  * the step (sweep.c), before the pair forces. One geometry for every law: the contact itself is
  * the paper's fast path (tb_contact_kernel) or the law's composition (contact/parts.h) with the
- * tangential spring's wall history per grain. */
+ * tangential spring's wall history per grain, and the rolling part when it is on (against the
+ * wall's own rotation W: w_i - W, with R* = R_i). */
 #include "tumble/engine/kernels.h"
 
 /* One wall contact: normal n (from the wall into the grain), overlap delta, the wall's velocity
- * vw at the contact point; h: grain i's history slot with this wall (x, y, z, step) or NULL. A
- * slot last updated before the previous step's evaluation belongs to a contact that has ended,
- * so it starts from zero. Adds to f, t. */
+ * vw at the contact point and its rotation W about x; h: grain i's history slot with this wall
+ * (x, y, z, step) or NULL. A slot last updated before the previous step's evaluation belongs to
+ * a contact that has ended, so it starts from zero. Adds to f, t (the torque over R_i) and tr
+ * (the rolling torque). */
 static inline void wall_contact(const tb_walls *w, const tb_pair_law *law, double nx, double ny,
                                 double nz, double delta, double vwx, double vwy, double vwz,
-                                const tb_grains *g, size_t i, double *hx, double *hy, double *hz,
-                                double *hs, double f[3], double t[3]) {
+                                double W, const tb_grains *g, size_t i, double *hx, double *hy,
+                                double *hz, double *hs, double f[3], double t[3], double tr[3]) {
   const double ri = g->rad[i];
   const tb_v3 vr = {g->px[i] - vwx, g->py[i] - vwy, g->pz[i] - vwz};
   const tb_v3 cw = {ri * g->qx[i], ri * g->qy[i], ri * g->qz[i]};
@@ -28,8 +30,14 @@ static inline void wall_contact(const tb_walls *w, const tb_pair_law *law, doubl
     const tb_v3 uw = {ri * g->wx[i], ri * g->wy[i], ri * g->wz[i]};
     tb_v3 xi = {0, 0, 0};
     if (hx && hs[i] >= (double)w->step - 1.0) xi = (tb_v3){hx[i], hy[i], hz[i]};
-    r = tb_law_eval(w->law, tb_law_coef_of(law), w->dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);
+    const tb_law_coef coef = tb_law_coef_of(law);
+    r = tb_law_eval(w->law, coef, w->dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);
     if (hx) hx[i] = r.xx, hy[i] = r.xy, hz[i] = r.xz, hs[i] = (double)w->step;
+    if (w->rolling) {
+      const tb_v3 dw = {g->qx[i] - W, g->qy[i], g->qz[i]};
+      const tb_v3 rt = tb_rolling_viscous(&coef, r.fn, nx, ny, nz, dw, ri);
+      tr[0] += rt.x, tr[1] += rt.y, tr[2] += rt.z;
+    }
   }
   f[0] += r.fx, f[1] += r.fy, f[2] += r.fz, t[0] += r.tx, t[1] += r.ty, t[2] += r.tz;
 }
@@ -37,22 +45,23 @@ static inline void wall_contact(const tb_walls *w, const tb_pair_law *law, doubl
 double tb_walls_grain(const tb_walls *w, tb_grains *g, size_t i) {
   const double ri = g->rad[i], x = g->x[i], y = g->y[i], z = g->z[i];
   const int sp = g->species[i], h = w->history;
-  double f[3] = {0, 0, 0}, t[3] = {0, 0, 0}, dmax = 0;
+  double f[3] = {0, 0, 0}, t[3] = {0, 0, 0}, tr[3] = {0, 0, 0}, dmax = 0;
   tb_drum_contact c;
   if (tb_drum_cylinder(&w->drum, y, z, ri, &c)) { /* the cylinder */
-    wall_contact(w, &w->wall[sp], c.nx, c.ny, c.nz, c.delta, c.vx, c.vy, c.vz, g, i,
-                 h ? g->hcx : NULL, g->hcy, g->hcz, g->hcs, f, t);
+    wall_contact(w, &w->wall[sp], c.nx, c.ny, c.nz, c.delta, c.vx, c.vy, c.vz, w->drum.omega, g,
+                 i, h ? g->hcx : NULL, g->hcy, g->hcz, g->hcs, f, t, tr);
     dmax = c.delta;
   }
   /* the plates (a grain is shorter than the drum: it touches one at most) */
   for (int side = 1; side >= -1; side -= 2) {
     if (!tb_drum_plate(&w->drum, side, x, y, z, ri, &c)) continue;
-    wall_contact(w, &w->plate[sp], c.nx, c.ny, c.nz, c.delta, c.vx, c.vy, c.vz, g, i,
-                 h ? g->hpx : NULL, g->hpy, g->hpz, g->hps, f, t);
+    wall_contact(w, &w->plate[sp], c.nx, c.ny, c.nz, c.delta, c.vx, c.vy, c.vz,
+                 w->drum.omega_plates, g, i, h ? g->hpx : NULL, g->hpy, g->hpz, g->hps, f, t, tr);
     dmax = c.delta > dmax ? c.delta : dmax;
   }
   g->fx[i] += f[0], g->fy[i] += f[1], g->fz[i] += f[2];
   g->tx[i] += ri * t[0], g->ty[i] += ri * t[1], g->tz[i] += ri * t[2];
+  if (w->rolling) g->tx[i] += tr[0], g->ty[i] += tr[1], g->tz[i] += tr[2];
   return dmax / (2.0 * ri);
 }
 

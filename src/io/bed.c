@@ -421,6 +421,13 @@ int tb_bed_write_lammps(const tb_bed *b, const tb_sim *s, const char *path, tb_e
           "variable youngs equal %.17g\nvariable poisson equal %.17g\nvariable restitution equal "
           "%.17g\nvariable xt_hm equal %.17g\n",
           s->p.youngs, s->p.poisson, s->p.restitution, l0->ch > 0 ? l0->gth / l0->ch : 0.0);
+  /* the rolling part (bench/in.roll.lmp): LAMMPS's rolling sds k_roll gamma_roll mu_roll with
+   * gamma_roll = 0 is, once its spring has reached mu_r F_n (elastic displacement mu_r F_n /
+   * k_roll: well under a step's rolling here, with k_roll = k_n), the constant torque
+   * mu_r R* F_n of tumble's part above its viscous range; the viscosities as tumble uses them */
+  fprintf(f, "variable mur equal %.17g\nvariable krol equal %.17g\n", l0->mu_r, l0->k);
+  for (int x = 0; x < TB_NSPECIES; x++)
+    fprintf(f, "variable grw%d equal %.17g\n", x + 1, m->wall[x].g_r);
   if (fclose(f) != 0) return tb_err_add(err, TB_EXIT_INPUT, "%s: cannot write", vpath), -1;
   return 0;
 }

@@ -103,6 +103,11 @@ static const key_def KEYS[] = {
      "k_t / k_n of the tangential spring with normal = linear"},
     {"contact", "impact_speed", T_DOUBLE, OFF(impact_speed), 0, 0, 1e3, E4(0, 0, 0, 0), "m/s",
      "typical impact speed: the Hertz contact time and dt; 0 = the drum wall's speed"},
+    {"contact", "rolling_friction", T_DOUBLE, OFF(rolling_friction), 0, 0, 1, E4(0, 0, 0, 0), "",
+     "rolling resistance: a torque up to mu_r R* F_n against the relative rolling (0 = none)"},
+    {"contact", "rolling_gamma", T_DOUBLE, OFF(rolling_gamma), 6, 0, 1e6, E4(0, 0, 0, 0), "kg/s",
+     "the rolling torque's viscosity below its limit (rolling_friction > 0), at most "
+     "m_r / (coordination dt)"},
     {"contact", "damping", T_ENUM, OFF(damping), TB_DAMP_LINEAR, 0, 1,
      E4("linear", "clamped", 0, 0), "",
      "gamma_n from e: linear (SPEC formula) | clamped (exact with F_n >= 0)"},

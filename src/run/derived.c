@@ -64,6 +64,11 @@ static void print_scene(const tb_params *p, const tb_contact_model *m,
           p->stiffness_law == TB_STIFF_CORRECTED ? "k = k0 Reff/R0, gamma_n from e"
                                                  : "k = k0 R0/Reff, gamma_n = gamma0 Reff^2/R0^2",
           p->restitution, p->mu, p->gamma_t, TANG[p->tangential]);
+  if (p->rolling_friction > 0)
+    fprintf(out,
+            "rolling: mu_r %g: a torque up to mu_r R* F_n against the relative rolling, viscous "
+            "below at min(%g kg/s, m_r / (coordination dt)); off in the paper's model\n",
+            p->rolling_friction, p->rolling_gamma);
 }
 
 /* The linear law's table: one row per pair of species present and per species against the wall. */

@@ -50,6 +50,11 @@ typedef struct tb_pair_law {
   double impact_speed; /* m/s, the speed at which a Hertz law's contact time is given */
   double peak_overlap; /* m, the largest overlap of an impact at impact_speed (Hertz) */
   double linear_time;  /* s, the contact time the linear law of the profile would have */
+  /* the rolling part (parts.h, contact/rolling.inc; 0: none) */
+  double mu_r;         /* rolling friction: the torque's limit is mu_r R* F_n */
+  double g_r;          /* kg/s, its viscosity below the limit: min(rolling_gamma,
+                        * m_r / (coordination dt)), stable as explicit */
+  double m_r;          /* kg, the rolling velocity's effective mass 1/(R*^2 (1/I_i + 1/I_j)) */
 } tb_pair_law;
 
 typedef struct tb_contact_model {
@@ -57,6 +62,7 @@ typedef struct tb_contact_model {
   int normal;                  /* tb_normal_law */
   int history;                 /* 1: the tangential spring keeps a displacement per contact */
   int general;                 /* 1: not the paper's law: pairs and walls use the composition */
+  int rolling;                 /* 1: the rolling part is on (contact.rolling_friction > 0) */
   tb_law_id law;               /* the composition (parts.h) of contact.normal and .tangential */
   double hertz_c;              /* the dimensionless Hertz damping that gives the set e */
   double radius[TB_NSPECIES];  /* m, each species' nominal radius */
@@ -113,7 +119,8 @@ static inline tb_ft tb_contact_kernel(tb_paper_law law, double nx, double ny, do
                  ft_over_vs * (nx * vsy - ny * vsx),
                  0.0,
                  0.0,
-                 0.0};
+                 0.0,
+                 fn};
 }
 static inline tb_paper_law tb_paper_law_of(const tb_pair_law *l) {
   return (tb_paper_law){l->k, l->gamma_n, l->mu, l->g_t};
@@ -121,8 +128,8 @@ static inline tb_paper_law tb_paper_law_of(const tb_pair_law *l) {
 
 /* The coefficients every part reads (parts.h), of one pair law. */
 static inline tb_law_coef tb_law_coef_of(const tb_pair_law *l) {
-  return (tb_law_coef){l->k,   l->kh, l->gamma_n, l->ch,  l->mu,
-                       l->g_t, l->kt, l->kth,     l->gts, l->gth};
+  return (tb_law_coef){l->k,   l->kh, l->gamma_n, l->ch,  l->mu,  l->g_t,
+                       l->kt,  l->kth, l->gts,   l->gth, l->mu_r, l->g_r};
 }
 
 #endif

@@ -19,13 +19,15 @@
 
 typedef struct tb_law_coef { /* every part's coefficients of one pair, by value (simd lanes) */
   double k, kh, gamma_n, ch, mu, g_t, kt, kth, gts, gth;
+  double mu_r, g_r; /* the rolling part's (contact.rolling_friction, rolling_gamma) */
 } tb_law_coef;
 
 typedef struct tb_v3 { /* a vector by value (the kernels keep no arrays: simd lanes) */
   double x, y, z;
 } tb_v3;
-typedef struct tb_ft { /* force on i, t (torque on i = R_i t), the spring's new displacement */
+typedef struct tb_ft { /* force on i, t (torque on i = R_i t), the spring's new displacement, */
   double fx, fy, fz, tx, ty, tz, xx, xy, xz;
+  double fn; /* and the normal force (clamped), which the rolling part reads */
 } tb_ft;
 
 /* The contact's geometry and kinematics, what every part reads. n: unit normal from j to i;
@@ -102,6 +104,43 @@ static inline tb_v3 tb_tangential_mindlin(const tb_law_coef *c, const tb_contact
   return tb_tangential_spring_with(c->kth * k->sd, c->gth * k->qd, c->mu, fn, k, xi, dt, xo);
 }
 
+/* ---- rolling parts: a torque against the relative rolling (contact.rolling_friction) --------
+ * none:    no torque (the default, and every shipped profile);
+ * viscous: the torque on i (on j: minus it) of contact/rolling.inc, the one body the scalar and
+ *          vector paths share: up to mu_r R* F_n against v_r = R* (w_i - w_j) x n, viscous
+ *          (g_r v_r) below the limit. A law part of its own, composed with any normal and
+ *          tangential part by the caller (engine/pairs.c, engine/walls.c), which adds it to the
+ *          two grains' torques only when the rolling part is on, so the shipped laws keep their
+ *          bits. Each part's signature: the coefficients, the clamped normal force, the normal,
+ *          the relative rotation and R*. */
+static inline tb_v3 tb_rolling_viscous(const tb_law_coef *c, double fn, double nx, double ny,
+                                       double nz, tb_v3 dw, double rstar) {
+  typedef double VD;
+  typedef int VM;
+  const double zero = 0.0, one = 1.0, RMU = c->mu_r, RGR = c->g_r;
+  const double dwx = dw.x, dwy = dw.y, dwz = dw.z;
+#define MUL(a, b) ((a) * (b))
+#define ADD(a, b) ((a) + (b))
+#define SUB(a, b) ((a) - (b))
+#define SQRT(a) sqrt(a)
+#define MIN(a, b) ((a) < (b) ? (a) : (b))
+#define NEG(a) (-(a))
+#define GT(a, b) ((a) > (b))
+#define BLEND(k, a, b) ((k) ? (b) : (a))
+#define MASKZ_DIV(k, a, b) ((k) ? (a) / (b) : 0.0)
+#include "tumble/contact/rolling.inc"
+#undef MUL
+#undef ADD
+#undef SUB
+#undef SQRT
+#undef MIN
+#undef NEG
+#undef GT
+#undef BLEND
+#undef MASKZ_DIV
+  return (tb_v3){trx, try_, trz};
+}
+
 /* The kinematics of one contact: n from the separation (dx, dy, dz) at distance dist, the
  * relative velocity vr and R_i w_i + R_j w_j (cw) at the predicted velocities, ur, uw at the
  * half-step ones. */
@@ -142,7 +181,8 @@ static inline tb_contact_kin tb_contact_kinematics(double nx, double ny, double 
                    ft.x * ny - ft.y * nx,                                                          \
                    xo.x,                                                                           \
                    xo.y,                                                                           \
-                   xo.z};                                                                          \
+                   xo.z,                                                                           \
+                   fn};                                                                            \
   }
 #define TB_TANGENTIAL_CALL_0(T, c, k, fn, xi, dt, xo) T(c, k, fn)
 #define TB_TANGENTIAL_CALL_1(T, c, k, fn, xi, dt, xo) T(c, k, fn, xi, dt, xo)

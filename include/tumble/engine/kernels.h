@@ -52,6 +52,7 @@ typedef struct tb_walls {
   const tb_pair_law *wall, *plate; /* per species: the cylinder's law, the plates' */
   tb_law_id law;                   /* the composition; the paper's law runs its fast path */
   int general, history;
+  int rolling; /* 1: the rolling part (contact/parts.h) adds its torque */
 } tb_walls;
 /* Grain i's wall forces added to its force and torque; returns its largest wall overlap over its
  * diameter (0 when it touches no wall). */
@@ -83,6 +84,7 @@ typedef struct tb_pairs {
   double dt;             /* s */
   tb_law_id law;
   int general; /* 0: the paper's fast path */
+  int rolling; /* 1: the rolling part adds its torques (general only) */
   /* 1: each block first prefetches the force lines of the two layers it writes (a bed larger
    * than the cache: tb_pairs_block) */
   int prefetch_layers;

@@ -77,6 +77,8 @@ typedef struct tb_params {
   double poisson;      /* Poisson ratio of grains and walls (Hertz, Mindlin) */
   double kt_ratio;     /* k_t / k_n of the tangential spring with the linear normal law */
   double impact_speed; /* m/s, typical impact speed for the Hertz contact time; 0 = drum wall */
+  double rolling_friction; /* mu_r: rolling resistance torque up to mu_r R* F_n; 0 = none */
+  double rolling_gamma;    /* kg/s, the rolling torque's viscosity below its limit */
   /* [time] */
   double steps_per_contact;     /* dt = shortest contact time / this */
   double dt;                    /* s; > 0 overrides steps_per_contact */

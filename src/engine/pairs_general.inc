@@ -1,6 +1,7 @@
 /* The body of the general laws' vector loop (engine/pairs.c: general_avx512, general_avx2), written
- * once over the vector width: the compositions of contact/parts.h with the same operations in the
- * same order as the scalar parts (tests/test_contact_parts.c, tests/test_golden.c). The includer
+ * once over the vector width: the loads and stores around the law's own body, contact/law.inc,
+ * which the scalar composition (contact/parts.h) includes too (tests/test_contact_parts.c,
+ * tests/test_golden.c). The includer
  * defines, for its width: VD (a vector of doubles), VM (a mask), zero, one, sign, vdt and the
  * coefficient tables Lk ... Lgth; in the loop, live, q, vi, vj and the lane tables; and the
  * operations LD (masked load at q), GI / GJ (the first grains' / the partners' values), TB (the
@@ -19,68 +20,17 @@
     const VD cwx = ADD(MUL(ri, GI(qx)), MUL(rj, jqx)),
                   cwy = ADD(MUL(ri, GI(qy)), MUL(rj, jqy)),
                   cwz = ADD(MUL(ri, GI(qz)), MUL(rj, jqz));
-    /* the kinematics (tb_contact_kinematics) */
-    const VD sd = SQRT(delta); /* as the scalar part: dead lanes NaN, unused */
-    const VD qd = SQRT(sd);
-    const VD sx = SUB(vrx, SUB(MUL(cwy, nz), MUL(cwz, ny)));
-    const VD sy = SUB(vry, SUB(MUL(cwz, nx), MUL(cwx, nz)));
-    const VD sz = SUB(vrz, SUB(MUL(cwx, ny), MUL(cwy, nx)));
-    const VD vn = ADD(ADD(MUL(sx, nx), MUL(sy, ny)), MUL(sz, nz));
-    const VD vsx = SUB(sx, MUL(vn, nx)), vsy = SUB(sy, MUL(vn, ny)),
-                  vsz = SUB(sz, MUL(vn, nz));
-    /* the normal part, clamped: max(a, 0) is a > 0 ? a : 0 (0 for a NaN or -0) */
-    const VD fn =
-        HERTZ ? MAX(SUB(MUL(MUL(TB(Lkh), sd), delta), MUL(MUL(TB(Lch), qd), vn)), zero)
-              : MAX(SUB(MUL(TB(Lk), delta), MUL(TB(Lgn), vn)), zero);
-    const VD cap = MUL(TB(Lmu), fn);
-    VD ftx, fty, ftz;
-    if (!SPRING) { /* the dashpot */
-      const VD vs = SQRT(ADD(ADD(MUL(vsx, vsx), MUL(vsy, vsy)), MUL(vsz, vsz)));
-      const VD visc = MUL(TB(Lgt), vs);
-      const VM moving = GT(vs, zero);
-      const VD fovs = MASKZ_DIV(moving, MIN(visc, cap),
-                                               BLEND(moving, one, vs));
-      ftx = MUL(NEG(fovs), vsx), fty = MUL(NEG(fovs), vsy), ftz = MUL(NEG(fovs), vsz);
-    } else { /* the spring: Mindlin's with Hertz, else the constant one */
-      const VD kt = HERTZ ? MUL(TB(Lkth), sd) : TB(Lkt);
-      const VD gt = HERTZ ? MUL(TB(Lgth), qd) : TB(Lgts);
-      const VD hx = LD(c->hx), hy = LD(c->hy), hz = LD(c->hz);
-      const VD xn = ADD(ADD(MUL(hx, nx), MUL(hy, ny)), MUL(hz, nz));
-      const VD old2 = ADD(ADD(MUL(hx, hx), MUL(hy, hy)), MUL(hz, hz));
-      VD ex = SUB(hx, MUL(xn, nx)), ey = SUB(hy, MUL(xn, ny)), ez = SUB(hz, MUL(xn, nz));
-      const VD new2 = ADD(ADD(MUL(ex, ex), MUL(ey, ey)), MUL(ez, ez));
-      const VM turn = MAND(GT(new2, zero), NEQ(new2, old2));
-      const VD r = BLEND(
-          turn, one,
-          SQRT(DIV(old2, BLEND(GT(new2, zero), one, new2))));
-      ex = MUL(ex, r), ey = MUL(ey, r), ez = MUL(ez, r);
-      const VD ur_x = SUB(GI(vx), GJ(vx)), ur_y = SUB(GI(vy), GJ(vy)),
-                    ur_z = SUB(GI(vz), GJ(vz));
-      const VD uwx = ADD(MUL(ri, GI(wx)), MUL(rj, GJ(wx))),
-                    uwy = ADD(MUL(ri, GI(wy)), MUL(rj, GJ(wy))),
-                    uwz = ADD(MUL(ri, GI(wz)), MUL(rj, GJ(wz)));
-      const VD ux = SUB(ur_x, SUB(MUL(uwy, nz), MUL(uwz, ny)));
-      const VD uy = SUB(ur_y, SUB(MUL(uwz, nx), MUL(uwx, nz)));
-      const VD uz = SUB(ur_z, SUB(MUL(uwx, ny), MUL(uwy, nx)));
-      const VD un = ADD(ADD(MUL(ux, nx), MUL(uy, ny)), MUL(uz, nz));
-      ex = ADD(ex, MUL(vdt, SUB(ux, MUL(un, nx))));
-      ey = ADD(ey, MUL(vdt, SUB(uy, MUL(un, ny))));
-      ez = ADD(ez, MUL(vdt, SUB(uz, MUL(un, nz))));
-      const VD nkt = NEG(kt);
-      ftx = SUB(MUL(nkt, ex), MUL(gt, vsx));
-      fty = SUB(MUL(nkt, ey), MUL(gt, vsy));
-      ftz = SUB(MUL(nkt, ez), MUL(gt, vsz));
-      const VD f2 = ADD(ADD(MUL(ftx, ftx), MUL(fty, fty)), MUL(ftz, ftz));
-      const VD c2 = MUL(cap, cap);
-      const VM slide = GT(f2, c2);
-      const VD qq = BLEND(
-          slide, one, DIV(cap, SQRT(BLEND(slide, one, f2))));
-      ftx = MUL(ftx, qq), fty = MUL(fty, qq), ftz = MUL(ftz, qq);
-      const VM pos = GT(kt, zero);
-      const VD ik = MASKZ_DIV(pos, one, BLEND(pos, one, kt));
-      const VD ox = BLEND(slide, ex, MUL(NEG(ADD(ftx, MUL(gt, vsx))), ik));
-      const VD oy = BLEND(slide, ey, MUL(NEG(ADD(fty, MUL(gt, vsy))), ik));
-      const VD oz = BLEND(slide, ez, MUL(NEG(ADD(ftz, MUL(gt, vsz))), ik));
+    /* the law (contact/law.inc, the scalar composition's own body) */
+    const VD CK = TB(Lk), CKH = TB(Lkh), CGN = TB(Lgn), CCH = TB(Lch), CMU = TB(Lmu), CGT = TB(Lgt);
+    const VD CKT = TB(Lkt), CKTH = TB(Lkth), CGTS = TB(Lgts), CGTH = TB(Lgth);
+#define LAW_SPRING_INPUTS                                                                          \
+  const VD hx = LD(c->hx), hy = LD(c->hy), hz = LD(c->hz);                                         \
+  const VD urx = SUB(GI(vx), GJ(vx)), ury = SUB(GI(vy), GJ(vy)), urz = SUB(GI(vz), GJ(vz));        \
+  const VD uwx = ADD(MUL(ri, GI(wx)), MUL(rj, GJ(wx))), uwy = ADD(MUL(ri, GI(wy)), MUL(rj, GJ(wy))), \
+           uwz = ADD(MUL(ri, GI(wz)), MUL(rj, GJ(wz)));
+#include "tumble/contact/law.inc"
+#undef LAW_SPRING_INPUTS
+    if (SPRING) {
       MSTORE(c->hx + q, live, ox);
       MSTORE(c->hy + q, live, oy);
       MSTORE(c->hz + q, live, oz);
@@ -88,9 +38,6 @@
     STORE(c->fx + q, ADD(MUL(fn, nx), ftx));
     STORE(c->fy + q, ADD(MUL(fn, ny), fty));
     STORE(c->fz + q, ADD(MUL(fn, nz), ftz));
-    const VD tx = SUB(MUL(fty, nz), MUL(ftz, ny));
-    const VD ty = SUB(MUL(ftz, nx), MUL(ftx, nz));
-    const VD tz = SUB(MUL(ftx, ny), MUL(fty, nx));
     if (!ROLL) {
       STORE(c->tix + q, MUL(ri, tx));
       STORE(c->tiy + q, MUL(ri, ty));

@@ -1,17 +1,18 @@
 /* Contact laws as parts (as LAMMPS's granular sub-models and LIGGGHTS's contact-model templates):
- * a normal part (linear spring-dashpot, or Hertz with its damping ~ delta^(1/4)), and a
- * tangential part (the paper's regularised Coulomb dashpot, a Cundall-Strack spring of constant
- * stiffness, or Mindlin's spring ~ sqrt(delta)), each a stateless inline kernel of its
- * coefficients (tb_law_coef, derived once per pair by contact/laws.c), with its history width
- * and the LAMMPS sub-model it corresponds to (tb_law_parts, for the export). A law is one
- * (normal, tangential) composition, generated once below (TB_COMPOSE_LAW); pair blocks and walls
- * call the same composition. The paper's law keeps its registered fast path (tb_contact_kernel
- * in laws.h and its AVX-512 twin in engine/pairs.c), which tests/test_contact_parts.c compares
- * with the composed linear + dashpot law on random contacts.
- *
- * Each part does the operations of the one general kernel it replaced, in the same order, so the
- * laws keep their bits (tests/test_golden.c): e.g. the linear part's k delta is what
- * (k + kh sqrt(delta)) delta gave with kh = 0. */
+ * a normal part (linear spring-dashpot, or Hertz with its damping ~ delta^(1/4)), a tangential
+ * part (the paper's regularised Coulomb dashpot, a Cundall-Strack spring of constant stiffness, or
+ * Mindlin's spring ~ sqrt(delta)) and a rolling part (none, or a torque against the relative
+ * rolling), each a stateless kernel of its coefficients (tb_law_coef, derived once per pair by
+ * contact/laws.c), with its history width and the LAMMPS sub-model it corresponds to
+ * (tb_law_parts, for the export). A law is one (normal, tangential) composition, written once in
+ * contact/law.inc over an arithmetic that its includer defines: here scalar doubles
+ * (tb_law_compose, which pair blocks without a vector unit and the walls call), in
+ * engine/pairs_general.inc the AVX-512 and AVX2 vectors. The rolling part is contact/rolling.inc,
+ * the same way. So every part exists once, and every path computes the same bits
+ * (tests/test_golden.c on every vector path; tests/test_contact_parts.c: the engine's pairs
+ * against the scalar composition). The paper's law keeps its registered fast path
+ * (tb_contact_kernel in laws.h and its vector twins in engine/pairs.c), which test_contact_parts
+ * compares with the composed linear + dashpot law. How to add a part: docs/architecture.md. */
 #ifndef TUMBLE_CONTACT_PARTS_H
 #define TUMBLE_CONTACT_PARTS_H
 
@@ -30,169 +31,90 @@ typedef struct tb_ft { /* force on i, t (torque on i = R_i t), the spring's new 
   double fn; /* and the normal force (clamped), which the rolling part reads */
 } tb_ft;
 
-/* The contact's geometry and kinematics, what every part reads. n: unit normal from j to i;
- * delta > 0: overlap; sd = sqrt(delta), qd = sqrt(sd); s: the contact point's relative velocity
- * at the predicted velocities (v_i - v_j - (R_i w_i + R_j w_j) x n), vn = s.n, vs = s - vn n its
- * tangential part; u: the same at the half-step velocities (the drift's: the spring's increment).
- */
-typedef struct tb_contact_kin {
-  double nx, ny, nz, delta, sd, qd, vn, vsx, vsy, vsz, ux, uy, uz;
-} tb_contact_kin;
+/* The scalar arithmetic of the shared bodies (law.inc, rolling.inc); undefined at the end of
+ * this header, so a file that includes it defines its own (engine/pairs.c: the vectors'). */
+#define MUL(a, b) ((a) * (b))
+#define ADD(a, b) ((a) + (b))
+#define SUB(a, b) ((a) - (b))
+#define DIV(a, b) ((a) / (b))
+#define SQRT(a) sqrt(a)
+#define MAX(a, b) ((a) > (b) ? (a) : (b))
+#define MIN(a, b) ((a) < (b) ? (a) : (b))
+#define NEG(a) (-(a))
+#define GT(a, b) ((a) > (b))
+#define NEQ(a, b) ((a) != (b))
+#define MAND(a, b) ((a) && (b))
+#define BLEND(k, a, b) ((k) ? (b) : (a))
+#define MASKZ_DIV(k, a, b) ((k) ? (a) / (b) : 0.0)
 
-/* ---- normal parts: the force before the clamp F_n >= 0 ---------------------------------------
- * linear: F_n = k delta - gamma_n vn          (LAMMPS granular: hooke k gamma_n, damping velocity)
- * hertz:  F_n = kh sqrt(d) d - ch d^(1/4) vn  (hertz/material E e nu, damping ~ Tsuji's; ch from
- *         the dimensionless impact so that the rebound is e exactly, contact/laws.c) */
-static inline double tb_normal_linear(const tb_law_coef *c, const tb_contact_kin *k) {
-  return c->k * k->delta - c->gamma_n * k->vn;
-}
-static inline double tb_normal_hertz(const tb_law_coef *c, const tb_contact_kin *k) {
-  return c->kh * k->sd * k->delta - c->ch * k->qd * k->vn;
-}
-
-/* ---- tangential parts: the force F_t and the new spring displacement ------------------------
- * dashpot: F_t = -min(g_t |vs|, mu F_n) vs/|vs|   (the paper's; LAMMPS linear_nohistory; no
- * history) spring:  Cundall-Strack, F_t = -kt xi - gts vs    (linear_history kt gts/gamma_n mu; 3
- * doubles) mindlin: the same with kt = kth sqrt(d), damping gth d^(1/4) (mindlin NULL x mu; 3
- * doubles) The spring's displacement is first turned into the current tangent plane at its length,
- * then incremented by dt u_t, and set onto the Coulomb limit when it slides (xi = -(F_t + g
- * vs)/kt). */
-static inline tb_v3 tb_tangential_dashpot(const tb_law_coef *c, const tb_contact_kin *k,
-                                          double fn) {
-  const double cap = c->mu * fn;
-  const double vs = sqrt(k->vsx * k->vsx + k->vsy * k->vsy + k->vsz * k->vsz);
-  const double visc = c->g_t * vs;
-  const double ft_over_vs = vs > 0.0 ? (visc < cap ? visc : cap) / (vs > 0.0 ? vs : 1.0) : 0.0;
-  return (tb_v3){-ft_over_vs * k->vsx, -ft_over_vs * k->vsy, -ft_over_vs * k->vsz};
-}
-
-/* The spring with stiffness kt and damping gt (the spring and Mindlin parts below); xi in, xo
- * out. */
-static inline tb_v3 tb_tangential_spring_with(double kt, double gt, double mu, double fn,
-                                              const tb_contact_kin *k, tb_v3 xi, double dt,
-                                              tb_v3 *xo) {
-  const double nx = k->nx, ny = k->ny, nz = k->nz;
-  const double cap = mu * fn;
-  /* the displacement in the current tangent plane, at its length */
-  const double xn = xi.x * nx + xi.y * ny + xi.z * nz;
-  const double old2 = xi.x * xi.x + xi.y * xi.y + xi.z * xi.z;
-  double ex = xi.x - xn * nx, ey = xi.y - xn * ny, ez = xi.z - xn * nz;
-  const double new2 = ex * ex + ey * ey + ez * ez;
-  const double r = new2 > 0.0 && new2 != old2 ? sqrt(old2 / (new2 > 0.0 ? new2 : 1.0)) : 1.0;
-  ex *= r, ey *= r, ez *= r;
-  /* the contact point's tangential motion over the step, at the drift's velocities */
-  const double un = k->ux * nx + k->uy * ny + k->uz * nz;
-  ex += dt * (k->ux - un * nx), ey += dt * (k->uy - un * ny), ez += dt * (k->uz - un * nz);
-  double ftx = -kt * ex - gt * k->vsx, fty = -kt * ey - gt * k->vsy, ftz = -kt * ez - gt * k->vsz;
-  const double f2 = ftx * ftx + fty * fty + ftz * ftz;
-  /* sliding: onto the Coulomb limit (f2 > cap^2 >= 0, so f2 > 0), the spring with it */
-  const double c2 = cap * cap;
-  const double q = f2 > c2 ? cap / sqrt(f2 > c2 ? f2 : 1.0) : 1.0;
-  ftx *= q, fty *= q, ftz *= q;
-  const double ik = kt > 0.0 ? 1.0 / (kt > 0.0 ? kt : 1.0) : 0.0;
-  xo->x = f2 > c2 ? -(ftx + gt * k->vsx) * ik : ex;
-  xo->y = f2 > c2 ? -(fty + gt * k->vsy) * ik : ey;
-  xo->z = f2 > c2 ? -(ftz + gt * k->vsz) * ik : ez;
-  return (tb_v3){ftx, fty, ftz};
-}
-static inline tb_v3 tb_tangential_spring(const tb_law_coef *c, const tb_contact_kin *k, double fn,
-                                         tb_v3 xi, double dt, tb_v3 *xo) {
-  return tb_tangential_spring_with(c->kt, c->gts, c->mu, fn, k, xi, dt, xo);
-}
-static inline tb_v3 tb_tangential_mindlin(const tb_law_coef *c, const tb_contact_kin *k, double fn,
-                                          tb_v3 xi, double dt, tb_v3 *xo) {
-  return tb_tangential_spring_with(c->kth * k->sd, c->gth * k->qd, c->mu, fn, k, xi, dt, xo);
+/* One contact of the composition (HERTZ, SPRING): n from j to i, overlap delta, the relative
+ * velocity vr and R_i w_i + R_j w_j (cw) at the predicted velocities, ur, uw at the half-step ones
+ * (the spring's increment), xi the spring's displacement. Constant flags: inlined, one copy per
+ * law (TB_COMPOSE_LAW). */
+static inline __attribute__((always_inline)) tb_ft
+tb_law_compose(const int HERTZ, const int SPRING, tb_law_coef c, double dt, double nx, double ny,
+               double nz, double delta, tb_v3 vr, tb_v3 cw, tb_v3 ur, tb_v3 uw, tb_v3 xi) {
+  typedef double VD;
+  typedef int VM;
+  const double zero = 0.0, one = 1.0, vdt = dt;
+  const double vrx = vr.x, vry = vr.y, vrz = vr.z, cwx = cw.x, cwy = cw.y, cwz = cw.z;
+  const double CK = c.k, CKH = c.kh, CGN = c.gamma_n, CCH = c.ch, CMU = c.mu, CGT = c.g_t;
+  const double CKT = c.kt, CKTH = c.kth, CGTS = c.gts, CGTH = c.gth;
+#define LAW_SPRING_INPUTS                                                                          \
+  const double hx = xi.x, hy = xi.y, hz = xi.z, urx = ur.x, ury = ur.y, urz = ur.z, uwx = uw.x,    \
+               uwy = uw.y, uwz = uw.z;
+#include "tumble/contact/law.inc"
+#undef LAW_SPRING_INPUTS
+  (void)xi, (void)ur, (void)uw, (void)vdt, (void)CK, (void)CKH, (void)CGN, (void)CCH, (void)CGT;
+  (void)CKT, (void)CKTH, (void)CGTS, (void)CGTH;
+  return (tb_ft){ADD(MUL(fn, nx), ftx), ADD(MUL(fn, ny), fty), ADD(MUL(fn, nz), ftz), tx, ty, tz,
+                 ox, oy, oz, fn};
 }
 
 /* ---- rolling parts: a torque against the relative rolling (contact.rolling_friction) --------
  * none:    no torque (the default, and every shipped profile);
- * viscous: the torque on i (on j: minus it) of contact/rolling.inc, the one body the scalar and
- *          vector paths share: up to mu_r R* F_n against v_r = R* (w_i - w_j) x n, viscous
- *          (g_r v_r) below the limit. A law part of its own, composed with any normal and
- *          tangential part by the caller (engine/pairs.c, engine/walls.c), which adds it to the
- *          two grains' torques only when the rolling part is on, so the shipped laws keep their
- *          bits. Each part's signature: the coefficients, the clamped normal force, the normal,
- *          the relative rotation and R*. */
+ * viscous: the torque on i (on j: minus it) of contact/rolling.inc: up to mu_r R* F_n against
+ *          v_r = R* (w_i - w_j) x n, viscous (g_r v_r) below the limit. A part of its own,
+ *          composed with any normal and tangential part by the caller (engine/pairs.c,
+ *          engine/walls.c), which adds it to the two grains' torques only when the rolling part
+ *          is on, so the shipped laws keep their bits. Its inputs: the coefficients, the clamped
+ *          normal force, the normal, the relative rotation and R*. */
 static inline tb_v3 tb_rolling_viscous(const tb_law_coef *c, double fn, double nx, double ny,
                                        double nz, tb_v3 dw, double rstar) {
   typedef double VD;
   typedef int VM;
   const double zero = 0.0, one = 1.0, RMU = c->mu_r, RGR = c->g_r;
   const double dwx = dw.x, dwy = dw.y, dwz = dw.z;
-#define MUL(a, b) ((a) * (b))
-#define ADD(a, b) ((a) + (b))
-#define SUB(a, b) ((a) - (b))
-#define SQRT(a) sqrt(a)
-#define MIN(a, b) ((a) < (b) ? (a) : (b))
-#define NEG(a) (-(a))
-#define GT(a, b) ((a) > (b))
-#define BLEND(k, a, b) ((k) ? (b) : (a))
-#define MASKZ_DIV(k, a, b) ((k) ? (a) / (b) : 0.0)
 #include "tumble/contact/rolling.inc"
-#undef MUL
-#undef ADD
-#undef SUB
-#undef SQRT
-#undef MIN
-#undef NEG
-#undef GT
-#undef BLEND
-#undef MASKZ_DIV
   return (tb_v3){trx, try_, trz};
 }
 
-/* The kinematics of one contact: n from the separation (dx, dy, dz) at distance dist, the
- * relative velocity vr and R_i w_i + R_j w_j (cw) at the predicted velocities, ur, uw at the
- * half-step ones. */
-static inline tb_contact_kin tb_contact_kinematics(double nx, double ny, double nz, double delta,
-                                                   tb_v3 vr, tb_v3 cw, tb_v3 ur, tb_v3 uw) {
-  tb_contact_kin k;
-  k.nx = nx, k.ny = ny, k.nz = nz, k.delta = delta;
-  k.sd = sqrt(delta), k.qd = sqrt(k.sd);
-  const double sx = vr.x - (cw.y * nz - cw.z * ny);
-  const double sy = vr.y - (cw.z * nx - cw.x * nz);
-  const double sz = vr.z - (cw.x * ny - cw.y * nx);
-  k.vn = sx * nx + sy * ny + sz * nz;
-  k.vsx = sx - k.vn * nx, k.vsy = sy - k.vn * ny, k.vsz = sz - k.vn * nz;
-  k.ux = ur.x - (uw.y * nz - uw.z * ny);
-  k.uy = ur.y - (uw.z * nx - uw.x * nz);
-  k.uz = ur.z - (uw.x * ny - uw.y * nx);
-  return k;
-}
+#undef MUL
+#undef ADD
+#undef SUB
+#undef DIV
+#undef SQRT
+#undef MAX
+#undef MIN
+#undef NEG
+#undef GT
+#undef NEQ
+#undef MAND
+#undef BLEND
+#undef MASKZ_DIV
 
-/* A composition: the normal part's force clamped at 0, the tangential part's, and the torque
- * t = F_t x n (on i: R_i t, on j: R_j t). HIST: the tangential part keeps a displacement. */
-#define TB_COMPOSE_LAW(NAME, NORMAL, TANGENTIAL, HIST)                                             \
-  static inline tb_ft tb_law_##NAME(tb_law_coef c_, double dt, double nx, double ny, double nz,    \
+/* The four laws: one composition each. linear_dashpot is the paper's law in the composed form
+ * (its fast path is tb_contact_kernel); the others run through the compositions everywhere. */
+#define TB_COMPOSE_LAW(NAME, HERTZ, SPRING)                                                        \
+  static inline tb_ft tb_law_##NAME(tb_law_coef c, double dt, double nx, double ny, double nz,     \
                                     double delta, tb_v3 vr, tb_v3 cw, tb_v3 ur, tb_v3 uw,          \
                                     tb_v3 xi) {                                                    \
-    const tb_law_coef *c = &c_;                                                                    \
-    const tb_contact_kin k = tb_contact_kinematics(nx, ny, nz, delta, vr, cw, ur, uw);             \
-    double fn = NORMAL(c, &k);                                                                     \
-    fn = fn > 0.0 ? fn : 0.0;                                                                      \
-    tb_v3 xo = {0.0, 0.0, 0.0};                                                                    \
-    const tb_v3 ft = TB_TANGENTIAL_CALL_##HIST(TANGENTIAL, c, &k, fn, xi, dt, &xo);                \
-    (void)xi, (void)dt;                                                                            \
-    return (tb_ft){fn * nx + ft.x,                                                                 \
-                   fn * ny + ft.y,                                                                 \
-                   fn * nz + ft.z,                                                                 \
-                   ft.y * nz - ft.z * ny,                                                          \
-                   ft.z * nx - ft.x * nz,                                                          \
-                   ft.x * ny - ft.y * nx,                                                          \
-                   xo.x,                                                                           \
-                   xo.y,                                                                           \
-                   xo.z,                                                                           \
-                   fn};                                                                            \
+    return tb_law_compose(HERTZ, SPRING, c, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);            \
   }
-#define TB_TANGENTIAL_CALL_0(T, c, k, fn, xi, dt, xo) T(c, k, fn)
-#define TB_TANGENTIAL_CALL_1(T, c, k, fn, xi, dt, xo) T(c, k, fn, xi, dt, xo)
-
-/* The four laws. linear_dashpot is the paper's law in the composed form (its fast path is
- * tb_contact_kernel); the others run through the compositions everywhere. */
-TB_COMPOSE_LAW(linear_dashpot, tb_normal_linear, tb_tangential_dashpot, 0)
-TB_COMPOSE_LAW(linear_spring, tb_normal_linear, tb_tangential_spring, 1)
-TB_COMPOSE_LAW(hertz_dashpot, tb_normal_hertz, tb_tangential_dashpot, 0)
-TB_COMPOSE_LAW(hertz_mindlin, tb_normal_hertz, tb_tangential_mindlin, 1)
+TB_COMPOSE_LAW(linear_dashpot, 0, 0)
+TB_COMPOSE_LAW(linear_spring, 0, 1)
+TB_COMPOSE_LAW(hertz_dashpot, 1, 0)
+TB_COMPOSE_LAW(hertz_mindlin, 1, 1)
 
 /* The registry: a law's id from its parts (contact.normal, contact.tangential = spring or a
  * dashpot treatment), its name, its history width (doubles per contact) and its LAMMPS

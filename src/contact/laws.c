@@ -139,6 +139,7 @@ void tb_contact_model_init(tb_contact_model *m, const tb_params *p,
   m->rolling = p->rolling_friction > 0;
   m->general = m->history || p->normal == TB_NORMAL_HERTZ || m->rolling;
   m->law = tb_law_of(p->normal == TB_NORMAL_HERTZ, m->history);
+  m->history_width = TB_LAWS[m->law].history;
   m->hertz_c = p->normal == TB_NORMAL_HERTZ ? tb_hertz_damping_for(p->restitution) : 0.0;
   if (m->hertz_c < 0) m->hertz_c = 100.0; /* refused by tb_params_validate */
   double v_imp = p->impact_speed;

@@ -46,8 +46,9 @@ int tb_sim_init_custom(tb_sim *s, const tb_params *p, size_t n, const int presen
     if (present[sp] && s->model.radius[sp] > rmax) rmax = s->model.radius[sp];
   rmax *= 1.0 + s->model.poly; /* the largest grain of a polydisperse scene */
   if (tb_cells_init(&s->cells, s->drum.hl, s->drum.R, 2 * rmax + p->skin, n, err)) return -1;
-  /* the tangential spring keeps its displacement (3 doubles) per listed pair */
-  if (tb_nlist_init(&s->nl, n, p->skin, p->max_neighbors, s->model.history ? 3 : 0, err)) return -1;
+  /* the law's history per listed pair: the registry's width (parts.h; the spring: 3 doubles) */
+  if (tb_nlist_init(&s->nl, n, p->skin, p->max_neighbors, s->model.history_width, err))
+    return -1;
   s->block_width = 1; /* one cell layer per block: the half list only reaches forward (pairs.c) */
   s->nblocks = (s->cells.n[0] + s->block_width - 1) / s->block_width;
   s->blocks = calloc((size_t)s->nblocks, sizeof *s->blocks);

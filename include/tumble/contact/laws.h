@@ -61,6 +61,7 @@ typedef struct tb_contact_model {
   int tangential;              /* tb_tangential_mode */
   int normal;                  /* tb_normal_law */
   int history;                 /* 1: the tangential spring keeps a displacement per contact */
+  int history_width;           /* doubles of it per contact: the registry's (TB_LAWS[law]) */
   int general;                 /* 1: not the paper's law: pairs and walls use the composition */
   int rolling;                 /* 1: the rolling part is on (contact.rolling_friction > 0) */
   tb_law_id law;               /* the composition (parts.h) of contact.normal and .tangential */

@@ -27,7 +27,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "tumble/analysis/analyze.h"
+#include "tumble/analysis/record.h"
 #include "tumble/analysis/diffusion.h"
 #include "tumble/io/output.h"
 #include "tumble/model/params.h"

@@ -12,10 +12,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tumble/analysis/analyze.h"
+#include "tumble/analysis/record.h"
 #include "tumble/analysis/diffusion.h"
 
-/* ---- pooling over realisations (analyze.h) ---- */
+/* ---- pooling over realisations (record.h) ---- */
 
 void tb_mean_se(int n, const double *v, double *mean, double *se) {
   double m = 0;

@@ -16,8 +16,8 @@
  * group has two or more; otherwise a block analysis of the one run (the window cut into 4 blocks
  * of equal duration for D and the MSD exponent, 3 for alpha; the standard error of the block
  * values), and the result says which. */
-#ifndef TUMBLE_ANALYZE_H
-#define TUMBLE_ANALYZE_H
+#ifndef TUMBLE_ANALYSIS_RECORD_H
+#define TUMBLE_ANALYSIS_RECORD_H
 
 #include "tumble/sys/error.h"
 

@@ -1,6 +1,6 @@
 #define _POSIX_C_SOURCE 200809L
-/* tumble analyze: one run read and measured (see analyze.h). */
-#include "tumble/analysis/analyze.h"
+/* tumble analyze: one run read and measured (see record.h). */
+#include "tumble/analysis/record.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -250,7 +250,7 @@ static double growth_exponent(const tb_record *r, const double *y, int k0, int k
 }
 
 
-/* t_a, the end of the transient (analyze.h): 2 rotations, or later where the pulse's segregation
+/* t_a, the end of the transient (record.h): 2 rotations, or later where the pulse's segregation
  * index, averaged over +-1 rotation, has made 90 % of its change from its first finite value to
  * its median over the run's second half (o->seg_rot, in rotations; NAN if it never does). */
 static double transient_end(const tb_record *r, int pulse, tb_record_result *o) {
@@ -293,7 +293,7 @@ static double transient_end(const tb_record *r, int pulse, tb_record_result *o) 
   return t_a;
 }
 
-/* The window [k_a, k_b) of the measurements (analyze.h), from the data or the user's; D_conf, the
+/* The window [k_a, k_b) of the measurements (record.h), from the data or the user's; D_conf, the
  * confined law over the whole run after t_a, sets t_b. A run that ends before its transient does
  * gets its second half (short_run). */
 static int choose_window(const tb_record *r, const tb_analyze_opts *opts, int pulse, tb_record_result *o,

@@ -49,13 +49,6 @@ static int cmp_d(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
-static double bytes_per_grain(const tb_sim *s) {
-  const double n = (double)s->g.n;
-  const double grains = (double)tb_grains_bytes_per_grain() + sizeof(double) + sizeof(uint32_t) + 1;
-  return grains + (double)tb_nlist_bytes_per_grain(&s->nl) + (double)tb_cells_bytes(&s->cells) / n +
-         (double)s->nblocks * sizeof(tb_block_diag) / n;
-}
-
 /* LAMMPS data file of the current bed (bed.h), for bench/lammps_compare.sh. */
 static int write_lammps(const tb_sim *s, const char *path) {
   tb_err err;
@@ -181,10 +174,10 @@ static int settle_bed(tb_sim *s, const tb_params *p, long settle_steps) {
   tb_err_clear(&err);
   tb_err_clear(&cerr);
   char cache[600];
-  cache_path(bed_key(p, settle_steps, s->g.n), cache, sizeof cache);
+  cache_path(bed_key(p, settle_steps, tb_sim_grain_count(s)), cache, sizeof cache);
   struct stat st_cache;
   const int cached = cache[0] && stat(cache, &st_cache) == 0;
-  if (cached && tb_checkpoint_read(s, cache, &cerr) == 0 && s->step == settle_steps) {
+  if (cached && tb_checkpoint_read(s, cache, &cerr) == 0 && tb_sim_step(s) == settle_steps) {
     fprintf(stderr, "bench: settled bed read from the cache %s\n", cache);
     return 0;
   }
@@ -211,38 +204,38 @@ static int time_run(tb_sim *s, const tb_grains *bed, long bed_step, long steps, 
                     run_stat *st) {
   tb_err err;
   tb_err_clear(&err);
-  tb_grains_copy(&s->g, bed);
-  s->step = bed_step;
+  tb_sim_set_bed(s, bed, bed_step);
   if (tb_sim_start(s, &err)) return tb_cli_fail(&err, "bench");
-  memset(s->timer, 0, sizeof s->timer);
-  for (int t = 0; t < s->nthread_diag; t++)
-    s->tstat[t].busy = s->tstat[t].wait = 0;
-  s->nl.time_sort = 0;
+  tb_sim_counters_reset(s);
   double npair = 0, ncont = 0;
-  const long builds0 = s->nl.builds;
+  tb_sim_counters c;
+  tb_sim_counters_get(s, &c);
+  const long builds0 = c.builds;
   const double a = omp_get_wtime();
   for (long done = 0; done < steps;) {
     const long chunk = steps - done < 100 ? steps - done : 100;
     if (tb_sim_run(s, chunk, &err)) return tb_cli_fail(&err, "bench");
-    npair += (double)s->nl.npairs * chunk, ncont += (double)s->contacts * chunk;
+    tb_sim_counters_get(s, &c);
+    npair += (double)c.npairs * chunk, ncont += (double)c.contacts * chunk;
     done += chunk;
   }
   const double el = omp_get_wtime() - a;
-  st->pss = (double)steps * (double)s->g.n / el;
-  st->phase[0] = s->timer[TB_TIMER_PAIRS] / steps;
-  st->phase[1] = s->timer[TB_TIMER_WALLS] / steps;
-  st->phase[2] = (s->timer[TB_TIMER_NEIGHBOR] - s->nl.time_sort) / steps;
-  st->phase[3] = s->nl.time_sort / steps;
-  st->phase[4] = s->timer[TB_TIMER_INTEGRATE] / steps;
-  st->npair = npair / steps / (double)s->g.n;
-  for (int t = 0; t < nt && t < 64; t++) {
-    st->busy[t] = s->tstat[t].busy / steps, st->wait[t] = s->tstat[t].wait / steps;
-    st->speed[t] = s->part_nt == nt ? s->tstat[t].speed : 1.0;
-    st->part[t] = s->part_nt == nt ? s->part[t] : -1;
-    st->part[t + 1] = s->part_nt == nt ? s->part[t + 1] : -1;
+  const double n = (double)tb_sim_grain_count(s);
+  st->pss = (double)steps * n / el;
+  st->phase[0] = c.pairs_s / steps;
+  st->phase[1] = c.walls_s / steps;
+  st->phase[2] = c.neighbor_s / steps;
+  st->phase[3] = c.sort_s / steps;
+  st->phase[4] = c.integrate_s / steps;
+  st->npair = npair / steps / n;
+  for (int t = 0; t < nt && t < TB_SIM_MAX_COUNTED_THREADS; t++) {
+    st->busy[t] = c.busy_s[t] / steps, st->wait[t] = c.wait_s[t] / steps;
+    st->speed[t] = c.threads == nt ? c.speed[t] : 1.0;
+    st->part[t] = c.threads == nt ? c.part[t] : -1;
+    st->part[t + 1] = c.threads == nt ? c.part[t + 1] : -1;
   }
-  st->ncontact = ncont / steps / (double)s->g.n;
-  st->builds = s->nl.builds - builds0;
+  st->ncontact = ncont / steps / n;
+  st->builds = c.builds - builds0;
   return 0;
 }
 
@@ -250,7 +243,7 @@ static int time_run(tb_sim *s, const tb_grains *bed, long bed_step, long steps, 
  * pins; *bpg: bytes per grain. 0 or the exit code. */
 static int time_runs(tb_sim *s, const tb_grains *bed, const bench_opts *o, run_stat *rs,
                      char pins[][512], double *bpg) {
-  const long bed_step = s->step;
+  const long bed_step = tb_sim_step(s);
   for (int k = 0; k < o->nthr; k++) {
     tb_topology_bind_threads(o->threads[k], o->bind, pins[k], sizeof pins[k], NULL);
     omp_set_num_threads(o->threads[k]);
@@ -262,7 +255,7 @@ static int time_runs(tb_sim *s, const tb_grains *bed, const bench_opts *o, run_s
               "bench: %d threads, run %d/%d: %.4g particle-steps/s, %.1f steps per list build\n",
               o->threads[k], r + 1, o->repeat, st->pss, (double)o->steps / (double)st->builds);
     }
-    *bpg = bytes_per_grain(s);
+    *bpg = tb_sim_bytes_per_grain(s);
   }
   return 0;
 }
@@ -292,7 +285,7 @@ static void print_header(const bench_opts *o, const tb_sim *s, const tb_params *
                          const tb_topology_summary *topo) {
   printf("# tumble bench %s: %zu grains, %ld steps x %d repeats per thread count, dt %.4g s, skin "
          "%.3g m, bed settled %.3g rotations (step %ld)\n",
-         o->profile, s->g.n, o->steps, o->repeat, s->dt, p->skin, o->settle, bed_step);
+         o->profile, tb_sim_grain_count(s), o->steps, o->repeat, tb_sim_dt(s), p->skin, o->settle, bed_step);
   printf("# pair blocks prefetch their layers' force lines: %s (on from %d grains)\n",
          tb_sim_prefetch_layers(s) ? "yes" : "no", TB_PREFETCH_LAYERS_MIN);
   printf(
@@ -340,19 +333,17 @@ static void json_header(FILE *js, const bench_opts *o, const tb_sim *s, const tb
           "  \"machine\": {\"cpu\": \"%s\", \"packages\": %d, \"cores\": %d, \"pus\": %d, "
           "\"numa\": %d, \"l2_kib\": %ld, \"l3_kib\": %ld},\n  \"bytes_per_grain\": %.1f, "
           "\"vector_path\": \"%s\",\n",
-          o->profile, s->g.n, o->steps, o->repeat, s->dt, p->skin, o->settle, when, topo->cpu_model,
+          o->profile, tb_sim_grain_count(s), o->steps, o->repeat, tb_sim_dt(s), p->skin, o->settle, when, topo->cpu_model,
           topo->packages, topo->cores, topo->pus, topo->numa_nodes, topo->l2_kib, topo->l3_kib,
           bpg, tb_isa_name());
   /* the settled bed's blocks, for the scaling model (bench/scaling_model.py): each block's listed
    * pairs, the grains it sweeps, and the work the partition balances (tb_sim_block_work) */
-  const tb_cells *c = &s->cells;
   const char *names[3] = {"pairs", "sweep_grains", "work"};
   fprintf(js, "  \"blocks\": {");
   for (int q = 0; q < 3; q++) {
     fprintf(js, "%s\"%s\": [", q ? ", " : "", names[q]);
-    for (int b = 0; b < s->nblocks; b++) {
-      const unsigned long long pairs =
-          s->nl.start[tb_cells_layer_begin(c, b + 1)] - s->nl.start[tb_cells_layer_begin(c, b)];
+    for (int b = 0; b < tb_sim_nblocks(s); b++) {
+      const unsigned long long pairs = tb_sim_block_pairs(s, b);
       const unsigned long long work = tb_sim_block_work(s, b);
       const unsigned long long v = q == 0 ? pairs : q == 1 ? (work - 3 * pairs) / 4 : work;
       fprintf(js, "%s%llu", b ? "," : "", v);
@@ -426,19 +417,19 @@ static int bench(const bench_opts *o, tb_sim *s, const tb_profile *prof) {
   char pin[2048];
   tb_topology_bind_threads(tmax, o->bind, pin, sizeof pin, NULL);
   omp_set_num_threads(tmax);
-  const long settle_steps = (long)llround(o->settle / prof->p.rotation_rate / s->dt);
+  const long settle_steps = (long)llround(o->settle / prof->p.rotation_rate / tb_sim_dt(s));
   fprintf(stderr,
           "bench: %s, %zu grains, dt %.4g s; settled bed: %.3g rotations (%ld steps, "
           "deterministic on any thread count) on %d threads\n",
-          o->profile, s->g.n, s->dt, o->settle, settle_steps, tmax);
+          o->profile, tb_sim_grain_count(s), tb_sim_dt(s), o->settle, settle_steps, tmax);
   int rc = settle_bed(s, &prof->p, settle_steps);
   if (rc) return rc;
   if (o->lammps && write_lammps(s, o->lammps))
     return fprintf(stderr, "tumble bench: cannot write %s\n", o->lammps), TB_EXIT_INPUT;
   tb_grains bed;
-  if (tb_grains_alloc(&bed, s->g.n, &err)) return tb_cli_fail(&err, "bench");
-  tb_grains_copy(&bed, &s->g);
-  const long bed_step = s->step;
+  if (tb_grains_alloc(&bed, tb_sim_grain_count(s), &err)) return tb_cli_fail(&err, "bench");
+  tb_sim_copy_grains(s, &bed);
+  const long bed_step = tb_sim_step(s);
   run_stat *rs = calloc((size_t)o->nthr * o->repeat, sizeof *rs);
   char pins[64][512];
   double bpg = 0;

@@ -560,3 +560,51 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
   }
   return 0;
 }
+
+/* ---- the benchmark's view (sim.h) ---- */
+void tb_sim_counters_reset(tb_sim *s) {
+  memset(s->timer, 0, sizeof s->timer);
+  for (int t = 0; t < s->nthread_diag; t++)
+    s->tstat[t].busy = s->tstat[t].wait = 0;
+  s->nl.time_sort = 0;
+}
+
+void tb_sim_counters_get(const tb_sim *s, tb_sim_counters *c) {
+  memset(c, 0, sizeof *c);
+  c->pairs_s = s->timer[TB_TIMER_PAIRS];
+  c->walls_s = s->timer[TB_TIMER_WALLS];
+  c->neighbor_s = s->timer[TB_TIMER_NEIGHBOR] - s->nl.time_sort;
+  c->sort_s = s->nl.time_sort;
+  c->integrate_s = s->timer[TB_TIMER_INTEGRATE];
+  c->builds = s->nl.builds;
+  c->npairs = s->nl.npairs;
+  c->contacts = s->contacts;
+  c->threads = s->part_nt;
+  for (int t = 0; t < s->nthread_diag && t < TB_SIM_MAX_COUNTED_THREADS; t++)
+    c->busy_s[t] = s->tstat[t].busy, c->wait_s[t] = s->tstat[t].wait, c->speed[t] = s->tstat[t].speed;
+  for (int t = 0; t <= s->part_nt && t <= TB_SIM_MAX_COUNTED_THREADS; t++)
+    c->part[t] = s->part[t];
+}
+
+double tb_sim_bytes_per_grain(const tb_sim *s) {
+  const double n = (double)s->g.n;
+  const double grains = (double)tb_grains_bytes_per_grain() + sizeof(double) + sizeof(uint32_t) + 1;
+  return grains + (double)tb_nlist_bytes_per_grain(&s->nl) + (double)tb_cells_bytes(&s->cells) / n +
+         (double)s->nblocks * sizeof(tb_block_diag) / n;
+}
+
+int tb_sim_nblocks(const tb_sim *s) { return s->nblocks; }
+
+uint64_t tb_sim_block_pairs(const tb_sim *s, int b) {
+  return s->nl.start[tb_cells_layer_begin(&s->cells, b + 1)] -
+         s->nl.start[tb_cells_layer_begin(&s->cells, b)];
+}
+
+size_t tb_sim_grain_count(const tb_sim *s) { return s->g.n; }
+long tb_sim_step(const tb_sim *s) { return s->step; }
+double tb_sim_dt(const tb_sim *s) { return s->dt; }
+void tb_sim_copy_grains(const tb_sim *s, tb_grains *bed) { tb_grains_copy(bed, &s->g); }
+void tb_sim_set_bed(tb_sim *s, const tb_grains *bed, long step) {
+  tb_grains_copy(&s->g, bed);
+  s->step = step;
+}

@@ -109,6 +109,35 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err);
 int tb_sim_forces(tb_sim *s, tb_err *err);
 double tb_sim_time(const tb_sim *s);
 
+/* ---- what a benchmark reads of a run (cli/bench.c), through functions, not tb_sim's fields ---- */
+enum { TB_SIM_MAX_COUNTED_THREADS = 64 };
+typedef struct tb_sim_counters {
+  double pairs_s, walls_s, neighbor_s, sort_s, integrate_s; /* s per phase since the reset; the
+                                                             * list's build without its sort */
+  long builds;      /* neighbour-list builds so far (not reset) */
+  size_t npairs;    /* pairs in the list now */
+  size_t contacts;  /* grain-grain contacts at the last force evaluation */
+  int threads;      /* the partition's thread count (0: none yet) */
+  double busy_s[TB_SIM_MAX_COUNTED_THREADS], wait_s[TB_SIM_MAX_COUNTED_THREADS];
+  double speed[TB_SIM_MAX_COUNTED_THREADS]; /* each thread's relative speed (mean 1) */
+  int part[TB_SIM_MAX_COUNTED_THREADS + 1];  /* the partition's block boundaries */
+} tb_sim_counters;
+/* Zero the phase timers and the threads' busy and wait times. */
+void tb_sim_counters_reset(tb_sim *s);
+void tb_sim_counters_get(const tb_sim *s, tb_sim_counters *c);
+/* Bytes of memory per grain: the grains, the list, the cells and the blocks' diagnostics. */
+double tb_sim_bytes_per_grain(const tb_sim *s);
+/* The x-blocks (the partition's units) and the listed pairs of block b. */
+int tb_sim_nblocks(const tb_sim *s);
+uint64_t tb_sim_block_pairs(const tb_sim *s, int b);
+/* The grains and the step, read (a copy into bed, allocated for tb_sim_grain_count) and set back
+ * (the bed and its step, e.g. to time several runs from one settled bed). */
+size_t tb_sim_grain_count(const tb_sim *s);
+long tb_sim_step(const tb_sim *s);
+double tb_sim_dt(const tb_sim *s);
+void tb_sim_copy_grains(const tb_sim *s, tb_grains *bed);
+void tb_sim_set_bed(tb_sim *s, const tb_grains *bed, long step);
+
 /* Thread t of nt owns the contiguous x-blocks [*b0, *b1), cut so that each thread needs about the
  * same time: the work of a block (listed pairs + the grains it integrates, weighted by their
  * costs) over the thread's measured speed (a shared machine gives threads unequal speeds: a

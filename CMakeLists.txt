@@ -78,7 +78,7 @@ else()
   set(TUMBLE_CORE_KERNELS ${TUMBLE_KERNELS})
 endif()
 
-# The layers (docs/architecture.md), each calling only those before it (scripts/layer_check.py):
+# The layers (docs/architecture.md), each calling only those before it (tools/layer_check.py):
 # sys (errors, topology, constants, fault hooks), model (the profile's parameters), contact (the
 # laws as parts), engine (grains, the scene, cells, list, kernels, schedule, the step driver), io
 # (HDF5 helpers, output, checkpoints, beds) and analysis (in-situ sampling, tumble analyze), run

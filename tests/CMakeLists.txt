@@ -94,7 +94,7 @@ set_tests_properties(lammps_rolling PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME stale_names COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/stale_names.py
   ${CMAKE_SOURCE_DIR})
 # The house's rules on the built objects: no call or include circle, layers call only downwards
-add_test(NAME layer_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/layer_check.py
+add_test(NAME layer_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/layer_check.py
   ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 # ctest -j N (scripts/test.sh, sanitize.sh): a test that runs two threads or two processes takes
 # two of the N slots, so that a 2-core host runs it alone (the test binaries spin at barriers: two

@@ -457,9 +457,7 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
     const tb_v3 uw = {ri * g->wx[i] + rj * g->wx[j], ri * g->wy[i] + rj * g->wy[j],                \
                       ri * g->wz[i] + rj * g->wz[j]};                                              \
     const tb_v3 xi = SPRING ? (tb_v3){c->hx[q], c->hy[q], c->hz[q]} : (tb_v3){0, 0, 0};            \
-    const int32_t a = c->kt[q];                                                                    \
-    const tb_law_coef law = {Lk[a],  Lkh[a],  Lgn[a],  Lch[a], Lmu[a], Lgt[a],                     \
-                             Lkt[a], Lkth[a], Lgts[a], Lgth[a], Lmr[a], Lgr[a]};                   \
+    const tb_law_coef law = tb_law_coef_at(T, c->kt[q]);                                           \
     const tb_ft r = LAWFN(law, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);                         \
     if (SPRING) c->hx[q] = r.xx, c->hy[q] = r.xy, c->hz[q] = r.xz;                                 \
     c->fx[q] = r.fx, c->fy[q] = r.fy, c->fz[q] = r.fz;                                             \
@@ -487,10 +485,8 @@ general_avx512(const double *restrict L, tb_grains *restrict g, chunk *restrict 
                double *restrict top, const int HERTZ, const int SPRING, const int ROLL) {
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
   const __m512d sign = _mm512_castsi512_pd(_mm512_set1_epi64((long long)0x8000000000000000ULL));
-#define TABLE(k) _mm512_castpd256_pd512(_mm256_loadu_pd(L + 4 * (k)))
-  const __m512d Lk = TABLE(0), Lkh = TABLE(1), Lgn = TABLE(2), Lch = TABLE(3), Lmu = TABLE(4),
-                Lgt = TABLE(5), Lkt = TABLE(6), Lkth = TABLE(7), Lgts = TABLE(8), Lgth = TABLE(9),
-                Lmr = TABLE(10), Lgr = TABLE(11);
+#define TABLE(f) const __m512d L_##f = _mm512_castpd256_pd512(_mm256_loadu_pd(L + 4 * TB_COEF_##f));
+  TB_LAW_COEF_FIELDS(TABLE) /* L_k, L_kh, ...: each coefficient's 4 entries (parts.h) */
 #undef TABLE
   const __m512d vdt = _mm512_set1_pd(dt);
   const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
@@ -517,10 +513,8 @@ general_avx2(const double *restrict L, tb_grains *restrict g, chunk *restrict c,
              double *restrict top, const int HERTZ, const int SPRING, const int ROLL) {
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
   const __m256d sign = _mm256_castsi256_pd(_mm256_set1_epi64x((long long)0x8000000000000000ULL));
-#define TABLE(k) _mm256_loadu_pd(L + 4 * (k))
-  const __m256d Lk = TABLE(0), Lkh = TABLE(1), Lgn = TABLE(2), Lch = TABLE(3), Lmu = TABLE(4),
-                Lgt = TABLE(5), Lkt = TABLE(6), Lkth = TABLE(7), Lgts = TABLE(8), Lgth = TABLE(9),
-                Lmr = TABLE(10), Lgr = TABLE(11);
+#define TABLE(f) const __m256d L_##f = _mm256_loadu_pd(L + 4 * TB_COEF_##f);
+  TB_LAW_COEF_FIELDS(TABLE) /* L_k, L_kh, ...: each coefficient's 4 entries (parts.h) */
 #undef TABLE
   const __m256d vdt = _mm256_set1_pd(dt);
   const double *restrict px = g->px, *restrict py = g->py, *restrict pz = g->pz;
@@ -553,16 +547,10 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
   const int m = chunk_pack(g, c, ci, cj, ct, n, kbase, st, ahead);
   if (m == 0) return;
   const double dt = K->dt;
-  /* the laws of the species pairs as small arrays indexed by TB_NSPECIES s_i + s_j: one gather
-   * per coefficient (a struct per lane does not vectorise) */
-  double Lk[4], Lkh[4], Lgn[4], Lch[4], Lmu[4], Lgt[4], Lkt[4], Lkth[4], Lgts[4], Lgth[4];
-  double Lmr[4], Lgr[4];
-  for (int a = 0; a < 4; a++) {
-    const tb_law_coef *l = &K->coef[a];
-    Lk[a] = l->k, Lkh[a] = l->kh, Lgn[a] = l->gamma_n, Lch[a] = l->ch, Lmu[a] = l->mu;
-    Lgt[a] = l->g_t, Lkt[a] = l->kt, Lkth[a] = l->kth, Lgts[a] = l->gts, Lgth[a] = l->gth;
-    Lmr[a] = l->mu_r, Lgr[a] = l->g_r;
-  }
+  /* the laws of the species pairs as tables indexed by TB_NSPECIES s_i + s_j, 4 entries per
+   * coefficient in parts.h's order (TB_LAW_COEF_FIELDS) */
+  double T[4 * TB_NCOEF];
+  tb_law_coef_tables(K->coef, T);
   if (st) /* the springs' displacements packed beside the contacts: the law's loop then reads
            * and writes contiguous arrays only (a strided gather and scatter do not vectorise) */
     for (int q = 0; q < m; q++) {
@@ -575,12 +563,8 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
 #else
 #define GENERAL_VECTOR general_avx2
 #endif
-  { /* the coefficient tables, 4 entries each, in the kernel's order */
-    double T[48], top = d->max_ratio; /* the block's largest overlap ratio so far */
-    for (int a = 0; a < 4; a++)
-      T[a] = Lk[a], T[4 + a] = Lkh[a], T[8 + a] = Lgn[a], T[12 + a] = Lch[a], T[16 + a] = Lmu[a],
-      T[20 + a] = Lgt[a], T[24 + a] = Lkt[a], T[28 + a] = Lkth[a], T[32 + a] = Lgts[a],
-      T[36 + a] = Lgth[a], T[40 + a] = Lmr[a], T[44 + a] = Lgr[a];
+  {
+    double top = d->max_ratio; /* the block's largest overlap ratio so far */
 #define LAW_LOOPS(ROLL)                                                                            \
   switch (K->law) {                                                                                \
   case TB_LAW_LINEAR_SPRING:                                                                       \

@@ -1,9 +1,9 @@
 /* The body of the general laws' vector loop (engine/pairs.c: general_avx512, general_avx2), written
  * once over the vector width: the loads and stores around the law's own body, contact/law.inc,
  * which the scalar composition (contact/parts.h) includes too (tests/test_contact_parts.c,
- * tests/test_golden.c). The includer
- * defines, for its width: VD (a vector of doubles), VM (a mask), zero, one, sign, vdt and the
- * coefficient tables Lk ... Lgth; in the loop, live, q, vi, vj and the lane tables; and the
+ * tests/test_golden.c). The includer defines, for its width: VD (a vector of doubles), VM (a
+ * mask), zero, one, sign, vdt and the coefficient tables L_k, L_kh, ... (one per entry of
+ * contact/parts.h's TB_LAW_COEF_FIELDS); in the loop, live, q, vi, vj and the lane tables; and the
  * operations LD (masked load at q), GI / GJ (the first grains' / the partners' values), TB (the
  * lane's coefficient), MUL ADD SUB DIV SQRT MAX MIN NEG, GT NEQ MAND (masks), BLEND(k, a, b)
  * (k ? b : a), MASKZ_DIV(k, a, b) (k ? a / b : 0), STORE, MSTORE (masked), LOAD_PQ, RATIO; and
@@ -21,8 +21,8 @@
                   cwy = ADD(MUL(ri, GI(qy)), MUL(rj, jqy)),
                   cwz = ADD(MUL(ri, GI(qz)), MUL(rj, jqz));
     /* the law (contact/law.inc, the scalar composition's own body) */
-    const VD CK = TB(Lk), CKH = TB(Lkh), CGN = TB(Lgn), CCH = TB(Lch), CMU = TB(Lmu), CGT = TB(Lgt);
-    const VD CKT = TB(Lkt), CKTH = TB(Lkth), CGTS = TB(Lgts), CGTH = TB(Lgth);
+    const VD CK = TB(L_k), CKH = TB(L_kh), CGN = TB(L_gamma_n), CCH = TB(L_ch), CMU = TB(L_mu);
+    const VD CGT = TB(L_g_t), CKT = TB(L_kt), CKTH = TB(L_kth), CGTS = TB(L_gts), CGTH = TB(L_gth);
 #define LAW_SPRING_INPUTS                                                                          \
   const VD hx = LD(c->hx), hy = LD(c->hy), hz = LD(c->hz);                                         \
   const VD urx = SUB(GI(vx), GJ(vx)), ury = SUB(GI(vy), GJ(vy)), urz = SUB(GI(vz), GJ(vz));        \
@@ -48,7 +48,7 @@
     } else { /* the rolling part, the scalar one's body (contact/rolling.inc): +tr on i, -tr on j */
       const VD rstar = DIV(MUL(ri, rj), rs);
       const VD dwx = SUB(GI(qx), jqx), dwy = SUB(GI(qy), jqy), dwz = SUB(GI(qz), jqz);
-      const VD RMU = TB(Lmr), RGR = TB(Lgr);
+      const VD RMU = TB(L_mu_r), RGR = TB(L_g_r);
 #include "tumble/contact/rolling.inc"
       STORE(c->tix + q, ADD(MUL(ri, tx), trx));
       STORE(c->tiy + q, ADD(MUL(ri, ty), try_));

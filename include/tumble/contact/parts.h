@@ -18,10 +18,42 @@
 
 #include <math.h>
 
-typedef struct tb_law_coef { /* every part's coefficients of one pair, by value (simd lanes) */
-  double k, kh, gamma_n, ch, mu, g_t, kt, kth, gts, gth;
-  double mu_r, g_r; /* the rolling part's (contact.rolling_friction, rolling_gamma) */
+/* Every part's coefficients of one pair, declared once: the struct (by value: simd lanes), the
+ * index of each in the vector loops' tables (4 entries per coefficient, one per species pair:
+ * engine/pairs.c builds them by this list) and the scalar loop's gathers. A new coefficient is
+ * one entry here and its derivation in contact/laws.c (tb_law_coef_of). normal: k, gamma_n
+ * (linear), kh, ch (Hertz); tangential: mu, g_t (dashpot), kt, gts (spring), kth, gth (Mindlin);
+ * rolling: mu_r, g_r. */
+#define TB_LAW_COEF_FIELDS(X)                                                                      \
+  X(k) X(kh) X(gamma_n) X(ch) X(mu) X(g_t) X(kt) X(kth) X(gts) X(gth) X(mu_r) X(g_r)
+typedef struct tb_law_coef {
+#define TB_COEF_MEMBER(f) double f;
+  TB_LAW_COEF_FIELDS(TB_COEF_MEMBER)
+#undef TB_COEF_MEMBER
 } tb_law_coef;
+enum {
+#define TB_COEF_INDEX(f) TB_COEF_##f,
+  TB_LAW_COEF_FIELDS(TB_COEF_INDEX)
+#undef TB_COEF_INDEX
+  TB_NCOEF
+};
+/* table[4 * TB_COEF_f + a] = coef[a].f for the 4 species pairs a */
+static inline void tb_law_coef_tables(const tb_law_coef coef[4], double table[4 * TB_NCOEF]) {
+  for (int a = 0; a < 4; a++) {
+#define TB_COEF_TABLE(f) table[4 * TB_COEF_##f + a] = coef[a].f;
+    TB_LAW_COEF_FIELDS(TB_COEF_TABLE)
+#undef TB_COEF_TABLE
+  }
+}
+/* species pair a's coefficients from the tables (one gather per coefficient: a struct per lane
+ * does not vectorise) */
+static inline tb_law_coef tb_law_coef_at(const double *table, int a) {
+  tb_law_coef c;
+#define TB_COEF_GATHER(f) c.f = table[4 * TB_COEF_##f + a];
+  TB_LAW_COEF_FIELDS(TB_COEF_GATHER)
+#undef TB_COEF_GATHER
+  return c;
+}
 
 typedef struct tb_v3 { /* a vector by value (the kernels keep no arrays: simd lanes) */
   double x, y, z;

@@ -5,7 +5,7 @@
  *     quantities it governs: an exponent at its search's bound, a variance that grows 1.5x, a
  *     window past the onset of confinement, a window of 1.5 rotations for the widths, a collapse
  *     never self-similar, a run short of its steady state, no evidence for D(c), a file without
- *     <x - x0>, one turning point for the half-period;
+ *     <x - x0>, one turning point for the half-period, no axial mixing series (an older file);
  *  3. tb_quantity_value: the field itself, t_a_rotations in rotations, msd_end_over_inf a ratio;
  *  4. tb_record_same_scene: the same model, kind, species and lengths group; any one differing
  *     does not. */
@@ -96,6 +96,9 @@ int main(void) {
   expect_only("no evidence for D(c)", &r, &o, "Dc_m");
   good(&r, &o), o.drift_nturn = 1;
   expect_only("one turning point", &r, &o, "drift_half_period");
+  good(&r, &o), o.mix_start = o.mix_end = o.bands_end = o.wavelength_end = NAN;
+  expect_only("no axial mixing series", &r, &o,
+              "mixing_start,mixing_end,bands_end,band_wavelength_end");
   good(&r, &o), r.mdx = NULL;
   {
     char got[2000];

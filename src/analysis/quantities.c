@@ -86,6 +86,13 @@ const tb_quantity tb_quantities[] = {
     {"plate_ratio_end", RES(plate_ratio_end), -1, "",
      "c near the plates / c in the middle half over the run's last 10 %, whatever its state"},
     {"segregation_rotations", RES(seg_rot), -1, "rotations", "radial segregation (90 %)"},
+    {"mixing_start", RES(mix_start), -1, "",
+     "Lacey's axial mixing index at the first sample (0 segregated, about 1 random)"},
+    {"mixing_end", RES(mix_end), -1, "", "Lacey's axial mixing index over the run's last 10 %"},
+    {"bands_end", RES(bands_end), -1, "",
+     "small-rich axial bands over the run's last 10 % (mean count; output.band_bin's bins)"},
+    {"band_wavelength_end", RES(wavelength_end), -1, "m",
+     "drum length / bands over the run's last 10 %"},
     {"filling", RES(fill_end), -1, "", "bed segment / drum cross-section at the end"},
     {"t_a_rotations", RES(t_a), -1, "rotations", "window start"},
     {"t_b_rotations", RES(t_b), -1, "rotations", "window end"},
@@ -200,6 +207,15 @@ const char *tb_quantity_not_measurable(const tb_record *r, const tb_record_resul
              "the exponent explains %.2g %% of the fluxes' variance beyond a constant "
              "D: no evidence for a concentration dependence",
              100 * o->dc_gain);
+    return buf;
+  }
+  if ((strncmp(name, "mixing_", 7) == 0 || strncmp(name, "band", 4) == 0) && !isfinite(v)) {
+    const int old = !r->mix;
+    snprintf(buf, len, "%s",
+             old ? "the file holds no series/mixing_axial (written before tumble measured it)"
+             : strncmp(name, "band_", 5) == 0 && isfinite(o->bands_end)
+                 ? "no band in some sample of the run's last 10 %: no wavelength"
+                 : "a sample holds one species only: neither mixing nor bands are defined");
     return buf;
   }
   if (strncmp(name, "drift", 5) == 0 && !r->mdx) {

@@ -156,6 +156,10 @@ int tb_record_read(tb_record *r, const char *path, tb_err *err) {
   double *tracked = read_field(f, "tracked_count", ns, &n[k++]);
   int nmdx = 0;
   double *mdx2 = read_field(f, "mean_dx", ns, &nmdx); /* optional: older files lack it */
+  int nmix[3] = {0, 0, 0};
+  double *mix = read_field(f, "mixing_axial", ns, &nmix[0]); /* optional, as mean_dx */
+  double *bands = read_field(f, "bands", ns, &nmix[1]);
+  double *wavel = read_field(f, "band_wavelength", ns, &nmix[2]);
   r->small = ns ? read_field(f, "small", ns, &n[k++]) : NULL;
   r->large = ns ? read_field(f, "large", ns, &n[k++]) : NULL;
   const int ncore = k;
@@ -173,10 +177,13 @@ int tb_record_read(tb_record *r, const char *path, tb_err *err) {
   if (!bad && nt >= 3) {
     r->msd = column(msd2, nt, r->species);
     if (mdx2 && nmdx >= nt) r->mdx = column(mdx2, nt, r->species);
+    if (mix && nmix[0] >= nt) r->mix = mix, mix = NULL;
+    if (bands && nmix[1] >= nt) r->bands = bands, bands = NULL;
+    if (wavel && nmix[2] >= nt) r->wavelength = wavel, wavel = NULL;
     r->tracked = (long)tracked[r->species];
     take_camera(r, cam, nc);
   }
-  free(msd2), free(tracked), free(mdx2);
+  free(msd2), free(tracked), free(mdx2), free(mix), free(bands), free(wavel);
   for (int c = 0; c < 5; c++)
     free(cam[c]);
   if (bad || nt < 3) {
@@ -191,7 +198,8 @@ int tb_record_read(tb_record *r, const char *path, tb_err *err) {
 
 void tb_record_free(tb_record *r) {
   double **f[] = {&r->t,  &r->rot,   &r->msd,   &r->seg,       &r->fill,    &r->packing, &r->angle,
-                  &r->xc, &r->small, &r->large, &r->cam_small, &r->cam_all, &r->shadow,  &r->mdx};
+                  &r->xc, &r->small, &r->large, &r->cam_small, &r->cam_all, &r->shadow,  &r->mdx,
+                  &r->mix, &r->bands, &r->wavelength};
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
     free(*f[k]), *f[k] = NULL;
 }
@@ -757,6 +765,15 @@ static void end_state(const tb_record *r, const double *c, tb_record_result *o) 
     s += r->msd[k];
   o->msd_end = s / (nt - k_end);
   o->fill_end = r->fill[nt - 1], o->packing_end = r->packing[nt - 1];
+  /* the axial mixing: NaN where the file lacks it or a sample has one species */
+  o->mix_start = r->mix ? r->mix[0] : NAN;
+  double sm = 0, sb = 0, sw = 0;
+  for (int k = k_end; k < nt; k++) {
+    sm += r->mix ? r->mix[k] : NAN, sb += r->bands ? r->bands[k] : NAN;
+    sw += r->wavelength ? r->wavelength[k] : NAN;
+  }
+  o->mix_end = sm / (nt - k_end), o->bands_end = sb / (nt - k_end);
+  o->wavelength_end = sw / (nt - k_end); /* NaN if any sample of the last 10 % had no band */
   double mid = 0, end = 0;
   int nm = 0, ne = 0;
   for (int j = 0; j < ns; j++) {

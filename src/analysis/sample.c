@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "tumble/analysis/bedstate.h"
+#include "tumble/analysis/mixing.h"
 #include "tumble/sys/consts.h"
 
 #define SER(name, member, w, unit, help) \
@@ -51,6 +52,13 @@ static const tb_field FIELDS[] = {
         "mean over grains of (y v_z - z v_y) / (y^2 + z^2), about the axis"),
     SER("segregation_mixed", segregation_mixed, 1, "1",
         "segregation over the slices holding both species (each >= 10 % of the slice's grains)"),
+    SER("mixing_axial", mixing_axial, 1, "1",
+        "Lacey's mixing index of the species along the axis over bins of output.band_bin d_S: "
+        "0 segregated, about 1 a random mixture"),
+    SER("bands", bands, 1, "bands",
+        "small-rich axial bands: runs of bins whose small share exceeds the bed's by 3 times a "
+        "random mixture's counting noise, parted by a large-rich bin (a count)"),
+    SER("band_wavelength", band_wavelength, 1, "m", "drum length / bands"),
     PROF("small", count[0], TB_FIELD_SLICES_I32, "grains",
          "small grains per slice, one row per /series sample"),
     PROF("large", count[1], TB_FIELD_SLICES_I32, "grains",
@@ -98,6 +106,8 @@ int tb_sampler_init(tb_sampler *a, const tb_sim *s, tb_err *err) {
   a->d_small = w;
   a->shadow_nx = 4 * a->nslices;
   a->shadow_nt = (int)ceil(2 * s->drum.R / (0.25 * w));
+  a->band_bin = (int)llround(s->p.band_bin);
+  if (a->band_bin < 1) a->band_bin = 1;
   int ok = (a->edges = malloc((size_t)(a->nslices + 1) * sizeof(double))) != NULL;
   ok &= (a->species = malloc(n)) != NULL && (a->tracked = malloc(n)) != NULL;
   double **f[] = {&a->rad, &a->inv_mass, &a->inv_inertia, &a->x0, &a->y0, &a->z0, &a->x, &a->y,
@@ -303,4 +313,8 @@ void tb_sampler_measure(const tb_sampler *a, const tb_snapshot *q, tb_sample *ou
   }
   out->segregation =
       cnt[TB_SMALL] && nall && all != 0 ? out->depth[TB_SMALL] / (all / (double)nall) : NAN;
+  tb_axial_mix mix;
+  tb_axial_mix_measure(out->count[TB_SMALL], out->count[TB_LARGE], a->nslices, a->band_bin, L,
+                       &mix);
+  out->mixing_axial = mix.lacey, out->bands = mix.bands, out->band_wavelength = mix.wavelength;
 }

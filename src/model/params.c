@@ -132,6 +132,8 @@ static const key_def KEYS[] = {
      "in-situ analysis thread (samples and snapshots): on | off"},
     {"output", "snapshot_interval", T_DOUBLE, OFF(snapshot_interval), 1, 0, 1e6, E4(0, 0, 0, 0),
      "rotations", "interval of snapshots of all grains; 0 = only the last"},
+    {"output", "band_bin", T_DOUBLE, OFF(band_bin), 4, 1, 1e4, E4(0, 0, 0, 0), "d_small",
+     "axial bin of the mixing index and the bands (whole slices of d_small)"},
     {"output", "checkpoint_interval", T_DOUBLE, OFF(checkpoint_interval), 10, 0, 1e6,
      E4(0, 0, 0, 0), "rotations", "interval of checkpoints; 0 = only at the end"},
     {"output", "checkpoint_wall", T_DOUBLE, OFF(checkpoint_wall), 1800, 0, 1e9, E4(0, 0, 0, 0), "s",

@@ -32,6 +32,8 @@ typedef struct tb_record {
   int nt, ns;    /* samples, slices */
   double *t, *rot, *msd, *seg, *fill, *packing, *angle; /* nt each; msd of the tracked species */
   double *mdx; /* nt: <x - x0> of the tracked species (m; series/mean_dx), NULL if absent */
+  double *mix, *bands, *wavelength; /* nt: series/mixing_axial, bands, band_wavelength (NULL if
+                                     * the file lacks them: written before they existed) */
   double *xc;                                            /* ns slice centres (m) */
   double *small, *large;                                 /* nt * ns grains per slice */
   double *cam_small, *cam_all, *shadow; /* nt * ns: camera layers (surface + wall), NULL if absent */
@@ -84,6 +86,8 @@ typedef struct tb_record_result {
   double drop;                      /* steady profile: c near the plates / c in the middle half */
   double seg_rot;                   /* rotations to radial segregation (t_a's criterion) */
   double fill_end, packing_end;     /* bed segment / drum section; grains / segment, at the end */
+  double mix_start, mix_end;        /* Lacey's axial index: the first sample, the last 10 % */
+  double bands_end, wavelength_end; /* the axial bands (mean count), their wavelength (m) */
   /* the pulse's drift and its spreading about its own mean (issue 17) */
   double drift_b, drift_end;        /* m: <x - x0> at t_b and at the run's end */
   double drift_max;                 /* m: the largest |<x - x0>| over the run */

@@ -31,6 +31,7 @@ typedef struct tb_sampler {
   double grain_volume; /* m^3, all grains */
   double d_small;      /* m, slice width and the camera layers' unit */
   int shadow_nx, shadow_nt; /* cells of the shadow grid along x and across the chord */
+  int band_bin;             /* slices per axial bin of the mixing index and the bands */
   /* the last snapshot in id order */
   double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
   tb_grains view; /* points into the arrays above, for tb_bedstate_measure */
@@ -52,6 +53,9 @@ typedef struct tb_sample {
   double segregation_mixed;    /* the same over the slices that hold both species (each at least
                                 * 10 % of the slice's grains): the radial segregation where small
                                 * and large grains meet, not diluted by a pure slab */
+  double mixing_axial;         /* Lacey's index along the axis (analysis/mixing.h) */
+  double bands;                /* small-rich axial bands (a count; NaN: one species) */
+  double band_wavelength;      /* m, drum length / bands */
   double mean_dx[TB_NSPECIES]; /* m, <x - x0> over the tracked grains */
   double msd[TB_NSPECIES];     /* m^2, <(x - x0)^2> over the tracked grains */
   long inside;                 /* grains whose centre is inside the drum */

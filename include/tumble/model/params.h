@@ -94,6 +94,7 @@ typedef struct tb_params {
   /* [output] */
   int analysis;               /* 1: in-situ analysis thread on; 0: off (no samples, no snapshots) */
   double snapshot_interval;   /* rotations between snapshots of all grains; 0 = only the last */
+  double band_bin;            /* d_S: the axial bins of the mixing index and the bands */
   double checkpoint_interval; /* rotations between checkpoints; 0 = only at the end */
   double checkpoint_wall;     /* s (wall clock) between checkpoints; 0 = off */
 } tb_params;

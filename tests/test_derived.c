@@ -65,6 +65,13 @@ int main(void) {
         "the defaults: %d warnings, want only the explicit dashpot's", w0);
   printf("small-small: Reff %.4g mm, k %.4g N/m, t_c %.4g s (hand: %.4g), %d warning(s)\n",
          reff * 1e3, k, tc, tc, w0);
+  {
+    const char *fr = strstr(t, "Froude number omega^2 R / g = ");
+    double v_fr = NAN;
+    if (fr) sscanf(fr + strlen("Froude number omega^2 R / g = "), "%lf", &v_fr);
+    const double om = 2 * TB_PI * p->rotation_rate;
+    CHECK_REL(v_fr, om * om * p->drum_radius / p->gravity, 2e-3, "the regime line's Froude number");
+  }
   free(t);
   /* a drum past Froude 1 */
   p->rotation_rate = 3.0; /* omega^2 R / g = (6 pi)^2 0.1 / 9.81 = 3.6 */

@@ -34,6 +34,14 @@ static void print_scene(const tb_params *p, const tb_contact_model *m,
           "m/s^2, fill height %g m\n",
           KIND[p->scene_kind], p->drum_radius, p->drum_length, p->drum_length / p->d_small,
           p->rotation_rate, p->gravity, p->fill_height);
+  if (p->gravity > 0) {
+    const double om = 2 * TB_PI * p->rotation_rate, fr = om * om * p->drum_radius / p->gravity;
+    fprintf(out,
+            "regime:  Froude number omega^2 R / g = %.3g (Mellmann 2001's ranges, which overlap "
+            "and move with the fill and the friction: rolling 1e-4 to 1e-2, cascading 1e-3 to "
+            "0.1, cataracting 0.1 to 1; the bed centrifuges from 1)\n",
+            fr);
+  }
   fprintf(out,
           "grains:  %zu in all: %zu small (d = %g m, m = %.4g kg), %zu large (d = %g m, m = "
           "%.4g kg)\n",

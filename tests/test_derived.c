@@ -70,7 +70,8 @@ int main(void) {
     double v_fr = NAN;
     if (fr) sscanf(fr + strlen("Froude number omega^2 R / g = "), "%lf", &v_fr);
     const double om = 2 * TB_PI * p->rotation_rate;
-    CHECK_REL(v_fr, om * om * p->drum_radius / p->gravity, 5e-3, "the regime line's Froude number (3 digits)");
+    CHECK_REL(v_fr, om * om * p->drum_radius / p->gravity, 5e-3,
+              "the regime line's Froude number (3 digits)");
   }
   free(t);
   /* a drum past Froude 1 */

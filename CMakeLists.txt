@@ -92,7 +92,7 @@ add_library(tumble_core STATIC
   ${TUMBLE_CORE_KERNELS}
   src/io/h5.c src/io/schema.c src/io/output.c src/io/checkpoint.c src/io/bed.c
   src/analysis/sample.c src/analysis/insitu.c src/analysis/snapring.c src/analysis/bedstate.c
-  src/analysis/record.c src/analysis/quantities.c src/analysis/mixing.c src/analysis/diffusion.c src/analysis/theory.c
+  src/analysis/record.c src/analysis/quantities.c src/analysis/mixing.c src/analysis/flow.c src/analysis/diffusion.c src/analysis/theory.c
   src/analysis/windows.c
   src/run/drive.c src/run/derived.c)
 target_link_libraries(tumble_core PUBLIC tumble_flags)

@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "measure.h"
 #include "tumble/analysis/mixing.h"
 #include "tumble/analysis/sample.h"
 
@@ -53,32 +54,16 @@ static void sampler_bed(void) {
   }
   tb_sampler a;
   tb_sample q;
-  tb_snapshot snap;
-  if (tb_sim_start(&s, &err) || tb_sampler_init(&a, &s, &err) || tb_sample_alloc(&a, &q, &err)) {
+  if (tb_sim_start(&s, &err) || measure_now(&s, &a, &q, &err)) {
     CHECK(0, "setup: %s", err.msg);
     tb_sim_free(&s);
     return;
   }
-  double *buf = calloc(9 * n, sizeof *buf);
-  uint32_t *id = calloc(n, sizeof *id);
-  const tb_grains *g = &s.g;
-  for (size_t i = 0; i < n; i++) {
-    buf[i] = g->x[i], buf[n + i] = g->y[i], buf[2 * n + i] = g->z[i];
-    id[i] = g->id[i];
-  }
-  snap = (tb_snapshot){.n = n, .what = TB_SNAP_SAMPLE, .step = 0, .time = 0};
-  snap.id = id;
-  snap.x = buf, snap.y = buf + n, snap.z = buf + 2 * n;
-  snap.vx = buf + 3 * n, snap.vy = buf + 4 * n, snap.vz = buf + 5 * n;
-  snap.wx = buf + 6 * n, snap.wy = buf + 7 * n, snap.wz = buf + 8 * n;
-  tb_sampler_load(&a, &snap);
-  tb_sampler_measure(&a, &snap, &q);
   printf("sampler: segregated halves: mixing_axial %.4g, bands %g, wavelength %g m\n",
          q.mixing_axial, q.bands, q.band_wavelength);
   CHECK(fabs(q.mixing_axial) < 1e-12, "sampler: mixing %g, want 0", q.mixing_axial);
   CHECK(q.bands == 1, "sampler: %g bands, want 1", q.bands);
   CHECK(fabs(q.band_wavelength - 0.1) < 1e-12, "sampler: wavelength %g m", q.band_wavelength);
-  free(buf), free(id);
   tb_sample_free(&q);
   tb_sampler_free(&a);
   tb_sim_free(&s);

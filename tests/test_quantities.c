@@ -99,6 +99,8 @@ int main(void) {
   good(&r, &o), o.mix_start = o.mix_end = o.bands_end = o.wavelength_end = NAN;
   expect_only("no axial mixing series", &r, &o,
               "mixing_start,mixing_end,bands_end,band_wavelength_end");
+  good(&r, &o), o.flow_end = o.vsurf_end = NAN;
+  expect_only("no flowing-layer series", &r, &o, "flow_thickness_end,surface_velocity_end");
   good(&r, &o), r.mdx = NULL;
   {
     char got[2000];

@@ -93,6 +93,10 @@ const tb_quantity tb_quantities[] = {
      "small-rich axial bands over the run's last 10 % (mean count; output.band_bin's bins)"},
     {"band_wavelength_end", RES(wavelength_end), -1, "m",
      "drum length / bands over the run's last 10 %"},
+    {"flow_thickness_end", RES(flow_end), -1, "m",
+     "the flowing layer's thickness over the run's last 10 % (where the streamwise velocity turns)"},
+    {"surface_velocity_end", RES(vsurf_end), -1, "m/s",
+     "the free surface's mean streamwise velocity over the run's last 10 % (< 0: down-slope)"},
     {"filling", RES(fill_end), -1, "", "bed segment / drum cross-section at the end"},
     {"t_a_rotations", RES(t_a), -1, "rotations", "window start"},
     {"t_b_rotations", RES(t_b), -1, "rotations", "window end"},
@@ -216,6 +220,14 @@ const char *tb_quantity_not_measurable(const tb_record *r, const tb_record_resul
              : strncmp(name, "band_", 5) == 0 && isfinite(o->bands_end)
                  ? "no band in some sample of the run's last 10 %: no wavelength"
                  : "a sample holds one species only: neither mixing nor bands are defined");
+    return buf;
+  }
+  if ((strcmp(name, "flow_thickness_end") == 0 || strcmp(name, "surface_velocity_end") == 0) &&
+      !isfinite(v)) {
+    snprintf(buf, len, "%s",
+             !r->flow ? "the file holds no series/flow_thickness (written before tumble measured it)"
+                      : "the whole bed flows in some sample of the run's last 10 % (no depth where "
+                        "the grains turn with the drum)");
     return buf;
   }
   if (strncmp(name, "drift", 5) == 0 && !r->mdx) {

@@ -160,6 +160,9 @@ int tb_record_read(tb_record *r, const char *path, tb_err *err) {
   double *mix = read_field(f, "mixing_axial", ns, &nmix[0]); /* optional, as mean_dx */
   double *bands = read_field(f, "bands", ns, &nmix[1]);
   double *wavel = read_field(f, "band_wavelength", ns, &nmix[2]);
+  int nflow[2] = {0, 0};
+  double *flow = read_field(f, "flow_thickness", ns, &nflow[0]);
+  double *vsurf = read_field(f, "surface_velocity", ns, &nflow[1]);
   r->small = ns ? read_field(f, "small", ns, &n[k++]) : NULL;
   r->large = ns ? read_field(f, "large", ns, &n[k++]) : NULL;
   const int ncore = k;
@@ -180,10 +183,13 @@ int tb_record_read(tb_record *r, const char *path, tb_err *err) {
     if (mix && nmix[0] >= nt) r->mix = mix, mix = NULL;
     if (bands && nmix[1] >= nt) r->bands = bands, bands = NULL;
     if (wavel && nmix[2] >= nt) r->wavelength = wavel, wavel = NULL;
+    if (flow && nflow[0] >= nt) r->flow = flow, flow = NULL;
+    if (vsurf && nflow[1] >= nt) r->vsurf = vsurf, vsurf = NULL;
     r->tracked = (long)tracked[r->species];
     take_camera(r, cam, nc);
   }
   free(msd2), free(tracked), free(mdx2), free(mix), free(bands), free(wavel);
+  free(flow), free(vsurf);
   for (int c = 0; c < 5; c++)
     free(cam[c]);
   if (bad || nt < 3) {
@@ -199,7 +205,7 @@ int tb_record_read(tb_record *r, const char *path, tb_err *err) {
 void tb_record_free(tb_record *r) {
   double **f[] = {&r->t,  &r->rot,   &r->msd,   &r->seg,       &r->fill,    &r->packing, &r->angle,
                   &r->xc, &r->small, &r->large, &r->cam_small, &r->cam_all, &r->shadow,  &r->mdx,
-                  &r->mix, &r->bands, &r->wavelength};
+                  &r->mix, &r->bands, &r->wavelength, &r->flow, &r->vsurf};
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
     free(*f[k]), *f[k] = NULL;
 }
@@ -774,6 +780,10 @@ static void end_state(const tb_record *r, const double *c, tb_record_result *o) 
   }
   o->mix_end = sm / (nt - k_end), o->bands_end = sb / (nt - k_end);
   o->wavelength_end = sw / (nt - k_end); /* NaN if any sample of the last 10 % had no band */
+  double sf = 0, sv = 0;
+  for (int k = k_end; k < nt; k++)
+    sf += r->flow ? r->flow[k] : NAN, sv += r->vsurf ? r->vsurf[k] : NAN;
+  o->flow_end = sf / (nt - k_end), o->vsurf_end = sv / (nt - k_end);
   double mid = 0, end = 0;
   int nm = 0, ne = 0;
   for (int j = 0; j < ns; j++) {

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "tumble/analysis/bedstate.h"
+#include "tumble/analysis/flow.h"
 #include "tumble/analysis/mixing.h"
 #include "tumble/sys/consts.h"
 
@@ -59,6 +60,12 @@ static const tb_field FIELDS[] = {
         "small-rich axial bands: runs of bins whose small share exceeds the bed's by 3 times a "
         "random mixture's counting noise, parted by a large-rich bin (a count)"),
     SER("band_wavelength", band_wavelength, 1, "m", "drum length / bands"),
+    SER("flow_thickness", flow_thickness, 1, "m",
+        "the flowing layer's thickness: the depth below the surface chord where the mean "
+        "streamwise velocity (bins of d_S/2) turns from down-slope to the drum's direction"),
+    SER("surface_velocity", surface_velocity, 1, "m/s",
+        "mean streamwise velocity of the top d_S/2 bin below the surface chord that holds "
+        "grains (< 0: down-slope, against the drum's turning)"),
     PROF("small", count[0], TB_FIELD_SLICES_I32, "grains",
          "small grains per slice, one row per /series sample"),
     PROF("large", count[1], TB_FIELD_SLICES_I32, "grains",
@@ -166,6 +173,10 @@ int tb_sample_alloc(const tb_sampler *a, tb_sample *q, tb_err *err) {
   }
   ok &= (q->shadow = calloc(ns, sizeof(double))) != NULL;
   ok &= (q->grid = calloc((size_t)a->shadow_nx * (size_t)a->shadow_nt, 1)) != NULL;
+  q->nflow = (int)ceil(2 * a->drum.R / (0.5 * a->d_small)) + 1;
+  ok &= (q->fdep = calloc(a->n ? a->n : 1, sizeof(double))) != NULL;
+  ok &= (q->fvt = calloc(a->n ? a->n : 1, sizeof(double))) != NULL;
+  ok &= (q->fbins = calloc(3 * (size_t)q->nflow, sizeof(double))) != NULL;
   if (!ok) {
     tb_sample_free(q);
     return tb_err_add(err, TB_EXIT_INPUT, "out of memory for the profiles"), -1;
@@ -176,7 +187,7 @@ int tb_sample_alloc(const tb_sampler *a, tb_sample *q, tb_err *err) {
 void tb_sample_free(tb_sample *q) {
   for (int sp = 0; sp < TB_NSPECIES; sp++)
     free(q->count[sp]), free(q->surface[sp]), free(q->wall[sp]), free(q->dsum[sp]);
-  free(q->shadow), free(q->grid);
+  free(q->shadow), free(q->grid), free(q->fdep), free(q->fvt), free(q->fbins);
   memset(q, 0, sizeof *q);
 }
 
@@ -262,9 +273,11 @@ void tb_sampler_measure(const tb_sampler *a, const tb_snapshot *q, tb_sample *ou
   memset(out->grid, 0, (size_t)a->shadow_nx * (size_t)a->shadow_nt);
   const double w = a->nslices > 1 ? a->edges[1] - a->edges[0] : L;
   const double half_ds = 0.5 * a->d_small;
+  const double turn = a->drum.omega >= 0 ? 1.0 : -1.0; /* t = turn (-n_z, n_y): flow.h */
   for (size_t id = 0; id < a->n; id++) {
     const int sp = a->species[id];
     const double dep = a->y[id] * ny + a->z[id] * nz - out->surface_dist;
+    out->fdep[id] = dep, out->fvt[id] = turn * (-a->vy[id] * nz + a->vz[id] * ny);
     depth[sp] += dep;
     cnt[sp]++;
     long k = (long)floor((a->x[id] + a->drum.hl) / w);
@@ -317,4 +330,7 @@ void tb_sampler_measure(const tb_sampler *a, const tb_snapshot *q, tb_sample *ou
   tb_axial_mix_measure(out->count[TB_SMALL], out->count[TB_LARGE], a->nslices, a->band_bin, L,
                        &mix);
   out->mixing_axial = mix.lacey, out->bands = mix.bands, out->band_wavelength = mix.wavelength;
+  tb_flow_layer fl;
+  tb_flow_layer_measure(a->n, out->fdep, out->fvt, half_ds, 2 * R, out->fbins, out->nflow, &fl);
+  out->flow_thickness = fl.thickness, out->surface_velocity = fl.surface_velocity;
 }

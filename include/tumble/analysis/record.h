@@ -34,6 +34,7 @@ typedef struct tb_record {
   double *mdx; /* nt: <x - x0> of the tracked species (m; series/mean_dx), NULL if absent */
   double *mix, *bands, *wavelength; /* nt: series/mixing_axial, bands, band_wavelength (NULL if
                                      * the file lacks them: written before they existed) */
+  double *flow, *vsurf;             /* nt: series/flow_thickness, surface_velocity (or NULL) */
   double *xc;                                            /* ns slice centres (m) */
   double *small, *large;                                 /* nt * ns grains per slice */
   double *cam_small, *cam_all, *shadow; /* nt * ns: camera layers (surface + wall), NULL if absent */
@@ -88,6 +89,7 @@ typedef struct tb_record_result {
   double fill_end, packing_end;     /* bed segment / drum section; grains / segment, at the end */
   double mix_start, mix_end;        /* Lacey's axial index: the first sample, the last 10 % */
   double bands_end, wavelength_end; /* the axial bands (mean count), their wavelength (m) */
+  double flow_end, vsurf_end;       /* the flowing layer (m), its surface velocity (m/s), last 10 % */
   /* the pulse's drift and its spreading about its own mean (issue 17) */
   double drift_b, drift_end;        /* m: <x - x0> at t_b and at the run's end */
   double drift_max;                 /* m: the largest |<x - x0>| over the run */

@@ -56,6 +56,8 @@ typedef struct tb_sample {
   double mixing_axial;         /* Lacey's index along the axis (analysis/mixing.h) */
   double bands;                /* small-rich axial bands (a count; NaN: one species) */
   double band_wavelength;      /* m, drum length / bands */
+  double flow_thickness;       /* m, the flowing layer's thickness (analysis/flow.h) */
+  double surface_velocity;     /* m/s, the top layer's mean streamwise velocity (< 0: flowing) */
   double mean_dx[TB_NSPECIES]; /* m, <x - x0> over the tracked grains */
   double msd[TB_NSPECIES];     /* m^2, <(x - x0)^2> over the tracked grains */
   long inside;                 /* grains whose centre is inside the drum */
@@ -76,6 +78,8 @@ typedef struct tb_sample {
   double *shadow;
   uint8_t *grid; /* scratch for the shadow: 2 bits per cell */
   double *dsum[TB_NSPECIES]; /* scratch: depth sums per slice */
+  double *fdep, *fvt, *fbins; /* scratch: each grain's depth and streamwise velocity, the bins */
+  int nflow;                  /* depth bins of d_S / 2 across the drum */
 } tb_sample;
 
 /* The sample's fields as the output writes them and analyze reads them (io/schema.h): the one

@@ -143,12 +143,21 @@ static int site_lower(const void *a, const void *b) {
  * a site where a small block would stick out of the drum takes a large grain. */
 static int build_mixture(placer *pl, tb_err *err) {
   const tb_params *p = pl->p;
-  tb_params pp = *p;
-  pp.scene_kind = TB_SCENE_PULSE, pp.jitter = 0;
-  placer probe = {&pp, pl->m, NULL, {0, 0}};
-  if (build(&probe, err)) return -1;
-  const size_t want_s = probe.count[TB_SMALL], want_l = probe.count[TB_LARGE];
+  size_t want_s, want_l;
   const tb_drum drum = tb_drum_of(p);
+  if (p->fill_fraction > 0) { /* the counts that fill fill_fraction of the drum when settled */
+    const double vg = p->fill_fraction * p->packing * TB_PI * drum.R * drum.R * 2 * drum.hl;
+    const double vs = TB_PI / 6 * p->d_small * p->d_small * p->d_small;
+    const double vl = TB_PI / 6 * p->d_large * p->d_large * p->d_large;
+    want_s = (size_t)llround(p->small_volume_fraction * vg / vs);
+    want_l = (size_t)llround((1 - p->small_volume_fraction) * vg / vl);
+  } else { /* the pulse scene's counts */
+    tb_params pp = *p;
+    pp.scene_kind = TB_SCENE_PULSE, pp.jitter = 0;
+    placer probe = {&pp, pl->m, NULL, {0, 0}};
+    if (build(&probe, err)) return -1;
+    want_s = probe.count[TB_SMALL], want_l = probe.count[TB_LARGE];
+  }
   const double R = drum.R, hl = drum.hl, dS = p->d_small, dL = p->d_large;
   int q = (int)floor(dL / dS + 1e-9);
   if (q < 1) q = 1;
@@ -204,8 +213,13 @@ static int build_mixture(placer *pl, tb_err *err) {
   if (left_s || left_l)
     return tb_err_add(err, TB_EXIT_INPUT,
                       "scene.kind = mixture: the drum's %zu sites of the large grid hold %zu small "
-                      "and %zu large grains less than the pulse scene's %zu and %zu",
-                      nsite, left_s, left_l, want_s, want_l),
+                      "and %zu large grains less than the %zu and %zu asked (%s)",
+                      nsite, left_s, left_l, want_s, want_l,
+                      p->fill_fraction > 0
+                          ? "scene.fill_fraction: a site holds one large grain or a block of "
+                            "small ones, the grain volume of a simple cubic packing (0.52); "
+                            "lower the fill or the packing"
+                          : "the pulse scene's counts"),
            -1;
   (void)used;
   return 0;

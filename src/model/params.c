@@ -66,6 +66,14 @@ static const key_def KEYS[] = {
      "small grains: pulse_count)"},
     {"scene", "small_fraction", T_DOUBLE, OFF(small_fraction), 0.5, 0, 1, E4(0, 0, 0, 0), "",
      "number fraction of small grains in a mixed scene"},
+    {"scene", "fill_fraction", T_DOUBLE, OFF(fill_fraction), 0, 0, 0.95, E4(0, 0, 0, 0), "",
+     "mixture: the settled bed's share of the drum's volume, from which the counts follow "
+     "(0 = the pulse scene's counts)"},
+    {"scene", "small_volume_fraction", T_DOUBLE, OFF(small_volume_fraction), 0.5, 0, 1,
+     E4(0, 0, 0, 0), "", "mixture with fill_fraction: the small grains' share of the grain volume"},
+    {"scene", "packing", T_DOUBLE, OFF(packing), 0.6, 0.3, 0.74, E4(0, 0, 0, 0), "",
+     "mixture with fill_fraction: the grain volume / bed volume the bed settles to (a first run's "
+     "series/packing_fraction tells)"},
     {"scene", "jitter", T_DOUBLE, OFF(jitter), 0.0, 0, 0.2, E4(0, 0, 0, 0), "",
      "widens the grid by this fraction of a diameter and offsets each grain: another scene "
      "(other grain counts), not a realisation"},

@@ -29,11 +29,21 @@ static void row(FILE *out, const char *name, const tb_pair_law *l, double dt) {
 static void print_scene(const tb_params *p, const tb_contact_model *m,
                         const size_t count[TB_NSPECIES], FILE *out) {
   const size_t n = count[0] + count[1];
+  char fill[160];
+  if (p->scene_kind == TB_SCENE_MIXTURE && p->fill_fraction > 0)
+    snprintf(fill, sizeof fill,
+             "fill %.4g %% of the drum's volume when settled at packing %.3g, %.3g of the grain "
+             "volume small",
+             100 * p->fill_fraction, p->packing, p->small_volume_fraction);
+  else if (p->scene_kind == TB_SCENE_MIXTURE)
+    snprintf(fill, sizeof fill, "the pulse scene's counts (fill height %g m)", p->fill_height);
+  else
+    snprintf(fill, sizeof fill, "fill height %g m", p->fill_height);
   fprintf(out,
           "scene:   %s, drum radius %g m, length %g m (%.4g d_small), %g rev/s, gravity %g "
-          "m/s^2, fill height %g m\n",
+          "m/s^2, %s\n",
           KIND[p->scene_kind], p->drum_radius, p->drum_length, p->drum_length / p->d_small,
-          p->rotation_rate, p->gravity, p->fill_height);
+          p->rotation_rate, p->gravity, fill);
   if (p->gravity > 0) {
     const double om = 2 * TB_PI * p->rotation_rate, fr = om * om * p->drum_radius / p->gravity;
     fprintf(out,

@@ -10,8 +10,10 @@
 #include "tumble/sys/error.h"
 
 /* pulse: the paper's; mono: one species; mixed: each site of the large grid small with
- * probability small_fraction; mixture: the pulse scene's grains (the same counts) in a uniform
- * random mixture over the whole drum (issue 18: does the model band from scratch?) */
+ * probability small_fraction; mixture: the pulse scene's grains (the same counts; or, with
+ * fill_fraction, the counts that fill that share of the drum at small_volume_fraction and the
+ * assumed packing) in a uniform random mixture over the whole drum (issue 18: does the model band
+ * from scratch?) */
 typedef enum {
   TB_SCENE_PULSE = 0,
   TB_SCENE_MONO = 1,
@@ -57,6 +59,11 @@ typedef struct tb_params {
   int large_per_layer;   /* large grains per layer (beside a pulse, mono large); 0 = every site */
   int small_per_layer;   /* small grains per layer of a mono scene of small grains; 0 = every site */
   double small_fraction; /* number fraction of small grains (scene = mixed) */
+  double fill_fraction;  /* mixture: the settled bed's share of the drum's volume (0: the pulse
+                          * scene's counts) */
+  double small_volume_fraction; /* mixture with fill_fraction: small grains' share of the grain
+                                 * volume */
+  double packing;        /* mixture with fill_fraction: the packing the bed is assumed to settle to */
   double jitter;         /* fraction of a diameter, random offset of the initial grid */
   double track_halfwidth; /* m, tracked set of a mono/mixed scene: |x0| < this */
   int64_t seed;           /* realisation (0: the grid at rest), jitter and mixing */

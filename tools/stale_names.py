@@ -15,7 +15,7 @@ NAME = re.compile(r"(?<![\w./$<{-])((?:\w[\w-]*/)*\w[\w-]*\." + EXT + r")(?![\w/
 HISTORY = {"docs/history.md", "docs/results-history.md", "CHANGELOG.md"}
 CODE_DIRS = ("src", "include", "tests", "scripts", "tools", "bench", ".ci")
 # names that are not files of this tree: other codes' files, generated or user files, examples
-ALLOW = {"granular_model.cpp", "mydrum.ini", "profile.ini", "my.ini", "run.sh", "job.sh",
+ALLOW = {"granular_model.cpp", "mydrum.ini", "profile.ini", "my.ini", "mix.ini", "run.sh", "job.sh",
          "fuzz.ini", "s/analyze_plots.py", "s/scripts/analyze_plots.py",
          # this file's own examples
          "measure.c", "engine/state.c", "scripts/foo.py"}

@@ -313,6 +313,63 @@ static void test_realisations(const char *name, double length, size_t n_small, s
   tb_grains_free(&ref);
 }
 
+/* kind = mixture set by its fill (scene.fill_fraction 0.3, small_volume_fraction 0.5) with each
+ * start: the same counts for every start, no overlap, all inside; end: the small grains in
+ * x < 0 but for the layer at the interface, the large ones in x > 0 likewise; core: the small
+ * grains nearer the bed's centre in (y, z) than the large ones (mean distance under 0.7 of
+ * theirs); random: neither. */
+static void test_segregated_starts(void) {
+  static const char *name[3] = {"random", "end", "core"};
+  size_t n0[2] = {0, 0};
+  for (int start = 0; start < 3; start++) {
+    tb_params p = paper_defaults();
+    p.drum_length = 0.1;
+    p.scene_kind = TB_SCENE_MIXTURE;
+    p.fill_fraction = 0.3, p.small_volume_fraction = 0.5, p.start = start;
+    tb_grains g;
+    if (build_scene(&p, &g)) return;
+    size_t n[2] = {0, 0}, wrong[2] = {0, 0}, outside = 0, overlaps = 0;
+    double cy = 0, cz = 0, dist[2] = {0, 0};
+    const double R = p.drum_radius, hl = 0.5 * p.drum_length;
+    for (size_t i = 0; i < g.n; i++)
+      cy += g.y[i], cz += g.z[i];
+    cy /= (double)g.n, cz /= (double)g.n;
+    for (size_t i = 0; i < g.n; i++) {
+      const int sp = g.species[i];
+      n[sp]++;
+      /* the wrong side of x = 0, beyond the interface's layer (one large diameter) */
+      wrong[sp] += sp == TB_SMALL ? g.x[i] > p.d_large : g.x[i] < -p.d_large;
+      dist[sp] += hypot(g.y[i] - cy, g.z[i] - cz);
+      outside += hypot(g.y[i], g.z[i]) + g.rad[i] > R + 1e-12 ||
+                 fabs(g.x[i]) + g.rad[i] > hl + 1e-12;
+      for (size_t j = i + 1; j < g.n; j++) {
+        const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], dz = g.z[i] - g.z[j];
+        const double rs = g.rad[i] + g.rad[j];
+        overlaps += dx * dx + dy * dy + dz * dz < rs * rs * (1 - 1e-9);
+      }
+    }
+    const double ratio = (dist[0] / (double)n[0]) / (dist[1] / (double)n[1]);
+    printf("mixture by fill, start %s: %zu small, %zu large; beyond the interface %zu small, %zu "
+           "large; small / large mean distance from the centre %.3f; %zu outside, %zu overlaps\n",
+           name[start], n[0], n[1], wrong[0], wrong[1], ratio, outside, overlaps);
+    if (start == 0) n0[0] = n[0], n0[1] = n[1];
+    CHECK(n[0] == n0[0] && n[1] == n0[1], "start %s: counts %zu %zu, random's %zu %zu",
+          name[start], n[0], n[1], n0[0], n0[1]);
+    CHECK(outside == 0 && overlaps == 0, "start %s: %zu outside, %zu overlaps", name[start],
+          outside, overlaps);
+    if (start == TB_START_END)
+      CHECK(wrong[0] == 0 && wrong[1] == 0, "end: %zu small and %zu large on the wrong side",
+            wrong[0], wrong[1]);
+    else
+      CHECK(wrong[0] > n[0] / 4, "start %s: only %zu small grains in x > 0", name[start], wrong[0]);
+    if (start == TB_START_CORE)
+      CHECK(ratio < 0.7, "core: small / large mean distance %.3f", ratio);
+    else
+      CHECK(ratio > 0.85, "start %s: small / large mean distance %.3f", name[start], ratio);
+    tb_grains_free(&g);
+  }
+}
+
 /* kind = mixture: the pulse-L60 scene's grains (10 300 small, 1 632 large) mixed at random over the
  * whole drum: the same counts, no overlap (all pairs), all inside, the small grains spread along
  * the whole drum (not in the pulse's slab), another mixture for another seed. */
@@ -514,6 +571,7 @@ int main(void) {
   test_realisations("pulse L = 60 d_S", 0.3, 10300, 1632);
   test_realisations("pulse L = 420 d_S", 2.1, 10300, 19992);
   test_mixture();
+  test_segregated_starts();
   test_poly();
   /* 37 % keeping l: 25 layers of 556 small grains, 16 large layers of 138 (pulse-L60 compacts to
    * 27.4 %: 37/27.4 = 1.350) */

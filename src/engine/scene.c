@@ -135,6 +135,43 @@ static int site_lower(const void *a, const void *b) {
   return u->order < v->order ? -1 : u->order > v->order;
 }
 
+/* A segregated start (scene.start = end | core): of the sites, lowest first, as many as the nl
+ * large grains and nb small blocks take (a site where a block would stick out of the drum takes a
+ * large grain only), the nb that fit and come first in the start's order take the small blocks:
+ * end, the lowest x (an axially segregated bed, small grains at x = -L/2); core, the nearest to
+ * the used sites' centre in (y, z) (a radially segregated one). small_here[i] = 1 for those. */
+typedef struct ranked {
+  double key;
+  size_t i;
+} ranked;
+static int ranked_cmp(const void *a, const void *b) {
+  const ranked *u = a, *v = b;
+  if (u->key != v->key) return u->key < v->key ? -1 : 1;
+  return u->i < v->i ? -1 : u->i > v->i;
+}
+static void segregated_sites(const site *st, const uint8_t *fit, size_t nsite, size_t nl,
+                             size_t nb, int start, uint8_t *small_here) {
+  size_t m = 0, nfit = 0, nunfit = 0;
+  for (; m < nsite && (nfit + nunfit < nl + nb || nfit < nb); m++) {
+    if (fit[m]) nfit++;
+    else if (nunfit < nl) nunfit++;
+  }
+  double cy = 0, cz = 0;
+  for (size_t i = 0; i < m; i++)
+    cy += st[i].y, cz += st[i].z;
+  cy /= (double)(m ? m : 1), cz /= (double)(m ? m : 1);
+  ranked *r = malloc((m ? m : 1) * sizeof *r);
+  if (!r) return;
+  size_t k = 0;
+  for (size_t i = 0; i < m; i++)
+    if (fit[i])
+      r[k++] = (ranked){start == TB_START_END ? st[i].x : hypot(st[i].y - cy, st[i].z - cz), i};
+  qsort(r, k, sizeof *r, ranked_cmp);
+  for (size_t j = 0; j < k && j < nb; j++)
+    small_here[r[j].i] = 1;
+  free(r);
+}
+
 /* kind = mixture: the grains of this profile's pulse scene (the same counts per species) mixed at
  * random over the whole drum. The sites of the large grid (every layer along the drum, every site
  * of each cross-section), lowest first, each take one large grain or a block of q^3 small ones
@@ -181,19 +218,35 @@ static int build_mixture(placer *pl, tb_err *err) {
   const double lim2 = (R - 0.5 * dS) * (R - 0.5 * dS) * (1 + 1e-12), o = 0.5 * (dL - dS) / (q > 1 ? q - 1 : 1);
   size_t left_s = want_s, left_l = want_l, used = 0;
   const size_t qs = (size_t)q * q * q;
-  for (size_t i = 0; i < nsite && (left_s || left_l); i++) {
+  uint8_t *fit = malloc(nsite ? nsite : 1), *small_here = calloc(nsite ? nsite : 1, 1);
+  if (!fit || !small_here) {
+    free(st), free(fit), free(small_here);
+    return tb_err_add(err, TB_EXIT_INPUT, "out of memory building the scene"), -1;
+  }
+  for (size_t i = 0; i < nsite; i++) { /* every small grain of a block at site i inside the drum */
     const site *c = &st[i];
-    int fits = 1; /* every small grain of a block at c inside the drum */
+    int fits = 1;
     for (int a = 0; a < q && fits; a++)
       for (int b = 0; b < q && fits; b++) {
         const double y = c->y + (q > 1 ? -0.5 * (dL - dS) + a * 2 * o : 0);
         const double z = c->z + (q > 1 ? -0.5 * (dL - dS) + b * 2 * o : 0);
         fits = y * y + z * z <= lim2;
       }
+    fit[i] = (uint8_t)fits;
+  }
+  if (p->start != TB_START_RANDOM) /* a segregated start: which sites take the small blocks */
+    segregated_sites(st, fit, nsite, want_l, (want_s + qs - 1) / qs, p->start, small_here);
+  for (size_t i = 0; i < nsite && (left_s || left_l); i++) {
+    const site *c = &st[i];
+    const int fits = fit[i];
     const size_t blocks_s = (left_s + qs - 1) / qs;
-    int large = left_l > 0 && (!fits || !blocks_s ||
-                               uniform((uint64_t)p->seed, i, 11) * (double)(left_l + blocks_s) <
-                                   (double)left_l);
+    int large = p->start != TB_START_RANDOM
+                    ? left_l > 0 && !small_here[i]
+                    : left_l > 0 && (!fits || !blocks_s ||
+                                     uniform((uint64_t)p->seed, i, 11) *
+                                             (double)(left_l + blocks_s) <
+                                         (double)left_l);
+    if (p->start != TB_START_RANDOM && !large && !small_here[i]) continue; /* not a chosen site */
     if (!large && !fits) continue; /* no large grain left to put here */
     used++;
     if (large) {
@@ -209,7 +262,7 @@ static int build_mixture(placer *pl, tb_err *err) {
           left_s--;
         }
   }
-  free(st);
+  free(st), free(fit), free(small_here);
   if (left_s || left_l)
     return tb_err_add(err, TB_EXIT_INPUT,
                       "scene.kind = mixture: the drum's %zu sites of the large grid hold %zu small "

@@ -74,6 +74,9 @@ static const key_def KEYS[] = {
     {"scene", "packing", T_DOUBLE, OFF(packing), 0.6, 0.3, 0.74, E4(0, 0, 0, 0), "",
      "mixture with fill_fraction: the grain volume / bed volume the bed settles to (a first run's "
      "series/packing_fraction tells)"},
+    {"scene", "start", T_ENUM, OFF(start), TB_START_RANDOM, 0, 2, E4("random", "end", "core", 0),
+     "", "mixture: its small grains mixed at random | at the end x = -L/2 (axially segregated) | "
+     "in the core of the bed's cross-section (radially segregated)"},
     {"scene", "jitter", T_DOUBLE, OFF(jitter), 0.0, 0, 0.2, E4(0, 0, 0, 0), "",
      "widens the grid by this fraction of a diameter and offsets each grain: another scene "
      "(other grain counts), not a realisation"},

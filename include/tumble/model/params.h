@@ -14,6 +14,9 @@
  * fill_fraction, the counts that fill that share of the drum at small_volume_fraction and the
  * assumed packing) in a uniform random mixture over the whole drum (issue 18: does the model band
  * from scratch?) */
+/* where a mixture's small grains start: mixed at random, at the end x = -L/2 (an axially
+ * segregated bed), or in the core of each cross-section (a radially segregated one) */
+typedef enum { TB_START_RANDOM = 0, TB_START_END = 1, TB_START_CORE = 2 } tb_mixture_start;
 typedef enum {
   TB_SCENE_PULSE = 0,
   TB_SCENE_MONO = 1,
@@ -64,6 +67,7 @@ typedef struct tb_params {
   double small_volume_fraction; /* mixture with fill_fraction: small grains' share of the grain
                                  * volume */
   double packing;        /* mixture with fill_fraction: the packing the bed is assumed to settle to */
+  int start;             /* tb_mixture_start: where a mixture's small grains start */
   double jitter;         /* fraction of a diameter, random offset of the initial grid */
   double track_halfwidth; /* m, tracked set of a mono/mixed scene: |x0| < this */
   int64_t seed;           /* realisation (0: the grid at rest), jitter and mixing */

@@ -21,6 +21,11 @@ try:
 except ImportError as e:  # pragma: no cover
     sys.exit(f"analyze_plots.py: {e} (Debian: apt-get install python3-matplotlib python3-h5py)")
 
+# One unit system in every figure: lengths in small-grain diameters d_S, time in drum rotations
+# (D in d_S^2 per rotation on its axis, in m^2/s where a legend quotes the analysis' value);
+# the layout engine keeps every label inside the figure.
+plt.rcParams.update({"figure.constrained_layout.use": True})
+
 
 
 def fmt(v, spec):
@@ -81,11 +86,13 @@ def main():
         J = json.load(fh)
     os.makedirs(a.out, exist_ok=True)
     runs, groups = J["runs"], J["groups"]
+    for r in runs:  # each run's d_S (m), for the figures' unit
+        r["_ds"] = groups[r["group"]]["d_small"]
     written = []
 
     def save(fig, name):
         p = os.path.join(a.out, name)
-        fig.savefig(p, dpi=90)
+        fig.savefig(p, dpi=90, bbox_inches="tight")
         plt.close(fig)
         written.append(p)
 
@@ -105,15 +112,17 @@ def pulse_figures(first, prof, save):
     # 1. profiles at several times with the confined law (Fig. 4)
     fig, ax = plt.subplots(figsize=(6, 4))
     x, c, cam, shadow, snap = prof
+    ds, per = first["_ds"], first["period"]
     cols = plt.cm.viridis(np.linspace(0, 1, len(first["profile_theory"])))
     for pt, col in zip(first["profile_theory"], cols):
         k = pt["k"]
-        ax.plot(x / first["length"], c[k], "o", ms=3, color=col,
-                label=f"{first['rot'][k]:.0f} rot")
-        ax.plot(x / first["length"], pt["c"], "-", color=col, lw=1)
-    ax.set_xlabel("x / L")
-    ax.set_ylabel("c (1/m), small grains")
-    ax.set_title(f"profiles of {label(first)}; lines: confined law, D = {fmt(first['D_confined'], '.3g')}")
+        ax.plot(x / ds, c[k] * ds, "o", ms=3, color=col,
+                label=f"{first['rot'][k]:.3g} rotations")
+        ax.plot(x / ds, np.array(pt["c"], dtype=float) * ds, "-", color=col, lw=1)
+    ax.set_xlabel("x (d_S)")
+    ax.set_ylabel("c (per d_S), small grains")
+    ax.set_title(f"profiles of {label(first)}; lines: confined law, "
+                 f"D = {fmt(first['D_confined'], '.3g')} m^2/s", fontsize=9)
     ax.legend(fontsize=7)
     save(fig, "profiles.png")
     # 2. the collapse at 1/2 and 1/3, linear and semilog (Fig. 5)
@@ -124,34 +133,35 @@ def pulse_figures(first, prof, save):
         for row, log in enumerate((False, True)):
             axx = axs[row, col]
             for k, cc in zip(ks, plt.cm.plasma(np.linspace(0, 0.9, len(ks)))):
-                s = t[k] ** alpha
-                axx.plot(x / s, c[k] * s, "-", color=cc, lw=1, label=f"{first['rot'][k]:.0f}")
+                s = (t[k] / per) ** alpha
+                axx.plot(x / ds / s, c[k] * ds * s, "-", color=cc, lw=1,
+                         label=f"{first['rot'][k]:.3g}")
             if log:
                 axx.set_yscale("log")
                 axx.set_ylim(bottom=max(1e-3, axx.get_ylim()[0]))
             axx.set_title(f"alpha = {alpha:.3g}, {'semilog' if log else 'linear'}, "
                           f"q = {fmt(first['q_log' if log else 'q_lin'][col], '.3g')}", fontsize=9)
-            axx.set_xlabel(f"x / t^{alpha:.2g}")
+            axx.set_xlabel(f"x / t^{alpha:.2g} (d_S, t in rotations)")
+            axx.set_ylabel(f"c t^{alpha:.2g} (per d_S)")
     axs[0, 0].legend(fontsize=6, title="rotations")
     fig.suptitle(f"{label(first)}: best alpha {fmt(first['alpha'], '.3f')} (window "
-                 f"{fmt(first['t_a_rotations'], '.0f')}-{fmt(first['t_b_rotations'], '.0f')} rot, variance x"
-                 f"{fmt(first['var_growth'], '.2f')})", fontsize=9)
-    fig.tight_layout()
+                 f"{fmt(first['t_a_rotations'], '.3g')}-{fmt(first['t_b_rotations'], '.3g')} "
+                 f"rotations, variance x{fmt(first['var_growth'], '.2f')})", fontsize=9)
     save(fig, "collapse.png")
     # 9. the camera's view and the shadow against the true profile
     if cam is not None:
         fig, ax = plt.subplots(figsize=(6, 3.8))
         for k, cc in zip(pick_times(first, first["k_a"], len(c), 3), ("C0", "C1", "C2")):
-            ax.plot(x / first["length"], c[k] / c[k].max(), "-", color=cc,
-                    label=f"true, {first['rot'][k]:.0f} rot")
-            ax.plot(x / first["length"], cam[k] / max(cam[k].max(), 1e-9), "--", color=cc,
+            ax.plot(x / ds, c[k] / c[k].max(), "-", color=cc,
+                    label=f"true, {first['rot'][k]:.3g} rotations")
+            ax.plot(x / ds, cam[k] / max(cam[k].max(), 1e-9), "--", color=cc,
                     label="camera (surface + wall)")
-            ax.plot(x / first["length"], shadow[k] / max(shadow[k].max(), 1e-9), ":", color=cc,
+            ax.plot(x / ds, shadow[k] / max(shadow[k].max(), 1e-9), ":", color=cc,
                     label="shadow (projection)")
-        ax.set_xlabel("x / L")
+        ax.set_xlabel("x (d_S)")
         ax.set_ylabel("normalised to its peak")
-        ax.set_title(f"what a camera sees: alpha camera {first['alpha_camera']}, "
-                     f"shadow {first['alpha_shadow']}", fontsize=8)
+        ax.set_title(f"what a camera sees: alpha camera {fmt(first['alpha_camera'], '.3g')}, "
+                     f"shadow {fmt(first['alpha_shadow'], '.3g')}", fontsize=8)
         ax.legend(fontsize=6)
         save(fig, "camera.png")
     # 10. the small grains projected perpendicular to the free surface (Fig. 9)
@@ -168,12 +178,13 @@ def pulse_figures(first, prof, save):
         spread = [np.sqrt(np.mean(dx[idx == b] ** 2)) if np.any(idx == b) else np.nan
                   for b in range(len(mid))]
         fig, ax = plt.subplots(figsize=(6, 3.5))
-        ax.plot(mid * 100, np.array(drift) * 100, "o-", label="sign(x0) <x - x0> (drift outward)")
-        ax.plot(mid * 100, np.array(spread) * 100, "s--", label="rms of x - x0")
+        ax.plot(mid / ds, np.array(drift) / ds, "o-", label="sign(x0) <x - x0> (drift outward)")
+        ax.plot(mid / ds, np.array(spread) / ds, "s--", label="rms of x - x0")
         ax.axhline(0, color="k", lw=0.8)
-        ax.set_xlabel("|x0| (cm), where the small grain began")
-        ax.set_ylabel("cm")
-        ax.set_title(f"{label(first)}, t = {ts:.0f} s: where the pulse's grains went", fontsize=9)
+        ax.set_xlabel("|x0| (d_S), where the small grain began")
+        ax.set_ylabel("d_S")
+        ax.set_title(f"{label(first)}, {ts / per:.3g} rotations: where the pulse's grains went",
+                     fontsize=9)
         ax.legend(fontsize=7)
         save(fig, "drift.png")
     if snap is not None:
@@ -182,12 +193,12 @@ def pulse_figures(first, prof, save):
         n = np.array([yc, zc]) / max(np.hypot(yc, zc), 1e-12)
         tdir = np.array([-n[1], n[0]])
         fig, ax = plt.subplots(figsize=(8, 2.6))
-        ax.scatter(pos[:, 0], pos[:, 1] * tdir[0] + pos[:, 2] * tdir[1], s=1, c="k")
+        ax.scatter(pos[:, 0] / ds, (pos[:, 1] * tdir[0] + pos[:, 2] * tdir[1]) / ds, s=1, c="k")
         ax.set_aspect("equal")
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("across the surface (m)")
-        ax.set_title(f"small grains projected perpendicular to the free surface, t = {ts:.0f} s")
-        fig.tight_layout()
+        ax.set_xlabel("x (d_S)")
+        ax.set_ylabel("across the surface (d_S)")
+        ax.set_title(f"small grains projected perpendicular to the free surface, "
+                     f"{ts / per:.3g} rotations", fontsize=9)
         save(fig, "core.png")
 
 
@@ -199,20 +210,21 @@ def mean_figures(runs, groups, P, J, save):
     for r in runs:
         tt, m = np.array(r["t"]), np.array(r["msd"], dtype=float)
         for axx in axs:
-            axx.plot(tt / r["period"], m, lw=1, label=label(r))
+            axx.plot(tt / r["period"], m / r["_ds"] ** 2, lw=1, label=label(r))
     r = first
-    tt = np.array(r["t"])
+    tt, d2 = np.array(r["t"]), r["_ds"] ** 2
     for axx in axs:
-        axx.plot(tt / r["period"], np.array(r["msd_theory"], dtype=float), "k--", lw=1,
+        axx.plot(tt / r["period"], np.array(r["msd_theory"], dtype=float) / d2, "k--", lw=1,
                  label="confined law (fit)")
-        axx.axhline(r["msd_inf"], color="grey", ls=":", lw=1, label="(L^2+l^2)/12")
+        axx.axhline(r["msd_inf"] / d2, color="grey", ls=":", lw=1, label="(L^2+l^2)/12")
         axx.set_xlabel("rotations")
-        axx.set_ylabel("<(x - x0)^2> (m^2)")
+        axx.set_ylabel("<(x - x0)^2> (d_S^2)")
     axs[1].set_xscale("log"), axs[1].set_yscale("log")
     tl = np.logspace(np.log10(max(tt[1], 1e-3)), np.log10(tt[-1]), 20)
-    axs[1].plot(tl / r["period"], 2 * r["D"] * tl, "r:", label="slope 1")
+    axs[1].plot(tl / r["period"], 2 * r["D"] * tl / d2, "r:",
+                label=f"slope 1: 2 D t, D = {fmt(r['D'], '.3g')} m^2/s")
     axs[0].legend(fontsize=6)
-    fig.tight_layout()
+    axs[1].legend(fontsize=6)
     save(fig, "msd.png")
     # 4. local exponent over the whole run
     fig, ax = plt.subplots(figsize=(6, 3.5))
@@ -230,13 +242,13 @@ def mean_figures(runs, groups, P, J, save):
     # 5. MSD / MSD_inf against t / L^2 across drum lengths (Fig. 6b)
     fig, ax = plt.subplots(figsize=(6, 4))
     for r in runs:
-        L = r["L_eff"]
-        tt = np.array(r["t"])
+        L = r["L_eff"] / r["_ds"]
+        tt = np.array(r["t"]) / r["period"]
         ax.plot(tt / L ** 2, np.array(r["msd"], dtype=float) / r["msd_inf"], lw=1,
-                label=f"L = {r['length'] / J['groups'][r['group']]['d_small']:.0f} d_S {label(r)}")
+                label=f"L = {r['length'] / r['_ds']:.0f} d_S {label(r)}")
         ax.plot(tt / L ** 2, np.array(r["msd_theory"], dtype=float) / r["msd_inf"], "k--", lw=0.7)
     ax.axhline(1, color="grey", ls=":")
-    ax.set_xlabel("t / L^2 (s/m^2)")
+    ax.set_xlabel("t / L_eff^2 (rotations / d_S^2)")
     ax.set_ylabel("<x^2> / <x^2>_inf")
     ax.legend(fontsize=6)
     save(fig, "msd_scaled.png")
@@ -245,10 +257,10 @@ def mean_figures(runs, groups, P, J, save):
     for i, r in enumerate(runs):
         x, c, *_ = P[i]
         n = len(c)
-        ax.plot(x / r["length"], c[n - max(n // 10, 1):].mean(axis=0) * r["L_eff"], "-o", ms=2,
-                lw=1, label=f"{label(r)} ({fmt(r['rotations'], '.0f')} rot)")
+        ax.plot(x / r["_ds"], c[n - max(n // 10, 1):].mean(axis=0) * r["L_eff"], "-o", ms=2,
+                lw=1, label=f"{label(r)} ({fmt(r['rotations'], '.3g')} rotations)")
     ax.axhline(1, color="grey", ls=":")
-    ax.set_xlabel("x / L")
+    ax.set_xlabel("x (d_S)")
     ax.set_ylabel("c L (1 = uniform)")
     ax.set_title("the profile at the end of each run (last 10 %)")
     ax.legend(fontsize=6)
@@ -259,11 +271,12 @@ def mean_figures(runs, groups, P, J, save):
         rs = [r for r in runs if r["group"] == g]
         n = min(len(r["t"]) for r in rs)
         m = np.mean([np.array(r["msd"][:n], dtype=float) for r in rs], axis=0)
-        ax.plot(np.array(rs[0]["rot"][:n]), m, lw=1.2,
-                label=f"{G['kind']} {G['species']} L={fmt(G['length'], '.3g')} m "
-                      f"(D = {fmt(G['pooled']['D']['mean'], '.3g')}, {G['realisations']} runs)")
+        ax.plot(np.array(rs[0]["rot"][:n]), m / G["d_small"] ** 2, lw=1.2,
+                label=f"{G['kind']} {G['species']} L = {G['length'] / G['d_small']:.0f} d_S "
+                      f"(D = {fmt(G['pooled']['D']['mean'], '.3g')} m^2/s, "
+                      f"{G['realisations']} runs)")
     ax.set_xlabel("rotations")
-    ax.set_ylabel("<(x - x0)^2> (m^2)")
+    ax.set_ylabel("<(x - x0)^2> (d_S^2)")
     ax.legend(fontsize=6)
     save(fig, "msd_groups.png")
     # 8. the profile's variance against the MSD: the pulse against its grains
@@ -273,12 +286,12 @@ def mean_figures(runs, groups, P, J, save):
     for r in runs:
         if r["kind"] != "pulse":
             continue
-        v = np.array(r["profile_var"], dtype=float)
+        v = np.array(r["profile_var"], dtype=float) / r["_ds"] ** 2
         ax.plot(np.array(r["rot"]), v - v[r["k_a"]], lw=1, label=f"var - var(t_a) {label(r)}")
-        m = np.array(r["msd"], dtype=float)
-        ax.plot(np.array(r["rot"]), m - m[r["k_a"]], "--", lw=1, label=f"MSD - MSD(t_a)")
+        m = np.array(r["msd"], dtype=float) / r["_ds"] ** 2
+        ax.plot(np.array(r["rot"]), m - m[r["k_a"]], "--", lw=1, label="MSD - MSD(t_a)")
     ax.set_xlabel("rotations")
-    ax.set_ylabel("m^2")
+    ax.set_ylabel("d_S^2")
     ax.set_title("spreading of the pulse (profile) and of its grains (MSD)", fontsize=9)
     ax.legend(fontsize=6)
     save(fig, "variance_vs_msd.png")
@@ -334,7 +347,6 @@ def mean_figures(runs, groups, P, J, save):
             axx.set_ylabel(f"{what} (d_S^2)")
             axx.legend(fontsize=6)
         fig.suptitle("the pulse's spreading about its own mean (| : each run's window)", fontsize=9)
-        fig.tight_layout()
         save(fig, "spreading.png")
     # 11. D(c) from the fluxes, against the constant D of the MSD and of the profile's variance
     pr = [r for r in runs if r["kind"] == "pulse"
@@ -344,22 +356,26 @@ def mean_figures(runs, groups, P, J, save):
         for r in pr:
             e = np.array(r["dc_edges"], dtype=float)
             cb = np.sqrt(e[:-1] * e[1:])
-            Db = np.array(r["dc_bin"], dtype=float)
+            Db = np.array(r["dc_bin"], dtype=float) * r["period"] / r["_ds"] ** 2
             ax.plot(cb, Db, "o-", ms=4, lw=1, label=f"fluxes, {label(r)}")
         r = pr[0]
+        u = r["period"] / r["_ds"] ** 2  # m^2/s -> d_S^2 per rotation
         e = np.array(r["dc_edges"], dtype=float)
         ok = np.isfinite(np.array(r["dc_bin"], dtype=float))
         lo, hi = (e[:-1][ok].min(), e[1:][ok].max()) if ok.any() else (0.05, 20)
         cc = np.logspace(np.log10(lo), np.log10(hi), 50)
         if r.get("Dc_D0") is not None and r.get("Dc_m") is not None:
-            ax.plot(cc, r["Dc_D0"] * cc ** r["Dc_m"], "k--", lw=1,
+            ax.plot(cc, r["Dc_D0"] * cc ** r["Dc_m"] * u, "k--", lw=1,
                     label=f"fit D0 (cL)^m, m = {fmt(r['Dc_m'], '.2f')}")
-        ax.axhline(r["D"], color="C3", ls=":", label=f"MSD slope D = {fmt(r['D'], '.3g')}")
+        if r.get("D") is not None:
+            ax.axhline(r["D"] * u, color="C3", ls=":",
+                       label=f"MSD slope D = {fmt(r['D'], '.3g')} m^2/s")
         if r.get("D_profile") is not None:
-            ax.axhline(r["D_profile"], color="C4", ls="-.", label=f"profile variance D = {fmt(r['D_profile'], '.3g')}")
+            ax.axhline(r["D_profile"] * u, color="C4", ls="-.",
+                       label=f"profile variance D = {fmt(r['D_profile'], '.3g')} m^2/s")
         ax.set_xscale("log")
         ax.set_xlabel("c L (1 = uniform)")
-        ax.set_ylabel("D (m^2/s)")
+        ax.set_ylabel("D (d_S^2 per rotation)")
         ax.set_title("does D depend on the concentration? (flux estimate, over the window)",
                      fontsize=9)
         ax.legend(fontsize=6)
@@ -369,7 +385,7 @@ def mean_figures(runs, groups, P, J, save):
     # window's first profile gives
     kr = [r for r in runs if r["kind"] == "pulse" and r.get("kurtosis") is not None]
     if kr:
-        fig, ax = plt.subplots(figsize=(6.5, 3.8), constrained_layout=True)
+        fig, ax = plt.subplots(figsize=(6.5, 3.8))
         for r, col in zip(kr, plt.cm.tab10(np.arange(len(kr)) % 10)):
             rot = np.array(r["rot"])
             ax.plot(rot, np.array(r["kurtosis"], dtype=float), lw=0.8, color=col, label=label(r))
@@ -403,7 +419,7 @@ def mean_figures(runs, groups, P, J, save):
         lo = np.array([row["lo"] for row in A], dtype=float)
         hi = np.array([row["hi"] for row in A], dtype=float)
         e, M, lo, hi = e[::-1], M[:, ::-1], lo[:, ::-1], hi[:, ::-1]  # ends upwards
-        fig, ax = plt.subplots(figsize=(6.2, 4.6), constrained_layout=True)
+        fig, ax = plt.subplots(figsize=(6.2, 4.6))
         im = ax.imshow(M.T, origin="lower", cmap="coolwarm", vmin=1 / 3 - 1 / 12, vmax=0.5 + 1 / 12,
                        aspect="auto")
         for i in range(len(s)):

@@ -21,7 +21,7 @@ import numpy as np
 def per_rotation(rot, v, first=1.0):
     out = []
     k = math.floor(first)
-    while k + 1 <= rot[-1] + 1e-9:
+    while k + 1 <= rot[-1] + 0.01:  # the last sample falls a step short of a whole rotation
         m = (rot >= k) & (rot < k + 1) & np.isfinite(v)
         if m.any():
             out.append(float(v[m].mean()))

@@ -311,7 +311,8 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s,
   o->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
   H5Pclose(fapl);
   if (o->file < 0) {
-    free(o->buf), o->buf = NULL;
+    free(o->buf), free(o->field);
+    o->buf = NULL, o->field = NULL;
     return h5fail(err, "creating the output file (does the folder exist?)", path);
   }
   hid_t f = o->file;
@@ -549,7 +550,11 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s,
   H5E_END_TRY;
   H5Pclose(fapl);
   if (o->file < 0) o->file = open_killed_rw(path, NULL); /* left by a killed writer */
-  if (o->file < 0) return h5fail(err, "opening the output to continue it", path);
+  if (o->file < 0) {
+    free(o->buf), free(o->field);
+    o->buf = NULL, o->field = NULL;
+    return h5fail(err, "opening the output to continue it", path);
+  }
   hid_t f = o->file;
   char name[96];
   int missing = 0;
@@ -817,7 +822,12 @@ int tb_output_flush(tb_output *o, tb_err *err) {
 }
 
 int tb_output_close(tb_output *o, tb_err *err) {
-  if (o->file < 0) return 0;
+  if (o->file < 0) { /* never opened, or a failed open: only the scratch to free */
+    free(o->buf), free(o->snap_times), free(o->field);
+    o->buf = o->snap_times = NULL;
+    o->field = NULL;
+    return 0;
+  }
   for (int k = 0; k < o->schema.n; k++)
     if (o->field[k] >= 0) H5Dclose(o->field[k]);
   H5Dclose(o->snap_step), H5Dclose(o->snap_time);

@@ -156,13 +156,15 @@ int tb_record_read(tb_record *r, const char *path, tb_err *err) {
   double *tracked = read_field(f, "tracked_count", ns, &n[k++]);
   int nmdx = 0;
   double *mdx2 = read_field(f, "mean_dx", ns, &nmdx); /* optional: older files lack it */
-  int nmix[3] = {0, 0, 0};
-  double *mix = read_field(f, "mixing_axial", ns, &nmix[0]); /* optional, as mean_dx */
-  double *bands = read_field(f, "bands", ns, &nmix[1]);
-  double *wavel = read_field(f, "band_wavelength", ns, &nmix[2]);
-  int nflow[2] = {0, 0};
-  double *flow = read_field(f, "flow_thickness", ns, &nflow[0]);
-  double *vsurf = read_field(f, "surface_velocity", ns, &nflow[1]);
+  /* optional series, as mean_dx: files written before tumble measured them lack them */
+  double **const opt_to[] = {&r->mix, &r->bands, &r->wavelength, &r->flow, &r->vsurf};
+  static const char *const opt_name[] = {"mixing_axial", "bands", "band_wavelength",
+                                         "flow_thickness", "surface_velocity"};
+  enum { NOPT = sizeof opt_name / sizeof opt_name[0] };
+  double *opt[NOPT];
+  int nopt[NOPT];
+  for (int q = 0; q < NOPT; q++)
+    opt[q] = read_field(f, opt_name[q], ns, &nopt[q]);
   r->small = ns ? read_field(f, "small", ns, &n[k++]) : NULL;
   r->large = ns ? read_field(f, "large", ns, &n[k++]) : NULL;
   const int ncore = k;
@@ -180,16 +182,14 @@ int tb_record_read(tb_record *r, const char *path, tb_err *err) {
   if (!bad && nt >= 3) {
     r->msd = column(msd2, nt, r->species);
     if (mdx2 && nmdx >= nt) r->mdx = column(mdx2, nt, r->species);
-    if (mix && nmix[0] >= nt) r->mix = mix, mix = NULL;
-    if (bands && nmix[1] >= nt) r->bands = bands, bands = NULL;
-    if (wavel && nmix[2] >= nt) r->wavelength = wavel, wavel = NULL;
-    if (flow && nflow[0] >= nt) r->flow = flow, flow = NULL;
-    if (vsurf && nflow[1] >= nt) r->vsurf = vsurf, vsurf = NULL;
+    for (int q = 0; q < NOPT; q++)
+      if (opt[q] && nopt[q] >= nt) *opt_to[q] = opt[q], opt[q] = NULL;
     r->tracked = (long)tracked[r->species];
     take_camera(r, cam, nc);
   }
-  free(msd2), free(tracked), free(mdx2), free(mix), free(bands), free(wavel);
-  free(flow), free(vsurf);
+  free(msd2), free(tracked), free(mdx2);
+  for (int q = 0; q < NOPT; q++)
+    free(opt[q]);
   for (int c = 0; c < 5; c++)
     free(cam[c]);
   if (bad || nt < 3) {
@@ -761,29 +761,28 @@ static void diffusivity_of_c(const tb_profiles *p, int pulse, tb_record_result *
   free(sm);
 }
 
+/* The mean of v[k_end .. nt), NaN where the record lacks the series (v NULL). */
+static double tail_mean(const double *v, int k_end, int nt) {
+  if (!v) return NAN;
+  double s = 0;
+  for (int k = k_end; k < nt; k++)
+    s += v[k];
+  return s / (nt - k_end);
+}
+
 /* The end state, over the last 10 % of the run: the MSD, the bed, and the profile c near the
  * plates against the middle half. */
 static void end_state(const tb_record *r, const double *c, tb_record_result *o) {
   const int nt = r->nt, ns = r->ns;
   const int k_end = nt - (nt / 10 > 1 ? nt / 10 : 1);
-  double s = 0;
-  for (int k = k_end; k < nt; k++)
-    s += r->msd[k];
-  o->msd_end = s / (nt - k_end);
+  o->msd_end = tail_mean(r->msd, k_end, nt);
   o->fill_end = r->fill[nt - 1], o->packing_end = r->packing[nt - 1];
-  /* the axial mixing: NaN where the file lacks it or a sample has one species */
+  /* the axial mixing and the flowing layer: NaN where the file lacks them, where a sample has one
+   * species, or (the wavelength) where a sample of the last 10 % had no band */
   o->mix_start = r->mix ? r->mix[0] : NAN;
-  double sm = 0, sb = 0, sw = 0;
-  for (int k = k_end; k < nt; k++) {
-    sm += r->mix ? r->mix[k] : NAN, sb += r->bands ? r->bands[k] : NAN;
-    sw += r->wavelength ? r->wavelength[k] : NAN;
-  }
-  o->mix_end = sm / (nt - k_end), o->bands_end = sb / (nt - k_end);
-  o->wavelength_end = sw / (nt - k_end); /* NaN if any sample of the last 10 % had no band */
-  double sf = 0, sv = 0;
-  for (int k = k_end; k < nt; k++)
-    sf += r->flow ? r->flow[k] : NAN, sv += r->vsurf ? r->vsurf[k] : NAN;
-  o->flow_end = sf / (nt - k_end), o->vsurf_end = sv / (nt - k_end);
+  o->mix_end = tail_mean(r->mix, k_end, nt), o->bands_end = tail_mean(r->bands, k_end, nt);
+  o->wavelength_end = tail_mean(r->wavelength, k_end, nt);
+  o->flow_end = tail_mean(r->flow, k_end, nt), o->vsurf_end = tail_mean(r->vsurf, k_end, nt);
   double mid = 0, end = 0;
   int nm = 0, ne = 0;
   for (int j = 0; j < ns; j++) {

@@ -461,13 +461,14 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
     const tb_ft r = LAWFN(law, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);                         \
     if (SPRING) c->hx[q] = r.xx, c->hy[q] = r.xy, c->hz[q] = r.xz;                                 \
     c->fx[q] = r.fx, c->fy[q] = r.fy, c->fz[q] = r.fz;                                             \
-    c->tix[q] = ri * r.tx, c->tiy[q] = ri * r.ty, c->tiz[q] = ri * r.tz;                           \
-    c->tjx[q] = rj * r.tx, c->tjy[q] = rj * r.ty, c->tjz[q] = rj * r.tz;                           \
     if (ROLL) { /* the rolling part: +tr on i, -tr on j */                                         \
       const tb_v3 dw = {g->qx[i] - g->qx[j], g->qy[i] - g->qy[j], g->qz[i] - g->qz[j]};             \
       const tb_v3 tr = tb_rolling_viscous(&law, r.fn, nx, ny, nz, dw, ri * rj / rs);               \
       c->tix[q] = ri * r.tx + tr.x, c->tiy[q] = ri * r.ty + tr.y, c->tiz[q] = ri * r.tz + tr.z;    \
       c->tjx[q] = rj * r.tx - tr.x, c->tjy[q] = rj * r.ty - tr.y, c->tjz[q] = rj * r.tz - tr.z;    \
+    } else {                                                                                       \
+      c->tix[q] = ri * r.tx, c->tiy[q] = ri * r.ty, c->tiz[q] = ri * r.tz;                         \
+      c->tjx[q] = rj * r.tx, c->tjy[q] = rj * r.ty, c->tjz[q] = rj * r.tz;                         \
     }                                                                                              \
     c->ratio[q] = delta / rs;                                                                      \
   }

@@ -370,6 +370,89 @@ static void test_segregated_starts(void) {
   }
 }
 
+/* scene.bed = poured (a mixture by fill 0.3, half the grain volume small): the grid's counts
+ * exactly, no overlap (all pairs), every grain inside the drum and below the height where the
+ * grains fill pour_packing of the drum beneath it, the places not on a lattice (the x's spread
+ * over more distinct values than the grid's layers), each species spread over the whole length
+ * (mean x within 0.05 L of the middle), another seed another bed, the same seed the same bits. */
+static void test_poured(void) {
+  tb_params p = paper_defaults();
+  p.drum_length = 0.1;
+  p.scene_kind = TB_SCENE_MIXTURE;
+  p.fill_fraction = 0.3, p.small_volume_fraction = 0.5, p.seed = 3;
+  size_t grid[TB_NSPECIES];
+  count_scene(&p, grid);
+  p.bed = TB_BED_POURED, p.pour_packing = 0.25;
+  tb_grains g, g2, g3;
+  if (build_scene(&p, &g)) return;
+  size_t n[2] = {0, 0}, outside = 0, overlaps = 0, above = 0, distinct = 0;
+  double mx[2] = {0, 0}, vg = 0, zmax = -1;
+  const double R = p.drum_radius, hl = 0.5 * p.drum_length;
+  for (size_t i = 0; i < g.n; i++) {
+    const int sp = g.species[i];
+    n[sp]++, mx[sp] += g.x[i];
+    vg += 4.0 / 3.0 * TB_PI * g.rad[i] * g.rad[i] * g.rad[i];
+    outside += hypot(g.y[i], g.z[i]) + g.rad[i] > R + 1e-12 || fabs(g.x[i]) + g.rad[i] > hl + 1e-12;
+    if (g.z[i] > zmax) zmax = g.z[i];
+    int seen = 0;
+    for (size_t j = 0; j < i && !seen; j++)
+      seen = g.x[j] == g.x[i];
+    distinct += !seen;
+    for (size_t j = i + 1; j < g.n; j++) {
+      const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], dz = g.z[i] - g.z[j];
+      const double rs = g.rad[i] + g.rad[j];
+      overlaps += dx * dx + dy * dy + dz * dz < rs * rs;
+    }
+  }
+  /* the region's top: the segment of the drum whose volume is vg / pour_packing */
+  double lo = 0, hi = 2 * R;
+  for (int it = 0; it < 80; it++) {
+    const double h = 0.5 * (lo + hi), c = R - h;
+    const double area = R * R * acos(c / R) - c * sqrt(2 * R * h - h * h);
+    if (area * p.drum_length * p.pour_packing < vg) lo = h; else hi = h;
+  }
+  for (size_t i = 0; i < g.n; i++)
+    above += g.z[i] > -R + hi + 1e-12;
+  printf("poured: %zu small, %zu large (the grid's %zu, %zu), %zu outside, %zu overlaps, %zu above "
+         "the pour's top %.4f m (highest centre %.4f m), %zu distinct x of %zu, mean x %.4f / %.4f m\n",
+         n[0], n[1], grid[0], grid[1], outside, overlaps, above, -R + hi, zmax, distinct, g.n,
+         mx[0] / (double)n[0], mx[1] / (double)n[1]);
+  CHECK(n[0] == grid[0] && n[1] == grid[1], "poured: counts %zu %zu, the grid's %zu %zu", n[0],
+        n[1], grid[0], grid[1]);
+  CHECK(outside == 0 && overlaps == 0 && above == 0, "poured: %zu outside, %zu overlaps, %zu above",
+        outside, overlaps, above);
+  CHECK(zmax > -R + 0.9 * hi, "poured: the highest centre %.4f m, the region's top %.4f m", zmax,
+        -R + hi);
+  CHECK(distinct > g.n / 2, "poured: only %zu distinct x among %zu grains", distinct, g.n);
+  for (int sp = 0; sp < 2; sp++)
+    CHECK(fabs(mx[sp] / (double)n[sp]) < 0.05 * p.drum_length, "poured: species %d mean x %.4f m",
+          sp, mx[sp] / (double)n[sp]);
+  if (build_scene(&p, &g2) == 0) {
+    size_t diff = 0;
+    for (size_t i = 0; i < g.n; i++)
+      diff += g.x[i] != g2.x[i] || g.y[i] != g2.y[i] || g.z[i] != g2.z[i];
+    CHECK(g2.n == g.n && diff == 0, "poured: the same seed, %zu grains elsewhere", diff);
+    tb_grains_free(&g2);
+  }
+  p.seed = 4;
+  if (build_scene(&p, &g3) == 0) {
+    size_t diff = 0;
+    for (size_t i = 0; i < g.n && i < g3.n; i++)
+      diff += g.x[i] != g3.x[i];
+    CHECK(g3.n == g.n && diff > g.n * 9 / 10, "poured seed 4: %zu of %zu grains elsewhere", diff,
+          g.n);
+    tb_grains_free(&g3);
+  }
+  /* a pour that cannot fit is refused, by name */
+  p.fill_fraction = 0.9, p.pour_packing = 0.34;
+  tb_err err;
+  tb_err_clear(&err);
+  size_t c[TB_NSPECIES];
+  CHECK(tb_scene_count(&p, c, &err) != 0 && strstr(err.msg, "pour_packing"),
+        "poured at fill 0.9: %s", err.count ? err.msg : "accepted");
+  tb_grains_free(&g);
+}
+
 /* kind = mixture: the pulse-L60 scene's grains (10 300 small, 1 632 large) mixed at random over the
  * whole drum: the same counts, no overlap (all pairs), all inside, the small grains spread along
  * the whole drum (not in the pulse's slab), another mixture for another seed. */
@@ -572,6 +655,7 @@ int main(void) {
   test_realisations("pulse L = 420 d_S", 2.1, 10300, 19992);
   test_mixture();
   test_segregated_starts();
+  test_poured();
   test_poly();
   /* 37 % keeping l: 25 layers of 556 small grains, 16 large layers of 138 (pulse-L60 compacts to
    * 27.4 %: 37/27.4 = 1.350) */

@@ -44,6 +44,7 @@ int tb_cmd_check(int argc, char **argv) {
   if (tb_derived_check_dt(&prof.p, &m, &err)) return tb_cli_fail(&err, "check");
   printf("profile: %s\n", c.profile);
   int w = tb_derived_print(&prof.p, &m, count, stdout);
+  w += tb_derived_warn_fall(&prof.p, &m, count, tb_scene_top(&prof.p), stdout);
   printf("check:   can run (%d warning%s)\n", w, w == 1 ? "" : "s");
   return 0;
 }

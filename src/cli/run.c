@@ -400,10 +400,16 @@ static int run_sim(run_setup *r, tb_sim *s, tb_insitu *ins, tb_output *out) {
   tb_err_clear(&err);
   const tb_params *p = &r->prof.p;
   tb_derived_print(p, &s->model, r->count, stderr);
+  if (!r->c.from && !r->c.restart)
+    tb_derived_warn_fall(p, &s->model, r->count, tb_scene_top(p), stderr);
   const double period = p->rotation_rate > 0 ? 1.0 / p->rotation_rate : 1.0; /* s per rotation */
   tb_drive d;
   plan_drive(r, s, ins, &d);
   print_plan(r, &d, period);
+  if (!r->c.restart && p->settle > 0) { /* the drum at rest first: a packed bed */
+    fprintf(stderr, "settle:  %g s with the drum at rest (scene.settle) before t = 0\n", p->settle);
+    if (tb_sim_settle(s, p->settle, &err)) return tb_cli_fail(&err, "run");
+  }
   if (tb_insitu_init(ins, s, TB_RING_BUFFERS, &err)) return tb_cli_fail(&err, "run");
   int rc = 0;
   if (open_output(r, s, ins, out, &err)) {

@@ -11,6 +11,7 @@ typedef struct placer {
   const tb_contact_model *m;
   tb_grains *g; /* NULL while counting */
   size_t count[TB_NSPECIES];
+  double ztop; /* the highest centre placed so far */
 } placer;
 
 static uint64_t splitmix(uint64_t x) {
@@ -26,6 +27,7 @@ static double uniform(uint64_t seed, uint64_t a, uint64_t b) {
 static void put(placer *pl, int s, double x, double y, double z) {
   size_t id = pl->count[0] + pl->count[1];
   pl->count[s]++;
+  if (z > pl->ztop) pl->ztop = z;
   tb_grains *g = pl->g;
   if (!g) return;
   const tb_params *p = pl->p;
@@ -178,6 +180,101 @@ static void segregated_sites(const site *st, const uint8_t *fit, size_t nsite, s
  * (q = d_L / d_S rounded down: 8 for the paper's 2:1) at the small grid's offsets inside it, chosen
  * by draws from scene.seed with the exact counts left (so the mixture is uniform in expectation);
  * a site where a small block would stick out of the drum takes a large grain. */
+/* The area of the drum's cross-section below height h above its lowest point. */
+static double segment_area(double R, double h) {
+  const double c = R - h;
+  return R * R * acos(c / R) - c * sqrt(fmax(2 * R * h - h * h, 0));
+}
+
+/* A poured bed: want[s] grains of each species placed one by one (large first) at uniform random
+ * places inside the drum and below the height where the grains' volume is pour_packing of the
+ * drum's volume beneath it, each place redrawn until it overlaps no grain placed before (random
+ * sequential addition, checked on a grid of cells one largest diameter wide). They start at rest
+ * (or with a realisation's velocities, as the grid's) and fall and settle in the first moments. */
+static int build_poured(placer *pl, const size_t want[TB_NSPECIES], tb_err *err) {
+  const tb_params *p = pl->p;
+  const tb_drum drum = tb_drum_of(p);
+  const double R = drum.R, hl = drum.hl, len = 2 * hl;
+  const double rs[TB_NSPECIES] = {0.5 * p->d_small, 0.5 * p->d_large};
+  double vg = 0;
+  for (int sp = 0; sp < TB_NSPECIES; sp++)
+    vg += (double)want[sp] * 4.0 / 3.0 * TB_PI * rs[sp] * rs[sp] * rs[sp];
+  double lo = 0, hi = 2 * R; /* the region's height: grain volume = pour_packing of it */
+  for (int it = 0; it < 80; it++) {
+    const double h = 0.5 * (lo + hi);
+    if (segment_area(R, h) * len * p->pour_packing < vg)
+      lo = h;
+    else
+      hi = h;
+  }
+  const double top = -R + hi; /* the highest centre */
+  const double c = 2 * fmax(rs[0], rs[1]);
+  const long nx = (long)ceil(len / c) + 1, ny = (long)ceil(2 * R / c) + 1, nz = ny;
+  const size_t n = want[0] + want[1], ncell = (size_t)nx * (size_t)ny * (size_t)nz;
+  long *head = malloc(ncell * sizeof *head), *next = malloc((n ? n : 1) * sizeof *next);
+  double *pos = malloc((n ? n : 1) * 3 * sizeof *pos);
+  uint8_t *spc = malloc(n ? n : 1);
+  if (!head || !next || !pos || !spc) {
+    free(head), free(next), free(pos), free(spc);
+    return tb_err_add(err, TB_EXIT_INPUT, "out of memory building the poured bed"), -1;
+  }
+  for (size_t k = 0; k < ncell; k++)
+    head[k] = -1;
+  const uint64_t seed = (uint64_t)p->seed ^ 0x706f75726564ULL; /* "poured" */
+  const long max_tries = 100000;
+  size_t placed = 0;
+  int rc = 0;
+  for (int pass = 0; pass < TB_NSPECIES && !rc; pass++) {
+    const int sp = pass == 0 ? TB_LARGE : TB_SMALL;
+    const double r = rs[sp], rc_max = R - r;
+    for (size_t k = 0; k < want[sp] && !rc; k++) {
+      long t = 0;
+      for (;; t++) {
+        if (t == max_tries) {
+          tb_err_add(err, TB_EXIT_INPUT,
+                     "scene.bed = poured: grain %zu of %zu found no free place in %ld tries; "
+                     "lower scene.pour_packing = %g or the fill",
+                     placed + 1, n, max_tries, p->pour_packing);
+          rc = -1;
+          break;
+        }
+        const uint64_t a = placed, b = (uint64_t)t * 4;
+        const double x = -hl + r + (len - 2 * r) * uniform(seed, a, b);
+        const double y = rc_max * (2 * uniform(seed, a, b + 1) - 1);
+        const double z = -rc_max + (fmin(top, rc_max) + rc_max) * uniform(seed, a, b + 2);
+        if (y * y + z * z > rc_max * rc_max) continue;
+        const long ix = (long)((x + hl) / c), iy = (long)((y + R) / c), iz = (long)((z + R) / c);
+        int free_place = 1;
+        for (long ax = ix - 1; ax <= ix + 1 && free_place; ax++)
+          for (long ay = iy - 1; ay <= iy + 1 && free_place; ay++)
+            for (long az = iz - 1; az <= iz + 1 && free_place; az++) {
+              if (ax < 0 || ay < 0 || az < 0 || ax >= nx || ay >= ny || az >= nz) continue;
+              for (long j = head[(ax * ny + ay) * nz + az]; j >= 0; j = next[j]) {
+                const double dx = pos[3 * j] - x, dy = pos[3 * j + 1] - y, dz = pos[3 * j + 2] - z;
+                const double dm = r + rs[spc[j]];
+                if (dx * dx + dy * dy + dz * dz < dm * dm) {
+                  free_place = 0;
+                  break;
+                }
+              }
+            }
+        if (!free_place) continue;
+        pos[3 * placed] = x, pos[3 * placed + 1] = y, pos[3 * placed + 2] = z;
+        spc[placed] = (uint8_t)sp;
+        const size_t cell = (size_t)((ix * ny + iy) * nz + iz);
+        next[placed] = head[cell], head[cell] = (long)placed;
+        placed++;
+        break;
+      }
+    }
+  }
+  if (!rc) /* in the order placed: the large grains first */
+    for (size_t k = 0; k < placed; k++)
+      put(pl, spc[k], pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]);
+  free(head), free(next), free(pos), free(spc);
+  return rc;
+}
+
 static int build_mixture(placer *pl, tb_err *err) {
   const tb_params *p = pl->p;
   size_t want_s, want_l;
@@ -191,9 +288,13 @@ static int build_mixture(placer *pl, tb_err *err) {
   } else { /* the pulse scene's counts */
     tb_params pp = *p;
     pp.scene_kind = TB_SCENE_PULSE, pp.jitter = 0;
-    placer probe = {&pp, pl->m, NULL, {0, 0}};
+    placer probe = {&pp, pl->m, NULL, {0, 0}, -INFINITY};
     if (build(&probe, err)) return -1;
     want_s = probe.count[TB_SMALL], want_l = probe.count[TB_LARGE];
+  }
+  if (p->bed == TB_BED_POURED) {
+    const size_t want[TB_NSPECIES] = {want_s, want_l};
+    return build_poured(pl, want, err);
   }
   const double R = drum.R, hl = drum.hl, dS = p->d_small, dL = p->d_large;
   int q = (int)floor(dL / dS + 1e-9);
@@ -314,7 +415,7 @@ static int build(placer *pl, tb_err *err) {
                          err);
   if (p->scene_kind == TB_SCENE_MIXED) {
     /* sites of the large grid; each is small with probability small_fraction */
-    placer probe = {p, pl->m, NULL, {0, 0}};
+    placer probe = {p, pl->m, NULL, {0, 0}, -INFINITY};
     if (fill_region(&probe, TB_LARGE, -hl, hl, 0, NULL, err)) return -1;
     const size_t nsite = probe.count[TB_LARGE];
     tb_grains *g = pl->g;
@@ -380,15 +481,25 @@ int tb_scene_count(const tb_params *p, size_t count[TB_NSPECIES], tb_err *err) {
   tb_contact_model m;
   const int present[TB_NSPECIES] = {1, 1};
   tb_contact_model_init(&m, p, present);
-  placer pl = {p, &m, NULL, {0, 0}};
+  placer pl = {p, &m, NULL, {0, 0}, -INFINITY};
   if (build(&pl, err)) return -1;
   count[0] = pl.count[0];
   count[1] = pl.count[1];
   return 0;
 }
 
+double tb_scene_top(const tb_params *p) {
+  tb_contact_model m;
+  const int present[TB_NSPECIES] = {1, 1};
+  tb_contact_model_init(&m, p, present);
+  placer pl = {p, &m, NULL, {0, 0}, -INFINITY};
+  tb_err err;
+  tb_err_clear(&err);
+  return build(&pl, &err) ? NAN : pl.ztop;
+}
+
 int tb_scene_build(const tb_params *p, const tb_contact_model *m, tb_grains *g, tb_err *err) {
-  placer pl = {p, m, g, {0, 0}};
+  placer pl = {p, m, g, {0, 0}, -INFINITY};
   g->n = 0;
   return build(&pl, err);
 }

@@ -562,6 +562,20 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
 }
 
 /* ---- the benchmark's view (sim.h) ---- */
+int tb_sim_settle(tb_sim *s, double seconds, tb_err *err) {
+  const long n = (long)llround(seconds / s->dt);
+  const double om = s->drum.omega, op = s->drum.omega_plates;
+  s->drum.omega = s->drum.omega_plates = 0;
+  const int rc = n > 0 ? tb_sim_run(s, n, err) : 0;
+  s->drum.omega = om, s->drum.omega_plates = op;
+  if (rc) return -1;
+  tb_grains *g = &s->g;
+  for (size_t i = 0; i < g->n; i++)
+    g->x0[i] = g->x[i], g->y0[i] = g->y[i], g->z0[i] = g->z[i];
+  s->step = 0;
+  return 0;
+}
+
 void tb_sim_counters_reset(tb_sim *s) {
   memset(s->timer, 0, sizeof s->timer);
   for (int t = 0; t < s->nthread_diag; t++)

@@ -77,6 +77,17 @@ static const key_def KEYS[] = {
     {"scene", "start", T_ENUM, OFF(start), TB_START_RANDOM, 0, 2, E4("random", "end", "core", 0),
      "", "mixture: its small grains mixed at random | at the end x = -L/2 (axially segregated) | "
      "in the core of the bed's cross-section (radially segregated)"},
+    {"scene", "bed", T_ENUM, OFF(bed), TB_BED_GRID, 0, 1, E4("grid", "poured", 0, 0), "",
+     "mixture: how its grains start: on the large grains' grid | poured: at random places "
+     "without overlap in the drum's lower part, at scene.pour_packing, falling from rest (settle "
+     "it with drum.rotation_rate = 0 and run --from it for a packed random bed)"},
+    {"scene", "pour_packing", T_DOUBLE, OFF(pour_packing), 0.25, 0.05, 0.34, E4(0, 0, 0, 0), "",
+     "poured bed: the grain volume / volume of the drum's lower part the grains are placed in "
+     "(random sequential addition jams near 0.38)"},
+    {"scene", "settle", T_DOUBLE, OFF(settle), 0, 0, 1e4, E4(0, 0, 0, 0), "s",
+     "time the bed settles with the drum at rest before the run's t = 0, from which the "
+     "MSD's reference positions are taken (a poured bed so settled is a packed random one; "
+     "0 = none)"},
     {"scene", "jitter", T_DOUBLE, OFF(jitter), 0.0, 0, 0.2, E4(0, 0, 0, 0), "",
      "widens the grid by this fraction of a diameter and offsets each grain: another scene "
      "(other grain counts), not a realisation"},
@@ -487,6 +498,13 @@ int tb_params_validate(const tb_profile *prof, tb_err *err) {
                "grains are built for identical grains only; use a pulse or mono scene",
                tb_params_origin(prof, "grains", "polydispersity", o1, sizeof o1),
                p->polydispersity);
+  if (p->bed == TB_BED_POURED &&
+      (p->scene_kind != TB_SCENE_MIXTURE || p->start != TB_START_RANDOM || p->jitter > 0))
+    tb_err_add(err, TB_EXIT_INPUT,
+               "%s: scene.bed = poured is built for scene.kind = mixture with scene.start = "
+               "random and no scene.jitter (a poured bed of one species: "
+               "small_volume_fraction = 0 or 1)",
+               tb_params_origin(prof, "scene", "bed", o1, sizeof o1));
   if (p->d_large < p->d_small)
     tb_err_add(err, TB_EXIT_INPUT,
                "%s: grains.d_large = %g is smaller than grains.d_small = %g; allowed: d_large >= "

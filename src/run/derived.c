@@ -185,7 +185,8 @@ static void print_time_memory(const tb_params *p, double dt, size_t n, FILE *out
 typedef struct laws {
   const tb_pair_law *law[6];
   const char *name[6];
-  double dmin[6]; /* m */
+  double dmin[6];  /* m */
+  double dmean[6]; /* m, the pair's mean diameter (the overlap guard's unit; a wall: the grain's) */
   int n;
 } laws;
 
@@ -195,11 +196,11 @@ static void collect_laws(const tb_contact_model *m, laws *L) {
   for (int a = 0; a < TB_NSPECIES; a++)
     for (int b = a; b < TB_NSPECIES; b++)
       if (m->pair[a][b].present)
-        L->dmin[L->n] = 2 * m->radius[a], L->law[L->n] = &m->pair[a][b],
-        L->name[L->n++] = PAIRN[a][b];
+        L->dmin[L->n] = 2 * m->radius[a], L->dmean[L->n] = m->radius[a] + m->radius[b],
+        L->law[L->n] = &m->pair[a][b], L->name[L->n++] = PAIRN[a][b];
   for (int a = 0; a < TB_NSPECIES; a++)
     if (m->wall[a].present)
-      L->dmin[L->n] = 2 * m->radius[a], L->law[L->n] = &m->wall[a],
+      L->dmin[L->n] = L->dmean[L->n] = 2 * m->radius[a], L->law[L->n] = &m->wall[a],
       L->name[L->n++] = a ? "large-wall" : "small-wall";
 }
 
@@ -318,6 +319,62 @@ int tb_derived_print(const tb_params *p, const tb_contact_model *m, const size_t
             "law keeps it at %g\n",
             p->restitution);
   return warnings;
+}
+
+/* The start's fall: the scene's grains start above the bed they settle into (a grid looser than
+ * the packing, a poured bed), and the first impacts overlap most. The settled surface is the chord
+ * below which the grains fill the drum at scene.packing; a grain whose centre starts ztop high
+ * lands on it at v = sqrt(2 g H), H = ztop - the surface's height, and an undamped linear spring
+ * (k, m_eff) hit at v overlaps by v sqrt(m_eff / k) (a Hertz law: its peak at its impact speed
+ * scaled by v^0.8). A falling bed's grains land on each other: the peaks measured on poured
+ * mixtures ran 1.4-1.8 times that one grain's (13.6 % for 9 %, 12.4 % for 7 %, 18.1 % for 13 %,
+ * the paper's law, R = 0.05 and 0.1 m), so FALL_PILE = 1.6 times it is the expected peak. The
+ * flow's own overlaps (about 10 % in the paper's drum) are warn_law's. */
+#define FALL_PILE 1.6
+int tb_derived_warn_fall(const tb_params *p, const tb_contact_model *m,
+                         const size_t count[TB_NSPECIES], double ztop, FILE *out) {
+  if (!(ztop == ztop) || !(p->gravity > 0)) return 0; /* no scene (a bed from a file) or no g */
+  const double R = p->drum_radius, len = p->drum_length;
+  double vg = 0;
+  for (int a = 0; a < TB_NSPECIES; a++)
+    vg += (double)count[a] * TB_PI / 6 * pow(2 * m->radius[a], 3);
+  const double share = fmin(vg / (p->packing * TB_PI * R * R * len), 1.0);
+  double lo = 0, hi = 2 * R; /* the settled surface's height above the drum's bottom */
+  for (int it = 0; it < 80; it++) {
+    const double h = 0.5 * (lo + hi), c = R - h;
+    const double area = R * R * acos(c / R) - c * sqrt(fmax(2 * R * h - h * h, 0));
+    if (area < share * TB_PI * R * R)
+      lo = h;
+    else
+      hi = h;
+  }
+  const double fall = ztop - (-R + hi);
+  if (!(fall > 0)) return 0;
+  const double v = sqrt(2 * p->gravity * fall);
+  laws L;
+  collect_laws(m, &L);
+  double worst = 0;
+  const char *name = "";
+  for (int i = 0; i < L.n; i++) {
+    const tb_pair_law *l = L.law[i];
+    const double ov =
+        (l->kh > 0 ? l->peak_overlap * pow(v / l->impact_speed, 0.8) : v * sqrt(l->m_eff / l->k)) /
+        L.dmean[i];
+    if (ov > worst) worst = ov, name = L.name[i];
+  }
+  worst *= FALL_PILE;
+  if (worst < 0.75 * p->max_overlap) return 0;
+  fprintf(out,
+          "WARNING: the start falls: its highest grains are %.3g m above the surface the bed "
+          "settles to (fill %.3g of the drum at scene.packing %.3g) and land at about %.2g m/s; "
+          "the %s overlaps of such a fall reach about %.0f%% of a mean diameter (%.1f times an "
+          "undamped spring's, as measured on poured beds) against run.max_overlap = %.0f%%, "
+          "which %s. Raise run.max_overlap, pour lower (scene.pour_packing), or start from a "
+          "settled bed (run --from)\n",
+          fall, share, p->packing, v, name, 100 * worst, FALL_PILE, 100 * p->max_overlap,
+          worst > p->max_overlap ? "is likely to stop the run in its first moments"
+                                 : "it may reach");
+  return 1;
 }
 
 int tb_derived_check_dt(const tb_params *p, const tb_contact_model *m, tb_err *err) {

@@ -23,5 +23,8 @@ int tb_scene_count(const tb_params *p, size_t count[TB_NSPECIES], tb_err *err);
 /* Place the grains into g (allocated for at least the count), with radius, mass and inertia from
  * the model; ids are 0..n-1 in creation order and x0 the initial position. */
 int tb_scene_build(const tb_params *p, const tb_contact_model *m, tb_grains *g, tb_err *err);
+/* The height z of the scene's highest grain centre as built (before any jitter), NAN if the
+ * scene cannot be built: where its fall starts (tb_derived_warn_fall). */
+double tb_scene_top(const tb_params *p);
 
 #endif

@@ -137,6 +137,11 @@ long tb_sim_step(const tb_sim *s);
 double tb_sim_dt(const tb_sim *s);
 void tb_sim_copy_grains(const tb_sim *s, tb_grains *bed);
 void tb_sim_set_bed(tb_sim *s, const tb_grains *bed, long step);
+/* The bed settled with the drum and its plates at rest for `seconds` (scene.settle: a poured bed
+ * so settled is a packed random one), then the clock set back to step 0 and every grain's
+ * reference position (x0: the MSD's, the tracked set's) to where it came to rest. The contacts'
+ * history and the velocities are kept. 0, or -1 with err set (the overlap guard, a bad grain). */
+int tb_sim_settle(tb_sim *s, double seconds, tb_err *err);
 
 /* Thread t of nt owns the contiguous x-blocks [*b0, *b1), cut so that each thread needs about the
  * same time: the work of a block (listed pairs + the grains it integrates, weighted by their

@@ -17,6 +17,9 @@
 /* where a mixture's small grains start: mixed at random, at the end x = -L/2 (an axially
  * segregated bed), or in the core of each cross-section (a radially segregated one) */
 typedef enum { TB_START_RANDOM = 0, TB_START_END = 1, TB_START_CORE = 2 } tb_mixture_start;
+/* how a mixture's grains start: on the large grains' grid, or poured (random places without
+ * overlap in the drum's lower part, falling from rest) */
+typedef enum { TB_BED_GRID = 0, TB_BED_POURED = 1 } tb_bed_kind;
 typedef enum {
   TB_SCENE_PULSE = 0,
   TB_SCENE_MONO = 1,
@@ -68,6 +71,9 @@ typedef struct tb_params {
                                  * volume */
   double packing;        /* mixture with fill_fraction: the packing the bed is assumed to settle to */
   int start;             /* tb_mixture_start: where a mixture's small grains start */
+  int bed;               /* tb_bed_kind: a mixture on the grid or poured */
+  double pour_packing;   /* poured bed: grain volume / volume of the region it is placed in */
+  double settle;         /* s the bed settles with the drum at rest before t = 0 (0: none) */
   double jitter;         /* fraction of a diameter, random offset of the initial grid */
   double track_halfwidth; /* m, tracked set of a mono/mixed scene: |x0| < this */
   int64_t seed;           /* realisation (0: the grid at rest), jitter and mixing */

@@ -8,6 +8,9 @@
  *     segregated core): segregation = the small grains' mean depth over all grains', computed here
  *     from the sites against the surface z = 0, and > 1; the opposite bed gives < 1 (one mass
  *     per site: the surface from the centre of mass assumes a uniform bulk density, see build);
+ *     2b. the small grains on the sites nearer the bed's centre than the median (a core with large
+ *     grains at the surface and the wall): the core index (small / large mean distance from the
+ *     centre of mass) from the sites and below 0.6, where the depth index stays near 1;
  *  3. the bed tilted by 30 degrees about the axis: the dynamic angle reads 30;
  *  4. tracked grains (a pulse scene's small grains) moved by known amounts: <x - x0> and
  *     <(x - x0)^2> exactly; known velocities: the kinetic energy exactly; one grain put outside
@@ -31,7 +34,7 @@ typedef struct bed {
 
 /* sites: the lower half of the cross-section on a square lattice of spacing h, at each slice's
  * centre along x; two grains per site (small then large) when both, else one by the rule */
-enum { BOTH, SMALL_DEEP, SMALL_HIGH };
+enum { BOTH, SMALL_DEEP, SMALL_HIGH, SMALL_CORE };
 
 static size_t sites(const tb_params *p, double h, double *yz) {
   const double R = p->drum_radius - 1e-9;
@@ -45,12 +48,28 @@ static size_t sites(const tb_params *p, double h, double *yz) {
   return m;
 }
 
+static int cmp_double(const void *a, const void *b) {
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
 static int build(bed *B, const tb_params *p, int rule, double tilt_deg) {
   memset(B, 0, sizeof *B);
   const double h = p->drum_radius / 30;
   const size_t m = sites(p, h, NULL);
   double *yz = malloc(2 * m * sizeof *yz);
   sites(p, h, yz);
+  /* the sites' centre (y, z) and their median distance from it: SMALL_CORE's split */
+  double cy = 0, cz = 0, rmed = 0;
+  for (size_t k = 0; k < m; k++) cy += yz[2 * k], cz += yz[2 * k + 1];
+  cy /= (double)m, cz /= (double)m;
+  {
+    double *rr = malloc(m * sizeof *rr);
+    for (size_t k = 0; k < m; k++) rr[k] = hypot(yz[2 * k] - cy, yz[2 * k + 1] - cz);
+    qsort(rr, m, sizeof *rr, cmp_double);
+    rmed = rr[m / 2];
+    free(rr);
+  }
   /* the median depth (-z) splits the sites in two for the segregated beds */
   double zmed = 0;
   {
@@ -80,6 +99,9 @@ static int build(bed *B, const tb_params *p, int rule, double tilt_deg) {
       if (rule == BOTH) {
         tb_sim_set_grain(&B->s, i++, TB_SMALL, x, y, z, 0, 0, 0);
         tb_sim_set_grain(&B->s, i++, TB_LARGE, x, y, z, 0, 0, 0);
+      } else if (rule == SMALL_CORE) {
+        const int in = hypot(y0 - cy, z0 - cz) < rmed;
+        tb_sim_set_grain(&B->s, i++, in ? TB_SMALL : TB_LARGE, x, y, z, 0, 0, 0);
       } else {
         const int deep = z0 < zmed;
         const int sp = (rule == SMALL_DEEP) == deep ? TB_SMALL : TB_LARGE;
@@ -133,6 +155,8 @@ int main(void) {
   CHECK_REL(B.q.volume_fraction, vol / (TB_PI * R * R * L), 1e-12, "volume fraction");
   CHECK(fabs(B.q.segregation - 1) < 1e-12, "both species at the same sites: segregation %.15g",
         B.q.segregation);
+  CHECK(fabs(B.q.segregation_core - 1) < 1e-12, "both species at the same sites: the core index "
+        "%.15g", B.q.segregation_core);
   CHECK(fabs(B.q.depth[TB_SMALL] - B.q.depth[TB_LARGE]) < 1e-15,
         "equal depths: %.17g and %.17g", B.q.depth[TB_SMALL], B.q.depth[TB_LARGE]);
   CHECK(fabs(B.q.angle_deg) < 1e-3, "a level bed's angle %.3g degrees", B.q.angle_deg);
@@ -190,6 +214,28 @@ int main(void) {
   }
   CHECK(seg[0] > 1.2 && seg[1] < 0.8, "a core of small grains reads > 1 (%.3f), the opposite < 1 "
         "(%.3f)", seg[0], seg[1]);
+  /* 2b. a core: the small grains on the sites nearer the bed's centre than the median, the large
+   * ones outside (at the surface and at the wall alike): the core index from the sites, < 1,
+   * where the depth index stays near 1 */
+  if (build(&B, p, SMALL_CORE, 0)) return 1;
+  measure(&B);
+  {
+    double rs = 0, rl = 0;
+    long ns = 0, nl = 0;
+    const double cy = B.q.com[1], cz = B.q.com[2];
+    for (size_t i = 0; i < B.n; i++) {
+      const double r = hypot(B.s.g.y[i] - cy, B.s.g.z[i] - cz);
+      if (B.s.g.species[i] == TB_SMALL) rs += r, ns++; else rl += r, nl++;
+    }
+    const double want = (rs / (double)ns) / (rl / (double)nl);
+    printf("a core of small grains: core index %.4f (from the sites: %.4f), depth index %.4f\n",
+           B.q.segregation_core, want, B.q.segregation);
+    CHECK_REL(B.q.segregation_core, want, 1e-12, "core index");
+    CHECK(B.q.segregation_core < 0.6 && fabs(B.q.segregation - 1) < 0.15,
+          "a core: core index %.3f (want < 0.6), depth index %.3f (want near 1)",
+          B.q.segregation_core, B.q.segregation);
+  }
+  drop(&B);
   /* 3. tilted by 30 degrees */
   if (build(&B, p, BOTH, 30)) return 1;
   measure(&B);

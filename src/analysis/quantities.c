@@ -86,6 +86,9 @@ const tb_quantity tb_quantities[] = {
     {"plate_ratio_end", RES(plate_ratio_end), -1, "",
      "c near the plates / c in the middle half over the run's last 10 %, whatever its state"},
     {"segregation_rotations", RES(seg_rot), -1, "rotations", "radial segregation (90 %)"},
+    {"segregation_core_end", RES(core_end), -1, "",
+     "small / large grains' mean distance from the bed's centre over the run's last 10 % (1 "
+     "mixed, < 1 a core of small grains)"},
     {"mixing_start", RES(mix_start), -1, "",
      "Lacey's axial mixing index at the first sample (0 segregated, about 1 random)"},
     {"mixing_end", RES(mix_end), -1, "", "Lacey's axial mixing index over the run's last 10 %"},
@@ -220,6 +223,13 @@ const char *tb_quantity_not_measurable(const tb_record *r, const tb_record_resul
              : strncmp(name, "band_", 5) == 0 && isfinite(o->bands_end)
                  ? "no band in some sample of the run's last 10 %: no wavelength"
                  : "a sample holds one species only: neither mixing nor bands are defined");
+    return buf;
+  }
+  if (strcmp(name, "segregation_core_end") == 0 && !isfinite(v)) {
+    snprintf(buf, len, "%s",
+             !r->core ? "the file holds no series/segregation_core (written before tumble "
+                        "measured it)"
+                      : "a sample holds one species only: no core is defined");
     return buf;
   }
   if ((strcmp(name, "flow_thickness_end") == 0 || strcmp(name, "surface_velocity_end") == 0) &&

@@ -157,9 +157,9 @@ int tb_record_read(tb_record *r, const char *path, tb_err *err) {
   int nmdx = 0;
   double *mdx2 = read_field(f, "mean_dx", ns, &nmdx); /* optional: older files lack it */
   /* optional series, as mean_dx: files written before tumble measured them lack them */
-  double **const opt_to[] = {&r->mix, &r->bands, &r->wavelength, &r->flow, &r->vsurf};
-  static const char *const opt_name[] = {"mixing_axial", "bands", "band_wavelength",
-                                         "flow_thickness", "surface_velocity"};
+  double **const opt_to[] = {&r->mix, &r->bands, &r->wavelength, &r->flow, &r->vsurf, &r->core};
+  static const char *const opt_name[] = {"mixing_axial",   "bands",           "band_wavelength",
+                                         "flow_thickness", "surface_velocity", "segregation_core"};
   enum { NOPT = sizeof opt_name / sizeof opt_name[0] };
   double *opt[NOPT];
   int nopt[NOPT];
@@ -205,7 +205,7 @@ int tb_record_read(tb_record *r, const char *path, tb_err *err) {
 void tb_record_free(tb_record *r) {
   double **f[] = {&r->t,  &r->rot,   &r->msd,   &r->seg,       &r->fill,    &r->packing, &r->angle,
                   &r->xc, &r->small, &r->large, &r->cam_small, &r->cam_all, &r->shadow,  &r->mdx,
-                  &r->mix, &r->bands, &r->wavelength, &r->flow, &r->vsurf};
+                  &r->mix, &r->bands, &r->wavelength, &r->flow, &r->vsurf, &r->core};
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
     free(*f[k]), *f[k] = NULL;
 }
@@ -783,6 +783,7 @@ static void end_state(const tb_record *r, const double *c, tb_record_result *o) 
   o->mix_end = tail_mean(r->mix, k_end, nt), o->bands_end = tail_mean(r->bands, k_end, nt);
   o->wavelength_end = tail_mean(r->wavelength, k_end, nt);
   o->flow_end = tail_mean(r->flow, k_end, nt), o->vsurf_end = tail_mean(r->vsurf, k_end, nt);
+  o->core_end = tail_mean(r->core, k_end, nt);
   double mid = 0, end = 0;
   int nm = 0, ne = 0;
   for (int j = 0; j < ns; j++) {

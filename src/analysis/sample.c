@@ -53,6 +53,9 @@ static const tb_field FIELDS[] = {
         "mean over grains of (y v_z - z v_y) / (y^2 + z^2), about the axis"),
     SER("segregation_mixed", segregation_mixed, 1, "1",
         "segregation over the slices holding both species (each >= 10 % of the slice's grains)"),
+    SER("segregation_core", segregation_core, 1, "1",
+        "mean distance of small grains from the bed's centre of mass in (y, z) / that of large "
+        "grains: 1 mixed, below 1 a core of small grains"),
     SER("mixing_axial", mixing_axial, 1, "1",
         "Lacey's mixing index of the species along the axis over bins of output.band_bin d_S: "
         "0 segregated, about 1 a random mixture"),
@@ -262,6 +265,7 @@ void tb_sampler_measure(const tb_sampler *a, const tb_snapshot *q, tb_sample *ou
   out->packing_fraction = seg_area > 0 ? a->grain_volume / (seg_area * L) : NAN;
   const double ny = dc > 0 ? bed.com[1] / dc : 0, nz = dc > 0 ? bed.com[2] / dc : -1;
   double depth[TB_NSPECIES] = {0, 0}, sdx[TB_NSPECIES] = {0, 0}, sdx2[TB_NSPECIES] = {0, 0};
+  double rcore[TB_NSPECIES] = {0, 0}; /* distances from the bed's centre of mass in (y, z) */
   size_t cnt[TB_NSPECIES] = {0, 0};
   const size_t ns = (size_t)a->nslices;
   for (int sp = 0; sp < TB_NSPECIES; sp++) {
@@ -279,6 +283,7 @@ void tb_sampler_measure(const tb_sampler *a, const tb_snapshot *q, tb_sample *ou
     const double dep = a->y[id] * ny + a->z[id] * nz - out->surface_dist;
     out->fdep[id] = dep, out->fvt[id] = turn * (-a->vy[id] * nz + a->vz[id] * ny);
     depth[sp] += dep;
+    rcore[sp] += hypot(a->y[id] - bed.com[1], a->z[id] - bed.com[2]);
     cnt[sp]++;
     long k = (long)floor((a->x[id] + a->drum.hl) / w);
     if (k < 0) k = 0;
@@ -326,6 +331,10 @@ void tb_sampler_measure(const tb_sampler *a, const tb_snapshot *q, tb_sample *ou
   }
   out->segregation =
       cnt[TB_SMALL] && nall && all != 0 ? out->depth[TB_SMALL] / (all / (double)nall) : NAN;
+  out->segregation_core = cnt[TB_SMALL] && cnt[TB_LARGE] && rcore[TB_LARGE] > 0
+                              ? (rcore[TB_SMALL] / (double)cnt[TB_SMALL]) /
+                                    (rcore[TB_LARGE] / (double)cnt[TB_LARGE])
+                              : NAN;
   tb_axial_mix mix;
   tb_axial_mix_measure(out->count[TB_SMALL], out->count[TB_LARGE], a->nslices, a->band_bin, L,
                        &mix);

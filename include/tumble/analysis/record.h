@@ -35,6 +35,7 @@ typedef struct tb_record {
   double *mix, *bands, *wavelength; /* nt: series/mixing_axial, bands, band_wavelength (NULL if
                                      * the file lacks them: written before they existed) */
   double *flow, *vsurf;             /* nt: series/flow_thickness, surface_velocity (or NULL) */
+  double *core;                     /* nt: series/segregation_core (or NULL) */
   double *xc;                                            /* ns slice centres (m) */
   double *small, *large;                                 /* nt * ns grains per slice */
   double *cam_small, *cam_all, *shadow; /* nt * ns: camera layers (surface + wall), NULL if absent */
@@ -90,6 +91,7 @@ typedef struct tb_record_result {
   double mix_start, mix_end;        /* Lacey's axial index: the first sample, the last 10 % */
   double bands_end, wavelength_end; /* the axial bands (mean count), their wavelength (m) */
   double flow_end, vsurf_end;       /* the flowing layer (m), its surface velocity (m/s), last 10 % */
+  double core_end;                  /* the radial core index over the last 10 % */
   /* the pulse's drift and its spreading about its own mean (issue 17) */
   double drift_b, drift_end;        /* m: <x - x0> at t_b and at the run's end */
   double drift_max;                 /* m: the largest |<x - x0>| over the run */

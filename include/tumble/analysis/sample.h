@@ -50,6 +50,10 @@ typedef struct tb_sample {
   double packing_fraction;     /* grain volume / bed segment volume */
   double depth[TB_NSPECIES];   /* m, mean depth below the free surface per species */
   double segregation;          /* depth of small grains / depth of all grains (1 = mixed) */
+  double segregation_core;     /* mean distance of small grains from the bed's centre of mass in
+                                * (y, z) / that of large grains: 1 mixed, below 1 a core of small
+                                * grains (which the depth index misses when large grains lie both
+                                * on the surface and at the wall) */
   double segregation_mixed;    /* the same over the slices that hold both species (each at least
                                 * 10 % of the slice's grains): the radial segregation where small
                                 * and large grains meet, not diluted by a pure slab */

@@ -101,6 +101,9 @@ def main():
     P = {i: profiles(r) for i, r in enumerate(runs)}
     pulse_figures(first, P[ipulse] if ipulse is not None else None, save)
     mean_figures(runs, groups, P, J, save)
+    for r in runs:
+        if r["kind"] in ("mixture", "mixed"):
+            mixture_figures(r, save, len(runs) > 1)
     for p in written:
         print(f"figure: {p}")
 
@@ -200,6 +203,117 @@ def pulse_figures(first, prof, save):
         ax.set_title(f"small grains projected perpendicular to the free surface, "
                      f"{ts / per:.3g} rotations", fontsize=9)
         save(fig, "core.png")
+
+
+def band_bin(f):
+    """output.band_bin (d_S) from the file's resolved profile, 4 if it does not say."""
+    text = f.attrs.get("profile", "")
+    text = text.decode() if isinstance(text, bytes) else str(text)
+    section = ""
+    for line in text.splitlines():
+        line = line.split(";")[0].strip()
+        if line.startswith("["):
+            section = line.strip("[]")
+        elif section == "output" and line.startswith("band_bin") and "=" in line:
+            return max(1, int(round(float(line.split("=")[1]))))
+    return 4
+
+
+def mixture_figures(run, save, several):
+    """A mixture's segregation: the small grains' share of the grain volume along the axis against
+    time (an image, bins of output.band_bin d_S), and the radial core index, Lacey's axial index
+    and the band count against rotations; a cross-section of the last snapshot, species apart."""
+    stem = os.path.splitext(os.path.basename(run["path"]))[0] + "-" if several else ""
+    with open_h5(run["path"]) as f:
+        S = f["series"]
+        n = len(S["rotations"])
+        rot = S["rotations"][:n]
+        ns, nl = f["profiles/small"][:n].astype(float), f["profiles/large"][:n].astype(float)
+        d = f["species/diameter"][()] if "species" in f else np.array([run["_ds"], 2 * run["_ds"]])
+        vs, vl = (d[0] / d[0]) ** 3, (d[-1] / d[0]) ** 3
+        m = band_bin(f)
+        get = lambda k: S[k][:n] if k in S else None
+        core, lacey, bands = get("segregation_core"), get("mixing_axial"), get("bands")
+        com, sdist = S["com"][:n], S["surface_dist"][:n]
+        x_edges = f["profiles/edges"][()]
+        snap = None
+        if "snapshots/position" in f and f["snapshots/position"].shape[0] > 0:
+            snap = (f["snapshots/position"][-1], f["snapshots/species"][()],
+                    f["snapshots/radius"][()], float(f["snapshots/time"][-1]))
+        R = float(f["drum"].attrs["radius"])
+    ds = run["_ds"]
+    nb = ns.shape[1] // m
+    bs = ns[:, : nb * m].reshape(n, nb, m).sum(axis=2) * vs
+    bl = nl[:, : nb * m].reshape(n, nb, m).sum(axis=2) * vl
+    share = np.where(bs + bl > 0, bs / np.maximum(bs + bl, 1e-300), np.nan)
+    mean = (ns.sum() * vs) / max(ns.sum() * vs + nl.sum() * vl, 1e-300)
+    xe = x_edges[: nb * m + 1 : m] / ds
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    re = np.concatenate([[rot[0]], 0.5 * (rot[1:] + rot[:-1]), [rot[-1]]])
+    span = max(np.nanmax(np.abs(share - mean)), 1e-3)
+    im = ax.pcolormesh(xe, re, share, cmap="RdBu_r", vmin=mean - span, vmax=mean + span,
+                       shading="flat", rasterized=True)
+    fig.colorbar(im, ax=ax, label=f"small grains' share of the grain volume (bed: {mean:.2f})")
+    ax.set_xlabel(f"x (d_S), bins of {m} d_S")
+    ax.set_ylabel("rotations")
+    ax.set_title(f"{label(run)}: the axial profile against time (red: small-rich)", fontsize=9)
+    save(fig, f"{stem}axial_image.png")
+    rows = [(core, "radial core index\n(small / large distance\nfrom the bed's centre)", 1.0),
+            (lacey, "Lacey's axial index\n(1 random, 0 segregated)", 1.0),
+            (bands, "small-rich bands\n(3-sigma rule)", None)]
+    rows = [r for r in rows if r[0] is not None]
+    if rows:
+        fig, axs = plt.subplots(len(rows), 1, figsize=(6.5, 1.9 * len(rows) + 0.6), sharex=True,
+                                squeeze=False)
+        for axx, (y, name, ref) in zip(axs[:, 0], rows):
+            axx.plot(rot, y, "-", lw=0.8)
+            if ref is not None:
+                axx.axhline(ref, color="gray", lw=0.6, ls=":")
+            axx.set_ylabel(name, fontsize=8)
+        axs[-1, 0].set_xlabel("rotations")
+        axs[0, 0].set_title(f"{label(run)}: radial and axial segregation", fontsize=9)
+        save(fig, f"{stem}segregation.png")
+    if snap is not None:
+        pos, sp, rad, ts = snap
+        from matplotlib.collections import PatchCollection
+        from matplotlib.patches import Circle
+        fig, axs = plt.subplots(1, 2, figsize=(11, 4.4), gridspec_kw={"width_ratios": [1, 2.2]})
+        # an end view of a slab (|x| < 1.5 d_L), far to near, and the surface from above:
+        # neither species hides the other
+        cut = np.abs(pos[:, 0]) < 1.5 * d[-1]
+        order = [j for j in np.argsort(pos[:, 0]) if cut[j]]
+        cols = np.where(sp == 0, "#d62728", "#f2c12e")
+        axs[0].add_collection(PatchCollection([Circle((pos[j, 1] / ds, pos[j, 2] / ds), rad[j] / ds)
+                                               for j in order], facecolors=cols[order],
+                                              edgecolors="k", linewidths=0.2))
+        axs[0].add_patch(Circle((0, 0), R / ds, fill=False, lw=1.2))
+        axs[0].set_xlim(-1.05 * R / ds, 1.05 * R / ds)
+        axs[0].set_ylim(-1.05 * R / ds, 1.05 * R / ds)
+        axs[0].set_aspect("equal")
+        axs[0].set_xlabel("y (d_S)")
+        axs[0].set_ylabel("z (d_S)")
+        axs[0].set_title(f"|x| < {1.5 * d[-1] / ds:.3g} d_S at {ts / run['period']:.3g} rotations "
+                         "(red small, yellow large)", fontsize=8)
+        # the free surface seen from above (what a camera over the drum photographs): the grains
+        # whose top lies within d_S of the chord at the snapshot's sample, along x and across
+        i = int(np.argmin(np.abs(rot * run["period"] - ts)))
+        c = com[i, 1:] / max(np.linalg.norm(com[i, 1:]), 1e-300)
+        dep = pos[:, 1] * c[0] + pos[:, 2] * c[1] - sdist[i]
+        across = -pos[:, 1] * c[1] + pos[:, 2] * c[0]
+        top = dep - rad < ds
+        k = np.flatnonzero(top)[np.argsort(-dep[top])]  # deepest first: the top layer drawn last
+        axs[1].add_collection(PatchCollection([Circle((pos[j, 0] / ds, across[j] / ds), rad[j] / ds)
+                                               for j in k], facecolors=cols[k], edgecolors="k",
+                                              linewidths=0.15))
+        hl = float(np.abs(pos[:, 0]).max() + rad.max()) / ds
+        half = float(np.abs(across[top]).max() + rad.max()) / ds if top.any() else R / ds
+        axs[1].set_xlim(-hl, hl)
+        axs[1].set_ylim(-half, half)
+        axs[1].set_aspect("equal")
+        axs[1].set_xlabel("x (d_S)")
+        axs[1].set_ylabel("across the surface (d_S)")
+        axs[1].set_title("the free surface from above (grains within d_S of it)", fontsize=8)
+        save(fig, f"{stem}mixture_view.png")
 
 
 def mean_figures(runs, groups, P, J, save):

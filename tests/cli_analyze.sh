@@ -57,6 +57,19 @@ fi
 "$T" analyze "$D/one.h5" > "$D/one.txt" 2>&1 || fail "a one-rotation run: $(tail -2 "$D/one.txt")"
 grep -q "^  D  " "$D/one.txt" && grep -q "kurtosis_a             not measurable yet: the window is" "$D/one.txt" ||
   fail "a one-rotation run's analysis: $(head -12 "$D/one.txt")"
+# a mixture (the demo's grains mixed, one rotation): its segregation and banding numbers, and with
+# --plots the axial image, the segregation series and the species' views
+"$T" run "$P" --set scene.kind=mixture --rotations 1 -o "$D/mix.h5" --threads 1 >/dev/null 2>&1 || fail "mixture run"
+"$T" analyze "$D/mix.h5" > "$D/mix.txt" 2>&1 || fail "a mixture's analysis: $(tail -2 "$D/mix.txt")"
+for q in segregation_core_end mixing_end bands_end; do
+  grep -Eq "^  $q +[0-9.e+-]+" "$D/mix.txt" || fail "a mixture's $q: $(grep "$q" "$D/mix.txt")"
+done
+if /usr/bin/python3 -c 'import matplotlib, h5py' 2>/dev/null; then
+  "$T" analyze "$D/mix.h5" --plots "$D/mfig" > "$D/mp.log" || fail "mixture plots: $(tail -3 "$D/mp.log")"
+  for f in axial_image segregation mixture_view; do
+    [ -s "$D/mfig/$f.png" ] || fail "a mixture's $f.png missing: $(cat "$D/mp.log")"
+  done
+fi
 # a live file: analyse while the run writes it
 "$T" run "$P" --rotations 40 -o "$D/live.h5" --threads 1 --set output.snapshot_interval=0 >/dev/null 2>&1 &
 pid=$!

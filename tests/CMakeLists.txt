@@ -88,7 +88,7 @@ set_tests_properties(test_schedule PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;GOM
 add_test(NAME docs_figures COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/docs_figures.py)
 set_tests_properties(docs_figures PROPERTIES SKIP_RETURN_CODE 77)
 # A mixture set by its fill and volume fractions: the counts, and the fill after a rotation.
-add_test(NAME cli_fill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_fill.sh $<TARGET_FILE:tumble>)
+add_test(NAME cli_fill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_fill.sh $<TARGET_FILE:tumble> ${CMAKE_SOURCE_DIR})
 # The rolling part against LAMMPS's rolling sds on one grain (skipped where lmp is not installed).
 add_test(NAME lammps_rolling COMMAND ${CMAKE_SOURCE_DIR}/bench/lammps_rolling.sh $<TARGET_FILE:tumble>)
 set_tests_properties(lammps_rolling PROPERTIES SKIP_RETURN_CODE 77)

@@ -6,9 +6,12 @@
 # and sheared) the bed's segment fills fill_fraction of the drum within 1 %, with scene.packing
 # the value a first run's series/packing_fraction gave (0.58 for this 2:1 mixture; the default
 # 0.6 fills 3 % more).
-# usage: cli_fill.sh TUMBLE
+# The shipped banding example (profiles/banding-L120.ini) by the same rule: its counts those its
+# fill and shares ask, its small grains' volume share within 1 % of 0.5.
+# usage: cli_fill.sh TUMBLE [SOURCE_DIR]
 set -u
 T=$1
+SRC=${2:-$(dirname "$0")/..}
 PY=/usr/bin/python3
 D=$(mktemp -d)
 trap 'rm -rf "$D"' EXIT
@@ -83,4 +86,19 @@ grep -q "start falls.*likely to stop the run" "$D/c10.txt" || fail "check does n
 rc=$?
 [ $rc -eq 3 ] && grep -q "above run.max_overlap = 10.0%" "$D/stop.log" || fail "the warned pour did not stop (exit $rc): $(tail -2 "$D/stop.log")"
 echo "cli_fill: check warns of the fall under a 10 % guard and the run stops (exit 3); not under 20 %"
+"$T" check "$SRC/profiles/banding-L120.ini" > "$D/band.txt" 2>&1 || fail "check banding-L120: $(tail -2 "$D/band.txt")"
+$PY - "$D/band.txt" <<'PYEOF' || fail "banding-L120's counts"
+import math, re, sys
+t = open(sys.argv[1]).read()
+m = re.search(r"grains: +(\d+) in all: (\d+) small .*?, (\d+) large", t)
+ns, nl = int(m.group(2)), int(m.group(3))
+R, L, fill, pack = 0.05, 0.6, 0.35, 0.58
+vs, vl = math.pi / 6 * 0.005 ** 3, math.pi / 6 * 0.01 ** 3
+vg = fill * pack * math.pi * R * R * L
+want = (round(0.5 * vg / vs), round(0.5 * vg / vl))
+share = ns * vs / (ns * vs + nl * vl)
+print(f"banding-L120: {ns} small, {nl} large (asked {want}); small volume share {share:.4f}")
+assert (ns, nl) == want, f"counts {(ns, nl)}, want {want}"
+assert abs(share / 0.5 - 1) < 0.01, share
+PYEOF
 echo "cli_fill: counts, volume shares and the settled fill as asked (grid and poured)"

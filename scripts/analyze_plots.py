@@ -238,8 +238,11 @@ def mixture_figures(run, save, several):
         x_edges = f["profiles/edges"][()]
         snap = None
         if "snapshots/position" in f and f["snapshots/position"].shape[0] > 0:
-            snap = (f["snapshots/position"][-1], f["snapshots/species"][()],
-                    f["snapshots/radius"][()], float(f["snapshots/time"][-1]))
+            sp_ = f["snapshots/species"][()]
+            rad_ = (f["snapshots/radius"][()] if "snapshots/radius" in f  # older records: none
+                    else 0.5 * np.asarray(d)[np.minimum(sp_, len(d) - 1)])
+            snap = (f["snapshots/position"][-1].astype(float), sp_, rad_,
+                    float(f["snapshots/time"][-1]))
         R = float(f["drum"].attrs["radius"])
     ds = run["_ds"]
     nb = ns.shape[1] // m

@@ -43,9 +43,11 @@ def main():
             g = d.create_group("snapshots")
             g.attrs["units"] = "see each dataset"
             g.attrs["description"] = ("the last snapshot's positions only (float32), the initial "
-                                      "positions and the species, for Fig. 9 and the drift")
+                                      "positions, the species and radii, for Fig. 9, the drift and "
+                                      "the views")
             g.attrs["note"] = "the last snapshot's positions only (float32), for Fig. 9"
             kept = (("species", s["snapshots/species"][()]),
+                    ("radius", s["snapshots/radius"][()].astype("f4")),
                     ("position", s["snapshots/position"][-1:].astype("f4")),
                     ("time", s["snapshots/time"][-1:]),
                     ("initial_position", s["snapshots/initial_position"][()].astype("f4")))
@@ -55,6 +57,8 @@ def main():
                     ds.attrs[k] = v
                 if name == "position":
                     ds.attrs["description"] = "grain positions of the last snapshot only (float32)"
+                elif name == "radius":
+                    ds.attrs["description"] = "each grain's radius (float32)"
                 elif name == "initial_position":
                     ds.attrs["description"] = "each grain's position at the run's start (float32)"
         d.attrs["record_of"] = a.src

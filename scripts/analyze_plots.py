@@ -104,6 +104,7 @@ def main():
     for r in runs:
         if r["kind"] in ("mixture", "mixed"):
             mixture_figures(r, save, len(runs) > 1)
+        flow_figure(r, save, len(runs) > 1)
     for p in written:
         print(f"figure: {p}")
 
@@ -217,6 +218,48 @@ def band_bin(f):
         elif section == "output" and line.startswith("band_bin") and "=" in line:
             return max(1, int(round(float(line.split("=")[1]))))
     return 4
+
+
+def flow_figure(run, save, several):
+    """The velocity profile across the free surface (series/flow_profile: the mean streamwise
+    velocity in depth bins of d_S/2), averaged over the run's last half, in units of the wall's
+    speed omega R against the depth in d_S, with the flowing layer's thickness (series
+    flow_thickness, the same samples' mean) marked."""
+    with open_h5(run["path"]) as f:
+        S = f["series"]
+        if "flow_profile" not in S:
+            return
+        n = len(S["rotations"])
+        rot = S["rotations"][:n]
+        prof = S["flow_profile"][:n]
+        thick = S["flow_thickness"][:n]
+        om, R = float(f["drum"].attrs["omega"]), float(f["drum"].attrs["radius"])
+    ds = run["_ds"]
+    late = rot >= 0.5 * rot[-1] if rot[-1] >= 1.5 else rot >= 0
+    if late.sum() < 1 or not (om > 0):
+        return
+    with np.errstate(all="ignore"):
+        v = np.nanmean(prof[late], axis=0) / (om * R)
+        sd = np.nanstd(prof[late], axis=0) / (om * R)
+    depth = (np.arange(prof.shape[1]) + 0.5) * 0.5  # bin centres, d_S
+    ok = np.isfinite(v)
+    if not ok.any():
+        return
+    stem = os.path.splitext(os.path.basename(run["path"]))[0] + "-" if several else ""
+    fig, ax = plt.subplots(figsize=(5, 4.2))
+    ax.errorbar(v[ok], depth[ok], xerr=sd[ok], fmt="o-", ms=3, lw=1, capsize=2,
+                label="mean over the samples (bars: their SD)")
+    ax.axvline(0, color="gray", lw=0.6)
+    h = float(np.nanmean(thick[late])) / ds
+    if math.isfinite(h):
+        ax.axhline(h, color="C3", ls="--", lw=1, label=f"flowing layer {h:.2f} d_S")
+    ax.invert_yaxis()
+    ax.set_xlabel("streamwise velocity / omega R (< 0: down-slope)")
+    ax.set_ylabel("depth below the free surface (d_S)")
+    ax.set_title(f"{label(run)}: the velocity profile across the surface, rotations "
+                 f"{rot[late][0]:.3g}-{rot[-1]:.3g}", fontsize=8)
+    ax.legend(fontsize=7)
+    save(fig, f"{stem}flow_profile.png")
 
 
 def mixture_figures(run, save, several):

@@ -66,7 +66,7 @@ for q in segregation_core_end mixing_end bands_end; do
 done
 if /usr/bin/python3 -c 'import matplotlib, h5py' 2>/dev/null; then
   "$T" analyze "$D/mix.h5" --plots "$D/mfig" > "$D/mp.log" || fail "mixture plots: $(tail -3 "$D/mp.log")"
-  for f in axial_image segregation mixture_view; do
+  for f in axial_image segregation mixture_view flow_profile; do
     [ -s "$D/mfig/$f.png" ] || fail "a mixture's $f.png missing: $(cat "$D/mp.log")"
   done
 fi

@@ -3,6 +3,7 @@
  *     depth: the thickness is delta0 exactly (the bins' means lie on the line), the surface
  *     velocity the top bin's mean of the line;
  *  2. solid-body rotation (v_t > 0 everywhere): thickness 0, surface velocity > 0;
+ *     its velocity profile: the line at each bin's centre, NaN below the deepest grain;
  *  3. a bed flowing everywhere (v_t < 0): NaN; grains above the chord are not counted;
  *  4. in the sampler: a hand-built half-filled drum (surface through the axis, n = (0, -1))
  *     whose grains move with v_t(depth) of case 1 along t = (-n_z, n_y) = (1, 0), i.e. v_y: its
@@ -71,6 +72,18 @@ static void sampler_bed(double u0, double delta0) {
         q.flow_thickness);
   CHECK(cnt > 0 && fabs(q.surface_velocity - sv / cnt) < 1e-12, "sampler: surface velocity %.9f",
         q.surface_velocity);
+  /* the profile: its first bin with grains is the surface velocity, and it rises with depth
+   * (the lattice of 4 mm leaves some bins of 2.5 mm empty: NaN) */
+  int first = -1, rising = 1, filled = 0;
+  double last = -INFINITY;
+  for (int k = 0; k < TB_FLOW_PROFILE_BINS; k++) {
+    if (isnan(q.flow_profile[k])) continue;
+    if (first < 0) first = k;
+    rising &= q.flow_profile[k] > last, last = q.flow_profile[k], filled++;
+  }
+  CHECK(first >= 0 && q.flow_profile[first] == q.surface_velocity && rising && filled > 10,
+        "sampler: the profile (first bin %d of %d filled, rising %d) against the surface %g",
+        first, filled, rising, q.surface_velocity);
   tb_sample_free(&q);
   tb_sampler_free(&a);
   tb_sim_free(&s);
@@ -92,6 +105,16 @@ int main(void) {
          f.thickness, delta0, f.surface_velocity, top / nt);
   CHECK(fabs(f.thickness - delta0) < 1e-12, "shear: thickness %.12f", f.thickness);
   CHECK(fabs(f.surface_velocity - top / nt) < 1e-12, "shear: surface velocity");
+  /* 1b: the velocity profile: each bin's mean of the line, i.e. the line at the bin's centre
+   * (the depths spread evenly), bins 0 .. 19 holding grains (depths to 0.05 m), 20 .. 23 empty */
+  int prof_ok = 1;
+  for (int k = 0; k < TB_FLOW_PROFILE_BINS; k++) {
+    const double want = k < 20 ? -u0 + u0 / delta0 * (k + 0.5) * bin : NAN;
+    prof_ok &= k < 20 ? fabs(f.profile[k] - want) < 1e-12 : isnan(f.profile[k]);
+  }
+  printf("linear shear: profile %.6f %.6f ... %.6f m/s (the line at bins 0, 1, 19), bins 20-23 %g\n",
+         f.profile[0], f.profile[1], f.profile[19], f.profile[20]);
+  CHECK(prof_ok, "shear: the velocity profile is not the line at the bins' centres");
   /* 2 */
   for (int i = 0; i < N; i++)
     vt[i] = 3.14 * (0.05 + dep[i]);

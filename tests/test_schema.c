@@ -50,11 +50,11 @@ static void measure_spin(const tb_sampler *a, spin_sample *q) {
 static int check_table(void) {
   char why[200] = "";
   CHECK(tb_schema_check(&tb_sample_schema, why, sizeof why) == 0, "shipped schema: %s", why);
-  CHECK(tb_sample_schema.n == 36, "%d fields, 29 series and 7 profiles expected",
+  CHECK(tb_sample_schema.n == 37, "%d fields, 30 series and 7 profiles expected",
         tb_sample_schema.n);
   const tb_field bad[][2] = {
       {{"a", TB_FIELD_F64, 1, 0, "m", "x"}, {"a", TB_FIELD_F64, 1, 8, "m", "y"}},
-      {{"a", TB_FIELD_F64, 4, 0, "m", "x"}, {"b", TB_FIELD_F64, 1, 8, "m", "y"}},
+      {{"a", TB_FIELD_F64, 33, 0, "m", "x"}, {"b", TB_FIELD_F64, 1, 8, "m", "y"}},
       {{"a", TB_FIELD_F64, 1, 0, "m", "x"}, {"b", TB_FIELD_SLICES_I32, 2, 8, "m", "y"}},
       {{"a", TB_FIELD_F64, 1, 0, "m", "x"}, {"b", TB_FIELD_LONG, 1, 8, "", "y"}},
   };

@@ -7,6 +7,8 @@
 void tb_flow_layer_measure(size_t n, const double *dep, const double *vt, double bin,
                            double max_depth, double *scratch, int nbins, tb_flow_layer *out) {
   out->thickness = out->surface_velocity = NAN;
+  for (int k = 0; k < TB_FLOW_PROFILE_BINS; k++)
+    out->profile[k] = NAN;
   if (nbins < 1 || !(bin > 0)) return;
   double *cnt = scratch, *sd = scratch + nbins, *sv = scratch + 2 * nbins;
   memset(scratch, 0, 3 * (size_t)nbins * sizeof *scratch);
@@ -16,6 +18,8 @@ void tb_flow_layer_measure(size_t n, const double *dep, const double *vt, double
     if (k >= nbins) k = nbins - 1;
     cnt[k] += 1, sd[k] += dep[i], sv[k] += vt[i];
   }
+  for (int k = 0; k < nbins && k < TB_FLOW_PROFILE_BINS; k++)
+    if (cnt[k] > 0) out->profile[k] = sv[k] / cnt[k];
   int prev = -1;
   for (int k = 0; k < nbins; k++) {
     if (cnt[k] == 0) continue;

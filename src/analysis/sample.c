@@ -69,6 +69,11 @@ static const tb_field FIELDS[] = {
     SER("surface_velocity", surface_velocity, 1, "m/s",
         "mean streamwise velocity of the top d_S/2 bin below the surface chord that holds "
         "grains (< 0: down-slope, against the drum's turning)"),
+    SER("flow_profile", flow_profile, TB_FLOW_PROFILE_BINS, "m/s",
+        "the velocity profile across the free surface: the mean streamwise velocity (along the "
+        "surface chord, the drum's turning direction at the bed's bottom; < 0 flowing down-slope) "
+        "in depth bins of d_S/2 from the chord down, bin k at depths [k, k + 1) d_S/2 (NaN: no "
+        "grain)"),
     PROF("small", count[0], TB_FIELD_SLICES_I32, "grains",
          "small grains per slice, one row per /series sample"),
     PROF("large", count[1], TB_FIELD_SLICES_I32, "grains",
@@ -342,4 +347,5 @@ void tb_sampler_measure(const tb_sampler *a, const tb_snapshot *q, tb_sample *ou
   tb_flow_layer fl;
   tb_flow_layer_measure(a->n, out->fdep, out->fvt, half_ds, 2 * R, out->fbins, out->nflow, &fl);
   out->flow_thickness = fl.thickness, out->surface_velocity = fl.surface_velocity;
+  memcpy(out->flow_profile, fl.profile, sizeof out->flow_profile);
 }

@@ -10,16 +10,19 @@
  *     where v_t never turns positive (the whole bed flows, or no bed);
  *   surface velocity: the mean v_t of the top bin that holds grains (m/s; < 0: the surface
  *     flows).
- * The velocity profile itself (depth, v_t per bin) is what a user plots from the snapshots; these
- * two numbers are its summary per sample. */
+ * The velocity profile itself: the bins' mean v_t from the surface down (NaN in a bin without a
+ * grain), of which the first TB_FLOW_PROFILE_BINS go to the output (series/flow_profile). */
 #ifndef TUMBLE_ANALYSIS_FLOW_H
 #define TUMBLE_ANALYSIS_FLOW_H
 
 #include <stddef.h>
 
+enum { TB_FLOW_PROFILE_BINS = 24 }; /* bins of d_S / 2: the profile down to 12 d_S */
+
 typedef struct tb_flow_layer {
   double thickness;        /* m */
   double surface_velocity; /* m/s */
+  double profile[TB_FLOW_PROFILE_BINS]; /* m/s, the mean v_t of bins 0, 1, ... (NaN: empty) */
 } tb_flow_layer;
 
 /* n grains of depth dep[i] (m, > 0 below the chord; grains above it are skipped) and streamwise

@@ -15,6 +15,7 @@
 #include "tumble/io/output.h"
 #include "tumble/io/schema.h"
 #include "tumble/engine/sim.h"
+#include "tumble/analysis/flow.h"
 #include "tumble/analysis/snapring.h"
 
 typedef struct tb_sampler {
@@ -62,6 +63,8 @@ typedef struct tb_sample {
   double band_wavelength;      /* m, drum length / bands */
   double flow_thickness;       /* m, the flowing layer's thickness (analysis/flow.h) */
   double surface_velocity;     /* m/s, the top layer's mean streamwise velocity (< 0: flowing) */
+  double flow_profile[TB_FLOW_PROFILE_BINS]; /* m/s, mean streamwise velocity in depth bins of
+                                              * d_S / 2 from the surface chord (NaN: empty) */
   double mean_dx[TB_NSPECIES]; /* m, <x - x0> over the tracked grains */
   double msd[TB_NSPECIES];     /* m^2, <(x - x0)^2> over the tracked grains */
   long inside;                 /* grains whose centre is inside the drum */

@@ -7,7 +7,7 @@
  * and its computation.
  *
  * A row of the table says where a value lies in the record, as offsetof(struct, member):
- *   TB_FIELD_F64, TB_FIELD_LONG: width consecutive doubles or longs (1 to 3) -> /series/NAME,
+ *   TB_FIELD_F64, TB_FIELD_LONG: width consecutive doubles or longs (1 to 32) -> /series/NAME,
  *     float64 or int64, one row per sample (rank 1 for width 1, else (samples, width));
  *   TB_FIELD_SLICES_I32, TB_FIELD_SLICES_F64: a pointer to nslices int32_t or doubles, one
  *     value per slice along the axis -> /profiles/NAME, (samples, nslices). */
@@ -23,7 +23,7 @@ typedef enum tb_field_kind {
   TB_FIELD_SLICES_F64,
 } tb_field_kind;
 
-enum { TB_FIELD_MAXWIDTH = 3 };
+enum { TB_FIELD_MAXWIDTH = 32 };
 
 typedef struct tb_field {
   const char *name;     /* the dataset's name in its group */

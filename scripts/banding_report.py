@@ -21,21 +21,14 @@ import argparse
 import json
 import math
 
+import os
+import sys
+
 import h5py
 import numpy as np
 
-
-def band_bin(f):
-    text = f.attrs.get("profile", "")
-    text = text.decode() if isinstance(text, bytes) else str(text)
-    sec = ""
-    for line in text.splitlines():
-        line = line.split(";")[0].strip()
-        if line.startswith("["):
-            sec = line.strip("[]")
-        elif sec == "output" and line.startswith("band_bin") and "=" in line:
-            return max(1, int(round(float(line.split("=")[1]))))
-    return 4
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from analyze_plots import band_bin  # noqa: E402  (output.band_bin from a file's profile)
 
 
 def main():

@@ -174,12 +174,6 @@ static void segregated_sites(const site *st, const uint8_t *fit, size_t nsite, s
   free(r);
 }
 
-/* kind = mixture: the grains of this profile's pulse scene (the same counts per species) mixed at
- * random over the whole drum. The sites of the large grid (every layer along the drum, every site
- * of each cross-section), lowest first, each take one large grain or a block of q^3 small ones
- * (q = d_L / d_S rounded down: 8 for the paper's 2:1) at the small grid's offsets inside it, chosen
- * by draws from scene.seed with the exact counts left (so the mixture is uniform in expectation);
- * a site where a small block would stick out of the drum takes a large grain. */
 /* The area of the drum's cross-section below height h above its lowest point. */
 static double segment_area(double R, double h) {
   const double c = R - h;
@@ -275,6 +269,12 @@ static int build_poured(placer *pl, const size_t want[TB_NSPECIES], tb_err *err)
   return rc;
 }
 
+/* kind = mixture: the grains of this profile's pulse scene (the same counts per species) mixed at
+ * random over the whole drum. The sites of the large grid (every layer along the drum, every site
+ * of each cross-section), lowest first, each take one large grain or a block of q^3 small ones
+ * (q = d_L / d_S rounded down: 8 for the paper's 2:1) at the small grid's offsets inside it, chosen
+ * by draws from scene.seed with the exact counts left (so the mixture is uniform in expectation);
+ * a site where a small block would stick out of the drum takes a large grain. */
 static int build_mixture(placer *pl, tb_err *err) {
   const tb_params *p = pl->p;
   size_t want_s, want_l;

@@ -269,8 +269,9 @@ static int build_poured(placer *pl, const size_t want[TB_NSPECIES], tb_err *err)
   return rc;
 }
 
-/* kind = mixture: the grains of this profile's pulse scene (the same counts per species) mixed at
- * random over the whole drum. The sites of the large grid (every layer along the drum, every site
+/* kind = mixture: the grains of this profile's pulse scene (the same counts per species), or with
+ * scene.fill_fraction the counts that fill that share of the drum at scene.packing, mixed at
+ * random over the whole drum (scene.bed = poured: build_poured places them instead). The sites of the large grid (every layer along the drum, every site
  * of each cross-section), lowest first, each take one large grain or a block of q^3 small ones
  * (q = d_L / d_S rounded down: 8 for the paper's 2:1) at the small grid's offsets inside it, chosen
  * by draws from scene.seed with the exact counts left (so the mixture is uniform in expectation);

@@ -73,12 +73,14 @@ def main():
                     np.nan)
     dev = share - p
     excess = np.nanmean(dev ** 2, axis=1) / np.nanmean(var0, axis=1)  # 1: a random mixture
-    inner = slice(1, nb - 1)  # without the bins at the plates
+    inner = slice(2, nb - 2)  # without two bins at each plate (their large-rich zones)
     excess_in = (np.nanmean((share[:, inner] - np.nanmean(share[:, inner], axis=1, keepdims=True))
                             ** 2, axis=1) / np.nanmean(var0[:, inner], axis=1))
     ends = np.nanmean(share[:, [0, -1]], axis=1)
     mid = np.nanmean(share[:, nb // 4: nb - nb // 4], axis=1)
-    # the pattern kept: the correlation of each sample's deviations with the last sample's
+    # the pattern kept: the correlation of each sample's deviations with the last sample's, over
+    # the interior (without two bins at each plate, whose large-rich zones would dominate it)
+    dev = dev[:, 2: nb - 2]
     last = dev[-1] - np.nanmean(dev[-1])
     corr = np.array([np.nansum((r - np.nanmean(r)) * last) /
                      math.sqrt(np.nansum((r - np.nanmean(r)) ** 2) * np.nansum(last ** 2))
@@ -87,7 +89,14 @@ def main():
     corr0 = np.array([np.nansum((r - np.nanmean(r)) * first) /
                       math.sqrt(np.nansum((r - np.nanmean(r)) ** 2) * np.nansum(first ** 2))
                       for r in dev])
-    null_sd = 1 / math.sqrt(nb)
+    # the pattern's memory: each sample's deviations against those LAG rotations before
+    lag = 50
+    klag = int(round(lag / max(rot[1] - rot[0], 1e-9))) if n > 1 else 0
+    corr_lag = np.full(n, np.nan)
+    for k in range(klag, n):
+        a0 = dev[k] - np.nanmean(dev[k]); b0 = dev[k - klag] - np.nanmean(dev[k - klag])
+        corr_lag[k] = np.nansum(a0 * b0) / math.sqrt(np.nansum(a0 ** 2) * np.nansum(b0 ** 2))
+    null_sd = 1 / math.sqrt(nb - 4)
     half = rot >= rot[-1] / 2
     out = {"record": a.record, "command": command, "record_wall_s": wall,
            "rotations": float(rot[-1]), "samples": int(n), "bins": int(nb), "bin_dS": m,
@@ -119,6 +128,8 @@ def main():
                      "ends_share": float(np.nanmean(ends[w])),
                      "middle_share": float(np.nanmean(mid[w])),
                      "corr_with_end": float(np.nanmean(corr[w])),
+                     "corr_lag50": (float(np.nanmean(corr_lag[w])) if np.isfinite(corr_lag[w]).any()
+                                    else None),
                      "core": float(np.nanmean(core[w])) if core is not None else None})
     out["rows"] = rows
     out["null_corr_sd"] = null_sd
@@ -142,19 +153,21 @@ def main():
     lines.append(f"Dynamic angle {out['angle_deg']['mean']:.1f} deg (SD {out['angle_deg']['sd']:.1f}), "
                  f"flowing layer {out['flow_thickness_dS']['mean']:.2f} d_S "
                  f"(SD {out['flow_thickness_dS']['sd']:.2f}) over the last half.")
-    lines += ["", "| rotations | axial variance / random mixture's: all bins, without the plates' | "
+    lines += ["", "| rotations | axial variance / random mixture's: all bins, interior (without two at each plate) | "
               "Lacey | bands (3 sigma) | share at the plates | share, middle half | pattern's "
-              "correlation with the start's, the end's | core index |",
+              "correlation with the start's, the end's, 50 rotations before | core index |",
               "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['rotation']} | {r['excess_variance']:.2f}, {r['excess_variance_inner']:.2f} | "
                      f"{r['lacey']:.4f} | {r['bands']:.2f} | "
                      f"{r['ends_share']:.3f} | {r['middle_share']:.3f} | {r['corr_with_start']:.2f}, "
-                     f"{r['corr_with_end']:.2f} | "
+                     f"{r['corr_with_end']:.2f}, "
+                     + (f"{r['corr_lag50']:.2f}" if r["corr_lag50"] is not None else "n/a") + " | "
                      + (f"{r['core']:.3f}" if r["core"] is not None else "n/a") + " |")
     lines += ["", f"Rows: means over the 2.5 rotations up to each mark (the first, the sample at "
-              f"rotation 1). The null model of the correlation: two independent random mixtures "
-              f"over {nb} bins correlate at 0 +- {null_sd:.2f}. Samples of the last half with a "
+              f"rotation 1). The patterns' correlations are over the {nb - 4} interior bins (without two at "
+              f"each plate); the null model: two independent random mixtures over them correlate at "
+              f"0 +- {null_sd:.2f}. Samples of the last half with a "
               f"band: {out['band_samples_late']} of {int(half.sum())}."]
     with open(a.md, "w") as fh:
         fh.write("\n".join(lines) + "\n")
@@ -167,7 +180,7 @@ def main():
         ax = axs[0, 0]
         xe = np.arange(nb + 1) * m - nb * m / 2
         re = np.concatenate([[rot[0]], 0.5 * (rot[1:] + rot[:-1]), [rot[-1]]])
-        span = max(float(np.nanmax(np.abs(dev))), 1e-3)
+        span = max(float(np.nanmax(np.abs(share - p))), 1e-3)
         im = ax.pcolormesh(xe, re, share, cmap="RdBu_r", vmin=p - span, vmax=p + span,
                            shading="flat", rasterized=True)
         fig.colorbar(im, ax=ax, label="small grains' volume share")
@@ -198,6 +211,7 @@ def main():
         ax = axs[1, 1]
         ax.plot(rot, corr0, lw=0.7, label="with the start's")
         ax.plot(rot, corr, lw=0.7, label="with the end's")
+        ax.plot(rot, corr_lag, lw=0.7, label=f"with the pattern {lag} rotations before")
         ax.axhspan(-2 * null_sd, 2 * null_sd, color="gray", alpha=0.25,
                    label="two random mixtures, +-2 SD")
         ax.set_xlabel("rotations")

@@ -13,7 +13,9 @@ Measured (each says what it is; one realisation, so every spread is that of one 
   (the bins at the plates) against the middle half's; the bins' pattern kept over time (the
   correlation of the deviation profile at rotation r with that at the end, against the null
   model's: two independent random mixtures correlate at 0 +- 1/sqrt(bins));
-* the in-situ band count (3-sigma rule, series/bands) and its wavelength, per tens of rotations.
+* the in-situ band count (3-sigma rule, series/bands) and its wavelength, per tens of rotations;
+* the late profile: each bin's share over the run's last 100 rotations (or half), in four blocks
+  (3 dof): the bins whose 95 % interval lies above or below the interior's mean.
 
   banding_report.py RECORD.h5 --json OUT.json --md OUT.md [--plot OUT.png]
 """
@@ -97,6 +99,22 @@ def main():
         a0 = dev[k] - np.nanmean(dev[k]); b0 = dev[k - klag] - np.nanmean(dev[k - klag])
         corr_lag[k] = np.nansum(a0 * b0) / math.sqrt(np.nansum(a0 ** 2) * np.nansum(b0 ** 2))
     null_sd = 1 / math.sqrt(nb - 4)
+    # the late profile: the share per bin averaged over the run's last LATE rotations, in four
+    # blocks of a quarter each (their spread: the SE of the mean, 3 dof, Student's t); a bin is
+    # small-rich (large-rich) where its interval lies above (below) the interior bins' mean
+    late_rot = min(100.0, rot[-1] / 2)
+    kl = rot > rot[-1] - late_rot
+    blocks = np.array_split(np.flatnonzero(kl), 4)
+    bm = np.array([np.nanmean(share[b], axis=0) for b in blocks])
+    late_mean, late_se = bm.mean(axis=0), bm.std(axis=0, ddof=1) / 2
+    t3 = 3.182  # Student's t, 97.5 %, 3 dof
+    ref = float(np.nanmean(late_mean[2: nb - 2]))
+    xc = (np.arange(nb) + 0.5) * m - nb * m / 2  # bin centres, d_S
+    late_rows = [{"x_dS": float(xc[k]), "share": float(late_mean[k]), "se": float(late_se[k]),
+                  "lo": float(late_mean[k] - t3 * late_se[k]), "hi": float(late_mean[k] + t3 * late_se[k])}
+                 for k in range(nb)]
+    rich = [r for r in late_rows if r["lo"] > ref]
+    poor = [r for r in late_rows if r["hi"] < ref]
     half = rot >= rot[-1] / 2
     out = {"record": a.record, "command": command, "record_wall_s": wall,
            "rotations": float(rot[-1]), "samples": int(n), "bins": int(nb), "bin_dS": m,
@@ -133,6 +151,10 @@ def main():
                      "core": float(np.nanmean(core[w])) if core is not None else None})
     out["rows"] = rows
     out["null_corr_sd"] = null_sd
+    out["late_profile"] = {"rotations": [float(rot[-1] - late_rot), float(rot[-1])],
+                           "interior_mean": ref, "bins": late_rows,
+                           "small_rich_dS": [r["x_dS"] for r in rich],
+                           "large_rich_dS": [r["x_dS"] for r in poor]}
     fin = np.isfinite(wl[half])
     out["band_samples_late"] = int((bands[half] > 0).sum())
     out["wavelength_late_dS"] = float(np.nanmean(wl[half][fin]) / ds) if fin.any() else None
@@ -169,6 +191,11 @@ def main():
               f"each plate); the null model: two independent random mixtures over them correlate at "
               f"0 +- {null_sd:.2f}. Samples of the last half with a "
               f"band: {out['band_samples_late']} of {int(half.sum())}."]
+    fmtx = lambda rows: ", ".join(f"{r['x_dS']:+.0f} ({r['share']:.2f} [{r['lo']:.2f}, {r['hi']:.2f}])"
+                                  for r in rows) or "none"
+    lines += ["", f"The late profile (rotations {rot[-1] - late_rot:.0f}-{rot[-1]:.0f}, four blocks, "
+              f"3 dof, 95 % intervals from Student's t; the interior bins' mean {ref:.3f}): small-rich "
+              f"bins at x = {fmtx(rich)} d_S; large-rich bins at x = {fmtx(poor)} d_S."]
     with open(a.md, "w") as fh:
         fh.write("\n".join(lines) + "\n")
     print("\n".join(lines))
@@ -176,7 +203,7 @@ def main():
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        fig, axs = plt.subplots(2, 2, figsize=(11, 6.5), constrained_layout=True)
+        fig, axs = plt.subplots(2, 3, figsize=(16, 6.5), constrained_layout=True)
         ax = axs[0, 0]
         xe = np.arange(nb + 1) * m - nb * m / 2
         re = np.concatenate([[rot[0]], 0.5 * (rot[1:] + rot[:-1]), [rot[-1]]])
@@ -189,7 +216,7 @@ def main():
         ax.set_title("the axial profile against time (red: small-rich)", fontsize=9)
         ax = axs[0, 1]
         ax.plot(rot, excess, lw=0.7, label="all bins")
-        ax.plot(rot, excess_in, lw=0.7, label="without the plates' bins")
+        ax.plot(rot, excess_in, lw=0.7, label="interior (without two bins at each plate)")
         ax.legend(fontsize=7, loc="upper left")
         ax.axhline(1, color="gray", ls=":", lw=0.8)
         ax.set_xlabel("rotations")
@@ -218,6 +245,16 @@ def main():
         ax.set_ylabel("correlation of the axial patterns")
         ax.legend(fontsize=7)
         ax.set_title("does the start's random pattern persist, and when is the end's set?", fontsize=9)
+        ax = axs[0, 2]
+        ax.errorbar(xc, late_mean, yerr=t3 * late_se, fmt="o", ms=3, capsize=2,
+                    label="mean over 4 blocks, 95 % (3 dof)")
+        ax.axhline(ref, color="gray", ls=":", lw=0.8, label=f"interior mean {ref:.3f}")
+        ax.axhline(p, color="C3", ls="--", lw=0.6, label=f"bed's share {p:.2f}")
+        ax.set_xlabel("x (d_S)")
+        ax.set_ylabel("small grains' volume share")
+        ax.set_title(f"the late profile, rotations {rot[-1] - late_rot:.0f}-{rot[-1]:.0f}", fontsize=9)
+        ax.legend(fontsize=7)
+        axs[1, 2].axis("off")
         fig.savefig(a.plot, dpi=100)
         print(f"figure: {a.plot}")
 

@@ -157,6 +157,7 @@ def main():
                            "large_rich_dS": [r["x_dS"] for r in poor]}
     fin = np.isfinite(wl[half])
     out["band_samples_late"] = int((bands[half] > 0).sum())
+    out["samples_late"] = int(half.sum())
     out["wavelength_late_dS"] = float(np.nanmean(wl[half][fin]) / ds) if fin.any() else None
     with open(a.json, "w") as fh:
         json.dump(out, fh, indent=1)

@@ -561,7 +561,6 @@ int tb_sim_run(tb_sim *s, long nsteps, tb_err *err) {
   return 0;
 }
 
-/* ---- the benchmark's view (sim.h) ---- */
 int tb_sim_settle(tb_sim *s, double seconds, tb_err *err) {
   const long n = (long)llround(seconds / s->dt);
   const double om = s->drum.omega, op = s->drum.omega_plates;
@@ -576,6 +575,7 @@ int tb_sim_settle(tb_sim *s, double seconds, tb_err *err) {
   return 0;
 }
 
+/* ---- the benchmark's view (sim.h) ---- */
 void tb_sim_counters_reset(tb_sim *s) {
   memset(s->timer, 0, sizeof s->timer);
   for (int t = 0; t < s->nthread_diag; t++)

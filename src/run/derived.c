@@ -369,8 +369,8 @@ int tb_derived_warn_fall(const tb_params *p, const tb_contact_model *m,
           "settles to (fill %.3g of the drum at scene.packing %.3g) and land at about %.2g m/s; "
           "the %s overlaps of such a fall reach about %.0f%% of a mean diameter (%.1f times an "
           "undamped spring's, as measured on poured beds) against run.max_overlap = %.0f%%, "
-          "which %s. Raise run.max_overlap, pour lower (scene.pour_packing), or start from a "
-          "settled bed (run --from)\n",
+          "which %s. Raise run.max_overlap, pour lower (a poured bed: a higher scene.pour_packing), "
+          "or start from a settled bed (run --from)\n",
           fall, share, p->packing, v, name, 100 * worst, FALL_PILE, 100 * p->max_overlap,
           worst > p->max_overlap ? "is likely to stop the run in its first moments"
                                  : "it may reach");

@@ -35,8 +35,22 @@ The verdicts follow rules fixed before the new scenes' runs (docs/results.md, §
   7  (--msd NAME=FILE: tumble analyze's JSON of the scene's L = 420 d_S records over rotations
      10-225) the MSD's log-log exponent beta: agree if 1 lies inside its 95 % interval, disagree
      if outside; said beside whether 2/3 (x ~ t^1/3) lies inside
-  3, 4, 8 and the L = 420 d_S claims of scenes without such records need the scene at
-     L = 420 d_S, at a second length, or its self-diffusion runs (or are quoted with --fixed)
+  3  (--collapse NAME=FILE: tumble analyze's JSON of the scene's L = 420 d_S records over
+     rotations 100-225; rule fixed in the fifteenth sitting, before any 37 % record reached 100)
+     per run the relative excess scatter of the t^1/3 collapse over the t^1/2 one,
+     (q_1/3 - q_1/2) / q_1/2, on the linear and on the semilog plot (q: analyze's collapse
+     quality); agree if, on either plot, its 95 % interval lies above 0.25 (t^1/3 clearly worse,
+     as the paper's Fig. 4 shows); disagree if on both plots it lies below 0.25 (they collapse
+     alike); otherwise, and with one run, not measurable yet. Said beside: the best collapse's
+     exponent alpha_rc_t0 and its interval
+  4  (--lengths NAME=FILE: tumble analyze's JSON over rotations 3-20 of the scene at L = 60 and
+     420 d_S, grouped by length; rule fixed in the fifteenth sitting, before the 37 % L = 420 d_S
+     records were analysed) D_c at both lengths, their difference's 95 % interval by Welch (the
+     Welch-Satterthwaite dof): disagree if it excludes 0 (D depends on L); agree if it lies
+     within +-25 % of the L = 60 d_S mean (the same D within 25 %); otherwise, or with one run at
+     a length, not measurable yet
+  8 and the L = 420 d_S claims of scenes without such records need the scene at L = 420 d_S or
+     its self-diffusion runs (or are quoted with --fixed)
 
 usage: scenes_report.py --band results/scenes-L60/band.json [--analysis NAME=FILE]...
                         [--fixed FILE] [--scenes NAME,NAME...] [--md OUT.md]
@@ -50,7 +64,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from band_report import pool as pooled  # noqa: E402  (mean, SE, n, dof, Student's t interval)
+from band_report import pool as pooled, t975  # noqa: E402  (mean, SE, n, dof, Student's t interval)
 
 CLAIMS = [
     (1, "radial segregation in about 5 rotations"),
@@ -223,6 +237,83 @@ def seg_cell(a):
     return f"{q(p, 2)} rotations: {verdict}"
 
 
+def welch(a, b):
+    """b - a with Welch's SE, dof and 95 % interval from two pooled dicts (mean, se, n)."""
+    va, vb = a["se"] ** 2, b["se"] ** 2
+    se = math.sqrt(va + vb)
+    dof = (va + vb) ** 2 / (va ** 2 / (a["n"] - 1) + vb ** 2 / (b["n"] - 1))
+    t = t975(max(1, int(math.floor(dof))))
+    d = b["mean"] - a["mean"]
+    return dict(mean=d, se=se, dof=dof, lo=d - t * se, hi=d + t * se)
+
+
+def q5(p):
+    """'(m ± se)·10⁻⁵ m²/s (n, dof; [lo, hi])' or 'm·10⁻⁵ m²/s (1 run)' for a D."""
+    if p.get("n", 1) >= 2 and fin(p.get("se")):
+        lo, hi = (p["lo"], p["hi"]) if "lo" in p else p["ci95"]
+        return (f"({1e5 * p['mean']:.3g} ± {1e5 * p['se']:.2g})·10⁻⁵ m²/s (n = {p['n']}, "
+                f"{p['dof']} dof; [{1e5 * lo:.3g}, {1e5 * hi:.3g}])")
+    return f"{1e5 * p['mean']:.3g}·10⁻⁵ m²/s (1 run)"
+
+
+def lengths_cell(a, path):
+    if a is None:
+        return "not measurable yet: the scene at one length only (L = 60 d_S)"
+    groups = sorted(a["groups"], key=lambda g: g["length"])
+    if len(groups) < 2:
+        return "not measurable yet: the scene at one length only (L = 60 d_S)"
+    g60, g420 = groups[0], groups[-1]
+    p60, p420 = g60["pooled"]["D_c"], g420["pooled"]["D_c"]
+    w = g60["pooled"]["t_a_rotations"]["mean"], g60["pooled"]["t_b_rotations"]["mean"]
+    text = (f"D_c over rotations {w[0]:.0f}-{w[1]:.0f} (`{path}`): "
+            f"L = {g60['length'] / g60['d_small']:.0f} d_S {q5(p60)}, "
+            f"L = {g420['length'] / g420['d_small']:.0f} d_S {q5(p420)}")
+    if p60.get("n", 1) < 2 or p420.get("n", 1) < 2:
+        return text + ": not measurable yet (one run at a length: no interval for the difference)"
+    d = welch(p60, p420)
+    text += (f"; the difference {1e5 * d['mean']:.2g} ± {1e5 * d['se']:.2g}·10⁻⁵ (Welch, "
+             f"{d['dof']:.1f} dof; [{1e5 * d['lo']:.2g}, {1e5 * d['hi']:.2g}]), the ratio "
+             f"{p420['mean'] / p60['mean']:.2f}")
+    band = 0.25 * p60["mean"]
+    if d["lo"] > 0 or d["hi"] < 0:
+        verdict = "**disagree**: D depends on L"
+    elif -band <= d["lo"] and d["hi"] <= band:
+        verdict = "**agree**: the same D within 25 %"
+    else:
+        verdict = ("**not measurable yet**: the difference's interval holds 0 but reaches beyond "
+                   "±25 % of D at L = 60 d_S")
+    return f"{text}: {verdict}"
+
+
+def collapse_cell(a):
+    runs = [r for r in a["runs"] if r.get("q_lin") and r.get("q_log")]
+    if not runs:
+        return "not measurable yet: no record of this scene reaches rotation 225"
+    rel = {}
+    for key in ("q_lin", "q_log"):
+        v = [(r[key][1] - r[key][0]) / r[key][0] for r in runs
+             if fin(r[key][0]) and fin(r[key][1]) and r[key][0] > 0]
+        rel[key] = pooled(v)
+    g = a["groups"][0]["pooled"]
+    win = f"rotations {g['t_a_rotations']['mean']:.0f}-{g['t_b_rotations']['mean']:.0f}"
+    al = g.get("alpha_rc_t0", {})
+    als = (f"; the best collapse's exponent alpha_rc_t0 {q(al)}" if al.get("measurable", True)
+           and fin(al.get("mean")) else "")
+    text = (f"the t^1/3 collapse's scatter over the t^1/2 one's, less 1, over {win}: linear "
+            f"{q(rel['q_lin'])}, semilog {q(rel['q_log'])}{als}")
+    if rel["q_lin"]["n"] < 2:
+        return text + ": not measurable yet (one run, no interval)"
+    sides = [side(rel[k], 0.25) for k in ("q_lin", "q_log")]
+    if "above" in sides:
+        verdict = "**agree**: t^1/3 collapses clearly worse"
+    elif sides == ["below", "below"]:
+        verdict = ("**disagree**: both rescalings collapse alike (t^1/3 less than 25 % worse on "
+                   "both plots)")
+    else:
+        verdict = "**not measurable yet**: an interval holds the rule's 25 %"
+    return f"{text}: {verdict}"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--band", required=True)
@@ -233,6 +324,10 @@ def main():
                     help="NAME=FILE: analyze's JSON of the scene's L = 420 d_S runs (claim 7)")
     ap.add_argument("--l420", action="append", default=[],
                     help="NAME=FILE[,FILE...]: the scene's L = 420 d_S records (claim 2)")
+    ap.add_argument("--collapse", action="append", default=[],
+                    help="NAME=FILE: analyze's JSON of the scene's L = 420 d_S runs over 100-225 (claim 3)")
+    ap.add_argument("--lengths", action="append", default=[],
+                    help="NAME=FILE: analyze's JSON over 3-20 at L = 60 and 420 d_S (claim 4)")
     ap.add_argument("--md")
     o = ap.parse_args()
     with open(o.band) as f:
@@ -252,6 +347,14 @@ def main():
         name, path = item.split("=", 1)
         with open(path) as f:
             msd[name] = json.load(f)
+    coll, lens, lens_path = {}, {}, {}
+    for dst, items in ((coll, o.collapse), (lens, o.lengths)):
+        for item in items:
+            name, path = item.split("=", 1)
+            with open(path) as f:
+                dst[name] = json.load(f)
+            if dst is lens:
+                lens_path[name] = path
     l420 = {}
     for item in o.l420:
         name, files = item.split("=", 1)
@@ -271,6 +374,10 @@ def main():
                 cells.append(seg_cell(ana.get(n)))
             elif k == 2 and n in l420:
                 cells.append(kurtosis_cell(l420[n]))
+            elif k == 3 and n in coll:
+                cells.append(collapse_cell(coll[n]))
+            elif k == 4 and n in lens:
+                cells.append(lengths_cell(lens[n], lens_path[n]))
             elif k == 7 and n in msd:
                 cells.append(msd_slope_cell(msd[n]))
             elif k == 5:

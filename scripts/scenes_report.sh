@@ -62,9 +62,42 @@ done
 L420=(results/pulse-L420/s1.h5 results/pulse-L420/seed*.h5)
 "$T" analyze "${L420[@]}" --window 10:225 --json results/analysis-scene-L420-10-225.json \
   > results/analysis-scene-L420-10-225.txt
+# the 37 % scene keeping N at L = 420 d_S (issue 29, results/pulse-L420-fill37-n/): claim 4 from
+# every record past rotation 20 (a running record's first 20 rotations are final), claims 2, 3
+# and 7 from the records that reached 225
+reach() { $PY -c 'import h5py, sys; print(int(h5py.File(sys.argv[1], "r")["series/rotations"][-1] + 0.05))' "$1"; }
+l420=(--l420 "shipped=$(join "${L420[@]}")" --msd shipped=results/analysis-scene-L420-10-225.json
+      --collapse shipped=results/analysis-L420-100-225.json --lengths shipped=results/analysis-lengths.json)
+P=results/pulse-L420-fill37-n
+early=() done225=()
+for f in "$P"/s*.h5 "$P"/running/s*.h5; do
+  r=$(reach "$f")
+  [ "$r" -ge 20 ] && early+=("$f")
+  [ "$r" -ge 225 ] && done225+=("$f")
+done
+if [ ${#early[@]} -gt 0 ] && [ -d "$R/fill37-n" ]; then
+  # the initial slope's window: rotations 3-20 as for the shipped scene, ending before the
+  # earliest onset of confinement among the L = 60 d_S runs (at 37 % the pulse reaches the plates
+  # sooner: the plates, not the spreading, would bend the slope)
+  "$T" analyze "$R"/fill37-n/s*.h5 --window 3:20 --json results/analysis-lengths-fill37-n.json > /dev/null
+  wb=$($PY -c 'import json, math, sys
+r = [x["t_conf_rotations"] for x in json.load(open(sys.argv[1]))["runs"]]
+r = [x for x in r if isinstance(x, (int, float)) and math.isfinite(x)]
+print(min([20] + [int(math.floor(x)) for x in r]))' results/analysis-lengths-fill37-n.json)
+  "$T" analyze "$R"/fill37-n/s*.h5 "${early[@]}" --window "3:$wb" --json results/analysis-lengths-fill37-n.json \
+    > results/analysis-lengths-fill37-n.txt
+  l420+=(--lengths fill37-n=results/analysis-lengths-fill37-n.json)
+fi
+if [ ${#done225[@]} -gt 0 ]; then
+  "$T" analyze "${done225[@]}" --window 10:225 --json results/analysis-L420-fill37-n-10-225.json \
+    > results/analysis-L420-fill37-n-10-225.txt
+  "$T" analyze "${done225[@]}" --window 100:225 --json results/analysis-L420-fill37-n-100-225.json \
+    > results/analysis-L420-fill37-n-100-225.txt
+  l420+=(--l420 "fill37-n=$(join "${done225[@]}")" --msd fill37-n=results/analysis-L420-fill37-n-10-225.json
+         --collapse fill37-n=results/analysis-L420-fill37-n-100-225.json)
+fi
 $PY scripts/scenes_report.py --band "$R/band.json" "${analyses[@]}" --fixed "$R/fixed.json" \
-  --l420 "shipped=$(join "${L420[@]}")" --msd shipped=results/analysis-scene-L420-10-225.json \
-  --scenes "$(join "${names[@]}")" --md "$R/claims.md"
+  "${l420[@]}" --scenes "$(join "${names[@]}")" --md "$R/claims.md"
 # docs/results.md's first section: the claims table and the band table between their markers
 $PY - "$R/claims.md" "$R/band.md" <<'PYEOF'
 import re, sys

@@ -32,7 +32,7 @@ static void good(tb_record *r, tb_record_result *o) {
   r->mdx = mdx;
   o->t_a = 4.0, o->t_b = 40.0; /* 18 rotations */
   o->var_growth = 5, o->collapse_growth = 5, o->t_s = 6.0, o->t0_rc = 0.1;
-  o->t_conf = NAN, o->plate_ratio_end = 0.05, o->end_over_relax = 5, o->dc_gain = 0.5;
+  o->t_conf = 100.0, o->plate_ratio_end = 0.05, o->end_over_relax = 5, o->dc_gain = 0.5;
   o->drift_nturn = 3;
   o->alpha = o->alpha_rc = o->alpha_rc_t0 = o->alpha_t0 = o->alpha_var = 0.5;
   o->alpha_v = o->alpha_v1 = o->alpha_v2 = o->alpha_cam = o->alpha_shadow = 0.5;
@@ -85,6 +85,8 @@ int main(void) {
   good(&r, &o), o.t_conf = 20.0, o.plate_ratio_end = 0.3;
   expect_only("a window past confinement", &r, &o,
               "beta_c,alpha_v,alpha_v1,alpha_v2,alpha_var");
+  good(&r, &o), o.t_conf = NAN;
+  expect_only("never confined", &r, &o, "t_conf_rotations");
   good(&r, &o), o.t_b = o.t_a + 3.0;
   expect_only("1.5 rotations", &r, &o, "fwhm_a,fwhm_b,kurtosis_a,kurtosis_b,kurtosis_b_constant_D");
   good(&r, &o), o.t_s = NAN;
@@ -116,6 +118,7 @@ int main(void) {
   /* 3 */
   good(&r, &o), o.msd_end = 3.0, o.msd_inf = 4.0;
   CHECK(tb_quantity_value(&r, &o, index_of("t_a_rotations")) == 2.0, "t_a in rotations");
+  CHECK(tb_quantity_value(&r, &o, index_of("t_conf_rotations")) == 50.0, "t_conf in rotations");
   CHECK(tb_quantity_value(&r, &o, index_of("msd_end_over_inf")) == 0.75, "the MSD's ratio");
   o.D = 1.5e-5;
   CHECK(tb_quantity_value(&r, &o, index_of("D")) == 1.5e-5, "D itself");

@@ -51,6 +51,9 @@ const tb_quantity tb_quantities[] = {
     {"collapse_growth", RES(collapse_growth), -1, "",
      "the variance at t_b / at t_s, the collapse's window (from 4x the initial variance)"},
     {"t_s_rotations", RES(t_s), -1, "rotations", "the collapse's window start"},
+    {"t_conf_rotations", RES(t_conf), -1, "rotations",
+     "the onset of confinement: where the confined law (its D fitted after the default window's "
+     "start) falls 5 % below free spreading; an initial slope's window ends before it"},
     {"t0", RES(t0), -1, "s", "the virtual time origin"},
     {"drift_b", RES(drift_b), -1, "m", "<x - x0> of the tracked grains at t_b"},
     {"drift_end", RES(drift_end), -1, "m", "<x - x0> at the run's end"},
@@ -207,6 +210,10 @@ const char *tb_quantity_not_measurable(const tb_record *r, const tb_record_resul
         buf, len,
         "this record's segregation index (all small grains) shows only the "
         "compaction of the grid's pure slab; records with series/segregation_mixed measure it");
+    return buf;
+  }
+  if (strcmp(name, "t_conf_rotations") == 0 && !isfinite(v)) {
+    snprintf(buf, len, "the confined law stays within 5 %% of free spreading to the record's end");
     return buf;
   }
   if (strcmp(name, "Dc_m") == 0 && isfinite(o->dc_gain) && o->dc_gain < 0.01) {

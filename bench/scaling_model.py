@@ -20,6 +20,19 @@ bed's blocks, so the load imbalance and the granularity (a block is never split)
 Not modelled: memory bandwidth and cache effects (each thread's working set is assumed to stay
 cache-resident, as the wavefront keeps it: three layers), hyper-threads, NUMA.
 
+The list build, a second way (JSON from tumble 15th sitting on: build_parts_s_per_step): each
+part of the build partitioned as the code partitions it (engine/neighbor.c, cells.c, grains.c),
+from its own 1-thread time: the sort serial below 4 threads (TB_CELLS_PARALLEL_SORT_MIN, cells.h)
+and balanced by grains from 4 on, the carried state and the records balanced by grains
+(t1/n), the permutation's 32 arrays dealt one at a time (t1 ceil(32/n)/32), the layers' scan
+dealt one layer at a time in layer order (OpenMP dynamic,1, simulated on the bed's layers: their
+pairs + grains), the row sums and the copy in contiguous ranges of layers cut by weight (grains;
+grains + pairs: engine/neighbor.c layer_range, ported below), plus o log2 n per parallel region (10 per build) over the steps
+between builds. Its 2-thread prediction is printed part by part beside the measurement; where
+the measurement is slower the difference is what the structure does not explain (the memory's
+bandwidth, the VM), and the two ways bracket the list's cost at n threads: the fit carries the
+2-thread shortfall to every n as if it were serial, the structure drops it.
+
 usage: scaling_model.py BENCH.json [MORE.json ...] [--threads 1,2,4,8,16,32,64] [--md OUT.md]
                         [--sync-from OTHER.json]
 Each JSON gives one scene; its 2-thread run (and any other) is predicted from its 1-thread run
@@ -54,6 +67,62 @@ def partition_cut(w, speed):
         part[k] = max(cut, part[k - 1])
     part[nt] = nb
     return part
+
+
+def dynamic_max(w, n):
+    """OpenMP schedule(dynamic, 1) over iterations of cost w in order: the largest thread finish."""
+    if n <= 1:
+        return float(sum(w))
+    free = [0.0] * n
+    for x in w:
+        k = min(range(n), key=lambda t: free[t])
+        free[k] += x
+    return max(free)
+
+
+def contiguous_max(w, n):
+    """engine/neighbor.c layer_range: n contiguous ranges cut where the weight before a layer
+    reaches k/n of the total; the heaviest range."""
+    total, cuts, cum, k = sum(w), [0], 0, 1
+    for b, x in enumerate(w):
+        while k < n and cum * n >= total * k:
+            cuts.append(b)
+            k += 1
+        cum += x
+    cuts += [len(w)] * (n + 1 - len(cuts))
+    return max(sum(w[cuts[t]:cuts[t + 1]]) for t in range(n))
+
+
+PERMUTED = 32  # 30 double arrays + id + species (40 with the walls' spring history)
+SORT_PARALLEL_MIN = 4  # engine/cells.h TB_CELLS_PARALLEL_SORT_MIN: the counting sort's threads
+REGIONS = 10   # parallel regions per build (sort 3, permute 1, scan 1, rows 2, copy 1, carry 1, records 1)
+
+
+def build_structural(j, r1, n, o):
+    """The list build's s per step on n threads, part by part (dict), from the 1-thread parts."""
+    parts = r1.get("build_parts_s_per_step")
+    if not parts:
+        return None
+    pairs, grains = j["blocks"]["pairs"], j["blocks"]["sweep_grains"]
+    layer = [p + g for p, g in zip(pairs, grains)]
+    lsum = float(sum(layer)) or 1.0
+    out = {}
+    for k, t1 in parts.items():
+        if k == "scan":
+            out[k] = t1 * dynamic_max(layer, n) / lsum
+        elif k == "copy":
+            out[k] = t1 * contiguous_max(layer, n) / lsum
+        elif k == "rows":
+            out[k] = t1 * contiguous_max(grains, n) / (float(sum(grains)) or 1.0)
+        elif k == "permute":
+            out[k] = t1 * math.ceil(PERMUTED / n) / PERMUTED
+        elif k == "sort":
+            out[k] = t1 if n < SORT_PARALLEL_MIN else t1 / n
+        else:
+            out[k] = t1 / n
+    spb = r1.get("steps_per_build", -1)
+    out["sync"] = REGIONS * o * math.log2(n) / spb if n > 1 and spb and spb > 0 else 0.0
+    return out
 
 
 def run_of(j, n):
@@ -98,7 +167,7 @@ def model(j, o_from=None):
         o = max(pass_time(r2) - share * c, 0.0)
     if o_from is not None:
         o = o_from
-    return dict(w=w, W=W, c=c, fit=fit, o=o, r1=r1)
+    return dict(w=w, W=W, c=c, fit=fit, o=o, r1=r1, j=j)
 
 
 def predict(m, n, speeds=None):
@@ -112,8 +181,10 @@ def predict(m, n, speeds=None):
     so = m["fit"]["sort"][0] + m["fit"]["sort"][1] / n
     T = passt + sync + nb + so
     idle = sum(1 for s in shares if s == 0)
-    return dict(T=T, passt=passt, sync=sync, nb=nb, so=so, imbalance=max(shares) / (sum(shares) / n),
-                idle=idle, biggest=max(w) / sum(w))
+    bs = build_structural(m["j"], m["r1"], n, m["o"])
+    Ts = passt + sync + sum(bs.values()) if bs else None
+    return dict(T=T, Ts=Ts, bs=bs, passt=passt, sync=sync, nb=nb, so=so,
+                imbalance=max(shares) / (sum(shares) / n), idle=idle, biggest=max(w) / sum(w))
 
 
 def main():
@@ -145,9 +216,11 @@ def main():
                    f"2-thread run's pass beyond its slower thread's share). The largest block is {100 * max(m['w']) / m['W']:.1f} % of the "
                    f"work, so no partition beats {m['W'] / max(m['w']):.1f} threads' worth.")
         out.append("")
+        structural = predict(m, 1)["Ts"] is not None
         out.append("| threads | predicted M particle-steps/s | per core | efficiency | pass | sync | list + sort "
-                   "| load max/mean | idle threads | measured (same bench) |")
-        out.append("|---|---|---|---|---|---|---|---|---|---|")
+                   "| load max/mean | idle threads | measured (same bench) |"
+                   + (" list + sort, by parts | efficiency, by parts |" if structural else ""))
+        out.append("|---|---|---|---|---|---|---|---|---|---|" + ("---|---|" if structural else ""))
         for n in ns:
             p = predict(m, n)
             meas = run_of(j, n)
@@ -159,10 +232,29 @@ def main():
                 ms = (f"{meas['pss_median'] / 1e6:.2f} (model with its threads' speeds "
                       f"{grains / pm['T'] / 1e6:.2f}: {100 * (grains / pm['T'] / meas['pss_median'] - 1):+.0f} %)")
             pss = grains / p["T"]
-            out.append(f"| {n} | {pss / 1e6:.2f} | {pss / n / 1e6:.2f} | {100 * T1 / (n * p['T']):.0f} % | "
-                       f"{1e6 * p['passt']:.0f} µs | {1e6 * p['sync']:.1f} µs | "
-                       f"{1e6 * (p['nb'] + p['so']):.1f} µs | {p['imbalance']:.2f} | {p['idle']} | {ms} |")
+            row = (f"| {n} | {pss / 1e6:.2f} | {pss / n / 1e6:.2f} | {100 * T1 / (n * p['T']):.0f} % | "
+                   f"{1e6 * p['passt']:.0f} µs | {1e6 * p['sync']:.1f} µs | "
+                   f"{1e6 * (p['nb'] + p['so']):.1f} µs | {p['imbalance']:.2f} | {p['idle']} | {ms} |")
+            if structural:
+                T1s = predict(m, 1)["Ts"]
+                row += f" {1e6 * sum(p['bs'].values()):.1f} µs | {100 * T1s / (n * p['Ts']):.0f} % |"
+            out.append(row)
         out.append("")
+        r2 = run_of(j, 2)
+        if structural and r2 and r2.get("build_parts_s_per_step"):
+            pr = predict(m, 2)["bs"]
+            meas = r2["build_parts_s_per_step"]
+            one = m["r1"]["build_parts_s_per_step"]
+            out.append("The list build part by part, µs per step (1 thread measured; 2 threads predicted "
+                       "by the parts' partitions, and measured):")
+            out.append("")
+            out.append("| part | 1 thread | 2 threads predicted | 2 threads measured |")
+            out.append("|---|---|---|---|")
+            for k in one:
+                out.append(f"| {k} | {1e6 * one[k]:.1f} | {1e6 * pr[k]:.1f} | {1e6 * meas.get(k, float('nan')):.1f} |")
+            out.append(f"| all (+ sync {1e6 * pr['sync']:.1f}) | {1e6 * sum(one.values()):.1f} | "
+                       f"{1e6 * sum(pr.values()):.1f} | {1e6 * sum(meas.values()):.1f} |")
+            out.append("")
     text = "\n".join(out)
     print(text)
     if a.md:

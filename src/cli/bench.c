@@ -27,6 +27,7 @@ typedef struct run_stat {
   double speed[64];          /* per thread: relative speed the partition used at the end */
   int part[65];              /* the thread ranges of x-blocks at the end */
   long builds;               /* list builds during the run */
+  double bpart[8];           /* s per step in each part of the list's build (TB_NLIST_PART_*) */
 } run_stat;
 
 /* The command line of tumble bench. */
@@ -236,6 +237,8 @@ static int time_run(tb_sim *s, const tb_grains *bed, long bed_step, long steps, 
   }
   st->ncontact = ncont / steps / n;
   st->builds = c.builds - builds0;
+  for (int k = 0; k < TB_NLIST_PARTS; k++)
+    st->bpart[k] = c.build_part_s[k] / steps;
   return 0;
 }
 
@@ -372,7 +375,11 @@ static void json_row(FILE *js, const bench_row *w, int threads, long steps, cons
             "%s{\"busy_s_per_step\": %.6g, \"wait_s_per_step\": %.6g, \"blocks\": [%d, %d], "
             "\"speed\": %.4f}",
             t ? ", " : "", m->busy[t], m->wait[t], m->part[t], m->part[t + 1], m->speed[t]);
-  fprintf(js, "]}%s\n", last ? "" : ",");
+  static const char *const part_names[TB_NLIST_PARTS] = TB_NLIST_PART_NAMES;
+  fprintf(js, "], \"build_parts_s_per_step\": {");
+  for (int k = 0; k < TB_NLIST_PARTS; k++)
+    fprintf(js, "%s\"%s\": %.6g", k ? ", " : "", part_names[k], m->bpart[k]);
+  fprintf(js, "}}%s\n", last ? "" : ",");
 }
 
 /* The table on stdout and, with --json, the same numbers in a file. */

@@ -439,6 +439,35 @@ static int check_capacity(const tb_nlist *nl, const tb_grains *g, const uint32_t
   return -1;
 }
 
+/* Thread t of tn's contiguous range of layers [*b0, *b1), cut so that each range holds about
+ * 1/tn of the layers' weight (their grains, plus their pairs with pairs set: a pulse's layers
+ * weigh ten times the rest). Contiguous, so that no two threads write next to each other's
+ * layers (schedule(dynamic, 1) over layers measured 7.6 us a step slower on pulse-L420 at 2
+ * threads, the rows' and copy's lines shared at every layer's edge); integer arithmetic, so that
+ * thread t's end is thread t + 1's start. */
+static void layer_range(const tb_cells *c, const tb_nlist *nl, int pairs, int t, int tn, int *b0,
+                        int *b1) {
+  const int nlay = c->n[0];
+  uint64_t total = 0;
+  for (int b = 0; b < nlay; b++)
+    total += tb_cells_layer_begin(c, b + 1) - tb_cells_layer_begin(c, b) +
+             (pairs ? nl->layer_src[4 * b + 2] : 0);
+  const uint64_t lo = total * (uint64_t)t, hi = total * (uint64_t)(t + 1), ntn = (uint64_t)tn;
+  uint64_t cum = 0;
+  *b0 = *b1 = nlay;
+  int found = 0;
+  for (int b = 0; b < nlay; b++) {
+    if (!found && cum * ntn >= lo) *b0 = b, found = 1;
+    if (t + 1 < tn && cum * ntn >= hi) {
+      *b1 = b;
+      break;
+    }
+    cum += tb_cells_layer_begin(c, b + 1) - tb_cells_layer_begin(c, b) +
+           (pairs ? nl->layer_src[4 * b + 2] : 0);
+  }
+  if (*b1 < *b0) *b1 = *b0;
+}
+
 /* The row starts from the counts, and room for npairs partners, their state and first grains. */
 static int place_rows(tb_nlist *nl, const tb_cells *c, size_t n, long step, tb_err *err) {
   /* the prefix sum by layers: each layer's base from the layers' totals (scan_layers; every count
@@ -448,12 +477,19 @@ static int place_rows(tb_nlist *nl, const tb_cells *c, size_t n, long step, tb_e
   for (int b = 0; b < nlay; b++)
     nl->layer_src[4 * b + 3] = base, base += nl->layer_src[4 * b + 2];
   nl->start[0] = 0;
-#pragma omp parallel for schedule(static)
-  for (int b = 0; b < nlay; b++) {
-    const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
-    uint32_t s = (uint32_t)nl->layer_src[4 * b + 3];
-    for (uint32_t i = i0; i < i1; i++)
-      s += nl->start[i + 1], nl->start[i + 1] = s;
+  /* each thread a contiguous range of layers balanced by grains (layer_range: static chunks of
+   * layers do not balance a pulse at 16 threads, bench/scaling_model.py); each layer's sum is the
+   * same on any thread */
+#pragma omp parallel
+  {
+    int b0, b1;
+    layer_range(c, nl, 0, omp_get_thread_num(), omp_get_num_threads(), &b0, &b1);
+    for (int b = b0; b < b1; b++) {
+      const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
+      uint32_t s = (uint32_t)nl->layer_src[4 * b + 3];
+      for (uint32_t i = i0; i < i1; i++)
+        s += nl->start[i + 1], nl->start[i + 1] = s;
+    }
   }
   nl->npairs = nl->start[n];
   if (nl->npairs != base) { /* the layers' totals and the counts disagree: a defect, not input */
@@ -493,18 +529,24 @@ static int place_rows(tb_nlist *nl, const tb_cells *c, size_t n, long step, tb_e
   return 0;
 }
 
-/* Each layer's partners from its thread's buffer into place, the pairs' first grains and laws. */
+/* Each layer's partners from its thread's buffer into place, the pairs' first grains and laws
+ * (each thread a contiguous range of layers balanced by grains and pairs, layer_range; the copy
+ * is the same on any thread). */
 static void copy_layers(tb_nlist *nl, const tb_cells *c, const tb_grains *g) {
   const uint8_t *sp = g->species;
-  const int nlay = c->n[0];
-#pragma omp parallel for schedule(static)
-  for (int b = 0; b < nlay; b++) {
-    const size_t *src = nl->layer_src + 4 * b;
-    const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
-    if (src[2]) memcpy(nl->j + nl->start[i0], nl->buf[src[0]] + src[1], src[2] * sizeof(uint32_t));
-    for (uint32_t i = i0; i < i1; i++)
-      for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++)
-        nl->i[k] = i, nl->t[k] = (uint8_t)(TB_NSPECIES * sp[i] + sp[nl->j[k]]);
+#pragma omp parallel
+  {
+    int b0, b1;
+    layer_range(c, nl, 1, omp_get_thread_num(), omp_get_num_threads(), &b0, &b1);
+    for (int b = b0; b < b1; b++) {
+      const size_t *src = nl->layer_src + 4 * b;
+      const uint32_t i0 = tb_cells_layer_begin(c, b), i1 = tb_cells_layer_begin(c, b + 1);
+      if (src[2])
+        memcpy(nl->j + nl->start[i0], nl->buf[src[0]] + src[1], src[2] * sizeof(uint32_t));
+      for (uint32_t i = i0; i < i1; i++)
+        for (uint32_t k = nl->start[i]; k < nl->start[i + 1]; k++)
+          nl->i[k] = i, nl->t[k] = (uint8_t)(TB_NSPECIES * sp[i] + sp[nl->j[k]]);
+    }
   }
 }
 
@@ -531,22 +573,36 @@ static void carry_state(tb_nlist *nl, const uint32_t *perm, size_t n, int keep) 
   }
 }
 
+/* the wall time since *t into part k, *t moved on */
+static void lap(tb_nlist *nl, int k, double *t) {
+  const double now = omp_get_wtime();
+  nl->time_part[k] += now - *t;
+  *t = now;
+}
+
 int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *err) {
   const size_t n = g->n;
   /* 1. Morton sort and permutation of every grain array */
   const double t0 = omp_get_wtime();
+  double t = t0;
   tb_cells_sort(c, n, g->x, g->y, g->z);
+  lap(nl, TB_NLIST_PART_SORT, &t);
   tb_grains_permute(g, c->perm);
-  nl->time_sort += omp_get_wtime() - t0;
+  lap(nl, TB_NLIST_PART_PERMUTE, &t);
+  nl->time_sort += t - t0;
   const int keep = nl->state_width > 0 && nl->builds > 0;
   if (keep) swap_lists(nl);
   /* 2. one pass over the cell layers: thread buffers, then the layers copied into j in order */
   if (ensure_buffers(nl, c->n[0], omp_get_max_threads()) || scan_layers(nl, c, g, nl->start + 1))
     return tb_err_add(err, TB_EXIT_GUARD, "step %ld: out of memory (neighbour list)", step), -1;
+  lap(nl, TB_NLIST_PART_SCAN, &t);
   if (check_capacity(nl, g, nl->start + 1, step, err) || place_rows(nl, c, n, step, err)) return -1;
+  lap(nl, TB_NLIST_PART_ROWS, &t);
   /* 3. the layers into place; 4. the per-contact state carried */
   copy_layers(nl, c, g);
+  lap(nl, TB_NLIST_PART_COPY, &t);
   carry_state(nl, c->perm, n, keep);
+  lap(nl, TB_NLIST_PART_CARRY, &t);
   /* 5. reference positions for the displacement criterion, and the pair pass's copies in the
    * new order */
 #pragma omp parallel
@@ -560,6 +616,7 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
     }
     tb_grains_mirror(g, a, b);
   }
+  lap(nl, TB_NLIST_PART_MIRROR, &t);
   nl->builds++;
   return 0;
 }

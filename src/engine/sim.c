@@ -581,6 +581,7 @@ void tb_sim_counters_reset(tb_sim *s) {
   for (int t = 0; t < s->nthread_diag; t++)
     s->tstat[t].busy = s->tstat[t].wait = 0;
   s->nl.time_sort = 0;
+  memset(s->nl.time_part, 0, sizeof s->nl.time_part);
 }
 
 void tb_sim_counters_get(const tb_sim *s, tb_sim_counters *c) {
@@ -589,6 +590,8 @@ void tb_sim_counters_get(const tb_sim *s, tb_sim_counters *c) {
   c->walls_s = s->timer[TB_TIMER_WALLS];
   c->neighbor_s = s->timer[TB_TIMER_NEIGHBOR] - s->nl.time_sort;
   c->sort_s = s->nl.time_sort;
+  for (int k = 0; k < TB_NLIST_PARTS; k++)
+    c->build_part_s[k] = s->nl.time_part[k];
   c->integrate_s = s->timer[TB_TIMER_INTEGRATE];
   c->builds = s->nl.builds;
   c->npairs = s->nl.npairs;

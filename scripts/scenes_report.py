@@ -89,16 +89,18 @@ def fin(x):
     return x is not None and isinstance(x, (int, float)) and math.isfinite(x)
 
 
-def q(p, digits=3, scale=1.0):
-    """'m ± se (n, dof; 95 % [lo, hi])' or 'm (1 run)'."""
+def q(p, digits=3, scale=1.0, unit=""):
+    """'m ± se (n, dof; 95 % [lo, hi])' or 'm (1 run)'; with a unit '(m ± se)unit (n ...)' and
+    'munit (1 run)'."""
     if not p or not fin(p.get("mean")):
         return None
     m = p["mean"] * scale
     if p.get("n", 1) >= 2 and fin(p.get("se")):
         lo, hi = (p["lo"], p["hi"]) if "lo" in p else p["ci95"]
-        return (f"{m:.{digits}g} ± {p['se'] * scale:.2g} (n = {p['n']}, {p['dof']} dof; "
+        v = f"{m:.{digits}g} ± {p['se'] * scale:.2g}"
+        return (f"{'(' + v + ')' + unit if unit else v} (n = {p['n']}, {p['dof']} dof; "
                 f"[{lo * scale:.{digits}g}, {hi * scale:.{digits}g}])")
-    return f"{m:.{digits}g} (1 run)"
+    return f"{m:.{digits}g}{unit} (1 run)"
 
 
 def side(p, thr):
@@ -248,12 +250,8 @@ def welch(a, b):
 
 
 def q5(p):
-    """'(m ± se)·10⁻⁵ m²/s (n, dof; [lo, hi])' or 'm·10⁻⁵ m²/s (1 run)' for a D."""
-    if p.get("n", 1) >= 2 and fin(p.get("se")):
-        lo, hi = (p["lo"], p["hi"]) if "lo" in p else p["ci95"]
-        return (f"({1e5 * p['mean']:.3g} ± {1e5 * p['se']:.2g})·10⁻⁵ m²/s (n = {p['n']}, "
-                f"{p['dof']} dof; [{1e5 * lo:.3g}, {1e5 * hi:.3g}])")
-    return f"{1e5 * p['mean']:.3g}·10⁻⁵ m²/s (1 run)"
+    """a D as '(m ± se)·10⁻⁵ m²/s (n, dof; [lo, hi])' or 'm·10⁻⁵ m²/s (1 run)'."""
+    return q(p, 3, 1e5, "·10⁻⁵ m²/s")
 
 
 def lengths_cell(a, path):

@@ -70,7 +70,7 @@ l420=(--l420 "shipped=$(join "${L420[@]}")" --msd shipped=results/analysis-scene
       --collapse shipped=results/analysis-L420-100-225.json --lengths shipped=results/analysis-lengths.json)
 P=results/pulse-L420-fill37-n
 early=() done225=()
-for f in "$P"/s*.h5 "$P"/running/s*.h5; do
+for f in "$P"/s*.h5 "$P"/running/s*.h5 "$P"/to21/s*.h5; do
   r=$(reach "$f")
   [ "$r" -ge 20 ] && early+=("$f")
   [ "$r" -ge 225 ] && done225+=("$f")

@@ -26,6 +26,15 @@ for j in (a, b):
         assert r["pss_median"] > 0 and r["pss_min"] <= r["pss_median"] <= r["pss_max"], r
         assert set(r["phase_s_per_step"]) == {"forces", "walls", "neighbours", "sort", "integration"}
         assert r["neighbours_per_grain"] > 1 and r["contacts_per_grain"] > 0.5, r
+        # the list build's parts (engine/neighbor.c TB_NLIST_PART_*) cover the whole build: their
+        # sum is the list's time and the sort's (the partition and the schedule, outside the
+        # build, take the rest: under 10 %), the sort's parts are the sort phase
+        bp, ph = r["build_parts_s_per_step"], r["phase_s_per_step"]
+        assert list(bp) == ["sort", "permute", "scan", "rows", "copy", "carry", "mirror"], bp
+        assert all(v >= 0 for v in bp.values()) and bp["scan"] > 0, bp
+        whole = ph["neighbours"] + ph["sort"]
+        assert 0.9 * whole <= sum(bp.values()) <= whole * 1.0001, (bp, ph)
+        assert abs(bp["sort"] + bp["permute"] - ph["sort"]) <= 1e-3 * ph["sort"] + 1e-12, (bp, ph)
         pt = r["per_thread"]  # each thread's working time, range of x-blocks and speed
         assert len(pt) == r["threads"], pt
         if r["threads"] > 1:

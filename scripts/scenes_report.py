@@ -43,9 +43,12 @@ The verdicts follow rules fixed before the new scenes' runs (docs/results.md, §
      as the paper's Fig. 4 shows); disagree if on both plots it lies below 0.25 (they collapse
      alike); otherwise, and with one run, not measurable yet. Said beside: the best collapse's
      exponent alpha_rc_t0 and its interval
-  4  (--lengths NAME=FILE: tumble analyze's JSON over rotations 3-20 of the scene at L = 60 and
-     420 d_S, grouped by length; rule fixed in the fifteenth sitting, before the 37 % L = 420 d_S
-     records were analysed) D_c at both lengths, their difference's 95 % interval by Welch (the
+  4  (--lengths NAME=FILE: tumble analyze's JSON of the scene at L = 60 and 420 d_S, grouped by
+     length, over rotations 3-20, ending before the L = 60 d_S runs' earliest onset of confinement
+     (scenes_report.sh); rule fixed in the fifteenth sitting with one 37 % L = 420 d_S record read
+     over 3-20 (4.0e-5, no interval, no verdict possible), the window's confinement end added
+     after the L = 60 d_S runs showed it at 13.5 rotations, before the other four were run)
+     D_c at both lengths, their difference's 95 % interval by Welch (the
      Welch-Satterthwaite dof): disagree if it excludes 0 (D depends on L); agree if it lies
      within +-25 % of the L = 60 d_S mean (the same D within 25 %); otherwise, or with one run at
      a length, not measurable yet
@@ -325,34 +328,27 @@ def main():
     ap.add_argument("--collapse", action="append", default=[],
                     help="NAME=FILE: analyze's JSON of the scene's L = 420 d_S runs over 100-225 (claim 3)")
     ap.add_argument("--lengths", action="append", default=[],
-                    help="NAME=FILE: analyze's JSON over 3-20 at L = 60 and 420 d_S (claim 4)")
+                    help="NAME=FILE: analyze's JSON at L = 60 and 420 d_S over the initial window (claim 4)")
     ap.add_argument("--md")
     o = ap.parse_args()
     with open(o.band) as f:
         band = {s["name"]: s for s in json.load(f)}
-    ana = {}
-    for item in o.analysis:
-        name, path = item.split("=", 1)
-        with open(path) as f:
-            ana[name] = json.load(f)
+    def named(items):  # NAME=FILE arguments: {name: (the JSON, its path)}
+        out = {}
+        for item in items:
+            name, path = item.split("=", 1)
+            with open(path) as f:
+                out[name] = (json.load(f), path)
+        return out
+    ana = {k: v for k, (v, _) in named(o.analysis).items()}
     fixed = {}
     if o.fixed:
         with open(o.fixed) as f:
             fixed = json.load(f)
     names = o.scenes.split(",") if o.scenes else list(band)
-    msd = {}
-    for item in o.msd:
-        name, path = item.split("=", 1)
-        with open(path) as f:
-            msd[name] = json.load(f)
-    coll, lens, lens_path = {}, {}, {}
-    for dst, items in ((coll, o.collapse), (lens, o.lengths)):
-        for item in items:
-            name, path = item.split("=", 1)
-            with open(path) as f:
-                dst[name] = json.load(f)
-            if dst is lens:
-                lens_path[name] = path
+    msd = {k: v for k, (v, _) in named(o.msd).items()}
+    coll = {k: v for k, (v, _) in named(o.collapse).items()}
+    lens = named(o.lengths)
     l420 = {}
     for item in o.l420:
         name, files = item.split("=", 1)
@@ -375,7 +371,7 @@ def main():
             elif k == 3 and n in coll:
                 cells.append(collapse_cell(coll[n]))
             elif k == 4 and n in lens:
-                cells.append(lengths_cell(lens[n], lens_path[n]))
+                cells.append(lengths_cell(*lens[n]))
             elif k == 7 and n in msd:
                 cells.append(msd_slope_cell(msd[n]))
             elif k == 5:

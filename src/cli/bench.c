@@ -27,7 +27,7 @@ typedef struct run_stat {
   double speed[64];          /* per thread: relative speed the partition used at the end */
   int part[65];              /* the thread ranges of x-blocks at the end */
   long builds;               /* list builds during the run */
-  double bpart[8];           /* s per step in each part of the list's build (TB_NLIST_PART_*) */
+  double bpart[TB_NLIST_PARTS]; /* s per step in each part of the list's build (TB_NLIST_PART_*) */
 } run_stat;
 
 /* The command line of tumble bench. */

@@ -445,13 +445,17 @@ static int check_capacity(const tb_nlist *nl, const tb_grains *g, const uint32_t
  * layers (schedule(dynamic, 1) over layers measured 7.6 us a step slower on pulse-L420 at 2
  * threads, the rows' and copy's lines shared at every layer's edge); integer arithmetic, so that
  * thread t's end is thread t + 1's start. */
+static uint64_t layer_weight(const tb_cells *c, const tb_nlist *nl, int pairs, int b) {
+  return tb_cells_layer_begin(c, b + 1) - tb_cells_layer_begin(c, b) +
+         (pairs ? nl->layer_src[4 * b + 2] : 0);
+}
+
 static void layer_range(const tb_cells *c, const tb_nlist *nl, int pairs, int t, int tn, int *b0,
                         int *b1) {
   const int nlay = c->n[0];
   uint64_t total = 0;
   for (int b = 0; b < nlay; b++)
-    total += tb_cells_layer_begin(c, b + 1) - tb_cells_layer_begin(c, b) +
-             (pairs ? nl->layer_src[4 * b + 2] : 0);
+    total += layer_weight(c, nl, pairs, b);
   const uint64_t lo = total * (uint64_t)t, hi = total * (uint64_t)(t + 1), ntn = (uint64_t)tn;
   uint64_t cum = 0;
   *b0 = *b1 = nlay;
@@ -462,8 +466,7 @@ static void layer_range(const tb_cells *c, const tb_nlist *nl, int pairs, int t,
       *b1 = b;
       break;
     }
-    cum += tb_cells_layer_begin(c, b + 1) - tb_cells_layer_begin(c, b) +
-           (pairs ? nl->layer_src[4 * b + 2] : 0);
+    cum += layer_weight(c, nl, pairs, b);
   }
   if (*b1 < *b0) *b1 = *b0;
 }

@@ -16,6 +16,23 @@
 #include "tumble/sys/error.h"
 #include "tumble/engine/grains.h"
 
+/* the parts of a build, in its order: the Morton sort (cells), the permutation of every grain
+ * array, the scan of the layers into thread buffers, the rows (capacity check and prefix sums),
+ * the layers' copy into place, the per-contact state carried, the reference positions and the
+ * pair pass's records */
+enum {
+  TB_NLIST_PART_SORT,
+  TB_NLIST_PART_PERMUTE,
+  TB_NLIST_PART_SCAN,
+  TB_NLIST_PART_ROWS,
+  TB_NLIST_PART_COPY,
+  TB_NLIST_PART_CARRY,
+  TB_NLIST_PART_MIRROR,
+  TB_NLIST_PARTS
+};
+/* their names, an initialiser (the engine's files are compiled once per vector path) */
+#define TB_NLIST_PART_NAMES {"sort", "permute", "scan", "rows", "copy", "carry", "mirror"}
+
 typedef struct tb_nlist {
   size_t npairs, cap_pairs;
   uint32_t *start; /* n + 1: pairs of grain i are [start[i], start[i+1]) */
@@ -39,7 +56,7 @@ typedef struct tb_nlist {
   double time_sort;  /* s, accumulated wall time of the Morton sort and permutation */
   /* s, accumulated wall time of each part of the build (TB_NLIST_PART_*: what the scaling model
    * partitions as the code does, bench/scaling_model.py) */
-  double time_part[8];
+  double time_part[TB_NLIST_PARTS];
   /* one-pass build: each thread scans whole cell layers into its own buffer, then the layers are
    * copied into j in order (the list does not depend on the thread count) */
   int nbuf;          /* thread buffers allocated */
@@ -49,23 +66,6 @@ typedef struct tb_nlist {
   int nlayers;
   size_t n; /* grains the list was built for */
 } tb_nlist;
-
-/* the parts of a build, in its order: the Morton sort (cells), the permutation of every grain
- * array, the scan of the layers into thread buffers, the rows (capacity check and prefix sums),
- * the layers' copy into place, the per-contact state carried, the reference positions and the
- * pair pass's records */
-enum {
-  TB_NLIST_PART_SORT,
-  TB_NLIST_PART_PERMUTE,
-  TB_NLIST_PART_SCAN,
-  TB_NLIST_PART_ROWS,
-  TB_NLIST_PART_COPY,
-  TB_NLIST_PART_CARRY,
-  TB_NLIST_PART_MIRROR,
-  TB_NLIST_PARTS
-};
-/* their names, an initialiser (the engine's files are compiled once per vector path) */
-#define TB_NLIST_PART_NAMES {"sort", "permute", "scan", "rows", "copy", "carry", "mirror"}
 
 int tb_nlist_init(tb_nlist *nl, size_t n, double skin, int max_per_grain, int state_width,
                   tb_err *err);

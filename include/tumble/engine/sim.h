@@ -114,7 +114,7 @@ enum { TB_SIM_MAX_COUNTED_THREADS = 64 };
 typedef struct tb_sim_counters {
   double pairs_s, walls_s, neighbor_s, sort_s, integrate_s; /* s per phase since the reset; the
                                                              * list's build without its sort */
-  double build_part_s[8]; /* s per part of the list's build (TB_NLIST_PART_*, neighbor.h) */
+  double build_part_s[TB_NLIST_PARTS]; /* s per part of the list's build (TB_NLIST_PART_*, neighbor.h) */
   long builds;      /* neighbour-list builds so far (not reset) */
   size_t npairs;    /* pairs in the list now */
   size_t contacts;  /* grain-grain contacts at the last force evaluation */

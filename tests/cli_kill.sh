@@ -119,6 +119,39 @@ rc=$?
 grep -q "stopped by signal 15" "$D/t.log" || fail "SIGTERM: no stop message"
 [ -f "$D/t.ckpt" ] || fail "SIGTERM: no checkpoint"
 h5dump -H "$D/t.h5" >/dev/null || fail "SIGTERM: output not closed cleanly (h5dump fails)"
+# 5. a second writer is refused: the checkpoint of a running run continued again, or a --force
+#    over its output (two writers interleave their rows and damage the file: 21 December 2026),
+#    and nothing is written; once the run has stopped, its output continues as before
+n0=$($PY -c 'import h5py, sys; print(h5py.File(sys.argv[1], "r")["series/step"].shape[0])' "$D/t.h5")
+"$T" run --restart "$D/t.ckpt" --steps 100000 --threads 2 2>"$D/w.log" &
+pid=$!
+wait_samples "$D/t.h5" $((n0 + 3)) || { kill -9 $pid; cat "$D/w.log"; fail "no samples seen (live writer)"; }
+ck_before=$(md5sum < "$D/t.ckpt")
+"$T" run --restart "$D/t.ckpt" --steps 200000 --threads 1 2>"$D/w2.log"
+rc=$?
+"$T" run "$SRC/profiles/demo.ini" --steps 10 -o "$D/t.h5" --force --threads 1 2>"$D/w3.log"
+rc3=$?
+kill -TERM $pid
+wait $pid || { cat "$D/w.log"; fail "the live writer did not stop cleanly"; }
+[ $rc -eq 2 ] || { cat "$D/w2.log"; fail "a second restart of a live run: exit $rc, expected 2"; }
+[ $rc3 -eq 2 ] || { cat "$D/w3.log"; fail "--force over a live run's output: exit $rc3, expected 2"; }
+grep -q "is being written by a running tumble (pid $pid on this host)" "$D/w2.log" ||
+  fail "the refusal does not name the writer: $(cat "$D/w2.log")"
+grep -q "is being written by a running tumble (pid $pid" "$D/w3.log" || fail "--force refusal: $(cat "$D/w3.log")"
+$PY - "$D/t.h5" <<'PYEOF' || fail "the live run's output is damaged"
+import h5py, sys, numpy as np
+f = h5py.File(sys.argv[1], "r")
+s = f["series/step"][()]
+assert np.all(np.diff(s) > 0), s
+small = f["profiles/small"][()]
+n = (f["snapshots/species"][()] == 0).sum()
+assert small.shape[0] == len(s) and np.all(small.sum(axis=1) == n), small.sum(axis=1)
+print("the live run's output intact: %d samples, every profile holds the %d small grains" % (len(s), n))
+PYEOF
+ck=$($PY -c 'import h5py, sys; print(h5py.File(sys.argv[1], "r").attrs["step"])' "$D/t.ckpt")
+"$T" run --restart "$D/t.ckpt" --steps $((ck + 96)) --threads 2 2>"$D/w4.log" ||
+  { cat "$D/w4.log"; fail "the stopped run's output does not continue (its writer attribute names an ended process)"; }
+
 # 4. SIGKILL at about 1 s with the default checkpoint settings: the start's checkpoint exists
 P4=(--threads 2 --set run.sample_interval=0.002 --set run.progress_interval=1000)
 "$T" run "$SRC/profiles/demo.ini" --steps 1500 -o "$D/e.h5" "${P4[@]}" 2>/dev/null || fail "straight run"

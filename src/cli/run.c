@@ -136,6 +136,17 @@ static int refuse_paths(const run_setup *r, tb_err *err) {
                       out_path, r->ckpt_path),
            -1;
   }
+  /* a run writing this output now: a second writer (the same checkpoint continued twice, or a
+   * --force over a live run) interleaves its rows with the first's and damages the file */
+  const long live = exists(out_path) ? tb_output_writer_alive(out_path) : 0;
+  if (live)
+    return tb_err_add(err, TB_EXIT_INPUT,
+                      "%s is being written by a running tumble (pid %ld on this host): two runs "
+                      "writing one output damage it; stop that run first (SIGTERM checkpoints it "
+                      "and closes the output), then continue with --restart %s; nothing was "
+                      "written",
+                      out_path, live, r->ckpt_path),
+           -1;
   if (c->record && !exists(c->record))
     return tb_err_add(err, TB_EXIT_INPUT, "%s: no such record (--record)", c->record), -1;
   if (c->record && strcmp(c->record, out_path) == 0)

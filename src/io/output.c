@@ -20,6 +20,8 @@
 #include <sys/types.h>
 #include <time.h>
 #include <unistd.h>
+#include <dirent.h>
+#include <limits.h>
 
 /* A field's type in the file and in memory (schema.h). */
 static hid_t field_ftype(const tb_field *f) {
@@ -171,8 +173,27 @@ static void write_writer(hid_t f) {
   tb_h5_put_str(f, "writer", w);
 }
 
-/* 1 if the file's writer is a live tumble process on this host */
-static int writer_alive(const char *path) {
+/* Whether process pid holds path open (one of its /proc/PID/fd links resolves to it): 1 yes, 0
+ * no, -1 if that cannot be read (no /proc, or another user's process). */
+static int holds_open(long pid, const char *path) {
+  char real[PATH_MAX], dir[64];
+  if (!realpath(path, real)) return -1;
+  snprintf(dir, sizeof dir, "/proc/%ld/fd", pid);
+  DIR *d = opendir(dir);
+  if (!d) return -1;
+  int held = 0;
+  for (struct dirent *e; !held && (e = readdir(d));) {
+    if (e->d_name[0] == '.') continue;
+    char link[320], to[PATH_MAX];
+    snprintf(link, sizeof link, "%s/%s", dir, e->d_name);
+    const ssize_t n = readlink(link, to, sizeof to - 1);
+    if (n > 0) to[n] = 0, held = strcmp(to, real) == 0;
+  }
+  closedir(d);
+  return held;
+}
+
+long tb_output_writer_alive(const char *path) {
   hid_t f = tb_h5_open_read(path, TB_H5_SWMR);
   if (f < 0) return 0;
   char *w = tb_h5_attr_str(f, "writer");
@@ -181,9 +202,9 @@ static int writer_alive(const char *path) {
   char host[256] = "", whost[256] = "";
   long pid = 0;
   gethostname(host, sizeof host - 1);
-  int alive = 0;
+  long alive = 0;
   if (sscanf(w, "%255s %ld", whost, &pid) == 2 && strcmp(host, whost) == 0 && pid > 0 &&
-      kill((pid_t)pid, 0) == 0) {
+      pid != (long)getpid() && kill((pid_t)pid, 0) == 0) {
     char proc[64], cmd[256] = "";
     snprintf(proc, sizeof proc, "/proc/%ld/cmdline", pid);
     FILE *c = fopen(proc, "r");
@@ -191,9 +212,11 @@ static int writer_alive(const char *path) {
       size_t n = fread(cmd, 1, sizeof cmd - 1, c);
       cmd[n] = 0;
       fclose(c);
-      alive = strstr(cmd, "tumble") != NULL;
+      /* a tumble of that pid that holds the file open; where its open files cannot be read, a
+       * tumble of that pid is taken for the writer */
+      alive = strstr(cmd, "tumble") != NULL && holds_open(pid, path) != 0 ? pid : 0;
     } else {
-      alive = 1; /* no /proc: a live process of that pid, assume it is the writer */
+      alive = pid; /* no /proc: a live process of that pid, assume it is the writer */
     }
   }
   free(w);
@@ -243,7 +266,7 @@ static hid_t open_killed_rw(const char *path, int *extended) {
 }
 
 int tb_output_repair(const char *path, tb_err *err) {
-  if (writer_alive(path))
+  if (tb_output_writer_alive(path))
     return tb_err_add(err, TB_EXIT_INPUT,
                       "%s: a running tumble is still writing it (its writer attribute names a live "
                       "process): read it with h5py (swmr=True) or tumble analyze, or stop the run "

@@ -71,6 +71,10 @@ int tb_output_seed(tb_output *o, const char *record, long nsamples, tb_err *err)
  * differs, or the counts, if not, or if the file cannot be read. what: "-o" or "--record". */
 int tb_output_check_same_run(const char *path, const char *what, const tb_params *p, size_t n,
                              tb_err *err);
+/* The pid of a running tumble on this host that writes the output at path (its "writer"
+ * attribute names a live tumble process, which holds the file open where /proc says), else 0:
+ * a second writer would damage it (two runs continued from one checkpoint, 21 December 2026). */
+long tb_output_writer_alive(const char *path);
 /* One row of every field of the schema, read from record (the struct the schema describes). */
 int tb_output_append_sample(tb_output *o, const void *record, tb_err *err);
 /* A snapshot in id order: v = x, y, z, vx, vy, vz, wx, wy, wz (n each). Rewrites OUTPUT.xmf

@@ -198,6 +198,31 @@ static inline __m256d overlap_ratio4(__m256d delta, __m256d rs, __m256d live, do
 #define PAPER_DIST(d)      BLEND(live, one, (d)) /* dead lanes: distance 1 */
 #endif
 
+/* The tangential springs' displacements (3 doubles per listed pair, contiguous) of the lanes in
+ * miss cleared: those pairs are out of contact, their contacts ended. Each lane's bit tripled
+ * into the 3 vectors' store masks; no value but those zeros is written, as the scalar loop did. */
+#if defined(__AVX512F__)
+static inline void clear_states8(double *s3, unsigned miss, __m512d zero) {
+  const uint32_t p = _pdep_u32(miss, 0x249249u), m3 = p | p << 1 | p << 2; /* bit e -> 3e..3e+2 */
+  _mm512_mask_storeu_pd(s3, (__mmask8)m3, zero);
+  _mm512_mask_storeu_pd(s3 + 8, (__mmask8)(m3 >> 8), zero);
+  _mm512_mask_storeu_pd(s3 + 16, (__mmask8)(m3 >> 16), zero);
+}
+#elif defined(__AVX2__)
+static inline void clear_states4(double *s3, unsigned miss, __m256d zero) {
+  /* bit e -> bits 3e..3e+2 of 12 by a table (pdep is microcoded on Zen 1 and 2) */
+  static const uint16_t tri[16] = {0x000, 0x007, 0x038, 0x03f, 0x1c0, 0x1c7, 0x1f8, 0x1ff,
+                                   0xe00, 0xe07, 0xe38, 0xe3f, 0xfc0, 0xfc7, 0xff8, 0xfff};
+  const unsigned m3 = tri[miss & 15];
+  const __m256i bit = _mm256_setr_epi64x(1, 2, 4, 8);
+  for (int v = 0; v < 3; v++) {
+    const __m256i k = _mm256_set1_epi64x((long long)((m3 >> (4 * v)) & 15));
+    const __m256i lanes = _mm256_cmpeq_epi64(_mm256_and_si256(k, bit), bit);
+    _mm256_maskstore_pd(s3 + 4 * v, lanes, zero);
+  }
+}
+#endif
+
 /* Steps 1 and 2 of a chunk: the overlaps of the listed pairs ci[0..n), cj[0..n) with their laws
  * ct[0..n) (slices of the list from index kbase: ci non-decreasing) and the packing of those in
  * contact; returns how many.
@@ -239,10 +264,9 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
     const __m512d ov = _mm512_sub_pd(_mm512_mul_pd(rs, rs), r2);
     const __mmask8 hit = _mm512_mask_cmp_pd_mask(live, ov, zero, _CMP_GT_OQ);
     if (st) {
-      for (unsigned miss = (unsigned)(live & ~hit); miss; miss &= miss - 1) {
-        double *x = st + 3 * (size_t)(kbase + (uint32_t)q + (uint32_t)__builtin_ctz(miss));
-        x[0] = x[1] = x[2] = 0.0;
-      }
+      const unsigned miss = (unsigned)(live & ~hit);
+      if (miss) /* the 8 pairs' 24 displacement values are contiguous: 3 masked stores of 0 */
+        clear_states8(st + 3 * (size_t)(kbase + (uint32_t)q), miss, zero);
       const __m256i kv = _mm256_add_epi32(_mm256_set1_epi32((int)(kbase + (uint32_t)q)),
                                           _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
       _mm256_storeu_si256((__m256i *)(c->kk + m), _mm256_maskz_compress_epi32(hit, kv));
@@ -294,10 +318,8 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
     const int hit = _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(ov, zero, _CMP_GT_OQ), live));
     const int livem = (1 << nl) - 1;
     if (st) {
-      for (unsigned miss = (unsigned)(livem & ~hit); miss; miss &= miss - 1) {
-        double *h = st + 3 * (size_t)(kbase + (uint32_t)q + (uint32_t)__builtin_ctz(miss));
-        h[0] = h[1] = h[2] = 0.0;
-      }
+      const unsigned miss = (unsigned)(livem & ~hit);
+      if (miss) clear_states4(st + 3 * (size_t)(kbase + (uint32_t)q), miss, zero);
       const __m128i kv =
           _mm_add_epi32(_mm_set1_epi32((int)(kbase + (uint32_t)q)), _mm_setr_epi32(0, 1, 2, 3));
       _mm_storeu_si128((__m128i *)(c->kk + m), tb_compress4_epi32(hit, kv));

@@ -31,7 +31,8 @@ The verdicts follow rules fixed before the new scenes' runs (docs/results.md, §
      from the rotation-100 profile gives at 225 (the fourth cumulant is conserved: kappa_4(100) /
      var(225)^2); agree if the change 100 -> 225 is positive (towards the Gaussian's 0) with its
      95 % interval above 0; disagree if the interval lies at or below 0 while the kurtosis stays
-     below -0.3 (a flat top with fronts)
+     below -0.3 (a flat top with fronts); with one run, not measurable yet (sixteenth sitting,
+     before any 37 % record reached 225: the code had let one run read "disagree", as no rule said)
   7  (--msd NAME=FILE: tumble analyze's JSON of the scene's L = 420 d_S records over rotations
      10-225) the MSD's log-log exponent beta: agree if 1 lies inside its 95 % interval, disagree
      if outside; said beside whether 2/3 (x ~ t^1/3) lies inside
@@ -196,9 +197,11 @@ def kurtosis_cell(files, ra=100.0, rb=225.0):
         return f"not measurable yet: no record of this scene reaches rotation {rb:g}"
     a, b, p = pooled(k_a), pooled(k_b), pooled(pred)
     d = pooled([y - x for x, y in zip(k_a, k_b)])
-    if d["n"] >= 2 and d["lo"] > 0:
+    if d["n"] < 2:
+        verdict = "not measurable yet (one run, no interval for the change)"
+    elif d["lo"] > 0:
         verdict = "**agree**: it moves towards the Gaussian's 0"
-    elif b["mean"] < -0.3 and (d["n"] < 2 or d["hi"] <= 0 or d["mean"] <= 0):
+    elif b["mean"] < -0.3 and (d["hi"] <= 0 or d["mean"] <= 0):
         verdict = "**disagree**: the flat top with fronts stays"
     else:
         verdict = "not measurable yet: the change's interval holds 0"

@@ -34,7 +34,16 @@ PYEOF
 # continued from its compact record after the full output is gone (another machine): the series and
 # profiles equal the straight run's bit for bit
 "$T" run "$SRC/profiles/demo.ini" --steps 350 -o "$D/p2.h5" "${OPTS[@]}" 2>/dev/null || fail "p2"
-/usr/bin/python3 "$SRC/tools/compact_record.py" "$D/p2.h5" "$D/p2-record.h5" >/dev/null || fail "record"
+/usr/bin/python3 "$SRC/tools/compact_record.py" "$D/p2.h5" "$D/p2-record.h5" --command "p2 by cli_restart" \
+  --note "the first 350 steps" >/dev/null || fail "record"
+/usr/bin/python3 - "$D/p2-record.h5" <<'PYEOF' || fail "could not mark the record"
+import h5py, sys
+with h5py.File(sys.argv[1], "r+") as f:  # as a record continued once before, with its core-seconds
+    f.attrs["restarts"] = 2
+    f.attrs["record_core_s"] = 12.5
+    f.attrs["history_record_command"] = "an earlier seeding's command"
+    f.attrs["record_counts"] = [1, 2, 3]  # an array: not carried
+PYEOF
 rm "$D/p2.h5"
 "$T" run --restart "$D/p2.ckpt" --steps 700 --threads 2 2>"$D/r0.log"
 [ $? -eq 2 ] && grep -q -- "--record" "$D/r0.log" || fail "a missing output does not point to --record: $(cat "$D/r0.log")"
@@ -47,6 +56,19 @@ bad = [f"{g}/{k}" for g in ("series", "profiles") for k in a[g] if k != "wait_s"
        (a[g][k].shape == b[g][k].shape and np.array_equal(a[g][k][()], b[g][k][()], equal_nan=True))]
 assert not bad, "differ: %s" % bad
 print("continued from the record: identical series and profiles, %d samples" % b["series/step"].shape[0])
+PYEOF
+# the continued output says where its first rows came from: the record's restarts + 1, its record_*
+# as history_record_* (the record's own before an earlier seeding's), its creation time and path
+/usr/bin/python3 - "$D/p2-record.h5" "$D/p3.h5" <<'PYEOF' || fail "the record's history is not carried"
+import h5py, sys
+r, b = h5py.File(sys.argv[1], "r").attrs, h5py.File(sys.argv[2], "r").attrs
+assert b["restarts"] == 3, b["restarts"]
+assert b["history_record_command"] == "p2 by cli_restart", b["history_record_command"]
+assert b["history_record_note"] == "the first 350 steps"
+assert b["history_record_core_s"] == 12.5
+assert b["history_created"] == r["created"] and b["created"] != "" and b["history_of"].endswith("p2-record.h5")
+assert "history_record_counts" not in b
+print("the record's history carried: restarts %d, %s" % (b["restarts"], b["history_record_command"]))
 PYEOF
 "$T" run --restart "$D/p2.ckpt" --record "$D/none.h5" -o "$D/p4.h5" 2>/dev/null
 [ $? -eq 2 ] || fail "a missing record is not refused"

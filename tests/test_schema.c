@@ -122,7 +122,7 @@ static int check_new_field(const char *dir) {
   char path[512], seeded[512];
   snprintf(path, sizeof path, "%s/spin.h5", dir);
   snprintf(seeded, sizeof seeded, "%s/seeded.h5", dir);
-  const tb_output_meta meta = {"test_schema", "", "", 1, NULL};
+  const tb_output_meta meta = {"test_schema", "", "", 1, NULL, NULL};
   tb_output o;
   double spin[NS + 1][2] = {{0}}, msd[NS + 1] = {0};
   long step[NS + 1] = {0};

@@ -238,7 +238,8 @@ static int create_output(const run_setup *r, const tb_sim *s, tb_insitu *ins, tb
                          const char *profile_path, const char *bed_path, tb_err *err) {
   const tb_params *p = &r->prof.p;
   char *ptext = tb_params_text(p), *dtext = text_of_report(p, &s->model, r->count);
-  tb_output_meta meta = {profile_path, ptext, dtext, omp_get_max_threads(), bed_path};
+  tb_output_meta meta = {profile_path, ptext, dtext, omp_get_max_threads(), bed_path,
+                         r->c.restart ? r->c.record : NULL};
   tb_output_layout lay;
   tb_sampler_layout(&ins->an, &lay);
   const int rc = tb_output_create(out, r->out_path, s, &lay, &meta, err);

@@ -294,6 +294,65 @@ int tb_output_repair(const char *path, tb_err *err) {
   return extended ? 2 : 1;
 }
 
+/* The history of the record a new output continues (tb_output_meta.history): the restarts so far
+ * plus this one, and what the record says of its making (tools/compact_record.py's record_*
+ * attributes, and the history_* of an earlier seeding), so that a record made from the new output
+ * still says how its first rows were run. Before SWMR writing (no attribute can be added then). */
+typedef struct history {
+  hid_t to;
+  int pass; /* 0: the record's own record_* and created; 1: an earlier seeding's history_* */
+} history;
+
+static herr_t carry_attr(hid_t r, const char *name, const H5A_info_t *info, void *data) {
+  (void)info;
+  const history *h = data;
+  const hid_t f = h->to;
+  char to[160];
+  if (h->pass == 0 && (strncmp(name, "record_", 7) == 0 || strcmp(name, "created") == 0))
+    snprintf(to, sizeof to, "history_%s", name);
+  else if (h->pass == 1 && strncmp(name, "history_", 8) == 0 && strcmp(name, "history_of") != 0)
+    snprintf(to, sizeof to, "%s", name);
+  else
+    return 0;
+  if (H5Aexists(f, to) > 0) return 0; /* history_record_x from the record's record_x (the newer,
+                                       * carried first) and from an earlier seeding's */
+  char *text = tb_h5_attr_str(r, name);
+  if (text) {
+    tb_h5_put_str(f, to, text);
+    free(text);
+    return 0;
+  }
+  /* a number: only a scalar integer or float (an array would not fit one double) */
+  const hid_t a = H5Aopen(r, name, H5P_DEFAULT), sp = a >= 0 ? H5Aget_space(a) : -1,
+              ty = a >= 0 ? H5Aget_type(a) : -1;
+  const H5T_class_t cl = ty >= 0 ? H5Tget_class(ty) : H5T_NO_CLASS;
+  double v = 0;
+  if (sp >= 0 && H5Sget_simple_extent_npoints(sp) == 1 && (cl == H5T_INTEGER || cl == H5T_FLOAT) &&
+      H5Aread(a, H5T_NATIVE_DOUBLE, &v) >= 0)
+    tb_h5_put_num(f, to, H5T_NATIVE_DOUBLE, 1, &v);
+  if (ty >= 0) H5Tclose(ty);
+  if (sp >= 0) H5Sclose(sp);
+  if (a >= 0) H5Aclose(a);
+  return 0;
+}
+
+static void carry_history(hid_t f, const char *record) {
+  hid_t r = tb_h5_open_read(record, TB_H5_SWMR | TB_H5_PLAIN);
+  if (r < 0) return; /* the seeding reports it */
+  long restarts = 0;
+  tb_h5_attr_num(r, "restarts", H5T_NATIVE_LONG, &restarts);
+  restarts++;
+  if (H5Aexists(f, "restarts") > 0) H5Adelete(f, "restarts");
+  tb_h5_put_num(f, "restarts", H5T_NATIVE_LONG, 1, &restarts);
+  tb_h5_put_str(f, "history_of", record);
+  for (int pass = 0; pass < 2; pass++) {
+    history h = {f, pass};
+    hsize_t idx = 0;
+    H5Aiterate2(r, H5_INDEX_NAME, H5_ITER_INC, &idx, carry_attr, &h);
+  }
+  H5Fclose(r);
+}
+
 static void set_paths(tb_output *o, const char *path, const tb_sim *s,
                       const tb_output_layout *lay) {
   memset(o, 0, sizeof *o);
@@ -486,6 +545,7 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s,
   o->snap_cap = 64;
   o->snap_times = malloc(o->snap_cap * sizeof(double));
   if (!o->snap_times) return tb_err_add(err, TB_EXIT_INPUT, "out of memory"), -1;
+  if (meta->history) carry_history(f, meta->history);
   write_writer(f);
   if (H5Fstart_swmr_write(f) < 0) return h5fail(err, "starting SWMR writing", path);
   return 0;

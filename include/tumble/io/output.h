@@ -49,6 +49,10 @@ typedef struct tb_output_meta {
   const char *derived_text; /* derived table and warnings (tb_derived_print) */
   int threads;              /* OpenMP threads */
   const char *bed_path;     /* the bed the run started from (run --from), NULL: the profile's */
+  const char *history;      /* run --restart --record: the record the new output continues; its
+                             * restarts (+ 1) and its history (record_* as history_record_*,
+                             * history_*, created as history_created, its path as history_of)
+                             * are carried; NULL otherwise */
 } tb_output_meta;
 
 /* Create path (truncating it), write the attributes and the constant datasets, create every

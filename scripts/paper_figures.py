@@ -16,6 +16,9 @@ runs in a few seconds. The confined theory is src/analysis/theory.c's series (a 
 length l between reflecting plates a distance L_eff = L - d apart), reimplemented in numpy.
 
   /usr/bin/python3 scripts/paper_figures.py [--out DIR] [--centre mean|zero] [--results DIR]
+                  [--l420 GLOB --l420-analysis NAME --scene TEXT --figs 3,4,7]
+(--l420: another scene's L = 420 d_S records for Figs. 3, 4 and 7, e.g. "pulse-L420-fill37-n/s*.h5",
+with the D of results/analysis-NAME.json and TEXT in the titles; --figs: only those figures)
 """
 import argparse
 import glob
@@ -36,6 +39,7 @@ except ImportError as e:  # pragma: no cover
     sys.exit(f"paper_figures.py: {e} (Debian: apt-get install python3-matplotlib python3-h5py)")
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCENE = ""  # --scene: the scene's name in the L = 420 d_S figures' titles
 RES = os.path.join(ROOT, "results")
 plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "legend.fontsize": 7,
                      "axes.labelsize": 9, "savefig.dpi": 150})
@@ -252,7 +256,7 @@ def fig3(save, L420):
     ax.set_ylim(bottom=0)
     ax.set_xlabel(r"$x$ ($d_S$; plates at $\pm$210)")
     ax.set_ylabel(r"small grains per slice (slice width $d_S$)")
-    ax.set_title(f"Fig. 3 (paper): profiles at short times, L = 420 $d_S$, N = {r.tracked}; "
+    ax.set_title(f"Fig. 3 (paper): profiles at short times, L = 420 $d_S${SCENE}, N = {r.tracked}; "
                  f"1 realisation ({r.name}), about x = 0")
     ax.legend(frameon=False)
     save(fig, "fig3.png")
@@ -309,7 +313,7 @@ def fig4(save, L420, centre):
     axs[0, 0].legend(frameon=False, loc="upper left")
     cen = ("each realisation recentred on its own mean <x>(t)" if centre == "mean"
            else "about x = 0 (the paper's)")
-    fig.suptitle(f"Fig. 4 (paper): rescaled profiles, L = 420 $d_S$, mean of {len(recs)} "
+    fig.suptitle(f"Fig. 4 (paper): rescaled profiles, L = 420 $d_S${SCENE}, mean of {len(recs)} "
                  f"realisations\n{cen}; c = fraction of the small grains per slice of width "
                  f"$d_S$; t in rotations")
     save(fig, "fig4.png")
@@ -455,7 +459,7 @@ def fig7(save, L420, D):
     ax.set_xlim(0, None), ax.set_ylim(0, None)
     ax.set_title("(right) linear")
     ax.legend(frameon=False, loc="upper left")
-    fig.suptitle(f"Fig. 7 (paper): MSD of the small grains, L = 420 $d_S$, "
+    fig.suptitle(f"Fig. 7 (paper): MSD of the small grains, L = 420 $d_S${SCENE}, "
                  f"{len(L420)} realisations, from 10 rotations")
     save(fig, "fig7.png")
     c1 = loglog_slope(rot, rc, 10, 40)
@@ -506,7 +510,16 @@ def main():
     ap.add_argument("--centre", choices=("mean", "zero"), default="mean",
                     help="Fig. 4: recentre each profile on the pulse's mean (default) or not")
     ap.add_argument("--results", default=RES, help="the records' folder (default results/)")
+    ap.add_argument("--l420", default="pulse-L420/*.h5",
+                    help="the L = 420 d_S records (a glob under --results) for Figs. 3, 4, 7")
+    ap.add_argument("--l420-analysis", default="L420-225",
+                    help="results/analysis-NAME.json giving Fig. 7's D for those records")
+    ap.add_argument("--scene", default="", help="the scene's name in Figs. 3, 4, 7's titles")
+    ap.add_argument("--figs", default="3,4,5,6,7,8", help="which figures (default all)")
     a = ap.parse_args()
+    global SCENE
+    SCENE = f", {a.scene}" if a.scene else ""
+    want = {int(x) for x in a.figs.split(",") if x}
     RES = os.path.abspath(a.results)
     t0 = time.time()
     os.makedirs(a.out, exist_ok=True)
@@ -522,32 +535,39 @@ def main():
 
     L60 = records("pulse-L60/*.h5")
     L150 = records("pulse-L150/*.h5")
-    L420 = records("pulse-L420/*.h5")
+    L420 = records(a.l420)
     if L420:
-        fig3(save, L420)
-        fig4(save, L420, a.centre)
+        if 3 in want:
+            fig3(save, L420)
+        if 4 in want:
+            fig4(save, L420, a.centre)
     else:
-        skip("3 and 4", "no records in results/pulse-L420/")
+        skip("3 and 4", f"no records in results/{a.l420}")
     # the D of each length: the window where each spreads freely (docs/results.md)
     sets = {}
     for Ld, recs, name, ra, rb in ((60, L60, "L60-early", 2, 20), (150, L150, "L150", 3, 60),
-                                   (420, L420, "L420-225", 3, 225)):
+                                   (420, L420, a.l420_analysis, 3, 225)):
         if recs:
             sets[Ld] = (recs, D_for(name, recs, ra, rb))
     if sets:
         for Ld, (recs, D) in sets.items():
             print(f"paper_figures: Fig. 5: L = {Ld} d_S: {len(recs)} records, {D_text(D)}, "
                   f"L_eff = {recs[0].L_eff:.4g} m, l = {recs[0].l:.4g} m")
-        fig5(save, sets)
+        if 5 in want:
+            fig5(save, sets)
     else:
         skip(5, "no records in results/pulse-L60, -L150, -L420/")
-    if L60 and L60[0].k_at(150) is not None:
+    if 6 not in want:
+        pass
+    elif L60 and L60[0].k_at(150) is not None:
         extra = [r for p in ("scenes-L60/fill37-l/s1.h5", "scenes-L60/fill37-n/s1.h5")
                  for r in records(p)]
         fig6(save, L60, extra)
     else:
         skip(6, "no results/pulse-L60/s1.h5 reaching 150 rotations")
-    if L420:
+    if 7 not in want:
+        pass
+    elif L420:
         b1, b2, Dfit, c1, c2 = fig7(save, L420, sets[420][1])
         print(f"paper_figures: Fig. 7: log-log slope of the mean MSD {b1:.3f} (10-225 rot), "
               f"{b2:.3f} (100-225); of the mean MSD - <x - x0>^2 {c1:.3f} (10-40), "
@@ -556,7 +576,9 @@ def main():
         skip(7, "no records in results/pulse-L420/")
     small = records("self-small-L60/*.h5", profiles=False)
     large = records("self-large-L60/*.h5", profiles=False)
-    if L60 and (small or large):
+    if 8 not in want:
+        pass
+    elif L60 and (small or large):
         Ds = {"pulse": D_for("self", L60, 2, 20, kind="pulse")}
         if small:
             Ds["small"] = D_for("self", small, 2, 20, kind="mono")

@@ -515,11 +515,14 @@ def main():
     ap.add_argument("--l420-analysis", default="L420-225",
                     help="results/analysis-NAME.json giving Fig. 7's D for those records")
     ap.add_argument("--scene", default="", help="the scene's name in Figs. 3, 4, 7's titles")
-    ap.add_argument("--figs", default="3,4,5,6,7,8", help="which figures (default all)")
+    ap.add_argument("--figs", default=None,
+                    help="which figures (default all; with --l420 3,4,7: Fig. 5 would set another "
+                         "scene's L = 420 d_S beside the shipped scene's shorter drums)")
     a = ap.parse_args()
     global SCENE
     SCENE = f", {a.scene}" if a.scene else ""
-    want = {int(x) for x in a.figs.split(",") if x}
+    figs = a.figs or ("3,4,5,6,7,8" if a.l420 == "pulse-L420/*.h5" else "3,4,7")
+    want = {int(x) for x in figs.split(",") if x}
     RES = os.path.abspath(a.results)
     t0 = time.time()
     os.makedirs(a.out, exist_ok=True)

@@ -552,43 +552,36 @@ def main():
                                    (420, L420, a.l420_analysis, 3, 225)):
         if recs:
             sets[Ld] = (recs, D_for(name, recs, ra, rb))
-    if sets:
+    if 5 in want and sets:
         for Ld, (recs, D) in sets.items():
             print(f"paper_figures: Fig. 5: L = {Ld} d_S: {len(recs)} records, {D_text(D)}, "
                   f"L_eff = {recs[0].L_eff:.4g} m, l = {recs[0].l:.4g} m")
-        if 5 in want:
-            fig5(save, sets)
-    else:
+        fig5(save, sets)
+    elif 5 in want:
         skip(5, "no records in results/pulse-L60, -L150, -L420/")
-    if 6 not in want:
-        pass
-    elif L60 and L60[0].k_at(150) is not None:
+    if 6 in want and L60 and L60[0].k_at(150) is not None:
         extra = [r for p in ("scenes-L60/fill37-l/s1.h5", "scenes-L60/fill37-n/s1.h5")
                  for r in records(p)]
         fig6(save, L60, extra)
-    else:
+    elif 6 in want:
         skip(6, "no results/pulse-L60/s1.h5 reaching 150 rotations")
-    if 7 not in want:
-        pass
-    elif L420:
+    if 7 in want and L420:
         b1, b2, Dfit, c1, c2 = fig7(save, L420, sets[420][1])
         print(f"paper_figures: Fig. 7: log-log slope of the mean MSD {b1:.3f} (10-225 rot), "
               f"{b2:.3f} (100-225); of the mean MSD - <x - x0>^2 {c1:.3f} (10-40), "
               f"{c2:.3f} (40-225); straight-line D {Dfit:.2e} m^2/s")
-    else:
+    elif 7 in want:
         skip(7, "no records in results/pulse-L420/")
     small = records("self-small-L60/*.h5", profiles=False)
     large = records("self-large-L60/*.h5", profiles=False)
-    if 8 not in want:
-        pass
-    elif L60 and (small or large):
+    if 8 in want and L60 and (small or large):
         Ds = {"pulse": D_for("self", L60, 2, 20, kind="pulse")}
         if small:
             Ds["small"] = D_for("self", small, 2, 20, kind="mono")
         if large:
             Ds["large"] = D_for("self", large, 2, 20, species="large", kind="mono")
         fig8(save, L60, small, large, Ds)
-    else:
+    elif 8 in want:
         skip(8, "results/pulse-L60/ or results/self-*-L60/ missing")
     print(f"paper_figures: done in {time.time() - t0:.1f} s")
 

@@ -37,7 +37,8 @@ static int start_new(run *r, const tb_params *p, const char *dir, const char *na
   snprintf(r->out_path, sizeof r->out_path, "%s/%s.h5", dir, name);
   snprintf(r->ckpt_path, sizeof r->ckpt_path, "%s/%s.ckpt", dir, name);
   if (tb_sim_init(&r->s, p, err)) return -1;
-  const tb_output_meta meta = {"tests/beds.h: demo_bed", NULL, NULL, omp_get_max_threads(), NULL, NULL};
+  const tb_output_meta meta = {"tests/beds.h: demo_bed", NULL, NULL, omp_get_max_threads(), NULL,
+                               NULL};
   if (tb_insitu_init(&r->ins, &r->s, 3, err)) return -1;
   tb_output_layout lay;
   tb_sampler_layout(&r->ins.an, &lay);

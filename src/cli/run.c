@@ -138,7 +138,7 @@ static int refuse_paths(const run_setup *r, tb_err *err) {
   }
   /* a run writing this output now: a second writer (the same checkpoint continued twice, or a
    * --force over a live run) interleaves its rows with the first's and damages the file */
-  const long live = exists(out_path) ? tb_output_writer_alive(out_path) : 0;
+  const long live = tb_output_writer_alive(out_path); /* 0 for a file that is not there */
   if (live)
     return tb_err_add(err, TB_EXIT_INPUT,
                       "%s is being written by a running tumble (pid %ld on this host): two runs "

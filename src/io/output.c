@@ -336,14 +336,19 @@ static herr_t carry_attr(hid_t r, const char *name, const H5A_info_t *info, void
   return 0;
 }
 
-static void carry_history(hid_t f, const char *record) {
-  hid_t r = tb_h5_open_read(record, TB_H5_SWMR | TB_H5_PLAIN);
-  if (r < 0) return; /* the seeding reports it */
+/* f's "restarts": one more than src's (0 where src has none) */
+static void count_restart(hid_t f, hid_t src) {
   long restarts = 0;
-  tb_h5_attr_num(r, "restarts", H5T_NATIVE_LONG, &restarts);
+  tb_h5_attr_num(src, "restarts", H5T_NATIVE_LONG, &restarts);
   restarts++;
   if (H5Aexists(f, "restarts") > 0) H5Adelete(f, "restarts");
   tb_h5_put_num(f, "restarts", H5T_NATIVE_LONG, 1, &restarts);
+}
+
+static void carry_history(hid_t f, const char *record) {
+  hid_t r = tb_h5_open_read(record, TB_H5_SWMR | TB_H5_PLAIN);
+  if (r < 0) return; /* the seeding reports it */
+  count_restart(f, r);
   tb_h5_put_str(f, "history_of", record);
   for (int pass = 0; pass < 2; pass++) {
     history h = {f, pass};
@@ -686,11 +691,7 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s,
   if (nsnaps > 0 &&
       H5Dread(o->snap_time, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, o->snap_times) < 0)
     return h5fail(err, "reading the snapshot times", path);
-  long restarts = 0;
-  tb_h5_attr_num(f, "restarts", H5T_NATIVE_LONG, &restarts);
-  if (H5Aexists(f, "restarts") > 0) H5Adelete(f, "restarts");
-  restarts++;
-  tb_h5_put_num(f, "restarts", H5T_NATIVE_LONG, 1, &restarts);
+  count_restart(f, f);
   write_writer(f);
   if (H5Fstart_swmr_write(f) < 0) return h5fail(err, "starting SWMR writing", path);
   return 0;

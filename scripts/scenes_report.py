@@ -32,10 +32,20 @@ The verdicts follow rules fixed before the new scenes' runs (docs/results.md, §
      var(225)^2); agree if the change 100 -> 225 is positive (towards the Gaussian's 0) with its
      95 % interval above 0; disagree if the interval lies at or below 0 while the kurtosis stays
      below -0.3 (a flat top with fronts); with one run, not measurable yet (sixteenth sitting,
-     before any 37 % record reached 225: the code had let one run read "disagree", as no rule said)
+     before any 37 % record reached 225: the code had let one run read "disagree", as no rule said).
+     Seventeenth sitting, with the 37 % scene's first record read (-0.03 at 100, +0.22 at 225) and
+     its second at rotation 60: "positive" meant "towards 0" only from a negative kurtosis, and
+     would have read a profile leaving the Gaussian on the positive side as approaching it. Now
+     "towards the Gaussian" is the fall of |kurtosis| from 100 to 225 (per run, its interval
+     above 0), or the kurtosis at 225 within +-0.3 of 0 by its whole interval (near a Gaussian
+     already: nothing left to tend to); disagree also where the 225 interval lies above +0.3
+     (peaked, heavy tails). The shipped scene's verdict is the same by either rule
   7  (--msd NAME=FILE: tumble analyze's JSON of the scene's L = 420 d_S records over rotations
      10-225) the MSD's log-log exponent beta: agree if 1 lies inside its 95 % interval, disagree
-     if outside; said beside whether 2/3 (x ~ t^1/3) lies inside
+     if outside; said beside whether 2/3 (x ~ t^1/3) lies inside. Seventeenth sitting, before the
+     37 % scene's second record was read (one read: 1.16): an interval that holds both 1 and 2/3
+     cannot tell normal from t^1/3 spreading and reads "not measurable yet", not "agree" (two runs
+     give a t of 12.7)
   3  (--collapse NAME=FILE: tumble analyze's JSON of the scene's L = 420 d_S records over
      rotations 100-225; rule fixed in the fifteenth sitting, before any 37 % record reached 100)
      per run the relative excess scatter of the t^1/3 collapse over the t^1/2 one,
@@ -197,16 +207,22 @@ def kurtosis_cell(files, ra=100.0, rb=225.0):
         return f"not measurable yet: no record of this scene reaches rotation {rb:g}"
     a, b, p = pooled(k_a), pooled(k_b), pooled(pred)
     d = pooled([y - x for x, y in zip(k_a, k_b)])
+    toward = pooled([abs(x) - abs(y) for x, y in zip(k_a, k_b)])  # > 0: nearer the Gaussian's 0
     if d["n"] < 2:
         verdict = "not measurable yet (one run, no interval for the change)"
-    elif d["lo"] > 0:
+    elif toward["lo"] > 0:
         verdict = "**agree**: it moves towards the Gaussian's 0"
+    elif -0.3 < b["lo"] and b["hi"] < 0.3:
+        verdict = "**agree**: near a Gaussian at rotation %g (the interval within +-0.3)" % rb
     elif b["mean"] < -0.3 and (d["hi"] <= 0 or d["mean"] <= 0):
         verdict = "**disagree**: the flat top with fronts stays"
+    elif b["lo"] > 0.3:
+        verdict = "**disagree**: peaked with heavy tails at rotation %g" % rb
     else:
-        verdict = "not measurable yet: the change's interval holds 0"
+        verdict = ("not measurable yet: the intervals hold both a move towards 0 and none, "
+                   "and the kurtosis at %g reaches beyond +-0.3" % rb)
     return (f"excess kurtosis {q(a)} at rotation {ra:g}, {q(b)} at {rb:g}; constant-D diffusion "
-            f"from the {ra:g} profile: {q(p)}: {verdict}")
+            f"from the {ra:g} profile: {q(p)}; the fall of |kurtosis| {q(toward)}: {verdict}")
 
 
 def msd_slope_cell(a):
@@ -218,6 +234,9 @@ def msd_slope_cell(a):
     if p.get("n", 1) < 2:
         return f"MSD log-log slope {q(p)} over {win}: not measurable yet (one run, no interval)"
     lo, hi = p["ci95"]
+    if lo <= 1 <= hi and lo <= 2 / 3:
+        return (f"MSD log-log slope {q(p)} over {win}: **not measurable yet**: the interval holds "
+                f"both 1 and 2/3")
     verdict = "**agree**: 1 inside the interval" if lo <= 1 <= hi else "**disagree**: 1 outside"
     verdict += ", 2/3 " + ("inside" if lo <= 2 / 3 <= hi else "outside")
     return f"MSD log-log slope {q(p)} over {win}: {verdict}"

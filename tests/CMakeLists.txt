@@ -92,6 +92,8 @@ add_test(NAME cli_fill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_fill.sh $<TARGET_
 # The rolling part against LAMMPS's rolling sds on one grain (skipped where lmp is not installed).
 add_test(NAME lammps_rolling COMMAND ${CMAKE_SOURCE_DIR}/bench/lammps_rolling.sh $<TARGET_FILE:tumble>)
 set_tests_properties(lammps_rolling PROPERTIES SKIP_RETURN_CODE 77)
+# scripts/scenes_report.py's verdicts for claims 2, 3 and 7 on profiles of known kurtosis
+add_test(NAME report_rules COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_rules.py ${CMAKE_SOURCE_DIR})
 # No comment or current document names a file the tree no longer has (tools/stale_names.py)
 add_test(NAME stale_names COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/stale_names.py
   ${CMAKE_SOURCE_DIR})

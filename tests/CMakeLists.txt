@@ -94,6 +94,8 @@ add_test(NAME lammps_rolling COMMAND ${CMAKE_SOURCE_DIR}/bench/lammps_rolling.sh
 set_tests_properties(lammps_rolling PROPERTIES SKIP_RETURN_CODE 77)
 # scripts/scenes_report.py's verdicts for claims 2, 3 and 7 on profiles of known kurtosis
 add_test(NAME report_rules COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_rules.py ${CMAKE_SOURCE_DIR})
+# scripts/spread_cause.py on walkers whose answer is known (free, moved by a field, a mixture)
+add_test(NAME spread_cause COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/spread_cause.py ${CMAKE_SOURCE_DIR})
 # No comment or current document names a file the tree no longer has (tools/stale_names.py)
 add_test(NAME stale_names COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/stale_names.py
   ${CMAKE_SOURCE_DIR})

@@ -18,16 +18,9 @@ try:
 except ImportError as e:
     sys.exit(f"report_rules.py: {e} (Debian: apt-get install python3-numpy python3-h5py)")
 
-sys.path.insert(0, os.path.join(sys.argv[1] if len(sys.argv) > 1 else ".", "scripts"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from pychecks import check, done  # noqa: E402
 import scenes_report as sr  # noqa: E402
-
-fails = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        fails.append(what)
 
 
 def kurt(b):
@@ -106,6 +99,4 @@ for what, args, want in [("1 inside", (1.05, 0.9, 1.2, 3), "**agree**: 1 inside"
     cell = sr.msd_slope_cell(msd(*args))
     check(want in cell, f"claim 7, {what}: {want}")
 
-if fails:
-    sys.exit(f"report_rules.py: {len(fails)} case(s) failed")
-print("report_rules.py: every rule gives the verdict its input asks")
+done("report_rules.py", "every rule gives the verdict its input asks")

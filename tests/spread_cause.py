@@ -6,7 +6,6 @@ mixture of two spreads (the displacements' excess kurtosis 3 var(s2) / mean(s2)^
 as the compact .npz the script keeps and read back through its loader.
 
 usage: spread_cause.py SOURCE_DIR"""
-import math
 import os
 import sys
 import tempfile
@@ -16,16 +15,9 @@ try:
 except ImportError as e:
     sys.exit(f"spread_cause.py (test): {e} (Debian: apt-get install python3-numpy)")
 
-sys.path.insert(0, os.path.join(sys.argv[1] if len(sys.argv) > 1 else ".", "scripts"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from pychecks import check, done  # noqa: E402
 import spread_cause as sc  # noqa: E402
-
-fails = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        fails.append(what)
 
 
 def walkers(n, k, sd, a=0.0, x0=0.05, seed=1):
@@ -76,6 +68,4 @@ with tempfile.TemporaryDirectory() as tmp:
     check(r["share_steps"] < 0.8 and r["share_before"] > 0.1,
           f"the field: the steps {100 * r['share_steps']:.0f} %, memory before {100 * r['share_before']:.0f} %")
     check(r["slope"] > 10 * r["null95"], f"the field's slope far outside the walkers' ({r['null95']:.4f})")
-if fails:
-    sys.exit(f"spread_cause.py (test): {len(fails)} case(s) failed")
-print("spread_cause.py (test): every case as its construction asks")
+done("spread_cause.py (test)", "every case as its construction asks")

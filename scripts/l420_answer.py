@@ -7,8 +7,10 @@ and D from the fluxes. Rewrites the block between <!-- l420-answer:begin --> and
 <!-- l420-answer:end --> of docs/results.md (or prints it with --print)."""
 import json
 import os
-import re
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from doc_block import replace  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # (set, window label): every window the four realisations cover, from the whole run to its end
@@ -72,13 +74,7 @@ def main():
         print(b)
         return
     p = os.path.join(ROOT, "docs", "results.md")
-    s = open(p).read()
-    if "<!-- l420-answer:begin -->" not in s:
-        sys.exit(f"{p}: no <!-- l420-answer:begin --> marker")
-    s = re.sub(r"<!-- l420-answer:begin -->.*<!-- l420-answer:end -->",
-               lambda m: "<!-- l420-answer:begin -->\n" + b + "\n<!-- l420-answer:end -->", s,
-               flags=re.S)
-    open(p, "w").write(s)
+    replace(p, "l420-answer", b)
     print(f"{p}: the L = 420 d_S answer rewritten ({len(b.splitlines()) - 4} windows)")
 
 

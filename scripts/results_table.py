@@ -8,8 +8,10 @@ page's history."""
 import glob
 import json
 import os
-import re
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from doc_block import replace  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -144,12 +146,7 @@ def main():
         print(t)
         return
     p = os.path.join(ROOT, "docs", "results-history.md")
-    s = open(p).read()
-    s2 = re.sub(r"<!-- claims:begin -->.*<!-- claims:end -->",
-                "<!-- claims:begin -->\n" + t + "\n<!-- claims:end -->", s, flags=re.S)
-    if s2 == s and "<!-- claims:begin -->" not in s:
-        sys.exit(f"{p}: no <!-- claims:begin --> marker")
-    open(p, "w").write(s2)
+    replace(p, "claims", t)
     print(f"{p}: claims table rewritten ({t.count(chr(10)) - 3} rows)")
 
 

@@ -99,15 +99,6 @@ fi
 $PY scripts/scenes_report.py --band "$R/band.json" "${analyses[@]}" --fixed "$R/fixed.json" \
   "${l420[@]}" --scenes "$(join "${names[@]}")" --md "$R/claims.md"
 # docs/results.md's first section: the claims table and the band table between their markers
-$PY - "$R/claims.md" "$R/band.md" <<'PYEOF'
-import re, sys
-doc = open("docs/results.md").read()
-for name, path in (("scenes-claims", sys.argv[1]), ("scenes-band", sys.argv[2])):
-    block = open(path).read().strip()
-    pat = re.compile(r"(<!-- %s:begin -->\n).*?(\n<!-- %s:end -->)" % (name, name), re.S)
-    if not pat.search(doc):
-        sys.exit(f"docs/results.md has no <!-- {name}:begin/end --> markers")
-    doc = pat.sub(lambda m: m.group(1) + block + m.group(2), doc)
-open("docs/results.md", "w").write(doc)
-print("docs/results.md: the scenes' tables rewritten")
-PYEOF
+$PY scripts/doc_block.py docs/results.md scenes-claims "$R/claims.md"
+$PY scripts/doc_block.py docs/results.md scenes-band "$R/band.md"
+echo "docs/results.md: the scenes' tables rewritten"

@@ -25,6 +25,7 @@ usage: spread_cause.py FULL.h5|GRAINS.npz --window TA:TB [--bands 8] [--out TEXT
   --save keeps the window's axial places (int16, 0.05 mm) and the grains' mean rho: the compact record the
   numbers rest on (full outputs are not kept in results/); an .npz is read back like a full output"""
 import argparse
+import os
 import sys
 
 try:
@@ -32,6 +33,7 @@ try:
     import numpy as np
 except ImportError as e:
     sys.exit(f"spread_cause.py: {e} (Debian: apt-get install python3-numpy python3-h5py)")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # band_report's pool (--group)
 
 
 def load(path, ta, tb):
@@ -144,7 +146,7 @@ def plot(rows, png, pick=None):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, (a, b) = plt.subplots(1, 2, figsize=(13, 0.9 + 0.42 * len(rows) if len(rows) > 9 else 4.8),
+    fig, (a, b) = plt.subplots(1, 2, figsize=(13, max(4.8, 0.9 + 0.42 * len(rows))),
                                gridspec_kw=dict(width_ratios=[1.1, 1]))
     for j, (label, rs, xs) in enumerate(rows):
         if pick and j + 1 not in pick:
@@ -187,8 +189,6 @@ def plot(rows, png, pick=None):
 
 def table(groups, window, bands, png=None, pick=None):
     """One row per group of realisations: each share's mean ± SE between runs, [95 % t interval]."""
-    import os
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from band_report import pool  # mean, SE, n, dof, Student's t interval
     keys = [("share_steps", "the steps", 100, "%"), ("share_within", "memory inside", 100, "%"),
             ("share_before", "memory before", 100, "%"), ("slope", "slope", 1, ""),

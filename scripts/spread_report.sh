@@ -29,14 +29,5 @@ add "self-large-L60-fill37 (labels)@3:13" $R/self-large-L60-fill37-s*-2-43.npz
 add "self-large-L60-fill37 (labels)@13:43" $R/self-large-L60-fill37-s*-2-43.npz
 /usr/bin/python3 scripts/spread_cause.py --window 3:13 "${g[@]}" --out $R/table.md --png docs/results/spread.png --png-groups 2,5,6,7,13,15
 # docs/results.md's table between its markers
-/usr/bin/python3 - "$R/table.md" <<'PYEOF'
-import re, sys
-doc = open("docs/results.md").read()
-block = open(sys.argv[1]).read().strip()
-pat = re.compile(r"(<!-- spread:begin -->\n).*?(<!-- spread:end -->)", re.S)
-if not pat.search(doc):
-    sys.exit("docs/results.md has no <!-- spread:begin/end --> markers")
-doc = pat.sub(lambda m: m.group(1) + block + "\n" + m.group(2), doc)
-open("docs/results.md", "w").write(doc)
-print("docs/results.md: the spread table rewritten")
-PYEOF
+/usr/bin/python3 scripts/doc_block.py docs/results.md spread "$R/table.md"
+echo "docs/results.md: the spread table rewritten"

@@ -348,19 +348,21 @@ int main(int argc, char **argv) {
   if (!*only || !strcmp(only, "impact")) check_fast_impacts();
   if (!*only || !strcmp(only, "mu0")) check_frictionless();
   if (!*only || !strcmp(only, "rest")) {
-    /* The bound: 0.05 d in 8.3 s (1e5 steps of the default dt). The paper's law converged in dt
-     * (explicit at t_c/120, where gamma_t dt/m_t = 1.4 < 2 for large-large) creeps a little, as
-     * any purely viscous friction must (F_t/gamma_t): measured 0.020 d. The stable treatments
-     * find a static state: measured 1e-10 and 2e-9 d. */
+    /* The bound: 0.05 d in 8.3 s (1e5 steps of the default dt). The stable treatments find a
+     * static state: measured 1e-10 and 2e-9 d, the same to two digits under four summation
+     * orders of the forces (the cells' order of issue 34 and three others: rounding only).
+     * The paper's law (explicit) does not, at any dt: its chatter may or may not trip a
+     * rearrangement of the bed within 8.3 s, and which one happens is the rounding's. The
+     * same bed under those four orders: largest displacement 0.0037, 0.020, 0.43, 0.50 d at
+     * t_c/120 and 0.024, 0.85, 0.92, 1.06 d at t_c/30. (Until issue 34 this test asserted
+     * < 0.05 d at t_c/120 and > 0.1 d at t_c/30 from one order's values: one trajectory each,
+     * not a property of the law.) What is asserted of it is that it stays bounded: no runaway,
+     * every grain inside. A scene at rest should use contact.tangential = implicit
+     * (docs/robustness.md). */
     check_no_creep(TB_TANG_IMPLICIT, 30, 0, 1e-6);
     check_no_creep(TB_TANG_LIMITED, 30, 0, 1e-6);
-    check_no_creep(TB_TANG_EXPLICIT, 120, 0, 0.05);
-    /* The default, explicit at t_c/30, FAILS the bound: its chatter (test_rest) shakes the bed,
-     * which creeps 40 times faster than the converged law (measured: largest 0.85 d, rms 0.34 d,
-     * centre of mass 0.10 d). What is asserted is that this known defect is still what it was
-     * (bounded, no runaway): a scene at rest should use contact.tangential = implicit
-     * (docs/robustness.md). If it falls below 0.05 d, the law changed: update this test. */
-    check_no_creep(TB_TANG_EXPLICIT, 30, 0.1, 3.0);
+    check_no_creep(TB_TANG_EXPLICIT, 120, 0, 3.0);
+    check_no_creep(TB_TANG_EXPLICIT, 30, 0, 3.0);
   }
   TEST_DONE();
 }

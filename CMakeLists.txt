@@ -87,7 +87,7 @@ add_library(tumble_core STATIC
   src/sys/error.c src/sys/topology.c
   src/model/params.c
   src/contact/laws.c
-  src/engine/scene.c src/engine/cells.c src/engine/schedule.c src/engine/sim.c src/engine/isa.c
+  src/engine/scene.c src/engine/cells.c src/engine/schedule.c src/engine/tiles.c src/engine/sim.c src/engine/isa.c
   src/engine/drum.c
   ${TUMBLE_CORE_KERNELS}
   src/io/h5.c src/io/schema.c src/io/output.c src/io/checkpoint.c src/io/bed.c

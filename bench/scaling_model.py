@@ -35,6 +35,14 @@ bandwidth, the VM), and the two ways bracket the list's cost at n threads: the f
 
 usage: scaling_model.py BENCH.json [MORE.json ...] [--threads 1,2,4,8,16,32,64] [--md OUT.md]
                         [--sync-from OTHER.json]
+The tiled schedule (issue 34, engine/tiles.h), a third way: where the JSON has `schedule_model`
+(tumble bench from the eighteenth sitting on), the pass on n threads is c times the tiled
+schedule's own simulated makespan on this bed (the list scheduling the driver runs, with equal
+thread speeds: its units' work and their order, so the heaviest block no longer bounds it) in
+place of the range partition's heaviest thread; the sync and the list build as in the parts' way.
+A run made with TUMBLE_SCHEDULE=tiles (its "schedule": "tiles") is predicted that way, so its
+2-thread measurement checks this model too.
+
 Each JSON gives one scene; its 2-thread run (and any other) is predicted from its 1-thread run
 and printed beside the measurement. With --sync-from the synchronisation cost o comes from
 another scene's 2-thread run, so that the 2-thread prediction is a real check (with o from the
@@ -170,6 +178,28 @@ def model(j, o_from=None):
     return dict(w=w, W=W, c=c, fit=fit, o=o, r1=r1, j=j)
 
 
+def tiles_makespan(j, n):
+    """The tiled schedule's simulated pass on n equal threads (work units), or None."""
+    sm = j.get("schedule_model")
+    if not sm or n not in sm["threads"]:
+        return None
+    x = sm["tiles_makespan"][sm["threads"].index(n)]
+    return x if x > 0 else None
+
+
+def predict_tiles(m, n):
+    """T(n) with the tiled schedule's pass and the list build by its parts (or the fit)."""
+    ms = tiles_makespan(m["j"], n)
+    if ms is None:
+        return None
+    passt = ms * m["c"]
+    sync = m["o"] * math.log2(n) if n > 1 else 0.0
+    bs = build_structural(m["j"], m["r1"], n, m["o"])
+    build = sum(bs.values()) if bs else (m["fit"]["neighbours"][0] + m["fit"]["neighbours"][1] / n
+                                         + m["fit"]["sort"][0] + m["fit"]["sort"][1] / n)
+    return dict(T=passt + sync + build, passt=passt, sync=sync, build=build)
+
+
 def predict(m, n, speeds=None):
     w = m["w"]
     speeds = speeds or [1.0] * n
@@ -217,15 +247,22 @@ def main():
                    f"work, so no partition beats {m['W'] / max(m['w']):.1f} threads' worth.")
         out.append("")
         structural = predict(m, 1)["Ts"] is not None
+        tiled = predict_tiles(m, 1) is not None
         out.append("| threads | predicted M particle-steps/s | per core | efficiency | pass | sync | list + sort "
                    "| load max/mean | idle threads | measured (same bench) |"
-                   + (" list + sort, by parts | efficiency, by parts |" if structural else ""))
-        out.append("|---|---|---|---|---|---|---|---|---|---|" + ("---|---|" if structural else ""))
+                   + (" list + sort, by parts | efficiency, by parts |" if structural else "")
+                   + (" tiled: pass | tiled: efficiency (list by parts) |" if tiled else ""))
+        out.append("|---|---|---|---|---|---|---|---|---|---|" + ("---|---|" if structural else "")
+                   + ("---|---|" if tiled else ""))
         for n in ns:
             p = predict(m, n)
             meas = run_of(j, n)
             ms = ""
-            if meas:
+            if meas and meas.get("schedule") == "tiles" and tiled:
+                pt = predict_tiles(m, n)  # equal speeds: the tiled schedule's simulation's
+                ms = (f"{meas['pss_median'] / 1e6:.2f}, tiled (tiled model "
+                      f"{grains / pt['T'] / 1e6:.2f}: {100 * (grains / pt['T'] / meas['pss_median'] - 1):+.0f} %)")
+            elif meas:
                 # the measured run's own thread speeds (a shared VM's cores differ)
                 sp = [t["speed"] for t in meas["per_thread"]] if n > 1 else None
                 pm = predict(m, n, sp)
@@ -238,6 +275,10 @@ def main():
             if structural:
                 T1s = predict(m, 1)["Ts"]
                 row += f" {1e6 * sum(p['bs'].values()):.1f} µs | {100 * T1s / (n * p['Ts']):.0f} % |"
+            if tiled:
+                pt, p1 = predict_tiles(m, n), predict_tiles(m, 1)
+                row += (f" {1e6 * pt['passt']:.0f} µs | {100 * p1['T'] / (n * pt['T']):.0f} % |" if pt
+                        else " - | - |")
             out.append(row)
         out.append("")
         r2 = run_of(j, 2)

@@ -62,4 +62,11 @@ if [ -n "$above" ]; then
 else
   echo "no level above $want to refuse on this CPU"
 fi
+# TUMBLE_SCHEDULE (the step's schedule, engine/tiles.h): the same bits either way is test_golden's;
+# here an unknown value is refused before anything runs
+out=$(TUMBLE_SCHEDULE=bogus "$T" run "$SRC/profiles/demo.ini" --steps 10 -o "$D/sched.h5" 2>&1)
+rc=$?
+[ $rc -eq 2 ] && grep -q "want auto, ranges or tiles" <<<"$out" || fail "TUMBLE_SCHEDULE=bogus: exit $rc: $out"
+[ ! -e "$D/sched.h5" ] || fail "TUMBLE_SCHEDULE=bogus: an output was written"
+echo "TUMBLE_SCHEDULE=bogus refused (exit 2, nothing written)"
 echo "cli_isa: ok"

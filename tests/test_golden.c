@@ -16,6 +16,7 @@
  * The binary's other vector paths (engine/isa.h: x86-64, x86-64-v3, x86-64-v4, chosen at run time)
  * that this CPU runs go through every law too, on 2 threads: the same sums as the path in use.
  * TUMBLE_GOLDEN_SKIP=1 skips the comparison (a build with other flags, e.g. the sanitizers). */
+#define _POSIX_C_SOURCE 200809L
 #include <omp.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -32,16 +33,16 @@ static const struct {
   const char *name, *normal, *tangential, *rolling; /* rolling: contact.rolling_friction */
   uint64_t sum; /* stored: see the header */
 } LAWS[] = {
-    /* stored 2026-12-17 from the AVX-512 build (-march=native on an AMD EPYC Zen 5); the same
-     * from -march=x86-64-v3 (AVX2) and baseline x86-64 builds on that host */
-    {"paper", "linear", "explicit", "0", 0x9001cb80473268adULL},
-    {"linear+spring", "linear", "spring", "0", 0x862f05938e031ccbULL},
-    {"hertz", "hertz", "explicit", "0", 0x955c34a7a3087761ULL},
-    {"hertz-mindlin", "hertz", "spring", "0", 0xb5487961eff2ed6aULL},
-    /* the rolling part (issue 32), stored 2026-12-21 on the same host from the dispatch build's
-     * three paths (x86-64, x86-64-v3, x86-64-v4: the same sums) */
-    {"paper+rolling", "linear", "explicit", "0.05", 0xe19e1f51abb93844ULL},
-    {"mindlin+rolling", "hertz", "spring", "0.05", 0x83c02f0882409b83ULL},
+    /* stored 2026-12-21 (issue 34: the cells' order by tile colour inside a layer, cells.h, a new
+     * summation order) from the dispatch build's three paths (x86-64, x86-64-v3, x86-64-v4: the
+     * same sums) on an AMD EPYC Zen 5, and from the range and the tiled schedules alike */
+    {"paper", "linear", "explicit", "0", 0x27d7d79c262c8ca9ULL},
+    {"linear+spring", "linear", "spring", "0", 0xe6f1035a72cecfffULL},
+    {"hertz", "hertz", "explicit", "0", 0xd4017caae7f97eefULL},
+    {"hertz-mindlin", "hertz", "spring", "0", 0xe505d4490942fa38ULL},
+    /* the rolling part (issue 32) */
+    {"paper+rolling", "linear", "explicit", "0.05", 0x1af626c91801da74ULL},
+    {"mindlin+rolling", "hertz", "spring", "0.05", 0xc8186aa192a56c3dULL},
 };
 enum { NLAWS = sizeof LAWS / sizeof LAWS[0], STEPS = 1500 };
 
@@ -98,8 +99,10 @@ static uint64_t checksum(const tb_sim *s) {
 }
 
 /* prefetch: 1 forces the pair blocks' bulk prefetch of their force lines (a bed of
- * TB_PREFETCH_LAYERS_MIN grains turns it on; this one is smaller), which must change no bit */
-static uint64_t run(int law, int threads, int prefetch, size_t *contacts) {
+ * TB_PREFETCH_LAYERS_MIN grains turns it on; this one is smaller), which must change no bit;
+ * tiles: 1 runs the tiled schedule (tiles.h) on every partition, which must change no bit
+ * either (and must have run: checked) */
+static uint64_t run_kind(int law, int threads, int prefetch, int tiles, size_t *contacts) {
   tb_profile prof;
   demo_bed(&prof);
   prof.p.seed = 3;
@@ -116,7 +119,9 @@ static uint64_t run(int law, int threads, int prefetch, size_t *contacts) {
   omp_set_num_threads(threads);
   tb_sim *s = malloc(sizeof *s);
   uint64_t h = 0;
+  if (tiles) setenv("TUMBLE_SCHEDULE", "tiles", 1);
   int bad = err.count || tb_sim_init(s, &prof.p, &err);
+  unsetenv("TUMBLE_SCHEDULE");
   if (!bad) {
     s->force_prefetch_layers = prefetch;
     bad = tb_sim_run(s, STEPS, &err);
@@ -124,12 +129,20 @@ static uint64_t run(int law, int threads, int prefetch, size_t *contacts) {
   if (bad) {
     CHECK(0, "%s, %d threads: %s", LAWS[law].name, threads, err.msg);
   } else {
+    if (tiles)
+      CHECK(s->use_tiles && s->tiles.nunits > 4 * threads,
+            "%s, %d threads: the tiled schedule did not run (%d units)", LAWS[law].name, threads,
+            s->tiles.nunits);
     h = checksum(s);
     *contacts = s->contacts;
     tb_sim_free(s);
   }
   free(s);
   return h;
+}
+
+static uint64_t run(int law, int threads, int prefetch, size_t *contacts) {
+  return run_kind(law, threads, prefetch, 0, contacts);
 }
 
 int main(int argc, char **argv) {
@@ -157,6 +170,14 @@ int main(int argc, char **argv) {
              (unsigned long long)h);
       CHECK(h == h1, "%s: the prefetch of the force lines changes the bits (0x%016llx, without "
             "0x%016llx)", LAWS[law].name, (unsigned long long)h, (unsigned long long)h1);
+    }
+    for (int t = 1; t <= 7; t += t < 3 ? 1 : 4) { /* the tiled schedule on 1, 2, 3, 7 threads */
+      size_t contacts = 0;
+      const uint64_t h = run_kind(law, t, 0, 1, &contacts);
+      printf("%-14s %d thread%s, tiled schedule: checksum 0x%016llxULL\n", LAWS[law].name, t,
+             t > 1 ? "s" : " ", (unsigned long long)h);
+      CHECK(h == h1, "%s: the tiled schedule on %d threads gives 0x%016llx, the ranges on 1 "
+            "0x%016llx", LAWS[law].name, t, (unsigned long long)h, (unsigned long long)h1);
     }
     first[law] = h1;
     if (print)

@@ -26,6 +26,7 @@ typedef struct run_stat {
   double busy[64], wait[64]; /* s per step, per thread: working in the step's pass, waiting */
   double speed[64];          /* per thread: relative speed the partition used at the end */
   int part[65];              /* the thread ranges of x-blocks at the end */
+  int tiled, tiled_units;    /* the schedule at the end: tiled (its units) or ranges */
   long builds;               /* list builds during the run */
   double bpart[TB_NLIST_PARTS]; /* s per step in each part of the list's build (TB_NLIST_PART_*) */
 } run_stat;
@@ -236,6 +237,7 @@ static int time_run(tb_sim *s, const tb_grains *bed, long bed_step, long steps, 
     st->part[t + 1] = c.threads == nt ? c.part[t + 1] : -1;
   }
   st->ncontact = ncont / steps / n;
+  st->tiled = c.tiled, st->tiled_units = c.tiled_units;
   st->builds = c.builds - builds0;
   for (int k = 0; k < TB_NLIST_PARTS; k++)
     st->bpart[k] = c.build_part_s[k] / steps;
@@ -316,6 +318,11 @@ static void print_row(const bench_row *w, int threads, const char *pins, double 
          pins, getenv("GOMP_SPINCOUNT") ? getenv("GOMP_SPINCOUNT") : "unset (libgomp: 300000)",
          getenv("OMP_WAIT_POLICY") ? getenv("OMP_WAIT_POLICY") : "unset");
   if (threads > 1) { /* where the parallel time goes: each thread's pass, its waits, its part */
+    if (m->tiled)
+      printf("#   schedule: tiled, %d units (engine/tiles.h; x-blocks below: the walls' ranges)\n",
+             m->tiled_units);
+    else
+      printf("#   schedule: ranges of x-blocks (engine/schedule.h)\n");
     printf("#   per thread (us/step in the pass: working + waiting for a neighbour; x-blocks; "
            "relative speed):");
     for (int t = 0; t < threads && t < 64; t++)
@@ -353,7 +360,23 @@ static void json_header(FILE *js, const bench_opts *o, const tb_sim *s, const tb
     }
     fprintf(js, "]");
   }
-  fprintf(js, "},\n  \"runs\": [\n");
+  /* both schedules' pass on n equal threads, simulated on this bed (tb_sim_schedule_model) */
+  static const int NT[] = {1, 2, 4, 8, 16, 32, 64};
+  double rg[7], tl[7];
+  int un[7];
+  for (int k = 0; k < 7; k++)
+    if (tb_sim_schedule_model(s, NT[k], &rg[k], &tl[k], &un[k])) rg[k] = tl[k] = -1, un[k] = 0;
+  fprintf(js, "},\n  \"schedule_model\": {\"threads\": [1, 2, 4, 8, 16, 32, 64], "
+              "\"ranges_makespan\": [");
+  for (int k = 0; k < 7; k++)
+    fprintf(js, "%s%.6g", k ? ", " : "", rg[k]);
+  fprintf(js, "], \"tiles_makespan\": [");
+  for (int k = 0; k < 7; k++)
+    fprintf(js, "%s%.6g", k ? ", " : "", tl[k]);
+  fprintf(js, "], \"tiles_units\": [");
+  for (int k = 0; k < 7; k++)
+    fprintf(js, "%s%d", k ? ", " : "", un[k]);
+  fprintf(js, "]},\n  \"runs\": [\n");
 }
 
 static void json_row(FILE *js, const bench_row *w, int threads, long steps, const char *pins,
@@ -366,10 +389,11 @@ static void json_row(FILE *js, const bench_row *w, int threads, long steps, cons
           "{\"forces\": %.6g, \"walls\": %.6g, \"neighbours\": %.6g, \"sort\": %.6g, "
           "\"integration\": %.6g}, \"neighbours_per_grain\": %.4g, "
           "\"contacts_per_grain\": %.4g, \"steps_per_build\": %.4g, \"pinning\": \"%s\", "
-          "\"per_thread\": [",
+          "\"schedule\": \"%s\", \"tiled_units\": %d, \"per_thread\": [",
           threads, w->med, w->min, w->max, w->per_core, isnan(w->eff) ? -1.0 : w->eff, ph[0], ph[1],
           ph[2], ph[3], ph[4], m->npair, m->ncontact,
-          m->builds > 0 ? (double)steps / (double)m->builds : -1.0, pins);
+          m->builds > 0 ? (double)steps / (double)m->builds : -1.0, pins,
+          m->tiled ? "tiles" : "ranges", m->tiled_units);
   for (int t = 0; t < threads && t < 64; t++) /* the run nearest the median */
     fprintf(js,
             "%s{\"busy_s_per_step\": %.6g, \"wait_s_per_step\": %.6g, \"blocks\": [%d, %d], "

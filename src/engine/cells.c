@@ -18,7 +18,8 @@ static uint64_t spread2(uint64_t v) {
 }
 
 uint64_t tb_cells_order_key(uint32_t ix, uint32_t iy, uint32_t iz) {
-  return (uint64_t)ix << 42 | spread2(iy) | spread2(iz) << 1;
+  const uint64_t cls = (iy >> TB_TILE_SHIFT & 1) | (iz >> TB_TILE_SHIFT & 1) << 1;
+  return (uint64_t)ix << 44 | cls << 42 | spread2(iy) | spread2(iz) << 1;
 }
 
 typedef struct keyed {
@@ -44,7 +45,7 @@ int tb_cells_init(tb_cells *c, double half_len, double radius, double range, siz
     if (c->n[d] < 1) c->n[d] = 1;
   }
   c->ncell = (size_t)c->n[0] * c->n[1] * c->n[2];
-  if (c->n[0] >= (1 << 21) || c->n[1] >= (1 << 21) || c->ncell > UINT32_MAX / 2) {
+  if (c->n[0] >= (1 << 20) || c->n[1] >= (1 << 21) || c->ncell > UINT32_MAX / 2) {
     tb_err_add(err, TB_EXIT_INPUT, "cell grid %d x %d x %d is too large (cell %g m)", c->n[0],
                c->n[1], c->n[2], range);
     return -1;
@@ -74,11 +75,50 @@ int tb_cells_init(tb_cells *c, double half_len, double radius, double range, siz
   for (size_t r = 0; r < c->ncell; r++)
     c->rank_of_cell[k[r].cell] = (uint32_t)r;
   free(k);
+  /* the tiles of a layer (the same in every layer): runs of consecutive ranks in one tile */
+  const int ny = c->n[1], nz = c->n[2];
+  const size_t cpl = (size_t)ny * (size_t)nz;
+  c->tile_rank = malloc((cpl + 1) * sizeof *c->tile_rank);
+  if (!c->tile_rank) {
+    tb_cells_free(c);
+    tb_err_add(err, TB_EXIT_INPUT, "out of memory for the cell grid (%zu cells)", c->ncell);
+    return -1;
+  }
+  int prev = -1, nt = 0;
+  for (int q = 0; q <= 4; q++)
+    c->class_tile[q] = -1;
+  /* layer 0's cells by rank (its ranks are 0 .. cpl - 1) */
+  uint32_t *yz = malloc(cpl * sizeof *yz);
+  if (!yz) {
+    tb_cells_free(c);
+    tb_err_add(err, TB_EXIT_INPUT, "out of memory for the cell grid (%zu cells)", c->ncell);
+    return -1;
+  }
+  for (int iz = 0; iz < nz; iz++)
+    for (int iy = 0; iy < ny; iy++)
+      yz[c->rank_of_cell[(size_t)c->n[0] * (size_t)(iy + ny * iz)]] = (uint32_t)(iy + ny * iz);
+  for (size_t r = 0; r < cpl; r++) {
+    const int iy = (int)(yz[r] % (uint32_t)ny), iz = (int)(yz[r] / (uint32_t)ny);
+    const int tile = (iy >> TB_TILE_SHIFT) | (iz >> TB_TILE_SHIFT) << 16;
+    if (tile != prev) {
+      const int cls = (iy >> TB_TILE_SHIFT & 1) | (iz >> TB_TILE_SHIFT & 1) << 1;
+      for (int q = cls; q >= 0 && c->class_tile[q] < 0; q--)
+        c->class_tile[q] = nt;
+      c->tile_rank[nt++] = (uint32_t)r;
+      prev = tile;
+    }
+  }
+  free(yz);
+  c->tile_rank[nt] = (uint32_t)cpl;
+  c->ntile = nt;
+  for (int q = 0; q <= 4; q++)
+    if (c->class_tile[q] < 0) c->class_tile[q] = nt;
   return 0;
 }
 
 void tb_cells_free(tb_cells *c) {
   free(c->rank_of_cell);
+  free(c->tile_rank);
   free(c->start);
   free(c->gcell);
   free(c->perm);

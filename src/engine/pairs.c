@@ -653,14 +653,15 @@ void tb_pairs_tables(tb_pairs *k, const tb_contact_model *m) {
   k->rolling = m->rolling;
 }
 
-void tb_pairs_block(const tb_pairs *K, tb_grains *g, int b, tb_block_diag *out) {
+void tb_pairs_block(const tb_pairs *K, tb_grains *g, int b, uint32_t i0, uint32_t i1,
+                    tb_block_diag *out) {
   const tb_nlist *nl = K->nl;
   tb_block_diag d = {0};
   chunk c;
-  const uint32_t i0 = tb_cells_layer_begin(K->cells, b), i1 = tb_cells_layer_begin(K->cells, b + 1);
   const uint32_t k1 = nl->start[i1];
   const int general = K->general; /* decided once per block, outside the pair loops */
-  if (K->prefetch_layers) {
+  if (K->prefetch_layers && i0 == tb_cells_layer_begin(K->cells, b) &&
+      i1 == tb_cells_layer_begin(K->cells, b + 1)) { /* a whole block */
     /* In a bed larger than the cache, the force lines of the block's two layers (b: the first
      * grains', b + 1: most partners') were last touched by the previous step's sweep and come
      * from memory; as the pass reaches them they are read-modify-writes that wait. Prefetched

@@ -31,6 +31,20 @@ int tb_sim_init_custom(tb_sim *s, const tb_params *p, size_t n, const int presen
   s->dt = s->model.dt;
   s->drum = tb_drum_of(p);
   s->gz = -p->gravity;
+  const char *kind = getenv("TUMBLE_SCHEDULE"); /* tests and benchmarks: the bits are the same */
+  if (kind && *kind) {
+    if (!strcmp(kind, "auto"))
+      s->schedule_kind = TB_SCHED_AUTO;
+    else if (!strcmp(kind, "ranges"))
+      s->schedule_kind = TB_SCHED_RANGES;
+    else if (!strcmp(kind, "tiles"))
+      s->schedule_kind = TB_SCHED_TILES;
+    else
+      return tb_err_add(err, TB_EXIT_INPUT,
+                        "TUMBLE_SCHEDULE=%s: want auto, ranges or tiles (the step's schedule; "
+                        "the bits are the same with each)", kind),
+             -1;
+  }
   if (n == 0) {
     tb_err_add(err, TB_EXIT_INPUT, "the scene holds no grain (check scene.fill_height)");
     return -1;
@@ -150,6 +164,9 @@ void tb_sim_free(tb_sim *s) {
   tb_nlist_free(&s->nl);
   tb_schedule_free(&s->sched);
   tb_schedule_free(&s->sched1);
+  tb_tiles_free(&s->tiles);
+  free(s->unit_flag);
+  free(s->unit_diag);
   free(s->blocks);
   free(s->thread_diag);
   free(s->pass_flag);
@@ -184,6 +201,35 @@ void tb_sim_thread_blocks(const tb_sim *s, int t, int nt, int *b0, int *b1) {
   /* a team of another size than the partition's (tb_sim's own regions never are: they call
    * ensure_partition first): thread 0 does everything, which is correct on any team */
   *b0 = 0, *b1 = t == 0 ? s->nblocks : 0;
+}
+
+/* Build the tiled schedule for nt threads and decide whether to run it: always for
+ * TB_SCHED_TILES, for TB_SCHED_AUTO when its simulated pass is at least 10 % shorter than the
+ * range partition's (the simulation counts no cache: the ranges' locality is worth the margin).
+ * Sets each thread's work for the speeds' measurement. Out of memory: the ranges. */
+static int use_tiles(tb_sim *s, int nt, const uint64_t *w, const double *speed) {
+  tb_err err;
+  tb_err_clear(&err);
+  if (tb_tiles_build(&s->tiles, &s->cells, s->nl.start, nt, speed, s->part, &err)) return 0;
+  if (s->schedule_kind != TB_SCHED_TILES &&
+      s->tiles.makespan > 0.9 * tb_tiles_range_makespan(w, s->part, nt, speed))
+    return 0;
+  const int U = s->tiles.nunits;
+  if (U > s->unit_flag_cap) {
+    tb_pass_flag *f = aligned_alloc(64, (size_t)U * sizeof *f);
+    tb_block_diag *d = aligned_alloc(64, (size_t)U * sizeof *d);
+    if (!f || !d) {
+      free(f), free(d);
+      return 0;
+    }
+    free(s->unit_flag), free(s->unit_diag);
+    s->unit_flag = f, s->unit_diag = d, s->unit_flag_cap = s->unit_diag_cap = U;
+  }
+  for (int u = 0; u < U; u++)
+    atomic_init(&s->unit_flag[u].even_done, s->pass);
+  for (int t = 0; t < nt; t++)
+    s->tstat[t].work = s->tiles.thread_work[t];
+  return 1;
 }
 
 /* The partition for nt threads after a list build: the speeds measured since the last one
@@ -227,12 +273,17 @@ static void partition(tb_sim *s, int nt) {
     for (int q = s->part[t]; q < s->part[t + 1]; q++)
       s->tstat[t].work += w[q];
   }
-  free(w), free(speed);
   tb_err err;
   tb_err_clear(&err);
-  if (tb_schedule_build(&s->sched, nb, nt, s->part, &err))
-    return; /* out of memory: part_nt
-             * stays, the next call retries */
+  if (tb_schedule_build(&s->sched, nb, nt, s->part, &err)) {
+    free(w), free(speed);
+    return; /* out of memory: part_nt stays, the next call retries */
+  }
+  s->use_tiles = 0;
+  if (s->schedule_kind == TB_SCHED_TILES ||
+      (s->schedule_kind == TB_SCHED_AUTO && nt >= TB_TILES_MIN_THREADS))
+    s->use_tiles = use_tiles(s, nt, w, speed);
+  free(w), free(speed);
   s->part_nt = nt;
 }
 
@@ -360,14 +411,57 @@ static void kernels_of(const tb_sim *s, tb_walls *w, tb_sweep *k, tb_pairs *pk) 
   }
 }
 
-/* Wait until thread u has signalled in this pass (its even range-end blocks are done). */
-static void wait_for(const tb_sim *s, int u, tb_thread_diag *slot) {
-  if (atomic_load_explicit(&s->pass_flag[u].even_done, memory_order_acquire) >= s->pass) return;
+/* Wait until flag f holds this pass (thread u's even range-end blocks, or a tiled unit, done). */
+static void wait_flag(const tb_sim *s, const tb_pass_flag *f, tb_thread_diag *slot) {
+  if (atomic_load_explicit(&f->even_done, memory_order_acquire) >= s->pass) return;
   const double t0 = omp_get_wtime();
-  for (long spin = 0;
-       atomic_load_explicit(&s->pass_flag[u].even_done, memory_order_acquire) < s->pass; spin++)
+  for (long spin = 0; atomic_load_explicit(&f->even_done, memory_order_acquire) < s->pass; spin++)
     if (spin > 4096) sched_yield(); /* more threads than free cores: let the owner run */
   slot->wait += omp_get_wtime() - t0;
+}
+
+/* Thread t's operations of the tiled schedule (tiles.h): the units' diagnostics into
+ * s->unit_diag, folded into the blocks after the region (fold_units). */
+static void execute_tiles(tb_sim *s, int mode, const tb_pairs *pk, const tb_sweep *sk, int t,
+                          tb_thread_diag *slot) {
+  const tb_tiles *ts = &s->tiles;
+  tb_grains *g = &s->g;
+  for (int x = ts->start[t]; x < ts->start[t + 1]; x++) {
+    const tb_op o = ts->ops[x];
+    const tb_unit *u = &ts->unit[o.arg];
+    switch (o.kind) {
+    case TB_OP_PAIRS:
+      tb_pairs_block(pk, g, u->layer, u->i0, u->i1, &s->unit_diag[o.arg]);
+      break;
+    case TB_OP_SIGNAL:
+      atomic_store_explicit(&s->unit_flag[o.arg].even_done, s->pass, memory_order_release);
+      break;
+    case TB_OP_WAIT:
+      wait_flag(s, &s->unit_flag[o.arg], slot);
+      break;
+    case TB_OP_SWEEP:
+      if (mode != TB_SWEEP_NONE) {
+        const double t0 = omp_get_wtime();
+        tb_sweep_range(sk, g, u->i0, u->i1, mode, slot);
+        slot->integ += omp_get_wtime() - t0;
+      }
+      break;
+    }
+  }
+}
+
+/* The tiled schedule's per-unit diagnostics into the blocks', in unit order: a block's units are
+ * its pairs in list order, so the first largest overlap is the range schedule's. */
+static void fold_units(tb_sim *s) {
+  memset(s->blocks, 0, (size_t)s->nblocks * sizeof *s->blocks);
+  for (int u = 0; u < s->tiles.nunits; u++) {
+    const tb_unit *x = &s->tiles.unit[u];
+    if (x->kind != TB_OP_PAIRS) continue;
+    tb_block_diag *b = &s->blocks[x->layer];
+    const tb_block_diag *d = &s->unit_diag[u];
+    b->contacts += d->contacts;
+    if (d->max_ratio > b->max_ratio) b->max_ratio = d->max_ratio, b->i = d->i, b->j = d->j;
+  }
 }
 
 /* This thread's operations of the schedule, for a pass of mode TB_SWEEP_* (sweeps skipped for
@@ -385,17 +479,24 @@ static void execute(tb_sim *s, int mode, const tb_pairs *pk, const tb_sweep *sk,
     sc = &s->sched1, t = 0;
   }
   tb_grains *g = &s->g;
+  if (s->use_tiles && sc == &s->sched) {
+    execute_tiles(s, mode, pk, sk, t, slot);
+    slot->busy = omp_get_wtime() - t_start;
+    *out = mine;
+    return;
+  }
   for (int x = sc->start[t]; x < sc->start[t + 1]; x++) {
     const tb_op o = sc->ops[x];
     switch (o.kind) {
     case TB_OP_PAIRS:
-      tb_pairs_block(pk, g, o.arg, &s->blocks[o.arg]);
+      tb_pairs_block(pk, g, o.arg, tb_cells_layer_begin(&s->cells, o.arg),
+                     tb_cells_layer_begin(&s->cells, o.arg + 1), &s->blocks[o.arg]);
       break;
     case TB_OP_SIGNAL:
       atomic_store_explicit(&s->pass_flag[t].even_done, s->pass, memory_order_release);
       break;
     case TB_OP_WAIT:
-      wait_for(s, o.arg, slot);
+      wait_flag(s, &s->pass_flag[o.arg], slot);
       break;
     case TB_OP_SWEEP:
       if (mode != TB_SWEEP_NONE) {
@@ -445,6 +546,7 @@ static int pass_region(tb_sim *s, int mode, int walls_first) {
 #pragma omp master
     nt = omp_get_num_threads();
   }
+  if (s->use_tiles && nt == s->sched.nthreads) fold_units(s);
   return nt;
 }
 
@@ -597,10 +699,36 @@ void tb_sim_counters_get(const tb_sim *s, tb_sim_counters *c) {
   c->npairs = s->nl.npairs;
   c->contacts = s->contacts;
   c->threads = s->part_nt;
+  c->tiled = s->use_tiles;
+  c->tiled_units = s->use_tiles ? s->tiles.nunits : 0;
   for (int t = 0; t < s->nthread_diag && t < TB_SIM_MAX_COUNTED_THREADS; t++)
     c->busy_s[t] = s->tstat[t].busy, c->wait_s[t] = s->tstat[t].wait, c->speed[t] = s->tstat[t].speed;
   for (int t = 0; t <= s->part_nt && t <= TB_SIM_MAX_COUNTED_THREADS; t++)
     c->part[t] = s->part[t];
+}
+
+int tb_sim_schedule_model(const tb_sim *s, int nt, double *ranges, double *tiles, int *units) {
+  const int nb = s->nblocks;
+  uint64_t *w = malloc((size_t)(nb ? nb : 1) * sizeof *w);
+  double *speed = malloc((size_t)nt * sizeof *speed);
+  int *part = malloc((size_t)(nt + 1) * sizeof *part);
+  tb_tiles ts = {0};
+  tb_err err;
+  tb_err_clear(&err);
+  int rc = -1;
+  if (w && speed && part) {
+    for (int b = 0; b < nb; b++)
+      w[b] = tb_sim_block_work(s, b);
+    for (int t = 0; t < nt; t++)
+      speed[t] = 1.0;
+    tb_partition_cut(w, nb, speed, nt, part);
+    *ranges = tb_tiles_range_makespan(w, part, nt, speed);
+    if (tb_tiles_build(&ts, &s->cells, s->nl.start, nt, speed, part, &err) == 0)
+      *tiles = ts.makespan, *units = ts.nunits, rc = 0;
+  }
+  tb_tiles_free(&ts);
+  free(w), free(speed), free(part);
+  return rc;
 }
 
 double tb_sim_bytes_per_grain(const tb_sim *s) {

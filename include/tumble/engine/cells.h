@@ -18,6 +18,10 @@
  * one (cross-core traffic; the sort is ~4 ns per grain there), so it starts where the serial
  * O(n) passes begin to weigh: a choice for larger machines, not yet measured on one. */
 #define TB_CELLS_PARALLEL_SORT_MIN 4
+/* Tiles of (1 << TB_TILE_SHIFT)^2 cells: at least 2 cells wide (see above). */
+#define TB_TILE_SHIFT 1
+_Static_assert(TB_TILE_SHIFT >= 1, "tiles of one cell: tiles of one colour class would write the "
+                                   "same grains (tests/test_schedule.c's brute force shows it)");
 typedef struct tb_cells {
   double origin[3]; /* m, lower corner of the grid */
   double h;         /* m, cell edge */
@@ -33,6 +37,11 @@ typedef struct tb_cells {
   uint32_t *hist;         /* the parallel sort's per-thread layer cursors, then layer starts */
   size_t hist_len;
   int parallel_sort_min;  /* threads from which the sort runs in parallel (tests lower it) */
+  /* The tiles of a layer in rank order (the same in every layer): tile t holds the cells of local
+   * ranks [tile_rank[t], tile_rank[t + 1]) (local: rank - layer * ny nz); colour class q the
+   * tiles [class_tile[q], class_tile[q + 1]). */
+  uint32_t *tile_rank;
+  int ntile, class_tile[5];
   size_t cap;
 } tb_cells;
 
@@ -54,7 +63,8 @@ static inline uint32_t tb_cells_index(const tb_cells *c, double x, double y, dou
 /* Compute each grain's cell and the permutation that sorts them by Morton rank (into c->perm);
  * fills c->start. The caller permutes the grains, then c->gcell is in the new order. */
 void tb_cells_sort(tb_cells *c, size_t n, const double *x, const double *y, const double *z);
-/* The key that orders the cells: layer ix in the top bits, then the 2D Morton key of (iy, iz). */
+/* The key that orders the cells: layer ix in the top bits, then the colour of the (y, z) tile, then
+ * the 2D Morton key of (iy, iz). */
 uint64_t tb_cells_order_key(uint32_t ix, uint32_t iy, uint32_t iz);
 /* First grain of x layer ix (after tb_cells_sort); layer ix holds [begin(ix), begin(ix + 1)). */
 static inline uint32_t tb_cells_layer_begin(const tb_cells *c, int ix) {

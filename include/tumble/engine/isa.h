@@ -22,7 +22,9 @@
  * also be in isa_rename.h (else the three copies clash at link time, or the name is missing). */
 #define TB_ISA_FUNCS(X, V)                                                                        \
   V(tb_pairs_tables, (tb_pairs * k, const tb_contact_model *m), (k, m))                           \
-  V(tb_pairs_block, (const tb_pairs *k, tb_grains *g, int b, tb_block_diag *d), (k, g, b, d))     \
+  V(tb_pairs_block,                                                                               \
+    (const tb_pairs *k, tb_grains *g, int b, uint32_t i0, uint32_t i1, tb_block_diag *d),         \
+    (k, g, b, i0, i1, d))                                                                         \
   X(int, tb_nlist_init,                                                                           \
     (tb_nlist * nl, size_t n, double skin, int max_per_grain, int state_width, tb_err *err),      \
     (nl, n, skin, max_per_grain, state_width, err))                                               \

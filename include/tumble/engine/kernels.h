@@ -92,9 +92,11 @@ typedef struct tb_pairs {
   double k[4], gn[4], mu[4], gt[4]; /* the paper's law (its vector tables) */
   tb_law_coef coef[4];              /* every other law's coefficients */
 } tb_pairs;
-/* The pair forces of x-block b (the pairs whose first grain lies in layer b), added to both
+/* The pair forces of the pairs whose first grain is one of [i0, i1) of x-block b's layer (the
+ * whole block: the layer's slice; the tiled schedule: a chunk of one colour class), added to both
  * grains in list order; its diagnostics into d. */
-void tb_pairs_block(const tb_pairs *k, tb_grains *g, int b, tb_block_diag *d);
+void tb_pairs_block(const tb_pairs *k, tb_grains *g, int b, uint32_t i0, uint32_t i1,
+                    tb_block_diag *d);
 /* The tables of a tb_pairs from a contact model. */
 void tb_pairs_tables(tb_pairs *k, const tb_contact_model *m);
 

@@ -22,6 +22,7 @@
 #include "tumble/engine/drum.h"
 #include "tumble/engine/kernels.h"
 #include "tumble/engine/schedule.h"
+#include "tumble/engine/tiles.h"
 #include "tumble/contact/laws.h"
 #include "tumble/sys/error.h"
 #include "tumble/engine/grains.h"
@@ -80,7 +81,22 @@ typedef struct tb_sim {
    * on a small bed to check that it changes no bit); 0: only in a bed of at least
    * TB_PREFETCH_LAYERS_MIN grains (tb_pairs.prefetch_layers) */
   int force_prefetch_layers;
+  /* The schedule's kind (issue 34): TB_SCHED_AUTO (the tiled schedule from TB_TILES_MIN_THREADS
+   * threads when its simulated pass is at least 10 % shorter than the ranges'), TB_SCHED_RANGES
+   * or TB_SCHED_TILES (tests, benchmarks; TUMBLE_SCHEDULE=auto|ranges|tiles at tb_sim_init). The
+   * bits are the same with either. */
+  int schedule_kind;
+  int use_tiles;           /* the partition for part_nt threads runs the tiled schedule */
+  tb_tiles tiles;          /* its units and operations (tiles.h) */
+  tb_pass_flag *unit_flag; /* one per unit: the pass in which it was signalled */
+  int unit_flag_cap;
+  tb_block_diag *unit_diag; /* per unit of the tiled schedule, folded into blocks in unit order */
+  int unit_diag_cap;
 } tb_sim;
+enum { TB_SCHED_AUTO = 0, TB_SCHED_RANGES = 1, TB_SCHED_TILES = 2 };
+/* The threads from which TB_SCHED_AUTO considers the tiled schedule: at 1 to 3 the ranges keep
+ * each thread's layers in its cache, and the ranges' cut is fine enough. */
+#define TB_TILES_MIN_THREADS 4
 /* The bed size from which the pair blocks prefetch their force lines: measured +6 % on 556 920
  * grains and 0 to -3 % on 11 932 and 30 292 (docs/performance.md); no bed between was measured. */
 #define TB_PREFETCH_LAYERS_MIN 100000
@@ -122,10 +138,16 @@ typedef struct tb_sim_counters {
   double busy_s[TB_SIM_MAX_COUNTED_THREADS], wait_s[TB_SIM_MAX_COUNTED_THREADS];
   double speed[TB_SIM_MAX_COUNTED_THREADS]; /* each thread's relative speed (mean 1) */
   int part[TB_SIM_MAX_COUNTED_THREADS + 1];  /* the partition's block boundaries */
+  int tiled;        /* 1: the partition runs the tiled schedule (tiles.h) */
+  int tiled_units;  /* its units */
 } tb_sim_counters;
 /* Zero the phase timers and the threads' busy and wait times. */
 void tb_sim_counters_reset(tb_sim *s);
 void tb_sim_counters_get(const tb_sim *s, tb_sim_counters *c);
+/* The scaling model's pass on nt threads of equal speed, in work units (3 per listed pair, 4 per
+ * swept grain): the range partition's heaviest thread, and the tiled schedule's simulated
+ * makespan with its unit count. 0, or -1 out of memory. */
+int tb_sim_schedule_model(const tb_sim *s, int nt, double *ranges, double *tiles, int *units);
 /* Bytes of memory per grain: the grains, the list, the cells and the blocks' diagnostics. */
 double tb_sim_bytes_per_grain(const tb_sim *s);
 /* The x-blocks (the partition's units) and the listed pairs of block b. */

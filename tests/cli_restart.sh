@@ -31,6 +31,24 @@ assert not bad, "differ: %s" % bad
 assert da["snapshots/position"].shape[0] >= 3
 print("restarted output identical: %d datasets, %d samples" % (len(da), da["series/step"].shape[0]))
 PYEOF
+# the engine's bits: recorded, and a continued output begun by other bits says from which sample
+"$T" run "$SRC/profiles/demo.ini" --steps 350 -o "$D/q.h5" "${OPTS[@]}" 2>/dev/null || fail "q run"
+/usr/bin/python3 - "$D/part.h5" "$D/q.h5" <<'PYEOF' || fail "engine_bits"
+import h5py, sys
+a = h5py.File(sys.argv[1], "r").attrs
+assert a["engine_bits"] and "bits_changed" not in a, dict(a)
+with h5py.File(sys.argv[2], "r+") as f:  # as if an older binary had begun it
+    f.attrs["engine_bits"] = "older bits"
+PYEOF
+"$T" run --restart "$D/q.ckpt" --steps 700 --threads 2 2>"$D/q.log" || fail "q restart"
+grep -q "begun by other engine bits (older bits)" "$D/q.log" || fail "no note of the bits: $(cat "$D/q.log")"
+/usr/bin/python3 - "$D/q.h5" "$D/part.h5" <<'PYEOF' || fail "bits_changed"
+import h5py, sys
+q, p = h5py.File(sys.argv[1], "r").attrs, h5py.File(sys.argv[2], "r").attrs
+assert q["bits_changed"].startswith("from sample ") and "older bits -> " in q["bits_changed"], q["bits_changed"]
+assert q["engine_bits"] == p["engine_bits"]
+print("engine bits recorded; a continuation across them says so: %s" % q["bits_changed"])
+PYEOF
 # continued from its compact record after the full output is gone (another machine): the series and
 # profiles equal the straight run's bit for bit
 "$T" run "$SRC/profiles/demo.ini" --steps 350 -o "$D/p2.h5" "${OPTS[@]}" 2>/dev/null || fail "p2"

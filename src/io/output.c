@@ -345,11 +345,49 @@ static void count_restart(hid_t f, hid_t src) {
   tb_h5_put_num(f, "restarts", H5T_NATIVE_LONG, 1, &restarts);
 }
 
+/* A continued output whose rows so far were computed by other engine bits (TB_ENGINE_BITS, or
+ * none recorded: before 21 December 2026) says so: "bits_changed" gains "from sample N: OLD ->
+ * NEW" (one clause per change), "engine_bits" becomes the new one, and stderr is told. */
+static void note_bits(hid_t f, const char *path, long nsamples) {
+  char *old = tb_h5_attr_str(f, "engine_bits");
+  if (old && strcmp(old, TB_ENGINE_BITS) == 0) {
+    free(old);
+    return;
+  }
+  const char *was = old ? old : "not recorded (before 2026-12-21)";
+  char *prev = tb_h5_attr_str(f, "bits_changed");
+  const size_t len = strlen(was) + strlen(TB_ENGINE_BITS) + (prev ? strlen(prev) : 0) + 96;
+  char *text = malloc(len);
+  if (text) {
+    snprintf(text, len, "%s%sfrom sample %ld: %s -> %s", prev ? prev : "", prev ? "; " : "",
+             nsamples, was, TB_ENGINE_BITS);
+    if (H5Aexists(f, "bits_changed") > 0) H5Adelete(f, "bits_changed");
+    tb_h5_put_str(f, "bits_changed", text);
+    free(text);
+  }
+  if (H5Aexists(f, "engine_bits") > 0) H5Adelete(f, "engine_bits");
+  tb_h5_put_str(f, "engine_bits", TB_ENGINE_BITS);
+  fprintf(stderr,
+          "tumble: note: %s was begun by other engine bits (%s); its rows from sample %ld on are "
+          "this binary's (%s), recorded in its attribute bits_changed: the run is not the same "
+          "bits as one run straight through\n",
+          path, was, nsamples, TB_ENGINE_BITS);
+  free(old), free(prev);
+}
+
 static void carry_history(hid_t f, const char *record) {
   hid_t r = tb_h5_open_read(record, TB_H5_SWMR | TB_H5_PLAIN);
   if (r < 0) return; /* the seeding reports it */
   count_restart(f, r);
   tb_h5_put_str(f, "history_of", record);
+  char *bits = tb_h5_attr_str(r, "engine_bits");
+  if (!bits || strcmp(bits, TB_ENGINE_BITS) != 0) {
+    char text[512];
+    snprintf(text, sizeof text, "the record continued (%s) by other bits: %s -> %s", record,
+             bits ? bits : "not recorded (before 2026-12-21)", TB_ENGINE_BITS);
+    tb_h5_put_str(f, "bits_changed", text);
+  }
+  free(bits);
   for (int pass = 0; pass < 2; pass++) {
     history h = {f, pass};
     hsize_t idx = 0;
@@ -405,6 +443,7 @@ int tb_output_create(tb_output *o, const char *path, const tb_sim *s,
   hid_t f = o->file;
   /* attributes of the run */
   tb_h5_put_str(f, "code", "tumble " TUMBLE_VERSION);
+  tb_h5_put_str(f, "engine_bits", TB_ENGINE_BITS);
   tb_h5_put_str(f, "compiler",
 #ifdef __VERSION__
                 "cc " __VERSION__
@@ -693,6 +732,7 @@ int tb_output_open_append(tb_output *o, const char *path, const tb_sim *s,
     return h5fail(err, "reading the snapshot times", path);
   count_restart(f, f);
   write_writer(f);
+  note_bits(f, path, nsamples);
   if (H5Fstart_swmr_write(f) < 0) return h5fail(err, "starting SWMR writing", path);
   return 0;
 }

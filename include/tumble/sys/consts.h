@@ -11,4 +11,10 @@
 #define TUMBLE_VERSION "0.1.0"
 #endif
 
+/* The engine's bits: changed whenever a change of the engine (a summation order, a law's
+ * arithmetic) changes the bits a run computes, as test_golden's stored checksums do. An output
+ * records it ("engine_bits"), and a continued output whose rows were begun by other bits says
+ * from which sample on the bits changed ("bits_changed"; io/output.c). */
+#define TB_ENGINE_BITS "2026-12-21: cells by layer, tile colour, Morton (issue 34)"
+
 #endif

@@ -80,6 +80,10 @@ set_tests_properties(test_determinism_poly PROPERTIES ENVIRONMENT "OMP_NUM_THREA
 add_test(NAME test_mirror_history COMMAND test_mirror contact.normal=hertz contact.tangential=spring)
 set_tests_properties(test_mirror_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;GOMP_SPINCOUNT=1000")
 set_tests_properties(test_determinism_history test_restart_history PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;GOMP_SPINCOUNT=1000")
+# the tiled schedule (engine/tiles.h) through a restart: its units are rows of the list, which the
+# checkpoint's restore rebuilds (a bug found this way: the restart's bits differed on 2 threads)
+add_test(NAME test_restart_tiles COMMAND test_restart)
+set_tests_properties(test_restart_tiles PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=3;GOMP_SPINCOUNT=1000;TUMBLE_SCHEDULE=tiles")
 # The schedule for 1-64 threads on every shipped scene (their beds built, not run)
 target_compile_definitions(test_schedule PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_definitions(test_scene PRIVATE TUMBLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

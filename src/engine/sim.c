@@ -229,6 +229,7 @@ static int use_tiles(tb_sim *s, int nt, const uint64_t *w, const double *speed) 
     atomic_init(&s->unit_flag[u].even_done, s->pass);
   for (int t = 0; t < nt; t++)
     s->tstat[t].work = s->tiles.thread_work[t];
+  s->tiles_list = s->nl.builds;
   return 1;
 }
 
@@ -290,7 +291,10 @@ static void partition(tb_sim *s, int nt) {
 /* Per-thread slots and a partition for the team size of the next parallel region. */
 static int ensure_partition(tb_sim *s, tb_err *err) {
   if (ensure_thread_diag(s, err)) return -1;
-  if (s->part_nt != omp_get_max_threads()) partition(s, omp_get_max_threads());
+  /* the tiled schedule's units are rows of the list it was built on: a list built outside a
+   * step (a checkpoint's restore, a new bed) needs a new one */
+  if (s->part_nt != omp_get_max_threads() || (s->use_tiles && s->tiles_list != s->nl.builds))
+    partition(s, omp_get_max_threads());
   return 0;
 }
 
@@ -420,6 +424,11 @@ static void wait_flag(const tb_sim *s, const tb_pass_flag *f, tb_thread_diag *sl
   slot->wait += omp_get_wtime() - t0;
 }
 
+/* Whether the tiled schedule runs: chosen for the partition, and made on the current list (its
+ * units are rows of it; ensure_partition remakes it after a list built outside a step, and the
+ * ranges, valid on any list, run should anything else build one). */
+static int tiles_current(const tb_sim *s) { return s->use_tiles && s->tiles_list == s->nl.builds; }
+
 /* Thread t's operations of the tiled schedule (tiles.h): the units' diagnostics into
  * s->unit_diag, folded into the blocks after the region (fold_units). */
 static void execute_tiles(tb_sim *s, int mode, const tb_pairs *pk, const tb_sweep *sk, int t,
@@ -479,7 +488,7 @@ static void execute(tb_sim *s, int mode, const tb_pairs *pk, const tb_sweep *sk,
     sc = &s->sched1, t = 0;
   }
   tb_grains *g = &s->g;
-  if (s->use_tiles && sc == &s->sched) {
+  if (tiles_current(s) && sc == &s->sched) {
     execute_tiles(s, mode, pk, sk, t, slot);
     slot->busy = omp_get_wtime() - t_start;
     *out = mine;
@@ -546,7 +555,7 @@ static int pass_region(tb_sim *s, int mode, int walls_first) {
 #pragma omp master
     nt = omp_get_num_threads();
   }
-  if (s->use_tiles && nt == s->sched.nthreads) fold_units(s);
+  if (tiles_current(s) && nt == s->sched.nthreads) fold_units(s);
   return nt;
 }
 

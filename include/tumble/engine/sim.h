@@ -88,6 +88,7 @@ typedef struct tb_sim {
   int schedule_kind;
   int use_tiles;           /* the partition for part_nt threads runs the tiled schedule */
   tb_tiles tiles;          /* its units and operations (tiles.h) */
+  long tiles_list;         /* the list build (nl.builds) they were made for */
   tb_pass_flag *unit_flag; /* one per unit: the pass in which it was signalled */
   int unit_flag_cap;
   tb_block_diag *unit_diag; /* per unit of the tiled schedule, folded into blocks in unit order */

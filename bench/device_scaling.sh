@@ -10,7 +10,8 @@
 #   bench/device_scaling.sh run [BUNDLE] [OUTDIR] [THREADS]
 #                                             there: `tumble info`, then `tumble bench` on pulse-L60
 #                                             and pulse-L420 for THREADS (default 1,2,4,8,16 up to
-#                                             the cores it has; 3 repeats of 1000 steps, pinned),
+#                                             the cores it has; 3 repeats of 1000 steps, pinned;
+#                                             pulse-L60 also with each schedule forced),
 #                                             each scene's JSON, and bench/scaling_model.py's
 #                                             prediction beside the measurement (scaling-*.md)
 #
@@ -80,6 +81,14 @@ run)
       echo "bench $scene failed:"; tail -5 "$OUT/$scene.err"; continue; }
     grep -v '^# Mps' "$OUT/$scene.txt"
   done
+  # pulse-L60 with each schedule forced (issue 34: auto runs the tiled one from 4 threads where
+  # its simulated pass is 10 % shorter; the same bits either way): the measurement of the cut
+  for kind in ranges tiles; do
+    TUMBLE_SCHEDULE=$kind T bench "$B/profiles/pulse-L60.ini" --threads "$THREADS" --repeat 3 \
+      --steps 1000 --bind cores --json "$OUT/pulse-L60-$kind.json" > "$OUT/pulse-L60-$kind.txt" \
+      2> "$OUT/pulse-L60-$kind.err" || { echo "bench pulse-L60 ($kind) failed"; continue; }
+    grep -v '^# Mps' "$OUT/pulse-L60-$kind.txt"
+  done
   PY=$(command -v python3 || true)
   if [ -n "$PY" ] && [ -f "$OUT/pulse-L60.json" ] && [ -f "$OUT/pulse-L420.json" ]; then
     "$PY" "$B/bench/scaling_model.py" "$OUT/pulse-L60.json" --sync-from "$OUT/pulse-L420.json" \
@@ -87,6 +96,9 @@ run)
     "$PY" "$B/bench/scaling_model.py" "$OUT/pulse-L420.json" --sync-from "$OUT/pulse-L60.json" \
       --md "$OUT/scaling-L420.md" > "$OUT/model-L420.txt" 2>&1 || true
     cat "$OUT/model-L60.txt" "$OUT/model-L420.txt"
+    [ -f "$OUT/pulse-L60-tiles.json" ] && "$PY" "$B/bench/scaling_model.py" \
+      "$OUT/pulse-L60-tiles.json" --sync-from "$OUT/pulse-L420.json" --md "$OUT/scaling-L60-tiles.md" \
+      > "$OUT/model-L60-tiles.txt" 2>&1 && cat "$OUT/model-L60-tiles.txt"
   fi
   ;;
 *)

@@ -84,7 +84,8 @@ int tb_cells_init(tb_cells *c, double half_len, double radius, double range, siz
     tb_err_add(err, TB_EXIT_INPUT, "out of memory for the cell grid (%zu cells)", c->ncell);
     return -1;
   }
-  int prev = -1, nt = 0;
+  int64_t prev = -1;
+  int nt = 0;
   for (int q = 0; q <= 4; q++)
     c->class_tile[q] = -1;
   /* layer 0's cells by rank (its ranks are 0 .. cpl - 1) */
@@ -99,7 +100,7 @@ int tb_cells_init(tb_cells *c, double half_len, double radius, double range, siz
       yz[c->rank_of_cell[(size_t)c->n[0] * (size_t)(iy + ny * iz)]] = (uint32_t)(iy + ny * iz);
   for (size_t r = 0; r < cpl; r++) {
     const int iy = (int)(yz[r] % (uint32_t)ny), iz = (int)(yz[r] / (uint32_t)ny);
-    const int tile = (iy >> TB_TILE_SHIFT) | (iz >> TB_TILE_SHIFT) << 16;
+    const int64_t tile = (int64_t)(iy >> TB_TILE_SHIFT) | (int64_t)(iz >> TB_TILE_SHIFT) << 32;
     if (tile != prev) {
       const int cls = (iy >> TB_TILE_SHIFT & 1) | (iz >> TB_TILE_SHIFT & 1) << 1;
       for (int q = cls; q >= 0 && c->class_tile[q] < 0; q--)

@@ -188,16 +188,15 @@ def tiles_makespan(j, n):
 
 
 def predict_tiles(m, n):
-    """T(n) with the tiled schedule's pass and the list build by its parts (or the fit)."""
+    """predict()'s T(n) (the list build by its parts where the JSON has them, else the fit) with
+    the tiled schedule's simulated pass in place of the range partition's."""
     ms = tiles_makespan(m["j"], n)
     if ms is None:
         return None
+    p = predict(m, n)
     passt = ms * m["c"]
-    sync = m["o"] * math.log2(n) if n > 1 else 0.0
-    bs = build_structural(m["j"], m["r1"], n, m["o"])
-    build = sum(bs.values()) if bs else (m["fit"]["neighbours"][0] + m["fit"]["neighbours"][1] / n
-                                         + m["fit"]["sort"][0] + m["fit"]["sort"][1] / n)
-    return dict(T=passt + sync + build, passt=passt, sync=sync, build=build)
+    T = (p["Ts"] if p["Ts"] is not None else p["T"]) - p["passt"] + passt
+    return dict(T=T, passt=passt)
 
 
 def predict(m, n, speeds=None):

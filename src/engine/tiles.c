@@ -19,8 +19,7 @@
 typedef struct heap {
   int *a;
   int n;
-  const double *key; /* smaller first */
-  const int *tie;    /* then smaller tie (NULL: the index) */
+  const double *key; /* smaller first, then the smaller index */
 } heap;
 
 static int less(const heap *h, int u, int v) {
@@ -108,8 +107,8 @@ static double wave_key(const tb_unit *x, const int *part, const int *home_of_blo
 int tb_tiles_build(tb_tiles *s, const tb_cells *c, const uint32_t *row, int nt,
                    const double *speed, const int *part, tb_err *err) {
   const int nb = c->n[0];
-  stage *cls = NULL, *sw = NULL;
-  int *first = NULL, *last = NULL, *succ_start = NULL, *succ = NULL, *left = NULL;
+  stage *cls = NULL;
+  int *last = NULL, *succ_start = NULL, *succ = NULL, *left = NULL;
   double *bl = NULL, *ready = NULL, *negbl = NULL, *free_at = NULL;
   int *order = NULL, *seen = NULL, *thread_units = NULL, *tu_start = NULL;
   heap fut = {0}, av = {0};
@@ -118,16 +117,14 @@ int tb_tiles_build(tb_tiles *s, const tb_cells *c, const uint32_t *row, int nt,
   double *wkey = NULL;
   char *taken = NULL;
   if (nt < 1) return tb_err_add(err, TB_EXIT_GUARD, "tiles: %d threads", nt), -1;
-  s->nthreads = nt, s->nblocks = nb, s->nunits = 0;
+  s->nthreads = nt, s->nunits = 0;
   /* the target work of a chunk */
   const uint32_t n = tb_cells_layer_begin(c, nb);
   const double total = 3.0 * (double)row[n] + 4.0 * (double)n;
   const double target = total / ((double)nt * TB_TILES_CHUNKS_PER_THREAD);
   cls = malloc((size_t)(4 * nb + 1) * sizeof *cls);
-  sw = malloc((size_t)(nb + 1) * sizeof *sw);
-  first = malloc((size_t)(nb + 1) * sizeof *first);
   last = malloc((size_t)(nb + 1) * sizeof *last);
-  if (!cls || !sw || !first || !last) goto oom;
+  if (!cls || !last) goto oom;
   for (int b = 0; b < nb; b++)
     for (int q = 0; q < 4; q++) {
       cls[4 * b + q].u0 = s->nunits;
@@ -135,7 +132,6 @@ int tb_tiles_build(tb_tiles *s, const tb_cells *c, const uint32_t *row, int nt,
       cls[4 * b + q].u1 = s->nunits;
     }
   for (int L = 0; L < nb; L++) { /* sweeps: chunks of whole vectors of 8 grains */
-    sw[L].u0 = s->nunits;
     const uint32_t a = tb_cells_layer_begin(c, L), e = tb_cells_layer_begin(c, L + 1);
     uint32_t step = (uint32_t)(target / 4.0);
     step = step < 8 ? 8 : (step + 7) & ~7u;
@@ -144,21 +140,16 @@ int tb_tiles_build(tb_tiles *s, const tb_cells *c, const uint32_t *row, int nt,
       if (add_unit(s, (tb_unit){TB_OP_SWEEP, L, 4, g0, g1, 4 * (uint64_t)(g1 - g0)})) goto oom;
       g0 = g1;
     }
-    sw[L].u1 = s->nunits;
   }
-  /* each block's first and last non-empty class (-1: none) */
+  /* each block's last non-empty class (-1: none) */
   for (int b = 0; b < nb; b++) {
-    first[b] = last[b] = -1;
+    last[b] = -1;
     for (int q = 0; q < 4; q++)
-      if (cls[4 * b + q].u1 > cls[4 * b + q].u0) {
-        if (first[b] < 0) first[b] = q;
-        last[b] = q;
-      }
+      if (cls[4 * b + q].u1 > cls[4 * b + q].u0) last[b] = q;
   }
   const int U = s->nunits;
-  s->pred_start = realloc(s->pred_start, (size_t)(U + 1) * sizeof *s->pred_start);
-  s->owner = realloc(s->owner, (size_t)(U ? U : 1) * sizeof *s->owner);
-  if (!s->pred_start || !s->owner) goto oom;
+  GROW(s->pred_start, s->pscap, U + 1, oom);
+  GROW(s->owner, s->oncap, U ? U : 1, oom);
   size_t np = 0;
 #define PRED_STAGE(st)                                                                             \
   do {                                                                                             \
@@ -266,7 +257,7 @@ int tb_tiles_build(tb_tiles *s, const tb_cells *c, const uint32_t *row, int nt,
   for (int t = 0; t < nt; t++)
     free_at[t] = 0;
   double *fin = bl; /* reused: bottom levels are no longer needed once a unit is taken */
-  s->makespan = 0, s->work = total;
+  s->makespan = 0;
   int *assigned = order; /* reused: the units in the order taken */
   for (int k = 0; k < U; k++) {
     int t = 0;
@@ -358,7 +349,7 @@ int tb_tiles_build(tb_tiles *s, const tb_cells *c, const uint32_t *row, int nt,
   fail:
     rc = -1;
   }
-  free(cls), free(sw), free(first), free(last), free(succ_start), free(succ), free(left);
+  free(cls), free(last), free(succ_start), free(succ), free(left);
   free(order), free(bl), free(negbl), free(ready), free(free_at), free(fut.a), free(av.a);
   free(thread_units), free(tu_start), free(seen);
   free(home), free(home_of_block), free(hbuf), free(wkey), free(taken);
@@ -391,11 +382,11 @@ int tb_tiles_before(const tb_tiles *s, int a, int b) {
   return s->vc[(size_t)ob * s->nthreads + s->op_thread[oa]] > s->op_pos[oa];
 }
 
-int tb_tiles_check(const tb_tiles *s, char *why, size_t len) {
+int tb_tiles_check(tb_tiles *s, char *why, size_t len) {
   const int nt = s->nthreads, U = s->nunits, no = s->start[nt];
   int rc = -1;
   int *pc = malloc((size_t)nt * sizeof *pc), *sig_op = malloc((size_t)(U ? U : 1) * sizeof(int));
-  tb_tiles *w = (tb_tiles *)s; /* the clocks are a cache of the check's result */
+  tb_tiles *w = s; /* the clocks, kept for tb_tiles_before */
   free(w->vc), free(w->unit_op), free(w->op_thread), free(w->op_pos);
   w->vc = calloc((size_t)(no ? no : 1) * (size_t)nt, sizeof(int));
   w->unit_op = malloc((size_t)(U ? U : 1) * sizeof(int));

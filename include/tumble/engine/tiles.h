@@ -51,16 +51,15 @@ typedef struct tb_unit {
 } tb_unit;
 
 typedef struct tb_tiles {
-  int nthreads, nunits, nblocks;
+  int nthreads, nunits;
   tb_unit *unit;
   int *pred_start, *pred; /* unit u waits for pred[pred_start[u] .. pred_start[u + 1]) */
   int *owner;             /* per unit: its thread */
   double makespan;        /* the simulated pass, work units of a speed-1 thread */
-  double work;            /* all units' work */
   double *thread_work;    /* per thread: its units' work */
   int *start;             /* nthreads + 1: thread t's operations are ops[start[t] .. start[t + 1]) */
   tb_op *ops;
-  size_t ucap, pcap, ocap;
+  size_t ucap, pcap, ocap, pscap, oncap;
   int tcap;
   /* tb_tiles_check's vector clocks, for tb_tiles_before: per operation, how many operations of
    * each thread happen before it or are it; per unit, its operation */
@@ -74,13 +73,13 @@ typedef struct tb_tiles {
 int tb_tiles_build(tb_tiles *s, const tb_cells *c, const uint32_t *row_start, int nt,
                    const double *speed, const int *part, tb_err *err);
 void tb_tiles_free(tb_tiles *s);
-/* Whether the schedule is valid: every unit done once by its owner, every wait answered by a
+/* Whether the schedule is valid (and its vector clocks kept in s for tb_tiles_before): every unit done once by its owner, every wait answered by a
  * signal after the awaited unit, no deadlock (the schedule run abstractly), each unit after
  * its predecessors, and the rules above (checked on the units, not on the predecessor lists):
  * each class of a block after the lower classes of that block, each unit of an odd block after
  * every unit of the even blocks beside it, each sweep of layer L after every unit of blocks
  * L - 1 and L. 0 if valid, otherwise -1 with the first violation in why. */
-int tb_tiles_check(const tb_tiles *s, char *why, size_t len);
+int tb_tiles_check(tb_tiles *s, char *why, size_t len);
 /* After a valid tb_tiles_check: whether unit a happens before unit b (the same thread's order, or
  * a signal and its wait, transitively). Valid until the next tb_tiles_check or build. */
 int tb_tiles_before(const tb_tiles *s, int a, int b);

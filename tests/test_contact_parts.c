@@ -114,7 +114,7 @@ int main(void) {
         /* the engine adds each contact to zeroed sums: 0 + x (a -0 becomes +0) */
         const double want[6] = {0.0 + r.fx,     0.0 + r.fy,     0.0 + r.fz,
                                 0.0 + R * r.tx, 0.0 + R * r.ty, 0.0 + R * r.tz};
-        const double got[6] = {g->fx[i], g->fy[i], g->fz[i], g->tx[i], g->ty[i], g->tz[i]};
+        const double got[6] = {tb_grains_force(g, i)[TB_FX], tb_grains_force(g, i)[TB_FY], tb_grains_force(g, i)[TB_FZ], tb_grains_force(g, i)[TB_TX], tb_grains_force(g, i)[TB_TY], tb_grains_force(g, i)[TB_TZ]};
         int same = 1;
         for (int q = 0; q < 6; q++)
           same &= memcmp(&want[q], &got[q], sizeof(double)) == 0;

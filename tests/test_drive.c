@@ -187,9 +187,10 @@ static size_t differing_grains(const tb_sim *a, const tb_sim *b) {
 #define SAME(f) same = same && memcmp(&a->g.f[i], &b->g.f[j], sizeof a->g.f[i]) == 0;
     SAME(x)
     SAME(y)
-    SAME(z) SAME(vx) SAME(vy) SAME(vz) SAME(wx) SAME(wy) SAME(wz) SAME(fx) SAME(fy) SAME(fz)
-        SAME(tx) SAME(ty) SAME(tz) SAME(x0) SAME(y0) SAME(z0)
+    SAME(z) SAME(vx) SAME(vy) SAME(vz) SAME(wx) SAME(wy) SAME(wz) SAME(x0) SAME(y0) SAME(z0)
 #undef SAME
+        same = same && memcmp(tb_grains_force(&a->g, i), tb_grains_force(&b->g, j),
+                              TB_FORCE_RECORD * sizeof(double)) == 0;
             bad += !same;
   }
   free(at);

@@ -68,8 +68,8 @@ static void check_incline(int mode) {
     }
     const double y = s.g.y[0], z = s.g.z[0], rr = hypot(y, z), phi = atan2(y, -z);
     /* e_phi = (0, cos phi, sin phi): up the slope for phi > 0; outward u = (0, sin, -cos) */
-    const double ft = s.g.fy[0] * (-z / rr) + s.g.fz[0] * (y / rr);
-    const double fn = -(s.g.fy[0] * (y / rr) + s.g.fz[0] * (z / rr));
+    const double ft = tb_grains_force(&s.g, 0)[TB_FY] * (-z / rr) + tb_grains_force(&s.g, 0)[TB_FZ] * (y / rr);
+    const double fn = -(tb_grains_force(&s.g, 0)[TB_FY] * (y / rr) + tb_grains_force(&s.g, 0)[TB_FZ] * (z / rr));
     const double an = 2.0 / 7.0 * m * g * sin(phi);
     if (fabs(ft) > mu * fn * (1 + 1e-9) + 1e-15) over_cap++;
     if (fabs(phi) > phi_max) phi_max = fabs(phi);

@@ -79,10 +79,10 @@ static int impact(const tb_params *base, int pair, double vn, double vt, result 
     if (pair) {
       const size_t b = 1 - a;
       delta = 2 * r - (s.g.x[b] - s.g.x[a]);
-      f = fabs(s.g.fx[a]);
+      f = fabs(tb_grains_force(&s.g, a)[TB_FX]);
     } else {
       delta = s.g.x[0] + r - s.drum.hl;
-      f = fabs(s.g.fx[0]);
+      f = fabs(tb_grains_force(&s.g, 0)[TB_FX]);
     }
     if (delta > 0) in_overlap++, touched = 1;
     if (f > 0) in_force++;

@@ -49,9 +49,9 @@ static forces one_grain(const char *law, const char *plates, double plate_mu, do
   tb_sim_set_grain(s, 0, TB_SMALL, x, 0, z, 0, vy, 0);
   if (tb_sim_start(s, &err)) CHECK(0, "start: %s", err.msg);
   const tb_grains *g = &s->g;
-  out.fn = -g->fx[0];
-  out.ft[0] = 0, out.ft[1] = g->fy[0], out.ft[2] = g->fz[0];
-  out.t[0] = g->tx[0], out.t[1] = g->ty[0], out.t[2] = g->tz[0];
+  out.fn = -tb_grains_force(g, 0)[TB_FX];
+  out.ft[0] = 0, out.ft[1] = tb_grains_force(g, 0)[TB_FY], out.ft[2] = tb_grains_force(g, 0)[TB_FZ];
+  out.t[0] = tb_grains_force(g, 0)[TB_TX], out.t[1] = tb_grains_force(g, 0)[TB_TY], out.t[2] = tb_grains_force(g, 0)[TB_TZ];
   tb_sim_free(s);
   free(s);
   return out;
@@ -110,10 +110,10 @@ int main(void) {
       tb_sim_set_grain(s, 0, TB_SMALL, 0, 0, -p2.p.drum_radius + 0.5 * p2.p.d_small - delta, 0, 0,
                        0);
       tb_sim_start(s, &err);
-      CHECK(s->g.fy[0] > 0,
+      CHECK(tb_grains_force(&s->g, 0)[TB_FY] > 0,
             "%s: the cylinder (contact.mu) lost its friction with frictionless "
             "plates: F_y %g",
-            name, s->g.fy[0]);
+            name, tb_grains_force(&s->g, 0)[TB_FY]);
       tb_sim_free(s);
     }
     free(s);

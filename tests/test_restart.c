@@ -76,11 +76,12 @@ int main(int argc, char **argv) {
   const size_t n = a->g.n;
   CHECK(memcmp(a->g.id, b->g.id, n * sizeof(uint32_t)) == 0, "same grain order (ids)");
   CHECK(memcmp(a->g.species, b->g.species, n) == 0, "same species");
+  CHECK(memcmp(a->g.f, b->g.f, n * TB_FORCE_RECORD * sizeof(double)) == 0,
+        "grain forces and torques (their records) bit-identical");
 #define SAME(f) CHECK(same_array(a->g.f, b->g.f, n, #f), "grain array %s bit-identical", #f);
   SAME(x)
   SAME(y)
-  SAME(z) SAME(vx) SAME(vy) SAME(vz) SAME(wx) SAME(wy) SAME(wz) SAME(fx) SAME(fy) SAME(fz) SAME(tx)
-      SAME(ty) SAME(tz) SAME(xb) SAME(yb) SAME(zb) SAME(x0) SAME(y0) SAME(
+  SAME(z) SAME(vx) SAME(vy) SAME(vz) SAME(wx) SAME(wy) SAME(wz) SAME(xb) SAME(yb) SAME(zb) SAME(x0) SAME(y0) SAME(
           z0) if (a->model
                       .history) { /* the wall history and every contact's spring, in list order */
     size_t wall_contacts = 0, springs = 0;

@@ -102,8 +102,8 @@ static int pair_torques(double mu_r, double w, double tau[2][3], double f[2][3],
   if (rc) fprintf(stderr, "start: %s\n", err.msg);
   for (size_t i = 0; i < 2 && !rc; i++) {
     const unsigned id = s.g.id[i];
-    tau[id][0] = s.g.tx[i], tau[id][1] = s.g.ty[i], tau[id][2] = s.g.tz[i];
-    f[id][0] = s.g.fx[i], f[id][1] = s.g.fy[i], f[id][2] = s.g.fz[i];
+    tau[id][0] = tb_grains_force(&s.g, i)[TB_TX], tau[id][1] = tb_grains_force(&s.g, i)[TB_TY], tau[id][2] = tb_grains_force(&s.g, i)[TB_TZ];
+    f[id][0] = tb_grains_force(&s.g, i)[TB_FX], f[id][1] = tb_grains_force(&s.g, i)[TB_FY], f[id][2] = tb_grains_force(&s.g, i)[TB_FZ];
   }
   *fn = s.model.pair[TB_SMALL][TB_SMALL].k * delta;
   *rstar = 0.5 * r;

@@ -156,11 +156,12 @@ static void test_one_build(const tb_params *p) {
 #define HOT(X)                                                                                     \
   X(vx, 1)                                                                                         \
   X(vy, 2)                                                                                         \
-  X(vz, 3) X(wx, 4) X(wy, 5) X(wz, 6) X(px, 7) X(py, 8) X(pz, 9) X(qx, 10) X(qy, 11) X(qz, 12)     \
-      X(fx, 13) X(fy, 14) X(fz, 15) X(tx, 16) X(ty, 17) X(tz, 18)
+  X(vz, 3) X(wx, 4) X(wy, 5) X(wz, 6) X(px, 7) X(py, 8) X(pz, 9) X(qx, 10) X(qy, 11) X(qz, 12)
 #define SET(f, k) g->f[i] = (k)*1e3 + (double)g->id[i];
   for (size_t i = 0; i < n; i++) {
     HOT(SET)
+    for (int c = 0; c < 6; c++) /* the force record's columns */
+      tb_grains_force(g, i)[c] = (13 + c) * 1e3 + (double)g->id[i];
   }
   double *px = malloc(3 * n * sizeof(double));
   for (size_t i = 0; i < n; i++)
@@ -177,6 +178,8 @@ static void test_one_build(const tb_params *p) {
 #define CMP(f, k)                                                                                  \
   if (g->f[i] != (k)*1e3 + (double)id) bad_hot++;
     HOT(CMP)
+    for (int c = 0; c < 6; c++)
+      if (tb_grains_force(g, i)[c] != (13 + c) * 1e3 + (double)id) bad_hot++;
     if (g->xb[i] != g->x[i] || g->yb[i] != g->y[i] || g->zb[i] != g->z[i]) bad_xb++;
   }
   CHECK(moved > n / 2, "the sort moved only %zu of %zu shuffled grains", moved, n);

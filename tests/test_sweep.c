@@ -31,8 +31,9 @@ typedef struct world {
 static void set_forces(world *W) {
   for (int i = 0; i < N; i++) {
     const double m = 1 / W->g.inv_mass[i];
-    W->g.fx[i] = m * W->a[i][0], W->g.fy[i] = m * W->a[i][1], W->g.fz[i] = m * W->a[i][2];
-    W->g.tx[i] = W->tau[i][0], W->g.ty[i] = W->tau[i][1], W->g.tz[i] = W->tau[i][2];
+    double *f = tb_grains_force(&W->g, i);
+    f[TB_FX] = m * W->a[i][0], f[TB_FY] = m * W->a[i][1], f[TB_FZ] = m * W->a[i][2];
+    f[TB_TX] = W->tau[i][0], f[TB_TY] = W->tau[i][1], f[TB_TZ] = W->tau[i][2];
   }
 }
 
@@ -116,17 +117,19 @@ int main(void) {
       CHECK(da.wall_i == 6, "the worst wall overlap: grain %zu, want 6", da.wall_i);
       CHECK(fabs(da.wall_ratio - want6) < 1e-12 * want6, "its ratio %.12g, want %.12g",
             da.wall_ratio, want6);
-      CHECK(A.g.fy[4] > 0, "the cylinder pushes grain 4 inwards (+y): fy %g", A.g.fy[4]);
-      const double fy4 = A.g.fy[4];
-      A.g.fy[4] = 0;
+      double *f4 = tb_grains_force(&A.g, 4);
+      CHECK(f4[TB_FY] > 0, "the cylinder pushes grain 4 inwards (+y): fy %g", f4[TB_FY]);
+      const double fy4 = f4[TB_FY];
+      f4[TB_FY] = 0;
       const double ratio4 = tb_walls_grain(&A.w, &A.g, 4);
       CHECK(fabs(ratio4 - 0.05) < 1e-9, "grain 4's wall overlap ratio %.12g, want 0.05 (0.1 r / 2 r)",
             ratio4);
-      CHECK(A.g.fy[4] == fy4, "the wall force of grain 4: %g in the sweep, %g alone", fy4,
-            A.g.fy[4]);
+      CHECK(f4[TB_FY] == fy4, "the wall force of grain 4: %g in the sweep, %g alone", fy4,
+            f4[TB_FY]);
       for (int i = 0; i < N; i++)
         if (i != 4 && i != 6)
-          CHECK(A.g.fx[i] == 0 && A.g.fy[i] == 0 && A.g.fz[i] == 0 && A.g.tx[i] == 0,
+          CHECK(tb_grains_force(&A.g, i)[TB_FX] == 0 && tb_grains_force(&A.g, i)[TB_FY] == 0 &&
+                    tb_grains_force(&A.g, i)[TB_FZ] == 0 && tb_grains_force(&A.g, i)[TB_TX] == 0,
                 "grain %d away from the walls keeps no force after the sweep", i);
     }
     CHECK(da.bad == db.bad && da.wall_i == db.wall_i && da.wall_ratio == db.wall_ratio &&
@@ -169,6 +172,7 @@ int main(void) {
 #define SAME(f) same &= memcmp(A.g.f, B.g.f, N * sizeof(double)) == 0;
   TB_GRAINS_DOUBLE_FIELDS(SAME)
 #undef SAME
+  same &= memcmp(A.g.f, B.g.f, N * TB_FORCE_RECORD * sizeof(double)) == 0;
   CHECK(same, "one range and two ranges give different bits");
   /* the displacement's top two since the build (grain 6 outside moved freely too) */
   double m1 = 0, m2 = 0;

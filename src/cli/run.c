@@ -393,13 +393,16 @@ static void print_summary(const run_setup *r, const tb_sim *s, const tb_insitu *
           "by thread 0's share)\n",
           100 * s->timer[TB_TIMER_PAIRS] / tt, 100 * s->timer[TB_TIMER_NEIGHBOR] / tt,
           100 * (s->timer[TB_TIMER_INTEGRATE] + s->timer[TB_TIMER_WALLS]) / tt);
+  char share[48] = ""; /* the copies' share of the stepping, when there was stepping to share */
+  if (steps_done > 0 && el > 0.01)
+    snprintf(share, sizeof share, " (%.2f%% of the run)", 100 * ins->ring.copy_s / el);
   fprintf(stdout,
           "summary: output %s: %lld samples, %lld snapshots (analysis %s); the integrator "
-          "spent %.3g s (%.2f%% of the run) copying snapshots, waited %.3g s for a free "
+          "spent %.3g s%s copying snapshots, waited %.3g s for a free "
           "buffer (%ld times) and %.3g s for checkpoints; analysis thread CPU %.3g s; "
           "checkpoint %s\n",
           r->out_path, (long long)out->nsamples, (long long)out->nsnaps,
-          analysis ? "thread" : "off", ins->ring.copy_s, 100 * ins->ring.copy_s / el,
+          analysis ? "thread" : "off", ins->ring.copy_s, share,
           ins->ring.wait_s, ins->ring.waits, ins->drain_s, ins->cpu_s,
           sum->checkpoint_written ? r->ckpt_path : "not written");
   fflush(stdout);

@@ -40,7 +40,8 @@ size_t tb_grains_bytes_per_grain(void) {
 #define COUNT(f) nd++;
   TB_GRAINS_DOUBLE_FIELDS(COUNT)
 #undef COUNT
-  return (nd + 12) * sizeof(double) + sizeof(uint32_t) + sizeof(uint8_t); /* + xr, pq */
+  /* + xr, pq, the force record */
+  return (nd + 12 + TB_FORCE_RECORD) * sizeof(double) + sizeof(uint32_t) + sizeof(uint8_t);
 }
 
 void tb_grains_mirror(tb_grains *g, size_t i0, size_t i1) {
@@ -117,6 +118,7 @@ int tb_grains_alloc(tb_grains *g, size_t cap, tb_err *err) {
   ok &= (g->species = buffer(g, cap + 8)) != NULL; /* +8: pairs.c reads bytes as 32-bit words */
   ok &= (g->xr = buffer(g, (cap + 8) * 4 * sizeof(double))) != NULL;
   ok &= (g->pq = buffer(g, (cap + 8) * 8 * sizeof(double))) != NULL;
+  ok &= (g->f = buffer(g, (cap + 8) * TB_FORCE_RECORD * sizeof(double))) != NULL;
   ok &= (g->id = buffer(g, cap * sizeof(uint32_t))) != NULL;
   ok &= (g->spare_d = buffer(g, (cap + 8) * sizeof(double))) != NULL; /* swapped with fields */
   ok &= (g->spare_u32 = buffer(g, cap * sizeof(uint32_t))) != NULL;
@@ -153,6 +155,7 @@ void tb_grains_copy(tb_grains *dst, const tb_grains *src) {
 #define COPY(f) memcpy(dst->f, src->f, n * sizeof(double));
   TB_GRAINS_DOUBLE_FIELDS(COPY)
 #undef COPY
+  memcpy(dst->f, src->f, n * TB_FORCE_RECORD * sizeof(double));
 #define COPYH(f)                                                                                   \
   if (dst->f && src->f) memcpy(dst->f, src->f, n * sizeof(double));
   TB_GRAINS_HISTORY_FIELDS(COPYH)
@@ -189,7 +192,7 @@ void tb_grains_permute(tb_grains *g, const uint32_t *perm) {
     const int t = omp_get_thread_num();
     double **mine = t == 0 ? &g->spare_d : &g->spare_t[t - 1];
 #pragma omp for schedule(dynamic, 1)
-    for (int f = 0; f < nf + 2; f++) {
+    for (int f = 0; f < nf + 3; f++) {
       if (f < nf) {
         double *src = *fields[f], *dst = *mine;
         for (size_t k = 0; k < n; k++)
@@ -202,6 +205,17 @@ void tb_grains_permute(tb_grains *g, const uint32_t *perm) {
           dst[k] = src[perm[k]];
         g->id = dst;
         g->spare_u32 = src;
+      } else if (f == nf + 1) {
+        /* the force records, a column at a time through this thread's spare: a column is read
+         * whole before it is written, and the others are not touched (no spare of 8 doubles
+         * per grain; the pads stay 0) */
+        double *col = *mine, *rec = g->f;
+        for (int c = 0; c < 6; c++) {
+          for (size_t k = 0; k < n; k++)
+            col[k] = rec[TB_FORCE_RECORD * (size_t)perm[k] + (size_t)c];
+          for (size_t k = 0; k < n; k++)
+            rec[TB_FORCE_RECORD * k + (size_t)c] = col[k];
+        }
       } else {
         uint8_t *src = g->species, *dst = g->spare_u8;
         for (size_t k = 0; k < n; k++)

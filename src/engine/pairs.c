@@ -370,23 +370,99 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
   return m;
 }
 
-/* Step 4 of a chunk: the m contacts' forces and torques added to both grains in list order
- * (scalar: i and j repeat inside a chunk), the largest overlap and the contact count. */
+/* Step 4 of a chunk: the contacts' forces and torques added to both grains' force records in list
+ * order, the first grain's then the partner's (i and j repeat inside a chunk). Each contact's two
+ * rows (f, t_i for i; -f, t_j for j) come from transposes of a vector of contacts' columns, and
+ * each is one vector add into a record (two halves with AVX2), where the six arrays took 12
+ * scalar read-modify-writes: the same additions in the same order (a - b is a + (-b) in IEEE
+ * arithmetic), so the same bits. add_rows8 / add_rows4: the nl live lanes of one vector. (Called
+ * from the law's registers instead of the chunk's columns, for the paper's law, it measured the
+ * same: 1.003 and 0.977 of this, 8 interleaved rounds each, AVX-512 and AVX2.) */
+#if defined(__AVX512F__)
+static inline void add_rows8(double *restrict F, const int32_t *ki, const int32_t *kj, int nl,
+                             __m512d fx, __m512d fy, __m512d fz, __m512d tix, __m512d tiy,
+                             __m512d tiz, __m512d tjx, __m512d tjy, __m512d tjz) {
+  const __m512d zero = _mm512_setzero_pd();
+  const __m512d sign = _mm512_castsi512_pd(_mm512_set1_epi64((long long)0x8000000000000000ULL));
+  const __m512d ci[8] = {fx, fy, fz, tix, tiy, tiz, zero, zero};
+  const __m512d cj[8] = {_mm512_xor_pd(fx, sign),
+                         _mm512_xor_pd(fy, sign),
+                         _mm512_xor_pd(fz, sign),
+                         tjx,
+                         tjy,
+                         tjz,
+                         zero,
+                         zero};
+  __m512d ri[8], rj[8]; /* lane e's rows */
+  tb_transpose8_pd(ci, ri);
+  tb_transpose8_pd(cj, rj);
+  for (int e = 0; e < nl; e++) {
+    double *pi = F + TB_FORCE_RECORD * (size_t)ki[e];
+    _mm512_store_pd(pi, _mm512_add_pd(_mm512_load_pd(pi), ri[e]));
+    double *pj = F + TB_FORCE_RECORD * (size_t)kj[e];
+    _mm512_store_pd(pj, _mm512_add_pd(_mm512_load_pd(pj), rj[e]));
+  }
+}
+#elif defined(__AVX2__)
+/* rows (f, t_x) and (t_y, t_z, 0, 0), the second half's low 128 bits */
+static inline void add_rows4(double *restrict F, const int32_t *ki, const int32_t *kj, int nl,
+                             __m256d fx, __m256d fy, __m256d fz, __m256d tix, __m256d tiy,
+                             __m256d tiz, __m256d tjx, __m256d tjy, __m256d tjz) {
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d sign = _mm256_castsi256_pd(_mm256_set1_epi64x((long long)0x8000000000000000ULL));
+  __m256d ia[4], ib[4], ja[4], jb[4];
+  tb_transpose4(fx, fy, fz, tix, &ia[0], &ia[1], &ia[2], &ia[3]);
+  tb_transpose4(tiy, tiz, zero, zero, &ib[0], &ib[1], &ib[2], &ib[3]);
+  tb_transpose4(_mm256_xor_pd(fx, sign), _mm256_xor_pd(fy, sign), _mm256_xor_pd(fz, sign), tjx,
+                &ja[0], &ja[1], &ja[2], &ja[3]);
+  tb_transpose4(tjy, tjz, zero, zero, &jb[0], &jb[1], &jb[2], &jb[3]);
+  for (int e = 0; e < nl; e++) {
+    double *pi = F + TB_FORCE_RECORD * (size_t)ki[e];
+    _mm256_store_pd(pi, _mm256_add_pd(_mm256_load_pd(pi), ia[e]));
+    _mm_store_pd(pi + 4, _mm_add_pd(_mm_load_pd(pi + 4), _mm256_castpd256_pd128(ib[e])));
+    double *pj = F + TB_FORCE_RECORD * (size_t)kj[e];
+    _mm256_store_pd(pj, _mm256_add_pd(_mm256_load_pd(pj), ja[e]));
+    _mm_store_pd(pj + 4, _mm_add_pd(_mm_load_pd(pj + 4), _mm256_castpd256_pd128(jb[e])));
+  }
+}
+#endif
+
+/* The block's largest overlap ratio (the first largest in list order) and the contact count. */
+static inline void chunk_diag(const chunk *restrict c, int m, tb_block_diag *d) {
+  for (int q = 0; q < m; q++)
+    if (c->ratio[q] > d->max_ratio)
+      d->max_ratio = c->ratio[q], d->i = (uint32_t)c->ki[q], d->j = (uint32_t)c->kj[q];
+  d->contacts += (uint32_t)m;
+}
+
+/* Step 4 from the chunk's columns, then the diagnostics. The columns are read a vector at a time from q, a multiple of the
+ * width below m <= TB_CHUNK, so inside the chunk; the lanes past m are not added. */
 static inline void chunk_add(tb_grains *restrict g, const chunk *restrict c, int m,
                              tb_block_diag *d) {
-  /* 4. accumulate in list order (scalar: i and j repeat inside a chunk) */
-  double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
-  double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
+  double *restrict F = g->f;
+#if defined(__AVX512F__)
+#define COL(a) _mm512_loadu_pd(c->a + q)
+  for (int q = 0; q < m; q += 8)
+    add_rows8(F, c->ki + q, c->kj + q, m - q >= 8 ? 8 : m - q, COL(fx), COL(fy), COL(fz), COL(tix),
+              COL(tiy), COL(tiz), COL(tjx), COL(tjy), COL(tjz));
+#undef COL
+#elif defined(__AVX2__)
+#define COL(a) _mm256_loadu_pd(c->a + q)
+  for (int q = 0; q < m; q += 4)
+    add_rows4(F, c->ki + q, c->kj + q, m - q >= 4 ? 4 : m - q, COL(fx), COL(fy), COL(fz), COL(tix),
+              COL(tiy), COL(tiz), COL(tjx), COL(tjy), COL(tjz));
+#undef COL
+#else
   for (int q = 0; q < m; q++) {
-    const int32_t i = c->ki[q], j = c->kj[q];
-    fx[i] += c->fx[q], fy[i] += c->fy[q], fz[i] += c->fz[q];
-    tx[i] += c->tix[q], ty[i] += c->tiy[q], tz[i] += c->tiz[q];
-    fx[j] -= c->fx[q], fy[j] -= c->fy[q], fz[j] -= c->fz[q];
-    tx[j] += c->tjx[q], ty[j] += c->tjy[q], tz[j] += c->tjz[q];
-    if (c->ratio[q] > d->max_ratio)
-      d->max_ratio = c->ratio[q], d->i = (uint32_t)i, d->j = (uint32_t)j;
+    double *restrict pi = F + TB_FORCE_RECORD * (size_t)c->ki[q];
+    double *restrict pj = F + TB_FORCE_RECORD * (size_t)c->kj[q];
+    pi[TB_FX] += c->fx[q], pi[TB_FY] += c->fy[q], pi[TB_FZ] += c->fz[q];
+    pi[TB_TX] += c->tix[q], pi[TB_TY] += c->tiy[q], pi[TB_TZ] += c->tiz[q];
+    pj[TB_FX] -= c->fx[q], pj[TB_FY] -= c->fy[q], pj[TB_FZ] -= c->fz[q];
+    pj[TB_TX] += c->tjx[q], pj[TB_TY] += c->tjy[q], pj[TB_TZ] += c->tjz[q];
   }
-  d->contacts += (uint32_t)m;
+#endif
+  chunk_diag(c, m, d);
 }
 
 static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *restrict c,
@@ -665,16 +741,14 @@ void tb_pairs_block(const tb_pairs *K, tb_grains *g, int b, uint32_t i0, uint32_
     /* In a bed larger than the cache, the force lines of the block's two layers (b: the first
      * grains', b + 1: most partners') were last touched by the previous step's sweep and come
      * from memory; as the pass reaches them they are read-modify-writes that wait. Prefetched
-     * for writing in one sequential sweep of the six arrays before the pairs: big drum (556 920
-     * grains) +6 % on 1 and 2 threads; in beds that fit the cache the prefetches only cost
+     * for writing in one sequential sweep before the pairs (then of the six force arrays, now of
+     * the records): big drum (556 920 grains) +6 % on 1 and 2 threads; in beds that fit the cache the prefetches only cost
      * (pulse-L60, pulse-L420: 0 to -3 %), so tb_sim turns it on from TB_PREFETCH_LAYERS_MIN
      * grains. Spreading the prefetches over the block's chunks instead gained less (+3.5 %), and
      * the layer's partner records (xr, pq) as well nothing more. A prefetch changes no value. */
     const uint32_t p1 = b + 2 <= K->cells->n[0] ? tb_cells_layer_begin(K->cells, b + 2) : i1;
-    double *const F[6] = {g->fx, g->fy, g->fz, g->tx, g->ty, g->tz};
-    for (int a = 0; a < 6; a++)
-      for (uint32_t i = i0 & ~7u; i < p1; i += 8) /* 8 doubles: a line of the aligned arrays */
-        __builtin_prefetch(F[a] + i, 1, 3);
+    for (uint32_t i = i0; i < p1; i++) /* a grain's force record: one line */
+      __builtin_prefetch(tb_grains_force(g, i), 1, 3);
   }
   for (uint32_t k = nl->start[i0]; k < k1; k += TB_CHUNK) {
     const int n = k1 - k < TB_CHUNK ? (int)(k1 - k) : TB_CHUNK;

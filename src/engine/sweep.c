@@ -17,6 +17,57 @@
 #include <stdint.h>
 
 #include "tumble/engine/kernels.h"
+#if defined(__AVX512F__)
+#include "tumble/engine/avx512.h"
+#elif defined(__AVX2__)
+#include "tumble/engine/avx2.h"
+#endif
+
+#define TB_SWEEP_CHUNK 256 /* grains per chunk of the sweep */
+
+/* The forces and torques of grains [i0, i0 + n) from their records into the columns
+ * out[TB_FX..TB_TZ][0..n), the records zeroed: each step's forces start from 0 (then the walls').
+ * The records' transposes, 8 or 4 grains at a time; values only move. */
+static void take_forces(tb_grains *g, size_t i0, int n, double (*restrict out)[TB_SWEEP_CHUNK]) {
+  double *restrict f = tb_grains_force(g, i0);
+  int k = 0;
+#if defined(__AVX512F__)
+  const __m512d zero = _mm512_setzero_pd();
+  for (; k + 8 <= n; k += 8) {
+    __m512d r[8], c[8];
+    for (int e = 0; e < 8; e++) {
+      r[e] = _mm512_load_pd(f + TB_FORCE_RECORD * (size_t)(k + e));
+      _mm512_store_pd(f + TB_FORCE_RECORD * (size_t)(k + e), zero);
+    }
+    tb_transpose8_pd(r, c);
+    for (int a = 0; a < 6; a++)
+      _mm512_storeu_pd(out[a] + k, c[a]);
+  }
+#elif defined(__AVX2__)
+  const __m256d zero = _mm256_setzero_pd();
+  for (; k + 4 <= n; k += 4) {
+    double *r = f + TB_FORCE_RECORD * (size_t)k;
+    __m256d c[4];
+    tb_transpose4(_mm256_load_pd(r), _mm256_load_pd(r + 8), _mm256_load_pd(r + 16),
+                  _mm256_load_pd(r + 24), &c[0], &c[1], &c[2], &c[3]);
+    for (int a = 0; a < 4; a++)
+      _mm256_storeu_pd(out[a] + k, c[a]);
+    tb_transpose4(_mm256_load_pd(r + 4), _mm256_load_pd(r + 12), _mm256_load_pd(r + 20),
+                  _mm256_load_pd(r + 28), &c[0], &c[1], &c[2], &c[3]);
+    _mm256_storeu_pd(out[TB_TY] + k, c[0]);
+    _mm256_storeu_pd(out[TB_TZ] + k, c[1]);
+    for (int e = 0; e < 4; e++)
+      _mm256_store_pd(r + 8 * e, zero), _mm256_store_pd(r + 8 * e + 4, zero);
+  }
+#endif
+  for (; k < n; k++) {
+    double *r = f + TB_FORCE_RECORD * (size_t)k;
+    for (int a = 0; a < 6; a++)
+      out[a][k] = r[a];
+    for (int a = 0; a < TB_FORCE_RECORD; a++)
+      r[a] = 0.0;
+  }
+}
 
 /* The sweep over grains [i0, i1). poly: each grain's own 1/m, 1/I and R (grains.polydispersity),
  * else its species' (a byte per grain instead of 24: the sweep is limited by memory traffic).
@@ -27,8 +78,6 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
   const double dt = s->dt, h = 0.5 * dt, gz = s->gz;
   double *restrict vx = g->vx, *restrict vy = g->vy, *restrict vz = g->vz;
   double *restrict wx = g->wx, *restrict wy = g->wy, *restrict wz = g->wz;
-  double *restrict fx = g->fx, *restrict fy = g->fy, *restrict fz = g->fz;
-  double *restrict tx = g->tx, *restrict ty = g->ty, *restrict tz = g->tz;
   /* 1/m, 1/I and R by species (the values tb_grains holds per grain: 1/mass, 1/inertia and
    * radius of the species, which tb_sim_start checks, so the bits are the same) */
   const uint8_t *restrict sp = g->species;
@@ -38,12 +87,13 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
   if (mode == TB_SWEEP_SECOND) { /* the second kick alone: the end of a run */
     for (size_t i = i0; i < i1; i++) {
       const double im = poly ? gim[i] : sp[i] ? im1 : im0, ii = poly ? gii[i] : sp[i] ? ii1 : ii0;
-      vx[i] += h * fx[i] * im;
-      vy[i] += h * fy[i] * im;
-      vz[i] += h * (fz[i] * im + gz);
-      wx[i] += h * tx[i] * ii;
-      wy[i] += h * ty[i] * ii;
-      wz[i] += h * tz[i] * ii;
+      const double *f = tb_grains_force(g, i);
+      vx[i] += h * f[TB_FX] * im;
+      vy[i] += h * f[TB_FY] * im;
+      vz[i] += h * (f[TB_FZ] * im + gz);
+      wx[i] += h * f[TB_TX] * ii;
+      wy[i] += h * f[TB_TY] * ii;
+      wz[i] += h * f[TB_TZ] * ii;
     }
     return;
   }
@@ -58,34 +108,36 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
   const double *restrict xb = g->xb, *restrict yb = g->yb, *restrict zb = g->zb;
   /* in chunks: a vector loop for the kinematics, then a short scalar pass for the displacement's
    * top two, the guard and the walls of the grains that need them */
-  enum { CH = 256 };
+  enum { CH = TB_SWEEP_CHUNK };
   double d2c[CH];
+  double ft[6][CH]; /* the chunk's forces and torques, taken from their records */
   unsigned char flag[CH]; /* 1: outside or NaN, 2: near a wall */
   for (size_t c0 = i0; c0 < i1; c0 += CH) {
     const int n = i1 - c0 < CH ? (int)(i1 - c0) : CH;
     double *restrict d2o = d2c;
     unsigned char *restrict fo = flag;
+    take_forces(g, c0, n, ft);
+    const double *restrict fx = ft[TB_FX], *restrict fy = ft[TB_FY], *restrict fz = ft[TB_FZ];
+    const double *restrict tx = ft[TB_TX], *restrict ty = ft[TB_TY], *restrict tz = ft[TB_TZ];
 #pragma omp simd
     for (int k = 0; k < n; k++) {
       const size_t i = c0 + (size_t)k;
       const double im = poly ? gim[i] : sp[i] ? im1 : im0, ii = poly ? gii[i] : sp[i] ? ii1 : ii0;
       double ux = vx[i], uy = vy[i], uz = vz[i], ox = wx[i], oy = wy[i], oz = wz[i];
       if (fused) { /* second kick of the step whose forces are now final */
-        ux += h * fx[i] * im, uy += h * fy[i] * im, uz += h * (fz[i] * im + gz);
-        ox += h * tx[i] * ii, oy += h * ty[i] * ii, oz += h * tz[i] * ii;
+        ux += h * fx[k] * im, uy += h * fy[k] * im, uz += h * (fz[k] * im + gz);
+        ox += h * tx[k] * ii, oy += h * ty[k] * ii, oz += h * tz[k] * ii;
       }
-      const double ax = fx[i] * im, ay = fy[i] * im, az = fz[i] * im + gz;
+      const double ax = fx[k] * im, ay = fy[k] * im, az = fz[k] * im + gz;
       const double ux1 = ux + h * ax, uy1 = uy + h * ay, uz1 = uz + h * az;
       vx[i] = ux1, vy[i] = uy1, vz[i] = uz1;
       px[i] = ux1 + h * ax, py[i] = uy1 + h * ay, pz[i] = uz1 + h * az;
       const double xi = x[i] + dt * ux1, yi = y[i] + dt * uy1, zi = z[i] + dt * uz1;
       x[i] = xi, y[i] = yi, z[i] = zi;
-      const double bx = tx[i] * ii, by = ty[i] * ii, bz = tz[i] * ii;
+      const double bx = tx[k] * ii, by = ty[k] * ii, bz = tz[k] * ii;
       const double ox1 = ox + h * bx, oy1 = oy + h * by, oz1 = oz + h * bz;
       wx[i] = ox1, wy[i] = oy1, wz[i] = oz1;
       qx[i] = ox1 + h * bx, qy[i] = oy1 + h * by, qz[i] = oz1 + h * bz;
-      fx[i] = fy[i] = fz[i] = 0.0;
-      tx[i] = ty[i] = tz[i] = 0.0;
       const double dx = xi - xb[i], dy = yi - yb[i], dz = zi - zb[i];
       d2o[k] = dx * dx + dy * dy + dz * dz;
       /* NaN fails every comparison, so test for "inside" rather than "outside" */
@@ -110,6 +162,7 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
       }
     }
   }
+
   acc->md2 = md2, acc->md2b = md2b, acc->bad = bad, acc->wall_ratio = wall_worst,
   acc->wall_i = wall_i;
 }

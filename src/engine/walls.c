@@ -59,9 +59,10 @@ double tb_walls_grain(const tb_walls *w, tb_grains *g, size_t i) {
                  w->drum.omega_plates, g, i, h ? g->hpx : NULL, g->hpy, g->hpz, g->hps, f, t, tr);
     dmax = c.delta > dmax ? c.delta : dmax;
   }
-  g->fx[i] += f[0], g->fy[i] += f[1], g->fz[i] += f[2];
-  g->tx[i] += ri * t[0], g->ty[i] += ri * t[1], g->tz[i] += ri * t[2];
-  if (w->rolling) g->tx[i] += tr[0], g->ty[i] += tr[1], g->tz[i] += tr[2];
+  double *F = tb_grains_force(g, i);
+  F[TB_FX] += f[0], F[TB_FY] += f[1], F[TB_FZ] += f[2];
+  F[TB_TX] += ri * t[0], F[TB_TY] += ri * t[1], F[TB_TZ] += ri * t[2];
+  if (w->rolling) F[TB_TX] += tr[0], F[TB_TY] += tr[1], F[TB_TZ] += tr[2];
   return dmax / (2.0 * ri);
 }
 
@@ -70,8 +71,9 @@ void tb_walls_zero_range(const tb_walls *w, tb_grains *g, size_t i0, size_t i1,
   double worst = 0.0;
   size_t worst_i = SIZE_MAX;
   for (size_t i = i0; i < i1; i++) {
-    g->fx[i] = g->fy[i] = g->fz[i] = 0.0;
-    g->tx[i] = g->ty[i] = g->tz[i] = 0.0;
+    double *F = tb_grains_force(g, i);
+    for (int a = 0; a < TB_FORCE_RECORD; a++)
+      F[a] = 0.0;
     const double ratio = tb_walls_grain(w, g, i);
     if (ratio > worst) worst = ratio, worst_i = i;
   }

@@ -50,7 +50,11 @@ static uint64_t state_checksum(const tb_grains *g, long long step, const char *p
 #define HASH(name)                                                                                 \
   for (size_t i = 0; i < g->n; i++)                                                                \
     h = fnv_d(h, g->name[i]);
-  TB_GRAINS_DOUBLE_FIELDS(HASH)
+#define HASH_F(name, col)                                                                          \
+  for (size_t i = 0; i < g->n; i++)                                                                \
+    h = fnv_d(h, tb_grains_force(g, i)[col]);
+  TB_GRAINS_STATE_FIELDS(HASH, HASH_F)
+#undef HASH_F
 #undef HASH
   for (size_t i = 0; i < g->n; i++)
     h = fnv(h, ((uint64_t)g->id[i] << 8) | g->species[i]);
@@ -239,9 +243,19 @@ int tb_checkpoint_write_run(const tb_sim *s, const tb_checkpoint_run *run, const
   tb_h5_put_num(f, "checksum", H5T_NATIVE_ULLONG, 1, &sum);
   hid_t gg = H5Gcreate2(f, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   int rc = 0;
+  double *column = malloc((g->n ? g->n : 1) * sizeof *column); /* a force record's column */
+  rc |= column == NULL;
 #define PUT(name) rc |= put_array(gg, #name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, g->n, g->name);
-  TB_GRAINS_DOUBLE_FIELDS(PUT)
+#define PUT_F(name, col)                                                                           \
+  if (column) {                                                                                    \
+    for (size_t i = 0; i < g->n; i++)                                                              \
+      column[i] = tb_grains_force(g, i)[col];                                                      \
+    rc |= put_array(gg, #name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, g->n, column);                   \
+  }
+  TB_GRAINS_STATE_FIELDS(PUT, PUT_F)
+#undef PUT_F
 #undef PUT
+  free(column);
   rc |= put_array(gg, "id", H5T_STD_U32LE, H5T_NATIVE_UINT32, g->n, g->id);
   rc |= put_array(gg, "species", H5T_STD_U8LE, H5T_NATIVE_UINT8, g->n, g->species);
   H5Gclose(gg);
@@ -335,7 +349,9 @@ static int validate_state(const tb_grains *g, const tb_drum *d, const char *path
     else if (g->species[i] >= TB_NSPECIES)
       bad = "an unknown species";
 #define FIN(name) else if (!isfinite(g->name[i])) bad = "a non-finite " #name;
-    TB_GRAINS_DOUBLE_FIELDS(FIN)
+#define FIN_F(name, col) else if (!isfinite(tb_grains_force(g, i)[col])) bad = "a non-finite " #name;
+    TB_GRAINS_STATE_FIELDS(FIN, FIN_F)
+#undef FIN_F
 #undef FIN
     else if (!(g->rad[i] > 0 && g->inv_mass[i] > 0 && g->inv_inertia[i] > 0)) bad =
         "a radius, mass or inertia that is not positive";
@@ -365,9 +381,19 @@ static int load_grains(hid_t f, const char *path, tb_grains *g, long long *step,
            tb_h5_attr_num(f, "neighbor_builds", H5T_NATIVE_LLONG, builds);
   hid_t gg = H5Gopen2(f, "grains", H5P_DEFAULT);
   if (gg < 0) rc = -1;
+  double *column = malloc((g->n ? g->n : 1) * sizeof *column); /* a force record's column */
+  if (!column) rc = -1;
 #define GET(name) rc |= gg < 0 ? -1 : tb_h5_read_array(gg, #name, H5T_NATIVE_DOUBLE, g->n, g->name);
-  TB_GRAINS_DOUBLE_FIELDS(GET)
+#define GET_F(name, col)                                                                           \
+  if (gg >= 0 && column && tb_h5_read_array(gg, #name, H5T_NATIVE_DOUBLE, g->n, column) == 0)      \
+    for (size_t i = 0; i < g->n; i++)                                                              \
+      tb_grains_force(g, i)[col] = column[i];                                                      \
+  else                                                                                             \
+    rc = -1;
+  TB_GRAINS_STATE_FIELDS(GET, GET_F)
+#undef GET_F
 #undef GET
+  free(column);
   if (gg >= 0) {
     rc |= tb_h5_read_array(gg, "id", H5T_NATIVE_UINT32, g->n, g->id);
     rc |= tb_h5_read_array(gg, "species", H5T_NATIVE_UINT8, g->n, g->species);

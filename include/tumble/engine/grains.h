@@ -1,6 +1,9 @@
 /* Grain storage as a structure of arrays. Hot fields (touched by the pair loop every step) are
  * separate aligned arrays; cold fields (id, species, initial position) sit beside them and are
- * permuted with them whenever grains are reordered (tb_grains_permute). */
+ * permuted with them whenever grains are reordered (tb_grains_permute). The one exception is the
+ * force and torque: one record of 8 doubles (a cache line) per grain, because the pair pass adds
+ * to them at scattered grains, 2 vector adds per contact into records where 12 scalar
+ * read-modify-writes would go into 6 arrays (docs/architecture.md). */
 #ifndef TUMBLE_GRAINS_H
 #define TUMBLE_GRAINS_H
 
@@ -17,8 +20,7 @@ typedef struct tb_grains {
   double *wx, *wy, *wz; /* rad/s, angular velocity */
   double *px, *py, *pz; /* m/s, predicted velocity at the force evaluation (second order) */
   double *qx, *qy, *qz; /* rad/s, predicted angular velocity at the force evaluation */
-  double *fx, *fy, *fz; /* N, force */
-  double *tx, *ty, *tz; /* N m, torque */
+  double *f;            /* per grain fx, fy, fz (N), tx, ty, tz (N m), 0, 0: tb_grains_force */
   double *rad;          /* m, radius */
   double *inv_mass;     /* 1/kg */
   double *inv_inertia;  /* 1/(kg m^2) */
@@ -48,14 +50,27 @@ typedef struct tb_grains {
   int nraw, capraw;
 } tb_grains;
 
+/* The force record's columns (tb_grains f: TB_FORCE_RECORD doubles per grain, the last 2 zero) */
+enum { TB_FX, TB_FY, TB_FZ, TB_TX, TB_TY, TB_TZ, TB_FORCE_RECORD = 8 };
+
+/* Grain i's force record: fx, fy, fz, tx, ty, tz (tb_grains_force(g, i)[TB_FY] ...). */
+static inline double *tb_grains_force(const tb_grains *g, size_t i) {
+  return g->f + (size_t)TB_FORCE_RECORD * i;
+}
+
 /* Every double array of tb_grains, in one list so that alloc, free, permute and the checkpoint
- * (checkpoint.c) cannot miss one. */
-#define TB_GRAINS_DOUBLE_FIELDS(X)                                                                 \
+ * (checkpoint.c) cannot miss one: X(name) an array, F(name, column) a column of the force
+ * records (written to a checkpoint as an array of that name, in this order). */
+#define TB_GRAINS_STATE_FIELDS(X, F)                                                               \
   X(x)                                                                                             \
   X(y)                                                                                             \
   X(z)                                                                                             \
-  X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) X(fx) X(fy) X(fz) X(tx)  \
-      X(ty) X(tz) X(rad) X(inv_mass) X(inv_inertia) X(x0) X(y0) X(z0) X(xb) X(yb) X(zb)
+  X(vx) X(vy) X(vz) X(wx) X(wy) X(wz) X(px) X(py) X(pz) X(qx) X(qy) X(qz) F(fx, TB_FX)            \
+      F(fy, TB_FY) F(fz, TB_FZ) F(tx, TB_TX) F(ty, TB_TY) F(tz, TB_TZ) X(rad) X(inv_mass)           \
+          X(inv_inertia) X(x0) X(y0) X(z0) X(xb) X(yb) X(zb)
+#define TB_GRAINS_NO_FORCE(name, column)
+/* the double arrays alone */
+#define TB_GRAINS_DOUBLE_FIELDS(X) TB_GRAINS_STATE_FIELDS(X, TB_GRAINS_NO_FORCE)
 
 #define TB_GRAINS_HISTORY_FIELDS(X) X(hcx) X(hcy) X(hcz) X(hcs) X(hpx) X(hpy) X(hpz) X(hps)
 

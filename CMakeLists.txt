@@ -102,8 +102,13 @@ elseif(TUMBLE_ARCH)
   set_source_files_properties(src/engine/isa.c PROPERTIES COMPILE_DEFINITIONS
     "TB_ISA_ONE=\"${TUMBLE_ARCH}\"")
 endif()
-# sqrt without errno, so that the contact-law loops vectorise (results unchanged: sqrt is exact)
-set_source_files_properties(src/engine/pairs.c src/engine/walls.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# sqrt without errno, so that the contact-law loops vectorise (results unchanged: sqrt is exact);
+# the walls' batch (tb_walls_grains) also without trapping math, so that the AVX2 path can compute
+# its masked lanes' divisions instead of branching around them (no value changes: test_golden,
+# test_walls_batch)
+set_source_files_properties(src/engine/pairs.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(src/engine/walls.c PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;-fno-trapping-math")
 string(TOUPPER "${CMAKE_BUILD_TYPE}" TUMBLE_BT)
 set_source_files_properties(src/sys/topology.c PROPERTIES COMPILE_DEFINITIONS
   "TUMBLE_C_FLAGS=\"${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${TUMBLE_BT}} $<$<BOOL:${TUMBLE_ARCH}>:-march=${TUMBLE_ARCH}> -fopenmp${TUMBLE_PATH_FLAGS}\"")

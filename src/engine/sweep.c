@@ -112,6 +112,9 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
   double d2c[CH];
   double ft[6][CH]; /* the chunk's forces and torques, taken from their records */
   unsigned char flag[CH]; /* 1: outside or NaN, 2: near a wall */
+  uint32_t wall[CH];      /* the grains near a wall */
+  double wall_r[CH];      /* their largest wall overlaps over their diameters */
+  _Static_assert(CH <= TB_WALLS_BATCH, "a chunk's walls are one batch");
   for (size_t c0 = i0; c0 < i1; c0 += CH) {
     const int n = i1 - c0 < CH ? (int)(i1 - c0) : CH;
     double *restrict d2o = d2c;
@@ -149,20 +152,21 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
       fo[k] = (unsigned char)((inside ? 0 : 1) | (wall ? 2 : 0));
     }
     tb_grains_mirror(g, c0, c0 + (size_t)n); /* the pair pass's copies of what just moved */
+    int nw = 0; /* the grains near a wall, in order, their walls in one batch */
     for (int k = 0; k < n; k++) {
       tb_top2_add(d2c[k], &md2, &md2b);
       if (!flag[k]) continue;
       const size_t i = c0 + (size_t)k;
       if ((flag[k] & 1) && i < bad) bad = i;
-      if (flag[k] & 2) {
-        const double ratio = tb_walls_grain(s->walls, g, i); /* ties: the smaller index, on any
-                                                              * partition */
-        if (ratio > wall_worst || (ratio == wall_worst && ratio > 0 && i < wall_i))
-          wall_worst = ratio, wall_i = i;
-      }
+      if (flag[k] & 2) wall[nw++] = (uint32_t)i;
+    }
+    tb_walls_grains(s->walls, g, wall, nw, wall_r);
+    for (int e = 0; e < nw; e++) { /* ties: the smaller index, on any partition */
+      const double ratio = wall_r[e];
+      if (ratio > wall_worst || (ratio == wall_worst && ratio > 0 && wall[e] < wall_i))
+        wall_worst = ratio, wall_i = wall[e];
     }
   }
-
   acc->md2 = md2, acc->md2b = md2b, acc->bad = bad, acc->wall_ratio = wall_worst,
   acc->wall_i = wall_i;
 }

@@ -66,6 +66,84 @@ double tb_walls_grain(const tb_walls *w, tb_grains *g, size_t i) {
   return dmax / (2.0 * ri);
 }
 
+/* The paper's law at a wall, per lane of a vector loop: tb_contact_kernel with the species' law
+ * picked without a branch (sp: 0 or 1) from the two laws' coefficients. */
+typedef struct paper_pair {
+  double k[2], gn[2], mu[2], gt[2];
+} paper_pair;
+static inline paper_pair paper_pair_of(const tb_pair_law *law) {
+  return (paper_pair){{law[0].k, law[1].k},
+                      {law[0].gamma_n, law[1].gamma_n},
+                      {law[0].mu, law[1].mu},
+                      {law[0].g_t, law[1].g_t}};
+}
+static inline tb_ft paper_wall(const paper_pair *l, int sp, double nx, double ny, double nz,
+                               double delta, tb_v3 vr, tb_v3 cw) {
+  const tb_paper_law law = {sp ? l->k[1] : l->k[0], sp ? l->gn[1] : l->gn[0],
+                            sp ? l->mu[1] : l->mu[0], sp ? l->gt[1] : l->gt[0]};
+  return tb_contact_kernel(law, nx, ny, nz, delta, vr, cw);
+}
+
+void tb_walls_grains(const tb_walls *w, tb_grains *g, const uint32_t *idx, int n, double *ratio) {
+  _Static_assert(TB_NSPECIES == 2, "paper_wall picks the law of 2 species");
+  if (w->general || w->rolling || n > TB_WALLS_BATCH) {
+    for (int e = 0; e < n; e++)
+      ratio[e] = tb_walls_grain(w, g, idx[e]);
+    return;
+  }
+  enum { B = TB_WALLS_BATCH };
+  /* the grains' data in columns first (gcc 12 does not vectorise the gathers here), then one
+   * vector loop over them */
+  double r[B], x[B], y[B], z[B], px[B], py[B], pz[B], qx[B], qy[B], qz[B];
+  int sp[B];
+  for (int e = 0; e < n; e++) {
+    const uint32_t i = idx[e];
+    r[e] = g->rad[i], x[e] = g->x[i], y[e] = g->y[i], z[e] = g->z[i];
+    px[e] = g->px[i], py[e] = g->py[i], pz[e] = g->pz[i];
+    qx[e] = g->qx[i], qy[e] = g->qy[i], qz[e] = g->qz[i];
+    sp[e] = g->species[i];
+  }
+  /* each grain's wall force f, torque t (over R_i) and largest overlap */
+  double fx[B], fy[B], fz[B], tx[B], ty[B], tz[B], dm[B];
+  const tb_drum d = w->drum;
+  const paper_pair lw = paper_pair_of(w->wall), lp = paper_pair_of(w->plate);
+  /* the cylinder (tb_drum_cylinder, then wall_contact), then the plate it touches, if any
+   * (tb_drum_plate: a grain shorter than the drum, which the profile's check ensures, touches one
+   * at most, and the side +1 is tested first as in tb_walls_grain): the same operations, each
+   * lane's law computed for both and kept where it touches (a lane that touches nothing keeps 0,
+   * where tb_walls_grain adds nothing to 0) */
+#pragma omp simd
+  for (int e = 0; e < n; e++) {
+    const double ri = r[e], R = d.R, rho2 = y[e] * y[e] + z[e] * z[e];
+    const double rho = sqrt(rho2), delta = rho + ri - R;
+    const int cyl = (rho2 > (R - ri) * (R - ri)) & (delta > 0) & (rho > 0);
+    const double sc = R / rho;
+    const tb_v3 cw = {ri * qx[e], ri * qy[e], ri * qz[e]};
+    const tb_v3 vr = {px[e] - 0.0, py[e] - -d.omega * z[e] * sc, pz[e] - d.omega * y[e] * sc};
+    const tb_ft c = paper_wall(&lw, sp[e], 0.0, -y[e] / rho, -z[e] / rho, delta, vr, cw);
+    double ax = cyl ? 0.0 + c.fx : 0.0, ay = cyl ? 0.0 + c.fy : 0.0, az = cyl ? 0.0 + c.fz : 0.0;
+    double bx = cyl ? 0.0 + c.tx : 0.0, by = cyl ? 0.0 + c.ty : 0.0, bz = cyl ? 0.0 + c.tz : 0.0;
+    double top = cyl ? delta : 0.0;
+    const double dp = x[e] + ri - d.hl, dn = -d.hl - (x[e] - ri);
+    const int pos = dp > 0, plate = pos | (dn > 0);
+    const double dl = pos ? dp : dn;
+    const tb_v3 ur = {px[e] - 0.0, py[e] - -d.omega_plates * z[e], pz[e] - d.omega_plates * y[e]};
+    const tb_ft p = paper_wall(&lp, sp[e], pos ? -1.0 : 1.0, 0.0, 0.0, dl, ur, cw);
+    ax = plate ? ax + p.fx : ax, ay = plate ? ay + p.fy : ay, az = plate ? az + p.fz : az;
+    bx = plate ? bx + p.tx : bx, by = plate ? by + p.ty : by, bz = plate ? bz + p.tz : bz;
+    top = plate & (dl > top) ? dl : top;
+    fx[e] = ax, fy[e] = ay, fz[e] = az, tx[e] = bx, ty[e] = by, tz[e] = bz, dm[e] = top;
+  }
+  /* into the grains' force records (as tb_walls_grain) */
+  for (int e = 0; e < n; e++) {
+    const double ri = r[e];
+    double *F = tb_grains_force(g, idx[e]);
+    F[TB_FX] += fx[e], F[TB_FY] += fy[e], F[TB_FZ] += fz[e];
+    F[TB_TX] += ri * tx[e], F[TB_TY] += ri * ty[e], F[TB_TZ] += ri * tz[e];
+    ratio[e] = dm[e] / (2.0 * ri);
+  }
+}
+
 void tb_walls_zero_range(const tb_walls *w, tb_grains *g, size_t i0, size_t i1,
                          tb_thread_diag *slot) {
   double worst = 0.0;

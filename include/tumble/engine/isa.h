@@ -43,6 +43,9 @@
   V(tb_grains_copy, (tb_grains * dst, const tb_grains *src), (dst, src))                          \
   X(size_t, tb_grains_bytes_per_grain, (void), ())                                                \
   X(double, tb_walls_grain, (const tb_walls *w, tb_grains *g, size_t i), (w, g, i))               \
+  V(tb_walls_grains,                                                                              \
+    (const tb_walls *w, tb_grains *g, const uint32_t *idx, int n, double *ratio),                 \
+    (w, g, idx, n, ratio))                                                                        \
   V(tb_walls_zero_range,                                                                          \
     (const tb_walls *w, tb_grains *g, size_t i0, size_t i1, tb_thread_diag *d),                   \
     (w, g, i0, i1, d))                                                                            \

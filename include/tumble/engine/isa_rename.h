@@ -27,6 +27,7 @@
 #define tb_grains_copy TB_ISA_NAME(tb_grains_copy)
 #define tb_grains_bytes_per_grain TB_ISA_NAME(tb_grains_bytes_per_grain)
 #define tb_walls_grain TB_ISA_NAME(tb_walls_grain)
+#define tb_walls_grains TB_ISA_NAME(tb_walls_grains)
 #define tb_walls_zero_range TB_ISA_NAME(tb_walls_zero_range)
 #define tb_sweep_range TB_ISA_NAME(tb_sweep_range)
 /* the AVX2 path's permutation tables (neighbor.c, used by pairs.c too): in the v3 copy only */

@@ -42,9 +42,10 @@ for j in (a, b):
                                                    for t in range(len(pt) - 1)), pt
             assert all(p["busy_s_per_step"] > 0 and 0.25 <= p["speed"] <= 4 for p in pt), pt
     # the memory budget: 400 bytes per grain until the pair pass's records (tb_grains xr, pq:
-    # 96 bytes per grain for 6-9 % of a step, docs/performance.md) took it to 446-454 (the
+    # 96 bytes per grain for 6-9 % of a step, docs/performance.md) took it to 446-454, and the
+    # force records (8 doubles where 6 arrays were: +16 bytes) to 462-481 on pulse-L60 (the
     # list's capacity and the threads' buffers vary with the bed and the team)
-    assert 0 < j["bytes_per_grain"] <= 480, j["bytes_per_grain"]
+    assert 0 < j["bytes_per_grain"] <= 500, j["bytes_per_grain"]
 for ra, rb in zip(a["runs"], b["runs"]):  # the same bed, the same deterministic runs
     assert ra["neighbours_per_grain"] == rb["neighbours_per_grain"], (ra, rb)
     assert ra["contacts_per_grain"] == rb["contacts_per_grain"], (ra, rb)

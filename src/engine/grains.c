@@ -146,6 +146,7 @@ void tb_grains_free(tb_grains *g) {
     free(g->raw[k]);
   free(g->raw);
   free(g->spare_t);
+  free(g->moved);
   memset(g, 0, sizeof *g);
 }
 
@@ -163,6 +164,65 @@ void tb_grains_copy(tb_grains *dst, const tb_grains *src) {
   memcpy(dst->id, src->id, n * sizeof(uint32_t));
   memcpy(dst->species, src->species, n);
   tb_grains_mirror(dst, 0, n);
+}
+
+/* Is any bit of record r set (-0 included)? */
+static int record_set(const double *r) {
+  uint64_t any = 0;
+  for (int c = 0; c < 6; c++) {
+    uint64_t u;
+    memcpy(&u, r + c, sizeof u);
+    any |= u;
+  }
+  return any != 0;
+}
+
+/* The force records permuted in place. Between steps nearly every record is 0 (the sweep zeroes
+ * them and adds only the walls': about a tenth of the grains), so only the others move: listed
+ * with their new index (inv, scratch of n words: new index k of old grain perm[k]) and zeroed,
+ * then written at their new places. Exact, whatever the records hold (a list built with pair
+ * forces in them moves them all); the list is kept in g->moved for the next time. Where the list
+ * cannot grow, a column at a time through the scratch instead (slower: six passes). */
+static void permute_forces(tb_grains *g, const uint32_t *perm, uint32_t *inv) {
+  const size_t n = g->n;
+  double *rec = g->f;
+  for (size_t k = 0; k < n; k++)
+    inv[perm[k]] = (uint32_t)k;
+  size_t m = 0;
+  int whole = 1; /* every set record listed */
+  for (size_t i = 0; i < n; i++) {
+    double *r = rec + TB_FORCE_RECORD * i;
+    if (!record_set(r)) continue;
+    if (m == g->nmoved_cap) {
+      const size_t cap = g->nmoved_cap ? 2 * g->nmoved_cap : 1024;
+      tb_moved_force *mv = realloc(g->moved, cap * sizeof *mv);
+      if (!mv) {
+        whole = 0;
+        break;
+      }
+      g->moved = mv, g->nmoved_cap = cap;
+    }
+    tb_moved_force *mv = &g->moved[m++];
+    mv->k = inv[i];
+    memcpy(mv->f, r, sizeof mv->f);
+    memset(r, 0, sizeof mv->f);
+  }
+  if (whole) {
+    for (size_t e = 0; e < m; e++)
+      memcpy(rec + TB_FORCE_RECORD * (size_t)g->moved[e].k, g->moved[e].f, sizeof g->moved[e].f);
+    return;
+  }
+  /* out of memory: put the listed records back, then the columns through the scratch */
+  for (size_t e = 0; e < m; e++)
+    memcpy(rec + TB_FORCE_RECORD * (size_t)perm[g->moved[e].k], g->moved[e].f,
+           sizeof g->moved[e].f);
+  double *col = (double *)inv; /* the scratch holds n doubles */
+  for (int c = 0; c < 6; c++) {
+    for (size_t k = 0; k < n; k++)
+      col[k] = rec[TB_FORCE_RECORD * (size_t)perm[k] + (size_t)c];
+    for (size_t k = 0; k < n; k++)
+      rec[TB_FORCE_RECORD * k + (size_t)c] = col[k];
+  }
 }
 
 /* Gather into the spare array, then swap pointers: the old array becomes the next spare. The
@@ -206,16 +266,7 @@ void tb_grains_permute(tb_grains *g, const uint32_t *perm) {
         g->id = dst;
         g->spare_u32 = src;
       } else if (f == nf + 1) {
-        /* the force records, a column at a time through this thread's spare: a column is read
-         * whole before it is written, and the others are not touched (no spare of 8 doubles
-         * per grain; the pads stay 0) */
-        double *col = *mine, *rec = g->f;
-        for (int c = 0; c < 6; c++) {
-          for (size_t k = 0; k < n; k++)
-            col[k] = rec[TB_FORCE_RECORD * (size_t)perm[k] + (size_t)c];
-          for (size_t k = 0; k < n; k++)
-            rec[TB_FORCE_RECORD * k + (size_t)c] = col[k];
-        }
+        permute_forces(g, perm, (uint32_t *)*mine);
       } else {
         uint8_t *src = g->species, *dst = g->spare_u8;
         for (size_t k = 0; k < n; k++)

@@ -12,6 +12,12 @@
 
 #include "tumble/sys/error.h"
 
+/* A force record the sort moves (grains.c): its new index and its six values. */
+typedef struct tb_moved_force {
+  uint32_t k;
+  double f[6];
+} tb_moved_force;
+
 typedef struct tb_grains {
   size_t n, cap;
   /* hot */
@@ -46,6 +52,8 @@ typedef struct tb_grains {
   uint8_t *spare_u8;
   double **spare_t; /* one more spare double array per thread beyond the first (permute) */
   int nspare_t;
+  tb_moved_force *moved; /* the sort's list of the force records it moves (tb_grains_permute) */
+  size_t nmoved_cap;
   void **raw; /* every buffer allocated (grains.c), for free: permutations swap the fields' */
   int nraw, capraw;
 } tb_grains;

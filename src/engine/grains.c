@@ -179,12 +179,13 @@ static int record_set(const double *r) {
 
 /* The force records permuted in place. Between steps nearly every record is 0 (the sweep zeroes
  * them and adds only the walls': about a tenth of the grains), so only the others move: listed
- * with their new index (inv, scratch of n words: new index k of old grain perm[k]) and zeroed,
+ * with their new index (inv, in the scratch: new index k of old grain perm[k]) and zeroed,
  * then written at their new places. Exact, whatever the records hold (a list built with pair
  * forces in them moves them all); the list is kept in g->moved for the next time. Where the list
  * cannot grow, a column at a time through the scratch instead (slower: six passes). */
-static void permute_forces(tb_grains *g, const uint32_t *perm, uint32_t *inv) {
+static void permute_forces(tb_grains *g, const uint32_t *perm, void *scratch) {
   const size_t n = g->n;
+  uint32_t *inv = scratch; /* allocated storage: its type is what is stored last */
   double *rec = g->f;
   for (size_t k = 0; k < n; k++)
     inv[perm[k]] = (uint32_t)k;
@@ -216,7 +217,7 @@ static void permute_forces(tb_grains *g, const uint32_t *perm, uint32_t *inv) {
   for (size_t e = 0; e < m; e++)
     memcpy(rec + TB_FORCE_RECORD * (size_t)perm[g->moved[e].k], g->moved[e].f,
            sizeof g->moved[e].f);
-  double *col = (double *)inv; /* the scratch holds n doubles */
+  double *col = scratch; /* it holds n doubles */
   for (int c = 0; c < 6; c++) {
     for (size_t k = 0; k < n; k++)
       col[k] = rec[TB_FORCE_RECORD * (size_t)perm[k] + (size_t)c];
@@ -266,7 +267,7 @@ void tb_grains_permute(tb_grains *g, const uint32_t *perm) {
         g->id = dst;
         g->spare_u32 = src;
       } else if (f == nf + 1) {
-        permute_forces(g, perm, (uint32_t *)*mine);
+        permute_forces(g, perm, *mine);
       } else {
         uint8_t *src = g->species, *dst = g->spare_u8;
         for (size_t k = 0; k < n; k++)

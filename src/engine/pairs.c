@@ -14,8 +14,9 @@
  * listed pairs and packs those in contact with what the law needs again (separation, distance^2,
  * radii; AVX-512: compress in a register), a vector pass evaluates the contact law of SPEC §2 on
  * them (the same operations as tb_contact_kernel, in the same order: IEEE sqrt and division are
- * exact in SIMD too, and C11 mode does not contract into FMA), and a scalar pass adds the forces
- * to both grains in list order. The first grains of 8 consecutive pairs nearly always lie within
+ * exact in SIMD too, and C11 mode does not contract into FMA), and a pass adds the forces to both
+ * grains' force records in list order (a transpose, then a vector add per grain and contact:
+ * chunk_add). The first grains of 8 consecutive pairs nearly always lie within
  * 8 consecutive indices (the list is in i order), so their data are one load and a permute, not a
  * gather (take_first); the partners j's come from their records
  * (tb_grains xr, pq: one load each and a transpose, load_xr8, load_pq8), prefetched from the list

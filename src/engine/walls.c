@@ -3,8 +3,9 @@
  * velocity at the contact point r_c is Omega x r_c = omega (0, -z_c, y_c). The plates have their
  * own law (the cylinder's with drum.plate_mu: 0 = frictionless) and their own rotation
  * (drum.plates = fixed: at rest), for issue 18's end-plate scenes. Each grain touches the walls
- * independently of all others, so the wall forces are added grain by grain inside the sweep of
- * the step (sweep.c), before the pair forces. One geometry for every law: the contact itself is
+ * independently of all others, so the wall forces are added inside the sweep of the step
+ * (sweep.c), before the pair forces: grain by grain (tb_walls_grain), or for the paper's law a
+ * sweep chunk's grains in one vector loop (tb_walls_grains, the same operations). One geometry for every law: the contact itself is
  * the paper's fast path (tb_contact_kernel) or the law's composition (contact/parts.h) with the
  * tangential spring's wall history per grain, and the rolling part when it is on (against the
  * wall's own rotation W: w_i - W, with R* = R_i). */

@@ -25,6 +25,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <omp.h>
 #include <sched.h>
+#include <stddef.h>
 #include <stdatomic.h>
 #include <stdint.h>
 #include <string.h>
@@ -41,7 +42,9 @@
 /* The pair laws come from tables indexed by TB_NSPECIES s_i + s_j (tb_pairs_tables); the vector
  * paths hold such a table in one register (4 doubles) and compute the index as s_i + s_i + s_j */
 _Static_assert(TB_NSPECIES == 2, "the vector paths' law tables are 4 entries: 2 species");
-#define TB_CHUNK 512 /* pairs per chunk: the scratch (80 KiB) stays in L2; 256: 4 % slower */
+/* pairs per chunk: the scratch (104 KiB, 73 of them touched by the paper's law) stays in L2; 256:
+ * 4 % slower */
+#define TB_CHUNK 512
 /* Listed pairs ahead of the overlap test whose partners' records (xr, pq) are prefetched: the
  * partners of a pair block are scattered over two layers, so in a bed larger than the cache each
  * record is a miss that the hardware prefetchers cannot foresee; the list can. Measured
@@ -50,19 +53,42 @@ _Static_assert(TB_NSPECIES == 2, "the vector paths' law tables are 4 entries: 2 
  * cost 10-15 % (too many prefetches). A prefetch changes no value: the same bits (test_golden). */
 #define TB_PREFETCH_AHEAD 64
 
+/* A chunk's scratch, laid out against 4 KiB aliasing: a load whose address matches an earlier,
+ * still pending store in its low 12 bits waits for it as if they were the same address. The law's
+ * loop (chunk_run) loads each contact's columns at q and stores its results at q, 8 lanes (64 B)
+ * per vector, so where a result column lay one column above an input modulo 4 KiB, as it did, the
+ * next vectors' loads waited for this vector's stores (perf put 15 % of the pair pass on one load).
+ * Here, modulo 4096 bytes: the inputs kdx..krj at 0-320 (each column 520 doubles: 64 B further),
+ * the words ki..kk at 640 (4096 B each, used to 520: they advance half as fast as the stores and
+ * sweep 2 KiB of offsets over a chunk, which this place keeps clear of the results), the results
+ * fx..ratio at 1024-1600, the springs' hx, hy, hz (loaded and stored) at 1664, 2176, 2688. The
+ * offsets are checked below; no stored value moves (only where they lie). Measured in
+ * docs/performance.md (round 7g). The scalar path's ov last. */
 typedef struct chunk {
-  double ov[TB_CHUNK];                        /* (R_i + R_j)^2 - r^2 > 0 in contact */
-  int32_t ki[TB_CHUNK + 8], kj[TB_CHUNK + 8]; /* pairs in contact (+8: vector stores) */
-  int32_t kt[TB_CHUNK + 8];                   /* their law: 2 species_i + species_j */
-  int32_t kk[TB_CHUNK + 8];                   /* their list index (general laws with state) */
   double kdx[TB_CHUNK + 8], kdy[TB_CHUNK + 8], kdz[TB_CHUNK + 8]; /* their x_i - x_j */
   double kr2[TB_CHUNK + 8], kri[TB_CHUNK + 8], krj[TB_CHUNK + 8]; /* |x_i - x_j|^2, R_i, R_j */
-  double fx[TB_CHUNK], fy[TB_CHUNK], fz[TB_CHUNK];
-  double tix[TB_CHUNK], tiy[TB_CHUNK], tiz[TB_CHUNK];
-  double tjx[TB_CHUNK], tjy[TB_CHUNK], tjz[TB_CHUNK];
-  double ratio[TB_CHUNK];
-  double hx[TB_CHUNK], hy[TB_CHUNK], hz[TB_CHUNK]; /* the springs' displacements, packed */
+  char pad_words[256];
+  int32_t ki[1024], kj[1024]; /* pairs in contact (+8 past TB_CHUNK: vector stores) */
+  int32_t kt[1024];           /* their law: 2 species_i + species_j */
+  int32_t kk[1024];           /* their list index (general laws with state) */
+  char pad_results[384];
+  double fx[TB_CHUNK + 8], fy[TB_CHUNK + 8], fz[TB_CHUNK + 8];
+  double tix[TB_CHUNK + 8], tiy[TB_CHUNK + 8], tiz[TB_CHUNK + 8];
+  double tjx[TB_CHUNK + 8], tjy[TB_CHUNK + 8], tjz[TB_CHUNK + 8];
+  double ratio[TB_CHUNK + 8];
+  double hx[TB_CHUNK + 64], hy[TB_CHUNK + 64], hz[TB_CHUNK + 8]; /* the springs' displacements */
+  double ov[TB_CHUNK]; /* (R_i + R_j)^2 - r^2 > 0 in contact (the scalar path) */
 } chunk;
+#define TB_CHUNK_AT(m, o) _Static_assert(offsetof(chunk, m) % 4096 == (o), "chunk: " #m " moved")
+TB_CHUNK_AT(krj, 320);
+TB_CHUNK_AT(ki, 640);
+TB_CHUNK_AT(kk, 640);
+TB_CHUNK_AT(fx, 1024);
+TB_CHUNK_AT(ratio, 1600);
+TB_CHUNK_AT(hx, 1664);
+TB_CHUNK_AT(hy, 2176);
+TB_CHUNK_AT(hz, 2688);
+#undef TB_CHUNK_AT
 
 #if defined(__AVX512F__)
 /* The first grains of a chunk's pairs are non-decreasing (list order): when 8 consecutive ones
@@ -430,9 +456,44 @@ static inline void add_rows4(double *restrict F, const int32_t *ki, const int32_
 
 /* The block's largest overlap ratio (the first largest in list order) and the contact count. */
 static inline void chunk_diag(const chunk *restrict c, int m, tb_block_diag *d) {
+  double best = d->max_ratio;
+#if defined(__AVX512F__) || defined(__AVX2__)
+  /* the largest ratio above the block's so far by vector, each lane taking a value only where it
+   * is larger (as the scalar > does: a NaN is never taken), then its first contact in list order
+   * by a scalar search, in the few chunks where the largest moved: the same contact as the scalar
+   * loop's (the first of the largest) */
+#if defined(__AVX512F__)
+  __m512d v = _mm512_set1_pd(best);
+  for (int q = 0; q < m; q += 8) {
+    const __mmask8 live = m - q >= 8 ? 0xff : (__mmask8)((1u << (m - q)) - 1);
+    const __m512d r = _mm512_maskz_loadu_pd(live, c->ratio + q);
+    v = _mm512_mask_mov_pd(v, _mm512_mask_cmp_pd_mask(live, r, v, _CMP_GT_OQ), r);
+  }
+  best = _mm512_reduce_max_pd(v);
+#else
+  __m256d v = _mm256_set1_pd(best);
+  int q = 0;
+  for (; q + 4 <= m; q += 4) {
+    const __m256d r = _mm256_loadu_pd(c->ratio + q);
+    v = _mm256_blendv_pd(v, r, _mm256_cmp_pd(r, v, _CMP_GT_OQ));
+  }
+  const __m128d h = _mm_max_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
+  best = _mm_cvtsd_f64(_mm_max_sd(h, _mm_unpackhi_pd(h, h)));
+  for (; q < m; q++)
+    if (c->ratio[q] > best) best = c->ratio[q];
+#endif
+  if (best > d->max_ratio)
+    for (int q = 0; q < m; q++)
+      if (c->ratio[q] == best) {
+        d->max_ratio = best, d->i = (uint32_t)c->ki[q], d->j = (uint32_t)c->kj[q];
+        break;
+      }
+#else
   for (int q = 0; q < m; q++)
-    if (c->ratio[q] > d->max_ratio)
-      d->max_ratio = c->ratio[q], d->i = (uint32_t)c->ki[q], d->j = (uint32_t)c->kj[q];
+    if (c->ratio[q] > best)
+      best = c->ratio[q], d->i = (uint32_t)c->ki[q], d->j = (uint32_t)c->kj[q];
+  d->max_ratio = best;
+#endif
   d->contacts += (uint32_t)m;
 }
 

@@ -42,7 +42,7 @@
 /* The pair laws come from tables indexed by TB_NSPECIES s_i + s_j (tb_pairs_tables); the vector
  * paths hold such a table in one register (4 doubles) and compute the index as s_i + s_i + s_j */
 _Static_assert(TB_NSPECIES == 2, "the vector paths' law tables are 4 entries: 2 species");
-/* pairs per chunk: the scratch (104 KiB, 73 of them touched by the paper's law) stays in L2; 256:
+/* pairs per chunk: the scratch (102 KiB, 71 of them touched by the paper's law) stays in L2; 256:
  * 4 % slower */
 #define TB_CHUNK 512
 /* Listed pairs ahead of the overlap test whose partners' records (xr, pq) are prefetched: the

@@ -454,52 +454,31 @@ static inline void add_rows4(double *restrict F, const int32_t *ki, const int32_
 }
 #endif
 
-/* The block's largest overlap ratio (the first largest in list order) and the contact count. */
-static inline void chunk_diag(const chunk *restrict c, int m, tb_block_diag *d) {
-  double best = d->max_ratio;
+/* The block's largest overlap ratio (the first largest in list order) and the contact count.
+ * top: on the vector paths, the largest ratio the law's loop saw (RATIO keeps it exactly: no
+ * lane above it is left out), so only a chunk where it rose is searched, for the first contact
+ * that holds it: the scalar loop's value and pair. */
+static inline void chunk_diag(const chunk *restrict c, int m, double top, tb_block_diag *d) {
 #if defined(__AVX512F__) || defined(__AVX2__)
-  /* the largest ratio above the block's so far by vector, each lane taking a value only where it
-   * is larger (as the scalar > does: a NaN is never taken), then its first contact in list order
-   * by a scalar search, in the few chunks where the largest moved: the same contact as the scalar
-   * loop's (the first of the largest) */
-#if defined(__AVX512F__)
-  __m512d v = _mm512_set1_pd(best);
-  for (int q = 0; q < m; q += 8) {
-    const __mmask8 live = m - q >= 8 ? 0xff : (__mmask8)((1u << (m - q)) - 1);
-    const __m512d r = _mm512_maskz_loadu_pd(live, c->ratio + q);
-    v = _mm512_mask_mov_pd(v, _mm512_mask_cmp_pd_mask(live, r, v, _CMP_GT_OQ), r);
-  }
-  best = _mm512_reduce_max_pd(v);
-#else
-  __m256d v = _mm256_set1_pd(best);
-  int q = 0;
-  for (; q + 4 <= m; q += 4) {
-    const __m256d r = _mm256_loadu_pd(c->ratio + q);
-    v = _mm256_blendv_pd(v, r, _mm256_cmp_pd(r, v, _CMP_GT_OQ));
-  }
-  const __m128d h = _mm_max_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
-  best = _mm_cvtsd_f64(_mm_max_sd(h, _mm_unpackhi_pd(h, h)));
-  for (; q < m; q++)
-    if (c->ratio[q] > best) best = c->ratio[q];
-#endif
-  if (best > d->max_ratio)
+  if (top > d->max_ratio)
     for (int q = 0; q < m; q++)
-      if (c->ratio[q] == best) {
-        d->max_ratio = best, d->i = (uint32_t)c->ki[q], d->j = (uint32_t)c->kj[q];
+      if (c->ratio[q] == top) {
+        d->max_ratio = top, d->i = (uint32_t)c->ki[q], d->j = (uint32_t)c->kj[q];
         break;
       }
 #else
+  (void)top;
   for (int q = 0; q < m; q++)
-    if (c->ratio[q] > best)
-      best = c->ratio[q], d->i = (uint32_t)c->ki[q], d->j = (uint32_t)c->kj[q];
-  d->max_ratio = best;
+    if (c->ratio[q] > d->max_ratio)
+      d->max_ratio = c->ratio[q], d->i = (uint32_t)c->ki[q], d->j = (uint32_t)c->kj[q];
 #endif
   d->contacts += (uint32_t)m;
 }
 
-/* Step 4 from the chunk's columns, then the diagnostics. The columns are read a vector at a time from q, a multiple of the
- * width below m <= TB_CHUNK, so inside the chunk; the lanes past m are not added. */
-static inline void chunk_add(tb_grains *restrict g, const chunk *restrict c, int m,
+/* Step 4 from the chunk's columns, then the diagnostics (top: chunk_diag). The columns are read
+ * a vector at a time from q, a multiple of the width below m <= TB_CHUNK, so inside the chunk;
+ * the lanes past m are not added. */
+static inline void chunk_add(tb_grains *restrict g, const chunk *restrict c, int m, double top,
                              tb_block_diag *d) {
   double *restrict F = g->f;
 #if defined(__AVX512F__)
@@ -524,7 +503,7 @@ static inline void chunk_add(tb_grains *restrict g, const chunk *restrict c, int
     pj[TB_TX] += c->tjx[q], pj[TB_TY] += c->tjy[q], pj[TB_TZ] += c->tjz[q];
   }
 #endif
-  chunk_diag(c, m, d);
+  chunk_diag(c, m, top, d);
 }
 
 static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *restrict c,
@@ -533,7 +512,6 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
   const int m = chunk_pack(g, c, ci, cj, ct, n, 0, NULL, ahead);
   if (m == 0) return;
   double top = d->max_ratio; /* the block's largest overlap ratio so far (overlap_ratio8) */
-  (void)top;
 #if defined(__AVX512F__)
   const __m512d zero = _mm512_setzero_pd();
 #endif
@@ -597,7 +575,7 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
     c->ratio[q] = delta / rs; /* overlap over the pair's mean diameter */
   }
 #endif
-  chunk_add(g, c, m, d);
+  chunk_add(g, c, m, top, d);
 }
 
 /* A chunk of every other law (Hertz, the tangential springs): the same packing and accumulation
@@ -718,6 +696,7 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
       const double *x = st + 3 * (size_t)c->kk[q];
       c->hx[q] = x[0], c->hy[q] = x[1], c->hz[q] = x[2];
     }
+  double top = d->max_ratio; /* the block's largest overlap ratio so far (the vector paths) */
 #if defined(__AVX512F__) || defined(__AVX2__)
 #if defined(__AVX512F__)
 #define GENERAL_VECTOR general_avx512
@@ -725,7 +704,6 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
 #define GENERAL_VECTOR general_avx2
 #endif
   {
-    double top = d->max_ratio; /* the block's largest overlap ratio so far */
 #define LAW_LOOPS(ROLL)                                                                            \
   switch (K->law) {                                                                                \
   case TB_LAW_LINEAR_SPRING:                                                                       \
@@ -774,7 +752,7 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
       double *x = st + 3 * (size_t)c->kk[q];
       x[0] = c->hx[q], x[1] = c->hy[q], x[2] = c->hz[q];
     }
-  chunk_add(g, c, m, d);
+  chunk_add(g, c, m, top, d);
 }
 #undef GENERAL_CONTACT
 

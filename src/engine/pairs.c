@@ -225,28 +225,63 @@ static inline __m256d overlap_ratio4(__m256d delta, __m256d rs, __m256d live, do
 #define PAPER_DIST(d)      BLEND(live, one, (d)) /* dead lanes: distance 1 */
 #endif
 
-/* The tangential springs' displacements (3 doubles per listed pair, contiguous) of the lanes in
- * miss cleared: those pairs are out of contact, their contacts ended. Each lane's bit tripled
- * into the 3 vectors' store masks; no value but those zeros is written, as the scalar loop did. */
+/* The tangential springs' displacements (3 doubles per listed pair, contiguous, from s3) of one
+ * vector of listed pairs taken into the chunk: those in contact (bit e of hit) packed into c->hx,
+ * c->hy, c->hz from m on like the other columns, and all of them cleared in the state. A pair out
+ * of contact has ended its contact (its displacement is 0 from now on); a pair in contact gets its
+ * new displacement written back after the law (chunk_general). Plain loads, shuffles and stores
+ * where the clearing took masked stores (slow on AMD cores with AVX2) and the packing a scalar
+ * loop by the contacts' list indices; the same values. take_states: the scalar form, for the
+ * scalar build and a vector's tail (its lanes past nl belong to the next block, another thread's:
+ * neither read nor written). */
+static inline void take_states(double *restrict s3, unsigned hit, int nl, chunk *restrict c,
+                               int m) {
+  for (int e = 0; e < nl; e++) { /* branch-free: m advances only past a contact */
+    double *x = s3 + 3 * e;
+    c->hx[m] = x[0], c->hy[m] = x[1], c->hz[m] = x[2];
+    x[0] = x[1] = x[2] = 0.0;
+    m += (int)((hit >> e) & 1u);
+  }
+}
 #if defined(__AVX512F__)
-static inline void clear_states8(double *s3, unsigned miss, __m512d zero) {
-  const uint32_t p = _pdep_u32(miss, 0x249249u), m3 = p | p << 1 | p << 2; /* bit e -> 3e..3e+2 */
-  _mm512_mask_storeu_pd(s3, (__mmask8)m3, zero);
-  _mm512_mask_storeu_pd(s3 + 8, (__mmask8)(m3 >> 8), zero);
-  _mm512_mask_storeu_pd(s3 + 16, (__mmask8)(m3 >> 16), zero);
+static inline void take_states8(double *restrict s3, __mmask8 hit, chunk *restrict c, int m) {
+  const __m512d a0 = _mm512_loadu_pd(s3), a1 = _mm512_loadu_pd(s3 + 8),
+                a2 = _mm512_loadu_pd(s3 + 16); /* x0 y0 z0 x1 ... z7 */
+  const __m512d zero = _mm512_setzero_pd();
+  _mm512_storeu_pd(s3, zero), _mm512_storeu_pd(s3 + 8, zero), _mm512_storeu_pd(s3 + 16, zero);
+  if (!hit) return;
+  /* component k of lane e is element 3e + k of a0 a1 a2: below 16 (lanes 0-5 of x, 0-4 of y
+   * and z) from a0 a1, the rest from a2 */
+  const __m512i lo_x = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0),
+                hi_x = _mm512_setr_epi64(0, 0, 0, 0, 0, 0, 2, 5);
+  const __m512i lo_y = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0),
+                hi_y = _mm512_setr_epi64(0, 0, 0, 0, 0, 0, 3, 6);
+  const __m512i lo_z = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0),
+                hi_z = _mm512_setr_epi64(0, 0, 0, 0, 0, 1, 4, 7);
+  const __m512d vx =
+      _mm512_mask_permutexvar_pd(_mm512_permutex2var_pd(a0, lo_x, a1), 0xc0, hi_x, a2);
+  const __m512d vy =
+      _mm512_mask_permutexvar_pd(_mm512_permutex2var_pd(a0, lo_y, a1), 0xe0, hi_y, a2);
+  const __m512d vz =
+      _mm512_mask_permutexvar_pd(_mm512_permutex2var_pd(a0, lo_z, a1), 0xe0, hi_z, a2);
+  _mm512_storeu_pd(c->hx + m, _mm512_maskz_compress_pd(hit, vx));
+  _mm512_storeu_pd(c->hy + m, _mm512_maskz_compress_pd(hit, vy));
+  _mm512_storeu_pd(c->hz + m, _mm512_maskz_compress_pd(hit, vz));
 }
 #elif defined(__AVX2__)
-static inline void clear_states4(double *s3, unsigned miss, __m256d zero) {
-  /* bit e -> bits 3e..3e+2 of 12 by a table (pdep is microcoded on Zen 1 and 2) */
-  static const uint16_t tri[16] = {0x000, 0x007, 0x038, 0x03f, 0x1c0, 0x1c7, 0x1f8, 0x1ff,
-                                   0xe00, 0xe07, 0xe38, 0xe3f, 0xfc0, 0xfc7, 0xff8, 0xfff};
-  const unsigned m3 = tri[miss & 15];
-  const __m256i bit = _mm256_setr_epi64x(1, 2, 4, 8);
-  for (int v = 0; v < 3; v++) {
-    const __m256i k = _mm256_set1_epi64x((long long)((m3 >> (4 * v)) & 15));
-    const __m256i lanes = _mm256_cmpeq_epi64(_mm256_and_si256(k, bit), bit);
-    _mm256_maskstore_pd(s3 + 4 * v, lanes, zero);
-  }
+static inline void take_states4(double *restrict s3, int hit, chunk *restrict c, int m) {
+  /* [x0 y0 | x2 y2], [z0 x1 | z2 x3], [y1 z1 | y3 z3]: 128-bit halves of the 12 values */
+#define HALVES(o)                                                                                  \
+  _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(s3 + (o))), _mm_loadu_pd(s3 + (o) + 6), \
+                       1)
+  const __m256d a = HALVES(0), b = HALVES(2), d = HALVES(4);
+#undef HALVES
+  const __m256d zero = _mm256_setzero_pd();
+  _mm256_storeu_pd(s3, zero), _mm256_storeu_pd(s3 + 4, zero), _mm256_storeu_pd(s3 + 8, zero);
+  if (!hit) return;
+  _mm256_storeu_pd(c->hx + m, tb_compress4_pd(hit, _mm256_shuffle_pd(a, b, 0xa)));
+  _mm256_storeu_pd(c->hy + m, tb_compress4_pd(hit, _mm256_shuffle_pd(a, d, 0x5)));
+  _mm256_storeu_pd(c->hz + m, tb_compress4_pd(hit, _mm256_shuffle_pd(b, d, 0xa)));
 }
 #endif
 
@@ -291,9 +326,11 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
     const __m512d ov = _mm512_sub_pd(_mm512_mul_pd(rs, rs), r2);
     const __mmask8 hit = _mm512_mask_cmp_pd_mask(live, ov, zero, _CMP_GT_OQ);
     if (st) {
-      const unsigned miss = (unsigned)(live & ~hit);
-      if (miss) /* the 8 pairs' 24 displacement values are contiguous: 3 masked stores of 0 */
-        clear_states8(st + 3 * (size_t)(kbase + (uint32_t)q), miss, zero);
+      double *s3 = st + 3 * (size_t)(kbase + (uint32_t)q); /* the 8 pairs' 24 values */
+      if (live == 0xff)
+        take_states8(s3, hit, c, m);
+      else
+        take_states(s3, hit, n - q, c, m);
       const __m256i kv = _mm256_add_epi32(_mm256_set1_epi32((int)(kbase + (uint32_t)q)),
                                           _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
       _mm256_storeu_si256((__m256i *)(c->kk + m), _mm256_maskz_compress_epi32(hit, kv));
@@ -343,10 +380,12 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
                                      _mm256_mul_pd(dz, dz));
     const __m256d ov = _mm256_sub_pd(_mm256_mul_pd(rs, rs), r2);
     const int hit = _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(ov, zero, _CMP_GT_OQ), live));
-    const int livem = (1 << nl) - 1;
     if (st) {
-      const unsigned miss = (unsigned)(livem & ~hit);
-      if (miss) clear_states4(st + 3 * (size_t)(kbase + (uint32_t)q), miss, zero);
+      double *s3 = st + 3 * (size_t)(kbase + (uint32_t)q);
+      if (nl == 4)
+        take_states4(s3, hit, c, m);
+      else
+        take_states(s3, (unsigned)hit, nl, c, m);
       const __m128i kv =
           _mm_add_epi32(_mm_set1_epi32((int)(kbase + (uint32_t)q)), _mm_setr_epi32(0, 1, 2, 3));
       _mm_storeu_si128((__m128i *)(c->kk + m), tb_compress4_epi32(hit, kv));
@@ -386,10 +425,7 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
     c->kri[m] = rad[i], c->krj[m] = rad[j];
     if (st) {
       c->kk[m] = (int32_t)(kbase + (uint32_t)q);
-      if (!(c->ov[q] > 0.0)) {
-        double *x = st + 3 * (size_t)(kbase + (uint32_t)q);
-        x[0] = x[1] = x[2] = 0.0;
-      }
+      take_states(st + 3 * (size_t)(kbase + (uint32_t)q), c->ov[q] > 0.0, 1, c, m);
     }
     m += c->ov[q] > 0.0;
   }
@@ -581,7 +617,8 @@ static void chunk_run(tb_grains *restrict g, const tb_pairs *restrict L, chunk *
 /* A chunk of every other law (Hertz, the tangential springs): the same packing and accumulation
  * as chunk_run, the law's composition (contact/parts.h) evaluated contact by contact on the packed
  * contacts, one loop per composition (chosen once per chunk, outside the loop); the spring's
- * displacement of contact q lives at st + 3 kk[q], packed into hx, hy, hz around the loop. */
+ * displacement of contact q lives at st + 3 kk[q], packed into hx, hy, hz by chunk_pack (which
+ * clears the state of the chunk's listed pairs) and written back after the loop. */
 #define GENERAL_CONTACT(LAWFN, SPRING, ROLL)                                                           \
   for (int q = 0; q < m; q++) {                                                                    \
     const int32_t i = c->ki[q], j = c->kj[q];                                                      \
@@ -690,12 +727,6 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
    * coefficient in parts.h's order (TB_LAW_COEF_FIELDS) */
   double T[4 * TB_NCOEF];
   tb_law_coef_tables(K->coef, T);
-  if (st) /* the springs' displacements packed beside the contacts: the law's loop then reads
-           * and writes contiguous arrays only (a strided gather and scatter do not vectorise) */
-    for (int q = 0; q < m; q++) {
-      const double *x = st + 3 * (size_t)c->kk[q];
-      c->hx[q] = x[0], c->hy[q] = x[1], c->hz[q] = x[2];
-    }
   double top = d->max_ratio; /* the block's largest overlap ratio so far (the vector paths) */
 #if defined(__AVX512F__) || defined(__AVX2__)
 #if defined(__AVX512F__)
@@ -747,7 +778,8 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
         LAW_CONTACTS(0)
     }
 #undef LAW_CONTACTS
-  if (st)
+  if (st) /* the contacts' new displacements (chunk_pack cleared all, and those out of contact
+           * stay 0) */
     for (int q = 0; q < m; q++) {
       double *x = st + 3 * (size_t)c->kk[q];
       x[0] = c->hx[q], x[1] = c->hy[q], x[2] = c->hz[q];

@@ -1,10 +1,11 @@
-/* The walls' batch (engine/walls.c, tb_walls_grains: the paper's law in vector loops) against the
+/* The walls' batch (engine/walls.c, tb_walls_grains: vector loops) against the
  * grain-by-grain kernel (tb_walls_grain), bit for bit, on every vector path this CPU runs:
  * grains that touch the cylinder, a plate, both (the drum's corners) and neither (near, not
  * touching), both species, rotating and resting plates, each grain's force record holding a
  * force already (the pairs' or a -0 that a + 0 would turn into +0), batches of 1 to
- * TB_WALLS_BATCH grains in any order; and the grain-by-grain fallback for the other laws (the
- * tangential spring's history stamped once per contact). */
+ * TB_WALLS_BATCH grains in any order; for the paper's law and the general laws (Hertz-Mindlin,
+ * linear + spring, Hertz + dashpot), the springs' wall histories read only when stamped in the
+ * previous step or this one, and written and stamped once per contact. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -50,6 +51,15 @@ static void place(tb_grains *g, const tb_contact_model *m, const tb_drum *d, int
     double *f = tb_grains_force(g, i);
     for (int c = 0; c < 6; c++) /* a force already there, or a -0 */
       f[c] = uni() < 0.3 ? -0.0 : 1e-3 * (2 * uni() - 1);
+    if (g->hcx) { /* histories: displacements stamped at steps 0, 5 (ended: read as 0), 6 or 7
+                   * (live, at the walls' step 7) */
+      static const double stamps[4] = {0, 5, 6, 7};
+      const double s = 1e-6 * r;
+      double *hist[6] = {g->hcx, g->hcy, g->hcz, g->hpx, g->hpy, g->hpz};
+      for (int c = 0; c < 6; c++)
+        hist[c][i] = s * (2 * uni() - 1);
+      g->hcs[i] = stamps[(int)(4 * uni())], g->hps[i] = stamps[(int)(4 * uni())];
+    }
     const double rr = sqrt(g->y[i] * g->y[i] + g->z[i] * g->z[i]);
     const int cyl = rr + r > d->R, pl = fabs(x) + r > d->hl;
     touch[0] += cyl && !pl, touch[1] += pl && !cyl, touch[2] += cyl && pl;
@@ -90,7 +100,12 @@ int main(void) {
   const char *names[TB_ISA_MAX];
   int runs[TB_ISA_MAX];
   const int np = tb_isa_paths(names, runs);
-  static const char *laws[] = {"the paper's", "Hertz-Mindlin"};
+  /* contact.normal, contact.tangential (NULL: the defaults, the paper's law) */
+  static const char *laws[][3] = {{"the paper's", NULL, NULL},
+                                  {"Hertz-Mindlin", "hertz", "spring"},
+                                  {"linear + spring", "linear", "spring"},
+                                  {"Hertz + dashpot", "hertz", NULL}};
+  enum { NLAWS = sizeof laws / sizeof laws[0] };
   int paths = 0;
   for (int k = 0; k < np; k++) {
     if (!runs[k]) continue;
@@ -98,14 +113,19 @@ int main(void) {
     tb_err_clear(&err);
     CHECK(tb_isa_select(names[k], &err) == 0, "selecting %s: %s", names[k], err.msg);
     paths++;
-    for (int law = 0; law < 2; law++)
+    for (int law = 0; law < NLAWS; law++)
       for (int fixed = 0; fixed < 2; fixed++) {
         tb_profile prof;
         tb_params_defaults(&prof);
-        if (law == 1)
-          CHECK(tb_params_set(&prof, "contact.normal=hertz", &err) == 0 &&
-                    tb_params_set(&prof, "contact.tangential=spring", &err) == 0,
-                "Hertz-Mindlin: %s", err.msg);
+        char set[64];
+        if (laws[law][1]) {
+          snprintf(set, sizeof set, "contact.normal=%s", laws[law][1]);
+          CHECK(tb_params_set(&prof, set, &err) == 0, "%s: %s", laws[law][0], err.msg);
+        }
+        if (laws[law][2]) {
+          snprintf(set, sizeof set, "contact.tangential=%s", laws[law][2]);
+          CHECK(tb_params_set(&prof, set, &err) == 0, "%s: %s", laws[law][0], err.msg);
+        }
         prof.p.plates = fixed ? TB_PLATES_FIXED : prof.p.plates;
         const int present[TB_NSPECIES] = {1, 1};
         tb_contact_model m;
@@ -130,7 +150,7 @@ int main(void) {
           CHECK(bad == 0,
                 "path %s, law %s, plates %s, batches of %d: %zu of the arrays (the ratios, the "
                 "force records, the histories) differ from tb_walls_grain's",
-                names[k], laws[law], fixed ? "at rest" : "turning", batches[q], bad);
+                names[k], laws[law][0], fixed ? "at rest" : "turning", batches[q], bad);
         }
         CHECK(touch[0] > 100 && touch[1] > 100 && touch[2] > 50,
               "the grains cover the walls: %d on the cylinder, %d on a plate, %d on both",
@@ -140,8 +160,8 @@ int main(void) {
                  touch[0], touch[1], touch[2], N - touch[0] - touch[1] - touch[2]);
         tb_grains_free(&g), tb_grains_free(&a), tb_grains_free(&b);
       }
-    printf("vector path %s: the batch gives tb_walls_grain's bits (paper's law and "
-           "Hertz-Mindlin's fallback, plates turning and at rest)\n",
+    printf("vector path %s: the batch gives tb_walls_grain's bits (the paper's law, "
+           "Hertz-Mindlin, linear + spring, Hertz + dashpot; plates turning and at rest)\n",
            names[k]);
   }
   CHECK(paths > 0, "no vector path runs here");

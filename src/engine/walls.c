@@ -4,11 +4,13 @@
  * own law (the cylinder's with drum.plate_mu: 0 = frictionless) and their own rotation
  * (drum.plates = fixed: at rest), for issue 18's end-plate scenes. Each grain touches the walls
  * independently of all others, so the wall forces are added inside the sweep of the step
- * (sweep.c), before the pair forces: grain by grain (tb_walls_grain), or for the paper's law a
- * sweep chunk's grains in one vector loop (tb_walls_grains, the same operations). One geometry for every law: the contact itself is
- * the paper's fast path (tb_contact_kernel) or the law's composition (contact/parts.h) with the
- * tangential spring's wall history per grain, and the rolling part when it is on (against the
- * wall's own rotation W: w_i - W, with R* = R_i). */
+ * (sweep.c), before the pair forces: grain by grain (tb_walls_grain), or a sweep chunk's grains
+ * in one batch (tb_walls_grains, the same operations: for the paper's law one vector loop over
+ * the grains, for the other laws one over their listed wall contacts; with the rolling part grain
+ * by grain). One geometry for every law: the contact itself is the paper's fast path
+ * (tb_contact_kernel) or the law's composition (contact/parts.h) with the tangential spring's
+ * wall history per grain, and the rolling part when it is on (against the wall's own rotation W:
+ * w_i - W, with R* = R_i). */
 #include "tumble/engine/kernels.h"
 
 /* One wall contact: normal n (from the wall into the grain), overlap delta, the wall's velocity
@@ -85,11 +87,124 @@ static inline tb_ft paper_wall(const paper_pair *l, int sp, double nx, double ny
   return tb_contact_kernel(law, nx, ny, nz, delta, vr, cw);
 }
 
+/* tb_walls_grains for the general laws (Hertz, the tangential springs) without the rolling part,
+ * in three passes: the grains' wall contacts found and listed as tb_walls_grain finds them
+ * (tb_drum_cylinder, then the plates; their data and the wall histories' displacements, read as
+ * wall_contact reads them, in columns); the law on the listed contacts in one vector loop per
+ * composition (only real contacts: a grain near a wall mostly touches none, and the plates are
+ * rare); and each grain's contacts summed in tb_walls_grain's order into its record, the
+ * histories written back and stamped. The same operations, so the same bits. */
+static void walls_general(const tb_walls *w, tb_grains *g, const uint32_t *idx, int n,
+                          double *ratio) {
+  enum { B = TB_WALLS_BATCH, C = 3 * TB_WALLS_BATCH }; /* a grain: the cylinder, two plates */
+  /* the contacts' columns, C + 8 doubles each: 6 208 bytes, so that the columns start 128 bytes
+   * apart modulo 4 KiB (at C, 6 KiB, they would sit two by two on the L1's same sets and alias
+   * in its 4 KiB store checks: the loops below ran 2.5 times slower) */
+  enum { S = C + 8 };
+  double nx[S], ny[S], nz[S], dl[S], vwy[S], vwz[S], ri[S];
+  double px[S], py[S], pz[S], qx[S], qy[S], qz[S], vx[S], vy[S], vz[S], wx[S], wy[S], wz[S];
+  double hx[S], hy[S], hz[S], fx[S], fy[S], fz[S], tx[S], ty[S], tz[S];
+  int kind[C];      /* 2 (a plate) + the species */
+  int first[B + 1]; /* grain e's contacts: first[e] .. first[e + 1] - 1 */
+  const int h = w->history;
+  const double live = (double)w->step - 1.0; /* a stamp older than this: the contact ended */
+  int m = 0;
+  if (h) /* the cylinder's histories (4 arrays read grain by grain, mostly from memory: their
+          * misses were 40 % of this function) requested for all the batch at once */
+    for (int e = 0; e < n; e++) {
+      const uint32_t i = idx[e];
+      __builtin_prefetch(g->hcs + i), __builtin_prefetch(g->hcx + i);
+      __builtin_prefetch(g->hcy + i), __builtin_prefetch(g->hcz + i);
+    }
+  for (int e = 0; e < n; e++) {
+    const uint32_t i = idx[e];
+    const double r = g->rad[i], x = g->x[i], y = g->y[i], z = g->z[i];
+    const int sp = g->species[i];
+    first[e] = m;
+    tb_drum_contact c[3];
+    int wall[3], k = 0;
+    if (tb_drum_cylinder(&w->drum, y, z, r, &c[k])) wall[k++] = 0;
+    for (int side = 1; side >= -1; side -= 2)
+      if (tb_drum_plate(&w->drum, side, x, y, z, r, &c[k])) wall[k++] = 1;
+    for (int j = 0; j < k; j++, m++) {
+      nx[m] = c[j].nx, ny[m] = c[j].ny, nz[m] = c[j].nz, dl[m] = c[j].delta;
+      vwy[m] = c[j].vy, vwz[m] = c[j].vz, ri[m] = r, kind[m] = 2 * wall[j] + sp;
+      px[m] = g->px[i] - c[j].vx, py[m] = g->py[i], pz[m] = g->pz[i];
+      qx[m] = g->qx[i], qy[m] = g->qy[i], qz[m] = g->qz[i];
+      vx[m] = g->vx[i] - c[j].vx, vy[m] = g->vy[i], vz[m] = g->vz[i];
+      wx[m] = g->wx[i], wy[m] = g->wy[i], wz[m] = g->wz[i];
+      const double *hs = wall[j] ? g->hps : g->hcs;
+      const int on = h && hs[i] >= live;
+      hx[m] = on ? (wall[j] ? g->hpx : g->hcx)[i] : 0.0;
+      hy[m] = on ? (wall[j] ? g->hpy : g->hcy)[i] : 0.0;
+      hz[m] = on ? (wall[j] ? g->hpz : g->hcz)[i] : 0.0;
+    }
+  }
+  first[n] = m;
+  /* the law of each contact: wall_contact's inputs (vr = p - v_wall, cw = R q, ur = v - v_wall,
+   * uw = R w; the wall's x velocity is 0, subtracted above as wall_contact does) */
+  const tb_law_coef L[4] = {tb_law_coef_of(&w->wall[0]), tb_law_coef_of(&w->wall[1]),
+                            tb_law_coef_of(&w->plate[0]), tb_law_coef_of(&w->plate[1])};
+  const double dt = w->dt;
+#define WALLS_LAW(LAWFN)                                                                           \
+  _Pragma("omp simd") for (int k = 0; k < m; k++) {                                                \
+    tb_law_coef cf;                                                                                \
+    const int s = kind[k];                                                                         \
+    TB_LAW_COEF_FIELDS(PICK)                                                                       \
+    const double r = ri[k];                                                                        \
+    const tb_v3 vr = {px[k], py[k] - vwy[k], pz[k] - vwz[k]};                                      \
+    const tb_v3 cw = {r * qx[k], r * qy[k], r * qz[k]};                                            \
+    const tb_v3 ur = {vx[k], vy[k] - vwy[k], vz[k] - vwz[k]};                                      \
+    const tb_v3 uw = {r * wx[k], r * wy[k], r * wz[k]};                                            \
+    const tb_ft f =                                                                                \
+        LAWFN(cf, dt, nx[k], ny[k], nz[k], dl[k], vr, cw, ur, uw, (tb_v3){hx[k], hy[k], hz[k]});   \
+    fx[k] = f.fx, fy[k] = f.fy, fz[k] = f.fz, tx[k] = f.tx, ty[k] = f.ty, tz[k] = f.tz;            \
+    hx[k] = f.xx, hy[k] = f.xy, hz[k] = f.xz;                                                      \
+  }
+#define PICK(f) cf.f = s & 2 ? (s & 1 ? L[3].f : L[2].f) : (s & 1 ? L[1].f : L[0].f);
+  switch (w->law) {
+  case TB_LAW_LINEAR_SPRING:
+    WALLS_LAW(tb_law_linear_spring) break;
+  case TB_LAW_HERTZ_MINDLIN:
+    WALLS_LAW(tb_law_hertz_mindlin) break;
+  case TB_LAW_HERTZ_DASHPOT:
+    WALLS_LAW(tb_law_hertz_dashpot) break;
+  default:
+    WALLS_LAW(tb_law_linear_dashpot) break;
+  }
+#undef PICK
+#undef WALLS_LAW
+  const double stamp = (double)w->step;
+  for (int e = 0; e < n; e++) { /* each grain's contacts in order, as tb_walls_grain */
+    const uint32_t i = idx[e];
+    double f[3] = {0, 0, 0}, t[3] = {0, 0, 0}, dmax = 0;
+    for (int k = first[e]; k < first[e + 1]; k++) {
+      f[0] += fx[k], f[1] += fy[k], f[2] += fz[k], t[0] += tx[k], t[1] += ty[k], t[2] += tz[k];
+      const int plate = kind[k] >= 2;
+      dmax = !plate ? dl[k] : dl[k] > dmax ? dl[k] : dmax;
+      if (!h) continue;
+      if (plate)
+        g->hpx[i] = hx[k], g->hpy[i] = hy[k], g->hpz[i] = hz[k], g->hps[i] = stamp;
+      else
+        g->hcx[i] = hx[k], g->hcy[i] = hy[k], g->hcz[i] = hz[k], g->hcs[i] = stamp;
+    }
+    const double r = g->rad[i];
+    double *F = tb_grains_force(g, i);
+    F[TB_FX] += f[0], F[TB_FY] += f[1], F[TB_FZ] += f[2];
+    F[TB_TX] += r * t[0], F[TB_TY] += r * t[1], F[TB_TZ] += r * t[2];
+    ratio[e] = dmax / (2.0 * r);
+  }
+}
+
 void tb_walls_grains(const tb_walls *w, tb_grains *g, const uint32_t *idx, int n, double *ratio) {
   _Static_assert(TB_NSPECIES == 2, "paper_wall picks the law of 2 species");
-  if (w->general || w->rolling || n > TB_WALLS_BATCH) {
+  if (w->rolling || n > TB_WALLS_BATCH) {
     for (int e = 0; e < n; e++)
       ratio[e] = tb_walls_grain(w, g, idx[e]);
+    return;
+  }
+  if (w->general) {
+    walls_general(w, g, idx, n, ratio);
     return;
   }
   enum { B = TB_WALLS_BATCH };

@@ -58,8 +58,8 @@ typedef struct tb_walls {
  * diameter (0 when it touches no wall). */
 double tb_walls_grain(const tb_walls *w, tb_grains *g, size_t i);
 /* tb_walls_grain for grains idx[0..n), their ratios into ratio[0..n): the same values bit for bit
- * (tests/test_walls_batch.c), the paper's law without rolling in vector loops (a batch of up to
- * TB_WALLS_BATCH grains; more, or another law, grain by grain). */
+ * (tests/test_walls_batch.c), every law without the rolling part in vector loops (a batch of up to
+ * TB_WALLS_BATCH grains; more, or the rolling part, grain by grain). */
 #define TB_WALLS_BATCH 256
 void tb_walls_grains(const tb_walls *w, tb_grains *g, const uint32_t *idx, int n, double *ratio);
 /* Zero the forces and torques of grains [i0, i1) and add their wall forces; the worst wall

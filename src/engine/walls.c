@@ -93,7 +93,9 @@ static inline tb_ft paper_wall(const paper_pair *l, int sp, double nx, double ny
  * wall_contact reads them, in columns); the law on the listed contacts in one vector loop per
  * composition (only real contacts: a grain near a wall mostly touches none, and the plates are
  * rare); and each grain's contacts summed in tb_walls_grain's order into its record, the
- * histories written back and stamped. The same operations, so the same bits. */
+ * histories written back and stamped. The same operations, so the same bits. (One difference is
+ * left: a grain touching both plates, which a grain shorter than the drum cannot, would read the
+ * plates' history as it was, where tb_walls_grain's second plate reads the first one's.) */
 static void walls_general(const tb_walls *w, tb_grains *g, const uint32_t *idx, int n,
                           double *ratio) {
   enum { B = TB_WALLS_BATCH, C = 3 * TB_WALLS_BATCH }; /* a grain: the cylinder, two plates */

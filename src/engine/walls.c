@@ -100,8 +100,9 @@ static void walls_general(const tb_walls *w, tb_grains *g, const uint32_t *idx, 
                           double *ratio) {
   enum { B = TB_WALLS_BATCH, C = 3 * TB_WALLS_BATCH }; /* a grain: the cylinder, two plates */
   /* the contacts' columns, C + 8 doubles each: 6 208 bytes, so that the columns start 128 bytes
-   * apart modulo 4 KiB (at C, 6 KiB, they would sit two by two on the L1's same sets and alias
-   * in its 4 KiB store checks: the loops below ran 2.5 times slower) */
+   * apart modulo 4 KiB (at C, 6 KiB, they sit two by two on the L1's same sets and alias in its
+   * 4 KiB store checks: the batch took 1.6 times as long; columns cut from one buffer through
+   * pointers cost gcc's run-time alias checks, 3.5 times) */
   enum { S = C + 8 };
   double nx[S], ny[S], nz[S], dl[S], vwy[S], vwz[S], ri[S];
   double px[S], py[S], pz[S], qx[S], qy[S], qz[S], vx[S], vy[S], vz[S], wx[S], wy[S], wz[S];

@@ -735,49 +735,32 @@ __attribute__((noinline)) static void chunk_general(const tb_pairs *restrict K,
 #define GENERAL_VECTOR general_avx2
 #endif
   {
-#define LAW_LOOPS(ROLL)                                                                            \
-  switch (K->law) {                                                                                \
-  case TB_LAW_LINEAR_SPRING:                                                                       \
-    GENERAL_VECTOR(T, g, c, m, dt, &top, 0, 1, ROLL);                                              \
-    break;                                                                                         \
-  case TB_LAW_HERTZ_MINDLIN:                                                                       \
-    GENERAL_VECTOR(T, g, c, m, dt, &top, 1, 1, ROLL);                                              \
-    break;                                                                                         \
-  case TB_LAW_HERTZ_DASHPOT:                                                                       \
-    GENERAL_VECTOR(T, g, c, m, dt, &top, 1, 0, ROLL);                                              \
-    break;                                                                                         \
-  default:                                                                                         \
-    GENERAL_VECTOR(T, g, c, m, dt, &top, 0, 0, ROLL);                                              \
-    break;                                                                                         \
-  }
-    if (K->rolling)
-      LAW_LOOPS(1)
-    else
-      LAW_LOOPS(0)
-#undef LAW_LOOPS
+#define LOOP_ROLL(LAWFN, HERTZ, SPRING) GENERAL_VECTOR(T, g, c, m, dt, &top, HERTZ, SPRING, 1);
+#define LOOP(LAWFN, HERTZ, SPRING)      GENERAL_VECTOR(T, g, c, m, dt, &top, HERTZ, SPRING, 0);
+    if (K->rolling) {
+      TB_LAW_SWITCH(K->law, LOOP_ROLL)
+    } else {
+      TB_LAW_SWITCH(K->law, LOOP)
+    }
+#undef LOOP_ROLL
+#undef LOOP
   }
 #undef GENERAL_VECTOR
   (void)dt;
   if (0)
 #endif
-#define LAW_CONTACTS(ROLL)                                                                         \
-  switch (K->law) {                                                                                \
-  case TB_LAW_LINEAR_SPRING:                                                                       \
-    _Pragma("omp simd") GENERAL_CONTACT(tb_law_linear_spring, 1, ROLL) break;                      \
-  case TB_LAW_HERTZ_MINDLIN:                                                                       \
-    _Pragma("omp simd") GENERAL_CONTACT(tb_law_hertz_mindlin, 1, ROLL) break;                      \
-  case TB_LAW_HERTZ_DASHPOT:                                                                       \
-    _Pragma("omp simd") GENERAL_CONTACT(tb_law_hertz_dashpot, 0, ROLL) break;                      \
-  default: /* the paper's law in its composed form (its fast path is chunk_run) */                 \
-    _Pragma("omp simd") GENERAL_CONTACT(tb_law_linear_dashpot, 0, ROLL) break;                     \
-  }
-    {
-      if (K->rolling)
-        LAW_CONTACTS(1)
-      else
-        LAW_CONTACTS(0)
+  /* the paper's law too, in its composed form (its fast path is chunk_run) */
+#define CONTACTS_ROLL(LAWFN, HERTZ, SPRING) _Pragma("omp simd") GENERAL_CONTACT(LAWFN, SPRING, 1)
+#define CONTACTS(LAWFN, HERTZ, SPRING)      _Pragma("omp simd") GENERAL_CONTACT(LAWFN, SPRING, 0)
+  {
+    if (K->rolling) {
+      TB_LAW_SWITCH(K->law, CONTACTS_ROLL)
+    } else {
+      TB_LAW_SWITCH(K->law, CONTACTS)
     }
-#undef LAW_CONTACTS
+  }
+#undef CONTACTS_ROLL
+#undef CONTACTS
   if (st) /* the contacts' new displacements (chunk_pack cleared all, and those out of contact
            * stay 0) */
     for (int q = 0; q < m; q++) {

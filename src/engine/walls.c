@@ -149,7 +149,7 @@ static void walls_general(const tb_walls *w, tb_grains *g, const uint32_t *idx, 
   const tb_law_coef L[4] = {tb_law_coef_of(&w->wall[0]), tb_law_coef_of(&w->wall[1]),
                             tb_law_coef_of(&w->plate[0]), tb_law_coef_of(&w->plate[1])};
   const double dt = w->dt;
-#define WALLS_LAW(LAWFN)                                                                           \
+#define WALLS_LAW(LAWFN, HERTZ, SPRING)                                                            \
   _Pragma("omp simd") for (int k = 0; k < m; k++) {                                                \
     tb_law_coef cf;                                                                                \
     const int s = kind[k];                                                                         \
@@ -165,16 +165,7 @@ static void walls_general(const tb_walls *w, tb_grains *g, const uint32_t *idx, 
     hx[k] = f.xx, hy[k] = f.xy, hz[k] = f.xz;                                                      \
   }
 #define PICK(f) cf.f = s & 2 ? (s & 1 ? L[3].f : L[2].f) : (s & 1 ? L[1].f : L[0].f);
-  switch (w->law) {
-  case TB_LAW_LINEAR_SPRING:
-    WALLS_LAW(tb_law_linear_spring) break;
-  case TB_LAW_HERTZ_MINDLIN:
-    WALLS_LAW(tb_law_hertz_mindlin) break;
-  case TB_LAW_HERTZ_DASHPOT:
-    WALLS_LAW(tb_law_hertz_dashpot) break;
-  default:
-    WALLS_LAW(tb_law_linear_dashpot) break;
-  }
+  TB_LAW_SWITCH(w->law, WALLS_LAW)
 #undef PICK
 #undef WALLS_LAW
   const double stamp = (double)w->step;

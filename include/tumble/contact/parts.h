@@ -178,20 +178,30 @@ static inline tb_law_id tb_law_of(int hertz, int spring) {
   return (tb_law_id)(2 * (hertz != 0) + (spring != 0));
 }
 
+/* The one dispatch on a law's id: a switch with one statement DO(LAWFN, HERTZ, SPRING) per
+ * composition above (HERTZ, SPRING: its parts, constants), the paper's law (linear + dashpot) the
+ * default. tb_law_eval, the pair pass's loops (engine/pairs.c) and the walls' batch
+ * (engine/walls.c) all switch through it, once outside their loops over contacts, so a new
+ * composition is one more case here. */
+#define TB_LAW_SWITCH(id, DO)                                                                      \
+  switch (id) {                                                                                    \
+  case TB_LAW_LINEAR_SPRING:                                                                       \
+    DO(tb_law_linear_spring, 0, 1) break;                                                          \
+  case TB_LAW_HERTZ_MINDLIN:                                                                       \
+    DO(tb_law_hertz_mindlin, 1, 1) break;                                                          \
+  case TB_LAW_HERTZ_DASHPOT:                                                                       \
+    DO(tb_law_hertz_dashpot, 1, 0) break;                                                          \
+  default:                                                                                         \
+    DO(tb_law_linear_dashpot, 0, 0) break;                                                         \
+  }
+
 /* One contact of law id (a switch: callers that loop over contacts switch once outside). */
 static inline tb_ft tb_law_eval(tb_law_id id, tb_law_coef c, double dt, double nx, double ny,
                                 double nz, double delta, tb_v3 vr, tb_v3 cw, tb_v3 ur, tb_v3 uw,
                                 tb_v3 xi) {
-  switch (id) {
-  case TB_LAW_LINEAR_SPRING:
-    return tb_law_linear_spring(c, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);
-  case TB_LAW_HERTZ_DASHPOT:
-    return tb_law_hertz_dashpot(c, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);
-  case TB_LAW_HERTZ_MINDLIN:
-    return tb_law_hertz_mindlin(c, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);
-  default:
-    return tb_law_linear_dashpot(c, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);
-  }
+#define TB_LAW_EVAL(LAWFN, HERTZ, SPRING) return LAWFN(c, dt, nx, ny, nz, delta, vr, cw, ur, uw, xi);
+  TB_LAW_SWITCH(id, TB_LAW_EVAL)
+#undef TB_LAW_EVAL
 }
 
 #endif

@@ -245,11 +245,14 @@ static inline void take_states(double *restrict s3, unsigned hit, int nl, chunk 
 }
 #if defined(__AVX512F__)
 static inline void take_states8(double *restrict s3, __mmask8 hit, chunk *restrict c, int m) {
+  const __m512d zero = _mm512_setzero_pd();
+  if (!hit) { /* none in contact: only the clearing */
+    _mm512_storeu_pd(s3, zero), _mm512_storeu_pd(s3 + 8, zero), _mm512_storeu_pd(s3 + 16, zero);
+    return;
+  }
   const __m512d a0 = _mm512_loadu_pd(s3), a1 = _mm512_loadu_pd(s3 + 8),
                 a2 = _mm512_loadu_pd(s3 + 16); /* x0 y0 z0 x1 ... z7 */
-  const __m512d zero = _mm512_setzero_pd();
   _mm512_storeu_pd(s3, zero), _mm512_storeu_pd(s3 + 8, zero), _mm512_storeu_pd(s3 + 16, zero);
-  if (!hit) return;
   /* component k of lane e is element 3e + k of a0 a1 a2: below 16 (lanes 0-5 of x, 0-4 of y
    * and z) from a0 a1, the rest from a2 */
   const __m512i lo_x = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0),
@@ -271,14 +274,17 @@ static inline void take_states8(double *restrict s3, __mmask8 hit, chunk *restri
 #elif defined(__AVX2__)
 static inline void take_states4(double *restrict s3, int hit, chunk *restrict c, int m) {
   /* [x0 y0 | x2 y2], [z0 x1 | z2 x3], [y1 z1 | y3 z3]: 128-bit halves of the 12 values */
+  const __m256d zero = _mm256_setzero_pd();
+  if (!hit) { /* none in contact: only the clearing */
+    _mm256_storeu_pd(s3, zero), _mm256_storeu_pd(s3 + 4, zero), _mm256_storeu_pd(s3 + 8, zero);
+    return;
+  }
 #define HALVES(o)                                                                                  \
   _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(s3 + (o))), _mm_loadu_pd(s3 + (o) + 6), \
                        1)
   const __m256d a = HALVES(0), b = HALVES(2), d = HALVES(4);
 #undef HALVES
-  const __m256d zero = _mm256_setzero_pd();
   _mm256_storeu_pd(s3, zero), _mm256_storeu_pd(s3 + 4, zero), _mm256_storeu_pd(s3 + 8, zero);
-  if (!hit) return;
   _mm256_storeu_pd(c->hx + m, tb_compress4_pd(hit, _mm256_shuffle_pd(a, b, 0xa)));
   _mm256_storeu_pd(c->hy + m, tb_compress4_pd(hit, _mm256_shuffle_pd(a, d, 0x5)));
   _mm256_storeu_pd(c->hz + m, tb_compress4_pd(hit, _mm256_shuffle_pd(b, d, 0xa)));

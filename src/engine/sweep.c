@@ -111,21 +111,34 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
   enum { CH = TB_SWEEP_CHUNK };
   double d2c[CH];
   double ft[6][CH]; /* the chunk's forces and torques, taken from their records */
-  unsigned char flag[CH]; /* 1: outside or NaN, 2: near a wall */
+  /* the chunk's 1/m, 1/I and R by species, and its flags (1: outside or NaN, 2: near a wall),
+   * all 8 bytes wide: a byte in the vector loop would make gcc's vector factor 64 grains (32 on
+   * AVX2), leaving most of a layer of 64-127 grains to its scalar epilogue */
+  double imc[CH], iic[CH], rc[CH];
+  int64_t flag[CH];
   uint32_t wall[CH];      /* the grains near a wall */
   double wall_r[CH];      /* their largest wall overlaps over their diameters */
   _Static_assert(CH <= TB_WALLS_BATCH, "a chunk's walls are one batch");
   for (size_t c0 = i0; c0 < i1; c0 += CH) {
     const int n = i1 - c0 < CH ? (int)(i1 - c0) : CH;
     double *restrict d2o = d2c;
-    unsigned char *restrict fo = flag;
+    int64_t *restrict fo = flag;
     take_forces(g, c0, n, ft);
+    const double *restrict imk = imc, *restrict iik = iic, *restrict rk = rc;
+    if (poly) {
+      imk = gim + c0, iik = gii + c0, rk = grad + c0;
+    } else {
+      double *restrict im_o = imc, *restrict ii_o = iic, *restrict r_o = rc;
+      const uint8_t *restrict spc = sp + c0;
+      for (int k = 0; k < n; k++)
+        im_o[k] = spc[k] ? im1 : im0, ii_o[k] = spc[k] ? ii1 : ii0, r_o[k] = spc[k] ? r1 : r0;
+    }
     const double *restrict fx = ft[TB_FX], *restrict fy = ft[TB_FY], *restrict fz = ft[TB_FZ];
     const double *restrict tx = ft[TB_TX], *restrict ty = ft[TB_TY], *restrict tz = ft[TB_TZ];
 #pragma omp simd
     for (int k = 0; k < n; k++) {
       const size_t i = c0 + (size_t)k;
-      const double im = poly ? gim[i] : sp[i] ? im1 : im0, ii = poly ? gii[i] : sp[i] ? ii1 : ii0;
+      const double im = imk[k], ii = iik[k];
       double ux = vx[i], uy = vy[i], uz = vz[i], ox = wx[i], oy = wy[i], oz = wz[i];
       if (fused) { /* second kick of the step whose forces are now final */
         ux += h * fx[k] * im, uy += h * fy[k] * im, uz += h * (fz[k] * im + gz);
@@ -144,21 +157,54 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
       const double dx = xi - xb[i], dy = yi - yb[i], dz = zi - zb[i];
       d2o[k] = dx * dx + dy * dy + dz * dz;
       /* NaN fails every comparison, so test for "inside" rather than "outside" */
-      const double rho2 = yi * yi + zi * zi, ri = poly ? grad[i] : sp[i] ? r1 : r0;
+      const double rho2 = yi * yi + zi * zi, ri = rk[k];
       /* & and |, not && and ||: no branch in the loop, so that it vectorises without masks */
       const int inside = tb_drum_inside(&drum, xi, rho2) & (ox1 == ox1) & (oy1 == oy1) &
                          (oz1 == oz1) & (ux1 == ux1) & (uy1 == uy1) & (uz1 == uz1);
       const int wall = tb_drum_near(&drum, xi, rho2, ri);
-      fo[k] = (unsigned char)((inside ? 0 : 1) | (wall ? 2 : 0));
+      fo[k] = (inside ? 0 : 1) | (wall ? 2 : 0);
     }
     tb_grains_mirror(g, c0, c0 + (size_t)n); /* the pair pass's copies of what just moved */
-    int nw = 0; /* the grains near a wall, in order, their walls in one batch */
-    for (int k = 0; k < n; k++) {
+    /* the displacements' top two: a running top two per lane of 8 (the top two of a union is
+     * the top two of its parts' top twos, neighbor.h), so that the loop vectorises */
+    double a1[8] = {0}, a2[8] = {0};
+    int k = 0;
+#if defined(__AVX512F__) /* min and max return their second operand on a NaN, as the ternaries */
+    __m512d v1 = _mm512_setzero_pd(), v2 = v1;
+    for (; k + 8 <= n; k += 8) {
+      const __m512d d = _mm512_loadu_pd(d2c + k), lo = _mm512_min_pd(d, v1);
+      v2 = _mm512_max_pd(lo, v2), v1 = _mm512_max_pd(d, v1);
+    }
+    _mm512_storeu_pd(a1, v1), _mm512_storeu_pd(a2, v2);
+#elif defined(__AVX2__)
+    __m256d v1 = _mm256_setzero_pd(), v2 = v1, w1 = v1, w2 = v1;
+    for (; k + 8 <= n; k += 8) {
+      const __m256d d = _mm256_loadu_pd(d2c + k), e = _mm256_loadu_pd(d2c + k + 4);
+      const __m256d lo = _mm256_min_pd(d, v1), le = _mm256_min_pd(e, w1);
+      v2 = _mm256_max_pd(lo, v2), v1 = _mm256_max_pd(d, v1);
+      w2 = _mm256_max_pd(le, w2), w1 = _mm256_max_pd(e, w1);
+    }
+    _mm256_storeu_pd(a1, v1), _mm256_storeu_pd(a1 + 4, w1);
+    _mm256_storeu_pd(a2, v2), _mm256_storeu_pd(a2 + 4, w2);
+#else
+    for (; k + 8 <= n; k += 8)
+      for (int l = 0; l < 8; l++) {
+        const double d = d2c[k + l], lo = d < a1[l] ? d : a1[l];
+        a2[l] = lo > a2[l] ? lo : a2[l];
+        a1[l] = d > a1[l] ? d : a1[l];
+      }
+#endif
+    for (; k < n; k++)
       tb_top2_add(d2c[k], &md2, &md2b);
-      if (!flag[k]) continue;
+    for (int l = 0; l < 8; l++)
+      tb_top2_add(a1[l], &md2, &md2b), tb_top2_add(a2[l], &md2, &md2b);
+    int nw = 0; /* the grains near a wall, in order, their walls in one batch; no branch on the
+                 * flags, which a drum's wall grains make unpredictable */
+    for (k = 0; k < n; k++) {
       const size_t i = c0 + (size_t)k;
-      if ((flag[k] & 1) && i < bad) bad = i;
-      if (flag[k] & 2) wall[nw++] = (uint32_t)i;
+      bad = (flag[k] & 1) && i < bad ? i : bad;
+      wall[nw] = (uint32_t)i;
+      nw += (int)(flag[k] >> 1);
     }
     tb_walls_grains(s->walls, g, wall, nw, wall_r);
     for (int e = 0; e < nw; e++) { /* ties: the smaller index, on any partition */

@@ -15,6 +15,7 @@
 #include <math.h>
 #include <omp.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "tumble/engine/kernels.h"
 #if defined(__AVX512F__)
@@ -119,6 +120,9 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
   uint32_t wall[CH];      /* the grains near a wall */
   double wall_r[CH];      /* their largest wall overlaps over their diameters */
   _Static_assert(CH <= TB_WALLS_BATCH, "a chunk's walls are one batch");
+#if !defined(__AVX512F__) && defined(__AVX2__)
+  tb_avx2_tables(); /* tb_compress4_epi32's (neighbor.c) */
+#endif
   for (size_t c0 = i0; c0 < i1; c0 += CH) {
     const int n = i1 - c0 < CH ? (int)(i1 - c0) : CH;
     double *restrict d2o = d2c;
@@ -130,7 +134,33 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
     } else {
       double *restrict im_o = imc, *restrict ii_o = iic, *restrict r_o = rc;
       const uint8_t *restrict spc = sp + c0;
-      for (int k = 0; k < n; k++)
+      int k = 0; /* by vectors of species (gcc's own loop would take 64 bytes at a time) */
+#if defined(__AVX512F__)
+      const __m512d m0 = _mm512_set1_pd(im0), m1 = _mm512_set1_pd(im1);
+      const __m512d j0 = _mm512_set1_pd(ii0), j1 = _mm512_set1_pd(ii1);
+      const __m512d s0 = _mm512_set1_pd(r0), s1 = _mm512_set1_pd(r1);
+      for (; k + 8 <= n; k += 8) { /* a lane whose species is not 0 takes species 1's */
+        const __mmask8 one = (__mmask8)_mm_test_epi8_mask(
+            _mm_loadl_epi64((const __m128i *)(spc + k)), _mm_set1_epi8(-1));
+        _mm512_storeu_pd(im_o + k, _mm512_mask_blend_pd(one, m0, m1));
+        _mm512_storeu_pd(ii_o + k, _mm512_mask_blend_pd(one, j0, j1));
+        _mm512_storeu_pd(r_o + k, _mm512_mask_blend_pd(one, s0, s1));
+      }
+#elif defined(__AVX2__)
+      const __m256d m0 = _mm256_set1_pd(im0), m1 = _mm256_set1_pd(im1);
+      const __m256d j0 = _mm256_set1_pd(ii0), j1 = _mm256_set1_pd(ii1);
+      const __m256d s0 = _mm256_set1_pd(r0), s1 = _mm256_set1_pd(r1);
+      for (; k + 4 <= n; k += 4) { /* a lane whose species is 0 takes species 0's */
+        int32_t w;
+        memcpy(&w, spc + k, sizeof w);
+        const __m256d zero = _mm256_castsi256_pd(_mm256_cmpeq_epi64(
+            _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(w)), _mm256_setzero_si256()));
+        _mm256_storeu_pd(im_o + k, _mm256_blendv_pd(m1, m0, zero));
+        _mm256_storeu_pd(ii_o + k, _mm256_blendv_pd(j1, j0, zero));
+        _mm256_storeu_pd(r_o + k, _mm256_blendv_pd(s1, s0, zero));
+      }
+#endif
+      for (; k < n; k++)
         im_o[k] = spc[k] ? im1 : im0, ii_o[k] = spc[k] ? ii1 : ii0, r_o[k] = spc[k] ? r1 : r0;
     }
     const double *restrict fx = ft[TB_FX], *restrict fy = ft[TB_FY], *restrict fz = ft[TB_FZ];
@@ -200,7 +230,34 @@ static inline __attribute__((always_inline)) void sweep(const tb_sweep *s, tb_gr
       tb_top2_add(a1[l], &md2, &md2b), tb_top2_add(a2[l], &md2, &md2b);
     int nw = 0; /* the grains near a wall, in order, their walls in one batch; no branch on the
                  * flags, which a drum's wall grains make unpredictable */
-    for (k = 0; k < n; k++) {
+    k = 0;
+#if defined(__AVX512F__) /* a vector of flags: its wall grains' indices compressed (wall has room
+                          * for 8 past nw <= k), its first bad grain the lowest set bit */
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    for (; k + 8 <= n; k += 8) {
+      const __m512i f = _mm512_loadu_si512(flag + k);
+      const __mmask8 wm = _mm512_test_epi64_mask(f, _mm512_set1_epi64(2));
+      const __mmask8 bm = _mm512_test_epi64_mask(f, _mm512_set1_epi64(1));
+      const size_t ib = c0 + (size_t)k + (size_t)__builtin_ctz(bm | 0x100u);
+      bad = bm && ib < bad ? ib : bad;
+      const __m256i idx = _mm256_add_epi32(_mm256_set1_epi32((int)(c0 + (size_t)k)), lane);
+      _mm256_storeu_si256((__m256i *)(wall + nw), _mm256_maskz_compress_epi32(wm, idx));
+      nw += __builtin_popcount(wm);
+    }
+#elif defined(__AVX2__)
+    const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
+    for (; k + 4 <= n; k += 4) {
+      const __m256i f = _mm256_loadu_si256((const __m256i *)(flag + k));
+      const int wm = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_slli_epi64(f, 62)));
+      const int bm = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_slli_epi64(f, 63)));
+      const size_t ib = c0 + (size_t)k + (size_t)__builtin_ctz((unsigned)bm | 0x10u);
+      bad = bm && ib < bad ? ib : bad;
+      const __m128i idx = _mm_add_epi32(_mm_set1_epi32((int)(c0 + (size_t)k)), lane);
+      _mm_storeu_si128((__m128i *)(wall + nw), tb_compress4_epi32(wm, idx));
+      nw += __builtin_popcount((unsigned)wm);
+    }
+#endif
+    for (; k < n; k++) {
       const size_t i = c0 + (size_t)k;
       bad = (flag[k] & 1) && i < bad ? i : bad;
       wall[nw] = (uint32_t)i;

@@ -78,6 +78,7 @@ void tb_nlist_top2_disp2(const tb_grains *g, double *m1, double *m2) {
 typedef struct cand_buf {
   double *x, *y, *z, *r;
   uint32_t *idx;
+  uint32_t *all; /* every grain of the stencil's slices, in order (the vector paths' fill) */
   size_t n, cap;
 } cand_buf;
 
@@ -105,7 +106,7 @@ void tb_avx2_tables(void) {
 #endif
 
 static void cand_free(cand_buf *cb) {
-  free(cb->x), free(cb->y), free(cb->z), free(cb->r), free(cb->idx);
+  free(cb->x), free(cb->y), free(cb->z), free(cb->r), free(cb->idx), free(cb->all);
   memset(cb, 0, sizeof *cb);
 }
 
@@ -140,8 +141,8 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, int ix,
     cand_free(cb);
     cb->x = malloc(cap * sizeof(double)), cb->y = malloc(cap * sizeof(double));
     cb->z = malloc(cap * sizeof(double)), cb->r = malloc(cap * sizeof(double));
-    cb->idx = malloc(cap * sizeof(uint32_t));
-    if (!cb->x || !cb->y || !cb->z || !cb->r || !cb->idx) return cand_free(cb), -1;
+    cb->idx = malloc(cap * sizeof(uint32_t)), cb->all = malloc(cap * sizeof(uint32_t));
+    if (!cb->x || !cb->y || !cb->z || !cb->r || !cb->idx || !cb->all) return cand_free(cb), -1;
     cb->cap = cap;
   }
   size_t m = 0;
@@ -164,32 +165,57 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, int ix,
                 loz = _mm512_set1_pd(lo[2]), hix = _mm512_set1_pd(hi[0]),
                 hiy = _mm512_set1_pd(hi[1]), hiz = _mm512_set1_pd(hi[2]);
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  /* the slices' grains listed in order (most slices hold 0-2 grains: a vector per slice would run
+   * mostly empty), then read 8 at a time from their records (xr: x y z r, one 32-byte load each)
+   * and transposed: the same values in the same order as the slices' arrays */
+  uint32_t *restrict all = cb->all;
+  size_t t = 0;
   for (int k = 0; k < ns; k++)
     for (uint32_t j = sb[k]; j < se[k]; j += 8) {
-      const __mmask8 live = se[k] - j >= 8 ? 0xff : (__mmask8)((1u << (se[k] - j)) - 1);
-      const __m512d xj = _mm512_maskz_loadu_pd(live, g->x + j),
-                    yj = _mm512_maskz_loadu_pd(live, g->y + j),
-                    zj = _mm512_maskz_loadu_pd(live, g->z + j),
-                    rj = _mm512_maskz_loadu_pd(live, g->rad + j);
-      const __m512d dx =
-          _mm512_max_pd(_mm512_max_pd(_mm512_sub_pd(lox, xj), _mm512_sub_pd(xj, hix)), zero);
-      const __m512d dy =
-          _mm512_max_pd(_mm512_max_pd(_mm512_sub_pd(loy, yj), _mm512_sub_pd(yj, hiy)), zero);
-      const __m512d dz =
-          _mm512_max_pd(_mm512_max_pd(_mm512_sub_pd(loz, zj), _mm512_sub_pd(zj, hiz)), zero);
-      const __m512d cut = _mm512_add_pd(_mm512_add_pd(vrmax, rj), vskin);
-      const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
-                                       _mm512_mul_pd(dz, dz));
-      const __mmask8 keep = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ);
-      if (!keep) continue;
-      _mm512_storeu_pd(cb->x + m, _mm512_maskz_compress_pd(keep, xj));
-      _mm512_storeu_pd(cb->y + m, _mm512_maskz_compress_pd(keep, yj));
-      _mm512_storeu_pd(cb->z + m, _mm512_maskz_compress_pd(keep, zj));
-      _mm512_storeu_pd(cb->r + m, _mm512_maskz_compress_pd(keep, rj));
-      const __m256i idx = _mm256_add_epi32(_mm256_set1_epi32((int)j), lane);
-      _mm256_storeu_si256((__m256i *)(cb->idx + m), _mm256_maskz_compress_epi32(keep, idx));
-      m += (size_t)__builtin_popcount(keep);
+      _mm256_storeu_si256((__m256i *)(all + t), _mm256_add_epi32(_mm256_set1_epi32((int)j), lane));
+      t += se[k] - j >= 8 ? 8 : se[k] - j;
     }
+  for (int e = 0; e < 8; e++) /* a vector's dead lanes read a grain's record, never kept */
+    all[t + (size_t)e] = first;
+  const double *restrict xr = g->xr;
+  const __m512i plo = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13);
+  const __m512i phi = _mm512_setr_epi64(2, 6, 10, 14, 3, 7, 11, 15);
+  const __m512i qlo = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11);
+  const __m512i qhi = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  for (size_t q = 0; q < t; q += 8) {
+    const __mmask8 live = t - q >= 8 ? 0xff : (__mmask8)((1u << (t - q)) - 1);
+    const uint32_t *a = all + q;
+#define REC2(u, v)                                                                                 \
+  _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(xr + 4 * (size_t)a[u])),               \
+                     _mm256_loadu_pd(xr + 4 * (size_t)a[v]), 1)
+    const __m512d a01 = REC2(0, 1), a23 = REC2(2, 3), a45 = REC2(4, 5), a67 = REC2(6, 7);
+#undef REC2
+    /* [x0 x1 x2 x3 y0 y1 y2 y3], [z0 .. z3 r0 .. r3], the same for grains 4-7 */
+    const __m512d t0 = _mm512_permutex2var_pd(a01, plo, a23),
+                  t1 = _mm512_permutex2var_pd(a01, phi, a23);
+    const __m512d t2 = _mm512_permutex2var_pd(a45, plo, a67),
+                  t3 = _mm512_permutex2var_pd(a45, phi, a67);
+    const __m512d xj = _mm512_permutex2var_pd(t0, qlo, t2), yj = _mm512_permutex2var_pd(t0, qhi, t2);
+    const __m512d zj = _mm512_permutex2var_pd(t1, qlo, t3), rj = _mm512_permutex2var_pd(t1, qhi, t3);
+    const __m512d dx =
+        _mm512_max_pd(_mm512_max_pd(_mm512_sub_pd(lox, xj), _mm512_sub_pd(xj, hix)), zero);
+    const __m512d dy =
+        _mm512_max_pd(_mm512_max_pd(_mm512_sub_pd(loy, yj), _mm512_sub_pd(yj, hiy)), zero);
+    const __m512d dz =
+        _mm512_max_pd(_mm512_max_pd(_mm512_sub_pd(loz, zj), _mm512_sub_pd(zj, hiz)), zero);
+    const __m512d cut = _mm512_add_pd(_mm512_add_pd(vrmax, rj), vskin);
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                     _mm512_mul_pd(dz, dz));
+    const __mmask8 keep = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ);
+    if (!keep) continue;
+    _mm512_storeu_pd(cb->x + m, _mm512_maskz_compress_pd(keep, xj));
+    _mm512_storeu_pd(cb->y + m, _mm512_maskz_compress_pd(keep, yj));
+    _mm512_storeu_pd(cb->z + m, _mm512_maskz_compress_pd(keep, zj));
+    _mm512_storeu_pd(cb->r + m, _mm512_maskz_compress_pd(keep, rj));
+    const __m256i idx = _mm256_loadu_si256((const __m256i *)a);
+    _mm256_storeu_si256((__m256i *)(cb->idx + m), _mm256_maskz_compress_epi32(keep, idx));
+    m += (size_t)__builtin_popcount(keep);
+  }
 #elif defined(__AVX2__)
   tb_avx2_tables();
   const __m256d zero = _mm256_setzero_pd(), vrmax = _mm256_set1_pd(rmax),
@@ -198,33 +224,45 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, int ix,
                 loz = _mm256_set1_pd(lo[2]), hix = _mm256_set1_pd(hi[0]),
                 hiy = _mm256_set1_pd(hi[1]), hiz = _mm256_set1_pd(hi[2]);
   const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
+  /* as the AVX-512 path: the slices' grains listed, then read 4 at a time from their records */
+  uint32_t *restrict all = cb->all;
+  size_t t = 0;
   for (int k = 0; k < ns; k++)
     for (uint32_t j = sb[k]; j < se[k]; j += 4) {
-      const int nl = se[k] - j >= 4 ? 4 : (int)(se[k] - j);
-      const __m256d live = tb_live4(nl);
-      const __m256i lm = _mm256_castpd_si256(live);
-      const __m256d xj = _mm256_maskload_pd(g->x + j, lm), yj = _mm256_maskload_pd(g->y + j, lm),
-                    zj = _mm256_maskload_pd(g->z + j, lm), rj = _mm256_maskload_pd(g->rad + j, lm);
-      const __m256d dx =
-          _mm256_max_pd(_mm256_max_pd(_mm256_sub_pd(lox, xj), _mm256_sub_pd(xj, hix)), zero);
-      const __m256d dy =
-          _mm256_max_pd(_mm256_max_pd(_mm256_sub_pd(loy, yj), _mm256_sub_pd(yj, hiy)), zero);
-      const __m256d dz =
-          _mm256_max_pd(_mm256_max_pd(_mm256_sub_pd(loz, zj), _mm256_sub_pd(zj, hiz)), zero);
-      const __m256d cut = _mm256_add_pd(_mm256_add_pd(vrmax, rj), vskin);
-      const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
-                                       _mm256_mul_pd(dz, dz));
-      const int keep = _mm256_movemask_pd(
-          _mm256_and_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(cut, cut), _CMP_LT_OQ), live));
-      if (!keep) continue;
-      _mm256_storeu_pd(cb->x + m, tb_compress4_pd(keep, xj));
-      _mm256_storeu_pd(cb->y + m, tb_compress4_pd(keep, yj));
-      _mm256_storeu_pd(cb->z + m, tb_compress4_pd(keep, zj));
-      _mm256_storeu_pd(cb->r + m, tb_compress4_pd(keep, rj));
-      const __m128i idx = _mm_add_epi32(_mm_set1_epi32((int)j), lane);
-      _mm_storeu_si128((__m128i *)(cb->idx + m), tb_compress4_epi32(keep, idx));
-      m += (size_t)__builtin_popcount((unsigned)keep);
+      _mm_storeu_si128((__m128i *)(all + t), _mm_add_epi32(_mm_set1_epi32((int)j), lane));
+      t += se[k] - j >= 4 ? 4 : se[k] - j;
     }
+  for (int e = 0; e < 4; e++) /* a vector's dead lanes read a grain's record, never kept */
+    all[t + (size_t)e] = first;
+  const double *restrict xr = g->xr;
+  for (size_t q = 0; q < t; q += 4) {
+    const int nl = t - q >= 4 ? 4 : (int)(t - q);
+    const __m256d live = tb_live4(nl);
+    const uint32_t *a = all + q;
+    __m256d xj, yj, zj, rj;
+    tb_transpose4(_mm256_loadu_pd(xr + 4 * (size_t)a[0]), _mm256_loadu_pd(xr + 4 * (size_t)a[1]),
+                  _mm256_loadu_pd(xr + 4 * (size_t)a[2]), _mm256_loadu_pd(xr + 4 * (size_t)a[3]),
+                  &xj, &yj, &zj, &rj);
+    const __m256d dx =
+        _mm256_max_pd(_mm256_max_pd(_mm256_sub_pd(lox, xj), _mm256_sub_pd(xj, hix)), zero);
+    const __m256d dy =
+        _mm256_max_pd(_mm256_max_pd(_mm256_sub_pd(loy, yj), _mm256_sub_pd(yj, hiy)), zero);
+    const __m256d dz =
+        _mm256_max_pd(_mm256_max_pd(_mm256_sub_pd(loz, zj), _mm256_sub_pd(zj, hiz)), zero);
+    const __m256d cut = _mm256_add_pd(_mm256_add_pd(vrmax, rj), vskin);
+    const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                     _mm256_mul_pd(dz, dz));
+    const int keep = _mm256_movemask_pd(
+        _mm256_and_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(cut, cut), _CMP_LT_OQ), live));
+    if (!keep) continue;
+    _mm256_storeu_pd(cb->x + m, tb_compress4_pd(keep, xj));
+    _mm256_storeu_pd(cb->y + m, tb_compress4_pd(keep, yj));
+    _mm256_storeu_pd(cb->z + m, tb_compress4_pd(keep, zj));
+    _mm256_storeu_pd(cb->r + m, tb_compress4_pd(keep, rj));
+    const __m128i idx = _mm_loadu_si128((const __m128i *)a);
+    _mm_storeu_si128((__m128i *)(cb->idx + m), tb_compress4_epi32(keep, idx));
+    m += (size_t)__builtin_popcount((unsigned)keep);
+  }
 #else
   for (int k = 0; k < ns; k++)
     for (uint32_t j = sb[k]; j < se[k]; j++) {
@@ -593,6 +631,13 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
   tb_grains_permute(g, c->perm);
   lap(nl, TB_NLIST_PART_PERMUTE, &t);
   nl->time_sort += t - t0;
+  /* the pair pass's copies in the new order, from which the scan reads its candidates */
+#pragma omp parallel
+  {
+    const size_t nt = (size_t)omp_get_num_threads(), k = (size_t)omp_get_thread_num();
+    tb_grains_mirror(g, n * k / nt, n * (k + 1) / nt);
+  }
+  lap(nl, TB_NLIST_PART_MIRROR, &t);
   const int keep = nl->state_width > 0 && nl->builds > 0;
   if (keep) swap_lists(nl);
   /* 2. one pass over the cell layers: thread buffers, then the layers copied into j in order */
@@ -606,8 +651,7 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
   lap(nl, TB_NLIST_PART_COPY, &t);
   carry_state(nl, c->perm, n, keep);
   lap(nl, TB_NLIST_PART_CARRY, &t);
-  /* 5. reference positions for the displacement criterion, and the pair pass's copies in the
-   * new order */
+  /* 5. reference positions for the displacement criterion */
 #pragma omp parallel
   {
     const size_t nt = (size_t)omp_get_num_threads(), t = (size_t)omp_get_thread_num();
@@ -617,7 +661,6 @@ int tb_nlist_build(tb_nlist *nl, tb_cells *c, tb_grains *g, long step, tb_err *e
       g->yb[i] = g->y[i];
       g->zb[i] = g->z[i];
     }
-    tb_grains_mirror(g, a, b);
   }
   lap(nl, TB_NLIST_PART_MIRROR, &t);
   nl->builds++;

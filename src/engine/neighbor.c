@@ -5,7 +5,7 @@
 
 #include <omp.h>
 #if defined(__AVX512F__)
-#include <immintrin.h>
+#include "tumble/engine/avx512.h"
 #elif defined(__AVX2__)
 #include "tumble/engine/avx2.h"
 #endif
@@ -158,19 +158,14 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, int ix,
       lo[d] = p[d] < lo[d] ? p[d] : lo[d], hi[d] = p[d] > hi[d] ? p[d] : hi[d];
     rmax = g->rad[i] > rmax ? g->rad[i] : rmax;
   }
-#if defined(__AVX512F__)
-  const __m512d zero = _mm512_setzero_pd(), vrmax = _mm512_set1_pd(rmax),
-                vskin = _mm512_set1_pd(skin);
-  const __m512d lox = _mm512_set1_pd(lo[0]), loy = _mm512_set1_pd(lo[1]),
-                loz = _mm512_set1_pd(lo[2]), hix = _mm512_set1_pd(hi[0]),
-                hiy = _mm512_set1_pd(hi[1]), hiz = _mm512_set1_pd(hi[2]);
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+#if defined(__AVX512F__) || defined(__AVX2__)
   /* the slices' grains listed in order (most slices hold 0-2 grains: a vector per slice would run
-   * mostly empty), then read 8 at a time from their records (xr: x y z r, one 32-byte load each)
-   * and transposed: the same values in the same order as the slices' arrays */
+   * mostly empty), then read a vector at a time from their records (xr: x y z r, one 32-byte load
+   * each) and transposed: the same values in the same order as the slices' arrays */
   uint32_t *restrict all = cb->all;
   size_t t = 0;
-  for (int k = 0; k < ns; k++)
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7); /* 8 indices a store (AVX2) */
+  for (int k = 0; k < ns; k++) /* (a loop by grain measured 10 % slower: its short trips) */
     for (uint32_t j = sb[k]; j < se[k]; j += 8) {
       _mm256_storeu_si256((__m256i *)(all + t), _mm256_add_epi32(_mm256_set1_epi32((int)j), lane));
       t += se[k] - j >= 8 ? 8 : se[k] - j;
@@ -178,25 +173,18 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, int ix,
   for (int e = 0; e < 8; e++) /* a vector's dead lanes read a grain's record, never kept */
     all[t + (size_t)e] = first;
   const double *restrict xr = g->xr;
-  const __m512i plo = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13);
-  const __m512i phi = _mm512_setr_epi64(2, 6, 10, 14, 3, 7, 11, 15);
-  const __m512i qlo = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11);
-  const __m512i qhi = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+#endif
+#if defined(__AVX512F__)
+  const __m512d zero = _mm512_setzero_pd(), vrmax = _mm512_set1_pd(rmax),
+                vskin = _mm512_set1_pd(skin);
+  const __m512d lox = _mm512_set1_pd(lo[0]), loy = _mm512_set1_pd(lo[1]),
+                loz = _mm512_set1_pd(lo[2]), hix = _mm512_set1_pd(hi[0]),
+                hiy = _mm512_set1_pd(hi[1]), hiz = _mm512_set1_pd(hi[2]);
   for (size_t q = 0; q < t; q += 8) {
     const __mmask8 live = t - q >= 8 ? 0xff : (__mmask8)((1u << (t - q)) - 1);
-    const uint32_t *a = all + q;
-#define REC2(u, v)                                                                                 \
-  _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(xr + 4 * (size_t)a[u])),               \
-                     _mm256_loadu_pd(xr + 4 * (size_t)a[v]), 1)
-    const __m512d a01 = REC2(0, 1), a23 = REC2(2, 3), a45 = REC2(4, 5), a67 = REC2(6, 7);
-#undef REC2
-    /* [x0 x1 x2 x3 y0 y1 y2 y3], [z0 .. z3 r0 .. r3], the same for grains 4-7 */
-    const __m512d t0 = _mm512_permutex2var_pd(a01, plo, a23),
-                  t1 = _mm512_permutex2var_pd(a01, phi, a23);
-    const __m512d t2 = _mm512_permutex2var_pd(a45, plo, a67),
-                  t3 = _mm512_permutex2var_pd(a45, phi, a67);
-    const __m512d xj = _mm512_permutex2var_pd(t0, qlo, t2), yj = _mm512_permutex2var_pd(t0, qhi, t2);
-    const __m512d zj = _mm512_permutex2var_pd(t1, qlo, t3), rj = _mm512_permutex2var_pd(t1, qhi, t3);
+    const __m256i idx = _mm256_loadu_si256((const __m256i *)(all + q));
+    __m512d xj, yj, zj, rj;
+    tb_load_xr8(xr, idx, &xj, &yj, &zj, &rj);
     const __m512d dx =
         _mm512_max_pd(_mm512_max_pd(_mm512_sub_pd(lox, xj), _mm512_sub_pd(xj, hix)), zero);
     const __m512d dy =
@@ -212,7 +200,6 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, int ix,
     _mm512_storeu_pd(cb->y + m, _mm512_maskz_compress_pd(keep, yj));
     _mm512_storeu_pd(cb->z + m, _mm512_maskz_compress_pd(keep, zj));
     _mm512_storeu_pd(cb->r + m, _mm512_maskz_compress_pd(keep, rj));
-    const __m256i idx = _mm256_loadu_si256((const __m256i *)a);
     _mm256_storeu_si256((__m256i *)(cb->idx + m), _mm256_maskz_compress_epi32(keep, idx));
     m += (size_t)__builtin_popcount(keep);
   }
@@ -223,26 +210,11 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, int ix,
   const __m256d lox = _mm256_set1_pd(lo[0]), loy = _mm256_set1_pd(lo[1]),
                 loz = _mm256_set1_pd(lo[2]), hix = _mm256_set1_pd(hi[0]),
                 hiy = _mm256_set1_pd(hi[1]), hiz = _mm256_set1_pd(hi[2]);
-  const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
-  /* as the AVX-512 path: the slices' grains listed, then read 4 at a time from their records */
-  uint32_t *restrict all = cb->all;
-  size_t t = 0;
-  for (int k = 0; k < ns; k++)
-    for (uint32_t j = sb[k]; j < se[k]; j += 4) {
-      _mm_storeu_si128((__m128i *)(all + t), _mm_add_epi32(_mm_set1_epi32((int)j), lane));
-      t += se[k] - j >= 4 ? 4 : se[k] - j;
-    }
-  for (int e = 0; e < 4; e++) /* a vector's dead lanes read a grain's record, never kept */
-    all[t + (size_t)e] = first;
-  const double *restrict xr = g->xr;
   for (size_t q = 0; q < t; q += 4) {
-    const int nl = t - q >= 4 ? 4 : (int)(t - q);
-    const __m256d live = tb_live4(nl);
-    const uint32_t *a = all + q;
+    const __m256d live = tb_live4(t - q >= 4 ? 4 : (int)(t - q));
+    const __m128i idx = _mm_loadu_si128((const __m128i *)(all + q));
     __m256d xj, yj, zj, rj;
-    tb_transpose4(_mm256_loadu_pd(xr + 4 * (size_t)a[0]), _mm256_loadu_pd(xr + 4 * (size_t)a[1]),
-                  _mm256_loadu_pd(xr + 4 * (size_t)a[2]), _mm256_loadu_pd(xr + 4 * (size_t)a[3]),
-                  &xj, &yj, &zj, &rj);
+    tb_load_xr4(xr, idx, &xj, &yj, &zj, &rj);
     const __m256d dx =
         _mm256_max_pd(_mm256_max_pd(_mm256_sub_pd(lox, xj), _mm256_sub_pd(xj, hix)), zero);
     const __m256d dy =
@@ -259,7 +231,6 @@ static int cand_fill(const tb_cells *c, const tb_grains *g, double skin, int ix,
     _mm256_storeu_pd(cb->y + m, tb_compress4_pd(keep, yj));
     _mm256_storeu_pd(cb->z + m, tb_compress4_pd(keep, zj));
     _mm256_storeu_pd(cb->r + m, tb_compress4_pd(keep, rj));
-    const __m128i idx = _mm_loadu_si128((const __m128i *)a);
     _mm_storeu_si128((__m128i *)(cb->idx + m), tb_compress4_epi32(keep, idx));
     m += (size_t)__builtin_popcount((unsigned)keep);
   }

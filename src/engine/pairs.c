@@ -19,7 +19,7 @@
  * chunk_add). The first grains of 8 consecutive pairs nearly always lie within
  * 8 consecutive indices (the list is in i order), so their data are one load and a permute, not a
  * gather (take_first); the partners j's come from their records
- * (tb_grains xr, pq: one load each and a transpose, load_xr8, load_pq8), prefetched from the list
+ * (tb_grains xr, pq: one load each and a transpose, tb_load_xr8, load_pq8), prefetched from the list
  * TB_PREFETCH_AHEAD pairs ahead. docs/architecture.md gives the measurements behind this.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -98,26 +98,6 @@ static inline __m512d take_first(const double *restrict a, uint32_t base, int wi
                                  __m256i vi, __mmask8 live) {
   return win ? _mm512_permutexvar_pd(off, _mm512_loadu_pd(a + base))
              : _mm512_mask_i32gather_pd(_mm512_setzero_pd(), live, vi, a, 8);
-}
-
-/* The partners' x, y, z, R in 8 lanes from their records (tb_grains xr: 32 bytes each): 8 loads
- * and a transpose where the arrays take 4 gathers (3x faster on this machine). Lanes of index 0
- * (the dead lanes of a masked load) read grain 0's record, a valid one. */
-static inline void load_xr8(const double *restrict xr, __m256i vj, __m512d *x, __m512d *y,
-                            __m512d *z, __m512d *r) {
-  int32_t j[8];
-  _mm256_storeu_si256((__m256i *)j, vj);
-#define REC(k) _mm256_loadu_pd(xr + 4 * (size_t)j[k])
-#define ROWS(a, b) _mm512_insertf64x4(_mm512_castpd256_pd512(REC(a)), REC(b), 1)
-  const __m512d m04 = ROWS(0, 4), m15 = ROWS(1, 5), m26 = ROWS(2, 6), m37 = ROWS(3, 7);
-#undef ROWS
-#undef REC
-  const __m512d t0 = _mm512_unpacklo_pd(m04, m15), t1 = _mm512_unpackhi_pd(m04, m15);
-  const __m512d t2 = _mm512_unpacklo_pd(m26, m37), t3 = _mm512_unpackhi_pd(m26, m37);
-  const __m512i ia = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
-  const __m512i ib = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  *x = _mm512_permutex2var_pd(t0, ia, t2), *z = _mm512_permutex2var_pd(t0, ib, t2);
-  *y = _mm512_permutex2var_pd(t1, ia, t3), *r = _mm512_permutex2var_pd(t1, ib, t3);
 }
 
 /* The partners' predicted velocities and spins in 8 lanes from their records (tb_grains pq: one
@@ -321,7 +301,7 @@ static inline int chunk_pack(tb_grains *restrict g, chunk *restrict c, const uin
         _mm_prefetch((const char *)(g->pq + 8 * jp), _MM_HINT_T0);
       }
     __m512d xj, yj, zj, rj;
-    load_xr8(g->xr, vj, &xj, &yj, &zj, &rj);
+    tb_load_xr8(g->xr, vj, &xj, &yj, &zj, &rj);
     const __m512d dx = _mm512_sub_pd(take_first(x, base, win, off, vi, live), xj);
     const __m512d dy = _mm512_sub_pd(take_first(y, base, win, off, vi, live), yj);
     const __m512d dz = _mm512_sub_pd(take_first(z, base, win, off, vi, live), zj);
